@@ -1,0 +1,7 @@
+"""``python -m rigsub``."""
+
+import sys
+
+from rigsub.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""The pipeline: spectrum -> characteristic map -> checks; the one place that escalates precision."""

@@ -1,0 +1,405 @@
+"""Certified spectral conditions of Reif's theorem at one valence, the subsubdominant eigenvalue and the curvature class.
+
+Conditions (umlauf2000 Thm 3.1 and Lemma 3.2; reif-schroeder2001 §3.2;
+umlauf2005 Assumptions 4.2-4.3):
+
+* ``dominant``: 1 is a simple eigenvalue and every other eigenvalue has modulus < 1;
+* ``real`` / ``positive``: the eigenvalue lambda of largest modulus in block 1 is real and positive;
+* ``double``: lambda is simple in block 1 (so it is double in S, with geometric
+  multiplicity 2 from blocks 1 and n-1, and strongly subdominant);
+* ``from blocks 1, n-1`` and ``gap``: every other eigenvalue of every block has modulus < lambda.
+
+The curvature class compares mu = |lambda_3| with lambda^2 (umlauf2005 Thm 5.2;
+reif-schroeder2001 Thm 1-2), deciding equality exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from flint import acb, arb, fmpq
+
+from rigsub.analysis.blocks import BlockSpectra, block_spectra
+from rigsub.analysis.exactness import modulus_equals, moduli_equal, provably_real
+from rigsub.core.algebraic import AlgebraicNumber
+from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
+from rigsub.core.cyclotomic import Cyclo, exact_is_zero
+from rigsub.core.eigen import Eigenvalue, has_jordan_block
+from rigsub.core.errors import PrecisionExhausted
+from rigsub.core.truth import Truth
+from rigsub.schemes.base import Scheme
+from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
+
+ONE = AlgebraicNumber.of_exact(fmpq(1))
+
+CERTIFIED = "certified"
+REFUTED = "refuted"
+INCONCLUSIVE = "inconclusive"
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One spectral condition and how it was decided."""
+
+    name: str
+    truth: Truth
+    detail: str
+
+
+@dataclass(frozen=True)
+class ListedEigenvalue:
+    """An eigenvalue of block j with its algebraic multiplicity in that block."""
+
+    block: int
+    value: acb
+    multiplicity: int
+
+
+@dataclass(frozen=True)
+class SpectrumResult:
+    """The certified spectral statement for one scheme and valence (immutable).
+
+    Balls are Arb balls; ``to_json`` writes each real ball as
+    {"mid": decimal, "rad": decimal} with the true value in [mid-rad, mid+rad].
+    """
+
+    scheme: str
+    params: tuple[tuple[str, str], ...]
+    valence: int
+    verdict: str
+    reason: str
+    conditions: tuple[Condition, ...]
+    lambda_ball: arb | None
+    lambda_blocks: tuple[int, ...]
+    mu_ball: arb | None
+    mu_blocks: tuple[int, ...]
+    curvature: str
+    p_star: arb | str | None
+    subdominant: str | None
+    mu_defective: bool | None
+    matrix_size: int
+    precision: int
+    eigenvalues: tuple[ListedEigenvalue, ...]
+
+    @property
+    def gap(self) -> arb | None:
+        """lambda - mu, a ball."""
+        if self.lambda_ball is None or self.mu_ball is None:
+            return None
+        return self.lambda_ball - self.mu_ball
+
+    def to_json(self, full: bool = False) -> dict[str, Any]:
+        with precision(self.precision):
+            data: dict[str, Any] = {
+                "scheme": self.scheme,
+                "params": dict(self.params),
+                "valence": self.valence,
+                "verdict": self.verdict,
+                "reason": self.reason,
+                "lambda": _ball(self.lambda_ball),
+                "lambda_blocks": list(self.lambda_blocks),
+                "mu": _ball(self.mu_ball),
+                "mu_blocks": list(self.mu_blocks),
+                "gap": _ball(self.gap),
+                "curvature": self.curvature,
+                "p_star": self.p_star if isinstance(self.p_star, str) or self.p_star is None else _ball(self.p_star),
+                "subdominant": self.subdominant,
+                "mu_defective": self.mu_defective,
+                "matrix_size": self.matrix_size,
+                "precision": self.precision,
+                "conditions": {c.name: {"truth": c.truth.value, "detail": c.detail} for c in self.conditions},
+            }
+            if full:
+                data["eigenvalues"] = [
+                    {"block": e.block, **complex_to_json(e.value), "multiplicity": e.multiplicity} for e in self.eigenvalues
+                ]
+        return data
+
+
+def _ball(x: arb | None) -> dict[str, str] | None:
+    return None if x is None else ball_to_json(x)
+
+
+def show(x: arb | acb, digits: int = 6) -> str:
+    """A short decimal for messages (never for decisions)."""
+    if isinstance(x, acb):
+        if x.imag.contains(0) and x.imag.rad() < 1e-30 or x.imag.is_zero():
+            x = x.real
+        else:
+            return f"{show(x.real, digits)}{'+' if x.imag.mid() >= 0 else '-'}{show(abs(x.imag), digits)}i"
+    return x.mid().str(digits, radius=False)
+
+
+def describe(ev: Eigenvalue) -> str:
+    """An eigenvalue for messages: exact when it is rational, else a short decimal."""
+    value = ev.exact().exact
+    if value is not None and not isinstance(value, Cyclo):
+        return str(value)
+    return show(ev.ball)
+
+
+class _NeedPrecision(Exception):
+    """A decision needs more precision."""
+
+
+@dataclass
+class _Member:
+    block: int
+    ev: Eigenvalue
+    copies: int  # multiplicity to account for (block j and its mirror n-j)
+
+
+def analyse_spectrum(scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_prec: int | None = None) -> SpectrumResult:
+    """Certify or refute Reif's spectral conditions for ``scheme`` at valence ``n``.
+
+    Decisions use exact structure and balls; undecided comparisons are
+    resolved by exact algebraic arithmetic or by raising the precision (up to
+    ``max_prec``); what stays undecided is reported as inconclusive.
+    """
+    scheme.check_valence(n)
+    matrix = build_subdivision_matrix(scheme.rules(n))
+    limit = max_prec if max_prec is not None else max(4 * prec, 1024)
+    limit = min(limit, MAX_PRECISION)
+    bits = prec
+    last_reason = ""
+    while True:
+        with precision(bits):
+            try:
+                spectra = block_spectra(matrix)
+                return _decide(scheme, matrix, spectra, bits)
+            except (_NeedPrecision, PrecisionExhausted) as err:
+                last_reason = str(err)
+        if bits * 2 > limit:
+            break
+        bits *= 2
+    return _inconclusive(scheme, matrix, bits, f"undecided at {bits} bits: {last_reason}; try a larger --prec")
+
+
+def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tuple[SpectrumResult, BlockSpectra]:
+    """The spectral analysis at a fixed precision, with the block spectra it used (raises when undecided)."""
+    with precision(bits):
+        spectra = block_spectra(matrix)
+        return _decide(scheme, matrix, spectra, bits), spectra
+
+
+def _inconclusive(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, reason: str) -> SpectrumResult:
+    return SpectrumResult(
+        scheme.name, tuple(scheme.canonical_params().items()), matrix.valence, INCONCLUSIVE, reason, (),
+        None, (), None, (), "undecided", None, None, None, matrix.size, bits, (),
+    )
+
+
+def _listing(spectra: BlockSpectra) -> tuple[ListedEigenvalue, ...]:
+    n = spectra.valence
+    out = []
+    for j in range(n):
+        base = spectra.mirror(j)
+        for ev in spectra.spectra[base]:
+            value = ev.ball if base == j else ev.ball.conjugate()
+            out.append(ListedEigenvalue(j, value, ev.multiplicity))
+    return tuple(out)
+
+
+def _members(spectra: BlockSpectra) -> list[_Member]:
+    n = spectra.valence
+    out = []
+    for j, evs in spectra.spectra.items():
+        copies = 1 if (j == 0 or 2 * j == n) else 2
+        for ev in evs:
+            out.append(_Member(j, ev, copies))
+    return out
+
+
+def _is_one(ev: Eigenvalue) -> bool:
+    if not ev.ball.contains(1):
+        return False
+    return ev.exact().equals(ONE)
+
+
+def _compare_modulus(ev: Eigenvalue, target_ball: arb, target: AlgebraicNumber) -> str:
+    """'less', 'equal' or 'greater': |ev| against a positive real target, exactly when balls overlap."""
+    m = abs(ev.ball)
+    if m < target_ball:
+        return "less"
+    if m > target_ball:
+        return "greater"
+    equal = modulus_equals(ev.exact(), target)
+    if equal is True:
+        return "equal"
+    raise _NeedPrecision(f"|{show(ev.ball)}| not separated from {show(target_ball)}")
+
+
+def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> SpectrumResult:
+    n = matrix.valence
+    conditions: list[Condition] = []
+    members = _members(spectra)
+    listing = _listing(spectra)
+    base = dict(
+        scheme=scheme.name,
+        params=tuple(scheme.canonical_params().items()),
+        valence=n,
+        matrix_size=matrix.size,
+        precision=bits,
+        eigenvalues=listing,
+    )
+
+    def finish(verdict: str, reason: str, **extra: Any) -> SpectrumResult:
+        fields = dict(
+            lambda_ball=None, lambda_blocks=(), mu_ball=None, mu_blocks=(), curvature="undecided",
+            p_star=None, subdominant=None, mu_defective=None,
+        )
+        fields.update(extra)
+        return SpectrumResult(verdict=verdict, reason=reason, conditions=tuple(conditions), **base, **fields)  # type: ignore[arg-type]
+
+    # -- dominant eigenvalue 1 (exists exactly: rows of S sum to 1) --------------
+    units = [m for m in members if m.block == 0 and _is_one(m.ev)]
+    if len(units) != 1:
+        raise PrecisionExhausted("the eigenvalue 1 of block 0 was not identified")
+    unit = units[0]
+    if unit.ev.multiplicity > 1:
+        conditions.append(Condition("dominant", Truth.FALSE, f"1 has multiplicity {unit.ev.multiplicity} in block 0"))
+        return finish(REFUTED, f"lambda_0 = 1 is not simple: multiplicity {unit.ev.multiplicity} in block 0")
+    others = [m for m in members if m is not unit]
+    for m in others:
+        relation = _compare_modulus(m.ev, arb(1), ONE)
+        if relation != "less":
+            detail = f"block {m.block} has eigenvalue {describe(m.ev)} with |z| {'=' if relation == 'equal' else '>'} 1"
+            conditions.append(Condition("dominant", Truth.FALSE, detail))
+            return finish(REFUTED, f"lambda_0 = 1 is not dominant: {detail}")
+    conditions.append(Condition("dominant", Truth.TRUE, "1 is simple and every other eigenvalue has |z| < 1"))
+
+    # -- the subdominant candidate: the largest eigenvalue of block 1 ----------------
+    block1 = [m for m in others if m.block == 1]
+    lam = max(block1, key=lambda m: abs(m.ev.ball).mid())
+    lam_ev = lam.ev
+    lam_exact = lam_ev.exact()
+    real = _lambda_real(lam_ev, [m.ev for m in block1 if m is not lam])
+    if real is Truth.FALSE:
+        conditions.append(Condition("real", Truth.FALSE, f"the largest eigenvalue of block 1 is {show(lam_ev.ball)}"))
+        return finish(REFUTED, f"the subdominant candidate of block 1 is not real: {show(lam_ev.ball)}")
+    if real is Truth.UNKNOWN:
+        raise _NeedPrecision("realness of the block-1 eigenvalue not decided")
+    how = ("exact: lambda equals its conjugate in Q(zeta_n)" if lam_exact.exact is not None
+           else "a simple root of block 1's real characteristic polynomial, isolated in a disc symmetric about R")
+    conditions.append(Condition("real", Truth.TRUE, how))
+    if not lam_ev.ball.real > 0:
+        if lam_ev.ball.real < 0 or (lam_exact.exact is not None and _exact_zero(lam_exact)):
+            conditions.append(Condition("positive", Truth.FALSE, f"lambda = {show(lam_ev.ball)}"))
+            return finish(REFUTED, f"the subdominant candidate lambda = {show(lam_ev.ball)} is not positive")
+        raise _NeedPrecision("sign of lambda not decided")
+    conditions.append(Condition("positive", Truth.TRUE, f"lambda = {show(lam_ev.ball)} > 0"))
+    lam_ball = lam_ev.ball.real
+    if lam_ev.multiplicity > 1:
+        weak = has_jordan_block(spectra.exact_block(1), lam_exact, lam_ev.multiplicity)
+        kind = "with a Jordan block (weakly subdominant)" if weak else "non-defective"
+        detail = f"lambda has algebraic multiplicity {lam_ev.multiplicity} in block 1, {kind}"
+        conditions.append(Condition("double", Truth.FALSE, detail))
+        return finish(REFUTED, f"lambda is not double: {detail}", lambda_ball=lam_ball, lambda_blocks=(1, n - 1),
+                      subdominant="weak" if weak else None)
+    conditions.append(Condition("double", Truth.TRUE, "lambda is simple in blocks 1 and n-1: double, geometric multiplicity 2"))
+
+    rest = [m for m in others if m is not lam]
+    for m in rest:
+        relation = _compare_modulus(m.ev, lam_ball, lam_exact)
+        if relation == "less":
+            continue
+        value = describe(m.ev)
+        if relation == "equal":
+            if m.ev.exact().equals(lam_exact):
+                total = 2 + sum(x.copies * x.ev.multiplicity for x in rest if x.ev.exact().equals(lam_exact))
+                detail = f"block {m.block} also has the eigenvalue {value}: multiplicity {total} in S, not 2"
+                conditions.append(Condition("double", Truth.FALSE, detail))
+                return finish(REFUTED, f"lambda = {describe(lam_ev)} is not double: {detail}", lambda_ball=lam_ball)
+            detail = f"block {m.block} has eigenvalue {value} of modulus lambda = {describe(lam_ev)} (|lambda_3| = lambda)"
+            conditions.append(Condition("gap", Truth.FALSE, detail))
+            return finish(REFUTED, f"lambda is not strictly subdominant: {detail}", lambda_ball=lam_ball)
+        excess = abs(m.ev.ball) - lam_ball
+        detail = (f"block {m.block} has eigenvalue {value} with |z| exceeding block 1's {describe(lam_ev)} by "
+                  f"{show(excess, 3)}")
+        name = "gap" if m.block in (1, n - 1) else "blocks"
+        conditions.append(Condition(name, Truth.FALSE, detail + ("" if name == "gap" else " (umlauf2000 Lemma 3.2)")))
+        return finish(REFUTED, f"the subdominant eigenvalue does not come from blocks 1, n-1: {detail}")
+    conditions.append(Condition("blocks", Truth.TRUE, "no other block has an eigenvalue of modulus >= lambda"))
+    conditions.append(Condition("gap", Truth.TRUE, "every other eigenvalue has modulus < lambda"))
+
+    # -- mu = |lambda_3| and the curvature class -----------------------------------------
+    nonzero = [m for m in rest if not _exactly_zero_ev(m.ev)]
+    lam_sq = lam_exact.squared()
+    mu_blocks: tuple[int, ...] = ()
+    defective: bool | None = False
+    if not nonzero:
+        mu_ball, relation = arb(0), "less"
+    else:
+        top = max(nonzero, key=lambda m: abs(m.ev.ball).mid())
+        attaining = [top]
+        for m in nonzero:
+            if m is top or abs(m.ev.ball) < abs(top.ev.ball):
+                continue
+            if moduli_equal(m.ev, top.ev) is not True:
+                raise _NeedPrecision("moduli of the subsubdominant candidates not separated")
+            attaining.append(m)
+        mu_ball = abs(top.ev.ball)
+        for m in attaining:
+            mu_ball = mu_ball.intersection(abs(m.ev.ball))
+        mu_blocks = tuple(sorted({b for m in attaining for b in (m.block, (n - m.block) % n)}))
+        relation = _compare_modulus(top.ev, lam_ball * lam_ball, lam_sq)
+        defective = _any_defective(spectra, attaining)
+    if relation == "less":
+        curvature = "flat"
+    elif relation == "greater":
+        curvature = "divergent"
+    else:
+        curvature = {True: "divergent", False: "bounded", None: "undecided"}[defective]
+    p_star: arb | str | None
+    if relation == "greater":
+        two_log = 2 * lam_ball.log()
+        p_star = two_log / (two_log - mu_ball.log())
+    elif curvature == "undecided":
+        p_star = None
+    else:
+        p_star = "inf"
+    reason = (f"1 > lambda = {describe(lam_ev)} (blocks 1, {n - 1}) > mu = {show(mu_ball)}"
+              + (f" (blocks {', '.join(map(str, mu_blocks))})" if mu_blocks else "")
+              + f"; curvature {curvature}")
+    return finish(
+        CERTIFIED, reason, lambda_ball=lam_ball, lambda_blocks=(1, n - 1), mu_ball=mu_ball, mu_blocks=mu_blocks,
+        curvature=curvature, p_star=p_star, subdominant="strong", mu_defective=defective,
+    )
+
+
+def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | None:
+    flags = [has_jordan_block(spectra.exact_block(m.block), m.ev.exact(), m.ev.multiplicity) for m in attaining]
+    if any(f is True for f in flags):
+        return True
+    if all(f is False for f in flags):
+        return False
+    return None
+
+
+def _exact_zero(x: AlgebraicNumber) -> bool:
+    return x.exact is not None and exact_is_zero(x.exact)
+
+
+def _exactly_zero_ev(ev: Eigenvalue) -> bool:
+    if not ev.ball.contains(0):
+        return False
+    return _exact_zero(ev.exact())
+
+
+def _lambda_real(lam: Eigenvalue, others_in_block: list[Eigenvalue]) -> Truth:
+    """Realness of lambda: exactly for field elements; otherwise a simple root of the real characteristic
+    polynomial of block 1 (real by the dihedral symmetry checked exactly) isolated in a disc symmetric about
+    the real axis is real."""
+    value = lam.exact()
+    if value.exact is not None:
+        return Truth.of(not isinstance(value.exact, Cyclo) or value.exact.is_real())
+    if not lam.ball.imag.contains(0):
+        return Truth.FALSE
+    if lam.multiplicity != 1:
+        return provably_real(value)
+    centre = acb(lam.ball.real.mid())
+    radius = arb(abs(lam.ball - centre).abs_upper())
+    if all(abs(o.ball - centre) > radius for o in others_in_block):
+        return Truth.TRUE
+    return provably_real(value)

@@ -1,0 +1,262 @@
+"""Commands: parsing, readable tables, progress, JSON lines and exit codes. No mathematics here."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any, TypeVar
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+
+from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumResult, analyse_spectrum
+from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
+from rigsub.core.errors import RigsubError
+from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
+from rigsub.version import __version__, versions
+
+EXIT_OK = 0
+EXIT_REFUTED = 1
+EXIT_USAGE = 2
+EXIT_INCONCLUSIVE = 3
+EXIT_PIPE_CLOSED = 141
+
+MAX_VALENCE = 100_000
+
+T = TypeVar("T")
+
+
+def parse_valences(text: str) -> list[int]:
+    """'7', '3..50' or '3..10,12,20..25' -> sorted distinct valences.
+
+    >>> parse_valences("3..5,9,4")
+    [3, 4, 5, 9]
+    """
+    accepted = "accepted: N, A..B or a comma-separated list such as 3..10,12,20..25"
+    values: set[int] = set()
+    parts = text.split(",")
+    for part in parts:
+        item = part.strip()
+        if not item:
+            raise RigsubError(f"malformed valence range '{text}': empty item ({accepted})")
+        if ".." in item:
+            lo_text, _, hi_text = item.partition("..")
+            lo, hi = _valence(lo_text, text, accepted), _valence(hi_text, text, accepted)
+            if lo > hi:
+                raise RigsubError(f"malformed valence range '{item}': {lo} > {hi} ({accepted})")
+            values.update(range(lo, hi + 1))
+        else:
+            values.add(_valence(item, text, accepted))
+    return sorted(values)
+
+
+def _valence(token: str, text: str, accepted: str) -> int:
+    token = token.strip()
+    if not token.isdigit():
+        raise RigsubError(f"malformed valence range '{text}': '{token}' is not a positive integer ({accepted})")
+    value = int(token)
+    if value > MAX_VALENCE:
+        raise RigsubError(f"valence {value} is too large (at most {MAX_VALENCE})")
+    return value
+
+
+def parse_params(items: Sequence[str] | None) -> dict[str, str]:
+    """['alpha=3/8'] -> {'alpha': '3/8'} (values are checked by the scheme)."""
+    params: dict[str, str] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise RigsubError(f"malformed parameter '{item}' (accepted: NAME=VALUE, e.g. alpha=3/8)")
+        if name.strip() in params:
+            raise RigsubError(f"parameter '{name.strip()}' given twice")
+        params[name.strip()] = value.strip()
+    return params
+
+
+def scheme_from_args(args: argparse.Namespace) -> Scheme:
+    return get_scheme(args.scheme, parse_params(args.param))
+
+
+def precision_from_args(args: argparse.Namespace) -> int:
+    bits = int(args.prec)
+    if not 32 <= bits <= MAX_PRECISION:
+        raise RigsubError(f"--prec {bits} is out of range (accepted: 32..{MAX_PRECISION} bits)")
+    return bits
+
+
+def progress_iter(items: Sequence[T], description: str, enabled: bool) -> Iterator[T]:
+    """Iterate with a progress bar on stderr (done/total, elapsed, remaining)."""
+    if not enabled:
+        yield from items
+        return
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("eta"),
+        TimeRemainingColumn(),
+        TextColumn("{task.fields[status]}"),
+    )
+    with Progress(*columns, console=Console(stderr=True), transient=True) as progress:
+        task = progress.add_task(description, total=len(items), status="")
+        for item in items:
+            progress.update(task, status=f"n={item}")
+            yield item
+            progress.advance(task)
+
+
+def _want_progress(args: argparse.Namespace, count: int) -> bool:
+    if args.progress == "never":
+        return False
+    if args.progress == "always":
+        return True
+    return count > 1 and sys.stderr.isatty()
+
+
+def short(ball: Any, digits: int = 8) -> str:
+    if ball is None:
+        return "-"
+    if isinstance(ball, str):
+        return "∞" if ball == "inf" else ball
+    return str(ball.mid().str(digits, radius=False))
+
+
+def exit_code(verdicts: Sequence[str]) -> int:
+    if REFUTED in verdicts:
+        return EXIT_REFUTED
+    if INCONCLUSIVE in verdicts:
+        return EXIT_INCONCLUSIVE
+    return EXIT_OK
+
+
+def spectrum_table(results: Sequence[SpectrumResult], title: str) -> Table:
+    table = Table(title=title, show_lines=False)
+    for name, justify in (("n", "right"), ("λ", "left"), ("μ", "left"), ("gap λ-μ", "left"), ("curvature", "left"),
+                          ("p*", "left"), ("verdict", "left")):
+        table.add_column(name, justify=justify)  # type: ignore[arg-type]
+    notes = []
+    for r in results:
+        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
+        table.add_row(str(r.valence), short(r.lambda_ball), short(r.mu_ball), short(r.gap, 4), r.curvature,
+                      short(r.p_star, 5), f"[{style}]{r.verdict}[/{style}]")
+        if r.verdict != CERTIFIED:
+            notes.append(f"n={r.valence}: {r.reason}")
+    if notes:
+        table.caption = "\n".join(notes)
+    return table
+
+
+def command_spectrum(args: argparse.Namespace) -> int:
+    scheme = scheme_from_args(args)
+    valences = parse_valences(args.valence)
+    for n in valences:
+        scheme.check_valence(n)
+    bits = precision_from_args(args)
+    results = []
+    for n in progress_iter(valences, f"spectrum {scheme.label()}", _want_progress(args, len(valences))):
+        result = analyse_spectrum(scheme, n, prec=bits)
+        results.append(result)
+        if args.json:
+            print(json.dumps(result.to_json(full=args.full)), flush=True)
+    if not args.json:
+        Console().print(spectrum_table(results, f"Spectrum of {scheme.label()} (Reif's conditions)"))
+    return exit_code([r.verdict for r in results])
+
+
+def command_schemes(args: argparse.Namespace) -> int:
+    table = Table(title="Shipped schemes")
+    table.add_column("name")
+    table.add_column("parameters")
+    table.add_column("description")
+    for name in scheme_names():
+        cls = SCHEMES[name]
+        params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
+        table.add_row(name, params, cls.summary)
+    Console().print(table)
+    return EXIT_OK
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_USAGE, f"rigsub: error: {message} (see 'rigsub {self.prog.split()[-1]} --help')\n"
+                  if " " in self.prog else f"rigsub: error: {message} (see 'rigsub --help')\n")
+
+
+def _add_scheme_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    p.add_argument("--valence", "-n", required=True, metavar="RANGE",
+                   help="valences: N, A..B, or a list like 3..10,12,20..25 (every valence is >= 3)")
+    p.add_argument("--param", "-p", action="append", metavar="NAME=VALUE",
+                   help="exact rational parameter, e.g. alpha=3/8 (repeatable; see 'rigsub schemes')")
+    p.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS",
+                   help=f"starting precision in bits (default {DEFAULT_PRECISION}; raised automatically when undecided)")
+    p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
+                   help="progress bar on stderr (auto: when stderr is a terminal)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="rigsub",
+        description=(
+            "Rigorous verification of C1 smoothness of subdivision surfaces at extraordinary vertices. "
+            "Every decision is exact or made with Arb balls (python-flint); verdicts are certified, refuted "
+            "(with a witness) or inconclusive (with the reason)."
+        ),
+        epilog="Exit codes: 0 all certified / ok, 1 some refuted or a check failed, 2 usage error, 3 some inconclusive.",
+    )
+    parser.add_argument("--version", action="version",
+                        version=" ".join(f"{k} {v}" for k, v in versions().items()))
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sp = sub.add_parser(
+        "spectrum",
+        help="certify Reif's spectral conditions, mu and the curvature class for a range of valences",
+        description=(
+            "Exact subdivision matrix, its Fourier blocks, and certified enclosures of every eigenvalue. "
+            "Certifies 1 = lambda_0 > lambda = lambda_1 = lambda_2 > |lambda_3| with lambda real, double, "
+            "from blocks 1 and n-1 (umlauf2000 Thm 3.1, Lemma 3.2); reports mu = |lambda_3|, the curvature "
+            "class (mu < lambda^2 flat, = bounded, > divergent; umlauf2005 Thm 5.2) and "
+            "p* = 2 ln lambda / (2 ln lambda - ln mu) (reif-schroeder2001 Thm 2)."
+        ),
+        epilog="Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive.",
+    )
+    _add_scheme_arguments(sp)
+    sp.add_argument("--json", action="store_true", help="one JSON object per valence per line (balls as mid/rad decimals)")
+    sp.add_argument("--full", action="store_true", help="with --json: list every eigenvalue with block and multiplicity")
+    sp.set_defaults(handler=command_spectrum)
+    sc = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
+    sc.set_defaults(handler=command_schemes)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_USAGE
+    if args.command is None:
+        parser.print_help()
+        return EXIT_USAGE
+    handler: Callable[[argparse.Namespace], int] = args.handler
+    try:
+        return handler(args)
+    except RigsubError as err:
+        print(f"rigsub: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("rigsub: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader closed the pipe (e.g. `| head`): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_PIPE_CLOSED
+
+
+__all__ = ["main", "parse_valences", "parse_params", "__version__"]

@@ -1,0 +1,1 @@
+"""Trusted primitives: balls, three-valued truth, exact cyclotomic numbers, certified eigen-enclosures."""

@@ -1,0 +1,123 @@
+"""Certified eigenvalue enclosures of exact matrices, with exact multiplicities and Jordan information."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from flint import acb, fmpq_poly
+
+from rigsub.core.algebraic import AlgebraicNumber
+from rigsub.core.cyclotomic import Exact, exact_ball
+from rigsub.core.errors import PrecisionExhausted
+from rigsub.core.linalg import ExactMatrix
+from rigsub.core.polynomial import FieldPoly
+
+
+class Eigenvalue:
+    """One eigenvalue of an exact matrix: an isolating ball, its exact algebraic multiplicity, and its exact definition.
+
+    The exact definition (a root of an exact square-free polynomial over
+    Q(zeta_N), or an exact field element) is produced on demand, because most
+    decisions are taken by the ball alone.
+    """
+
+    __slots__ = ("ball", "multiplicity", "_make_exact", "_exact")
+
+    def __init__(self, ball: acb, multiplicity: int, exact: AlgebraicNumber | Callable[[], AlgebraicNumber]) -> None:
+        self.ball = ball
+        self.multiplicity = multiplicity
+        if isinstance(exact, AlgebraicNumber):
+            self._exact: AlgebraicNumber | None = exact
+            self._make_exact: Callable[[], AlgebraicNumber] | None = None
+        else:
+            self._exact = None
+            self._make_exact = exact
+
+    def exact(self) -> AlgebraicNumber:
+        """The exact algebraic number (computed once)."""
+        if self._exact is None:
+            assert self._make_exact is not None
+            self._exact = self._make_exact()
+            self._make_exact = None
+        return self._exact
+
+    def field_value(self) -> Exact | None:
+        """The exact value when it lies in the coefficient field."""
+        return self.exact().exact
+
+    def with_multiplicity(self, multiplicity: int) -> Eigenvalue:
+        return Eigenvalue(self.ball, multiplicity, self.exact())
+
+    def __repr__(self) -> str:
+        return f"Eigenvalue({self.ball}, x{self.multiplicity})"
+
+
+def _component_eigenvalues(block: ExactMatrix) -> list[Eigenvalue]:
+    if block.size == 1:
+        value = block.entry(0, 0)
+        return [Eigenvalue(exact_ball(value), 1, AlgebraicNumber.of_exact(value))]
+    out: list[Eigenvalue] = []
+    for factor, multiplicity in block.charpoly().squarefree_decomposition():
+        for piece in _rational_factors(factor):
+            for root in AlgebraicNumber.roots_of(piece):
+                out.append(Eigenvalue(root.ball, multiplicity, root))
+    return out
+
+
+def _rational_factors(poly: FieldPoly) -> list[FieldPoly]:
+    """Irreducible factors over Q of a rational polynomial (so rational eigenvalues are exact); else the poly."""
+    if not poly.is_rational() or poly.degree <= 1:
+        return [poly]
+    return [FieldPoly(f.coeffs()) for f, _ in fmpq_poly(list(poly.coeffs)).factor()[1]]
+
+
+def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:
+    """Merge exactly equal eigenvalues (adding multiplicities); balls that overlap are compared exactly."""
+    merged: list[Eigenvalue] = []
+    for ev in eigenvalues:
+        for k, seen in enumerate(merged):
+            if seen.ball.overlaps(ev.ball) and seen.exact().equals(ev.exact()):
+                merged[k] = seen.with_multiplicity(seen.multiplicity + ev.multiplicity)
+                break
+        else:
+            merged.append(ev)
+    return merged
+
+
+def certified_spectrum(matrix: ExactMatrix) -> list[Eigenvalue]:
+    """Every eigenvalue of an exact matrix, each with an isolating ball and its exact algebraic multiplicity.
+
+    Method: exact block-triangular structure (strongly connected components
+    of the nonzero pattern), exact characteristic polynomial and square-free
+    decomposition of each diagonal block over Q(zeta_N), validated isolation
+    of the roots of each square-free factor (Arb), and exact merging of equal
+    eigenvalues of different diagonal blocks. Singular blocks, repeated and
+    exactly-zero eigenvalues and clusters need no special care: repeated
+    roots are found exactly, never by proximity of balls.
+    """
+    eigenvalues: list[Eigenvalue] = []
+    for component in matrix.block_triangular_components():
+        eigenvalues.extend(_component_eigenvalues(matrix.submatrix(component)))
+    merged = merge_equal(eigenvalues)
+    if sum(ev.multiplicity for ev in merged) != matrix.size:
+        raise PrecisionExhausted("eigenvalue count does not match the matrix size")
+    return merged
+
+
+def has_jordan_block(matrix: ExactMatrix, value: AlgebraicNumber, multiplicity: int) -> bool | None:
+    """Whether ``value`` (an eigenvalue of algebraic multiplicity ``multiplicity``) is defective, exactly.
+
+    For a field element x: defective iff dim ker (M - x) < multiplicity. For
+    a root of a square-free p of higher degree: rank p(M) = rank p(M)^2 proves
+    that no root of p is defective; otherwise the answer is unknown (None).
+    """
+    if multiplicity == 1:
+        return False
+    if value.exact is not None:
+        geometric = matrix.size - matrix.shifted(value.exact).rank()
+        return geometric < multiplicity
+    p_of_m = matrix.evaluate_poly(value.poly)
+    if p_of_m.rank() == (p_of_m @ p_of_m).rank():
+        return False
+    return None
+

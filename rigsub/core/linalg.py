@@ -1,0 +1,207 @@
+"""Exact square matrices over Q(zeta_N): block-triangular structure, characteristic polynomial, rank."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from flint import acb_mat, fmpq, fmpq_mat
+
+from rigsub.core.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
+from rigsub.core.polynomial import FieldPoly
+
+
+def _inverse(x: Exact) -> Exact:
+    if isinstance(x, Cyclo):
+        return simplify(x.inverse())
+    return fmpq(1) / x
+
+
+class ExactMatrix:
+    """A square matrix with exact entries, stored sparsely by rows (only exact nonzeros are kept).
+
+    >>> m = ExactMatrix.from_dense([[fmpq(1), fmpq(2)], [fmpq(0), fmpq(3)]])
+    >>> m.block_triangular_components()
+    [[0], [1]]
+    >>> str(m.charpoly())
+    'z^2 - 4*z + 3'
+    """
+
+    __slots__ = ("size", "rows")
+
+    def __init__(self, size: int, rows: Sequence[dict[int, Exact]]) -> None:
+        self.size = size
+        self.rows: list[dict[int, Exact]] = []
+        for row in rows:
+            clean: dict[int, Exact] = {}
+            for j, v in row.items():
+                v = simplify(v)
+                if not exact_is_zero(v):
+                    clean[j] = v
+            self.rows.append(clean)
+        if len(self.rows) != size:
+            raise ValueError("row count does not match the size")
+
+    @staticmethod
+    def from_dense(entries: Sequence[Sequence[Exact]]) -> ExactMatrix:
+        return ExactMatrix(len(entries), [dict(enumerate(row)) for row in entries])
+
+    def entry(self, i: int, j: int) -> Exact:
+        return self.rows[i].get(j, fmpq(0))
+
+    def dense(self) -> list[list[Exact]]:
+        return [[self.entry(i, j) for j in range(self.size)] for i in range(self.size)]
+
+    def is_rational(self) -> bool:
+        return all(not isinstance(v, Cyclo) for row in self.rows for v in row.values())
+
+    def submatrix(self, indices: Sequence[int]) -> ExactMatrix:
+        position = {old: new for new, old in enumerate(indices)}
+        rows = []
+        for old in indices:
+            rows.append({position[j]: v for j, v in self.rows[old].items() if j in position})
+        return ExactMatrix(len(indices), rows)
+
+    def block_triangular_components(self) -> list[list[int]]:
+        """Strongly connected components of the exact nonzero pattern, in an order making M block upper triangular.
+
+        Row i depending on column j (an exact nonzero) is an edge i -> j; in the
+        returned order every edge goes to the same or a later component, so
+        the eigenvalues of M are those of the diagonal blocks, with
+        multiplicities (Tarjan's algorithm, iterative).
+        """
+        index: dict[int, int] = {}
+        low: dict[int, int] = {}
+        on_stack: set[int] = set()
+        stack: list[int] = []
+        components: list[list[int]] = []
+        counter = 0
+        for root in range(self.size):
+            if root in index:
+                continue
+            work = [(root, iter(sorted(self.rows[root])))]
+            index[root] = low[root] = counter
+            counter += 1
+            stack.append(root)
+            on_stack.add(root)
+            while work:
+                node, successors = work[-1]
+                advanced = False
+                for succ in successors:
+                    if succ not in index:
+                        index[succ] = low[succ] = counter
+                        counter += 1
+                        stack.append(succ)
+                        on_stack.add(succ)
+                        work.append((succ, iter(sorted(self.rows[succ]))))
+                        advanced = True
+                        break
+                    if succ in on_stack:
+                        low[node] = min(low[node], index[succ])
+                if advanced:
+                    continue
+                work.pop()
+                if work:
+                    parent = work[-1][0]
+                    low[parent] = min(low[parent], low[node])
+                if low[node] == index[node]:
+                    component = []
+                    while True:
+                        w = stack.pop()
+                        on_stack.discard(w)
+                        component.append(w)
+                        if w == node:
+                            break
+                    components.append(sorted(component))
+        components.reverse()
+        return components
+
+    def charpoly(self) -> FieldPoly:
+        """det(z I - M), exactly (FLINT for rational matrices, Hessenberg reduction otherwise)."""
+        if self.size == 0:
+            return FieldPoly([fmpq(1)])
+        if self.is_rational():
+            m = fmpq_mat(self.size, self.size, [self.entry(i, j) for i in range(self.size) for j in range(self.size)])
+            return FieldPoly(m.charpoly().coeffs())
+        return _hessenberg_charpoly(self.dense())
+
+    def rank(self) -> int:
+        """The exact rank (Gaussian elimination over the field)."""
+        rows = [list(r) for r in self.dense()]
+        rank = 0
+        cols = self.size
+        for col in range(cols):
+            pivot = next((r for r in range(rank, len(rows)) if not exact_is_zero(rows[r][col])), None)
+            if pivot is None:
+                continue
+            rows[rank], rows[pivot] = rows[pivot], rows[rank]
+            inv = _inverse(rows[rank][col])
+            for r in range(len(rows)):
+                if r != rank and not exact_is_zero(rows[r][col]):
+                    t = simplify(rows[r][col] * inv)
+                    rows[r] = [simplify(a - t * b) for a, b in zip(rows[r], rows[rank])]
+            rank += 1
+        return rank
+
+    def shifted(self, shift: Exact) -> ExactMatrix:
+        """M - shift * I."""
+        rows = [dict(r) for r in self.rows]
+        for i in range(self.size):
+            rows[i][i] = rows[i].get(i, fmpq(0)) - shift
+        return ExactMatrix(self.size, rows)
+
+    def __matmul__(self, other: ExactMatrix) -> ExactMatrix:
+        out: list[dict[int, Exact]] = []
+        for row in self.rows:
+            acc: dict[int, Exact] = {}
+            for k, a in row.items():
+                for j, b in other.rows[k].items():
+                    acc[j] = acc.get(j, fmpq(0)) + a * b
+            out.append(acc)
+        return ExactMatrix(self.size, out)
+
+    def evaluate_poly(self, poly: FieldPoly) -> ExactMatrix:
+        """poly(M), exactly (Horner)."""
+        result = ExactMatrix(self.size, [{} for _ in range(self.size)])
+        for c in reversed(poly.coeffs):
+            result = (result @ self).shifted(-c)
+        return result
+
+    def ball_matrix(self) -> acb_mat:
+        """An acb_mat containing the exact matrix (working precision)."""
+        return acb_mat([[exact_ball(self.entry(i, j)) for j in range(self.size)] for i in range(self.size)])
+
+
+def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:
+    """Characteristic polynomial via exact reduction to upper Hessenberg form (Cohen, Alg. 2.2.9)."""
+    n = len(a)
+    h = [list(r) for r in a]
+    for k in range(n - 2):
+        pivot = next((i for i in range(k + 1, n) if not exact_is_zero(h[i][k])), None)
+        if pivot is None:
+            continue
+        if pivot != k + 1:
+            h[pivot], h[k + 1] = h[k + 1], h[pivot]
+            for row in h:
+                row[pivot], row[k + 1] = row[k + 1], row[pivot]
+        inv = _inverse(h[k + 1][k])
+        for r in range(k + 2, n):
+            if exact_is_zero(h[r][k]):
+                continue
+            t = simplify(h[r][k] * inv)
+            h[r] = [simplify(x - t * y) for x, y in zip(h[r], h[k + 1])]
+            for row in h:
+                row[k + 1] = simplify(row[k + 1] + t * row[r])
+    polys = [FieldPoly([fmpq(1)])]
+    z = FieldPoly([fmpq(0), fmpq(1)])
+    for m in range(n):
+        p = (z - FieldPoly([h[m][m]])) * polys[m]
+        product: Exact = fmpq(1)
+        for i in range(m - 1, -1, -1):
+            product = simplify(product * h[i + 1][i])
+            if exact_is_zero(product):
+                break
+            coeff = simplify(h[i][m] * product)
+            if not exact_is_zero(coeff):
+                p = p - polys[i].scale(coeff)
+        polys.append(p)
+    return polys[n]

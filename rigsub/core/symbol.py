@@ -1,0 +1,255 @@
+"""Matrix families B(omega) with Laurent-polynomial entries: exact factorisation once, spectra at every root of unity.
+
+For a symmetric scheme whose sector stencils do not depend on the valence,
+the Fourier block j of the subdivision matrix is B(omega_n^j) for one fixed
+matrix B of Laurent polynomials with rational coefficients (umlauf2000 §3,
+the discrete Fourier transform of the block-circulant matrix). Its
+characteristic polynomial factors once over Q[omega, z]; the factorisation
+specialises to every omega, and the roots of distinct factors stay simple and
+distinct except at the finitely many roots of unity that are zeros of a
+discriminant or a resultant (found exactly as cyclotomic factors). Blocks at
+those exceptional orders are left to the generic exact route.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TypeVar
+
+from flint import acb, acb_poly, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
+
+from rigsub.core.algebraic import AlgebraicNumber, isolate_ball_roots, isolate_roots
+from rigsub.core.cyclotomic import CyclotomicField
+from rigsub.core.eigen import Eigenvalue
+from rigsub.core.errors import PrecisionExhausted
+from rigsub.core.linalg import ExactMatrix
+from rigsub.core.polynomial import FieldPoly
+
+Laurent = dict[int, fmpq]
+"""A Laurent polynomial sum c_e omega^e, as a map exponent -> nonzero rational coefficient."""
+
+_CTX = fmpq_mpoly_ctx.get(("y", "w"), "lex")
+_Y, _W = _CTX.gens()
+
+R = TypeVar("R")
+
+
+def berkowitz(entries: Sequence[Sequence[R]], zero: R, one: R) -> list[R]:
+    """Coefficients [1, c_1, ..., c_n] of det(y I - A) = sum c_k y^(n-k), division-free (Berkowitz 1984)."""
+    n = len(entries)
+    if n == 0:
+        return [one]
+    vect: list[R] = [one, zero - entries[0][0]]
+    for k in range(1, n):
+        row = [entries[k][j] for j in range(k)]
+        col = [entries[i][k] for i in range(k)]
+        column: list[R] = [one, zero - entries[k][k]]
+        v = col
+        for _ in range(k):
+            s = zero
+            for a, b in zip(row, v):
+                s = s + a * b
+            column.append(zero - s)
+            v = [sum((entries[i][j] * v[j] for j in range(k)), zero) for i in range(k)]
+        new = []
+        for i in range(k + 2):
+            s = zero
+            for m in range(min(i, k) + 1):
+                if i - m < len(column):
+                    s = s + column[i - m] * vect[m]
+            new.append(s)
+        vect = new
+    return vect
+
+
+@dataclass(frozen=True)
+class LaurentMatrix:
+    """A square matrix of Laurent polynomials in omega with rational coefficients (sparse)."""
+
+    size: int
+    entries: tuple[tuple[tuple[int, int], tuple[tuple[int, fmpq], ...]], ...]
+
+    @staticmethod
+    def build(size: int, entries: dict[tuple[int, int], Laurent]) -> LaurentMatrix:
+        clean = []
+        for key in sorted(entries):
+            terms = tuple(sorted((e, fmpq(c)) for e, c in entries[key].items() if c != 0))
+            if terms:
+                clean.append((key, terms))
+        return LaurentMatrix(size, tuple(clean))
+
+    def as_dict(self) -> dict[tuple[int, int], Laurent]:
+        return {key: dict(terms) for key, terms in self.entries}
+
+    def min_exponent(self) -> int:
+        return min((e for _, terms in self.entries for e, _ in terms), default=0)
+
+    def exact_at(self, field: CyclotomicField, power: int) -> ExactMatrix:
+        """B(zeta_N^power) as an exact matrix over Q(zeta_N)."""
+        rows: list[dict[int, object]] = [{} for _ in range(self.size)]
+        for (i, j), terms in self.entries:
+            rows[i][j] = field.from_exponents({power * e: c for e, c in terms})
+        return ExactMatrix(self.size, rows)  # type: ignore[arg-type]
+
+    def components(self) -> list[list[int]]:
+        pattern = ExactMatrix(self.size, [{} for _ in range(self.size)])
+        for (i, j), _ in self.entries:
+            pattern.rows[i][j] = fmpq(1)
+        return pattern.block_triangular_components()
+
+
+def _univariate_in_w(p: fmpq_mpoly) -> fmpq_poly:
+    coeffs: dict[int, fmpq] = {}
+    for (ey, ew), c in p.to_dict().items():
+        if ey:
+            raise ValueError("expected a polynomial in w only")
+        coeffs[ew] = fmpq(c)
+    top = max(coeffs, default=-1)
+    return fmpq_poly([coeffs.get(k, fmpq(0)) for k in range(top + 1)])
+
+
+def cyclotomic_orders(p: fmpq_poly) -> set[int]:
+    """The orders d such that the primitive d-th roots of unity are zeros of p (exact factorisation)."""
+    if p.is_zero():
+        raise ValueError("the zero polynomial vanishes everywhere")
+    orders = set()
+    for factor, _ in p.factor()[1]:
+        d = int(fmpz_poly(factor.numer().coeffs()).is_cyclotomic())
+        if d:
+            orders.add(d)
+    return orders
+
+
+@dataclass(frozen=True)
+class SymbolFactor:
+    """An irreducible factor f(y, omega) of the characteristic polynomial of omega^s B(omega), monic in y."""
+
+    coefficients: tuple[fmpq_poly, ...]  # coefficient of y^k as a polynomial in omega, k = 0..degree
+    exponent: int
+
+    @property
+    def degree(self) -> int:
+        return len(self.coefficients) - 1
+
+
+def _monic_in_y(f: fmpq_mpoly) -> tuple[fmpq_poly, ...]:
+    by_degree: dict[int, dict[int, fmpq]] = {}
+    for (ey, ew), c in f.to_dict().items():
+        by_degree.setdefault(ey, {})[ew] = fmpq(c)
+    top = max(by_degree)
+    lead = by_degree[top]
+    if set(lead) != {0}:
+        raise ValueError("characteristic polynomial factor is not monic in y")
+    scale = fmpq(1) / lead[0]
+    out = []
+    for k in range(top + 1):
+        terms = by_degree.get(k, {})
+        deg = max(terms, default=-1)
+        out.append(fmpq_poly([terms.get(e, fmpq(0)) * scale for e in range(deg + 1)]))
+    return tuple(out)
+
+
+def _to_mpoly(coefficients: tuple[fmpq_poly, ...]) -> fmpq_mpoly:
+    terms = {}
+    for k, c in enumerate(coefficients):
+        for e, v in enumerate(c.coeffs()):
+            if v != 0:
+                terms[(k, e)] = v
+    return _CTX.from_dict(terms)
+
+
+class SymbolSpectrum:
+    """The exact spectral structure of a Laurent matrix family B(omega), computed once.
+
+    ``exceptional_orders`` is the finite set of orders d of omega at which the
+    factor roots may collide or repeat; every other primitive d-th root of
+    unity gets certified eigenvalues from ``eigenvalues_at``.
+    """
+
+    def __init__(self, matrix: LaurentMatrix) -> None:
+        self.matrix = matrix
+        self.shift = max(0, -matrix.min_exponent())
+        entries = matrix.as_dict()
+        collected: list[tuple[tuple[fmpq_poly, ...], int]] = []
+        for component in matrix.components():
+            dense = [[self._entry_poly(entries.get((i, j))) for j in component] for i in component]
+            coeffs = berkowitz(dense, _CTX.from_dict({}), _CTX.from_dict({(0, 0): 1}))
+            n = len(component)
+            chi = sum((c * _Y ** (n - k) for k, c in enumerate(coeffs)), _CTX.from_dict({}))
+            for f, e in chi.factor()[1]:
+                key = _monic_in_y(f)
+                for idx, (seen, mult) in enumerate(collected):
+                    if seen == key:
+                        collected[idx] = (seen, mult + int(e))
+                        break
+                else:
+                    collected.append((key, int(e)))
+        self.factors = tuple(SymbolFactor(c, e) for c, e in collected)
+        self.exceptional_orders = frozenset(self._exceptional_orders())
+
+    def _entry_poly(self, terms: Laurent | None) -> fmpq_mpoly:
+        if not terms:
+            return _CTX.from_dict({})
+        return _CTX.from_dict({(0, e + self.shift): c for e, c in terms.items()})
+
+    def _exceptional_orders(self) -> set[int]:
+        orders: set[int] = set()
+        polys = [_to_mpoly(f.coefficients) for f in self.factors]
+        for f, p in zip(self.factors, polys):
+            if f.degree >= 2:
+                orders |= cyclotomic_orders(_univariate_in_w(p.discriminant("y")))
+        for a in range(len(polys)):
+            for b in range(a + 1, len(polys)):
+                orders |= cyclotomic_orders(_univariate_in_w(polys[a].resultant(polys[b], "y")))
+        return orders
+
+    def is_exceptional(self, order: int, power: int) -> bool:
+        from math import gcd
+
+        return (order // gcd(order, power)) in self.exceptional_orders
+
+    def eigenvalues_at(self, order: int, power: int) -> list[Eigenvalue]:
+        """Certified eigenvalues of B(zeta_order^power) with exact multiplicities (working precision).
+
+        Requires a non-exceptional order of omega = zeta_order^power.
+        """
+        if self.is_exceptional(order, power):
+            raise ValueError("exceptional root of unity: use the generic exact route")
+        field = CyclotomicField.of(order)
+        omega = acb(fmpq(2 * power, order)).exp_pi_i()
+        unshift = acb(fmpq(-2 * power * self.shift, order)).exp_pi_i()
+        out: list[Eigenvalue] = []
+        for factor in self.factors:
+            ball_coeffs = [acb_poly(list(c.coeffs()))(omega) if c.degree() >= 0 else acb(0) for c in factor.coefficients]
+            if factor.degree == 1:
+                roots = [-ball_coeffs[0]]
+            else:
+                roots = isolate_ball_roots(acb_poly(ball_coeffs))
+            for y in roots:
+                z = y * unshift
+                out.append(Eigenvalue(z, factor.exponent, _ExactRoot(factor, field, power, self.shift, z)))
+        return out
+
+
+class _ExactRoot:
+    """Builds the exact algebraic eigenvalue of a symbol factor on demand."""
+
+    __slots__ = ("factor", "field", "power", "shift", "ball")
+
+    def __init__(self, factor: SymbolFactor, field: CyclotomicField, power: int, shift: int, ball: acb) -> None:
+        self.factor, self.field, self.power, self.shift, self.ball = factor, field, power, shift, ball
+
+    def __call__(self) -> AlgebraicNumber:
+        field, j, s = self.field, self.power, self.shift
+        # z-polynomial f(omega^s z, omega) = sum_k a_k(omega) omega^(s k) z^k.
+        coeffs = []
+        for k, a in enumerate(self.factor.coefficients):
+            coeffs.append(field.from_exponents({j * (e + s * k): c for e, c in enumerate(a.coeffs())}))
+        poly = FieldPoly(coeffs).monic()
+        if poly.degree == 1:
+            return AlgebraicNumber.of_exact(-poly.coeffs[0])
+        for ball in isolate_roots(poly):
+            if ball.overlaps(self.ball):
+                return AlgebraicNumber(poly, ball)
+        raise PrecisionExhausted("symbol root not recovered from its exact polynomial")

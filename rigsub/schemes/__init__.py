@@ -1,0 +1,31 @@
+"""The shipped schemes, by name, and the parsing of their exact parameters."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from rigsub.core.errors import RigsubError
+from rigsub.schemes.base import Parameter, Scheme, parse_rational
+from rigsub.schemes.catmull_clark import CatmullClark
+from rigsub.schemes.loop import Loop, LoopWarren
+from rigsub.schemes.midpoint import Midpoint
+
+SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, Midpoint)}
+
+
+def scheme_names() -> list[str]:
+    return sorted(SCHEMES)
+
+
+def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
+    """The scheme called ``name`` with exact parameters (strings like '3/8', ints, or fmpq)."""
+    cls = SCHEMES.get(name)
+    if cls is None:
+        raise RigsubError(f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())})")
+    exact = {}
+    for key, value in (params or {}).items():
+        exact[key] = parse_rational(str(value), f"parameter '{key}'")
+    return cls(exact)
+
+
+__all__ = ["Parameter", "Scheme", "SCHEMES", "get_scheme", "scheme_names"]

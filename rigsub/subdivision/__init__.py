@@ -1,0 +1,1 @@
+"""Scheme + valence -> exact subdivision matrix, its symmetry checks and its Fourier blocks."""

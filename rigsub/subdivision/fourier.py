@@ -1,0 +1,179 @@
+"""Fourier blocks of a block-circulant subdivision matrix, the sector symbol B(omega), and dihedral real blocks.
+
+With the labelling sector after sector, S commutes with the rotation of
+sectors, and the mode-j vectors x_(k,p) = omega^(jk) y_p (omega = zeta_n)
+are invariant: S acts on them by the block
+    S^_j[p, q] = sum_k S[(0,p), (k,q)] omega^(jk)
+(umlauf2000 §3, with the sign convention that makes (3.1) an eigenvector).
+The centre is fixed by the rotation and appears in block 0 only. Since S is
+real, S^_(n-j) = conj(S^_j).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from flint import fmpq
+
+from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, simplify
+from rigsub.core.linalg import ExactMatrix
+from rigsub.core.symbol import LaurentMatrix, SymbolSpectrum
+from rigsub.subdivision.lattice import CENTER
+from rigsub.subdivision.matrix import SubdivisionMatrix
+
+
+def block_labels(matrix: SubdivisionMatrix, j: int) -> list[str]:
+    """Human-readable names of the rows of block j (the centre, then sector-0 points (x, y))."""
+    from rigsub.subdivision.lattice import UNIT
+
+    names = ["centre"] if matrix.has_center and j % matrix.valence == 0 else []
+    names += [f"({_coord(x, UNIT)},{_coord(y, UNIT)})" for x, y in matrix.sector_labels]
+    return names
+
+
+def _coord(v: int, unit: int) -> str:
+    q = fmpq(v, unit)
+    return str(q)
+
+
+def _sector_couplings(matrix: SubdivisionMatrix) -> dict[tuple[int, int], dict[int, Exact]]:
+    """For sector-0 rows p and sector columns q: the weights S[(0,p),(k,q)] by sector offset k."""
+    n = matrix.valence
+    position = {p: i for i, p in enumerate(matrix.sector_labels)}
+    couplings: dict[tuple[int, int], dict[int, Exact]] = {}
+    for i, (x, y) in enumerate(matrix.sector_labels):
+        row = matrix.rows[matrix.index[(0, x, y)]]
+        for col, w in row.items():
+            label = matrix.labels[col]
+            if label == CENTER:
+                continue
+            s, cx, cy = label
+            couplings.setdefault((i, position[(cx, cy)]), {})[s % n] = w
+    return couplings
+
+
+def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
+    """The exact block S^_j over Q(zeta_n); block 0 carries the centre as its first row and column."""
+    n = matrix.valence
+    field = CyclotomicField.of(n)
+    offset = 1 if (matrix.has_center and j % n == 0) else 0
+    size = len(matrix.sector_labels) + offset
+    rows: list[dict[int, Exact]] = [{} for _ in range(size)]
+    for (p, q), by_sector in _sector_couplings(matrix).items():
+        total: Exact = fmpq(0)
+        for k, w in by_sector.items():
+            total = total + (w * field.zeta(j * k) if (j * k) % n else w)
+        rows[p + offset][q + offset] = simplify(total)
+    if offset:
+        c = matrix.index[CENTER]
+        center_row = matrix.rows[c]
+        rows[0][0] = center_row.get(c, fmpq(0))
+        for col, w in center_row.items():
+            label = matrix.labels[col]
+            if label == CENTER:
+                continue
+            q = matrix.sector_labels.index((label[1], label[2]))
+            rows[0][q + 1] = simplify(rows[0].get(q + 1, fmpq(0)) + w)
+        for p, (x, y) in enumerate(matrix.sector_labels):
+            w = matrix.rows[matrix.index[(0, x, y)]].get(c)
+            if w is not None:
+                rows[p + 1][0] = w
+    return ExactMatrix(size, rows)
+
+
+def sector_symbol(matrix: SubdivisionMatrix) -> LaurentMatrix | None:
+    """B(omega) with S^_j = B(zeta_n^j) for j != 0, when all sector weights are rational; else None.
+
+    Sector offsets k are taken in (-n/2, n/2], so B is the same Laurent matrix
+    for every valence whose sector stencils coincide.
+    """
+    n = matrix.valence
+    entries: dict[tuple[int, int], dict[int, fmpq]] = {}
+    for key, by_sector in _sector_couplings(matrix).items():
+        terms: dict[int, fmpq] = {}
+        for k, w in by_sector.items():
+            if isinstance(w, Cyclo):
+                return None
+            e = k if 2 * k <= n else k - n
+            terms[e] = terms.get(e, fmpq(0)) + w
+        entries[key] = terms
+    return LaurentMatrix.build(len(matrix.sector_labels), entries)
+
+
+@lru_cache(maxsize=64)
+def symbol_spectrum(symbol: LaurentMatrix) -> SymbolSpectrum:
+    """The exact factorisation of a symbol, shared by every valence with the same sector stencils."""
+    return SymbolSpectrum(symbol)
+
+
+def dihedral_real_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
+    """A real matrix similar to S^_j, exactly, over Q(zeta_4n) (dihedral symmetry).
+
+    The reflection R and complex conjugation together map mode j to itself;
+    their fixed vectors y_p = theta_p z_p with theta_p = zeta_2n^(j(1 - [p on ray E_0]))
+    and z_p = conj(z_(sigma p)) (sigma swaps the chart coordinates) form a real
+    form of the mode-j space that S preserves. In the real coordinates
+    (z_p real on rays and the bisector; (Re z_p, Im z_p) for a pair
+    {p, sigma p}) the block is real, so its characteristic polynomial is real.
+    """
+    n = matrix.valence
+    big = CyclotomicField.of(4 * n)
+    block = fourier_block(matrix, j)
+    offset = block.size - len(matrix.sector_labels)
+    coords = [None] * offset + list(matrix.sector_labels)
+    theta: list[Exact] = []
+    for c in coords:
+        on_ray = c is not None and c[1] == 0
+        theta.append(fmpq(1) if (c is None or on_ray) else big.zeta(2 * j))
+    # real coordinates: singles (fixed by sigma) and pairs (p, sigma p)
+    position = {c: i for i, c in enumerate(coords) if c is not None}
+    basis: list[tuple[int, ...]] = []
+    seen: set[int] = set()
+    for i, c in enumerate(coords):
+        if i in seen:
+            continue
+        partner = i if (c is None or c[1] == 0 or c[0] == c[1]) else position[(c[1], c[0])]
+        seen |= {i, partner}
+        basis.append((i,) if partner == i else (i, partner))
+    i_unit = big.zeta(n)
+    size = block.size
+    # columns of T: real coordinate -> z vector
+    t_cols: list[dict[int, Exact]] = []
+    for group in basis:
+        if len(group) == 1:
+            t_cols.append({group[0]: fmpq(1)})
+        else:
+            p, q = group
+            t_cols.append({p: fmpq(1), q: fmpq(1)})
+            t_cols.append({p: i_unit, q: -i_unit})
+    embedded = [[_embed(block.entry(r, c), big) for c in range(size)] for r in range(size)]
+    # M = T^-1 Theta^-1 B Theta T ; compute B' = Theta^-1 B Theta then apply T
+    b_prime = [[simplify(embedded[r][c] * theta[c] * _inv(theta[r])) for c in range(size)] for r in range(size)]
+    image = []
+    for col in t_cols:
+        image.append([simplify(sum((b_prime[r][k] * v for k, v in col.items()), fmpq(0))) for r in range(size)])
+    rows: list[dict[int, Exact]] = [{} for _ in range(size)]
+    for out_col, vec in enumerate(image):
+        out_row = 0
+        for group in basis:
+            if len(group) == 1:
+                rows[out_row][out_col] = vec[group[0]]
+                out_row += 1
+            else:
+                p, q = group
+                rows[out_row][out_col] = simplify((vec[p] + vec[q]) * fmpq(1, 2))
+                rows[out_row + 1][out_col] = simplify((vec[p] - vec[q]) * fmpq(1, 2) * _inv(i_unit))
+                out_row += 2
+    return ExactMatrix(size, rows)
+
+
+def _inv(x: Exact) -> Exact:
+    return simplify(x.inverse()) if isinstance(x, Cyclo) else fmpq(1) / x
+
+
+def _embed(x: Exact, big: CyclotomicField) -> Exact:
+    """Q(zeta_m) -> Q(zeta_M) for m | M (zeta_m = zeta_M^(M/m))."""
+    if not isinstance(x, Cyclo):
+        return x
+    ratio = big.order // x.field.order
+    return simplify(big.from_exponents({ratio * e: c for e, c in enumerate(x.poly.coeffs())}))

@@ -1,0 +1,84 @@
+"""The vocabulary of stencils: a scheme at one valence is exact data built from these operators."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Union
+
+from rigsub.core.balls import Rational
+from rigsub.core.cyclotomic import Exact
+from rigsub.subdivision.lattice import CenterKind, LatticeKind
+
+
+@dataclass(frozen=True)
+class VertexStencil:
+    """New position of an old vertex: weight of the vertex itself, of each edge neighbour, of each face-diagonal neighbour."""
+
+    center: Exact
+    edge: Exact
+    diagonal: Exact = Rational(0)
+
+
+@dataclass(frozen=True)
+class EdgeStencil:
+    """New point on an old edge: weight of each endpoint and of each other corner ("wing") of the two adjacent faces."""
+
+    endpoint: Exact
+    wing: Exact
+
+
+@dataclass(frozen=True)
+class FaceCornerStencil:
+    """New point of a face next to corner i: ``weights[m]`` is the weight of corner i+m (counter-clockwise)."""
+
+    weights: tuple[Exact, ...]
+
+
+@dataclass(frozen=True)
+class PrimalSplit:
+    """Quadrisection: every face splits into four; vertex, edge (and, on squares, face) points by stencils.
+
+    ``extraordinary_vertex`` applies at the centre, ``regular_vertex`` at every other vertex.
+    """
+
+    regular_vertex: VertexStencil
+    extraordinary_vertex: VertexStencil
+    edge: EdgeStencil
+    face_corner: Exact | None = None
+
+
+@dataclass(frozen=True)
+class DualSplit:
+    """Doo–Sabin refinement: one new point per (face, corner); new faces for old faces, edges and vertices.
+
+    ``extraordinary_face`` applies to the central face, ``regular_face`` to every other face.
+    """
+
+    regular_face: FaceCornerStencil
+    extraordinary_face: FaceCornerStencil
+
+
+@dataclass(frozen=True)
+class DualCentroid:
+    """The net of face midpoints: one new point per face (the centroid of its corners), one new face per vertex."""
+
+
+Operator = Union[PrimalSplit, DualSplit, DualCentroid]
+
+
+@dataclass(frozen=True)
+class SchemeRules:
+    """A scheme instantiated at one valence: lattice, central element, neighbourhood radius, and one step of operators.
+
+    The subdivision matrix acts on the labels of norm at most ``radius`` (the
+    neighbourhood whose regular part determines one ring of the
+    characteristic map, umlauf2000 §2).
+    """
+
+    name: str
+    lattice: LatticeKind
+    center: CenterKind
+    valence: int
+    radius: Fraction
+    steps: tuple[Operator, ...]
