@@ -81,11 +81,15 @@ def scheme_from_args(args: argparse.Namespace) -> Scheme:
     return get_scheme(args.scheme, parse_params(args.param))
 
 
-def precision_from_args(args: argparse.Namespace) -> int:
+def precision_from_args(args: argparse.Namespace) -> tuple[int, int | None]:
+    """(--prec, --max-prec), checked."""
     bits = int(args.prec)
     if not 32 <= bits <= MAX_PRECISION:
         raise RigsubError(f"--prec {bits} is out of range (accepted: 32..{MAX_PRECISION} bits)")
-    return bits
+    top = args.max_prec
+    if top is not None and not bits <= top <= MAX_PRECISION:
+        raise RigsubError(f"--max-prec {top} is out of range (accepted: --prec..{MAX_PRECISION} bits)")
+    return bits, top
 
 
 def progress_iter(items: Sequence[T], description: str, enabled: bool) -> Iterator[T]:
@@ -136,14 +140,28 @@ def exit_code(verdicts: Sequence[str]) -> int:
 
 def spectrum_table(results: Sequence[SpectrumResult], title: str) -> Table:
     table = Table(title=title, show_lines=False)
-    for name, justify in (("n", "right"), ("λ", "left"), ("μ", "left"), ("gap λ-μ", "left"), ("curvature", "left"),
-                          ("p*", "left"), ("verdict", "left")):
+    for name, justify in (
+        ("n", "right"),
+        ("λ", "left"),
+        ("μ", "left"),
+        ("gap λ-μ", "left"),
+        ("curvature", "left"),
+        ("p*", "left"),
+        ("verdict", "left"),
+    ):
         table.add_column(name, justify=justify)  # type: ignore[arg-type]
     notes = []
     for r in results:
         style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
-        table.add_row(str(r.valence), short(r.lambda_ball), short(r.mu_ball), short(r.gap, 4), r.curvature,
-                      short(r.p_star, 5), f"[{style}]{r.verdict}[/{style}]")
+        table.add_row(
+            str(r.valence),
+            short(r.lambda_ball),
+            short(r.mu_ball),
+            short(r.gap, 4),
+            r.curvature,
+            short(r.p_star, 5),
+            f"[{style}]{r.verdict}[/{style}]",
+        )
         if r.verdict != CERTIFIED:
             notes.append(f"n={r.valence}: {r.reason}")
     if notes:
@@ -156,10 +174,10 @@ def command_spectrum(args: argparse.Namespace) -> int:
     valences = parse_valences(args.valence)
     for n in valences:
         scheme.check_valence(n)
-    bits = precision_from_args(args)
+    bits, top = precision_from_args(args)
     results = []
     for n in progress_iter(valences, f"spectrum {scheme.label()}", _want_progress(args, len(valences))):
-        result = analyse_spectrum(scheme, n, prec=bits)
+        result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
         results.append(result)
         if args.json:
             print(json.dumps(result.to_json(full=args.full)), flush=True)
@@ -185,20 +203,50 @@ class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors and exit code 2."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(EXIT_USAGE, f"rigsub: error: {message} (see 'rigsub {self.prog.split()[-1]} --help')\n"
-                  if " " in self.prog else f"rigsub: error: {message} (see 'rigsub --help')\n")
+        self.exit(
+            EXIT_USAGE,
+            f"rigsub: error: {message} (see 'rigsub {self.prog.split()[-1]} --help')\n"
+            if " " in self.prog
+            else f"rigsub: error: {message} (see 'rigsub --help')\n",
+        )
 
 
 def _add_scheme_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
-    p.add_argument("--valence", "-n", required=True, metavar="RANGE",
-                   help="valences: N, A..B, or a list like 3..10,12,20..25 (every valence is >= 3)")
-    p.add_argument("--param", "-p", action="append", metavar="NAME=VALUE",
-                   help="exact rational parameter, e.g. alpha=3/8 (repeatable; see 'rigsub schemes')")
-    p.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS",
-                   help=f"starting precision in bits (default {DEFAULT_PRECISION}; raised automatically when undecided)")
-    p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
-                   help="progress bar on stderr (auto: when stderr is a terminal)")
+    p.add_argument(
+        "--valence",
+        "-n",
+        required=True,
+        metavar="RANGE",
+        help="valences: N, A..B, or a list like 3..10,12,20..25 (every valence is >= 3)",
+    )
+    p.add_argument(
+        "--param",
+        "-p",
+        action="append",
+        metavar="NAME=VALUE",
+        help="exact rational parameter, e.g. alpha=3/8 (repeatable; see 'rigsub schemes')",
+    )
+    p.add_argument(
+        "--prec",
+        type=int,
+        default=DEFAULT_PRECISION,
+        metavar="BITS",
+        help=f"starting precision in bits (default {DEFAULT_PRECISION}; raised automatically when undecided)",
+    )
+    p.add_argument(
+        "--max-prec",
+        type=int,
+        default=None,
+        metavar="BITS",
+        help="largest precision tried before answering inconclusive (default max(4*prec, 1024))",
+    )
+    p.add_argument(
+        "--progress",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="progress bar on stderr (auto: when stderr is a terminal)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -209,10 +257,9 @@ def build_parser() -> argparse.ArgumentParser:
             "Every decision is exact or made with Arb balls (python-flint); verdicts are certified, refuted "
             "(with a witness) or inconclusive (with the reason)."
         ),
-        epilog="Exit codes: 0 all certified / ok, 1 some refuted or a check failed, 2 usage error, 3 some inconclusive.",
+        epilog="Exit codes: 0 all certified / ok, 1 some refuted or a check failed, 2 usage error, 3 inconclusive.",
     )
-    parser.add_argument("--version", action="version",
-                        version=" ".join(f"{k} {v}" for k, v in versions().items()))
+    parser.add_argument("--version", action="version", version=" ".join(f"{k} {v}" for k, v in versions().items()))
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sp = sub.add_parser(
         "spectrum",
@@ -227,8 +274,12 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive.",
     )
     _add_scheme_arguments(sp)
-    sp.add_argument("--json", action="store_true", help="one JSON object per valence per line (balls as mid/rad decimals)")
-    sp.add_argument("--full", action="store_true", help="with --json: list every eigenvalue with block and multiplicity")
+    sp.add_argument(
+        "--json", action="store_true", help="one JSON object per valence per line (balls as mid/rad decimals)"
+    )
+    sp.add_argument(
+        "--full", action="store_true", help="with --json: list every eigenvalue with block and multiplicity"
+    )
     sp.set_defaults(handler=command_spectrum)
     sc = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
     sc.set_defaults(handler=command_schemes)
@@ -259,4 +310,4 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_PIPE_CLOSED
 
 
-__all__ = ["main", "parse_valences", "parse_params", "__version__"]
+__all__ = ["__version__", "main", "parse_params", "parse_valences"]

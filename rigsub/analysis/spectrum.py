@@ -1,4 +1,4 @@
-"""Certified spectral conditions of Reif's theorem at one valence, the subsubdominant eigenvalue and the curvature class.
+"""Certified spectral conditions of Reif's theorem at one valence, mu = |lambda_3| and the curvature class.
 
 Conditions (umlauf2000 Thm 3.1 and Lemma 3.2; reif-schroeder2001 §3.2;
 umlauf2005 Assumptions 4.2-4.3):
@@ -21,7 +21,7 @@ from typing import Any
 from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra, block_spectra
-from rigsub.analysis.exactness import modulus_equals, moduli_equal, provably_real
+from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
 from rigsub.core.algebraic import AlgebraicNumber
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.core.cyclotomic import Cyclo, exact_is_zero
@@ -112,7 +112,8 @@ class SpectrumResult:
             }
             if full:
                 data["eigenvalues"] = [
-                    {"block": e.block, **complex_to_json(e.value), "multiplicity": e.multiplicity} for e in self.eigenvalues
+                    {"block": e.block, **complex_to_json(e.value), "multiplicity": e.multiplicity}
+                    for e in self.eigenvalues
                 ]
         return data
 
@@ -124,7 +125,7 @@ def _ball(x: arb | None) -> dict[str, str] | None:
 def show(x: arb | acb, digits: int = 6) -> str:
     """A short decimal for messages (never for decisions)."""
     if isinstance(x, acb):
-        if x.imag.contains(0) and x.imag.rad() < 1e-30 or x.imag.is_zero():
+        if (x.imag.contains(0) and x.imag.rad() < 1e-30) or x.imag.is_zero():
             x = x.real
         else:
             return f"{show(x.real, digits)}{'+' if x.imag.mid() >= 0 else '-'}{show(abs(x.imag), digits)}i"
@@ -150,7 +151,9 @@ class _Member:
     copies: int  # multiplicity to account for (block j and its mirror n-j)
 
 
-def analyse_spectrum(scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_prec: int | None = None) -> SpectrumResult:
+def analyse_spectrum(
+    scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_prec: int | None = None
+) -> SpectrumResult:
     """Certify or refute Reif's spectral conditions for ``scheme`` at valence ``n``.
 
     Decisions use exact structure and balls; undecided comparisons are
@@ -185,8 +188,23 @@ def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tupl
 
 def _inconclusive(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, reason: str) -> SpectrumResult:
     return SpectrumResult(
-        scheme.name, tuple(scheme.canonical_params().items()), matrix.valence, INCONCLUSIVE, reason, (),
-        None, (), None, (), "undecided", None, None, None, matrix.size, bits, (),
+        scheme.name,
+        tuple(scheme.canonical_params().items()),
+        matrix.valence,
+        INCONCLUSIVE,
+        reason,
+        (),
+        None,
+        (),
+        None,
+        (),
+        "undecided",
+        None,
+        None,
+        None,
+        matrix.size,
+        bits,
+        (),
     )
 
 
@@ -246,8 +264,14 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
 
     def finish(verdict: str, reason: str, **extra: Any) -> SpectrumResult:
         fields = dict(
-            lambda_ball=None, lambda_blocks=(), mu_ball=None, mu_blocks=(), curvature="undecided",
-            p_star=None, subdominant=None, mu_defective=None,
+            lambda_ball=None,
+            lambda_blocks=(),
+            mu_ball=None,
+            mu_blocks=(),
+            curvature="undecided",
+            p_star=None,
+            subdominant=None,
+            mu_defective=None,
         )
         fields.update(extra)
         return SpectrumResult(verdict=verdict, reason=reason, conditions=tuple(conditions), **base, **fields)  # type: ignore[arg-type]
@@ -280,8 +304,11 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         return finish(REFUTED, f"the subdominant candidate of block 1 is not real: {show(lam_ev.ball)}")
     if real is Truth.UNKNOWN:
         raise _NeedPrecision("realness of the block-1 eigenvalue not decided")
-    how = ("exact: lambda equals its conjugate in Q(zeta_n)" if lam_exact.exact is not None
-           else "a simple root of block 1's real characteristic polynomial, isolated in a disc symmetric about R")
+    how = (
+        "exact: lambda equals its conjugate in Q(zeta_n)"
+        if lam_exact.exact is not None
+        else "a simple root of block 1's real characteristic polynomial, isolated in a disc symmetric about R"
+    )
     conditions.append(Condition("real", Truth.TRUE, how))
     if not lam_ev.ball.real > 0:
         if lam_ev.ball.real < 0 or (lam_exact.exact is not None and _exact_zero(lam_exact)):
@@ -295,9 +322,16 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         kind = "with a Jordan block (weakly subdominant)" if weak else "non-defective"
         detail = f"lambda has algebraic multiplicity {lam_ev.multiplicity} in block 1, {kind}"
         conditions.append(Condition("double", Truth.FALSE, detail))
-        return finish(REFUTED, f"lambda is not double: {detail}", lambda_ball=lam_ball, lambda_blocks=(1, n - 1),
-                      subdominant="weak" if weak else None)
-    conditions.append(Condition("double", Truth.TRUE, "lambda is simple in blocks 1 and n-1: double, geometric multiplicity 2"))
+        return finish(
+            REFUTED,
+            f"lambda is not double: {detail}",
+            lambda_ball=lam_ball,
+            lambda_blocks=(1, n - 1),
+            subdominant="weak" if weak else None,
+        )
+    conditions.append(
+        Condition("double", Truth.TRUE, "lambda is simple in blocks 1 and n-1: double, geometric multiplicity 2")
+    )
 
     rest = [m for m in others if m is not lam]
     for m in rest:
@@ -311,12 +345,16 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
                 detail = f"block {m.block} also has the eigenvalue {value}: multiplicity {total} in S, not 2"
                 conditions.append(Condition("double", Truth.FALSE, detail))
                 return finish(REFUTED, f"lambda = {describe(lam_ev)} is not double: {detail}", lambda_ball=lam_ball)
-            detail = f"block {m.block} has eigenvalue {value} of modulus lambda = {describe(lam_ev)} (|lambda_3| = lambda)"
+            detail = (
+                f"block {m.block} has eigenvalue {value} of modulus lambda = {describe(lam_ev)} (|lambda_3| = lambda)"
+            )
             conditions.append(Condition("gap", Truth.FALSE, detail))
             return finish(REFUTED, f"lambda is not strictly subdominant: {detail}", lambda_ball=lam_ball)
         excess = abs(m.ev.ball) - lam_ball
-        detail = (f"block {m.block} has eigenvalue {value} with |z| exceeding block 1's {describe(lam_ev)} by "
-                  f"{show(excess, 3)}")
+        detail = (
+            f"block {m.block} has eigenvalue {value} with |z| exceeding block 1's {describe(lam_ev)} by "
+            f"{show(excess, 3)}"
+        )
         name = "gap" if m.block in (1, n - 1) else "blocks"
         conditions.append(Condition(name, Truth.FALSE, detail + ("" if name == "gap" else " (umlauf2000 Lemma 3.2)")))
         return finish(REFUTED, f"the subdominant eigenvalue does not come from blocks 1, n-1: {detail}")
@@ -359,12 +397,22 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         p_star = None
     else:
         p_star = "inf"
-    reason = (f"1 > lambda = {describe(lam_ev)} (blocks 1, {n - 1}) > mu = {show(mu_ball)}"
-              + (f" (blocks {', '.join(map(str, mu_blocks))})" if mu_blocks else "")
-              + f"; curvature {curvature}")
+    reason = (
+        f"1 > lambda = {describe(lam_ev)} (blocks 1, {n - 1}) > mu = {show(mu_ball)}"
+        + (f" (blocks {', '.join(map(str, mu_blocks))})" if mu_blocks else "")
+        + f"; curvature {curvature}"
+    )
     return finish(
-        CERTIFIED, reason, lambda_ball=lam_ball, lambda_blocks=(1, n - 1), mu_ball=mu_ball, mu_blocks=mu_blocks,
-        curvature=curvature, p_star=p_star, subdominant="strong", mu_defective=defective,
+        CERTIFIED,
+        reason,
+        lambda_ball=lam_ball,
+        lambda_blocks=(1, n - 1),
+        mu_ball=mu_ball,
+        mu_blocks=mu_blocks,
+        curvature=curvature,
+        p_star=p_star,
+        subdominant="strong",
+        mu_defective=defective,
     )
 
 

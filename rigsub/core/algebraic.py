@@ -10,18 +10,22 @@ from rigsub.core.errors import PrecisionExhausted
 from rigsub.core.polynomial import FieldPoly
 from rigsub.core.truth import Truth
 
+GUARD_BITS = 32
+"""Extra bits used to evaluate exact coefficients, so roots can be refined to about the working precision."""
 
-def isolate_ball_roots(poly: acb_poly) -> list[acb]:
+
+def isolate_ball_roots(poly: acb_poly, target_bits: int | None = None) -> list[acb]:
     """Balls, each containing exactly one root of every polynomial in the ball polynomial ``poly``.
 
     Arb's validated isolation (``acb_poly_find_roots``); the enclosures are
-    refined towards the working precision as far as the coefficient balls
-    allow. Raises ``PrecisionExhausted`` when the roots cannot be isolated
-    (a square-full input or too little precision).
+    refined towards ``target_bits`` (default: the working precision) as far
+    as the coefficient balls allow. Raises ``PrecisionExhausted`` when the
+    roots cannot be isolated (a square-full input or too little precision).
     """
     prec = int(ctx.prec)
+    goal = target_bits if target_bits is not None else prec - 8
     last: Exception | None = None
-    for tol_bits in (prec - 8, prec // 2, None):
+    for tol_bits in (goal, goal - 16, goal // 2, None):
         try:
             if tol_bits is None:
                 return list(poly.roots(maxprec=4 * prec))
@@ -32,13 +36,16 @@ def isolate_ball_roots(poly: acb_poly) -> list[acb]:
 
 
 def isolate_roots(poly: FieldPoly) -> list[acb]:
-    """Isolating balls of all roots of the exact square-free ``poly`` (working precision)."""
+    """Isolating balls of all roots of the exact square-free ``poly``, refined to about the working precision."""
     if poly.degree <= 0:
         return []
     if poly.degree == 1:
         c0, c1 = poly.coeffs
         return [exact_ball(simplify(-c0 / c1) if not isinstance(c1, Cyclo) else simplify(-c0 * c1.inverse()))]
-    return isolate_ball_roots(poly.ball_poly())
+    prec = int(ctx.prec)
+    with precision(prec + GUARD_BITS):
+        balls = isolate_ball_roots(poly.ball_poly(), target_bits=prec)
+    return [+b for b in balls]
 
 
 class AlgebraicNumber:
@@ -55,7 +62,7 @@ class AlgebraicNumber:
     True
     """
 
-    __slots__ = ("poly", "ball", "exact")
+    __slots__ = ("ball", "exact", "poly")
 
     def __init__(self, poly: FieldPoly, ball: acb, exact: Exact | None = None) -> None:
         self.poly = poly
@@ -183,16 +190,6 @@ class AlgebraicNumber:
             raise PrecisionExhausted("square of an algebraic number not isolated")
         with precision(bits):
             return self.refined().squared()
-
-    def conjugate_is_self(self) -> Truth:
-        """Is the number real? Decided exactly for field elements, else by a real-symmetric isolating disc."""
-        if self.exact is not None:
-            if isinstance(self.exact, Cyclo):
-                return Truth.of(self.exact.is_real())
-            return Truth.TRUE
-        if not self.ball.imag.contains(0):
-            return Truth.FALSE
-        return Truth.UNKNOWN
 
     def __repr__(self) -> str:
         return f"AlgebraicNumber({self.poly}, {self.ball})"

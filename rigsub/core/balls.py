@@ -8,12 +8,7 @@ from typing import Any
 
 from flint import acb, arb, ctx, fmpq, fmpz
 
-from rigsub.core.truth import Truth
-
-Real = arb
-Complex = acb
 Rational = fmpq
-Integer = fmpz
 
 DEFAULT_PRECISION = 128
 MAX_PRECISION = 2048
@@ -46,53 +41,6 @@ def rational(value: Any) -> fmpq:
     if numerator is not None and denominator is not None:
         return fmpq(int(numerator), int(denominator))
     raise TypeError(f"not an exact rational: {value!r}")
-
-
-def less(a: arb, b: arb) -> Truth:
-    """``a < b`` for every pair of points of the two balls (TRUE), for none (FALSE), or undecided."""
-    if a < b:
-        return Truth.TRUE
-    if a >= b:
-        return Truth.FALSE
-    return Truth.UNKNOWN
-
-
-def positive(a: arb) -> Truth:
-    """``a > 0`` on the whole ball, nowhere, or undecided."""
-    if a > 0:
-        return Truth.TRUE
-    if a <= 0:
-        return Truth.FALSE
-    return Truth.UNKNOWN
-
-
-def negative(a: arb) -> Truth:
-    """``a < 0`` on the whole ball, nowhere, or undecided."""
-    return positive(-a)
-
-
-def excludes_zero(z: arb | acb) -> bool:
-    """True when the ball provably does not contain 0."""
-    return not z.contains(0)
-
-
-def abs_ball(z: acb) -> arb:
-    """An enclosure of ``|z|`` for every point of the complex ball ``z``."""
-    return abs(z)
-
-
-def disc_hull(z: acb) -> tuple[arb, arb]:
-    """Centre (a real point, as a ball) and radius upper bound of a disc containing the complex ball."""
-    centre = z.real.mid() + z.imag.mid() * 1j
-    radius = abs(z - acb(centre)).abs_upper()
-    return arb(centre.real), arb(radius)
-
-
-def rad_bits(z: arb | acb) -> float:
-    """The radius of a ball as a float (for reports only, never for decisions)."""
-    if isinstance(z, acb):
-        return float(max(z.real.rad(), z.imag.rad()))
-    return float(z.rad())
 
 
 def decimal_digits(bits: int) -> int:
@@ -148,15 +96,3 @@ def _scientific(digits: int, exponent: int) -> str:
 def complex_to_json(z: acb, digits: int | None = None) -> dict[str, dict[str, str]]:
     """A complex ball as a pair of real balls ``{"re": ..., "im": ...}``."""
     return {"re": ball_to_json(z.real, digits), "im": ball_to_json(z.imag, digits)}
-
-
-def ball_from_json(data: dict[str, str]) -> arb:
-    """The real ball [mid-rad, mid+rad] (enlarged outward to binary) of a decimal pair."""
-    mid = arb(str(data["mid"]))
-    rad = arb(str(data["rad"]))
-    return mid + arb(0, rad.abs_upper())
-
-
-def is_exact_zero_ball(x: arb) -> bool:
-    """True when the ball is the exact point 0."""
-    return x.is_exact() and x.is_zero()

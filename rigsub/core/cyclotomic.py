@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 from typing import Union
 
-from flint import acb, arb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
+from flint import acb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
 
 from rigsub.core.balls import MAX_PRECISION, precision
 from rigsub.core.errors import PrecisionExhausted
@@ -28,7 +28,7 @@ class CyclotomicField:
     True
     """
 
-    __slots__ = ("order", "modulus", "degree", "_powers", "_zeta_balls")
+    __slots__ = ("_powers", "_zeta_balls", "degree", "modulus", "order")
 
     def __init__(self, order: int) -> None:
         if order < 1:
@@ -74,14 +74,6 @@ class CyclotomicField:
         """cos(2 pi k / N) = (zeta^k + zeta^-k) / 2, exactly."""
         return Cyclo(self, (self.power_poly(k) + self.power_poly(-k)) / 2)
 
-    def sin2pi(self, k: int) -> Cyclo:
-        """sin(2 pi k / N) = (zeta^k - zeta^-k) / (2i), exactly; needs i in the field (4 | N)."""
-        if self.order % 4:
-            raise ValueError(f"sin(2 pi k/{self.order}) needs 4 | N to lie in Q(zeta_N)")
-        i_poly = self.power_poly(self.order // 4)
-        diff = self.power_poly(k) - self.power_poly(-k)
-        return Cyclo(self, self.reduce(diff * i_poly * fmpq(-1, 2)))
-
     def from_exponents(self, terms: dict[int, fmpq]) -> Cyclo:
         """sum c_e zeta^e for a sparse map exponent -> coefficient."""
         total = fmpq_poly([])
@@ -107,7 +99,7 @@ class Cyclo:
     different fields do not mix.
     """
 
-    __slots__ = ("field", "poly", "_ball")
+    __slots__ = ("_ball", "field", "poly")
 
     def __init__(self, field: CyclotomicField, poly: fmpq_poly) -> None:
         self.field = field
@@ -116,9 +108,8 @@ class Cyclo:
 
     def _coerce(self, other: object) -> fmpq_poly | None:
         if isinstance(other, Cyclo):
-            if other.field is not self.field:
-                if other.field.order != self.field.order:
-                    raise ValueError(f"cannot mix Q(zeta_{self.field.order}) and Q(zeta_{other.field.order})")
+            if other.field is not self.field and other.field.order != self.field.order:
+                raise ValueError(f"cannot mix Q(zeta_{self.field.order}) and Q(zeta_{other.field.order})")
             return other.poly
         if isinstance(other, (fmpq, int, fmpz)):
             return fmpq_poly([other])
@@ -298,8 +289,3 @@ def real_sign(x: Exact, start_bits: int = 64) -> int:
 
 def _rational_sign(q: fmpq) -> int:
     return (q > 0) - (q < 0)
-
-
-def real_ball(x: Exact) -> arb:
-    """An enclosure of an exact real value (the imaginary part must be zero exactly)."""
-    return exact_ball(x).real

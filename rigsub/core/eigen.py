@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from flint import acb, fmpq_poly
+from flint import acb
 
 from rigsub.core.algebraic import AlgebraicNumber
 from rigsub.core.cyclotomic import Exact, exact_ball
@@ -21,7 +21,7 @@ class Eigenvalue:
     decisions are taken by the ball alone.
     """
 
-    __slots__ = ("ball", "multiplicity", "_make_exact", "_exact")
+    __slots__ = ("_exact", "_make_exact", "ball", "multiplicity")
 
     def __init__(self, ball: acb, multiplicity: int, exact: AlgebraicNumber | Callable[[], AlgebraicNumber]) -> None:
         self.ball = ball
@@ -68,7 +68,7 @@ def _rational_factors(poly: FieldPoly) -> list[FieldPoly]:
     """Irreducible factors over Q of a rational polynomial (so rational eigenvalues are exact); else the poly."""
     if not poly.is_rational() or poly.degree <= 1:
         return [poly]
-    return [FieldPoly(f.coeffs()) for f, _ in fmpq_poly(list(poly.coeffs)).factor()[1]]
+    return [FieldPoly(f.coeffs()) for f, _ in poly.rational_poly().factor()[1]]
 
 
 def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:
@@ -120,4 +120,3 @@ def has_jordan_block(matrix: ExactMatrix, value: AlgebraicNumber, multiplicity: 
     if p_of_m.rank() == (p_of_m @ p_of_m).rank():
         return False
     return None
-

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 from flint import acb_mat, fmpq, fmpq_mat
 
@@ -26,7 +27,7 @@ class ExactMatrix:
     'z^2 - 4*z + 3'
     """
 
-    __slots__ = ("size", "rows")
+    __slots__ = ("rows", "size")
 
     def __init__(self, size: int, rows: Sequence[dict[int, Exact]]) -> None:
         self.size = size
@@ -120,7 +121,8 @@ class ExactMatrix:
         if self.size == 0:
             return FieldPoly([fmpq(1)])
         if self.is_rational():
-            m = fmpq_mat(self.size, self.size, [self.entry(i, j) for i in range(self.size) for j in range(self.size)])
+            entries = cast(list[fmpq], [self.entry(i, j) for i in range(self.size) for j in range(self.size)])
+            m = fmpq_mat(self.size, self.size, entries)
             return FieldPoly(m.charpoly().coeffs())
         return _hessenberg_charpoly(self.dense())
 
@@ -138,7 +140,7 @@ class ExactMatrix:
             for r in range(len(rows)):
                 if r != rank and not exact_is_zero(rows[r][col]):
                     t = simplify(rows[r][col] * inv)
-                    rows[r] = [simplify(a - t * b) for a, b in zip(rows[r], rows[rank])]
+                    rows[r] = [simplify(a - t * b) for a, b in zip(rows[r], rows[rank], strict=True)]
             rank += 1
         return rank
 
@@ -188,7 +190,7 @@ def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:
             if exact_is_zero(h[r][k]):
                 continue
             t = simplify(h[r][k] * inv)
-            h[r] = [simplify(x - t * y) for x, y in zip(h[r], h[k + 1])]
+            h[r] = [simplify(x - t * y) for x, y in zip(h[r], h[k + 1], strict=True)]
             for row in h:
                 row[k + 1] = simplify(row[k + 1] + t * row[r])
     polys = [FieldPoly([fmpq(1)])]

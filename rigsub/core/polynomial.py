@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 from flint import acb, acb_poly, fmpq, fmpq_poly
 
@@ -57,6 +58,12 @@ class FieldPoly:
     def is_rational(self) -> bool:
         return all(not isinstance(c, Cyclo) for c in self.coeffs)
 
+    def rational_poly(self) -> fmpq_poly:
+        """The same polynomial as a FLINT fmpq_poly (only for rational coefficients)."""
+        if not self.is_rational():
+            raise ValueError("not a rational polynomial")
+        return fmpq_poly(cast(list[fmpq], list(self.coeffs)))
+
     def leading(self) -> Exact:
         return self.coeffs[-1]
 
@@ -64,7 +71,7 @@ class FieldPoly:
         n = max(len(self.coeffs), len(other.coeffs))
         a = list(self.coeffs) + [fmpq(0)] * (n - len(self.coeffs))
         b = list(other.coeffs) + [fmpq(0)] * (n - len(other.coeffs))
-        return FieldPoly([x + y for x, y in zip(a, b)])
+        return FieldPoly([x + y for x, y in zip(a, b, strict=True)])
 
     def __neg__(self) -> FieldPoly:
         return FieldPoly([-c for c in self.coeffs])
@@ -76,7 +83,7 @@ class FieldPoly:
         if self.is_zero() or other.is_zero():
             return FieldPoly([])
         if self.is_rational() and other.is_rational():
-            product = fmpq_poly(list(self.coeffs)) * fmpq_poly(list(other.coeffs))
+            product = self.rational_poly() * other.rational_poly()
             return FieldPoly(product.coeffs())
         out: list[Exact] = [fmpq(0)] * (len(self.coeffs) + len(other.coeffs) - 1)
         for i, x in enumerate(self.coeffs):
@@ -99,7 +106,7 @@ class FieldPoly:
         if divisor.is_zero():
             raise ZeroDivisionError("polynomial division by zero")
         if self.is_rational() and divisor.is_rational():
-            q, r = divmod(fmpq_poly(list(self.coeffs)), fmpq_poly(list(divisor.coeffs)))
+            q, r = divmod(self.rational_poly(), divisor.rational_poly())
             return FieldPoly(q.coeffs()), FieldPoly(r.coeffs())
         remainder = list(self.coeffs)
         inv_lead = _inverse(divisor.leading())
@@ -120,7 +127,7 @@ class FieldPoly:
     def gcd(self, other: FieldPoly) -> FieldPoly:
         """The monic greatest common divisor (zero only if both are zero)."""
         if self.is_rational() and other.is_rational():
-            g = fmpq_poly(list(self.coeffs)).gcd(fmpq_poly(list(other.coeffs)))
+            g = self.rational_poly().gcd(other.rational_poly())
             return FieldPoly(g.coeffs()).monic()
         a, b = self, other
         while not b.is_zero():

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import Any, cast
 
-from flint import acb, acb_poly, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
+from flint import acb, acb_poly, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
 
-from rigsub.core.algebraic import AlgebraicNumber, isolate_ball_roots, isolate_roots
+from rigsub.core.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
+from rigsub.core.balls import precision
 from rigsub.core.cyclotomic import CyclotomicField
 from rigsub.core.eigen import Eigenvalue
 from rigsub.core.errors import PrecisionExhausted
@@ -32,23 +33,21 @@ Laurent = dict[int, fmpq]
 _CTX = fmpq_mpoly_ctx.get(("y", "w"), "lex")
 _Y, _W = _CTX.gens()
 
-R = TypeVar("R")
 
-
-def berkowitz(entries: Sequence[Sequence[R]], zero: R, one: R) -> list[R]:
+def berkowitz(entries: Sequence[Sequence[Any]], zero: Any, one: Any) -> list[Any]:
     """Coefficients [1, c_1, ..., c_n] of det(y I - A) = sum c_k y^(n-k), division-free (Berkowitz 1984)."""
     n = len(entries)
     if n == 0:
         return [one]
-    vect: list[R] = [one, zero - entries[0][0]]
+    vect: list[Any] = [one, zero - entries[0][0]]
     for k in range(1, n):
         row = [entries[k][j] for j in range(k)]
         col = [entries[i][k] for i in range(k)]
-        column: list[R] = [one, zero - entries[k][k]]
+        column: list[Any] = [one, zero - entries[k][k]]
         v = col
         for _ in range(k):
             s = zero
-            for a, b in zip(row, v):
+            for a, b in zip(row, v, strict=True):
                 s = s + a * b
             column.append(zero - s)
             v = [sum((entries[i][j] * v[j] for j in range(k)), zero) for i in range(k)]
@@ -151,7 +150,7 @@ def _monic_in_y(f: fmpq_mpoly) -> tuple[fmpq_poly, ...]:
 
 
 def _to_mpoly(coefficients: tuple[fmpq_poly, ...]) -> fmpq_mpoly:
-    terms = {}
+    terms: dict[tuple[int, ...], fmpq] = {}
     for k, c in enumerate(coefficients):
         for e, v in enumerate(c.coeffs()):
             if v != 0:
@@ -191,12 +190,12 @@ class SymbolSpectrum:
     def _entry_poly(self, terms: Laurent | None) -> fmpq_mpoly:
         if not terms:
             return _CTX.from_dict({})
-        return _CTX.from_dict({(0, e + self.shift): c for e, c in terms.items()})
+        return _CTX.from_dict(cast(dict[tuple[int, ...], fmpq], {(0, e + self.shift): c for e, c in terms.items()}))
 
     def _exceptional_orders(self) -> set[int]:
         orders: set[int] = set()
         polys = [_to_mpoly(f.coefficients) for f in self.factors]
-        for f, p in zip(self.factors, polys):
+        for f, p in zip(self.factors, polys, strict=True):
             if f.degree >= 2:
                 orders |= cyclotomic_orders(_univariate_in_w(p.discriminant("y")))
         for a in range(len(polys)):
@@ -217,25 +216,29 @@ class SymbolSpectrum:
         if self.is_exceptional(order, power):
             raise ValueError("exceptional root of unity: use the generic exact route")
         field = CyclotomicField.of(order)
-        omega = acb(fmpq(2 * power, order)).exp_pi_i()
-        unshift = acb(fmpq(-2 * power * self.shift, order)).exp_pi_i()
+        prec = int(ctx.prec)
         out: list[Eigenvalue] = []
-        for factor in self.factors:
-            ball_coeffs = [acb_poly(list(c.coeffs()))(omega) if c.degree() >= 0 else acb(0) for c in factor.coefficients]
-            if factor.degree == 1:
-                roots = [-ball_coeffs[0]]
-            else:
-                roots = isolate_ball_roots(acb_poly(ball_coeffs))
-            for y in roots:
-                z = y * unshift
-                out.append(Eigenvalue(z, factor.exponent, _ExactRoot(factor, field, power, self.shift, z)))
+        with precision(prec + GUARD_BITS):
+            omega = acb(fmpq(2 * power, order)).exp_pi_i()
+            unshift = acb(fmpq(-2 * power * self.shift, order)).exp_pi_i()
+            for factor in self.factors:
+                ball_coeffs = [
+                    acb_poly(list(c.coeffs()))(omega) if c.degree() >= 0 else acb(0) for c in factor.coefficients
+                ]
+                if factor.degree == 1:
+                    roots = [-ball_coeffs[0]]
+                else:
+                    roots = isolate_ball_roots(acb_poly(ball_coeffs), target_bits=prec)
+                for y in roots:
+                    z = y * unshift
+                    out.append(Eigenvalue(z, factor.exponent, _ExactRoot(factor, field, power, self.shift, z)))
         return out
 
 
 class _ExactRoot:
     """Builds the exact algebraic eigenvalue of a symbol factor on demand."""
 
-    __slots__ = ("factor", "field", "power", "shift", "ball")
+    __slots__ = ("ball", "factor", "field", "power", "shift")
 
     def __init__(self, factor: SymbolFactor, field: CyclotomicField, power: int, shift: int, ball: acb) -> None:
         self.factor, self.field, self.power, self.shift, self.ball = factor, field, power, shift, ball

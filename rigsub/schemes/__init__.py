@@ -28,4 +28,4 @@ def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
     return cls(exact)
 
 
-__all__ = ["Parameter", "Scheme", "SCHEMES", "get_scheme", "scheme_names"]
+__all__ = ["SCHEMES", "Parameter", "Scheme", "get_scheme", "scheme_names"]

@@ -61,7 +61,9 @@ class Scheme(abc.ABC):
 
     def check_valence(self, n: int) -> None:
         if n < self.minimum_valence:
-            raise RigsubError(f"valence {n} is not allowed for '{self.name}' (valences are integers >= {self.minimum_valence})")
+            raise RigsubError(
+                f"valence {n} is not allowed for '{self.name}' (valences are integers >= {self.minimum_valence})"
+            )
 
     @abc.abstractmethod
     def rules(self, n: int) -> SchemeRules:

@@ -30,5 +30,7 @@ class CatmullClark(Scheme):
         beta = fmpq(3, 2 * n * n) if beta is None else beta
         gamma = fmpq(1, 4 * n * n) if gamma is None else gamma
         centre = VertexStencil(center=1 - n * beta - n * gamma, edge=beta, diagonal=gamma)
-        step = PrimalSplit(regular_vertex=REGULAR_VERTEX, extraordinary_vertex=centre, edge=EDGE, face_corner=fmpq(1, 4))
+        step = PrimalSplit(
+            regular_vertex=REGULAR_VERTEX, extraordinary_vertex=centre, edge=EDGE, face_corner=fmpq(1, 4)
+        )
         return SchemeRules(self.label(), LatticeKind.QUAD, CenterKind.VERTEX, n, Fraction(3), (step,))

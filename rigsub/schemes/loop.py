@@ -34,7 +34,9 @@ class Loop(Scheme):
 
     name = "loop"
     summary = "Loop's scheme (quartic box splines), alpha = 3/8 + (3/8 + cos(2pi/n)/4)^2"
-    parameters = (Parameter("alpha", "centre weight at the extraordinary vertex (1 - n*beta)", "Loop's original choice"),)
+    parameters = (
+        Parameter("alpha", "centre weight at the extraordinary vertex (1 - n*beta)", "Loop's original choice"),
+    )
 
     def rules(self, n: int) -> SchemeRules:
         alpha = self.param("alpha")

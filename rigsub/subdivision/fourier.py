@@ -22,20 +22,6 @@ from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
 
 
-def block_labels(matrix: SubdivisionMatrix, j: int) -> list[str]:
-    """Human-readable names of the rows of block j (the centre, then sector-0 points (x, y))."""
-    from rigsub.subdivision.lattice import UNIT
-
-    names = ["centre"] if matrix.has_center and j % matrix.valence == 0 else []
-    names += [f"({_coord(x, UNIT)},{_coord(y, UNIT)})" for x, y in matrix.sector_labels]
-    return names
-
-
-def _coord(v: int, unit: int) -> str:
-    q = fmpq(v, unit)
-    return str(q)
-
-
 def _sector_couplings(matrix: SubdivisionMatrix) -> dict[tuple[int, int], dict[int, Exact]]:
     """For sector-0 rows p and sector columns q: the weights S[(0,p),(k,q)] by sector offset k."""
     n = matrix.valence
@@ -75,9 +61,9 @@ def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
             q = matrix.sector_labels.index((label[1], label[2]))
             rows[0][q + 1] = simplify(rows[0].get(q + 1, fmpq(0)) + w)
         for p, (x, y) in enumerate(matrix.sector_labels):
-            w = matrix.rows[matrix.index[(0, x, y)]].get(c)
-            if w is not None:
-                rows[p + 1][0] = w
+            to_centre = matrix.rows[matrix.index[(0, x, y)]].get(c)
+            if to_centre is not None:
+                rows[p + 1][0] = to_centre
     return ExactMatrix(size, rows)
 
 

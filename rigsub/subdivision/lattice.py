@@ -99,7 +99,7 @@ class Charts:
             return CENTER
         anchor = next((lab[0] for lab in labels if lab != CENTER), 0)
         sx = sy = 0
-        for lab, w in zip(labels, numerators):
+        for lab, w in zip(labels, numerators, strict=True):
             x, y = self.in_chart(lab, anchor)
             sx += w * x
             sy += w * y

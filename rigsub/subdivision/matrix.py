@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+
 from flint import fmpq
 
 from rigsub.core.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
@@ -128,7 +129,9 @@ def check_structure(matrix: SubdivisionMatrix) -> None:
         for w in row.values():
             total = total + w
         if not exact_is_zero(simplify(total - 1)):
-            raise SchemeError(f"{name}: row of point {matrix.labels[i]} sums to {_show(simplify(total))}, not 1 (affine invariance)")
+            raise SchemeError(
+                f"{name}: row of point {matrix.labels[i]} sums to {_show(simplify(total))}, not 1 (affine invariance)"
+            )
     charts = matrix.charts
     index = matrix.index
     for what, permute in (("rotation of sectors", charts.rotate), ("reflection", charts.reflect)):
@@ -140,7 +143,9 @@ def check_structure(matrix: SubdivisionMatrix) -> None:
             for j, w in row.items():
                 other = target.get(image[j])
                 if other is None or not _same(other, w):
-                    raise SchemeError(f"{name}: S does not commute with the {what} (entry {matrix.labels[i]}, {matrix.labels[j]})")
+                    raise SchemeError(
+                        f"{name}: S does not commute with the {what} (entry {matrix.labels[i]}, {matrix.labels[j]})"
+                    )
 
 
 def _same(a: Exact, b: Exact) -> bool:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
+
 from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Charts, Label, LatticeKind
 
 Face = tuple[Label, ...]
@@ -11,7 +12,7 @@ Face = tuple[Label, ...]
 class Mesh:
     """A finite oriented mesh around the centre; near its outer boundary stars and edges are incomplete."""
 
-    __slots__ = ("charts", "faces", "_edge_face", "_vertex_face", "_position")
+    __slots__ = ("_edge_face", "_position", "_vertex_face", "charts", "faces")
 
     def __init__(self, charts: Charts, faces: Iterable[Face]) -> None:
         self.charts = charts
@@ -115,11 +116,20 @@ def neighbourhood_mesh(kind: LatticeKind, center: CenterKind, valence: int, radi
         elif center is CenterKind.VERTEX and kind is LatticeKind.QUAD:
             for a in range(0, radius * u, u):
                 for b in range(0, radius * u, u):
-                    faces.append((canonical(s, a, b), canonical(s, a + u, b), canonical(s, a + u, b + u), canonical(s, a, b + u)))
+                    faces.append(
+                        (canonical(s, a, b), canonical(s, a + u, b), canonical(s, a + u, b + u), canonical(s, a, b + u))
+                    )
         elif center is CenterKind.FACE and kind is LatticeKind.QUAD:
             for a in range(u, (radius + 1) * u, u):
                 for b in range(0, (radius + 1) * u, u):
-                    faces.append((canonical(s, a - h, b - h), canonical(s, a + h, b - h), canonical(s, a + h, b + h), canonical(s, a - h, b + h)))
+                    faces.append(
+                        (
+                            canonical(s, a - h, b - h),
+                            canonical(s, a + h, b - h),
+                            canonical(s, a + h, b + h),
+                            canonical(s, a - h, b + h),
+                        )
+                    )
         else:
             raise ValueError(f"no neighbourhood for a {kind.value} lattice around a {center.value}")
     if center is CenterKind.FACE:

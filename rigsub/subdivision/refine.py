@@ -23,7 +23,9 @@ def _add(stencil: Stencil, label: Label, weight: Exact) -> None:
         stencil[label] = total
 
 
-def refine(operator: Operator, mesh: Mesh, limit: int, with_faces: bool = True) -> tuple[Mesh | None, dict[Label, Stencil]]:
+def refine(
+    operator: Operator, mesh: Mesh, limit: int, with_faces: bool = True
+) -> tuple[Mesh | None, dict[Label, Stencil]]:
     """Apply one operator; return the new points of norm <= ``limit`` (units of 1/UNIT) with complete stencils.
 
     A stencil is computed only from a complete local configuration (an
@@ -103,7 +105,11 @@ def _primal_split(op: PrimalSplit, mesh: Mesh, limit: int, with_faces: bool) -> 
         elif k == 3:
             if with_faces:
                 a, b, c = (vertex_point[x] for x in face)
-                ab, bc, ca = edge_point[(face[0], face[1])], edge_point[(face[1], face[2])], edge_point[(face[2], face[0])]
+                ab, bc, ca = (
+                    edge_point[(face[0], face[1])],
+                    edge_point[(face[1], face[2])],
+                    edge_point[(face[2], face[0])],
+                )
                 faces += [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)]
         else:
             raise ValueError(f"quadrisection of a {k}-gon")
@@ -142,7 +148,9 @@ def _dual_split(op: DualSplit, mesh: Mesh, limit: int, with_faces: bool) -> tupl
     if with_faces:
         faces = [tuple(corner_point[(i, c)] for c in f) for i, f in enumerate(mesh.faces)]
         for u, v, left, right in mesh.interior_edges():
-            faces.append((corner_point[(right, v)], corner_point[(left, v)], corner_point[(left, u)], corner_point[(right, u)]))
+            faces.append(
+                (corner_point[(right, v)], corner_point[(left, v)], corner_point[(left, u)], corner_point[(right, u)])
+            )
         for v in mesh.vertices():
             star = mesh.star(v)
             if star is not None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Union
 
 from rigsub.core.balls import Rational
 from rigsub.core.cyclotomic import Exact
@@ -13,7 +12,7 @@ from rigsub.subdivision.lattice import CenterKind, LatticeKind
 
 @dataclass(frozen=True)
 class VertexStencil:
-    """New position of an old vertex: weight of the vertex itself, of each edge neighbour, of each face-diagonal neighbour."""
+    """New position of an old vertex: weights of the vertex, of each edge neighbour, of each face-diagonal neighbour."""
 
     center: Exact
     edge: Exact
@@ -64,7 +63,7 @@ class DualCentroid:
     """The net of face midpoints: one new point per face (the centroid of its corners), one new face per vertex."""
 
 
-Operator = Union[PrimalSplit, DualSplit, DualCentroid]
+Operator = PrimalSplit | DualSplit | DualCentroid
 
 
 @dataclass(frozen=True)

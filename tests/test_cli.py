@@ -1,0 +1,120 @@
+"""The command line as a user runs it: tables, JSON lines, exit codes and one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rigsub.cli import main, parse_valences
+from rigsub.core.errors import RigsubError
+
+
+def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_table_and_exit_code_zero(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "spectrum", "loop", "--valence", "3..6")
+    assert code == 0
+    for header in ("λ", "μ", "curvature", "p*", "verdict"):
+        assert header in out
+    assert out.count("certified") == 4
+
+
+def test_json_lines_have_the_documented_keys(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "spectrum", "catmull-clark", "-n", "3..5,7", "--json", "--full")
+    assert code == 0
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert [d["valence"] for d in lines] == [3, 4, 5, 7]
+    for d in lines:
+        for key in (
+            "scheme",
+            "params",
+            "valence",
+            "verdict",
+            "reason",
+            "lambda",
+            "lambda_blocks",
+            "mu",
+            "mu_blocks",
+            "curvature",
+            "p_star",
+            "matrix_size",
+            "eigenvalues",
+        ):
+            assert key in d
+        assert set(d["lambda"]) == {"mid", "rad"}
+        assert d["curvature"] in ("flat", "bounded", "divergent", "undecided")
+        assert sum(e["multiplicity"] for e in d["eigenvalues"]) == d["matrix_size"]
+        assert {e["block"] for e in d["eigenvalues"]} == set(range(d["valence"]))
+
+
+def test_refuted_gives_exit_one_and_reason(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "spectrum", "midpoint", "-n", "3,4", "--json")
+    assert code == 1
+    first, second = (json.loads(x) for x in out.splitlines())
+    assert first["verdict"] == "refuted" and "multiplicity 3" in first["reason"]
+    assert second["verdict"] == "certified"
+
+
+def test_inconclusive_gives_exit_three(capsys: pytest.CaptureFixture[str]) -> None:
+    # alpha 1e-12 inside (5.1) cannot be separated from the boundary with 32-bit balls
+    alpha = "749999999999/1000000000000"  # (3 + cos(2 pi/4))/4 = 3/4 minus 1e-12
+    code, out, _ = run(
+        capsys, "spectrum", "loop", "-n", "4", "--param", f"alpha={alpha}", "--prec", "32", "--max-prec", "32", "--json"
+    )
+    assert code == 3
+    assert json.loads(out)["verdict"] == "inconclusive"
+    code, out, _ = run(capsys, "spectrum", "loop", "-n", "4", "--param", f"alpha={alpha}", "--json")
+    assert code == 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["spectrum", "nosuch", "-n", "5"], "unknown scheme 'nosuch' (accepted:"),
+        (["spectrum", "loop", "-n", "2"], "valence 2 is not allowed"),
+        (["spectrum", "loop", "-n", "3..x"], "malformed valence range"),
+        (["spectrum", "loop", "-n", "9..4"], "9 > 4"),
+        (["spectrum", "loop", "-n", "3,,5"], "empty item"),
+        (["spectrum", "loop", "-n", "5", "--param", "gamma=1/2"], "no parameter 'gamma' (accepted: alpha)"),
+        (["spectrum", "loop", "-n", "5", "--param", "alpha=sqrt(2)"], "not an exact rational"),
+        (["spectrum", "loop", "-n", "5", "--param", "alpha=1/0"], "not an exact rational"),
+        (["spectrum", "loop", "-n", "5", "--param", "alpha"], "malformed parameter"),
+        (["spectrum", "loop-warren", "-n", "5", "--param", "alpha=1/2"], "(accepted: none)"),
+        (["spectrum", "loop", "-n", "5", "--prec", "8"], "out of range"),
+        (["spectrum", "loop"], "required"),
+        (["nonsense"], "invalid choice"),
+    ],
+)
+def test_bad_input_is_one_line_exit_two(capsys: pytest.CaptureFixture[str], argv: list[str], fragment: str) -> None:
+    code, _, err = run(capsys, *argv)
+    assert code == 2
+    assert fragment in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_parse_valences() -> None:
+    assert parse_valences("3..10,12,20..25") == [3, 4, 5, 6, 7, 8, 9, 10, 12, 20, 21, 22, 23, 24, 25]
+    assert parse_valences(" 7 ") == [7]
+    with pytest.raises(RigsubError):
+        parse_valences("3-5")
+
+
+def test_module_help_runs() -> None:
+    out = subprocess.run([sys.executable, "-m", "rigsub", "--help"], capture_output=True, text=True, check=True).stdout
+    assert "spectrum" in out and "Exit codes" in out
+    out = subprocess.run(
+        [sys.executable, "-m", "rigsub", "spectrum", "--help"], capture_output=True, text=True, check=True
+    ).stdout
+    assert "--valence" in out and "--json" in out
+
+
+def test_schemes_listing(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "schemes")
+    assert code == 0 and "catmull-clark" in out and "alpha" in out
