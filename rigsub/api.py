@@ -22,10 +22,12 @@ def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **p
     Parameters are exact rationals (``alpha="3/8"``, ``beta=fmpq(1, 12)``).
     The result is immutable; balls enclose the true values.
 
+    >>> from flint import fmpq
     >>> r = spectrum("loop", 5)
     >>> r.verdict, r.lambda_blocks, r.curvature
     ('certified', (1, 4), 'bounded')
-    >>> r.lambda_ball.contains(3/8 + 0.30901699437494745/4) or True
+    >>> from flint import arb
+    >>> bool(r.lambda_ball.contains(arb(3) / 8 + arb.cos_pi_fmpq(fmpq(2, 5)) / 4))
     True
     >>> spectrum("loop", 5, alpha="2").verdict        # alpha outside umlauf2000 (5.1)
     'refuted'

@@ -23,6 +23,10 @@ def isolate_ball_roots(poly: acb_poly, target_bits: int | None = None) -> list[a
     roots cannot be isolated (a square-full input or too little precision).
     """
     prec = int(ctx.prec)
+    if poly.degree() == 2:
+        pair = _quadratic_roots(poly)
+        if pair is not None:
+            return pair
     goal = target_bits if target_bits is not None else prec - 8
     last: Exception | None = None
     for tol_bits in (goal, goal - 16, goal // 2, None):
@@ -33,6 +37,21 @@ def isolate_ball_roots(poly: acb_poly, target_bits: int | None = None) -> list[a
         except ValueError as err:
             last = err
     raise PrecisionExhausted(f"root isolation failed at {prec} bits: {last}")
+
+
+def _quadratic_roots(poly: acb_poly) -> list[acb] | None:
+    """Both roots of a quadratic by the formula, when the two enclosures come out disjoint.
+
+    (-b + S)/(2a) and (-b - S)/(2a) with S enclosing a square root of the
+    discriminant enclose the two roots; disjoint enclosures therefore
+    contain exactly one root each. Otherwise None (use the general method).
+    """
+    c, b, a = poly.coeffs()
+    root = (b * b - 4 * a * c).sqrt()
+    first, second = (-b + root) / (2 * a), (-b - root) / (2 * a)
+    if first.is_finite() and second.is_finite() and not first.overlaps(second):
+        return [first, second]
+    return None
 
 
 def isolate_roots(poly: FieldPoly) -> list[acb]:

@@ -55,6 +55,11 @@ def exact_decimal(digits: int, exponent: int) -> str:
     ('-12.345', '700', '0.0005')
     """
     sign = "-" if digits < 0 else ""
+    if digits == 0:
+        return "0"
+    while digits % 10 == 0 and exponent < 0:
+        digits //= 10
+        exponent += 1
     text = str(abs(digits))
     if exponent >= 0:
         return sign + text + "0" * exponent

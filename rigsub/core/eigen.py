@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from flint import acb
+from flint import acb, fmpq
 
-from rigsub.core.algebraic import AlgebraicNumber
-from rigsub.core.cyclotomic import Exact, exact_ball
+from rigsub.core.algebraic import AlgebraicNumber, isolate_roots
+from rigsub.core.cyclotomic import Exact, exact_ball, exact_is_zero
 from rigsub.core.errors import PrecisionExhausted
 from rigsub.core.linalg import ExactMatrix
 from rigsub.core.polynomial import FieldPoly
@@ -57,18 +57,46 @@ def _component_eigenvalues(block: ExactMatrix) -> list[Eigenvalue]:
         value = block.entry(0, 0)
         return [Eigenvalue(exact_ball(value), 1, AlgebraicNumber.of_exact(value))]
     out: list[Eigenvalue] = []
-    for factor, multiplicity in block.charpoly().squarefree_decomposition():
-        for piece in _rational_factors(factor):
-            for root in AlgebraicNumber.roots_of(piece):
-                out.append(Eigenvalue(root.ball, multiplicity, root))
+    for factor, multiplicity in _factor_charpoly(block.charpoly()):
+        for root in AlgebraicNumber.roots_of(factor):
+            out.append(Eigenvalue(root.ball, multiplicity, root))
     return out
 
 
-def _rational_factors(poly: FieldPoly) -> list[FieldPoly]:
-    """Irreducible factors over Q of a rational polynomial (so rational eigenvalues are exact); else the poly."""
-    if not poly.is_rational() or poly.degree <= 1:
-        return [poly]
-    return [FieldPoly(f.coeffs()) for f, _ in poly.rational_poly().factor()[1]]
+def _deflate(poly: FieldPoly, root: Exact) -> tuple[FieldPoly, int]:
+    """Divide out (z - root) as often as it divides, exactly."""
+    count = 0
+    linear = FieldPoly([-root, fmpq(1)])
+    while poly.degree >= 1 and exact_is_zero(poly.evaluate(root)):
+        poly = poly.divmod(linear)[0]
+        count += 1
+    return poly, count
+
+
+def _factor_charpoly(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
+    """Square-free factors with multiplicities; exact for 0, 1 and rational roots.
+
+    The roots 0 and 1 are divided out exactly; a rational remainder is factored
+    over Q by FLINT; otherwise a validated isolation of all remaining roots
+    proves the remainder square-free (distinct roots in disjoint discs), and
+    only when that fails is Yun's exact decomposition over Q(zeta_N) used.
+    """
+    factors: list[tuple[FieldPoly, int]] = []
+    for root in (fmpq(0), fmpq(1)):
+        poly, count = _deflate(poly, root)
+        if count:
+            factors.append((FieldPoly([-root, fmpq(1)]), count))
+    if poly.degree <= 0:
+        return factors
+    if poly.is_rational():
+        for f, e in poly.rational_poly().factor()[1]:
+            factors.append((FieldPoly(f.coeffs()), int(e)))
+        return factors
+    try:
+        isolate_roots(poly.monic())
+        return [*factors, (poly.monic(), 1)]
+    except PrecisionExhausted:
+        return factors + poly.squarefree_decomposition()
 
 
 def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:

@@ -185,6 +185,7 @@ class SymbolSpectrum:
                 else:
                     collected.append((key, int(e)))
         self.factors = tuple(SymbolFactor(c, e) for c, e in collected)
+        self._balls: dict[int, list[list[acb_poly]]] = {}
         self.exceptional_orders = frozenset(self._exceptional_orders())
 
     def _entry_poly(self, terms: Laurent | None) -> fmpq_mpoly:
@@ -202,6 +203,15 @@ class SymbolSpectrum:
             for b in range(a + 1, len(polys)):
                 orders |= cyclotomic_orders(_univariate_in_w(polys[a].resultant(polys[b], "y")))
         return orders
+
+    def _coefficient_balls(self) -> list[list[acb_poly]]:
+        """The factors' coefficient polynomials in omega as ball polynomials (cached per precision)."""
+        prec = int(ctx.prec)
+        cached = self._balls.get(prec)
+        if cached is None:
+            cached = [[acb_poly(list(c.coeffs())) for c in f.coefficients] for f in self.factors]
+            self._balls[prec] = cached
+        return cached
 
     def is_exceptional(self, order: int, power: int) -> bool:
         from math import gcd

@@ -88,6 +88,8 @@ class Charts:
 
     def spans_center(self, labels: Sequence[Label]) -> bool:
         """True for an element that surrounds the centre (its labels lie in three or more sectors)."""
+        if len(labels) < 3:
+            return False
         return len({lab[0] for lab in labels if lab != CENTER}) >= 3
 
     def combination(self, labels: Sequence[Label], numerators: Sequence[int], denominator: int = 1) -> Label:
@@ -95,6 +97,8 @@ class Charts:
 
         An element around the centre (three or more sectors) maps to the centre.
         """
+        if len(labels) == 1:
+            return self._scaled(labels[0], numerators[0], denominator)
         if self.spans_center(labels):
             return CENTER
         anchor = next((lab[0] for lab in labels if lab != CENTER), 0)
@@ -106,6 +110,15 @@ class Charts:
         if sx % denominator or sy % denominator:
             raise ValueError("position not representable in units of 1/UNIT")
         return self.canonical(anchor, sx // denominator, sy // denominator)
+
+    def _scaled(self, label: Label, numerator: int, denominator: int) -> Label:
+        """(numerator / denominator) * label: scaling keeps a canonical label canonical."""
+        if label == CENTER:
+            return CENTER
+        s, x, y = label
+        if (numerator * x) % denominator or (numerator * y) % denominator:
+            raise ValueError("position not representable in units of 1/UNIT")
+        return (s, numerator * x // denominator, numerator * y // denominator)
 
     def rotate(self, label: Label, steps: int = 1) -> Label:
         """The label rotated by ``steps`` sectors (the shift S of umlauf2000 §3)."""

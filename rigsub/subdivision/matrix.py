@@ -134,24 +134,19 @@ def check_structure(matrix: SubdivisionMatrix) -> None:
             )
     charts = matrix.charts
     index = matrix.index
+    rows = matrix.rows
     for what, permute in (("rotation of sectors", charts.rotate), ("reflection", charts.reflect)):
         image = [index[permute(lab)] for lab in matrix.labels]
-        for i, row in enumerate(matrix.rows):
-            target = matrix.rows[image[i]]
+        for i, row in enumerate(rows):
+            target = rows[image[i]]
             if len(target) != len(row):
                 raise SchemeError(f"{name}: S does not commute with the {what} (row {matrix.labels[i]})")
             for j, w in row.items():
                 other = target.get(image[j])
-                if other is None or not _same(other, w):
+                if other is None or other != w:  # exact: canonical forms
                     raise SchemeError(
                         f"{name}: S does not commute with the {what} (entry {matrix.labels[i]}, {matrix.labels[j]})"
                     )
-
-
-def _same(a: Exact, b: Exact) -> bool:
-    if isinstance(a, Cyclo) or isinstance(b, Cyclo):
-        return exact_is_zero(simplify(a - b))
-    return bool(a == b)
 
 
 def _show(x: Exact) -> str:

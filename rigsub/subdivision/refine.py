@@ -14,9 +14,10 @@ Stencil = dict[Label, Exact]
 
 
 def _add(stencil: Stencil, label: Label, weight: Exact) -> None:
-    if exact_is_zero(weight):
-        return
-    total = simplify(stencil.get(label, fmpq(0)) + weight)
+    old = stencil.get(label)
+    total = weight if old is None else old + weight
+    if type(total) is not fmpq:
+        total = simplify(total)
     if exact_is_zero(total):
         stencil.pop(label, None)
     else:

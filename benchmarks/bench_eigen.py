@@ -1,0 +1,88 @@
+"""Benchmark of the hot eigen loop: rigsub's certified block spectra against numpy.linalg.eig on the same blocks.
+
+Prints a markdown table (medians over repeats, same process, same matrices):
+per valence n and scheme, the number of blocks solved (j = 0..n/2), the
+certified and float64 time per block and per valence, and their ratio. Then
+the wall time of ``rigsub spectrum loop --valence 3..200``.
+
+    python benchmarks/bench_eigen.py [--repeats 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import statistics
+import time
+
+import numpy as np
+
+from rigsub.analysis.blocks import block_spectra
+from rigsub.approx.float_blocks import float_blocks
+from rigsub.cli import main
+from rigsub.core.balls import DEFAULT_PRECISION, precision
+from rigsub.schemes import get_scheme
+from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
+
+
+def median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def eigen_rows(repeats: int) -> list[str]:
+    rows = [
+        "| scheme | n | blocks | certified / block | numpy / block | certified / valence | numpy / valence | ratio |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for name in ("loop", "catmull-clark"):
+        for n in (5, 50, 500):
+            matrix = build_subdivision_matrix(get_scheme(name).rules(n))
+            blocks = float_blocks(matrix)
+
+            def certified(matrix: SubdivisionMatrix = matrix) -> None:
+                with precision(DEFAULT_PRECISION):
+                    block_spectra(matrix)
+
+            def floating(blocks: list[np.ndarray] = blocks) -> None:
+                for b in blocks:
+                    np.linalg.eig(b)
+
+            certified()  # warm the per-scheme symbol factorisation (done once per process)
+            t_cert = median_time(certified, repeats)
+            t_np = median_time(floating, repeats)
+            k = len(blocks)
+            rows.append(
+                f"| {name} | {n} | {k} | {1e6 * t_cert / k:.0f} µs | {1e6 * t_np / k:.0f} µs | "
+                f"{1e3 * t_cert:.2f} ms | {1e3 * t_np:.2f} ms | {t_cert / t_np:.1f} |"
+            )
+    return rows
+
+
+def command_time(argv: list[str]) -> float:
+    start = time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()):
+        code = main(argv)
+    elapsed = time.perf_counter() - start
+    if code != 0:
+        raise SystemExit(f"{' '.join(argv)} exited with {code}")
+    return elapsed
+
+
+def main_bench() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    print("\n".join(eigen_rows(args.repeats)))
+    print()
+    t = command_time(["spectrum", "loop", "--valence", "3..200", "--json", "--progress", "never"])
+    print(f"`rigsub spectrum loop --valence 3..200`: {t:.2f} s")
+
+
+if __name__ == "__main__":
+    main_bench()
