@@ -27,8 +27,11 @@ def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **p
     >>> r.verdict, r.lambda_blocks, r.curvature
     ('certified', (1, 4), 'bounded')
     >>> from flint import arb
-    >>> bool(r.lambda_ball.contains(arb(3) / 8 + arb.cos_pi_fmpq(fmpq(2, 5)) / 4))
-    True
+    >>> from rigsub.core.balls import precision
+    >>> with precision(256):
+    ...     closed_form = arb(3) / 8 + arb.cos_pi_fmpq(fmpq(2, 5)) / 4     # 3/8 + cos(2 pi/5)/4
+    >>> bool(r.lambda_ball.contains(closed_form)), float(r.lambda_ball.rad()) < 1e-30
+    (True, True)
     >>> spectrum("loop", 5, alpha="2").verdict        # alpha outside umlauf2000 (5.1)
     'refuted'
     >>> spectrum("midpoint", 3).reason[:39]
