@@ -6,17 +6,17 @@ import argparse
 import json
 import os
 import sys
-from collections.abc import Callable, Iterator, Sequence
-from typing import Any, TypeVar
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
 from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumResult, analyse_spectrum
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
 from rigsub.core.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
+from rigsub.ui.progress import MODES, Reporter
 from rigsub.version import __version__, versions
 
 EXIT_OK = 0
@@ -26,8 +26,6 @@ EXIT_INCONCLUSIVE = 3
 EXIT_PIPE_CLOSED = 141
 
 MAX_VALENCE = 100_000
-
-T = TypeVar("T")
 
 
 def parse_valences(text: str) -> list[int]:
@@ -92,36 +90,6 @@ def precision_from_args(args: argparse.Namespace) -> tuple[int, int | None]:
     return bits, top
 
 
-def progress_iter(items: Sequence[T], description: str, enabled: bool) -> Iterator[T]:
-    """Iterate with a progress bar on stderr (done/total, elapsed, remaining)."""
-    if not enabled:
-        yield from items
-        return
-    columns = (
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("eta"),
-        TimeRemainingColumn(),
-        TextColumn("{task.fields[status]}"),
-    )
-    with Progress(*columns, console=Console(stderr=True), transient=True) as progress:
-        task = progress.add_task(description, total=len(items), status="")
-        for item in items:
-            progress.update(task, status=f"n={item}")
-            yield item
-            progress.advance(task)
-
-
-def _want_progress(args: argparse.Namespace, count: int) -> bool:
-    if args.progress == "never":
-        return False
-    if args.progress == "always":
-        return True
-    return count > 1 and sys.stderr.isatty()
-
-
 def short(ball: Any, digits: int = 8) -> str:
     if ball is None:
         return "-"
@@ -176,11 +144,13 @@ def command_spectrum(args: argparse.Namespace) -> int:
         scheme.check_valence(n)
     bits, top = precision_from_args(args)
     results = []
-    for n in progress_iter(valences, f"spectrum {scheme.label()}", _want_progress(args, len(valences))):
-        result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
-        results.append(result)
-        if args.json:
-            print(json.dumps(result.to_json(full=args.full)), flush=True)
+    with Reporter(len(valences), f"spectrum {scheme.label()}", args.progress) as reporter:
+        for n in valences:
+            result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
+            results.append(result)
+            reporter.finished(f"n={n}", result.verdict)
+            if args.json:
+                print(json.dumps(result.to_json(full=args.full)), flush=True)
     if not args.json:
         Console().print(spectrum_table(results, f"Spectrum of {scheme.label()} (Reif's conditions)"))
     return exit_code([r.verdict for r in results])
@@ -243,9 +213,9 @@ def _add_scheme_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--progress",
-        choices=("auto", "always", "never"),
+        choices=MODES,
         default="auto",
-        help="progress bar on stderr (auto: when stderr is a terminal)",
+        help="progress on stderr: auto (a bar on a terminal), always (a bar, or one line per item in logs), never",
     )
 
 

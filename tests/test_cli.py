@@ -118,3 +118,15 @@ def test_module_help_runs() -> None:
 def test_schemes_listing(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "schemes")
     assert code == 0 and "catmull-clark" in out and "alpha" in out
+
+
+def test_progress_lines_in_logs() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "rigsub", "spectrum", "loop", "-n", "3..5", "--json", "--progress", "always"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 3 and lines[-1].startswith("[3/3]") and "certified 3" in lines[-1]
+    assert len(done.stdout.strip().splitlines()) == 3

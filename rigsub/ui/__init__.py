@@ -1,0 +1,1 @@
+"""Presentation helpers for the commands: progress reporting and tables."""
