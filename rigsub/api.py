@@ -1,8 +1,14 @@
-"""The library entry points: ``spectrum`` (and, later, ``certify`` and ``check``)."""
+"""The library entry points: ``spectrum``, ``certify`` and ``check``."""
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
+from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
+from rigsub.certificate import build_certificate
+from rigsub.check import CheckReport, check_certificate
 from rigsub.core.balls import DEFAULT_PRECISION
 from rigsub.schemes import Scheme, get_scheme
 
@@ -38,3 +44,36 @@ def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **p
     'lambda = 5/18 is not double: block 0 al'
     """
     return analyse_spectrum(resolve_scheme(scheme, params), n, prec=prec)
+
+
+def certify(
+    scheme: str | Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    depth: int = DEFAULT_DEPTH,
+    method: str = "all",
+    **params: object,
+) -> CertifyResult:
+    """Prove (or refute) that ``scheme`` is C1 at valence ``n``; the result carries its certificate.
+
+    >>> r = certify("catmull-clark", 5)
+    >>> r.verdict, r.checks["injectivity"].method
+    ('certified', 'bezier-x_v + zorin-index')
+    >>> check(r.certificate).ok
+    True
+    """
+    chosen = resolve_scheme(scheme, params)
+    result = certify_valence(chosen, n, prec=prec, depth=depth, method=method)
+    if result.proofs is None:
+        return result
+    from dataclasses import replace
+
+    return replace(result, certificate=build_certificate(result, chosen.patch_layout))
+
+
+def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
+    """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker."""
+    if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
+        return check_certificate(Path(certificate).read_text())
+    return check_certificate(certificate)

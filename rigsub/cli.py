@@ -7,12 +7,17 @@ import json
 import os
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 from rich.console import Console
 from rich.table import Table
 
+from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumResult, analyse_spectrum
+from rigsub.certificate import build_certificate, write_certificate
+from rigsub.check import CheckReport, check_certificate
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
 from rigsub.core.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
@@ -156,6 +161,117 @@ def command_spectrum(args: argparse.Namespace) -> int:
     return exit_code([r.verdict for r in results])
 
 
+MARK = {
+    CERTIFIED: "[green]✓[/green]",
+    REFUTED: "[red]✗[/red]",
+    INCONCLUSIVE: "[yellow]?[/yellow]",
+    "not-applicable": "n/a",
+}
+
+
+def certify_table(results: Sequence[CertifyResult], title: str) -> Table:
+    table = Table(title=title)
+    for name in ("n", "λ", "μ", "spectrum", "regular", "Cor. 4.3", "winding", "verdict"):
+        table.add_column(name, justify="right" if name == "n" else "left")
+    notes = []
+    for r in results:
+        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
+        methods = r.injectivity_methods
+        table.add_row(
+            str(r.valence),
+            short(r.spectrum.lambda_ball),
+            short(r.spectrum.mu_ball),
+            MARK.get(r.checks["spectrum"].verdict, "-"),
+            MARK.get(r.checks["regularity"].verdict, "-"),
+            MARK.get(methods["cor-4.3"].verdict, "-") if "cor-4.3" in methods else "-",
+            MARK.get(methods["winding"].verdict, "-") if "winding" in methods else "-",
+            f"[{style}]{r.verdict}[/{style}]",
+        )
+        if r.verdict != CERTIFIED:
+            notes.append(f"n={r.valence}: {r.reason}")
+    paths = [r.certificate_path for r in results if r.certificate_path]
+    if paths:
+        notes.insert(0, f"certificates: {Path(paths[0]).parent}/")
+    if notes:
+        table.caption = "\n".join(notes)
+    return table
+
+
+def command_certify(args: argparse.Namespace) -> int:
+    scheme = scheme_from_args(args)
+    valences = parse_valences(args.valence)
+    for n in valences:
+        scheme.check_valence(n)
+    bits, top = precision_from_args(args)
+    if not 0 <= args.depth <= 16:
+        raise RigsubError(f"--depth {args.depth} is out of range (accepted: 0..16)")
+    out = None if args.no_certificates else Path(args.out)
+    results = []
+    with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
+        for n in valences:
+            result = certify_valence(scheme, n, prec=bits, max_prec=top, depth=args.depth, method=args.method)
+            if out is not None and result.proofs is not None:
+                path = write_certificate(build_certificate(result, scheme.patch_layout), out)
+                result = replace(result, certificate_path=str(path))
+            results.append(result)
+            reporter.finished(f"n={n}", result.verdict)
+            if args.json:
+                print(json.dumps(result.to_json()), flush=True)
+    if not args.json:
+        Console().print(certify_table(results, f"C1 certificates for {scheme.label()}"))
+    return exit_code([r.verdict for r in results])
+
+
+def certificate_files(paths: Sequence[str]) -> list[Path]:
+    """Every certificate named on the command line, directories expanded to their *.json files."""
+    files: list[Path] = []
+    for text in paths:
+        path = Path(text)
+        if path.is_dir():
+            found = sorted(path.glob("*.json"))
+            if not found:
+                raise RigsubError(f"directory '{text}' holds no certificates (*.json)")
+            files.extend(found)
+        elif path.is_file():
+            files.append(path)
+        else:
+            raise RigsubError(f"no such file or directory: '{text}'")
+    return files
+
+
+def command_check(args: argparse.Namespace) -> int:
+    files = certificate_files(args.paths)
+    reports = []
+    with Reporter(len(files), "check", args.progress) as reporter:
+        for path in files:
+            try:
+                text = path.read_text()
+            except (OSError, UnicodeDecodeError) as err:
+                report = CheckReport(False, None, None, None, (f"unreadable file: {err}",))
+            else:
+                report = check_certificate(text)
+            reports.append((path, report))
+            reporter.finished(path.name, "ok" if report.ok else "failed")
+            if args.json:
+                print(json.dumps({"file": str(path), **report.to_json()}), flush=True)
+    if not args.json:
+        table = Table(title="Independent check of certificates")
+        for name in ("file", "scheme", "n", "claimed", "check", "reason"):
+            table.add_column(name)
+        for path, report in reports:
+            status = "[green]ok[/green]" if report.ok else "[red]FAILED[/red]"
+            table.add_row(
+                str(path),
+                report.scheme or "-",
+                str(report.valence or "-"),
+                report.verdict or "-",
+                status,
+                "; ".join(report.reasons) if report.reasons else f"{len(report.verified)} claims re-derived",
+            )
+        Console().print(table)
+    return EXIT_OK if all(r.ok for _, r in reports) else EXIT_REFUTED
+
+
 def command_schemes(args: argparse.Namespace) -> int:
     table = Table(title="Shipped schemes")
     table.add_column("name")
@@ -251,6 +367,52 @@ def build_parser() -> argparse.ArgumentParser:
         "--full", action="store_true", help="with --json: list every eigenvalue with block and multiplicity"
     )
     sp.set_defaults(handler=command_spectrum)
+    cp = sub.add_parser(
+        "certify",
+        help="prove (or refute) C1 at a range of valences and write certificates",
+        description=(
+            "The whole proof per valence: certified spectrum; the normalised characteristic map from a proved "
+            "eigenvector enclosure; regularity (Jacobian's Bézier coefficients, subdivided where needed); "
+            "injectivity by umlauf2000 Cor. 4.3 (x_v > 0) and by Zorin's index (winding number of the ring's "
+            "boundary). Precision and depth escalate automatically. One certificate file per valence."
+        ),
+        epilog="Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive.",
+    )
+    _add_scheme_arguments(cp)
+    cp.add_argument(
+        "--depth",
+        type=int,
+        default=DEFAULT_DEPTH,
+        metavar="D",
+        help=f"largest subdivision depth of a Bézier patch when signs are undecided (default {DEFAULT_DEPTH})",
+    )
+    cp.add_argument(
+        "--method",
+        choices=METHODS,
+        default="all",
+        help="injectivity by 'bezier' (Cor. 4.3), 'winding' (Jacobian + index) or 'all' (default: both)",
+    )
+    cp.add_argument(
+        "--out", default="certificates", metavar="DIR", help="directory for certificates (default ./certificates)"
+    )
+    cp.add_argument("--no-certificates", action="store_true", help="do not write certificate files")
+    cp.add_argument("--json", action="store_true", help="one JSON object per valence per line")
+    cp.set_defaults(handler=command_certify)
+    ck = sub.add_parser(
+        "check",
+        help="re-verify certificates with the independent checker",
+        description=(
+            "Re-derives every claim of each certificate from its exact scheme definition: rebuilds S, locates "
+            "every eigenvalue (Pellet), encloses lambda and the eigenvector again (Krawczyk), recomputes the "
+            "characteristic map with its own polynomial pieces, and re-proves every recorded sign and winding piece. "
+            "It never trusts a recorded verdict."
+        ),
+        epilog="Exit codes: 0 every file checks, 1 some file fails (the reason is printed), 2 usage error.",
+    )
+    ck.add_argument("paths", nargs="+", metavar="FILE_OR_DIR", help="certificate files or directories of them")
+    ck.add_argument("--json", action="store_true", help="one JSON object per file per line")
+    ck.add_argument("--progress", choices=MODES, default="auto", help="progress on stderr")
+    ck.set_defaults(handler=command_check)
     sc = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
     sc.set_defaults(handler=command_schemes)
     return parser

@@ -24,7 +24,7 @@ from rigsub.analysis.blocks import BlockSpectra, block_spectra
 from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
 from rigsub.core.algebraic import AlgebraicNumber
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
-from rigsub.core.cyclotomic import Cyclo, exact_is_zero
+from rigsub.core.cyclotomic import Cyclo, Exact, exact_is_zero
 from rigsub.core.eigen import Eigenvalue, has_jordan_block
 from rigsub.core.errors import PrecisionExhausted
 from rigsub.core.truth import Truth
@@ -81,6 +81,8 @@ class SpectrumResult:
     matrix_size: int
     precision: int
     eigenvalues: tuple[ListedEigenvalue, ...]
+    witness: tuple[tuple[int, Exact], ...] = ()
+    """For a refutation by an exact tie: (block, exact eigenvalue) pairs that a checker can verify exactly."""
 
     @property
     def gap(self) -> arb | None:
@@ -140,7 +142,7 @@ def describe(ev: Eigenvalue) -> str:
     return show(ev.ball)
 
 
-class _NeedPrecision(Exception):
+class NeedPrecision(Exception):
     """A decision needs more precision."""
 
 
@@ -171,12 +173,12 @@ def analyse_spectrum(
             try:
                 spectra = block_spectra(matrix)
                 return _decide(scheme, matrix, spectra, bits)
-            except (_NeedPrecision, PrecisionExhausted) as err:
+            except (NeedPrecision, PrecisionExhausted) as err:
                 last_reason = str(err)
         if bits * 2 > limit:
             break
         bits *= 2
-    return _inconclusive(scheme, matrix, bits, f"undecided at {bits} bits: {last_reason}; try a larger --prec")
+    return inconclusive_spectrum(scheme, matrix, bits, f"undecided at {bits} bits: {last_reason}; try a larger --prec")
 
 
 def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tuple[SpectrumResult, BlockSpectra]:
@@ -186,7 +188,7 @@ def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tupl
         return _decide(scheme, matrix, spectra, bits), spectra
 
 
-def _inconclusive(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, reason: str) -> SpectrumResult:
+def inconclusive_spectrum(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, reason: str) -> SpectrumResult:
     return SpectrumResult(
         scheme.name,
         tuple(scheme.canonical_params().items()),
@@ -245,7 +247,7 @@ def _compare_modulus(ev: Eigenvalue, target_ball: arb, target: AlgebraicNumber) 
     equal = modulus_equals(ev.exact(), target)
     if equal is True:
         return "equal"
-    raise _NeedPrecision(f"|{show(ev.ball)}| not separated from {show(target_ball)}")
+    raise NeedPrecision(f"|{show(ev.ball)}| not separated from {show(target_ball)}")
 
 
 def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> SpectrumResult:
@@ -272,6 +274,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             p_star=None,
             subdominant=None,
             mu_defective=None,
+            witness=(),
         )
         fields.update(extra)
         return SpectrumResult(verdict=verdict, reason=reason, conditions=tuple(conditions), **base, **fields)  # type: ignore[arg-type]
@@ -290,7 +293,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         if relation != "less":
             detail = f"block {m.block} has eigenvalue {describe(m.ev)} with |z| {'=' if relation == 'equal' else '>'} 1"
             conditions.append(Condition("dominant", Truth.FALSE, detail))
-            return finish(REFUTED, f"lambda_0 = 1 is not dominant: {detail}")
+            return finish(REFUTED, f"lambda_0 = 1 is not dominant: {detail}", witness=_exact_witness([m]))
     conditions.append(Condition("dominant", Truth.TRUE, "1 is simple and every other eigenvalue has |z| < 1"))
 
     # -- the subdominant candidate: the largest eigenvalue of block 1 ----------------
@@ -303,7 +306,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         conditions.append(Condition("real", Truth.FALSE, f"the largest eigenvalue of block 1 is {show(lam_ev.ball)}"))
         return finish(REFUTED, f"the subdominant candidate of block 1 is not real: {show(lam_ev.ball)}")
     if real is Truth.UNKNOWN:
-        raise _NeedPrecision("realness of the block-1 eigenvalue not decided")
+        raise NeedPrecision("realness of the block-1 eigenvalue not decided")
     how = (
         "exact: lambda equals its conjugate in Q(zeta_n)"
         if lam_exact.exact is not None
@@ -314,7 +317,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         if lam_ev.ball.real < 0 or (lam_exact.exact is not None and _exact_zero(lam_exact)):
             conditions.append(Condition("positive", Truth.FALSE, f"lambda = {show(lam_ev.ball)}"))
             return finish(REFUTED, f"the subdominant candidate lambda = {show(lam_ev.ball)} is not positive")
-        raise _NeedPrecision("sign of lambda not decided")
+        raise NeedPrecision("sign of lambda not decided")
     conditions.append(Condition("positive", Truth.TRUE, f"lambda = {show(lam_ev.ball)} > 0"))
     lam_ball = lam_ev.ball.real
     if lam_ev.multiplicity > 1:
@@ -344,12 +347,22 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
                 total = 2 + sum(x.copies * x.ev.multiplicity for x in rest if x.ev.exact().equals(lam_exact))
                 detail = f"block {m.block} also has the eigenvalue {value}: multiplicity {total} in S, not 2"
                 conditions.append(Condition("double", Truth.FALSE, detail))
-                return finish(REFUTED, f"lambda = {describe(lam_ev)} is not double: {detail}", lambda_ball=lam_ball)
+                return finish(
+                    REFUTED,
+                    f"lambda = {describe(lam_ev)} is not double: {detail}",
+                    lambda_ball=lam_ball,
+                    witness=_exact_witness([lam, m]),
+                )
             detail = (
                 f"block {m.block} has eigenvalue {value} of modulus lambda = {describe(lam_ev)} (|lambda_3| = lambda)"
             )
             conditions.append(Condition("gap", Truth.FALSE, detail))
-            return finish(REFUTED, f"lambda is not strictly subdominant: {detail}", lambda_ball=lam_ball)
+            return finish(
+                REFUTED,
+                f"lambda is not strictly subdominant: {detail}",
+                lambda_ball=lam_ball,
+                witness=_exact_witness([lam, m]),
+            )
         excess = abs(m.ev.ball) - lam_ball
         detail = (
             f"block {m.block} has eigenvalue {value} with |z| exceeding block 1's {describe(lam_ev)} by "
@@ -375,7 +388,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             if m is top or abs(m.ev.ball) < abs(top.ev.ball):
                 continue
             if moduli_equal(m.ev, top.ev) is not True:
-                raise _NeedPrecision("moduli of the subsubdominant candidates not separated")
+                raise NeedPrecision("moduli of the subsubdominant candidates not separated")
             attaining.append(m)
         mu_ball = abs(top.ev.ball)
         for m in attaining:
@@ -414,6 +427,17 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         subdominant="strong",
         mu_defective=defective,
     )
+
+
+def _exact_witness(members: list[_Member]) -> tuple[tuple[int, Exact], ...]:
+    """(block, exact value) for each member whose eigenvalue lies in the field (else no exact witness)."""
+    pairs = []
+    for m in members:
+        value = m.ev.exact().exact
+        if value is None:
+            return ()
+        pairs.append((m.block, value))
+    return tuple(pairs)
 
 
 def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | None:

@@ -6,9 +6,12 @@ import contextlib
 from collections.abc import Iterator
 from typing import Any
 
-from flint import acb, arb, ctx, fmpq, fmpz
+from flint import acb, acb_mat, acb_poly, arb, arf, ctx, fmpq, fmpq_mat, fmpq_poly, fmpz, fmpz_poly
 
 Rational = fmpq
+
+FLINT_TYPES = (acb, acb_mat, acb_poly, arb, arf, fmpq, fmpq_mat, fmpq_poly, fmpz, fmpz_poly)
+"""The Arb/FLINT types the independent checker builds on (re-exported so that only core imports flint)."""
 
 DEFAULT_PRECISION = 128
 MAX_PRECISION = 2048

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from flint import acb, fmpq
+from flint import acb, acb_mat, fmpq
 
 from rigsub.core.algebraic import AlgebraicNumber, isolate_roots
 from rigsub.core.cyclotomic import Exact, exact_ball, exact_is_zero
@@ -147,4 +147,35 @@ def has_jordan_block(matrix: ExactMatrix, value: AlgebraicNumber, multiplicity: 
     p_of_m = matrix.evaluate_poly(value.poly)
     if p_of_m.rank() == (p_of_m @ p_of_m).rank():
         return False
+    return None
+
+
+def eigenvector_enclosure(block: ExactMatrix, value: acb, index: int) -> list[acb] | None:
+    """An enclosure of the eigenvector v with v[index] = 1 for an eigenvalue enclosed by ``value``.
+
+    For every lambda in the ball, the system (B - lambda) v = 0 with one
+    equation dropped and v[index] = 1 is solved in ball arithmetic; when Arb
+    proves the reduced matrix nonsingular for the whole ball, then at the true
+    eigenvalue every eigenvector has v[index] != 0 (else the reduced system
+    would have a nonzero kernel), and the solution is the eigenvector scaled
+    to v[index] = 1. Returns None when no dropped row gives a provably
+    nonsingular system (try more precision or another index).
+    """
+    m = block.size
+    shifted = block.ball_matrix() - value * acb_mat(
+        m, m, [acb(1) if i == j else acb(0) for i in range(m) for j in range(m)]
+    )
+    others = [k for k in range(m) if k != index]
+    for dropped in [index, *others]:
+        rows = [r for r in range(m) if r != dropped]
+        reduced = acb_mat([[shifted[r, c] for c in others] for r in rows])
+        rhs = acb_mat([[-shifted[r, index]] for r in rows])
+        try:
+            solution = reduced.solve(rhs)
+        except ZeroDivisionError:
+            continue
+        vector = [acb(1)] * m
+        for k, c in enumerate(others):
+            vector[c] = solution[k, 0]
+        return vector
     return None

@@ -10,6 +10,7 @@ from fractions import Fraction
 from flint import fmpq
 
 from rigsub.core.errors import RigsubError
+from rigsub.subdivision.patches import PatchLayout
 from rigsub.subdivision.rules import SchemeRules
 
 
@@ -33,6 +34,8 @@ class Scheme(abc.ABC):
     summary: str = ""
     parameters: tuple[Parameter, ...] = ()
     minimum_valence: int = 3
+    patch_layout: PatchLayout | None = None
+    """The polynomial pieces of the regular part, for schemes that generalise box splines."""
 
     def __init__(self, params: Mapping[str, fmpq] | None = None) -> None:
         params = dict(params or {})

@@ -8,6 +8,7 @@ from flint import fmpq
 
 from rigsub.schemes.base import Parameter, Scheme
 from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.patches import QUAD_RING, PatchLayout, Template
 from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
 
 EDGE = EdgeStencil(endpoint=fmpq(3, 8), wing=fmpq(1, 16))
@@ -18,6 +19,7 @@ class CatmullClark(Scheme):
     """Catmull–Clark with vertex weights beta (edge neighbours) and gamma (diagonal neighbours) at the centre."""
 
     name = "catmull-clark"
+    patch_layout = PatchLayout(Template.BICUBIC, (3, 3), QUAD_RING)
     summary = "Catmull-Clark (bicubic B-splines), beta = 3/(2n^2), gamma = 1/(4n^2)"
     parameters = (
         Parameter("beta", "weight of each edge neighbour of the extraordinary vertex", "3/(2n^2)"),

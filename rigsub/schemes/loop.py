@@ -9,10 +9,12 @@ from flint import fmpq
 from rigsub.core.cyclotomic import CyclotomicField, Exact, simplify
 from rigsub.schemes.base import Parameter, Scheme
 from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.patches import LOOP_RING, PatchLayout, Template
 from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
 
 EDGE = EdgeStencil(endpoint=fmpq(3, 8), wing=fmpq(1, 8))
 REGULAR_VERTEX = VertexStencil(center=fmpq(5, 8), edge=fmpq(1, 16))
+QUARTIC_BOX_SPLINE = PatchLayout(Template.BOX_222, 4, LOOP_RING)
 
 
 def loop_alpha(n: int) -> Exact:
@@ -33,6 +35,7 @@ class Loop(Scheme):
     """Loop's scheme; the centre weight alpha defaults to Loop's original choice."""
 
     name = "loop"
+    patch_layout = QUARTIC_BOX_SPLINE
     summary = "Loop's scheme (quartic box splines), alpha = 3/8 + (3/8 + cos(2pi/n)/4)^2"
     parameters = (
         Parameter("alpha", "centre weight at the extraordinary vertex (1 - n*beta)", "Loop's original choice"),
@@ -47,6 +50,7 @@ class LoopWarren(Scheme):
     """Loop's scheme with Warren's weights beta = 3/(8n) for n > 3, 3/16 for n = 3 (reif-schroeder2001 §2)."""
 
     name = "loop-warren"
+    patch_layout = QUARTIC_BOX_SPLINE
     summary = "Loop's scheme with Warren's weights beta = 3/(8n) (n > 3), 3/16 (n = 3)"
 
     def rules(self, n: int) -> SchemeRules:

@@ -1,0 +1,275 @@
+"""The C1 proof at one valence: certified spectrum, characteristic map, regularity and injectivity, with escalation.
+
+Theorem (umlauf2000 Thm 3.1; umlauf2005 Thm 4.4; Reif 1995): if lambda is a
+real double eigenvalue with geometric multiplicity 2 and 1 = lambda_0 >
+lambda > |lambda_3|, and the characteristic map is regular and injective, the
+limit surface is C1 for almost all initial nets. Regularity is proved by the
+sign of the Jacobian's Bézier coefficients; injectivity by umlauf2000
+Cor. 4.3 (x_v > 0, which also gives regularity) and/or by Zorin's index test
+(winding number 1 of the ring's boundary, together with regularity).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
+from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
+from rigsub.analysis.spectrum import (
+    CERTIFIED,
+    INCONCLUSIVE,
+    REFUTED,
+    NeedPrecision,
+    SpectrumResult,
+    analyse_matrix,
+    inconclusive_spectrum,
+)
+from rigsub.analysis.winding import WindingProof, prove_winding
+from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
+from rigsub.core.errors import PrecisionExhausted, RigsubError
+from rigsub.core.truth import Truth
+from rigsub.schemes.base import Scheme
+from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
+from rigsub.subdivision.patches import PatchBasis, derive_patch_basis
+
+NOT_APPLICABLE = "not-applicable"
+METHODS = ("all", "bezier", "winding")
+DEFAULT_DEPTH = 6
+
+
+@dataclass(frozen=True)
+class Check:
+    """The verdict of one part of the proof and the method that decided it."""
+
+    verdict: str
+    method: str
+    reason: str
+
+    def to_json(self) -> dict[str, str]:
+        return {"verdict": self.verdict, "method": self.method, "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class Proofs:
+    """Everything a certificate records: the spectrum, the characteristic map and each sign proof."""
+
+    matrix: SubdivisionMatrix
+    spectrum: SpectrumResult
+    spectra: Any = None
+    basis: PatchBasis | None = None
+    cmap: CharacteristicMap | None = None
+    regularity: RegularityProof | None = None
+    derivative: DerivativeProof | None = None
+    winding: WindingProof | None = None
+
+
+@dataclass(frozen=True)
+class CertifyResult:
+    """The outcome for one scheme and valence (immutable); ``certificate`` is filled when one was built."""
+
+    scheme: str
+    params: tuple[tuple[str, str], ...]
+    valence: int
+    verdict: str
+    reason: str
+    checks: dict[str, Check]
+    injectivity_methods: dict[str, Check]
+    spectrum: SpectrumResult
+    precision: int
+    depth: int
+    proofs: Proofs | None = field(default=None, repr=False, compare=False)
+    certificate: dict[str, Any] | None = field(default=None, repr=False, compare=False)
+    certificate_path: str | None = None
+    escalate: bool = True
+    """Whether more precision or depth could change an inconclusive verdict."""
+
+    def to_json(self) -> dict[str, Any]:
+        checks: dict[str, dict[str, Any]] = {name: dict(check.to_json()) for name, check in self.checks.items()}
+        checks["injectivity"]["methods"] = {k: v.to_json() for k, v in self.injectivity_methods.items()}
+        return {
+            "scheme": self.scheme,
+            "params": dict(self.params),
+            "valence": self.valence,
+            "verdict": self.verdict,
+            "reason": self.reason,
+            "checks": checks,
+            "certificate": self.certificate_path,
+            "precision": self.precision,
+            "depth": self.depth,
+        }
+
+
+def certify_valence(
+    scheme: Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    depth: int = DEFAULT_DEPTH,
+    method: str = "all",
+) -> CertifyResult:
+    """Prove or refute C1 at valence n; precision (and depth) escalate automatically up to ``max_prec``."""
+    if method not in METHODS:
+        raise RigsubError(f"unknown method '{method}' (accepted: {', '.join(METHODS)})")
+    scheme.check_valence(n)
+    matrix = build_subdivision_matrix(scheme.rules(n))
+    limit = min(max_prec if max_prec is not None else max(4 * prec, 1024), MAX_PRECISION)
+    bits, level = prec, depth
+    last: CertifyResult | None = None
+    while True:
+        try:
+            result = _attempt(scheme, matrix, bits, level, method)
+        except (NeedPrecision, PrecisionExhausted) as err:
+            spectrum = inconclusive_spectrum(scheme, matrix, bits, f"undecided at {bits} bits: {err}")
+            result = _result(
+                scheme,
+                n,
+                INCONCLUSIVE,
+                spectrum.reason,
+                spectrum,
+                bits,
+                level,
+                None,
+                {"spectrum": Check(INCONCLUSIVE, "certified-eigenvalues", spectrum.reason)},
+                {},
+            )
+        if result.verdict != INCONCLUSIVE or not result.escalate:
+            return result
+        last = result
+        if bits * 2 > limit:
+            break
+        bits, level = bits * 2, level + 2
+    assert last is not None
+    return _with(
+        last,
+        reason=f"{last.reason}; still undecided at {bits} bits and depth {level}: try a larger --max-prec or --depth",
+    )
+
+
+def _with(result: CertifyResult, **changes: Any) -> CertifyResult:
+    return replace(result, **changes)
+
+
+def _result(
+    scheme: Scheme,
+    n: int,
+    verdict: str,
+    reason: str,
+    spectrum: SpectrumResult,
+    bits: int,
+    depth: int,
+    proofs: Proofs | None,
+    checks: dict[str, Check],
+    methods: dict[str, Check],
+) -> CertifyResult:
+    for name in ("spectrum", "regularity", "injectivity"):
+        checks.setdefault(name, Check(INCONCLUSIVE if verdict != REFUTED else NOT_APPLICABLE, "-", "not reached"))
+    return CertifyResult(
+        scheme.name,
+        tuple(scheme.canonical_params().items()),
+        n,
+        verdict,
+        reason,
+        checks,
+        methods,
+        spectrum,
+        bits,
+        depth,
+        proofs,
+    )
+
+
+def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, method: str) -> CertifyResult:
+    n = matrix.valence
+    with precision(bits):
+        spectrum, spectra = analyse_matrix(scheme, matrix, bits)
+        checks = {"spectrum": Check(spectrum.verdict, "certified-eigenvalues", spectrum.reason)}
+        proofs = Proofs(matrix, spectrum, spectra)
+        if spectrum.verdict != CERTIFIED:
+            return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
+        if scheme.patch_layout is None:
+            reason = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply"
+            checks["regularity"] = Check(INCONCLUSIVE, "-", reason)
+            checks["injectivity"] = Check(INCONCLUSIVE, "-", reason)
+            final = _result(scheme, n, INCONCLUSIVE, reason, spectrum, bits, depth, proofs, checks, {})
+            return _with(final, escalate=False)
+        basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
+        assert spectrum.lambda_ball is not None
+        lam_ball = spectrum.lambda_ball
+        lam = next(e for e in spectra.spectra[1] if e.ball.real.overlaps(lam_ball) and e.multiplicity == 1)
+        cmap = characteristic_map(matrix, spectra, lam, basis)
+        if isinstance(cmap, str):
+            checks["regularity"] = Check(INCONCLUSIVE, "-", cmap)
+            return _result(scheme, n, INCONCLUSIVE, cmap, spectrum, bits, depth, proofs, checks, {})
+        regular = prove_regular(cmap, depth) if method in ("all", "winding") else None
+        derivative = prove_positive_v_derivative(cmap, depth) if method in ("all", "bezier") else None
+        winding = prove_winding(cmap, depth + 4) if method in ("all", "winding") else None
+    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding)
+    methods: dict[str, Check] = {}
+    if derivative is not None:
+        verdict = {Truth.TRUE: CERTIFIED, Truth.FALSE: NOT_APPLICABLE, Truth.UNKNOWN: INCONCLUSIVE}[derivative.truth]
+        methods["cor-4.3"] = Check(verdict, "bezier-x_v", derivative.reason)
+    if winding is not None and regular is not None:
+        if regular.truth is Truth.TRUE:
+            verdict = {Truth.TRUE: CERTIFIED, Truth.FALSE: REFUTED, Truth.UNKNOWN: INCONCLUSIVE}[winding.truth]
+        else:
+            verdict = NOT_APPLICABLE if regular.truth is Truth.FALSE else INCONCLUSIVE
+        methods["winding"] = Check(verdict, "zorin-index", winding.reason)
+    # regularity
+    if regular is not None and regular.truth is Truth.FALSE:
+        checks["regularity"] = Check(REFUTED, "bezier-jacobian", regular.reason)
+        checks["injectivity"] = Check(NOT_APPLICABLE, "-", "the map is not regular")
+        return _result(
+            scheme,
+            n,
+            REFUTED,
+            f"characteristic map not regular: {regular.reason}",
+            spectrum,
+            bits,
+            depth,
+            proofs,
+            checks,
+            methods,
+        )
+    if regular is not None and regular.truth is Truth.TRUE:
+        checks["regularity"] = Check(CERTIFIED, "bezier-jacobian", regular.reason)
+    elif derivative is not None and derivative.truth is Truth.TRUE:
+        checks["regularity"] = Check(CERTIFIED, "cor-4.3", derivative.reason)
+    else:
+        why = regular.reason if regular is not None else (derivative.reason if derivative else "no method")
+        checks["regularity"] = Check(INCONCLUSIVE, "bezier-jacobian", why)
+    # injectivity
+    certified_by = [name for name, c in methods.items() if c.verdict == CERTIFIED]
+    refuted_by = [name for name, c in methods.items() if c.verdict == REFUTED]
+    if refuted_by:
+        check = methods[refuted_by[0]]
+        checks["injectivity"] = Check(REFUTED, check.method, check.reason)
+        return _result(
+            scheme,
+            n,
+            REFUTED,
+            f"characteristic map not injective: {check.reason}",
+            spectrum,
+            bits,
+            depth,
+            proofs,
+            checks,
+            methods,
+        )
+    if certified_by:
+        checks["injectivity"] = Check(
+            CERTIFIED,
+            " + ".join(methods[m].method for m in certified_by),
+            "; ".join(methods[m].reason for m in certified_by),
+        )
+    else:
+        checks["injectivity"] = Check(INCONCLUSIVE, "-", "; ".join(c.reason for c in methods.values()) or "no method")
+    if checks["regularity"].verdict == CERTIFIED and checks["injectivity"].verdict == CERTIFIED:
+        reason = (
+            f"C1: {spectrum.reason.split(';')[0]}; regular ({checks['regularity'].method}); "
+            f"injective ({checks['injectivity'].method})"
+        )
+        return _result(scheme, n, CERTIFIED, reason, spectrum, bits, depth, proofs, checks, methods)
+    undecided = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
+    return _result(scheme, n, INCONCLUSIVE, "; ".join(undecided), spectrum, bits, depth, proofs, checks, methods)

@@ -1,0 +1,158 @@
+"""The normalised characteristic map of one segment: a proved eigenvector enclosure and its Bézier pieces.
+
+The characteristic map is the planar ring defined by the control net
+[Re v, Im v] of the subdominant eigenvector v of block 1 (umlauf2000 §3;
+reif-schroeder2001 §3.3). With v_(k,p) = omega^k v^_p, the control point at
+a label of sector k is omega^k times the block-1 eigenvector entry. The
+segment over sector 0 is normalised (umlauf2000 §3) by a complex factor
+making its value at the bisector point (1, 1) real and positive; by the exact
+reflection symmetry of S the normalised segment is then symmetric about the
+1-axis.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+from flint import acb, arb, fmpq
+
+from rigsub.analysis.blocks import BlockSpectra
+from rigsub.approx.float_blocks import float_block
+from rigsub.core.bernstein import TensorBezier, TriBezier
+from rigsub.core.eigen import Eigenvalue, eigenvector_enclosure
+from rigsub.subdivision.lattice import CENTER, UNIT
+from rigsub.subdivision.matrix import SubdivisionMatrix
+from rigsub.subdivision.patches import PatchBasis, Point, template_points
+
+Bezier = TriBezier | TensorBezier
+
+
+@dataclass(frozen=True)
+class Patch:
+    """One polynomial piece of the normalised segment: its cell (chart units) and complex Bézier coefficients."""
+
+    cell: tuple[Point, ...]
+    bezier: Bezier
+
+    def components(self) -> tuple[Bezier, Bezier]:
+        """(X, Y) = (Re x, Im x) as real Bézier polynomials."""
+        return self.bezier.map(lambda c: c.real), self.bezier.map(lambda c: c.imag)
+
+    def partials(self, poly: Bezier) -> tuple[Bezier, Bezier]:
+        """Derivatives of ``poly`` (a piece over this cell) along the chart directions e_1 and e_2."""
+        if isinstance(poly, TensorBezier):
+            return poly.derivative_u(), poly.derivative_v()
+        return poly.derivative(chart_direction(self.cell, (UNIT, 0))), poly.derivative(
+            chart_direction(self.cell, (0, UNIT))
+        )
+
+
+def chart_direction(cell: tuple[Point, ...], step: Point) -> tuple[fmpq, fmpq, fmpq]:
+    """The barycentric coordinates (w.r.t. the triangle) of a chart direction."""
+    (x0, y0), (x1, y1), (x2, y2) = cell
+    ax, ay, bx, by = x1 - x0, y1 - y0, x2 - x0, y2 - y0
+    det = Fraction(ax * by - ay * bx)
+    d1 = (step[0] * by - step[1] * bx) / det
+    d2 = (ax * step[1] - ay * step[0]) / det
+    return (
+        fmpq(-(d1 + d2).numerator, (d1 + d2).denominator),
+        fmpq(d1.numerator, d1.denominator),
+        fmpq(d2.numerator, d2.denominator),
+    )
+
+
+@dataclass(frozen=True)
+class CharacteristicMap:
+    """The proved data of one normalised segment."""
+
+    valence: int
+    eigenvalue: arb
+    eigenvector: tuple[acb, ...]
+    normalised_index: int
+    normalisation: acb
+    control: dict[Point, acb]
+    patches: tuple[Patch, ...]
+
+
+def float_hint_index(matrix: SubdivisionMatrix, value: complex) -> int:
+    """The coordinate of largest modulus of a float eigenvector (a hint: any choice is then proved or rejected)."""
+    block = float_block(matrix, 1)
+    values, vectors = np.linalg.eig(block)
+    k = int(np.argmin(np.abs(values - value)))
+    return int(np.argmax(np.abs(vectors[:, k])))
+
+
+def characteristic_map(
+    matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue, basis: PatchBasis
+) -> CharacteristicMap | str:
+    """The normalised segment of the characteristic map, or the reason it could not be enclosed."""
+    n = matrix.valence
+    block = spectra.exact_block(1)
+    hint = float_hint_index(matrix, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
+    order = [hint, *[k for k in range(block.size) if k != hint]]
+    vector = None
+    used = -1
+    for index in order:
+        vector = eigenvector_enclosure(block, lam.ball, index)
+        if vector is not None:
+            used = index
+            break
+    if vector is None:
+        return "the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)"
+    position = {p: i for i, p in enumerate(matrix.sector_labels)}
+    omega = acb(fmpq(2, n)).exp_pi_i()
+
+    def control_value(point: Point) -> acb:
+        label = matrix.charts.canonical(0, point[0], point[1])
+        if label == CENTER:
+            return acb(0)
+        s, x, y = label
+        return vector[position[(x, y)]] * omega**s
+
+    control: dict[Point, acb] = {}
+    raw: list[tuple[tuple[Point, ...], list[acb]]] = []
+    for cell in basis.layout.ring_cells:
+        for p in template_points(basis.layout.template, cell):
+            if p not in control:
+                control[p] = control_value(p)
+        coeffs = [sum((control[p] * w for p, w in row), acb(0)) for row in basis.bezier_weights(cell)]
+        raw.append((cell, coeffs))
+    anchor = bisector_value(basis, raw)
+    if anchor.contains(0):
+        return "the characteristic map at the bisector point (1,1) is not provably nonzero; cannot normalise"
+    factor = anchor.conjugate()
+    patches = []
+    for cell, coeffs in raw:
+        scaled = [c * factor for c in coeffs]
+        if basis.layout.triangular:
+            assert isinstance(basis.layout.degree, int)
+            patches.append(Patch(cell, TriBezier(basis.layout.degree, scaled)))
+        else:
+            assert isinstance(basis.layout.degree, tuple)
+            du, dv = basis.layout.degree
+            rows = [scaled[i * (dv + 1) : (i + 1) * (dv + 1)] for i in range(du + 1)]
+            patches.append(Patch(cell, TensorBezier(du, dv, rows)))
+    normalised = {p: v * factor for p, v in control.items()}
+    return CharacteristicMap(n, lam.ball.real, tuple(vector), used, factor, normalised, tuple(patches))
+
+
+def bisector_value(basis: PatchBasis, raw: list[tuple[tuple[Point, ...], list[acb]]]) -> acb:
+    """The value of the (unnormalised) map at the domain point (1, 1): a corner coefficient of a ring cell."""
+    target = (UNIT, UNIT)
+    for cell, coeffs in raw:
+        if target in cell:
+            corner = cell.index(target)
+            if basis.layout.triangular:
+                assert isinstance(basis.layout.degree, int)
+                d = basis.layout.degree
+                idx = [0, 0, 0]
+                idx[corner] = d
+                return TriBezier(d, coeffs).coefficient((idx[0], idx[1], idx[2]))
+            assert isinstance(basis.layout.degree, tuple)
+            du, dv = basis.layout.degree
+            i = du if corner in (1, 2) else 0
+            j = dv if corner in (2, 3) else 0
+            return coeffs[i * (dv + 1) + j]
+    raise ValueError("no ring cell has the bisector point (1, 1) as a corner")

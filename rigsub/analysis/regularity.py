@@ -1,0 +1,126 @@
+"""Regularity of the characteristic map (one strict sign of the Jacobian) and umlauf2000 Cor. 4.3 (x_v > 0).
+
+Jacobian: J = X_u Y_v - X_v Y_u over each Bézier piece of the normalised
+segment; the other segments are rotations of it, so J has the same values
+there (reif-schroeder2001 §3.3). Cor. 4.3 (Thm 4.1 for quadrilateral nets):
+if both components of the derivative along v are positive on the normalised
+segment, the characteristic map is regular and injective.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from flint import arb
+
+from rigsub.analysis.characteristic import Bezier, CharacteristicMap, Patch
+from rigsub.analysis.signs import SignProof, Witness, prove_sign
+from rigsub.core.truth import Truth
+from rigsub.subdivision.lattice import UNIT
+
+
+def jacobian(patch: Patch) -> Bezier:
+    """J = X_u Y_v - X_v Y_u on the patch (u, v: the chart directions e_1, e_2)."""
+    x, y = patch.components()
+    xu, xv = patch.partials(x)
+    yu, yv = patch.partials(y)
+    return xu * yv - xv * yu  # type: ignore[operator]  # both pieces have the cell's kind
+
+
+@dataclass(frozen=True)
+class RegularityProof:
+    """Per patch: the sign proof of J (sign +1 or -1 on the whole ring), or the witnesses of a sign change."""
+
+    truth: Truth
+    sign: int
+    proofs: tuple[SignProof, ...]
+    reason: str
+    witnesses: tuple[tuple[int, Witness], ...] = ()
+
+
+def prove_regular(cm: CharacteristicMap, depth: int) -> RegularityProof:
+    """Certify a strict sign of the Jacobian on the whole ring, or refute regularity with two witnesses."""
+    jacobians = [jacobian(p) for p in cm.patches]
+    reference = jacobians[0].corner_values()[0]
+    if reference > 0:
+        sign = 1
+    elif reference < 0:
+        sign = -1
+    else:
+        return RegularityProof(
+            Truth.UNKNOWN, 0, (), "the Jacobian at a corner of the first patch is not provably nonzero"
+        )
+    proofs = []
+    for k, (patch, j) in enumerate(zip(cm.patches, jacobians, strict=True)):
+        proof = prove_sign(j, sign, depth, patch.cell)
+        proofs.append(proof)
+        if proof.truth is Truth.FALSE:
+            assert proof.witness is not None
+            x0, y0 = cm.patches[0].cell[0]
+            origin = Witness((), 0, (Fraction(x0), Fraction(y0)), reference)
+            return RegularityProof(
+                Truth.FALSE,
+                sign,
+                tuple(proofs),
+                f"the Jacobian changes sign: {_fmt(reference)} at {_point(origin.point)} (patch 0) and "
+                f"{_fmt(proof.witness.value)} at {_point(proof.witness.point)} (patch {k})",
+                ((0, origin), (k, proof.witness)),
+            )
+    undecided = [k for k, p in enumerate(proofs) if p.truth is Truth.UNKNOWN]
+    if undecided:
+        k = undecided[0]
+        return RegularityProof(
+            Truth.UNKNOWN,
+            sign,
+            tuple(proofs),
+            f"Jacobian sign undecided on patch {k} at depth {depth}; try a larger --depth or --prec",
+        )
+    leaves = sum(p.leaves for p in proofs)
+    return RegularityProof(
+        Truth.TRUE,
+        sign,
+        tuple(proofs),
+        f"Jacobian {'>' if sign > 0 else '<'} 0 on all {len(proofs)} patches ({leaves} Bézier cells)",
+    )
+
+
+def _point(p: tuple[Fraction, Fraction]) -> str:
+    return f"({p[0] / UNIT}, {p[1] / UNIT})"
+
+
+def _fmt(x: arb) -> str:
+    return str(x.mid().str(4, radius=False))
+
+
+@dataclass(frozen=True)
+class DerivativeProof:
+    """umlauf2000 Cor. 4.3: sign proofs of X_v > 0 and Y_v > 0 on every patch."""
+
+    truth: Truth
+    proofs: tuple[tuple[SignProof, SignProof], ...]
+    reason: str
+
+
+def prove_positive_v_derivative(cm: CharacteristicMap, depth: int) -> DerivativeProof:
+    """Certify x_v > 0 componentwise on the normalised segment (then x is regular and injective)."""
+    proofs = []
+    for k, patch in enumerate(cm.patches):
+        x, y = patch.components()
+        pair = (
+            prove_sign(patch.partials(x)[1], 1, depth, patch.cell),
+            prove_sign(patch.partials(y)[1], 1, depth, patch.cell),
+        )
+        proofs.append(pair)
+        for name, proof in zip(("X_v", "Y_v"), pair, strict=True):
+            if proof.truth is Truth.FALSE:
+                assert proof.witness is not None
+                return DerivativeProof(
+                    Truth.FALSE,
+                    tuple(proofs),
+                    f"Cor. 4.3 does not apply: {name} = {_fmt(proof.witness.value)} < 0 at "
+                    f"{_point(proof.witness.point)} (patch {k})",
+                )
+    if any(p.truth is Truth.UNKNOWN for pair in proofs for p in pair):
+        return DerivativeProof(Truth.UNKNOWN, tuple(proofs), f"sign of x_v undecided at depth {depth}")
+    return DerivativeProof(Truth.TRUE, tuple(proofs), "x_v > 0 componentwise on the normalised segment (Cor. 4.3)")

@@ -1,0 +1,590 @@
+"""Re-derive every claim of a certificate; never trust its recorded verdict.
+
+Order of the checks: schema and definition hash; the subdivision matrix
+rebuilt from the definition with exact invariance, affine and symmetry
+checks; every recorded eigenvalue verified (Pellet discs covering each
+block); the spectral conditions (or the refutation) from those discs; lambda
+and the eigenvector enclosed again (Krawczyk); the characteristic map
+recomputed from the checker's own polynomial pieces and compared with the
+recorded Bézier data; every sign leaf of the recorded trees re-proved; the
+winding pieces re-proved.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from rigsub.check.lattice import CENTRE, U
+from rigsub.check.numbers import Num
+from rigsub.check.pieces import (
+    chart_derivatives,
+    line_bernstein,
+    poly_add,
+    poly_eval,
+    poly_mul,
+    regular_pieces,
+    square_bernstein,
+    triangle_bernstein,
+)
+from rigsub.check.rebuild import CheckFailure, Rebuild, check_structure
+from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, tightened, verify_block
+from rigsub.check.vector import verified_eigenvector
+from rigsub.core.balls import acb, arb, fmpq, fmpq_poly, precision
+from rigsub.core.schema import SchemaError, dumps, loads, read_complex, read_real
+from rigsub.core.schema import field as need
+from rigsub.core.truth import Truth
+
+GUARD_BITS = 64
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """The checker's answer for one certificate: ok, the verdict that was re-derived, and the reasons."""
+
+    ok: bool
+    verdict: str | None
+    scheme: str | None
+    valence: int | None
+    reasons: tuple[str, ...]
+    seconds: float = 0.0
+    verified: tuple[str, ...] = field(default=())
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "ok": self.ok,
+            "verdict": self.verdict,
+            "scheme": self.scheme,
+            "valence": self.valence,
+            "reasons": list(self.reasons),
+            "verified": list(self.verified),
+            "seconds": round(self.seconds, 4),
+        }
+
+
+Cell = tuple[tuple[int, int], ...]
+
+
+def _pair(p: Any) -> tuple[int, int]:
+    if not isinstance(p, list) or len(p) != 2:
+        raise SchemaError(f"expected a point [x, y], got {p!r}")
+    return int(p[0]), int(p[1])
+
+
+def _local(cell: Cell, point: tuple[Fraction, Fraction]) -> tuple[Fraction, Fraction]:
+    """Local affine coordinates (s, t) of a chart point in a cell (corner 0 + s a + t b)."""
+    (x0, y0), a, b = cell[0], cell[1], cell[-1]
+    px, py = point[0] - x0, point[1] - y0
+    if len(cell) == 4:
+        return px / U, py / U
+    ax, ay, bx, by = a[0] - x0, a[1] - y0, b[0] - x0, b[1] - y0
+    det = Fraction(ax * by - ay * bx)
+    return (px * by - py * bx) / det, (ax * py - ay * px) / det
+
+
+def _disc_ball(disc: Disc) -> acb:
+    return acb(arb(disc.centre.real, disc.radius), arb(disc.centre.imag, disc.radius))
+
+
+def check_certificate(data: dict[str, Any] | str) -> CheckReport:
+    """Verify a certificate (parsed JSON or its text). Bad input is a failed check with the reason, never an error."""
+    start = time.perf_counter()
+    scheme = valence = verdict = None
+    try:
+        certificate = loads(data) if isinstance(data, str) else loads(dumps(data))
+        scheme = str(need(certificate, "scheme", "name"))
+        valence = int(need(certificate, "valence"))
+        verdict = str(need(certificate, "claim", "verdict"))
+        verified = _Checker(certificate).run()
+        return CheckReport(True, verdict, scheme, valence, (), time.perf_counter() - start, tuple(verified))
+    except (SchemaError, CheckFailure, ValueError, TypeError, KeyError, IndexError, ZeroDivisionError) as err:
+        kind = (
+            "malformed certificate"
+            if isinstance(err, (SchemaError, TypeError, KeyError, IndexError))
+            else "check failed"
+        )
+        return CheckReport(False, verdict, scheme, valence, (f"{kind}: {err}",), time.perf_counter() - start)
+
+
+class _Checker:
+    def __init__(self, certificate: dict[str, Any]) -> None:
+        self.c = certificate
+        self.verified: list[str] = []
+
+    def run(self) -> list[str]:
+        c = self.c
+        definition = need(c, "scheme", "definition")
+        digest = hashlib.sha256(dumps(definition).encode()).hexdigest()
+        if digest != need(c, "scheme", "sha256"):
+            raise CheckFailure("the scheme definition does not match its SHA-256")
+        self.n = int(need(definition, "valence"))
+        if self.n != int(need(c, "valence")):
+            raise CheckFailure("the certificate's valence differs from its scheme definition")
+        self.definition = definition
+        self.rebuild = Rebuild(definition)
+        self.rows = self.rebuild.rows()
+        check_structure(self.rebuild, self.rows)
+        self.verified.append(
+            f"S rebuilt exactly ({len(self.rows)} points): invariant, affine, rotation/reflection symmetric"
+        )
+        claim = need(c, "claim", "verdict")
+        bits = int(need(c, "precision")) + GUARD_BITS
+        with precision(bits):
+            spectrum = need(c, "spectrum")
+            if spectrum is None:
+                if claim != "inconclusive":
+                    raise CheckFailure(f"a {claim} certificate without spectral data")
+                return self.verified
+            self._verify_spectrum(spectrum)
+            spectral_claim = need(c, "claim", "checks", "spectrum", "verdict")
+            if spectral_claim == "refuted":
+                self._verify_spectral_refutation(spectrum)
+                if claim != "refuted":
+                    raise CheckFailure("the spectrum is refuted but the verdict claimed is " + claim)
+                return self.verified
+            if spectral_claim != "certified":
+                if claim == "certified":
+                    raise CheckFailure("certified verdict without certified spectrum")
+                return self.verified
+            self._verify_spectral_conditions(spectrum)
+            if claim == "inconclusive" or need(c, "characteristic_map") is None:
+                if claim == "certified":
+                    raise CheckFailure("certified verdict without characteristic-map data")
+                return self.verified
+            self._verify_map(need(c, "characteristic_map"), claim)
+        return self.verified
+
+    # -- spectrum ----------------------------------------------------------------------------------------------
+    def _verify_spectrum(self, spectrum: dict[str, Any]) -> None:
+        n = self.n
+        self.order = sector_order(self.rows)
+        recorded = {int(need(b, "block")): b for b in need(spectrum, "blocks")}
+        if sorted(recorded) != list(range(n // 2 + 1)):
+            raise CheckFailure(f"eigenvalues are recorded for blocks {sorted(recorded)}, expected 0..{n // 2}")
+        self.discs: dict[int, list[Disc]] = {}
+        self.recorded: dict[int, list[acb]] = {}
+        self.polys = {}
+        self.blocks = {}
+        fourier = FourierBlocks(self.rows, n, self.order)
+        for j in range(n // 2 + 1):
+            block = fourier.block(j)
+            poly = block.charpoly()
+            values = [
+                (read_complex(need(e, "value")), int(need(e, "multiplicity"))) for e in need(recorded[j], "eigenvalues")
+            ]
+            self.discs[j] = verify_block(poly, values, j)
+            self.recorded[j] = [v for v, _ in values]
+            self.polys[j] = poly
+            self.blocks[j] = block
+        self.verified.append(f"all eigenvalues of blocks 0..{n // 2} located in disjoint discs (Pellet)")
+
+    def _all_discs(self) -> list[tuple[int, Disc]]:
+        return [(j, d) for j, ds in self.discs.items() for d in ds]
+
+    def _tight(self, j: int, disc: Disc) -> Disc:
+        """The same eigenvalues in a smaller disc (on demand: only where a comparison needs it)."""
+        k = self.discs[j].index(disc)
+        better = tightened(self.polys[j], disc, self.recorded[j][k])
+        self.discs[j][k] = better
+        return better
+
+    def _unit_disc(self) -> Disc:
+        units = [d for d in self.discs[0] if abs(d.centre - 1) < d.radius]
+        if len(units) != 1 or units[0].multiplicity != 1:
+            raise CheckFailure("1 is not verified as a simple eigenvalue of block 0")
+        return units[0]
+
+    def _lambda(self, spectrum: dict[str, Any]) -> tuple[Disc, arb]:
+        """The disc of lambda in block 1 and a real enclosure of lambda.
+
+        Krawczyk's operator on a box symmetric about the real axis proves one
+        root there; conjugation maps the box and the roots of block 1's real
+        characteristic polynomial (S commutes with the reflection) to
+        themselves, so that root is real.
+        """
+        stored = read_real(need(spectrum, "lambda"))
+        candidates = [d for d in self.discs[1] if _disc_ball(d).overlaps(acb(stored))]
+        if len(candidates) != 1 or candidates[0].multiplicity != 1:
+            raise CheckFailure("the recorded lambda is not a verified simple eigenvalue of block 1")
+        disc = self._tight(1, candidates[0])
+        radius = max(disc.radius, arb(abs(disc.centre.imag).abs_upper()) * 2, key=lambda v: float(v.mid()))
+        tight = krawczyk_root(self.polys[1], acb(disc.centre.real.mid()), arb(radius))
+        if tight is None:
+            raise CheckFailure("lambda is not verified real (Krawczyk on a real-symmetric box fails)")
+        value = tight.real
+        if not stored.overlaps(value):
+            raise CheckFailure("the recorded lambda does not match the verified eigenvalue")
+        return disc, value
+
+    def _verify_spectral_conditions(self, spectrum: dict[str, Any]) -> None:
+        unit = self._unit_disc()
+        disc, lam = self._lambda(spectrum)
+        if not lam > 0:
+            raise CheckFailure("lambda is not verified positive")
+        for j, d in self._all_discs():
+            if d is unit or d is disc:
+                continue
+            if not d.modulus_upper() < lam:
+                d = self._tight(j, d)
+            if not d.modulus_upper() < 1:
+                raise CheckFailure(f"an eigenvalue of block {j} is not verified inside the unit disc")
+            if not d.modulus_upper() < lam:
+                raise CheckFailure(f"an eigenvalue of block {j} is not verified smaller than lambda in modulus")
+        self.lam = lam
+        self.verified.append("1 simple; lambda real, positive, simple in blocks 1 and n-1; all others |z| < lambda")
+
+    def _verify_spectral_refutation(self, spectrum: dict[str, Any]) -> None:
+        """A refutation is re-derived: an eigenvalue provably too large, or an exact tie verified exactly."""
+        unit = self._unit_disc()
+        others = [(j, d) for j, d in self._all_discs() if d is not unit]
+        if any(abs(d.centre).abs_lower() - d.radius > 1 for _, d in others):
+            self.verified.append("refuted: an eigenvalue has modulus > 1")
+            return
+        block1 = sorted(self.discs[1], key=lambda d: -float(abs(d.centre).mid()))
+        top = block1[0]
+        if any(j not in (1,) and (abs(d.centre).abs_lower() - d.radius) > top.modulus_upper() for j, d in others):
+            self.verified.append("refuted: an eigenvalue of another block exceeds block 1's largest (Lemma 3.2)")
+            return
+        witness = need(spectrum, "exact_witness")
+        if witness:
+            self._verify_exact_tie(witness)
+            return
+        raise CheckFailure("the refutation is not re-derivable from the recorded data")
+
+    def _exact_block_charpoly(self, j: int) -> list[Num]:
+        """det(zI - S^_j) exactly over Q(zeta_n) (Berkowitz, ring operations only)."""
+        from rigsub.check.numbers import ONE, ZERO
+
+        n = self.n
+        centre = CENTRE in self.rows and j == 0
+        offset = 1 if centre else 0
+        labels = ([CENTRE] if centre else []) + [(0, x, y) for x, y in self.order]
+        position = {p: i + offset for i, p in enumerate(self.order)}
+        size = len(labels)
+        entries = [[ZERO] * size for _ in range(size)]
+        for r, label in enumerate(labels):
+            for (s, x, y), w in self.rows[label].items():
+                if (s, x, y) == CENTRE:
+                    if centre:
+                        entries[r][0] = entries[r][0] + w
+                    continue
+                if label == CENTRE:
+                    entries[r][position[(x, y)]] = entries[r][position[(x, y)]] + w
+                else:
+                    phase = Num(n, fmpq_poly([fmpq(1)]).left_shift((j * s) % n)) if (j * s) % n else ONE
+                    entries[r][position[(x, y)]] = entries[r][position[(x, y)]] + w * phase
+        # Berkowitz
+        vect = [ONE, ZERO - entries[0][0]]
+        for k in range(1, size):
+            row = [entries[k][i] for i in range(k)]
+            col = [entries[i][k] for i in range(k)]
+            column = [ONE, ZERO - entries[k][k]]
+            v = col
+            for _ in range(k):
+                total = ZERO
+                for a, b in zip(row, v, strict=True):
+                    total = total + a * b
+                column.append(ZERO - total)
+                nv = []
+                for i in range(k):
+                    acc = ZERO
+                    for m in range(k):
+                        acc = acc + entries[i][m] * v[m]
+                    nv.append(acc)
+                v = nv
+            new = []
+            for i in range(k + 2):
+                acc = ZERO
+                for m in range(min(i, k) + 1):
+                    if i - m < len(column):
+                        acc = acc + column[i - m] * vect[m]
+                new.append(acc)
+            vect = new
+        return vect
+
+    def _verify_exact_tie(self, witness: list[dict[str, Any]]) -> None:
+        values = []
+        for item in witness:
+            j, x = int(need(item, "block")), Num.read(need(item, "value"))
+            coefficients = self._exact_block_charpoly(j)
+            total = Num.rational(fmpq(0))
+            for c in coefficients:
+                total = total * x + c
+            if not total.is_zero():
+                raise CheckFailure(f"the exact witness is not an eigenvalue of block {j}")
+            values.append((j, x))
+        (j1, a), (j2, b) = values[0], values[-1]
+        top = max(self.discs[1], key=lambda d: float(abs(d.centre).mid()))
+        if not abs(a.ball() - top.centre) < top.radius:
+            raise CheckFailure("the exact witness is not block 1's largest eigenvalue")
+        if len(values) == 1:
+            if abs(a.ball()).overlaps(arb(1)) and (a * a.conjugate()) == Num.rational(fmpq(1)):
+                self.verified.append(f"refuted exactly: block {j1} has an eigenvalue of modulus 1")
+                return
+            raise CheckFailure("the exact witness does not refute the spectral conditions")
+        if a == b:
+            self.verified.append(f"refuted exactly: lambda is also an eigenvalue of block {j2} (not double)")
+        elif (a * a.conjugate()) == (b * b.conjugate()):
+            self.verified.append(f"refuted exactly: block {j2} has an eigenvalue of modulus lambda")
+        else:
+            raise CheckFailure("the exact witness shows no tie")
+
+    # -- characteristic map ---------------------------------------------------------------------------------------
+    def _verify_map(self, char: dict[str, Any], claim: str) -> None:
+        definition = self.definition
+        patches_def = need(definition, "patches")
+        if patches_def is None:
+            raise CheckFailure("a certificate with a characteristic map needs polynomial pieces")
+        cells = [tuple(_pair(p) for p in cell) for cell in need(patches_def, "ring_cells")]
+        vector_data = need(char, "eigenvector")
+        labels = [_pair(p) for p in need(vector_data, "labels")]
+        if sorted(labels) != self.order:
+            raise CheckFailure("the eigenvector labels are not the sector-0 points of the neighbourhood")
+        stored = [read_complex(e) for e in need(vector_data, "entries")]
+        index = int(need(vector_data, "index"))
+        mine = {p: i for i, p in enumerate(self.order)}
+        start = [acb(0)] * len(self.order)
+        for p, v in zip(labels, stored, strict=True):
+            start[mine[p]] = v
+        lam = acb(self.lam)
+        vector = verified_eigenvector(self.blocks[1], lam, mine[labels[index]], start)
+        for p, v in zip(labels, stored, strict=True):
+            if not v.overlaps(vector[mine[p]]):
+                raise CheckFailure(f"the recorded eigenvector entry at {p} is inconsistent with the verified one")
+        self.verified.append("eigenvector enclosure verified (Krawczyk)")
+        omega = acb(fmpq(2, self.n)).exp_pi_i()
+        grid = self.rebuild.grid
+
+        def control(x: int, y: int) -> acb:
+            label = grid.canon(0, x, y)
+            if label == CENTRE:
+                return acb(0)
+            s, px, py = label
+            return vector[mine[(px, py)]] * omega**s
+
+        pieces = regular_pieces(definition)
+        raw = []
+        for cell in cells:
+            basis = pieces.basis(cell)
+            poly: dict[tuple[int, int], Any] = {}
+            for (dx, dy), phi in basis.items():
+                value = control(cell[0][0] + dx, cell[0][1] + dy)
+                poly = poly_add(poly, {k: value * c for k, c in phi.items()})
+            raw.append(poly)
+        anchor = self._at_point(cells, raw, (U, U))
+        if anchor.contains(0):
+            raise CheckFailure("the map at the bisector point is not provably nonzero")
+        factor = anchor.conjugate()
+        if not factor.overlaps(read_complex(need(char, "normalisation"))):
+            raise CheckFailure("the recorded normalisation is inconsistent")
+        self.maps = [{k: v * factor for k, v in poly.items()} for poly in raw]
+        self.cells = cells
+        self.degree = need(patches_def, "degree")
+        recorded_patches = need(char, "patches")
+        if len(recorded_patches) != len(cells):
+            raise CheckFailure(f"{len(recorded_patches)} patches recorded, the ring has {len(cells)}")
+        for k, (cell, poly, item) in enumerate(zip(cells, self.maps, recorded_patches, strict=True)):
+            if [_pair(p) for p in need(item, "cell")] != list(cell):
+                raise CheckFailure(f"patch {k} is recorded over the wrong cell")
+            mine_coeffs = self._bernstein(k, poly, ())
+            theirs = [read_complex(z) for z in need(item, "bezier")]
+            if len(theirs) != len(mine_coeffs) or any(
+                not a.overlaps(b) for a, b in zip(theirs, mine_coeffs, strict=True)
+            ):
+                raise CheckFailure(f"the recorded Bézier coefficients of patch {k} are inconsistent")
+        self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
+        self._verify_proofs(char, claim)
+
+    def _at_point(self, cells: list[tuple[tuple[int, int], ...]], polys: list[Any], point: tuple[int, int]) -> acb:
+        for cell, poly in zip(cells, polys, strict=True):
+            if point in cell:
+                s, t = _local(cell, (Fraction(point[0]), Fraction(point[1])))
+                return poly_eval(poly, s, t)
+        raise CheckFailure("no ring cell has the bisector point as a corner")
+
+    def _subcell(self, k: int, path: tuple[int, ...]) -> list[tuple[Fraction, Fraction]]:
+        triangle = len(self.cells[k]) == 3
+        corners = (
+            [(Fraction(0), Fraction(0)), (Fraction(1), Fraction(0)), (Fraction(0), Fraction(1))]
+            if triangle
+            else [(Fraction(0), Fraction(0)), (Fraction(1), Fraction(1))]
+        )
+        for step in path:
+            if triangle:
+                p0, p1, p2 = corners
+
+                def mid(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction]) -> tuple[Fraction, Fraction]:
+                    return ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+
+                m01, m12, m20 = mid(p0, p1), mid(p1, p2), mid(p2, p0)
+                corners = [[p0, m01, m20], [m01, p1, m12], [m20, m12, p2], [m01, m12, m20]][step]
+            else:
+                (x0, y0), (x1, y1) = corners
+                xm, ym = (x0 + x1) / 2, (y0 + y1) / 2
+                xs = (x0, xm) if step in (0, 3) else (xm, x1)
+                ys = (y0, ym) if step in (0, 1) else (ym, y1)
+                corners = [(xs[0], ys[0]), (xs[1], ys[1])]
+        return corners
+
+    def _bernstein(self, k: int, poly: Any, path: tuple[int, ...], degree: Any = None) -> list[Any]:
+        degree = self.degree if degree is None else degree
+        corners = self._subcell(k, path)
+        if len(self.cells[k]) == 3:
+            return triangle_bernstein(poly, int(degree), corners)
+        du, dv = degree
+        return square_bernstein(poly, int(du), int(dv), corners[0], corners[1])
+
+    def _leaves_positive(
+        self, k: int, poly: Any, degree: Any, tree: Any, sign: int, path: tuple[int, ...] = ()
+    ) -> None:
+        if isinstance(tree, list):
+            if len(tree) != 4:
+                raise CheckFailure(f"patch {k}: a split node needs four subtrees")
+            for i, sub in enumerate(tree):
+                self._leaves_positive(k, poly, degree, sub, sign, (*path, i))
+            return
+        if tree != "+":
+            raise CheckFailure(f"patch {k}: a leaf at {list(path)} is '{tree}', not proved")
+        if not all(c * sign > 0 for c in self._bernstein(k, poly, path, degree)):
+            raise CheckFailure(f"patch {k}: the sign at leaf {list(path)} does not verify")
+
+    def _components(self, k: int) -> tuple[Any, Any]:
+        poly = self.maps[k]
+        return ({key: v.real for key, v in poly.items()}, {key: v.imag for key, v in poly.items()})
+
+    def _jacobian(self, k: int) -> Any:
+        x, y = self._components(k)
+        xu, xv = chart_derivatives(self.cells[k], x)
+        yu, yv = chart_derivatives(self.cells[k], y)
+        return poly_add(poly_mul(xu, yv), poly_mul(xv, yu), -1)
+
+    def _verify_proofs(self, char: dict[str, Any], claim: str) -> None:
+        triangle = len(self.cells[0]) == 3
+        d = self.degree
+        jac_degree = 2 * int(d) - 2 if triangle else [2 * int(d[0]) - 1, 2 * int(d[1]) - 1]
+        vd_degree = int(d) - 1 if triangle else [int(d[0]), int(d[1]) - 1]
+        regular = injective = Truth.UNKNOWN
+        reg = char.get("regularity")
+        if reg is not None and reg.get("truth") == "true":
+            sign = int(need(reg, "sign"))
+            trees = need(reg, "trees")
+            for k in range(len(self.cells)):
+                self._leaves_positive(k, self._jacobian(k), jac_degree, need(trees, k), sign)
+            regular = Truth.TRUE
+            self.verified.append("Jacobian of one strict sign on every recorded leaf")
+        elif reg is not None and reg.get("truth") == "false":
+            self._verify_sign_change(reg)
+            if claim != "refuted":
+                raise CheckFailure("a verified sign change contradicts the claimed verdict")
+            return
+        cor = char.get("cor_4_3")
+        if cor is not None and cor.get("truth") == "true":
+            trees = need(cor, "trees")
+            for k in range(len(self.cells)):
+                x, y = self._components(k)
+                self._leaves_positive(k, chart_derivatives(self.cells[k], x)[1], vd_degree, need(trees, k, 0), 1)
+                self._leaves_positive(k, chart_derivatives(self.cells[k], y)[1], vd_degree, need(trees, k, 1), 1)
+            regular = injective = Truth.TRUE
+            self.verified.append("x_v > 0 componentwise on every recorded leaf (umlauf2000 Cor. 4.3)")
+        wind = char.get("winding")
+        if wind is not None and wind.get("truth") in ("true", "false") and regular is Truth.TRUE:
+            winding = self._verify_winding(need(wind, "pieces"))
+            if abs(winding - 1) < arb(1) / 2 or abs(winding + 1) < arb(1) / 2:
+                injective = Truth.TRUE
+                self.verified.append("the ring's boundary winds once around 0 (Zorin's index)")
+            elif wind.get("truth") == "false":
+                if claim != "refuted":
+                    raise CheckFailure("a verified winding number != 1 contradicts the claimed verdict")
+                self.verified.append("refuted: the ring's boundary does not wind once around 0")
+                return
+        if claim == "certified" and not (regular is Truth.TRUE and injective is Truth.TRUE):
+            raise CheckFailure("regularity and injectivity are not both re-derived")
+        if claim == "refuted":
+            raise CheckFailure("the refutation is not re-derivable from the recorded data")
+
+    def _verify_sign_change(self, reg: dict[str, Any]) -> None:
+        signs = []
+        for w in need(reg, "witnesses"):
+            k = int(need(w, "patch"))
+            point = (Fraction(need(w, "point", 0)), Fraction(need(w, "point", 1)))
+            s, t = _local(self.cells[k], point)
+            value = poly_eval(self._jacobian(k), s, t)
+            signs.append(1 if value > 0 else (-1 if value < 0 else 0))
+        if 1 in signs and -1 in signs:
+            self.verified.append("refuted: the Jacobian is provably positive and negative at two points")
+            return
+        raise CheckFailure("the recorded sign change of the Jacobian does not verify")
+
+    def _outer_chain(self) -> list[tuple[int, tuple[int, int], tuple[int, int]]]:
+        def norm(p: tuple[int, int]) -> int:
+            return p[0] + p[1] if len(self.cells[0]) == 3 else max(p)
+
+        outer = max(norm(p) for cell in self.cells for p in cell)
+        edges = [
+            (k, cell[i], cell[(i + 1) % len(cell)])
+            for k, cell in enumerate(self.cells)
+            for i in range(len(cell))
+            if norm(cell[i]) == outer and norm(cell[(i + 1) % len(cell)]) == outer
+        ]
+        chain = []
+        point = min((p for _, a, b in edges for p in (a, b) if p[1] == 0), default=None)
+        if point is None:
+            raise CheckFailure("the outer boundary does not start on the ray E_0")
+        pool = list(edges)
+        while pool:
+            item = next((e for e in pool if point in (e[1], e[2])), None)
+            if item is None:
+                raise CheckFailure("the outer boundary is not a chain")
+            pool.remove(item)
+            k, a, b = item
+            other = b if point == a else a
+            chain.append((k, point, other))
+            point = other
+        return chain
+
+    def _verify_winding(self, pieces: list[Any]) -> arb:
+        chain = self._outer_chain()
+        degree = int(self.degree) if len(self.cells[0]) == 3 else int(self.degree[0])
+        covered: dict[int, list[tuple[Fraction, Fraction]]] = {e: [] for e in range(len(chain))}
+        total = arb(0)
+        for item in pieces:
+            e, t0, t1 = int(item[0]), Fraction(item[1]), Fraction(item[2])
+            if e not in covered or not 0 <= t0 < t1 <= 1:
+                raise CheckFailure(f"winding piece {item} is malformed")
+            k, start, end = chain[e]
+            s0, q0 = _local(self.cells[k], (Fraction(start[0]), Fraction(start[1])))
+            s1, q1 = _local(self.cells[k], (Fraction(end[0]), Fraction(end[1])))
+            poly = self.maps[k]
+
+            def at(
+                t: Fraction,
+                poly: Any = poly,
+                s0: Fraction = s0,
+                q0: Fraction = q0,
+                s1: Fraction = s1,
+                q1: Fraction = q1,
+            ) -> acb:
+                return poly_eval(poly, s0 + (s1 - s0) * t, q0 + (q1 - q0) * t)
+
+            control = line_bernstein(at, degree, t0, t1)
+            direction = (control[0] + control[-1]).conjugate()
+            if not all((direction * z).real > 0 for z in control):
+                raise CheckFailure(f"winding piece {item} is not in a half-plane avoiding 0")
+            total += (control[-1] / control[0]).arg()
+            covered[e].append((t0, t1))
+        for e, spans in covered.items():
+            spans.sort()
+            position = Fraction(0)
+            for t0, t1 in spans:
+                if t0 != position:
+                    raise CheckFailure(f"the winding pieces do not cover boundary edge {e}")
+                position = t1
+            if position != 1:
+                raise CheckFailure(f"the winding pieces do not cover boundary edge {e}")
+        return total * self.n / (2 * arb.pi())
+
+
+__all__ = ["CheckReport", "check_certificate"]
