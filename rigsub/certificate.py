@@ -65,6 +65,14 @@ def scheme_definition(rules: SchemeRules, layout: PatchLayout | None) -> dict[st
         "valence": rules.valence,
         "radius": str(Fraction(rules.radius)),
         "steps": steps,
+        "tuning": [
+            {
+                "block": t.block,
+                "target": [exact_weight(c) for c in t.target],
+                "image": [exact_weight(c) for c in t.image],
+            }
+            for t in rules.tuning
+        ],
         "patches": None,
     }
     if layout is not None:
@@ -176,6 +184,15 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> dict
                 "truth": proofs.winding.truth.value,
                 "winding": None if proofs.winding.winding is None else real_ball(proofs.winding.winding),
                 "pieces": [[e, str(t0), str(t1)] for e, t0, t1 in proofs.winding.pieces],
+            }
+        if proofs.exact_zero is not None:
+            zero = proofs.exact_zero
+            char["exact_zero"] = {
+                "patch": zero.patch,
+                "point": list(zero.point),
+                "index": zero.index,
+                "lambda": exact_weight(zero.eigenvalue),
+                "eigenvector": [exact_weight(v) for v in zero.eigenvector],
             }
         data["characteristic_map"] = char
     return data

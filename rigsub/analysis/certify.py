@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
+from rigsub.analysis.exact_map import ExactZero, exact_jacobian_zero
 from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
 from rigsub.analysis.spectrum import (
     CERTIFIED,
@@ -30,6 +31,7 @@ from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.core.errors import PrecisionExhausted, RigsubError
 from rigsub.core.truth import Truth
 from rigsub.schemes.base import Scheme
+from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.patches import PatchBasis, derive_patch_basis
 
@@ -62,6 +64,7 @@ class Proofs:
     regularity: RegularityProof | None = None
     derivative: DerivativeProof | None = None
     winding: WindingProof | None = None
+    exact_zero: ExactZero | None = None
 
 
 @dataclass(frozen=True)
@@ -205,7 +208,24 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         regular = prove_regular(cmap, depth) if method in ("all", "winding") else None
         derivative = prove_positive_v_derivative(cmap, depth) if method in ("all", "bezier") else None
         winding = prove_winding(cmap, depth + 4) if method in ("all", "winding") else None
-    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding)
+        undecided = regular is not None and regular.truth is Truth.UNKNOWN
+        zero = exact_jacobian_zero(matrix, spectra, lam, basis) if undecided else None
+    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero)
+    if zero is not None:
+        where = f"({zero.point[0] / UNIT}, {zero.point[1] / UNIT})"
+        checks["regularity"] = Check(
+            REFUTED,
+            "exact-jacobian",
+            f"the Jacobian vanishes exactly at {where} (patch {zero.patch}): the characteristic map is not regular",
+        )
+        checks["injectivity"] = Check(NOT_APPLICABLE, "-", "the map is not regular")
+        reason = (
+            f"the characteristic map is provably not regular (J = 0 exactly at {where}); Reif's criterion "
+            "cannot certify C1, and a Jacobian without a sign change does not refute it"
+        )
+        return _with(
+            _result(scheme, n, INCONCLUSIVE, reason, spectrum, bits, depth, proofs, checks, {}), escalate=False
+        )
     methods: dict[str, Check] = {}
     if derivative is not None:
         verdict = {Truth.TRUE: CERTIFIED, Truth.FALSE: NOT_APPLICABLE, Truth.UNKNOWN: INCONCLUSIVE}[derivative.truth]
@@ -271,5 +291,5 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             f"injective ({checks['injectivity'].method})"
         )
         return _result(scheme, n, CERTIFIED, reason, spectrum, bits, depth, proofs, checks, methods)
-    undecided = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
-    return _result(scheme, n, INCONCLUSIVE, "; ".join(undecided), spectrum, bits, depth, proofs, checks, methods)
+    pending = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
+    return _result(scheme, n, INCONCLUSIVE, "; ".join(pending), spectrum, bits, depth, proofs, checks, methods)

@@ -15,7 +15,7 @@ from fractions import Fraction
 from flint import arb
 
 from rigsub.analysis.characteristic import Bezier, CharacteristicMap, Patch
-from rigsub.analysis.signs import SignProof, Witness, prove_sign
+from rigsub.analysis.signs import SignProof, Witness, prove_sign, subcell
 from rigsub.core.truth import Truth
 from rigsub.subdivision.lattice import UNIT
 
@@ -39,33 +39,45 @@ class RegularityProof:
     witnesses: tuple[tuple[int, Witness], ...] = ()
 
 
+def _reference_sign(cm: CharacteristicMap, jacobians: list[Bezier]) -> tuple[int, int, Witness] | None:
+    """A point of the ring where J is provably nonzero (corners first, then corners of sub-cells)."""
+    for depth in range(4):
+        for k, (patch, j) in enumerate(zip(cm.patches, jacobians, strict=True)):
+            pieces: list[tuple[tuple[int, ...], Bezier]] = [((), j)]
+            for _ in range(depth):
+                pieces = [((*path, c), child) for path, p in pieces for c, child in enumerate(_split(p))]
+            for path, piece in pieces:
+                for corner, value in enumerate(piece.corner_values()):
+                    if value > 0 or value < 0:
+                        point = subcell(patch.cell, path)[corner]
+                        return (1 if value > 0 else -1), k, Witness(path, corner, point, value)
+    return None
+
+
+def _split(poly: Bezier) -> tuple[Bezier, ...]:
+    return tuple(poly.split4())
+
+
 def prove_regular(cm: CharacteristicMap, depth: int) -> RegularityProof:
     """Certify a strict sign of the Jacobian on the whole ring, or refute regularity with two witnesses."""
     jacobians = [jacobian(p) for p in cm.patches]
-    reference = jacobians[0].corner_values()[0]
-    if reference > 0:
-        sign = 1
-    elif reference < 0:
-        sign = -1
-    else:
-        return RegularityProof(
-            Truth.UNKNOWN, 0, (), "the Jacobian at a corner of the first patch is not provably nonzero"
-        )
+    reference = _reference_sign(cm, jacobians)
+    if reference is None:
+        return RegularityProof(Truth.UNKNOWN, 0, (), "the Jacobian is not provably nonzero at any sampled point")
+    sign, origin_patch, origin = reference
     proofs = []
     for k, (patch, j) in enumerate(zip(cm.patches, jacobians, strict=True)):
         proof = prove_sign(j, sign, depth, patch.cell)
         proofs.append(proof)
         if proof.truth is Truth.FALSE:
             assert proof.witness is not None
-            x0, y0 = cm.patches[0].cell[0]
-            origin = Witness((), 0, (Fraction(x0), Fraction(y0)), reference)
             return RegularityProof(
                 Truth.FALSE,
                 sign,
                 tuple(proofs),
-                f"the Jacobian changes sign: {_fmt(reference)} at {_point(origin.point)} (patch 0) and "
-                f"{_fmt(proof.witness.value)} at {_point(proof.witness.point)} (patch {k})",
-                ((0, origin), (k, proof.witness)),
+                f"the Jacobian changes sign: {_fmt(origin.value)} at {_point(origin.point)} (patch {origin_patch}) "
+                f"and {_fmt(proof.witness.value)} at {_point(proof.witness.point)} (patch {k})",
+                ((origin_patch, origin), (k, proof.witness)),
             )
     undecided = [k for k, p in enumerate(proofs) if p.truth is Truth.UNKNOWN]
     if undecided:
@@ -74,7 +86,7 @@ def prove_regular(cm: CharacteristicMap, depth: int) -> RegularityProof:
             Truth.UNKNOWN,
             sign,
             tuple(proofs),
-            f"Jacobian sign undecided on patch {k} at depth {depth}; try a larger --depth or --prec",
+            f"Jacobian sign undecided on patch {k} at depth {depth} (it may vanish); try a larger --depth or --prec",
         )
     leaves = sum(p.leaves for p in proofs)
     return RegularityProof(

@@ -80,6 +80,13 @@ class Num:
 
     __hash__ = None  # type: ignore[assignment]
 
+    def inverse(self) -> Num:
+        """The exact inverse (ZeroDivisionError for 0)."""
+        if self.poly.is_zero():
+            raise ZeroDivisionError("inverse of zero")
+        g, s, _ = self.poly.xgcd(_modulus(self.order))
+        return Num(self.order, s / g)
+
     def is_zero(self) -> bool:
         return bool(self.poly.is_zero())
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from rigsub.check.exact_blocks import apply_tuning, charpoly, evaluate, exact_block, zeta_power
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import (
@@ -33,7 +34,7 @@ from rigsub.check.pieces import (
 from rigsub.check.rebuild import CheckFailure, Rebuild, check_structure
 from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, tightened, verify_block
 from rigsub.check.vector import verified_eigenvector
-from rigsub.core.balls import acb, arb, fmpq, fmpq_poly, precision
+from rigsub.core.balls import acb, arb, fmpq, precision
 from rigsub.core.schema import SchemaError, dumps, loads, read_complex, read_real
 from rigsub.core.schema import field as need
 from rigsub.core.truth import Truth
@@ -126,6 +127,9 @@ class _Checker:
         self.definition = definition
         self.rebuild = Rebuild(definition)
         self.rows = self.rebuild.rows()
+        tuning = definition.get("tuning") or []
+        if tuning:
+            self.rows = apply_tuning(self.rows, self.n, sector_order(self.rows), tuning)
         check_structure(self.rebuild, self.rows)
         self.verified.append(
             f"S rebuilt exactly ({len(self.rows)} points): invariant, affine, rotation/reflection symmetric"
@@ -150,7 +154,10 @@ class _Checker:
                     raise CheckFailure("certified verdict without certified spectrum")
                 return self.verified
             self._verify_spectral_conditions(spectrum)
-            if claim == "inconclusive" or need(c, "characteristic_map") is None:
+            char = need(c, "characteristic_map")
+            if char is not None and char.get("exact_zero") is not None:
+                self._verify_exact_zero(char["exact_zero"], [_pair(p) for p in need(char, "eigenvector", "labels")])
+            if claim == "inconclusive" or char is None:
                 if claim == "certified":
                     raise CheckFailure("certified verdict without characteristic-map data")
                 return self.verified
@@ -254,66 +261,12 @@ class _Checker:
             return
         raise CheckFailure("the refutation is not re-derivable from the recorded data")
 
-    def _exact_block_charpoly(self, j: int) -> list[Num]:
-        """det(zI - S^_j) exactly over Q(zeta_n) (Berkowitz, ring operations only)."""
-        from rigsub.check.numbers import ONE, ZERO
-
-        n = self.n
-        centre = CENTRE in self.rows and j == 0
-        offset = 1 if centre else 0
-        labels = ([CENTRE] if centre else []) + [(0, x, y) for x, y in self.order]
-        position = {p: i + offset for i, p in enumerate(self.order)}
-        size = len(labels)
-        entries = [[ZERO] * size for _ in range(size)]
-        for r, label in enumerate(labels):
-            for (s, x, y), w in self.rows[label].items():
-                if (s, x, y) == CENTRE:
-                    if centre:
-                        entries[r][0] = entries[r][0] + w
-                    continue
-                if label == CENTRE:
-                    entries[r][position[(x, y)]] = entries[r][position[(x, y)]] + w
-                else:
-                    phase = Num(n, fmpq_poly([fmpq(1)]).left_shift((j * s) % n)) if (j * s) % n else ONE
-                    entries[r][position[(x, y)]] = entries[r][position[(x, y)]] + w * phase
-        # Berkowitz
-        vect = [ONE, ZERO - entries[0][0]]
-        for k in range(1, size):
-            row = [entries[k][i] for i in range(k)]
-            col = [entries[i][k] for i in range(k)]
-            column = [ONE, ZERO - entries[k][k]]
-            v = col
-            for _ in range(k):
-                total = ZERO
-                for a, b in zip(row, v, strict=True):
-                    total = total + a * b
-                column.append(ZERO - total)
-                nv = []
-                for i in range(k):
-                    acc = ZERO
-                    for m in range(k):
-                        acc = acc + entries[i][m] * v[m]
-                    nv.append(acc)
-                v = nv
-            new = []
-            for i in range(k + 2):
-                acc = ZERO
-                for m in range(min(i, k) + 1):
-                    if i - m < len(column):
-                        acc = acc + column[i - m] * vect[m]
-                new.append(acc)
-            vect = new
-        return vect
-
     def _verify_exact_tie(self, witness: list[dict[str, Any]]) -> None:
         values = []
         for item in witness:
             j, x = int(need(item, "block")), Num.read(need(item, "value"))
-            coefficients = self._exact_block_charpoly(j)
-            total = Num.rational(fmpq(0))
-            for c in coefficients:
-                total = total * x + c
-            if not total.is_zero():
+            chi = charpoly(exact_block(self.rows, self.n, j, self.order))
+            if not evaluate(chi, x).is_zero():
                 raise CheckFailure(f"the exact witness is not an eigenvalue of block {j}")
             values.append((j, x))
         (j1, a), (j2, b) = values[0], values[-1]
@@ -331,6 +284,45 @@ class _Checker:
             self.verified.append(f"refuted exactly: block {j2} has an eigenvalue of modulus lambda")
         else:
             raise CheckFailure("the exact witness shows no tie")
+
+    def _verify_exact_zero(self, data: dict[str, Any], labels: list[tuple[int, int]]) -> None:
+        """An exact eigenvector of block 1 and a point where the Jacobian vanishes exactly (the map is not regular)."""
+        lam = Num.read(need(data, "lambda"))
+        recorded = [Num.read(v) for v in need(data, "eigenvector")]
+        index = int(need(data, "index"))
+        if sorted(labels) != self.order or len(recorded) != len(labels) or recorded[index] != Num.rational(fmpq(1)):
+            raise CheckFailure("the exact eigenvector is malformed")
+        by_label = dict(zip(labels, recorded, strict=True))
+        vector = [by_label[p] for p in self.order]
+        block = exact_block(self.rows, self.n, 1, self.order)
+        for i, row in enumerate(block):
+            total = Num.rational(fmpq(0)) - lam * vector[i]
+            for a, b in zip(row, vector, strict=True):
+                total = total + a * b
+            if not total.is_zero():
+                raise CheckFailure("the exact eigenvector does not satisfy the eigen-equations")
+        if not abs(lam.ball() - acb(self.lam)) < arb(2) ** -20:
+            raise CheckFailure("the exact eigenvector belongs to another eigenvalue than lambda")
+        patches = need(self.definition, "patches")
+        cells = [tuple(_pair(p) for p in cell) for cell in need(patches, "ring_cells")]
+        k = int(need(data, "patch"))
+        cell = cells[k]
+        point = _pair(need(data, "point"))
+        grid = self.rebuild.grid
+        position = {p: i for i, p in enumerate(self.order)}
+        s, t = _local(cell, (Fraction(point[0]), Fraction(point[1])))
+        xu = xv = Num.rational(fmpq(0))
+        for (dx, dy), phi in regular_pieces(self.definition).basis(cell).items():
+            label = grid.canon(0, cell[0][0] + dx, cell[0][1] + dy)
+            if label == CENTRE:
+                continue
+            value = vector[position[(label[1], label[2])]] * zeta_power(self.n, label[0])
+            du, dv = chart_derivatives(cell, phi)
+            xu = xu + value * Num.rational(poly_eval(du, s, t) if du else fmpq(0))
+            xv = xv + value * Num.rational(poly_eval(dv, s, t) if dv else fmpq(0))
+        if not (xu.conjugate() * xv - xu * xv.conjugate()).is_zero():
+            raise CheckFailure("the Jacobian does not vanish at the recorded point")
+        self.verified.append(f"the Jacobian vanishes exactly at {point} (patch {k}): the map is not regular")
 
     # -- characteristic map ---------------------------------------------------------------------------------------
     def _verify_map(self, char: dict[str, Any], claim: str) -> None:

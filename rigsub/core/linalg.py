@@ -144,6 +144,35 @@ class ExactMatrix:
             rank += 1
         return rank
 
+    def kernel_vector(self, index: int) -> list[Exact] | None:
+        """The kernel vector with component ``index`` equal to 1, exactly, when the kernel is one-dimensional
+        and not orthogonal to that coordinate; else None (Gaussian elimination over the field)."""
+        m = self.size
+        rows = [list(r) for r in self.dense()]
+        pivots: list[int] = []
+        rank = 0
+        for col in range(m):
+            pivot = next((r for r in range(rank, m) if not exact_is_zero(rows[r][col])), None)
+            if pivot is None:
+                continue
+            rows[rank], rows[pivot] = rows[pivot], rows[rank]
+            inv = _inverse(rows[rank][col])
+            rows[rank] = [simplify(x * inv) for x in rows[rank]]
+            for r in range(m):
+                if r != rank and not exact_is_zero(rows[r][col]):
+                    t = rows[r][col]
+                    rows[r] = [simplify(a - t * b) for a, b in zip(rows[r], rows[rank], strict=True)]
+            pivots.append(col)
+            rank += 1
+        free = [c for c in range(m) if c not in pivots]
+        if free != [index]:
+            return None
+        vector: list[Exact] = [fmpq(0)] * m
+        vector[index] = fmpq(1)
+        for r, col in enumerate(pivots):
+            vector[col] = simplify(-rows[r][index])
+        return vector
+
     def shifted(self, shift: Exact) -> ExactMatrix:
         """M - shift * I."""
         rows = [dict(r) for r in self.rows]

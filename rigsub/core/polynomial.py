@@ -134,6 +134,18 @@ class FieldPoly:
             a, b = b, (a % b).monic()
         return a.monic()
 
+    def inverse_mod(self, modulus: FieldPoly) -> FieldPoly:
+        """The inverse of this polynomial modulo a coprime ``modulus`` (extended Euclid); ValueError if not coprime."""
+        r0, r1 = modulus, self % modulus
+        s0, s1 = FieldPoly([]), FieldPoly([fmpq(1)])
+        while not r1.is_zero():
+            q, r = r0.divmod(r1)
+            r0, r1 = r1, r
+            s0, s1 = s1, s0 - q * s1
+        if r0.degree != 0:
+            raise ValueError("not invertible: the polynomials have a common factor")
+        return s0.scale(_inverse(r0.leading())) % modulus
+
     def derivative(self) -> FieldPoly:
         return FieldPoly([c * k for k, c in enumerate(self.coeffs)][1:])
 

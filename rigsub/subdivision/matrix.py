@@ -118,6 +118,11 @@ def build_subdivision_matrix(rules: SchemeRules) -> SubdivisionMatrix:
             row[index[old]] = w
         rows.append(row)
     matrix = SubdivisionMatrix(rules, charts, tuple(labels), tuple(rows), tuple(order), index)
+    if rules.tuning:
+        from rigsub.subdivision.tuning import tune
+
+        for replacement in rules.tuning:
+            matrix = tune(matrix, replacement)
     check_structure(matrix)
     return matrix
 

@@ -172,7 +172,7 @@ def regular_version(rules: SchemeRules) -> SchemeRules:
             steps.append(op)
     valence = 6 if rules.lattice is LatticeKind.TRIANGLE else 4
     return dataclasses.replace(
-        rules, valence=valence, radius=Fraction(8), steps=tuple(steps), name=rules.name + "/regular"
+        rules, valence=valence, radius=Fraction(8), steps=tuple(steps), name=rules.name + "/regular", tuning=()
     )
 
 

@@ -67,6 +67,22 @@ Operator = PrimalSplit | DualSplit | DualCentroid
 
 
 @dataclass(frozen=True)
+class EigenvalueReplacement:
+    """In Fourier block ``block`` (and its conjugate), every root x of ``target`` becomes ``image``(x), keeping
+    every eigenvector (umlauf2005 Procedure 6.4).
+
+    ``target`` (monic, coefficients low to high) must divide the block's
+    characteristic polynomial with simple roots that it shares with no other
+    factor; ``image`` is a polynomial. Replacing one rational eigenvalue old by
+    new is target (-old, 1), image (new,).
+    """
+
+    block: int
+    target: tuple[Exact, ...]
+    image: tuple[Exact, ...]
+
+
+@dataclass(frozen=True)
 class SchemeRules:
     """A scheme instantiated at one valence: lattice, central element, neighbourhood radius, and one step of operators.
 
@@ -81,3 +97,4 @@ class SchemeRules:
     valence: int
     radius: Fraction
     steps: tuple[Operator, ...]
+    tuning: tuple[EigenvalueReplacement, ...] = ()

@@ -1,0 +1,73 @@
+"""Tuning by replacing eigenvalues while keeping eigenvectors (umlauf2005 Procedure 6.4), exactly.
+
+Let B = S^_j have characteristic polynomial chi = q Q with q (the roots to
+replace) coprime to Q. With e = Q (Q^-1 mod q), E = e(B) is the spectral
+projector onto the generalised eigenspace of the roots of q, and
+B' = B + (r(B) - B) E = p(B), p = z + (r - z) e, has the same (generalised)
+eigenvectors, each root x of q replaced by r(x). Block n-j receives the
+conjugate change, so S stays real; the change of the sector coupling
+S_m = (1/n) sum_j omega^(-jm) S^_j is (2/n) Re(omega^(-jm) (B' - B)) for every
+offset m: the tuned stencils couple all sectors.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from flint import fmpq
+
+from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
+from rigsub.core.errors import SchemeError
+from rigsub.core.polynomial import FieldPoly
+from rigsub.subdivision.fourier import fourier_block
+from rigsub.subdivision.matrix import SubdivisionMatrix
+from rigsub.subdivision.rules import EigenvalueReplacement
+
+
+def _conjugate(x: Exact) -> Exact:
+    return x.conjugate() if isinstance(x, Cyclo) else x
+
+
+def tuning_polynomial(chi: FieldPoly, replacement: EigenvalueReplacement) -> FieldPoly:
+    """p with p(B) the tuned block, for a block with characteristic polynomial chi."""
+    target = FieldPoly(list(replacement.target)).monic()
+    rest, remainder = chi.divmod(target)
+    if not remainder.is_zero():
+        raise SchemeError(f"block {replacement.block}: the replaced roots are not eigenvalues")
+    try:
+        inverse = rest.inverse_mod(target)
+    except ValueError:
+        raise SchemeError(f"block {replacement.block}: the replaced eigenvalues are not simple") from None
+    idempotent = (rest * inverse) % chi
+    z = FieldPoly([fmpq(0), fmpq(1)])
+    return (z + (FieldPoly(list(replacement.image)) - z) * idempotent) % chi
+
+
+def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> SubdivisionMatrix:
+    """The subdivision matrix with the roots of one factor of a block (and its conjugate block) replaced."""
+    n = matrix.valence
+    j = replacement.block % n
+    if j == 0 or 2 * j == n:
+        raise SchemeError("eigenvalue replacement is supported in blocks j with j != 0, n/2")
+    block = fourier_block(matrix, j)
+    change = block.evaluate_poly(tuning_polynomial(block.charpoly(), replacement))
+    field = CyclotomicField.of(n)
+    sector = matrix.sector_labels
+    rows = [dict(r) for r in matrix.rows]
+    for p in range(block.size):
+        for q in set(change.rows[p]) | set(block.rows[p]):
+            delta = simplify(change.entry(p, q) - block.entry(p, q))
+            if exact_is_zero(delta):
+                continue
+            for m in range(n):
+                term = delta * field.zeta(-j * m)
+                coupling = simplify((term + _conjugate(term)) * fmpq(1, n))
+                if exact_is_zero(coupling):
+                    continue
+                for k in range(n):
+                    r = matrix.index[(k, *sector[p])]
+                    c = matrix.index[((k + m) % n, *sector[q])]
+                    rows[r][c] = simplify(rows[r].get(c, fmpq(0)) + coupling)
+                    if exact_is_zero(rows[r][c]):
+                        del rows[r][c]
+    return dataclasses.replace(matrix, rows=tuple(rows))
