@@ -88,47 +88,57 @@ def pellet_count(poly: acb_poly, centre: acb, radius: arb) -> int | None:
 
 
 def verify_block(poly: acb_poly, recorded: list[tuple[acb, int]], block: int) -> list[Disc]:
-    """Discs around the recorded eigenvalues that provably hold them all, with the recorded multiplicities."""
+    """Every recorded eigenvalue verified where it was recorded, the discs disjoint, the multiplicities complete.
+
+    A simple eigenvalue: Krawczyk's operator proves exactly one root in the
+    recorded ball, inflated as far as the root's conditioning needs (at most
+    to 2^(-prec/3)), so a recorded ball that does not hold the eigenvalue
+    fails. A cluster of multiplicity m: Pellet's test on a disc
+    of radius max(2 rad, 2^(-prec/(m+1))) around it (the resolution at which
+    m roots can be told apart from none), and else on a disc of a quarter of
+    the distance to the other recorded eigenvalues over the block size.
+    Together with disjoint discs and multiplicities adding up to the block
+    size, every eigenvalue of the block is located.
+    """
     size = poly.degree()
     if sum(m for _, m in recorded) != size:
         raise CheckFailure(
             f"block {block}: recorded multiplicities add up to {sum(m for _, m in recorded)}, not {size}"
         )
+    prec = int(ctx.prec)
     centres = [acb(z.real.mid(), z.imag.mid()) for z, _ in recorded]
     discs = []
-    for k, (c, (_, multiplicity)) in enumerate(zip(centres, recorded, strict=True)):
-        gaps = [abs(c - other).abs_lower() for i, other in enumerate(centres) if i != k]
-        separation = min((arb(g) for g in gaps), key=lambda v: float(v.mid())) if gaps else arb(1)
-        radius = arb((separation / (4 * size)).mid())
-        if not radius > 0:
-            raise CheckFailure(f"block {block}: two recorded eigenvalues coincide")
-        count = pellet_count(poly, c, radius)
-        if count != multiplicity:
-            raise CheckFailure(
-                f"block {block}: the eigenvalue recorded near {c.real.mid().str(8, radius=False)} "
-                f"is not verified with multiplicity {multiplicity} (root count {count})"
-            )
-        discs.append(Disc(c, radius, multiplicity))
-    return discs
-
-
-def tightened(poly: acb_poly, disc: Disc, recorded: acb) -> Disc:
-    """A smaller disc holding the same roots: Krawczyk for a simple root, shrinking Pellet discs for a cluster."""
-    floor = arb(2) ** (-(int(ctx.prec) // 2))
-    if disc.multiplicity == 1:
-        start = arb(max(recorded.real.rad(), recorded.imag.rad())) * 4 + floor
-        tight = krawczyk_root(poly, disc.centre, start)
-        if tight is not None and abs(tight - disc.centre) < disc.radius:
+    for k, (c, (ball, multiplicity)) in enumerate(zip(centres, recorded, strict=True)):
+        recorded_radius = arb(max(ball.real.rad(), ball.imag.rad()))
+        where = c.real.mid().str(8, radius=False)
+        if multiplicity == 1:
+            tight = None
+            radius = recorded_radius * 2 + arb(2) ** (-(prec - 16))
+            while tight is None and radius < arb(2) ** (-(prec // 3)):  # the root's conditioning sets the radius
+                tight = krawczyk_root(poly, c, radius)
+                radius *= 2**16
+            if tight is None:
+                raise CheckFailure(f"block {block}: the eigenvalue recorded at {where} is not verified there")
             centre = acb(tight.real.mid(), tight.imag.mid())
-            return Disc(centre, arb(abs(tight - centre).abs_upper()), 1)
-        return disc
-    radius = disc.radius
-    while radius > floor:
-        smaller = radius / 16
-        if pellet_count(poly, disc.centre, smaller) != disc.multiplicity:
-            break
-        radius = smaller
-    return Disc(disc.centre, radius, disc.multiplicity)
+            discs.append(Disc(centre, arb(abs(tight - centre).abs_upper()), 1))
+            continue
+        radius = max(recorded_radius * 2, arb(2) ** (-(prec // (multiplicity + 1))), key=lambda v: float(v.mid()))
+        if pellet_count(poly, c, radius) != multiplicity:
+            gaps = [abs(c - other).abs_lower() for i, other in enumerate(centres) if i != k]
+            separation = min((arb(g) for g in gaps), key=lambda v: float(v.mid())) if gaps else arb(1)
+            radius = arb((separation / (4 * size)).mid())
+            count = pellet_count(poly, c, radius) if radius > 0 else None
+            if count != multiplicity:
+                raise CheckFailure(
+                    f"block {block}: the eigenvalue recorded at {where} is not verified with "
+                    f"multiplicity {multiplicity} (root count {count})"
+                )
+        discs.append(Disc(c, radius, multiplicity))
+    for a in range(len(discs)):
+        for b in range(a + 1, len(discs)):
+            if not abs(discs[a].centre - discs[b].centre) > discs[a].radius + discs[b].radius:
+                raise CheckFailure(f"block {block}: two recorded eigenvalue enclosures overlap")
+    return discs
 
 
 def krawczyk_root(poly: acb_poly, guess: acb, radius: arb) -> acb | None:

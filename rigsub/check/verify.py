@@ -32,7 +32,7 @@ from rigsub.check.pieces import (
     triangle_bernstein,
 )
 from rigsub.check.rebuild import CheckFailure, Rebuild, check_structure
-from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, tightened, verify_block
+from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, verify_block
 from rigsub.check.vector import verified_eigenvector
 from rigsub.core.balls import acb, arb, fmpq, precision
 from rigsub.core.schema import SchemaError, dumps, loads, read_complex, read_real
@@ -172,7 +172,6 @@ class _Checker:
         if sorted(recorded) != list(range(n // 2 + 1)):
             raise CheckFailure(f"eigenvalues are recorded for blocks {sorted(recorded)}, expected 0..{n // 2}")
         self.discs: dict[int, list[Disc]] = {}
-        self.recorded: dict[int, list[acb]] = {}
         self.polys = {}
         self.blocks = {}
         fourier = FourierBlocks(self.rows, n, self.order)
@@ -183,20 +182,12 @@ class _Checker:
                 (read_complex(need(e, "value")), int(need(e, "multiplicity"))) for e in need(recorded[j], "eigenvalues")
             ]
             self.discs[j] = verify_block(poly, values, j)
-            self.recorded[j] = [v for v, _ in values]
             self.polys[j] = poly
             self.blocks[j] = block
         self.verified.append(f"all eigenvalues of blocks 0..{n // 2} located in disjoint discs (Pellet)")
 
     def _all_discs(self) -> list[tuple[int, Disc]]:
         return [(j, d) for j, ds in self.discs.items() for d in ds]
-
-    def _tight(self, j: int, disc: Disc) -> Disc:
-        """The same eigenvalues in a smaller disc (on demand: only where a comparison needs it)."""
-        k = self.discs[j].index(disc)
-        better = tightened(self.polys[j], disc, self.recorded[j][k])
-        self.discs[j][k] = better
-        return better
 
     def _unit_disc(self) -> Disc:
         units = [d for d in self.discs[0] if abs(d.centre - 1) < d.radius]
@@ -216,8 +207,9 @@ class _Checker:
         candidates = [d for d in self.discs[1] if _disc_ball(d).overlaps(acb(stored))]
         if len(candidates) != 1 or candidates[0].multiplicity != 1:
             raise CheckFailure("the recorded lambda is not a verified simple eigenvalue of block 1")
-        disc = self._tight(1, candidates[0])
-        radius = max(disc.radius, arb(abs(disc.centre.imag).abs_upper()) * 2, key=lambda v: float(v.mid()))
+        disc = candidates[0]
+        floor = arb(2) ** (-(int(need(self.c, "precision")) - 16))
+        radius = max(disc.radius * 2 + floor, arb(abs(disc.centre.imag).abs_upper()) * 2, key=lambda v: float(v.mid()))
         tight = krawczyk_root(self.polys[1], acb(disc.centre.real.mid()), arb(radius))
         if tight is None:
             raise CheckFailure("lambda is not verified real (Krawczyk on a real-symmetric box fails)")
@@ -234,8 +226,6 @@ class _Checker:
         for j, d in self._all_discs():
             if d is unit or d is disc:
                 continue
-            if not d.modulus_upper() < lam:
-                d = self._tight(j, d)
             if not d.modulus_upper() < 1:
                 raise CheckFailure(f"an eigenvalue of block {j} is not verified inside the unit disc")
             if not d.modulus_upper() < lam:

@@ -21,7 +21,7 @@ from flint import acb, acb_poly, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_pol
 
 from rigsub.core.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
 from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField
+from rigsub.core.cyclotomic import CyclotomicField, exact_ball
 from rigsub.core.eigen import Eigenvalue
 from rigsub.core.errors import PrecisionExhausted
 from rigsub.core.linalg import ExactMatrix
@@ -260,9 +260,16 @@ class _ExactRoot:
         for k, a in enumerate(self.factor.coefficients):
             coeffs.append(field.from_exponents({j * (e + s * k): c for e, c in enumerate(a.coeffs())}))
         poly = FieldPoly(coeffs).monic()
-        if poly.degree == 1:
-            return AlgebraicNumber.of_exact(-poly.coeffs[0])
-        for ball in isolate_roots(poly):
-            if ball.overlaps(self.ball):
-                return AlgebraicNumber(poly, ball)
+        pieces = [poly]
+        if poly.is_rational() and poly.degree > 1:  # the factor may split over Q at this root of unity
+            pieces = [FieldPoly(f.coeffs()).monic() for f, _ in poly.rational_poly().factor()[1]]
+        for piece in pieces:
+            if piece.degree == 1:
+                value = -piece.coeffs[0]
+                if exact_ball(value).overlaps(self.ball):
+                    return AlgebraicNumber.of_exact(value)
+                continue
+            for ball in isolate_roots(piece):
+                if ball.overlaps(self.ball):
+                    return AlgebraicNumber(piece, ball)
         raise PrecisionExhausted("symbol root not recovered from its exact polynomial")

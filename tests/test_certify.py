@@ -1,0 +1,145 @@
+"""C1 certificates: Loop, Warren and Catmull–Clark for n = 3..40, and negative controls that must not certify."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from flint import acb, acb_mat, fmpq
+
+from rigsub import certify, check
+from rigsub.analysis.blocks import block_spectra
+from rigsub.cli import main
+from rigsub.core.balls import precision
+from rigsub.core.eigen import eigenvector_enclosure
+from rigsub.schemes import get_scheme
+from rigsub.schemes.tuned import ReplaceEigenvalue, SwapRoots, Tuned
+from rigsub.subdivision.lattice import UNIT
+from rigsub.subdivision.matrix import build_subdivision_matrix
+
+VALENCES = range(3, 41)
+
+
+@pytest.mark.parametrize("name", ["loop", "loop-warren", "catmull-clark"])
+def test_box_spline_schemes_are_certified_for_n_3_to_40(name: str) -> None:
+    for n in VALENCES:
+        r = certify(name, n)
+        assert r.verdict == "certified", (n, r.reason)
+        assert r.checks["regularity"].verdict == "certified"
+        methods = {k: v.verdict for k, v in r.injectivity_methods.items()}
+        # the two injectivity methods never contradict each other; Zorin's index certifies every valence
+        assert methods["winding"] == "certified"
+        assert "refuted" not in methods.values()
+        if name.startswith("loop") and n == 3:
+            # at n = 3, Y_v vanishes identically on the edge v = 0 of the normalised segment (zero to 1e-300),
+            # so the strict positivity of umlauf2000 Cor. 4.3 cannot hold there
+            assert methods["cor-4.3"] == "inconclusive"
+        else:
+            assert methods["cor-4.3"] == "certified", (n, r.injectivity_methods["cor-4.3"].reason)
+        report = check(r.certificate)
+        assert report.ok, (n, report.reasons)
+
+
+def test_eigenvector_enclosure_is_an_eigenvector_and_tight() -> None:
+    for name, n in (("loop", 7), ("catmull-clark", 9)):
+        matrix = build_subdivision_matrix(get_scheme(name).rules(n))
+        with precision(128):
+            spectra = block_spectra(matrix)
+            block = spectra.exact_block(1)
+            lam = max(spectra.spectra[1], key=lambda e: abs(e.ball).mid())
+            vector = eigenvector_enclosure(block, lam.ball, 0)
+            assert vector is not None
+            column = acb_mat([[v] for v in vector])
+            residual = block.ball_matrix() * column - lam.ball * column
+            for i in range(block.size):
+                assert residual[i, 0].contains(0)
+                assert max(vector[i].real.rad(), vector[i].imag.rad()) < 1e-25
+
+
+def test_normalised_segment_is_symmetric_about_the_first_axis() -> None:
+    for name, n in (("loop", 5), ("catmull-clark", 7), ("loop", 11)):
+        cmap = certify(name, n).proofs.cmap  # type: ignore[union-attr]
+        for (x, y), value in cmap.control.items():
+            mirror = cmap.control.get((y, x))
+            if mirror is not None:
+                assert (value - mirror.conjugate()).contains(0), (x, y)
+        bisector = cmap.control[(UNIT, UNIT)]
+        assert bisector.imag.contains(0) and bisector.real > 0
+
+
+def test_regular_valence_gives_an_affine_characteristic_map() -> None:
+    # at the regular valence the characteristic map is linear, so its Jacobian is one constant
+    for name, n in (("loop", 6), ("catmull-clark", 4)):
+        proofs = certify(name, n).proofs
+        assert proofs is not None and proofs.cmap is not None
+        from rigsub.analysis.regularity import jacobian
+
+        values = []
+        for patch in proofs.cmap.patches:
+            j = jacobian(patch)
+            values.extend(j.coeffs if hasattr(j, "coeffs") and not hasattr(j, "flat") else j.flat())
+        reference = values[0]
+        assert all((v - reference).contains(0) for v in values)
+
+
+def test_spectral_failures_are_refuted_by_certify() -> None:
+    assert certify("midpoint", 3).verdict == "refuted"
+    r = certify("loop", 6, alpha="1")
+    assert r.verdict == "refuted" and r.checks["spectrum"].verdict == "refuted"
+    assert check(r.certificate).ok
+
+
+@pytest.mark.parametrize("n", [3, 5, 6, 7, 9])
+def test_swapped_catmull_clark_is_not_injective(n: int) -> None:
+    # Swapping the two eigenvalues of Catmull–Clark's ring-1 2x2 block in block 1 (Procedure 6.4) makes the
+    # second eigenvector of that block subdominant. Its characteristic map is regular, but the boundary of the
+    # ring winds 1 - n times around the origin (each segment turns backwards by 2 pi - 2 pi/n): not injective.
+    tuned = Tuned(get_scheme("catmull-clark"), [SwapRoots(1, (1, 0))])
+    r = certify(tuned, n)
+    assert r.verdict == "refuted"
+    assert r.checks["regularity"].verdict == "certified"
+    assert r.checks["injectivity"].verdict == "refuted"
+    assert f"winds {1 - n} times" in r.reason
+    winding = r.proofs.winding.winding  # type: ignore[union-attr]
+    assert abs(winding - (1 - n)) < 0.5
+    report = check(r.certificate)
+    assert report.ok and report.verdict == "refuted", report.reasons
+
+
+@pytest.mark.parametrize(("base", "n"), [("loop", 5), ("loop", 8), ("catmull-clark", 5), ("catmull-clark", 6)])
+def test_degenerate_eigenvector_gives_a_provably_non_regular_map(base: str, n: int) -> None:
+    # Making block 1's eigenvalue 1/16 subdominant (Procedure 6.4): its eigenvector vanishes on the first ring,
+    # so the characteristic map collapses near the inner boundary and its Jacobian is exactly 0 at (1, 0).
+    tuned = Tuned(get_scheme(base), [ReplaceEigenvalue(1, fmpq(1, 16), fmpq(7, 10))])
+    r = certify(tuned, n)
+    assert r.verdict != "certified"
+    assert r.checks["regularity"].verdict == "refuted"
+    assert r.checks["regularity"].method == "exact-jacobian"
+    report = check(r.certificate)
+    assert report.ok and any("vanishes exactly" in v for v in report.verified)
+
+
+def test_tuning_that_keeps_a_good_eigenvector_is_still_certified() -> None:
+    # the eigenvector of Loop's block-1 eigenvalue 1/8 happens to give a regular, injective map
+    tuned = Tuned(get_scheme("loop"), [ReplaceEigenvalue(1, fmpq(1, 8), fmpq(7, 10))])
+    r = certify(tuned, 6)
+    assert r.verdict == "certified"
+    assert check(r.certificate).ok
+
+
+def test_certify_and_check_commands(tmp_path, capsys) -> None:
+    out = tmp_path / "certs"
+    code = main(["certify", "catmull-clark", "-n", "3..5", "--out", str(out), "--json", "--progress", "never"])
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert code == 0 and [d["valence"] for d in lines] == [3, 4, 5]
+    for d in lines:
+        assert set(d["checks"]) == {"spectrum", "regularity", "injectivity"}
+        assert d["checks"]["regularity"]["method"] == "bezier-jacobian"
+        assert "cor-4.3" in d["checks"]["injectivity"]["methods"]
+        assert (out / d["certificate"].split("/")[-1]).exists()
+    assert main(["check", str(out), "--progress", "never"]) == 0
+    assert "re-derived" in capsys.readouterr().out
+    assert main(["certify", "midpoint", "-n", "3", "--out", str(out)]) == 1
+    assert main(["certify", "midpoint", "-n", "5", "--no-certificates"]) == 3
+    assert main(["check", str(tmp_path / "missing")]) == 2
+    assert acb(1) == acb(1)
