@@ -272,6 +272,30 @@ def command_check(args: argparse.Namespace) -> int:
     return EXIT_OK if all(r.ok for _, r in reports) else EXIT_REFUTED
 
 
+def command_plot(args: argparse.Namespace) -> int:
+    scheme = scheme_from_args(args)
+    valences = parse_valences(args.valence)
+    if len(valences) != 1:
+        raise RigsubError("plot takes one valence (e.g. --valence 7)")
+    n = valences[0]
+    scheme.check_valence(n)
+    if scheme.patch_layout is None:
+        raise RigsubError(f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(_drawable())})")
+    result = certify_valence(scheme, n, prec=int(args.prec))
+    if result.proofs is None or result.proofs.cmap is None:
+        raise RigsubError(f"no characteristic map at valence {n}: {result.reason}")
+    from rigsub.ui.plot import plot_characteristic_map
+
+    title = f"characteristic map of {scheme.label()}, n = {n} ({result.verdict})"
+    path = plot_characteristic_map(result.proofs.cmap, scheme.patch_layout, Path(args.out), title, rings=args.rings)
+    print(f"wrote {path} ({result.verdict}: {result.reason})")
+    return exit_code([result.verdict])
+
+
+def _drawable() -> list[str]:
+    return [name for name in scheme_names() if SCHEMES[name].patch_layout is not None]
+
+
 def command_schemes(args: argparse.Namespace) -> int:
     table = Table(title="Shipped schemes")
     table.add_column("name")
@@ -413,6 +437,19 @@ def build_parser() -> argparse.ArgumentParser:
     ck.add_argument("--json", action="store_true", help="one JSON object per file per line")
     ck.add_argument("--progress", choices=MODES, default="auto", help="progress on stderr")
     ck.set_defaults(handler=command_check)
+    pl = sub.add_parser(
+        "plot",
+        help="draw the characteristic map (control net and a few rings) as a PNG",
+        description="Draws the control net of the normalised segment with its rotations and a few rings of the "
+        "characteristic map (umlauf2000 Fig. 3.1). Needs matplotlib (pip install 'rigsub[plot]').",
+    )
+    pl.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    pl.add_argument("--valence", "-n", required=True, metavar="N", help="one valence")
+    pl.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
+    pl.add_argument("--out", required=True, metavar="FILE.png", help="output image")
+    pl.add_argument("--rings", type=int, default=4, help="number of rings drawn (default 4)")
+    pl.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS", help="precision in bits")
+    pl.set_defaults(handler=command_plot)
     sc = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
     sc.set_defaults(handler=command_schemes)
     return parser

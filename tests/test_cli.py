@@ -130,3 +130,12 @@ def test_progress_lines_in_logs() -> None:
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 3 and lines[-1].startswith("[3/3]") and "certified 3" in lines[-1]
     assert len(done.stdout.strip().splitlines()) == 3
+
+
+def test_plot_writes_a_png(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("matplotlib")
+    target = tmp_path / "loop7.png"
+    code, _, _ = run(capsys, "plot", "loop", "--valence", "7", "--out", str(target))
+    assert code == 0 and target.stat().st_size > 10_000 and target.read_bytes()[:4] == b"\x89PNG"
+    code, _, err = run(capsys, "plot", "midpoint", "--valence", "5", "--out", str(target))
+    assert code == 2 and "no polynomial pieces" in err

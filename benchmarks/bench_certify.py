@@ -1,0 +1,94 @@
+"""Benchmark of certify and check: per valence (n in 5, 50, 500) and for `rigsub certify loop --valence 3..100`.
+
+Prints markdown tables with medians over repeats (same process, warm caches),
+the spectrum-only time beside each, and the ratio check / certify.
+
+    python benchmarks/bench_certify.py [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from typing import Any
+
+from rigsub import certify, check
+from rigsub.analysis.spectrum import analyse_spectrum
+from rigsub.cli import main
+from rigsub.schemes import get_scheme
+
+
+def median_time(fn: Callable[[], Any], repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def per_valence(repeats: int) -> list[str]:
+    rows = [
+        "| scheme | n | spectrum only | certify | check | check / certify |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for name in ("loop", "catmull-clark"):
+        scheme = get_scheme(name)
+        for n in (5, 50, 500):
+            result = certify(scheme, n)
+            assert result.verdict == "certified"
+            check(result.certificate)  # warm both sides' caches
+            t_spec = median_time(lambda scheme=scheme, n=n: analyse_spectrum(scheme, n), repeats)
+            t_cert = median_time(lambda scheme=scheme, n=n: certify(scheme, n), repeats)
+            t_check = median_time(lambda r=result: check(r.certificate), repeats)
+            rows.append(
+                f"| {name} | {n} | {1e3 * t_spec:.1f} ms | {1e3 * t_cert:.1f} ms | {1e3 * t_check:.1f} ms | "
+                f"{t_check / t_cert:.2f} |"
+            )
+    return rows
+
+
+def command_time(argv: list[str]) -> float:
+    start = time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()):
+        code = main(argv)
+    if code != 0:
+        raise SystemExit(f"{' '.join(argv)} exited with {code}")
+    return time.perf_counter() - start
+
+
+def whole_range(repeats: int) -> list[str]:
+    spec, cert, chk = [], [], []
+    for _ in range(repeats):
+        with tempfile.TemporaryDirectory() as out:
+            spec.append(command_time(["spectrum", "loop", "--valence", "3..100", "--json", "--progress", "never"]))
+            cert.append(
+                command_time(["certify", "loop", "--valence", "3..100", "--out", out, "--json", "--progress", "never"])
+            )
+            chk.append(command_time(["check", out, "--json", "--progress", "never"]))
+    s, c, k = (statistics.median(v) for v in (spec, cert, chk))
+    return [
+        "| command | time |",
+        "|---|---:|",
+        f"| `rigsub spectrum loop --valence 3..100` | {s:.2f} s |",
+        f"| `rigsub certify loop --valence 3..100` (98 certificates written) | {c:.2f} s |",
+        f"| `rigsub check` on those 98 certificates | {k:.2f} s ({k / c:.2f} of certify) |",
+    ]
+
+
+def main_bench() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    print("\n".join(per_valence(args.repeats)))
+    print()
+    print("\n".join(whole_range(args.repeats)))
+
+
+if __name__ == "__main__":
+    main_bench()

@@ -1,0 +1,96 @@
+"""A picture of the characteristic map: its control net and a few rings (umlauf2000 Fig. 3.1). Presentation only."""
+
+from __future__ import annotations
+
+import cmath
+from pathlib import Path
+
+from rigsub.analysis.characteristic import CharacteristicMap
+from rigsub.core.bernstein import TensorBezier, TriBezier
+from rigsub.core.errors import RigsubError
+from rigsub.subdivision.lattice import UNIT
+from rigsub.subdivision.patches import PatchLayout
+
+SAMPLES = 12
+
+
+def _to_complex(z: object) -> complex:
+    return complex(float(z.real.mid()), float(z.imag.mid()))  # type: ignore[attr-defined]
+
+
+def _cell_curves(cmap: CharacteristicMap) -> list[list[complex]]:
+    """Images of the cell edges and of a few iso-parameter lines of every piece of the segment."""
+    curves: list[list[complex]] = []
+    ts = [i / SAMPLES for i in range(SAMPLES + 1)]
+    for patch in cmap.patches:
+        bezier = patch.bezier
+        if isinstance(bezier, TriBezier):
+            from flint import fmpq
+
+            for a, b in ((0, 1), (1, 2), (2, 0)):
+                edge = bezier.edge(a, b)
+                curves.append([_to_complex(edge.evaluate(fmpq(round(t * SAMPLES), SAMPLES))) for t in ts])
+        else:
+            assert isinstance(bezier, TensorBezier)
+            from flint import fmpq
+
+            for s in (0, 1, 2, 3, 4):
+                fixed = fmpq(s, 4)
+                curves.append([_to_complex(bezier.evaluate(fixed, fmpq(round(t * SAMPLES), SAMPLES))) for t in ts])
+                curves.append([_to_complex(bezier.evaluate(fmpq(round(t * SAMPLES), SAMPLES), fixed)) for t in ts])
+    return curves
+
+
+def _net_edges(cmap: CharacteristicMap, layout: PatchLayout) -> list[tuple[complex, complex]]:
+    points = {p: _to_complex(v) for p, v in cmap.control.items()}
+    steps = [(UNIT, 0), (0, UNIT)] + ([(-UNIT, UNIT)] if layout.triangular else [])
+    edges = []
+    for (x, y), z in points.items():
+        for dx, dy in steps:
+            other = points.get((x + dx, y + dy))
+            if other is not None:
+                edges.append((z, other))
+    return edges
+
+
+def plot_characteristic_map(
+    cmap: CharacteristicMap, layout: PatchLayout, path: Path, title: str, rings: int = 4
+) -> Path:
+    """Write a PNG of the control net of segment 0 (rotated to all segments) and ``rings`` rings of the map."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise RigsubError("plotting needs matplotlib: pip install 'rigsub[plot]'") from None
+    n = cmap.valence
+    lam = float(cmap.eigenvalue.mid())
+    rotations = [cmath.exp(2j * cmath.pi * k / n) for k in range(n)]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6))
+    for a, b in _net_edges(cmap, layout):
+        for w in rotations:
+            left.plot([(a * w).real, (b * w).real], [(a * w).imag, (b * w).imag], color="0.55", lw=0.6)
+    for z in cmap.control.values():
+        c = _to_complex(z)
+        left.plot([c.real], [c.imag], "o", color="tab:red", ms=2.5)
+    left.set_title("control net of the normalised segment (red) and its rotations")
+    curves = _cell_curves(cmap)
+    for m in range(rings):
+        scale = lam**m
+        for k, w in enumerate(rotations):
+            for curve in curves:
+                xs = [(z * w * scale).real for z in curve]
+                ys = [(z * w * scale).imag for z in curve]
+                right.plot(xs, ys, color="tab:blue" if k else "tab:orange", lw=0.5)
+    right.set_title(f"{rings} rings of the characteristic map (segment 0 in orange)")
+    for axis in (left, right):
+        axis.set_aspect("equal")
+        axis.axhline(0, color="0.85", lw=0.5)
+        axis.axvline(0, color="0.85", lw=0.5)
+    fig.suptitle(title)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
