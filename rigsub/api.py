@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
-from rigsub.certificate import build_certificate
+from rigsub.certificate import bind_to_scheme, build_certificate
 from rigsub.check import CheckReport, check_certificate
 from rigsub.core.balls import DEFAULT_PRECISION
+from rigsub.core.schema import loads
 from rigsub.schemes import Scheme, get_scheme
 
 
@@ -59,7 +61,7 @@ def certify(
 
     >>> r = certify("catmull-clark", 5)
     >>> r.verdict, r.checks["injectivity"].method
-    ('certified', 'bezier-x_v + zorin-index')
+    ('certified', 'bezier-x_v + zorin-index + cone-test')
     >>> check(r.certificate).ok
     True
     """
@@ -67,13 +69,24 @@ def certify(
     result = certify_valence(chosen, n, prec=prec, depth=depth, method=method)
     if result.proofs is None:
         return result
-    from dataclasses import replace
-
     return replace(result, certificate=build_certificate(result, chosen.patch_layout))
 
 
 def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
-    """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker."""
+    """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker, then check that
+    its rules are those of the shipped scheme it names."""
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
-        return check_certificate(Path(certificate).read_text())
-    return check_certificate(certificate)
+        certificate = Path(certificate).read_text()
+    return check_and_bind(certificate)
+
+
+def check_and_bind(certificate: dict[str, Any] | str) -> CheckReport:
+    """The checker's report on a certificate (parsed or JSON text), failed when its rules are not those of the
+    shipped scheme it names."""
+    report = check_certificate(certificate)
+    if not report.ok:
+        return report
+    bound, note = bind_to_scheme(loads(certificate) if isinstance(certificate, str) else certificate)
+    if bound is False:
+        return replace(report, ok=False, reasons=(note,))
+    return replace(report, verified=(*report.verified, note))

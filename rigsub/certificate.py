@@ -14,11 +14,15 @@ from __future__ import annotations
 import datetime
 import hashlib
 import re
+from collections.abc import Sequence
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from flint import acb, fmpq
+
 from rigsub.analysis.certify import CertifyResult
+from rigsub.analysis.cones import ConeProof
 from rigsub.core.bernstein import TensorBezier, TriBezier
 from rigsub.core.cyclotomic import Cyclo, Exact
 from rigsub.core.schema import SCHEMA, SCHEMA_VERSION, complex_ball, dumps, rational, real_ball
@@ -122,7 +126,9 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> dict
             "checks": {k: v.to_json() for k, v in result.checks.items()},
         },
         "spectrum": None,
+        "eigenvector": None,
         "characteristic_map": None,
+        "cones": None,
     }
     spectrum = result.spectrum
     if proofs.spectra is not None:
@@ -148,16 +154,19 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> dict
             if isinstance(spectrum.p_star, str) or spectrum.p_star is None
             else real_ball(spectrum.p_star),
             "exact_witness": [{"block": j, "value": exact_weight(x)} for j, x in spectrum.witness],
+            "mu_defective": spectrum.mu_defective,
+            "mu_witness": [{"block": j, "value": exact_weight(x)} for j, x in spectrum.mu_witness],
         }
     cmap = proofs.cmap
+    cones = proofs.cones
+    if cmap is not None:
+        data["eigenvector"] = _eigenvector(proofs, cmap.normalised_index, cmap.eigenvector)
+    elif cones is not None and cones.eigenvector:
+        data["eigenvector"] = _eigenvector(proofs, cones.index, cones.eigenvector)
+    if cones is not None:
+        data["cones"] = _cones(cones)
     if cmap is not None:
         char: dict[str, Any] = {
-            "eigenvector": {
-                "block": 1,
-                "index": cmap.normalised_index,
-                "labels": [list(p) for p in proofs.matrix.sector_labels],
-                "entries": [complex_ball(v) for v in cmap.eigenvector],
-            },
             "normalisation": complex_ball(cmap.normalisation),
             "patches": [
                 {
@@ -198,6 +207,69 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> dict
     return data
 
 
+def _eigenvector(proofs: Any, index: int, entries: Sequence[acb]) -> dict[str, Any]:
+    return {
+        "block": 1,
+        "index": index,
+        "labels": [list(p) for p in proofs.matrix.sector_labels],
+        "entries": [complex_ball(v) for v in entries],
+    }
+
+
+def _mask(mask: dict[tuple[int, int], fmpq]) -> list[list[Any]]:
+    return [[k[0], k[1], rational(w)] for k, w in sorted(mask.items())]
+
+
+def _cones(cones: ConeProof) -> dict[str, Any]:
+    """The cone test's data: difference schemes, closed nets, level-0 differences and cones, refinement trees."""
+    data: dict[str, Any] = {
+        "truth": cones.truth.value,
+        "condition": cones.condition,
+        "reason": cones.reason,
+        "difference_schemes": [],
+        "anchor": None if cones.anchor is None else list(cones.anchor),
+        "normalisation": None if cones.factor is None else complex_ball(cones.factor),
+        "nets": [],
+        "differences": [],
+        "trees": list(cones.trees),
+    }
+    for scheme in cones.schemes:
+        data["difference_schemes"].append(
+            {
+                "direction": list(scheme.direction),
+                "mask": None if scheme.mask is None else _mask(scheme.mask),
+                "convex": scheme.convex,
+                "contractions": [
+                    {"direction": list(c.direction), "mask": _mask(c.mask), "steps": c.steps, "norm": rational(c.norm)}
+                    for c in scheme.contractions
+                    if c.mask is not None and c.norm is not None and c.contractive
+                ],
+            }
+        )
+    if cones.nets is not None:
+        for e, shapes in cones.nets.items():
+            data["nets"].append(
+                {
+                    "direction": list(e),
+                    "shapes": [
+                        {"corners": [list(p) for p in key], "bases": sorted(list(q) for q in bases)}
+                        for key, bases in sorted(shapes.items())
+                    ],
+                }
+            )
+    for cone in cones.cones:
+        low, high = cone.angles()
+        data["differences"].append(
+            {
+                "direction": list(cone.direction),
+                "bases": [list(q) for q in cone.bases],
+                "values": [complex_ball(v) for v in cone.values],
+                "cone": [real_ball(low), real_ball(high)],
+            }
+        )
+    return data
+
+
 def _witness(patch: int, witness: Any) -> dict[str, Any]:
     return {
         "patch": patch,
@@ -225,3 +297,27 @@ def write_certificate(data: dict[str, Any], directory: Path) -> Path:
     temporary.write_text(dumps(data))
     temporary.replace(path)
     return path
+
+
+def bind_to_scheme(data: dict[str, Any]) -> tuple[bool | None, str]:
+    """Whether the certificate's exact definition is rigsub's own for the scheme and parameters it names.
+
+    The checker proves statements about the rules in the certificate; this
+    ties those rules to a name. (None, note) for schemes rigsub does not ship
+    (tuned or user-made): their rules are reported, not named.
+    """
+    from rigsub.core.errors import RigsubError
+    from rigsub.schemes import SCHEMES, get_scheme
+
+    scheme = data["scheme"]
+    name, params, n = scheme["name"], dict(scheme.get("params") or {}), int(data["valence"])
+    if name not in SCHEMES:
+        return None, f"'{name}' is not a shipped scheme: the rules proved are those recorded in the certificate"
+    try:
+        chosen = get_scheme(name, params)
+        definition = scheme_definition(chosen.rules(n), chosen.patch_layout)
+    except (RigsubError, ValueError) as err:
+        return False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}"
+    if definition_hash(definition) != scheme["sha256"]:
+        return False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}"
+    return True, f"the rules are rigsub's '{chosen.label()}' at valence {n}"

@@ -11,13 +11,15 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from rich import box
 from rich.console import Console
 from rich.table import Table
 
 from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumResult, analyse_spectrum
+from rigsub.api import check_and_bind
 from rigsub.certificate import build_certificate, write_certificate
-from rigsub.check import CheckReport, check_certificate
+from rigsub.check import CheckReport
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
 from rigsub.core.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
@@ -170,21 +172,22 @@ MARK = {
 
 
 def certify_table(results: Sequence[CertifyResult], title: str) -> Table:
-    table = Table(title=title)
-    for name in ("n", "λ", "μ", "spectrum", "regular", "Cor. 4.3", "winding", "verdict"):
-        table.add_column(name, justify="right" if name == "n" else "left")
+    table = Table(title=title, box=box.SIMPLE_HEAD)
+    for name in ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict"):
+        table.add_column(name, justify="right" if name == "n" else "left", no_wrap=name == "verdict")
     notes = []
     for r in results:
         style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
         methods = r.injectivity_methods
         table.add_row(
             str(r.valence),
-            short(r.spectrum.lambda_ball),
-            short(r.spectrum.mu_ball),
+            short(r.spectrum.lambda_ball, 6),
+            short(r.spectrum.mu_ball, 6),
             MARK.get(r.checks["spectrum"].verdict, "-"),
             MARK.get(r.checks["regularity"].verdict, "-"),
             MARK.get(methods["cor-4.3"].verdict, "-") if "cor-4.3" in methods else "-",
             MARK.get(methods["winding"].verdict, "-") if "winding" in methods else "-",
+            MARK.get(methods["cones"].verdict, "-") if "cones" in methods else "-",
             f"[{style}]{r.verdict}[/{style}]",
         )
         if r.verdict != CERTIFIED:
@@ -249,7 +252,7 @@ def command_check(args: argparse.Namespace) -> int:
             except (OSError, UnicodeDecodeError) as err:
                 report = CheckReport(False, None, None, None, (f"unreadable file: {err}",))
             else:
-                report = check_certificate(text)
+                report = check_and_bind(text)
             reports.append((path, report))
             reporter.finished(path.name, "ok" if report.ok else "failed")
             if args.json:
@@ -398,7 +401,9 @@ def build_parser() -> argparse.ArgumentParser:
             "The whole proof per valence: certified spectrum; the normalised characteristic map from a proved "
             "eigenvector enclosure; regularity (Jacobian's Bézier coefficients, subdivided where needed); "
             "injectivity by umlauf2000 Cor. 4.3 (x_v > 0) and by Zorin's index (winding number of the ring's "
-            "boundary). Precision and depth escalate automatically. One certificate file per valence."
+            "boundary); and, for every scheme whose difference schemes are scalar and convex, the cone test on "
+            "the control net (umlauf2003 Thm 1), the only method for schemes without polynomial pieces (midpoint). "
+            "Precision and depth escalate automatically. One certificate file per valence."
         ),
         epilog="Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive.",
     )
@@ -408,13 +413,20 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=DEFAULT_DEPTH,
         metavar="D",
-        help=f"largest subdivision depth of a Bézier patch when signs are undecided (default {DEFAULT_DEPTH})",
+        help=(
+            f"largest subdivision depth of a Bézier patch or a difference net when a test is undecided "
+            f"(default {DEFAULT_DEPTH})"
+        ),
     )
     cp.add_argument(
         "--method",
         choices=METHODS,
         default="all",
-        help="injectivity by 'bezier' (Cor. 4.3), 'winding' (Jacobian + index) or 'all' (default: both)",
+        help=(
+            "'bezier' (Cor. 4.3 on the Bézier pieces), 'winding' (Bézier Jacobian + Zorin's index), 'cones' "
+            "(the cone test on the ∇-differences of the control net) or 'all' (default: every method the scheme "
+            "supports; the certificate records which method proved what)"
+        ),
     )
     cp.add_argument(
         "--out", default="certificates", metavar="DIR", help="directory for certificates (default ./certificates)"

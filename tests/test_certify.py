@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from flint import acb, acb_mat, fmpq
+from flint import acb_mat, fmpq
 
 from rigsub import certify, check
 from rigsub.analysis.blocks import block_spectra
@@ -89,41 +89,57 @@ def test_spectral_failures_are_refuted_by_certify() -> None:
     assert check(r.certificate).ok
 
 
-@pytest.mark.parametrize("n", [3, 5, 6, 7, 9])
-def test_swapped_catmull_clark_is_not_injective(n: int) -> None:
-    # Swapping the two eigenvalues of Catmull–Clark's ring-1 2x2 block in block 1 (Procedure 6.4) makes the
-    # second eigenvector of that block subdominant. Its characteristic map is regular, but the boundary of the
-    # ring winds 1 - n times around the origin (each segment turns backwards by 2 pi - 2 pi/n): not injective.
-    tuned = Tuned(get_scheme("catmull-clark"), [SwapRoots(1, (1, 0))])
-    r = certify(tuned, n)
+@pytest.mark.parametrize(("lam", "n"), [("9/10", 3), ("19/20", 3), ("19/20", 4), ("19/20", 5)])
+def test_doo_sabin_with_a_large_subdominant_eigenvalue_is_not_regular(lam: str, n: int) -> None:
+    # Doo-Sabin's n-gon rule with eigenvalue lambda in blocks 1, n-1 (all other rules regular): for lambda close
+    # to 1 the ring is pulled so far outwards that the first segment folds over: its Jacobian changes sign between
+    # the corner (1, 0) and the bisector point (1, 1). A rigorous witness: two points of opposite proved sign.
+    r = certify("doo-sabin", n, **{"lambda": lam})
     assert r.verdict == "refuted"
-    assert r.checks["regularity"].verdict == "certified"
-    assert r.checks["injectivity"].verdict == "refuted"
-    assert f"winds {1 - n} times" in r.reason
-    winding = r.proofs.winding.winding  # type: ignore[union-attr]
-    assert abs(winding - (1 - n)) < 0.5
+    assert r.checks["spectrum"].verdict == "certified"
+    assert r.checks["regularity"].verdict == "refuted"
+    assert "changes sign" in r.reason
+    witnesses = r.proofs.regularity.witnesses  # type: ignore[union-attr]
+    signs = {int(w.value > 0) - int(w.value < 0) for _, w in witnesses}
+    assert signs == {1, -1}
+    assert r.injectivity_methods["cones"].verdict == "inconclusive"
     report = check(r.certificate)
     assert report.ok and report.verdict == "refuted", report.reasons
 
 
-@pytest.mark.parametrize(("base", "n"), [("loop", 5), ("loop", 8), ("catmull-clark", 5), ("catmull-clark", 6)])
-def test_degenerate_eigenvector_gives_a_provably_non_regular_map(base: str, n: int) -> None:
-    # Making block 1's eigenvalue 1/16 subdominant (Procedure 6.4): its eigenvector vanishes on the first ring,
-    # so the characteristic map collapses near the inner boundary and its Jacobian is exactly 0 at (1, 0).
-    tuned = Tuned(get_scheme(base), [ReplaceEigenvalue(1, fmpq(1, 16), fmpq(7, 10))])
+@pytest.mark.parametrize("n", [6, 7, 9])
+def test_doo_sabin_family_recovers_for_larger_valences(n: int) -> None:
+    assert certify("doo-sabin", n, **{"lambda": "9/10"}).verdict == "certified"
+
+
+@pytest.mark.parametrize(
+    ("base", "change", "n"),
+    [
+        ("catmull-clark", SwapRoots(1, (1, 0)), 5),
+        ("loop", ReplaceEigenvalue(1, fmpq(1, 16), fmpq(7, 10)), 5),
+        ("loop", ReplaceEigenvalue(1, fmpq(1, 8), fmpq(7, 10)), 6),
+    ],
+)
+def test_tuning_that_makes_another_eigenvector_subdominant_is_not_analysed(base: str, change: object, n: int) -> None:
+    # Procedure 6.4 keeps eigenvectors but changes the rows of ring-2 and ring-3 points. When the new subdominant
+    # eigenvalue is one the tuning introduced, the untuned (regular) rows around the ring do not refine its
+    # eigenvector, so the regular-part map of that eigenvector is not the scheme's characteristic map: no method
+    # may certify or refute through it.
+    tuned = Tuned(get_scheme(base), [change])  # type: ignore[list-item]
     r = certify(tuned, n)
-    assert r.verdict != "certified"
-    assert r.checks["regularity"].verdict == "refuted"
-    assert r.checks["regularity"].method == "exact-jacobian"
+    assert r.verdict == "inconclusive"
+    assert "put into block 1 by tuning" in r.reason
+    assert r.proofs.cmap is None and r.proofs.cones is None  # type: ignore[union-attr]
     report = check(r.certificate)
-    assert report.ok and any("vanishes exactly" in v for v in report.verified)
+    assert report.ok and report.verdict == "inconclusive"
 
 
-def test_tuning_that_keeps_a_good_eigenvector_is_still_certified() -> None:
-    # the eigenvector of Loop's block-1 eigenvalue 1/8 happens to give a regular, injective map
-    tuned = Tuned(get_scheme("loop"), [ReplaceEigenvalue(1, fmpq(1, 8), fmpq(7, 10))])
+def test_tuning_that_keeps_lambda_keeps_the_certificate() -> None:
+    # replacing a smaller eigenvalue of block 1 keeps lambda and its eigenvector: the map is Loop's
+    tuned = Tuned(get_scheme("loop"), [ReplaceEigenvalue(1, fmpq(1, 8), fmpq(1, 10))])
     r = certify(tuned, 6)
     assert r.verdict == "certified"
+    assert abs(r.spectrum.lambda_ball - 0.5) < 1e-30
     assert check(r.certificate).ok
 
 
@@ -134,12 +150,12 @@ def test_certify_and_check_commands(tmp_path, capsys) -> None:
     assert code == 0 and [d["valence"] for d in lines] == [3, 4, 5]
     for d in lines:
         assert set(d["checks"]) == {"spectrum", "regularity", "injectivity"}
-        assert d["checks"]["regularity"]["method"] == "bezier-jacobian"
-        assert "cor-4.3" in d["checks"]["injectivity"]["methods"]
+        assert d["checks"]["regularity"]["method"].split(" + ")[0] == "bezier-jacobian"
+        assert {"cor-4.3", "winding", "cones"} <= set(d["checks"]["injectivity"]["methods"])
         assert (out / d["certificate"].split("/")[-1]).exists()
     assert main(["check", str(out), "--progress", "never"]) == 0
     assert "re-derived" in capsys.readouterr().out
     assert main(["certify", "midpoint", "-n", "3", "--out", str(out)]) == 1
-    assert main(["certify", "midpoint", "-n", "5", "--no-certificates"]) == 3
+    assert main(["certify", "midpoint", "-n", "5", "--no-certificates"]) == 0
+    assert main(["certify", "midpoint", "-n", "5", "--method", "bezier", "--no-certificates"]) == 3
     assert main(["check", str(tmp_path / "missing")]) == 2
-    assert acb(1) == acb(1)

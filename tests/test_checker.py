@@ -50,8 +50,10 @@ def test_untampered_certificates_of_every_scheme_pass() -> None:
         certify("catmull-clark", 3),
         certify("midpoint", 3),
         certify("midpoint", 6),
+        certify("doo-sabin", 5),
+        certify("doo-sabin", 3, **{"lambda": "9/10"}),
         certify(Tuned(get_scheme("catmull-clark"), [SwapRoots(1, (1, 0))]), 5),
-        certify(Tuned(get_scheme("loop"), [ReplaceEigenvalue(1, fmpq(1, 16), fmpq(7, 10))]), 5),
+        certify(Tuned(get_scheme("loop"), [ReplaceEigenvalue(1, fmpq(1, 8), fmpq(1, 10))]), 6),
     ]
     for r in cases:
         report = check(r.certificate)
@@ -74,7 +76,7 @@ def test_changed_lambda(loop5: dict[str, Any]) -> None:
 
 def test_changed_eigenvector_entry(cc7: dict[str, Any]) -> None:
     data = copy.deepcopy(cc7)
-    entry = data["characteristic_map"]["eigenvector"]["entries"][3]
+    entry = data["eigenvector"]["entries"][3]
     entry["re"] = shift_ball(entry["re"], "1/10")
     failed(data, "eigenvector")
 
@@ -108,10 +110,12 @@ def test_dropped_patch(cc7: dict[str, Any]) -> None:
 
 def test_unproved_leaf_and_missing_winding_piece(loop5: dict[str, Any]) -> None:
     data = copy.deepcopy(loop5)
+    data["cones"]["truth"] = "unknown"
     data["characteristic_map"]["regularity"]["trees"][0] = "?"
     data["characteristic_map"]["cor_4_3"]["truth"] = "unknown"
     failed(data, "not proved")
     data = copy.deepcopy(loop5)
+    data["cones"]["truth"] = "unknown"
     data["characteristic_map"]["cor_4_3"]["truth"] = "unknown"
     data["characteristic_map"]["winding"]["pieces"].pop()
     failed(data, "do not cover")
@@ -140,3 +144,148 @@ def test_schema_version_truncation_and_garbage(loop5: dict[str, Any]) -> None:
     data = copy.deepcopy(loop5)
     del data["spectrum"]["blocks"]
     failed(data, "missing field blocks")
+
+
+# -- forgeries found by review: each must be rejected with its reason ---------------------------------------------
+
+
+def test_forged_tie_with_lambda_itself_is_rejected() -> None:
+    # lambda trivially appears in block n-1 (and again as itself): not a second occurrence
+    data = copy.deepcopy(certify("loop", 6).certificate)
+    assert data is not None
+    data["claim"]["verdict"] = "refuted"
+    data["claim"]["checks"]["spectrum"]["verdict"] = "refuted"
+    data["spectrum"]["exact_witness"] = [{"block": 1, "value": "1/2"}, {"block": 5, "value": "1/2"}]
+    failed(data, "block 5, not one of")
+    data["spectrum"]["exact_witness"] = [{"block": 1, "value": "1/2"}, {"block": 1, "value": "1/2"}]
+    failed(data, "without a second occurrence")
+
+
+def test_ring_cells_must_be_the_segment_domain(loop5: dict[str, Any]) -> None:
+    data = copy.deepcopy(loop5)
+    cells = data["scheme"]["definition"]["patches"]["ring_cells"]
+    del cells[2]
+    data["characteristic_map"]["patches"].pop(2)
+    data["scheme"]["sha256"] = definition_hash(data["scheme"]["definition"])
+    data["cones"]["truth"] = "unknown"
+    failed(data, "segment domain Omega")
+
+
+def test_sign_witness_outside_its_patch_is_rejected() -> None:
+    r = certify("doo-sabin", 3, **{"lambda": "9/10"})
+    data = copy.deepcopy(r.certificate)
+    assert data is not None and check(data).ok
+    data["characteristic_map"]["regularity"]["witnesses"][0]["point"] = ["30", "1"]
+    failed(data, "does not lie in patch")
+
+
+def test_curvature_claims_are_re_derived() -> None:
+    data = copy.deepcopy(certify("loop", 7).certificate)
+    assert data is not None and data["spectrum"]["curvature"] == "divergent"
+    data["spectrum"]["curvature"] = "flat"
+    data["spectrum"]["p_star"] = "inf"
+    failed(data, "curvature class is divergent")
+    data = copy.deepcopy(certify("loop", 7).certificate)
+    data["spectrum"]["mu_blocks"] = [3, 4]  # type: ignore[index]
+    failed(data, "not the recorded")
+    data = copy.deepcopy(certify("loop", 7).certificate)
+    data["spectrum"]["p_star"]["mid"] = "1*2^1"  # type: ignore[index]
+    failed(data, "p*")
+    bounded = copy.deepcopy(certify("catmull-clark", 4).certificate)
+    assert bounded is not None and bounded["spectrum"]["curvature"] == "bounded"
+    assert check(bounded).ok
+    bounded["spectrum"]["curvature"] = "divergent"
+    failed(bounded, "curvature class is bounded")
+    bounded["spectrum"]["curvature"] = "bounded"
+    bounded["spectrum"]["mu_witness"] = []
+    failed(bounded, "no exact witness")
+
+
+def test_unknown_verdict_strings_are_rejected(loop5: dict[str, Any]) -> None:
+    data = copy.deepcopy(loop5)
+    data["claim"]["verdict"] = "Certified"
+    failed(data, "unknown verdict 'Certified'")
+
+
+def test_tuned_lambda_cannot_be_certified_through_its_map() -> None:
+    # lambda = 7/10 is the value tuning put into block 1: its map is not the scheme's characteristic map
+    tuned = Tuned(get_scheme("loop"), [ReplaceEigenvalue(1, fmpq(1, 8), fmpq(7, 10))])
+    honest = certify(tuned, 6)
+    assert honest.verdict == "inconclusive"
+    forged = copy.deepcopy(certify("loop", 6).certificate)
+    assert forged is not None
+    forged["scheme"]["definition"]["tuning"] = [{"block": 1, "target": ["-1/2", "1"], "image": ["1/2"]}]
+    forged["scheme"]["sha256"] = definition_hash(forged["scheme"]["definition"])
+    failed(forged, "put into block 1 by tuning")
+
+
+def test_certificate_bound_to_its_scheme_name(loop5: dict[str, Any]) -> None:
+    report = check(loop5)
+    assert report.ok and any("rigsub's 'loop' at valence 5" in v for v in report.verified)
+    data = copy.deepcopy(certify("loop-warren", 5).certificate)
+    assert data is not None
+    data["scheme"]["name"] = "loop"
+    report = check(data)
+    assert check_certificate(data).ok and not report.ok
+    assert "not rigsub's 'loop'" in report.reasons[0]
+
+
+# -- the cone test's data ---------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def midpoint5() -> dict[str, Any]:
+    return certify("midpoint", 5).certificate  # type: ignore[return-value]
+
+
+def test_cone_certificate_passes_and_needs_its_cones(midpoint5: dict[str, Any]) -> None:
+    report = check(midpoint5)
+    assert report.ok and report.verdict == "certified"
+    assert any("cone test re-proved" in v for v in report.verified)
+    assert midpoint5["characteristic_map"] is None
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["truth"] = "unknown"
+    failed(data, "not both re-derived")
+
+
+def test_altered_difference_scheme_is_rejected(midpoint5: dict[str, Any]) -> None:
+    data = copy.deepcopy(midpoint5)
+    mask = data["cones"]["difference_schemes"][0]["mask"]
+    mask[0][2] = "1/17"
+    failed(data, "does not factor the regular mask")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["difference_schemes"][0]["contractions"][0]["steps"] = 0
+    failed(data, "not contractive")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["difference_schemes"][1]["contractions"] = data["cones"]["difference_schemes"][1]["contractions"][:1]
+    failed(data, "two independent directions")
+
+
+def test_altered_nets_are_rejected(midpoint5: dict[str, Any]) -> None:
+    data = copy.deepcopy(midpoint5)
+    shape = data["cones"]["nets"][0]["shapes"][0]
+    shape["bases"] = shape["bases"][1:]
+    failed(data, "net of shape")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["nets"].pop()
+    failed(data, "both axis directions")
+
+
+def test_altered_differences_and_cones_are_rejected(midpoint5: dict[str, Any]) -> None:
+    data = copy.deepcopy(midpoint5)
+    value = data["cones"]["differences"][0]["values"][2]
+    value["im"] = shift_ball(value["im"], "1/10")
+    failed(data, "∇(1, 0)-difference at")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["differences"][1]["cone"][0] = {"mid": "0*2^0", "rad": "1*2^-40"}
+    failed(data, "recorded cone")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["differences"][0]["bases"].pop()
+    data["cones"]["differences"][0]["values"].pop()
+    failed(data, "not those of the segment net")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["trees"][1] = "?"
+    failed(data, "not proved")
+    data = copy.deepcopy(midpoint5)
+    data["cones"]["normalisation"]["re"] = shift_ball(data["cones"]["normalisation"]["re"], "1/10")
+    failed(data, "cone normalisation")

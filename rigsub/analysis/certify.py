@@ -14,7 +14,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from flint import acb
+
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
+from rigsub.analysis.cones import ConeProof, prove_cones
 from rigsub.analysis.exact_map import ExactZero, exact_jacobian_zero
 from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
 from rigsub.analysis.spectrum import (
@@ -31,12 +34,14 @@ from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.core.errors import PrecisionExhausted, RigsubError
 from rigsub.core.truth import Truth
 from rigsub.schemes.base import Scheme
+from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.patches import PatchBasis, derive_patch_basis
+from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
-METHODS = ("all", "bezier", "winding")
+METHODS = ("all", "bezier", "winding", "cones")
 DEFAULT_DEPTH = 6
 
 
@@ -65,6 +70,7 @@ class Proofs:
     derivative: DerivativeProof | None = None
     winding: WindingProof | None = None
     exact_zero: ExactZero | None = None
+    cones: ConeProof | None = None
 
 
 @dataclass(frozen=True)
@@ -191,41 +197,61 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         proofs = Proofs(matrix, spectrum, spectra)
         if spectrum.verdict != CERTIFIED:
             return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
-        if scheme.patch_layout is None:
-            reason = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply"
-            checks["regularity"] = Check(INCONCLUSIVE, "-", reason)
-            checks["injectivity"] = Check(INCONCLUSIVE, "-", reason)
-            final = _result(scheme, n, INCONCLUSIVE, reason, spectrum, bits, depth, proofs, checks, {})
+        lam = spectrum.lambda_eigenvalue
+        assert lam is not None
+        blocked = _map_not_defined(matrix, lam.ball)
+        wants_bezier = method in ("all", "bezier", "winding")
+        if blocked is None and wants_bezier and scheme.patch_layout is None and method != "all":
+            blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
+        if blocked is not None:
+            checks["regularity"] = Check(INCONCLUSIVE, "-", blocked)
+            checks["injectivity"] = Check(INCONCLUSIVE, "-", blocked)
+            final = _result(scheme, n, INCONCLUSIVE, blocked, spectrum, bits, depth, proofs, checks, {})
             return _with(final, escalate=False)
-        basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
-        assert spectrum.lambda_ball is not None
-        lam_ball = spectrum.lambda_ball
-        lam = next(e for e in spectra.spectra[1] if e.ball.real.overlaps(lam_ball) and e.multiplicity == 1)
-        cmap = characteristic_map(matrix, spectra, lam, basis)
-        if isinstance(cmap, str):
-            checks["regularity"] = Check(INCONCLUSIVE, "-", cmap)
-            return _result(scheme, n, INCONCLUSIVE, cmap, spectrum, bits, depth, proofs, checks, {})
-        regular = prove_regular(cmap, depth) if method in ("all", "winding") else None
-        derivative = prove_positive_v_derivative(cmap, depth) if method in ("all", "bezier") else None
-        winding = prove_winding(cmap, depth + 4) if method in ("all", "winding") else None
-        undecided = regular is not None and regular.truth is Truth.UNKNOWN
-        zero = exact_jacobian_zero(matrix, spectra, lam, basis) if undecided else None
-    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero)
-    if zero is not None:
-        where = f"({zero.point[0] / UNIT}, {zero.point[1] / UNIT})"
-        checks["regularity"] = Check(
-            REFUTED,
-            "exact-jacobian",
-            f"the Jacobian vanishes exactly at {where} (patch {zero.patch}): the characteristic map is not regular",
-        )
-        checks["injectivity"] = Check(NOT_APPLICABLE, "-", "the map is not regular")
-        reason = (
-            f"the characteristic map is provably not regular (J = 0 exactly at {where}); Reif's criterion "
-            "cannot certify C1, and a Jacobian without a sign change does not refute it"
-        )
-        return _with(
-            _result(scheme, n, INCONCLUSIVE, reason, spectrum, bits, depth, proofs, checks, {}), escalate=False
-        )
+        basis = cmap = regular = derivative = winding = zero = None
+        if wants_bezier and scheme.patch_layout is not None:
+            basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
+            made = characteristic_map(matrix, spectra, lam, basis)
+            if isinstance(made, str):
+                checks["regularity"] = Check(INCONCLUSIVE, "-", made)
+                return _result(scheme, n, INCONCLUSIVE, made, spectrum, bits, depth, proofs, checks, {})
+            cmap = made
+            regular = prove_regular(cmap, depth) if method in ("all", "winding") else None
+            derivative = prove_positive_v_derivative(cmap, depth) if method in ("all", "bezier") else None
+            winding = prove_winding(cmap, depth + 4) if method in ("all", "winding") else None
+            if regular is not None and regular.truth is Truth.UNKNOWN:
+                zero = exact_jacobian_zero(matrix, spectra, lam, basis)
+        cones = None
+        if method in ("all", "cones"):
+            cones = prove_cones(matrix, spectra, lam, difference_schemes(matrix.rules), depth)
+    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero, cones)
+    return _combine(scheme, proofs, bits, depth, checks)
+
+
+def _map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
+    """Why the regular-part map of lambda's eigenvector is not this scheme's characteristic map, if it is not."""
+    if not matrix.rules.tuning:
+        return None
+    introduced = introduced_eigenvalues(matrix.rules)
+    if introduced is not None and not any(lam.overlaps(x) for x in introduced):
+        return None
+    return (
+        "lambda's eigenvalue was put into block 1 by tuning: the untuned rows around the ring do not refine its "
+        "eigenvector, so its characteristic map is not the regular-part map that rigsub analyses"
+    )
+
+
+def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict[str, Check]) -> CertifyResult:
+    """The verdict from every method that ran: regularity and injectivity each need one proof, a refutation needs
+    a witness, and methods that disagree are reported, never resolved silently."""
+    n = proofs.matrix.valence
+    spectrum = proofs.spectrum
+    regular, derivative, winding, cones = proofs.regularity, proofs.derivative, proofs.winding, proofs.cones
+
+    def result(verdict: str, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
+        made = _result(scheme, n, verdict, reason, spectrum, bits, depth, proofs, checks, methods)
+        return made if escalate else _with(made, escalate=False)
+
     methods: dict[str, Check] = {}
     if derivative is not None:
         verdict = {Truth.TRUE: CERTIFIED, Truth.FALSE: NOT_APPLICABLE, Truth.UNKNOWN: INCONCLUSIVE}[derivative.truth]
@@ -236,47 +262,58 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         else:
             verdict = NOT_APPLICABLE if regular.truth is Truth.FALSE else INCONCLUSIVE
         methods["winding"] = Check(verdict, "zorin-index", winding.reason)
-    # regularity
-    if regular is not None and regular.truth is Truth.FALSE:
-        checks["regularity"] = Check(REFUTED, "bezier-jacobian", regular.reason)
-        checks["injectivity"] = Check(NOT_APPLICABLE, "-", "the map is not regular")
-        return _result(
-            scheme,
-            n,
+    if cones is not None:
+        verdict = CERTIFIED if cones.truth is Truth.TRUE else INCONCLUSIVE
+        methods["cones"] = Check(verdict, "cone-test", cones.reason)
+    zero = proofs.exact_zero
+    refutation = None
+    if zero is not None:
+        where = f"({zero.point[0] / UNIT}, {zero.point[1] / UNIT})"
+        refutation = Check(
             REFUTED,
-            f"characteristic map not regular: {regular.reason}",
-            spectrum,
-            bits,
-            depth,
-            proofs,
-            checks,
-            methods,
+            "exact-jacobian",
+            f"the Jacobian vanishes exactly at {where} (patch {zero.patch}): the characteristic map is not regular",
         )
-    if regular is not None and regular.truth is Truth.TRUE:
-        checks["regularity"] = Check(CERTIFIED, "bezier-jacobian", regular.reason)
-    elif derivative is not None and derivative.truth is Truth.TRUE:
-        checks["regularity"] = Check(CERTIFIED, "cor-4.3", derivative.reason)
-    else:
-        why = regular.reason if regular is not None else (derivative.reason if derivative else "no method")
-        checks["regularity"] = Check(INCONCLUSIVE, "bezier-jacobian", why)
-    # injectivity
-    certified_by = [name for name, c in methods.items() if c.verdict == CERTIFIED]
+    elif regular is not None and regular.truth is Truth.FALSE:
+        refutation = Check(REFUTED, "bezier-jacobian", regular.reason)
     refuted_by = [name for name, c in methods.items() if c.verdict == REFUTED]
+    certified_by = [name for name, c in methods.items() if c.verdict == CERTIFIED]
+    if (refutation is not None or refuted_by) and "cones" in certified_by:
+        what = refutation.reason if refutation is not None else methods[refuted_by[0]].reason
+        reason = f"the methods disagree (a defect in rigsub; please report): cone test certifies, but {what}"
+        checks["regularity"] = Check(INCONCLUSIVE, "-", reason)
+        checks["injectivity"] = Check(INCONCLUSIVE, "-", reason)
+        return result(INCONCLUSIVE, reason, methods, escalate=False)
+    if refutation is not None:
+        checks["regularity"] = refutation
+        checks["injectivity"] = Check(NOT_APPLICABLE, "-", "the map is not regular")
+        if zero is not None:
+            reason = (
+                f"the characteristic map is provably not regular ({refutation.reason.split(': ')[0]}); Reif's "
+                "criterion cannot certify C1, and a Jacobian without a sign change does not refute it"
+            )
+            return result(INCONCLUSIVE, reason, methods, escalate=False)
+        return result(REFUTED, f"characteristic map not regular: {refutation.reason}", methods)
+    regular_by = []
+    if regular is not None and regular.truth is Truth.TRUE:
+        regular_by.append(Check(CERTIFIED, "bezier-jacobian", regular.reason))
+    if derivative is not None and derivative.truth is Truth.TRUE:
+        regular_by.append(Check(CERTIFIED, "cor-4.3", derivative.reason))
+    if cones is not None and cones.truth is Truth.TRUE:
+        regular_by.append(Check(CERTIFIED, "cone-test", cones.reason))
+    if regular_by:
+        checks["regularity"] = Check(
+            CERTIFIED, " + ".join(c.method for c in regular_by), "; ".join(c.reason for c in regular_by)
+        )
+    else:
+        pending = [c.reason for c in methods.values()] or ["no method applies"]
+        if regular is not None:
+            pending.insert(0, regular.reason)
+        checks["regularity"] = Check(INCONCLUSIVE, "-", "; ".join(dict.fromkeys(pending)))
     if refuted_by:
         check = methods[refuted_by[0]]
         checks["injectivity"] = Check(REFUTED, check.method, check.reason)
-        return _result(
-            scheme,
-            n,
-            REFUTED,
-            f"characteristic map not injective: {check.reason}",
-            spectrum,
-            bits,
-            depth,
-            proofs,
-            checks,
-            methods,
-        )
+        return result(REFUTED, f"characteristic map not injective: {check.reason}", methods)
     if certified_by:
         checks["injectivity"] = Check(
             CERTIFIED,
@@ -290,6 +327,7 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             f"C1: {spectrum.reason.split(';')[0]}; regular ({checks['regularity'].method}); "
             f"injective ({checks['injectivity'].method})"
         )
-        return _result(scheme, n, CERTIFIED, reason, spectrum, bits, depth, proofs, checks, methods)
+        return result(CERTIFIED, reason, methods)
     pending = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
-    return _result(scheme, n, INCONCLUSIVE, "; ".join(pending), spectrum, bits, depth, proofs, checks, methods)
+    escalate = (cones is None or cones.escalate) if regular is None and derivative is None else True
+    return result(INCONCLUSIVE, "; ".join(pending), methods, escalate=escalate)

@@ -12,6 +12,7 @@ reflection symmetry of S the normalised segment is then symmetric about the
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -84,39 +85,49 @@ def float_hint_index(matrix: SubdivisionMatrix, value: complex) -> int:
     return int(np.argmax(np.abs(vectors[:, k])))
 
 
+def subdominant_eigenvector(
+    matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue
+) -> tuple[list[acb], int] | str:
+    """A proved enclosure of the block-1 eigenvector of lambda (one coordinate fixed to 1) and that coordinate,
+    or the reason it could not be enclosed."""
+    block = spectra.exact_block(1)
+    hint = float_hint_index(matrix, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
+    for index in [hint, *[k for k in range(block.size) if k != hint]]:
+        vector = eigenvector_enclosure(block, lam.ball, index)
+        if vector is not None:
+            return list(vector), index
+    return "the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)"
+
+
+def control_values(matrix: SubdivisionMatrix, vector: list[acb], points: Iterable[Point]) -> dict[Point, acb]:
+    """The control points of the characteristic map at chart-0 points: omega^s times the block-1 entry of the
+    label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre."""
+    position = {p: i for i, p in enumerate(matrix.sector_labels)}
+    omega = acb(fmpq(2, matrix.valence)).exp_pi_i()
+    out: dict[Point, acb] = {}
+    for point in points:
+        label = matrix.charts.canonical(0, point[0], point[1])
+        if label == CENTER:
+            out[point] = acb(0)
+        else:
+            s, x, y = label
+            out[point] = vector[position[(x, y)]] * omega**s
+    return out
+
+
 def characteristic_map(
     matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue, basis: PatchBasis
 ) -> CharacteristicMap | str:
     """The normalised segment of the characteristic map, or the reason it could not be enclosed."""
     n = matrix.valence
-    block = spectra.exact_block(1)
-    hint = float_hint_index(matrix, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
-    order = [hint, *[k for k in range(block.size) if k != hint]]
-    vector = None
-    used = -1
-    for index in order:
-        vector = eigenvector_enclosure(block, lam.ball, index)
-        if vector is not None:
-            used = index
-            break
-    if vector is None:
-        return "the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)"
-    position = {p: i for i, p in enumerate(matrix.sector_labels)}
-    omega = acb(fmpq(2, n)).exp_pi_i()
-
-    def control_value(point: Point) -> acb:
-        label = matrix.charts.canonical(0, point[0], point[1])
-        if label == CENTER:
-            return acb(0)
-        s, x, y = label
-        return vector[position[(x, y)]] * omega**s
-
-    control: dict[Point, acb] = {}
+    enclosure = subdominant_eigenvector(matrix, spectra, lam)
+    if isinstance(enclosure, str):
+        return enclosure
+    vector, used = enclosure
     raw: list[tuple[tuple[Point, ...], list[acb]]] = []
+    control: dict[Point, acb] = {}
     for cell in basis.layout.ring_cells:
-        for p in template_points(basis.layout.template, cell):
-            if p not in control:
-                control[p] = control_value(p)
+        control.update(control_values(matrix, vector, template_points(basis.layout.template, cell)))
         coeffs = [sum((control[p] * w for p, w in row), acb(0)) for row in basis.bezier_weights(cell)]
         raw.append((cell, coeffs))
     anchor = bisector_value(basis, raw)

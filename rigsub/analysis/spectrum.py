@@ -15,7 +15,7 @@ reif-schroeder2001 Thm 1-2), deciding equality exactly.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from flint import acb, arb, fmpq
@@ -83,6 +83,10 @@ class SpectrumResult:
     eigenvalues: tuple[ListedEigenvalue, ...]
     witness: tuple[tuple[int, Exact], ...] = ()
     """For a refutation by an exact tie: (block, exact eigenvalue) pairs that a checker can verify exactly."""
+    mu_witness: tuple[tuple[int, Exact], ...] = ()
+    """When mu = lambda^2 exactly: (1, lambda) then (block, exact eigenvalue of modulus mu) pairs."""
+    lambda_eigenvalue: Eigenvalue | None = field(default=None, compare=False, repr=False)
+    """The proved subdominant eigenvalue of block 1 (certified spectra only)."""
 
     @property
     def gap(self) -> arb | None:
@@ -250,6 +254,46 @@ def _compare_modulus(ev: Eigenvalue, target_ball: arb, target: AlgebraicNumber) 
     raise NeedPrecision(f"|{show(ev.ball)}| not separated from {show(target_ball)}")
 
 
+def _compare_moduli(a: _Member, b: _Member, block: list[_Member]) -> str:
+    """'less', 'equal' or 'greater': |a| against |b| for two eigenvalues of one block, exactly when balls overlap.
+
+    Equality is proved exactly (``moduli_equal``), or by conjugation: the block's characteristic polynomial is
+    real (S commutes with the reflection, checked exactly), so for a non-real a, conj(a) is an eigenvalue of the
+    block; when b's ball is the only one that meets conj(a)'s ball, b = conj(a).
+    """
+    ma, mb = abs(a.ev.ball), abs(b.ev.ball)
+    if ma < mb:
+        return "less"
+    if ma > mb:
+        return "greater"
+    if not a.ev.ball.imag.contains(0):
+        mirror = a.ev.ball.conjugate()
+        hits = [m for m in block if m.ev.ball.overlaps(mirror)]
+        if len(hits) == 1 and hits[0] is b:
+            return "equal"
+    if moduli_equal(a.ev, b.ev) is True:
+        return "equal"
+    raise NeedPrecision(f"|{show(a.ev.ball)}| and |{show(b.ev.ball)}| in block {a.block} not separated")
+
+
+def _largest_modulus(block: list[_Member]) -> list[_Member]:
+    """The eigenvalues of one block that attain its largest modulus, proved (in the block's order).
+
+    Floats only order the comparisons (largest midpoint first, so that small
+    eigenvalues are compared with the largest one and separate at once);
+    every comparison is decided by balls or exactly, else NeedPrecision.
+    """
+    order = sorted(range(len(block)), key=lambda k: -abs(block[k].ev.ball).mid())
+    top = [order[0]]
+    for k in order[1:]:
+        relation = _compare_moduli(block[k], block[top[0]], block)
+        if relation == "greater":
+            top = [k]
+        elif relation == "equal":
+            top.append(k)
+    return [block[k] for k in sorted(top)]
+
+
 def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> SpectrumResult:
     n = matrix.valence
     conditions: list[Condition] = []
@@ -296,9 +340,21 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             return finish(REFUTED, f"lambda_0 = 1 is not dominant: {detail}", witness=_exact_witness([m]))
     conditions.append(Condition("dominant", Truth.TRUE, "1 is simple and every other eigenvalue has |z| < 1"))
 
-    # -- the subdominant candidate: the largest eigenvalue of block 1 ----------------
+    # -- the subdominant candidate: the eigenvalue of largest modulus of block 1 ------
     block1 = [m for m in others if m.block == 1]
-    lam = max(block1, key=lambda m: abs(m.ev.ball).mid())
+    leaders = _largest_modulus(block1)
+    if len(leaders) > 1:
+        total = sum(m.copies * m.ev.multiplicity for m in leaders)
+        detail = (
+            f"block 1's largest modulus {show(abs(leaders[0].ev.ball))} is attained by {len(leaders)} eigenvalues "
+            f"({', '.join(describe(m.ev) for m in leaders)}): {total} eigenvalues of S have it, not 2"
+        )
+        name = "real" if any(not m.ev.ball.imag.contains(0) for m in leaders) else "double"
+        conditions.append(Condition(name, Truth.FALSE, detail))
+        return finish(
+            REFUTED, f"no unique subdominant eigenvalue lambda: {detail}", witness=_exact_witness(leaders[:2])
+        )
+    lam = leaders[0]
     lam_ev = lam.ev
     lam_exact = lam_ev.exact()
     real = _lambda_real(lam_ev, [m.ev for m in block1 if m is not lam])
@@ -396,12 +452,14 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         mu_blocks = tuple(sorted({b for m in attaining for b in (m.block, (n - m.block) % n)}))
         relation = _compare_modulus(top.ev, lam_ball * lam_ball, lam_sq)
         defective = _any_defective(spectra, attaining)
+    mu_witness: tuple[tuple[int, Exact], ...] = ()
     if relation == "less":
         curvature = "flat"
     elif relation == "greater":
         curvature = "divergent"
     else:
         curvature = {True: "divergent", False: "bounded", None: "undecided"}[defective]
+        mu_witness = _exact_witness([lam, *attaining])
     p_star: arb | str | None
     if relation == "greater":
         two_log = 2 * lam_ball.log()
@@ -426,6 +484,8 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         p_star=p_star,
         subdominant="strong",
         mu_defective=defective,
+        mu_witness=mu_witness,
+        lambda_eigenvalue=lam_ev,
     )
 
 

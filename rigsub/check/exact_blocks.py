@@ -183,3 +183,23 @@ def apply_tuning(rows: dict[Label, Row], n: int, order: list[tuple[int, int]], t
                         row[key] = total
         rows = new_rows
     return rows
+
+
+def rank(entries: Matrix) -> int:
+    """The exact rank, by Gaussian elimination in Q(zeta_N)."""
+    rows = [list(r) for r in entries]
+    count = 0
+    width = len(rows[0]) if rows else 0
+    for column in range(width):
+        pivot = next((i for i in range(count, len(rows)) if not rows[i][column].is_zero()), None)
+        if pivot is None:
+            continue
+        rows[count], rows[pivot] = rows[pivot], rows[count]
+        inverse = rows[count][column].inverse()
+        for i in range(count + 1, len(rows)):
+            if rows[i][column].is_zero():
+                continue
+            factor = rows[i][column] * inverse
+            rows[i] = [a - factor * b for a, b in zip(rows[i], rows[count], strict=True)]
+        count += 1
+    return count

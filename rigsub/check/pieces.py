@@ -5,21 +5,45 @@ Its values at the points (i/4, j/4) of the cell are limits of vertices two
 refinements down: the limit mask (the left eigenvector of eigenvalue 1 of
 the regular one-ring matrix, solved exactly) applied to the twice refined
 net. Interpolating these values in the monomial basis gives each control
-point's basis function. Bernstein coefficients on any (sub-)cell are then
-obtained by collocation: values at the cell's principal lattice times the
-exact inverse of the Bernstein collocation matrix.
+point's basis function.
+
+For a dual scheme (dual-split on square nets, Doo-Sabin type: control
+points at the half-integer points, the face centres of the lattice) no
+control point sits at a lattice vertex. The face of the net around a lattice
+vertex (knot) is mapped by the regular face rule onto the face around the
+same knot one level down, so the limit at a knot is the left eigenvector of
+eigenvalue 1 of that 4 x 4 matrix (solved exactly, as for the primal
+one-ring) applied to the face. The biquadratic piece over a unit square is
+fitted through the limits at its 3 x 3 knots (i/2, j/2), read from the once
+refined net.
+
+Bernstein coefficients on any (sub-)cell are then obtained by collocation:
+values at the cell's principal lattice times the exact inverse of the
+Bernstein collocation matrix.
+
+Collocation alone would fit a polynomial to any stencils. The fitted pieces
+are accepted only after the refinement relation has been verified exactly
+(in rationals) for every cell shape handed out and every shape its children
+need: the pieces over the children of a cell, computed from the once refined
+control points, equal the parent piece restricted to each child (the
+two-scale relation of a box spline). The pieces interpolate the limit mask's
+value at each cell's first corner, so by induction over the levels they agree
+with the limit surface at a dense set of dyadic points of every cell: they are
+the limit surface, provided the regular scheme converges so that the limit
+mask gives limit points (the premise of the whole box-spline analysis).
 """
 
 from __future__ import annotations
 
 from fractions import Fraction
 from functools import cache
+from itertools import permutations
 from math import comb, factorial
 from typing import Any
 
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.numbers import Num
-from rigsub.check.rebuild import CheckFailure, Rebuild, Row
+from rigsub.check.rebuild import CheckFailure, H, Rebuild, Row
 from rigsub.core.balls import acb, acb_mat, arb, fmpq, fmpq_mat
 
 _PIECES: dict[str, RegularPieces] = {}
@@ -214,10 +238,14 @@ def regular_pieces(definition: dict[str, Any]) -> RegularPieces:
 
     key = json.dumps(
         [
+            [step.get("op") for step in definition["steps"]],
             definition["lattice"],
             definition["steps"][0].get("regular_vertex"),
             definition["steps"][0].get("edge"),
             definition["steps"][0].get("face_corner"),
+            definition["steps"][0].get("regular_face"),
+            definition.get("center"),
+            _layout(definition),
         ],
         sort_keys=True,
     )
@@ -240,35 +268,80 @@ class _RowCache(dict[Label, Row]):
 
 
 class RegularPieces:
-    """Basis functions of the regular pieces, per cell shape, derived from the definition's regular stencils."""
+    """Basis functions of the regular pieces, per cell shape, derived from the definition's regular stencils.
+
+    ``basis`` hands out a shape's basis only once the refinement relation has
+    been verified for the shape and for every shape its children need;
+    otherwise it raises ``CheckFailure`` (and raises it again on every call).
+    """
 
     def __init__(self, definition: dict[str, Any]) -> None:
         regular = dict(definition)
         kind = definition["lattice"]
+        ops = [step.get("op") for step in definition["steps"]]
         step = dict(definition["steps"][0])
-        if step.get("op") != "primal-split" or len(definition["steps"]) != 1:
-            raise CheckFailure("polynomial pieces are checked for primal box-spline schemes only")
-        step["extraordinary_vertex"] = step["regular_vertex"]
+        if ops == ["primal-split"]:
+            self.dual = False
+            step["extraordinary_vertex"] = step["regular_vertex"]
+        elif ops == ["dual-split"]:
+            self.dual = True
+            if kind != "quad" or definition.get("center") != "face":
+                raise CheckFailure("dual polynomial pieces are checked on square nets around a face only")
+            layout = _layout(definition)
+            if layout is not None and layout != ("biquadratic-dual", [2, 2]):
+                raise CheckFailure(
+                    f"a dual-split scheme has the layout biquadratic-dual of degree [2, 2], not {list(layout)}"
+                )
+            step["extraordinary_face"] = step["regular_face"]
+        else:
+            raise CheckFailure(
+                "polynomial pieces are checked for primal box-spline schemes and dual-split schemes only"
+            )
         regular["steps"] = [step]
         regular["valence"] = 6 if kind == "triangle" else 4
         regular["radius"] = "16"
         self.rebuild = Rebuild(regular)
         self.grid: Grid = self.rebuild.grid
         self.level1 = _RowCache(self.rebuild)
-        self.mask = self._limit_mask()
-        self._cache: dict[Cell, dict[tuple[int, int], Poly]] = {}
-
-    def _limit_mask(self) -> dict[tuple[int, int], fmpq]:
-        """Offset (chart units) -> weight of the limit point of a vertex, solved exactly from the one-ring matrix."""
         g = self.grid
-        ring = [CENTRE] + [(k, U, 0) for k in range(g.n)] + ([] if g.triangular else [(k, U, U) for k in range(g.n)])
-        index = {label: i for i, label in enumerate(ring)}
-        size = len(ring)
+        if self.dual:
+            # the face around the knot (U, U), and the face around the same knot one level down (at (2U, 2U)),
+            # read through the regular face rule (not the centre face's branch of the rebuild)
+            corners = [(-H, -H), (H, -H), (H, H), (-H, H)]
+            coarse = [g.canon(0, U + dx, U + dy) for dx, dy in corners]
+            fine = [g.canon(0, 2 * U + dx, 2 * U + dy) for dx, dy in corners]
+            self.mask = self._limit_mask(coarse, fine, corners)
+        else:
+            ring = (
+                [CENTRE] + [(k, U, 0) for k in range(g.n)] + ([] if g.triangular else [(k, U, U) for k in range(g.n)])
+            )
+            self.mask = self._limit_mask(ring, ring, [g.regular_coordinates(label) for label in ring])
+        self._cache: dict[Cell, dict[tuple[int, int], Poly]] = {}
+        self._verified: set[Cell] = set()
+        self._rejected: dict[Cell, str] = {}
+
+    def _limit_mask(
+        self, coarse: list[Label], fine: list[Label], offsets: list[tuple[int, int]]
+    ) -> dict[tuple[int, int], fmpq]:
+        """Offset (chart units) -> weight of the limit at a point, solved exactly from the matrix of its ring.
+
+        ``coarse`` is the one-ring of the vertex at the origin (primal) or
+        the face around a knot (dual), ``fine[i]`` the level-1 point that
+        ``coarse[i]`` becomes (the same offset ``offsets[i]`` from the point,
+        in level-1 coordinates). The refined ring must depend on the ring
+        only (checked exactly). The solution is verified to be an exact left
+        eigenvector of eigenvalue 1 with weights summing to 1 (a
+        least-squares answer of an inconsistent system is rejected), and it
+        must be unique (eigenvalue 1 geometrically simple).
+        """
+        what = "face around a knot" if self.dual else "one-ring"
+        index = {label: i for i, label in enumerate(coarse)}
+        size = len(coarse)
         system = fmpq_mat(size + 1, size)
-        for i, label in enumerate(ring):
+        for i, label in enumerate(fine):
             for old, w in self.level1[label].items():
                 if old not in index:
-                    raise CheckFailure("the one-ring is not invariant under the regular rules")
+                    raise CheckFailure(f"the {what} is not invariant under the regular rules")
                 system[index[old], i] += _rational(w)
             system[i, i] -= 1
         for c in range(size):
@@ -276,49 +349,75 @@ class RegularPieces:
         rhs = fmpq_mat(size + 1, 1)
         rhs[size, 0] = 1
         normal = system.transpose() * system
-        solution = normal.solve(system.transpose() * rhs)
-        mask = {}
-        for label, i in index.items():
-            mask[g.regular_coordinates(label)] = solution[i, 0]
-        return mask
+        try:
+            solution = normal.solve(system.transpose() * rhs)
+        except ZeroDivisionError:
+            raise CheckFailure(f"the regular {what} has no unique limit mask (eigenvalue 1 is not simple)") from None
+        if system * solution != rhs:
+            raise CheckFailure(f"the regular {what} has no limit mask (no left eigenvector of eigenvalue 1)")
+        return {offset: solution[i, 0] for i, offset in enumerate(offsets)}
 
-    def _level2(self, label: Label) -> dict[Label, fmpq]:
+    def _refined(self, label: Label, levels: int) -> dict[Label, fmpq]:
+        """The row of a point ``levels`` refinements down in terms of the level-0 points, exactly."""
         out: dict[Label, fmpq] = {}
         for mid, w in self.level1[label].items():
-            for old, v in self.level1[mid].items():
-                out[old] = out.get(old, fmpq(0)) + _rational(w) * _rational(v)
+            if levels == 1:
+                out[mid] = out.get(mid, fmpq(0)) + _rational(w)
+                continue
+            for old, v in self._refined(mid, levels - 1).items():
+                out[old] = out.get(old, fmpq(0)) + _rational(w) * v
         return out
 
     def basis(self, cell: Cell) -> dict[tuple[int, int], Poly]:
-        """Control point offset (chart units, relative to the cell's first corner) -> its basis polynomial."""
-        x0, y0 = cell[0]
-        shape: Cell = tuple((x - x0, y - y0) for x, y in cell)
+        """Control point offset (chart units, relative to the cell's first corner) -> its basis polynomial.
+
+        Guaranteed: the refinement relation holds exactly for the cell's shape
+        and every shape it refines into (see ``_verify_refinement``), so the
+        basis polynomials are the limit surface's pieces over the cell.
+        """
+        shape = _shape(cell)
+        if len(shape) == 4 and shape != ((0, 0), (U, 0), (U, U), (0, U)):
+            raise CheckFailure("a square cell must be a unit square listed counterclockwise from its lower-left corner")
+        if len(shape) != 4 and len(shape) != 3:
+            raise CheckFailure("a cell must be a triangle or a square")
+        if self.dual and len(shape) != 4:
+            raise CheckFailure("the cells of a dual square layout are unit squares")
+        if shape not in self._verified:
+            self._verify_refinement(shape)
+        return self._fitted(shape)
+
+    def _fitted(self, shape: Cell) -> dict[tuple[int, int], Poly]:
+        """The fit through exact limits at (i/4, j/4) (dual: the knots (i/2, j/2)); not yet known to be the limit."""
         if shape in self._cache:
             return self._cache[shape]
         g = self.grid
         base = (U, U)
         triangle = len(shape) == 3
+        # limits are read `levels` refinements down, at points of the cell spaced 1/scale apart
+        levels = 1 if self.dual else 2
+        scale = 2**levels
         if triangle:
             degree = 4
             nodes = [(i, j) for i in range(degree, -1, -1) for j in range(degree - i, -1, -1)]
             local = [(Fraction(j, 4), Fraction(degree - i - j, 4)) for i, j in nodes]
         else:
-            local = [(Fraction(i, 4), Fraction(j, 4)) for i in range(4) for j in range(4)]
+            degree = 2 if self.dual else 3
+            local = [(Fraction(i, scale), Fraction(j, scale)) for i in range(degree + 1) for j in range(degree + 1)]
         a = (shape[1][0], shape[1][1]) if triangle else (U, 0)
         b = (shape[2][0], shape[2][1]) if triangle else (0, U)
         values: list[dict[Label, fmpq]] = []
         for s, t in local:
-            x = 4 * base[0] + int(4 * (s * a[0] + t * b[0]))
-            y = 4 * base[1] + int(4 * (s * a[1] + t * b[1]))
+            x = scale * base[0] + int(scale * (s * a[0] + t * b[0]))
+            y = scale * base[1] + int(scale * (s * a[1] + t * b[1]))
             value: dict[Label, fmpq] = {}
             for (dx, dy), w in self.mask.items():
-                for old, v in self._level2(g.canon(0, x + dx, y + dy)).items():
+                for old, v in self._refined(g.canon(0, x + dx, y + dy), levels).items():
                     value[old] = value.get(old, fmpq(0)) + w * v
             values.append(value)
         monomials = (
             [(i, j) for i in range(5) for j in range(5 - i)]
             if triangle
-            else [(i, j) for i in range(4) for j in range(4)]
+            else [(i, j) for i in range(degree + 1) for j in range(degree + 1)]
         )
         vandermonde = fmpq_mat(len(local), len(monomials))
         for r, (s, t) in enumerate(local):
@@ -339,6 +438,159 @@ class RegularPieces:
                 result[(cx - base[0], cy - base[1])] = coefficients
         self._cache[shape] = result
         return result
+
+    # -- polynomial reproduction: the refinement relation ----------------------------------------------------------
+    def _verify_refinement(self, shape: Cell) -> None:
+        """Exactly: for ``shape`` and every shape reached by refining it, child pieces = restricted parent piece.
+
+        For a parent cell P (level 0) and each child C (level 1, coordinates
+        doubled) with the affine map A from C's local coordinates to P's:
+        sum_q S[q, p] psi_q = phi_p o A for every level-0 control point p,
+        where phi are the parent's basis polynomials, psi the child's and S the
+        regular rows of the refined control points q. The set of shapes is
+        closed under refinement, so the relation holds on every level and the
+        pieces agree with the limit at all dyadic corners of the cell.
+        """
+        if shape in self._rejected:
+            raise CheckFailure(self._rejected[shape])
+        pending, seen = [shape], {shape}
+        while pending:
+            current = pending.pop()
+            if current in self._verified:
+                continue
+            for child in self._children(current):
+                child_shape = _shape(child)
+                mismatch = self._refinement_mismatch(current, child)
+                if mismatch:
+                    reason = (
+                        f"the regular stencils do not generate polynomial pieces of degree {self._degree_text(current)}"
+                        f" over the ring cells (cell shape {list(current)}: {mismatch})"
+                    )
+                    self._rejected[shape] = self._rejected[current] = reason
+                    raise CheckFailure(reason)
+                if child_shape not in seen:
+                    seen.add(child_shape)
+                    pending.append(child_shape)
+        self._verified.update(seen)
+
+    def _degree_text(self, shape: Cell) -> str:
+        return "4" if len(shape) == 3 else "(2, 2)" if self.dual else "(3, 3)"
+
+    def _children(self, shape: Cell) -> list[Cell]:
+        """The child cells (level-1 coordinates) of the cell with this shape whose first corner is at (U, U).
+
+        Triangles split at edge midpoints into three corner triangles (the
+        parent's shape) and the middle one; squares into four squares listed
+        counterclockwise from their lower-left corner. The dual (Doo-Sabin
+        type) layout refines its cells the same way: its points also double
+        their coordinates.
+        """
+        corners = [(U + x, U + y) for x, y in shape]
+        if len(shape) == 4:
+            (x0, y0) = corners[0]
+            out: list[Cell] = []
+            for i in (0, 1):
+                for j in (0, 1):
+                    px, py = 2 * x0 + i * U, 2 * y0 + j * U
+                    out.append(((px, py), (px + U, py), (px + U, py + U), (px, py + U)))
+            return out
+        c0, c1, c2 = corners
+
+        def mid(p: tuple[int, int], q: tuple[int, int]) -> tuple[int, int]:
+            return (p[0] + q[0], p[1] + q[1])
+
+        m01, m02, m12 = mid(c0, c1), mid(c0, c2), mid(c1, c2)
+        middle = self._known_ordering((m12, m02, m01))
+        return [(mid(c0, c0), m01, m02), (m01, mid(c1, c1), m12), (m02, m12, mid(c2, c2)), middle]
+
+    def _known_ordering(self, triangle: Cell) -> Cell:
+        """An ordering of a triangle's corners whose shape is already fitted, if there is one (saves a fit)."""
+        for order in permutations(triangle):
+            if _shape(order) in self._cache:
+                return tuple(order)
+        return triangle
+
+    def _refinement_mismatch(self, parent_shape: Cell, child: Cell) -> str:
+        """'' if the child's pieces from the refined net equal the parent's pieces restricted to it, else why not."""
+        g = self.grid
+        parent = self._fitted(parent_shape)
+        corners = tuple((U + x, U + y) for x, y in parent_shape)
+        refined: dict[tuple[int, int], Poly] = {}
+        for (dx, dy), psi in self._fitted(_shape(child)).items():
+            label = g.canon(0, child[0][0] + dx, child[0][1] + dy)
+            for old, w in self.level1[label].items():
+                ox, oy = g.regular_coordinates(old)
+                key = (ox - U, oy - U)
+                refined[key] = poly_add(refined.get(key, {}), psi, _rational(w))
+        restricted = {p: _compose(phi, _restriction(corners, child)) for p, phi in parent.items()}
+        for p in sorted(set(refined) | set(restricted)):
+            if _nonzero(refined.get(p, {})) != _nonzero(restricted.get(p, {})):
+                return f"the refined pieces differ from the restricted piece at control point {p}, child {list(child)}"
+        return ""
+
+
+def _layout(definition: dict[str, Any]) -> tuple[Any, Any] | None:
+    """(template, degree) of the definition's recorded patch layout, if it records one."""
+    patches = definition.get("patches")
+    if not isinstance(patches, dict):
+        return None
+    return patches.get("template"), patches.get("degree")
+
+
+def _shape(cell: Cell) -> Cell:
+    x0, y0 = cell[0]
+    return tuple((x - x0, y - y0) for x, y in cell)
+
+
+def _frame(cell: Cell) -> tuple[tuple[int, int], tuple[int, int], tuple[int, int]]:
+    """Origin and the two edge vectors of a cell's local coordinates (corner 0 + s a + t b), as in ``basis``."""
+    (x0, y0) = cell[0]
+    if len(cell) == 4:
+        return (x0, y0), (U, 0), (0, U)
+    return (x0, y0), (cell[1][0] - x0, cell[1][1] - y0), (cell[2][0] - x0, cell[2][1] - y0)
+
+
+def _restriction(parent: Cell, child: Cell) -> tuple[Poly, Poly]:
+    """The parent's local (s, t) as affine polynomials in the child's (s', t'); the child is in doubled coordinates."""
+    (ox, oy), (ax, ay), (bx, by) = _frame(parent)
+    (cx, cy), (ux, uy), (vx, vy) = _frame(child)
+    det = Fraction(ax * by - ay * bx)
+    if det == 0:
+        raise CheckFailure("a degenerate cell")
+
+    def local(px: Fraction, py: Fraction) -> tuple[Fraction, Fraction]:
+        return (px * by - py * bx) / det, (ax * py - ay * px) / det
+
+    s0, t0 = local(Fraction(cx, 2) - ox, Fraction(cy, 2) - oy)
+    s1, t1 = local(Fraction(ux, 2), Fraction(uy, 2))
+    s2, t2 = local(Fraction(vx, 2), Fraction(vy, 2))
+    return _affine(s0, s1, s2), _affine(t0, t1, t2)
+
+
+def _affine(c: Fraction, cs: Fraction, ct: Fraction) -> Poly:
+    terms = {(0, 0): c, (1, 0): cs, (0, 1): ct}
+    return {k: fmpq(v.numerator, v.denominator) for k, v in terms.items() if v}
+
+
+def _compose(poly: Poly, substitution: tuple[Poly, Poly]) -> Poly:
+    """poly(s(s', t'), t(s', t')) exactly."""
+    s, t = substitution
+    top_i = max((i for i, _ in poly), default=0)
+    top_j = max((j for _, j in poly), default=0)
+    powers_s: list[Poly] = [{(0, 0): fmpq(1)}]
+    for _ in range(top_i):
+        powers_s.append(poly_mul(powers_s[-1], s))
+    powers_t: list[Poly] = [{(0, 0): fmpq(1)}]
+    for _ in range(top_j):
+        powers_t.append(poly_mul(powers_t[-1], t))
+    out: Poly = {}
+    for (i, j), c in poly.items():
+        out = poly_add(out, poly_mul(powers_s[i], powers_t[j]), c)
+    return out
+
+
+def _nonzero(poly: Poly) -> Poly:
+    return {k: v for k, v in poly.items() if v != 0}
 
 
 def _rational(w: Num) -> fmpq:

@@ -18,9 +18,10 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from rigsub.check.exact_blocks import apply_tuning, charpoly, evaluate, exact_block, zeta_power
+from rigsub.check.cones import RING, in_cell, verify_cones
+from rigsub.check.exact_blocks import apply_tuning, charpoly, evaluate, exact_block, rank, zeta_power
 from rigsub.check.lattice import CENTRE, U
-from rigsub.check.numbers import Num
+from rigsub.check.numbers import ZERO, Num
 from rigsub.check.pieces import (
     chart_derivatives,
     line_bernstein,
@@ -34,12 +35,13 @@ from rigsub.check.pieces import (
 from rigsub.check.rebuild import CheckFailure, Rebuild, check_structure
 from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, verify_block
 from rigsub.check.vector import verified_eigenvector
-from rigsub.core.balls import acb, arb, fmpq, precision
+from rigsub.core.balls import acb, acb_poly, arb, fmpq, precision
 from rigsub.core.schema import SchemaError, dumps, loads, read_complex, read_real
 from rigsub.core.schema import field as need
 from rigsub.core.truth import Truth
 
 GUARD_BITS = 64
+VERDICTS = ("certified", "refuted", "inconclusive")
 
 
 @dataclass(frozen=True)
@@ -99,6 +101,8 @@ def check_certificate(data: dict[str, Any] | str) -> CheckReport:
         scheme = str(need(certificate, "scheme", "name"))
         valence = int(need(certificate, "valence"))
         verdict = str(need(certificate, "claim", "verdict"))
+        if verdict not in VERDICTS:
+            raise SchemaError(f"unknown verdict {verdict!r} (accepted: {', '.join(VERDICTS)})")
         verified = _Checker(certificate).run()
         return CheckReport(True, verdict, scheme, valence, (), time.perf_counter() - start, tuple(verified))
     except (SchemaError, CheckFailure, ValueError, TypeError, KeyError, IndexError, ZeroDivisionError) as err:
@@ -154,14 +158,37 @@ class _Checker:
                     raise CheckFailure("certified verdict without certified spectrum")
                 return self.verified
             self._verify_spectral_conditions(spectrum)
+            self._verify_curvature(spectrum)
             char = need(c, "characteristic_map")
+            cones = need(c, "cones")
+            vector_data = need(c, "eigenvector")
             if char is not None and char.get("exact_zero") is not None:
-                self._verify_exact_zero(char["exact_zero"], [_pair(p) for p in need(char, "eigenvector", "labels")])
-            if claim == "inconclusive" or char is None:
-                if claim == "certified":
-                    raise CheckFailure("certified verdict without characteristic-map data")
+                self._verify_exact_zero(char["exact_zero"])
+            if claim == "inconclusive":
                 return self.verified
-            self._verify_map(need(c, "characteristic_map"), claim)
+            if vector_data is None or (char is None and cones is None):
+                raise CheckFailure(f"a {claim} certificate without characteristic-map or cone data")
+            self._verify_map_is_defined()
+            self._verify_eigenvector(vector_data)
+            regular = injective = Truth.UNKNOWN
+            refutation = None
+            if char is not None:
+                regular, injective, refutation = self._verify_map(char)
+            if cones is not None and cones.get("truth") == "true":
+                self.verified.append(
+                    verify_cones(cones, self.rebuild, self.definition, self._control, self.rebuild.radius)
+                )
+                if refutation is not None:
+                    raise CheckFailure(f"the cone test certifies a map that is refuted ({refutation})")
+                regular = injective = Truth.TRUE
+            if refutation is not None:
+                if claim != "refuted":
+                    raise CheckFailure(f"a verified refutation ({refutation}) contradicts the claimed verdict")
+                return self.verified
+            if claim == "refuted":
+                raise CheckFailure("the refutation is not re-derivable from the recorded data")
+            if not (regular is Truth.TRUE and injective is Truth.TRUE):
+                raise CheckFailure("regularity and injectivity are not both re-derived")
         return self.verified
 
     # -- spectrum ----------------------------------------------------------------------------------------------
@@ -231,7 +258,76 @@ class _Checker:
             if not d.modulus_upper() < lam:
                 raise CheckFailure(f"an eigenvalue of block {j} is not verified smaller than lambda in modulus")
         self.lam = lam
+        self.lam_disc = disc
+        self.unit = unit
         self.verified.append("1 simple; lambda real, positive, simple in blocks 1 and n-1; all others |z| < lambda")
+
+    def _verify_curvature(self, spectrum: dict[str, Any]) -> None:
+        """mu (largest modulus after 1 and lambda), the blocks attaining it, the curvature class and p*.
+
+        mu = lambda^2 exactly needs the recorded exact witness: lambda and every
+        eigenvalue of modulus mu, each verified a root of its block's
+        characteristic polynomial, |z|^2 = lambda^4 exactly, and the Jordan
+        structure from exact ranks (bounded: no Jordan block).
+        """
+        others = [(j, d) for j, d in self._all_discs() if d is not self.unit and d is not self.lam_disc]
+        moduli = [(j, d, abs(d.centre) - d.radius, abs(d.centre) + d.radius) for j, d in others]
+        if not moduli:
+            raise CheckFailure("no eigenvalue besides 1 and lambda")
+        low = max((lo for _, _, lo, _ in moduli), key=lambda v: float(v.mid()))
+        high = max((hi for _, _, _, hi in moduli), key=lambda v: float(v.mid()))
+        mu = read_real(need(spectrum, "mu"))
+        if not mu.overlaps(low.union(high)):
+            raise CheckFailure("the recorded mu is not the largest modulus after 1 and lambda")
+        attaining = {j for j, _, lo, hi in moduli if not hi < mu and not lo > mu}
+        recorded = {int(b) % self.n for b in need(spectrum, "mu_blocks")}
+        recorded = {min(b, self.n - b) for b in recorded}
+        if attaining != recorded:
+            raise CheckFailure(f"mu is attained in blocks {sorted(attaining)}, not the recorded {sorted(recorded)}")
+        lam2 = self.lam * self.lam
+        curvature = need(spectrum, "curvature")
+        p_star = need(spectrum, "p_star")
+        if mu < lam2:
+            found = "flat"
+        elif mu > lam2:
+            found = "divergent"
+        else:
+            found = self._exact_curvature(need(spectrum, "mu_witness"), [d for _, d, _, _ in moduli])
+        if found != curvature:
+            raise CheckFailure(f"the curvature class is {found}, not the recorded {curvature}")
+        if mu > lam2:
+            if p_star == "inf" or not read_real(p_star).overlaps(2 * self.lam.log() / (2 * self.lam.log() - mu.log())):
+                raise CheckFailure("the recorded p* is inconsistent with lambda and mu")
+        elif p_star != "inf":
+            raise CheckFailure("p* must be infinite unless mu > lambda^2")
+        self.verified.append(f"mu, its blocks {sorted(attaining)} and the curvature class ({found}) re-derived")
+
+    def _exact_curvature(self, witness: list[dict[str, Any]], discs: list[Disc]) -> str:
+        if len(witness) < 2 or int(need(witness[0], "block")) != 1:
+            raise CheckFailure("mu = lambda^2 is not decided by balls and no exact witness is recorded")
+        lam = Num.read(need(witness[0], "value"))
+        chi = charpoly(exact_block(self.rows, self.n, 1, self.order))
+        if not evaluate(chi, lam).is_zero() or lam != lam.conjugate() or not acb(self.lam).overlaps(lam.ball()):
+            raise CheckFailure("the exact lambda of the curvature witness does not verify")
+        fourth = lam * lam * lam * lam
+        defective = False
+        covered = []
+        for item in witness[1:]:
+            j, x = int(need(item, "block")) % self.n, Num.read(need(item, "value"))
+            j = min(j, self.n - j)
+            block = exact_block(self.rows, self.n, j, self.order)
+            if not evaluate(charpoly(block), x).is_zero() or x * x.conjugate() != fourth:
+                raise CheckFailure(f"the exact witness {x.ball()} of block {j} does not have modulus lambda^2")
+            home = [d for d in self.discs[j] if abs(x.ball() - d.centre) < d.radius]
+            if len(home) != 1:
+                raise CheckFailure("an exact mu witness is not in one verified disc")
+            shifted = [[a - (x if r == c else ZERO) for c, a in enumerate(row)] for r, row in enumerate(block)]
+            defective = defective or rank(shifted) != len(block) - home[0].multiplicity
+            covered.append(home[0])
+        for d in discs:
+            if d not in covered and abs(abs(d.centre) - self.lam * self.lam) < d.radius:
+                raise CheckFailure("an eigenvalue of modulus mu has no exact witness")
+        return "divergent" if defective else "bounded"
 
     def _verify_spectral_refutation(self, spectrum: dict[str, Any]) -> None:
         """A refutation is re-derived: an eigenvalue provably too large, or an exact tie verified exactly."""
@@ -252,31 +348,50 @@ class _Checker:
         raise CheckFailure("the refutation is not re-derivable from the recorded data")
 
     def _verify_exact_tie(self, witness: list[dict[str, Any]]) -> None:
+        """Exact witnesses: each value is a root of its block's characteristic polynomial; the first has the largest
+        modulus in block 1; a second value equal to it must be a new occurrence (another block than 1 and n-1, or a
+        verified multiple root of block 1), and a second value of the same modulus must be another number."""
+        n = self.n
         values = []
         for item in witness:
             j, x = int(need(item, "block")), Num.read(need(item, "value"))
-            chi = charpoly(exact_block(self.rows, self.n, j, self.order))
+            if not 0 <= j <= n // 2:
+                raise CheckFailure(f"an exact witness names block {j}, not one of 0..{n // 2}")
+            chi = charpoly(exact_block(self.rows, n, j, self.order))
             if not evaluate(chi, x).is_zero():
                 raise CheckFailure(f"the exact witness is not an eigenvalue of block {j}")
             values.append((j, x))
+        if not 1 <= len(values) <= 2:
+            raise CheckFailure("an exact witness has one or two values")
         (j1, a), (j2, b) = values[0], values[-1]
-        top = max(self.discs[1], key=lambda d: float(abs(d.centre).mid()))
-        if not abs(a.ball() - top.centre) < top.radius:
-            raise CheckFailure("the exact witness is not block 1's largest eigenvalue")
+        home = [d for d in self.discs[1] if abs(a.ball() - d.centre) < d.radius]
+        if j1 != 1 or len(home) != 1:
+            raise CheckFailure("the exact witness is not an eigenvalue of block 1 in one verified disc")
+        top = abs(a.ball())
+        tied = [b.ball()] if len(values) == 2 else []
+        for d in self.discs[1]:
+            if d is home[0] or any(abs(t - d.centre) < d.radius for t in tied):
+                continue
+            if not d.modulus_upper() < top:
+                raise CheckFailure("the exact witness is not proved to be block 1's largest eigenvalue in modulus")
         if len(values) == 1:
             if abs(a.ball()).overlaps(arb(1)) and (a * a.conjugate()) == Num.rational(fmpq(1)):
                 self.verified.append(f"refuted exactly: block {j1} has an eigenvalue of modulus 1")
                 return
             raise CheckFailure("the exact witness does not refute the spectral conditions")
         if a == b:
+            again = j2 not in (1, n - 1) or (j2 == 1 and home[0].multiplicity > 1)
+            if not again:
+                raise CheckFailure("the exact witness repeats lambda without a second occurrence")
             self.verified.append(f"refuted exactly: lambda is also an eigenvalue of block {j2} (not double)")
-        elif (a * a.conjugate()) == (b * b.conjugate()):
-            self.verified.append(f"refuted exactly: block {j2} has an eigenvalue of modulus lambda")
+        elif b != a.conjugate() and (a * a.conjugate()) == (b * b.conjugate()):
+            self.verified.append(f"refuted exactly: block {j2} has another eigenvalue of modulus lambda")
         else:
             raise CheckFailure("the exact witness shows no tie")
 
-    def _verify_exact_zero(self, data: dict[str, Any], labels: list[tuple[int, int]]) -> None:
+    def _verify_exact_zero(self, data: dict[str, Any]) -> None:
         """An exact eigenvector of block 1 and a point where the Jacobian vanishes exactly (the map is not regular)."""
+        labels = [_pair(p) for p in need(self.c, "eigenvector", "labels")]
         lam = Num.read(need(data, "lambda"))
         recorded = [Num.read(v) for v in need(data, "eigenvector")]
         index = int(need(data, "index"))
@@ -293,11 +408,12 @@ class _Checker:
                 raise CheckFailure("the exact eigenvector does not satisfy the eigen-equations")
         if not abs(lam.ball() - acb(self.lam)) < arb(2) ** -20:
             raise CheckFailure("the exact eigenvector belongs to another eigenvalue than lambda")
-        patches = need(self.definition, "patches")
-        cells = [tuple(_pair(p) for p in cell) for cell in need(patches, "ring_cells")]
+        cells = self._ring_cells()
         k = int(need(data, "patch"))
         cell = cells[k]
         point = _pair(need(data, "point"))
+        if not in_cell(cell, Fraction(point[0]), Fraction(point[1])):
+            raise CheckFailure(f"the exact zero {point} does not lie in patch {k}")
         grid = self.rebuild.grid
         position = {p: i for i, p in enumerate(self.order)}
         s, t = _local(cell, (Fraction(point[0]), Fraction(point[1])))
@@ -315,13 +431,35 @@ class _Checker:
         self.verified.append(f"the Jacobian vanishes exactly at {point} (patch {k}): the map is not regular")
 
     # -- characteristic map ---------------------------------------------------------------------------------------
-    def _verify_map(self, char: dict[str, Any], claim: str) -> None:
-        definition = self.definition
-        patches_def = need(definition, "patches")
-        if patches_def is None:
-            raise CheckFailure("a certificate with a characteristic map needs polynomial pieces")
-        cells = [tuple(_pair(p) for p in cell) for cell in need(patches_def, "ring_cells")]
-        vector_data = need(char, "eigenvector")
+    def _ring_cells(self) -> list[tuple[tuple[int, int], ...]]:
+        """The definition's ring cells, which must be the segment domain Omega (the checker's own copy)."""
+        patches = need(self.definition, "patches")
+        if patches is None:
+            raise CheckFailure("a certificate with Bézier data needs polynomial pieces")
+        cells = [tuple(_pair(p) for p in cell) for cell in need(patches, "ring_cells")]
+        if cells != list(RING[need(self.definition, "lattice")]):
+            raise CheckFailure("the ring cells are not the segment domain Omega")
+        return cells
+
+    def _verify_map_is_defined(self) -> None:
+        """With tuning in blocks 1 or n-1, lambda must provably differ from every eigenvalue the tuning introduced:
+        only then is its eigenvector one of the untuned S, refined around the ring by the untuned (regular) rows."""
+        for item in self.definition.get("tuning") or []:
+            if int(need(item, "block")) % self.n not in (1, self.n - 1):
+                continue
+            target = acb_poly([Num.read(c).ball() for c in need(item, "target")])
+            try:
+                roots = target.roots()
+            except ValueError:
+                raise CheckFailure("the roots replaced by tuning cannot be isolated") from None
+            for x in roots:
+                image = sum((Num.read(c).ball() * x**k for k, c in enumerate(need(item, "image"))), acb(0))
+                if any(acb(self.lam).overlaps(v) for v in (image, image.conjugate())):
+                    raise CheckFailure(
+                        "lambda may be an eigenvalue put into block 1 by tuning: its map is not the regular-part map"
+                    )
+
+    def _verify_eigenvector(self, vector_data: dict[str, Any]) -> None:
         labels = [_pair(p) for p in need(vector_data, "labels")]
         if sorted(labels) != self.order:
             raise CheckFailure("the eigenvector labels are not the sector-0 points of the neighbourhood")
@@ -331,22 +469,28 @@ class _Checker:
         start = [acb(0)] * len(self.order)
         for p, v in zip(labels, stored, strict=True):
             start[mine[p]] = v
-        lam = acb(self.lam)
-        vector = verified_eigenvector(self.blocks[1], lam, mine[labels[index]], start)
+        vector = verified_eigenvector(self.blocks[1], acb(self.lam), mine[labels[index]], start)
         for p, v in zip(labels, stored, strict=True):
             if not v.overlaps(vector[mine[p]]):
                 raise CheckFailure(f"the recorded eigenvector entry at {p} is inconsistent with the verified one")
+        self.vector = vector
+        self.position = mine
         self.verified.append("eigenvector enclosure verified (Krawczyk)")
-        omega = acb(fmpq(2, self.n)).exp_pi_i()
-        grid = self.rebuild.grid
 
-        def control(x: int, y: int) -> acb:
-            label = grid.canon(0, x, y)
-            if label == CENTRE:
-                return acb(0)
-            s, px, py = label
-            return vector[mine[(px, py)]] * omega**s
+    def _control(self, x: int, y: int) -> acb:
+        """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry."""
+        label = self.rebuild.grid.canon(0, x, y)
+        if label == CENTRE:
+            return acb(0)
+        s, px, py = label
+        return self.vector[self.position[(px, py)]] * acb(fmpq(2 * s, self.n)).exp_pi_i()
 
+    # -- characteristic map ---------------------------------------------------------------------------------------
+    def _verify_map(self, char: dict[str, Any]) -> tuple[Truth, Truth, str | None]:
+        definition = self.definition
+        patches_def = need(definition, "patches")
+        cells = self._ring_cells()
+        control = self._control
         pieces = regular_pieces(definition)
         raw = []
         for cell in cells:
@@ -378,7 +522,7 @@ class _Checker:
             ):
                 raise CheckFailure(f"the recorded Bézier coefficients of patch {k} are inconsistent")
         self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
-        self._verify_proofs(char, claim)
+        return self._verify_proofs(char)
 
     def _at_point(self, cells: list[tuple[tuple[int, int], ...]], polys: list[Any], point: tuple[int, int]) -> acb:
         for cell, poly in zip(cells, polys, strict=True):
@@ -443,7 +587,8 @@ class _Checker:
         yu, yv = chart_derivatives(self.cells[k], y)
         return poly_add(poly_mul(xu, yv), poly_mul(xv, yu), -1)
 
-    def _verify_proofs(self, char: dict[str, Any], claim: str) -> None:
+    def _verify_proofs(self, char: dict[str, Any]) -> tuple[Truth, Truth, str | None]:
+        """(regularity, injectivity, a verified refutation or None) from the recorded Bézier proofs."""
         triangle = len(self.cells[0]) == 3
         d = self.degree
         jac_degree = 2 * int(d) - 2 if triangle else [2 * int(d[0]) - 1, 2 * int(d[1]) - 1]
@@ -459,9 +604,7 @@ class _Checker:
             self.verified.append("Jacobian of one strict sign on every recorded leaf")
         elif reg is not None and reg.get("truth") == "false":
             self._verify_sign_change(reg)
-            if claim != "refuted":
-                raise CheckFailure("a verified sign change contradicts the claimed verdict")
-            return
+            return Truth.FALSE, Truth.UNKNOWN, "the Jacobian changes sign"
         cor = char.get("cor_4_3")
         if cor is not None and cor.get("truth") == "true":
             trees = need(cor, "trees")
@@ -474,24 +617,22 @@ class _Checker:
         wind = char.get("winding")
         if wind is not None and wind.get("truth") in ("true", "false") and regular is Truth.TRUE:
             winding = self._verify_winding(need(wind, "pieces"))
-            if abs(winding - 1) < arb(1) / 2 or abs(winding + 1) < arb(1) / 2:
+            half = arb(1) / 2
+            if abs(winding - 1) < half or abs(winding + 1) < half:
                 injective = Truth.TRUE
                 self.verified.append("the ring's boundary winds once around 0 (Zorin's index)")
-            elif wind.get("truth") == "false":
-                if claim != "refuted":
-                    raise CheckFailure("a verified winding number != 1 contradicts the claimed verdict")
+            elif wind.get("truth") == "false" and abs(winding - 1) > half and abs(winding + 1) > half:
                 self.verified.append("refuted: the ring's boundary does not wind once around 0")
-                return
-        if claim == "certified" and not (regular is Truth.TRUE and injective is Truth.TRUE):
-            raise CheckFailure("regularity and injectivity are not both re-derived")
-        if claim == "refuted":
-            raise CheckFailure("the refutation is not re-derivable from the recorded data")
+                return regular, Truth.FALSE, "the ring's boundary does not wind once around 0"
+        return regular, injective, None
 
     def _verify_sign_change(self, reg: dict[str, Any]) -> None:
         signs = []
         for w in need(reg, "witnesses"):
             k = int(need(w, "patch"))
             point = (Fraction(need(w, "point", 0)), Fraction(need(w, "point", 1)))
+            if not in_cell(self.cells[k], *point):
+                raise CheckFailure(f"the sign witness {point} does not lie in patch {k}")
             s, t = _local(self.cells[k], point)
             value = poly_eval(self._jacobian(k), s, t)
             signs.append(1 if value > 0 else (-1 if value < 0 else 0))

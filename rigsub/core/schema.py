@@ -15,7 +15,7 @@ from typing import Any
 from flint import acb, arb, arf, fmpq, fmpz
 
 SCHEMA = "rigsub-certificate"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 COORDINATE_UNIT = 6
 """Chart coordinates in certificates (labels, cells) are integers in units of 1/6 of a lattice step."""
 

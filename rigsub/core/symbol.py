@@ -21,7 +21,7 @@ from flint import acb, acb_poly, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_pol
 
 from rigsub.core.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
 from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField, exact_ball
+from rigsub.core.cyclotomic import CyclotomicField
 from rigsub.core.eigen import Eigenvalue
 from rigsub.core.errors import PrecisionExhausted
 from rigsub.core.linalg import ExactMatrix
@@ -263,13 +263,20 @@ class _ExactRoot:
         pieces = [poly]
         if poly.is_rational() and poly.degree > 1:  # the factor may split over Q at this root of unity
             pieces = [FieldPoly(f.coeffs()).monic() for f, _ in poly.rational_poly().factor()[1]]
-        for piece in pieces:
-            if piece.degree == 1:
-                value = -piece.coeffs[0]
-                if exact_ball(value).overlaps(self.ball):
-                    return AlgebraicNumber.of_exact(value)
-                continue
-            for ball in isolate_roots(piece):
-                if ball.overlaps(self.ball):
-                    return AlgebraicNumber(piece, ball)
-        raise PrecisionExhausted("symbol root not recovered from its exact polynomial")
+        # The eigenvalue lies in self.ball and in one of the isolating balls of the pieces' roots, so when exactly
+        # one of those balls meets self.ball it holds the eigenvalue. Refining the isolation beyond 4x the working
+        # precision cannot help: then two roots lie within self.ball and the caller must raise the precision.
+        prec = int(ctx.prec)
+        for bits in (prec, 2 * prec, 4 * prec):
+            with precision(bits):
+                candidates = [
+                    AlgebraicNumber.of_exact(-piece.coeffs[0]) if piece.degree == 1 else AlgebraicNumber(piece, ball)
+                    for piece in pieces
+                    for ball in isolate_roots(piece)
+                    if ball.overlaps(self.ball)
+                ]
+            if len(candidates) == 1:
+                return candidates[0]
+        raise PrecisionExhausted(
+            f"symbol root not isolated by its exact polynomial ({len(candidates)} candidate roots); raise the precision"
+        )

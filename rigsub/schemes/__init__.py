@@ -7,10 +7,11 @@ from collections.abc import Mapping
 from rigsub.core.errors import RigsubError
 from rigsub.schemes.base import Parameter, Scheme, parse_rational
 from rigsub.schemes.catmull_clark import CatmullClark
+from rigsub.schemes.doo_sabin import DooSabin
 from rigsub.schemes.loop import Loop, LoopWarren
 from rigsub.schemes.midpoint import Midpoint
 
-SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, Midpoint)}
+SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint)}
 
 
 def scheme_names() -> list[str]:

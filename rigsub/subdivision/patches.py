@@ -13,20 +13,18 @@ affine invariance (rows of M sum to 1) this linear system has one solution.
 
 from __future__ import annotations
 
-import dataclasses
 import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import lru_cache
 
 from flint import fmpq, fmpq_mat
 
 from rigsub.core.bernstein import TensorBezier, TriBezier, tri_indices
 from rigsub.core.errors import SchemeError
-from rigsub.subdivision.lattice import UNIT, Charts, Label, LatticeKind
+from rigsub.subdivision.lattice import UNIT, Charts, Label
 from rigsub.subdivision.matrix import build_subdivision_matrix
-from rigsub.subdivision.rules import DualSplit, Operator, PrimalSplit, SchemeRules
+from rigsub.subdivision.rules import SchemeRules, regular_version
 
 Point = tuple[int, int]
 """A point of a sector chart in units of 1/UNIT."""
@@ -103,9 +101,9 @@ def canonical_shape(cell: Sequence[Point]) -> tuple[tuple[Point, ...], int]:
     return min(options)
 
 
-def children(template: Template, cell: Sequence[Point]) -> list[tuple[Point, ...]]:
+def children(cell: Sequence[Point]) -> list[tuple[Point, ...]]:
     """The four cells of the refined lattice (doubled coordinates) covering ``cell``, in split4 order."""
-    if template is Template.BOX_222:
+    if len(cell) == 3:
         p0, p1, p2 = cell
         d = [(2 * x, 2 * y) for x, y in cell]
 
@@ -160,22 +158,6 @@ class PatchBasis:
         return [[(p, w) for p, w in zip(points, row, strict=True) if w != 0] for row in self.matrix(cell)]
 
 
-def regular_version(rules: SchemeRules) -> SchemeRules:
-    """The same stencils on the regular lattice: regular valence, the regular rule also at the centre."""
-    steps: list[Operator] = []
-    for op in rules.steps:
-        if isinstance(op, PrimalSplit):
-            steps.append(dataclasses.replace(op, extraordinary_vertex=op.regular_vertex))
-        elif isinstance(op, DualSplit):
-            steps.append(dataclasses.replace(op, extraordinary_face=op.regular_face))
-        else:
-            steps.append(op)
-    valence = 6 if rules.lattice is LatticeKind.TRIANGLE else 4
-    return dataclasses.replace(
-        rules, valence=valence, radius=Fraction(8), steps=tuple(steps), name=rules.name + "/regular", tuning=()
-    )
-
-
 def derive_patch_basis(rules: SchemeRules, layout: PatchLayout) -> PatchBasis:
     """Solve M_child A_i = D_i M_cell (plus affine invariance) exactly for every cell shape.
 
@@ -207,7 +189,7 @@ def _derive(regular: SchemeRules, layout: PatchLayout) -> PatchBasis:
         coarse = template_points(layout.template, cell)
         coarse_index = {label(p): k for k, p in enumerate(coarse)}
         bezier_size = _bezier_size(layout.template, layout.degree)
-        kids = children(layout.template, cell)
+        kids = children(cell)
         unit_children = [_unit_bezier(layout.template, layout.degree, k).split4() for k in range(bezier_size)]
         for i, kid in enumerate(kids):
             fine = template_points(layout.template, kid)
@@ -281,6 +263,9 @@ def _solve(layout: PatchLayout, shapes: list[tuple[Point, ...]], relations: list
             system[i, j] = v
         system[i, unknowns] = rhs[i]
     reduced, rank = system.rref()
+    # A pivot in the right-hand side column can only sit in the last nonzero row of the reduced echelon form.
+    if rank and all(reduced[rank - 1, j] == 0 for j in range(unknowns)):
+        raise SchemeError("the Bézier conversion equations are inconsistent: the regular stencils admit no solution")
     if rank != unknowns:
         raise SchemeError(f"the Bézier conversion is not determined by the regular stencils (rank {rank} < {unknowns})")
     solution = [reduced[i, unknowns] for i in range(unknowns)]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -98,3 +99,19 @@ class SchemeRules:
     radius: Fraction
     steps: tuple[Operator, ...]
     tuning: tuple[EigenvalueReplacement, ...] = ()
+
+
+def regular_version(rules: SchemeRules) -> SchemeRules:
+    """The same stencils on the regular lattice: regular valence, the regular rule also at the centre."""
+    steps: list[Operator] = []
+    for op in rules.steps:
+        if isinstance(op, PrimalSplit):
+            steps.append(dataclasses.replace(op, extraordinary_vertex=op.regular_vertex))
+        elif isinstance(op, DualSplit):
+            steps.append(dataclasses.replace(op, extraordinary_face=op.regular_face))
+        else:
+            steps.append(op)
+    valence = 6 if rules.lattice is LatticeKind.TRIANGLE else 4
+    return dataclasses.replace(
+        rules, valence=valence, radius=Fraction(8), steps=tuple(steps), name=rules.name + "/regular", tuning=()
+    )

@@ -14,14 +14,14 @@ from __future__ import annotations
 
 import dataclasses
 
-from flint import fmpq
+from flint import acb, acb_poly, fmpq
 
 from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
 from rigsub.core.errors import SchemeError
 from rigsub.core.polynomial import FieldPoly
 from rigsub.subdivision.fourier import fourier_block
 from rigsub.subdivision.matrix import SubdivisionMatrix
-from rigsub.subdivision.rules import EigenvalueReplacement
+from rigsub.subdivision.rules import EigenvalueReplacement, SchemeRules
 
 
 def _conjugate(x: Exact) -> Exact:
@@ -71,3 +71,33 @@ def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> Subdi
                     if exact_is_zero(rows[r][c]):
                         del rows[r][c]
     return dataclasses.replace(matrix, rows=tuple(rows))
+
+
+def introduced_eigenvalues(rules: SchemeRules) -> list[acb] | None:
+    """Enclosures of every eigenvalue that tuning put into blocks 1 and n-1 (the images r(x) of the replaced roots
+    x), or None when the replaced roots cannot be isolated.
+
+    If the subdominant eigenvalue lambda is none of these, its eigenvector is
+    an eigenvector of the untuned S for the same lambda (p(B) acts as B off
+    the replaced roots), so the characteristic map is the regular-part map of
+    that eigenvector: the untuned rows around the ring refine it exactly.
+    """
+    n = rules.valence
+    out: list[acb] = []
+    for replacement in rules.tuning:
+        j = replacement.block % n
+        if j not in (1, n - 1):
+            continue
+        target = acb_poly([_ball(c) for c in replacement.target])
+        try:
+            roots = target.roots()
+        except ValueError:
+            return None
+        for x in roots:
+            image = sum((_ball(c) * x**k for k, c in enumerate(replacement.image)), acb(0))
+            out += [image, image.conjugate()]
+    return out
+
+
+def _ball(x: Exact) -> acb:
+    return x.ball() if isinstance(x, Cyclo) else acb(x)

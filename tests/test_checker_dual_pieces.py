@@ -1,0 +1,227 @@
+"""The checker's dual (Doo-Sabin type) pieces: limit at the knots, biquadratic fit, refinement relation."""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import re
+from fractions import Fraction
+from math import comb
+from typing import Any
+
+import pytest
+
+from rigsub import certify
+from rigsub.check import check_certificate
+from rigsub.check.pieces import Poly, RegularPieces, regular_pieces, square_bernstein
+from rigsub.check.rebuild import CheckFailure
+from rigsub.core.balls import fmpq
+from rigsub.core.errors import SchemeError
+from rigsub.schemes.doo_sabin import REGULAR_FACE, DooSabin, doo_sabin_weights
+from rigsub.subdivision.patches import derive_patch_basis
+from rigsub.subdivision.rules import DualSplit, FaceCornerStencil
+
+Cell = tuple[tuple[int, int], ...]
+
+NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"
+H = 3  # half a lattice step in units of 1/6
+U = 6
+
+
+@pytest.fixture(scope="module")
+def ds5() -> dict[str, Any]:
+    return certify("doo-sabin", 5).certificate  # type: ignore[return-value]
+
+
+def ring_cells(definition: dict[str, Any]) -> list[Cell]:
+    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition["patches"]["ring_cells"]]
+
+
+def with_face(definition: dict[str, Any], weights: list[str]) -> dict[str, Any]:
+    out = copy.deepcopy(definition)
+    out["steps"][0]["regular_face"] = weights
+    return out
+
+
+def derive_all(definition: dict[str, Any]) -> RegularPieces:
+    """A fresh (uncached) derivation over every ring cell."""
+    pieces = RegularPieces(definition)
+    for cell in ring_cells(definition):
+        pieces.basis(cell)
+    return pieces
+
+
+def exact_bernstein(poly: Poly) -> list[fmpq]:
+    """Biquadratic Bernstein coefficients on the unit square, row-major in (u, v), exactly."""
+    assert all(i <= 2 and j <= 2 for i, j in poly)
+    return [
+        sum(
+            (
+                poly.get((k, m), fmpq(0)) * fmpq(comb(i, k) * comb(j, m), comb(2, k) * comb(2, m))
+                for k in range(i + 1)
+                for m in range(j + 1)
+            ),
+            fmpq(0),
+        )
+        for i in range(3)
+        for j in range(3)
+    ]
+
+
+def producer_bezier(weights: tuple[fmpq, ...], n: int, cell: Cell) -> dict[tuple[int, int], list[fmpq]]:
+    """The producer's exact Bézier conversion: control point offset (from cell[0]) -> its 9 Bézier coefficients."""
+    rules = DooSabin().rules(n)
+    step = DualSplit(
+        regular_face=FaceCornerStencil(weights), extraordinary_face=FaceCornerStencil(doo_sabin_weights(n))
+    )
+    basis = derive_patch_basis(dataclasses.replace(rules, steps=(step,)), DooSabin.patch_layout)
+    out: dict[tuple[int, int], list[fmpq]] = {}
+    rows = basis.bezier_weights(cell)
+    for r, row in enumerate(rows):
+        for (x, y), w in row:
+            out.setdefault((x - cell[0][0], y - cell[0][1]), [fmpq(0)] * len(rows))[r] = w
+    return out
+
+
+def tensor(left: list[Poly], right: list[Poly]) -> dict[tuple[int, int], Poly]:
+    """Offset (-H + i U, -H + j U) -> left[i](s) right[j](t), left/right given as polynomials in s only."""
+    out = {}
+    for i, a in enumerate(left):
+        for j, b in enumerate(right):
+            product = {(k, m): x * y for (k, _), x in a.items() for (m, _), y in b.items()}
+            out[(-H + i * U, -H + j * U)] = {key: v for key, v in product.items() if v != 0}
+    return out
+
+
+QUADRATIC_B_SPLINE = [  # on [0, 1], control points at -1/2, 1/2, 3/2
+    {(0, 0): fmpq(1, 2), (1, 0): fmpq(-1), (2, 0): fmpq(1, 2)},
+    {(0, 0): fmpq(1, 2), (1, 0): fmpq(1), (2, 0): fmpq(-1)},
+    {(2, 0): fmpq(1, 2)},
+]
+
+
+@pytest.mark.parametrize("n", [3, 5, 8])
+def test_doo_sabin_certificate_passes_the_checker(n: int) -> None:
+    result = certify("doo-sabin", n)
+    assert result.verdict == "certified"
+    assert result.certificate is not None
+    assert result.certificate["scheme"]["definition"]["patches"]["template"] == "biquadratic-dual"
+    report = check_certificate(result.certificate)
+    assert report.ok, report.reasons
+    assert report.verdict == "certified"
+    assert "characteristic map recomputed from the checker's own pieces (3 patches)" in report.verified
+
+
+def test_limit_at_a_knot_is_the_face_centroid(ds5: dict[str, Any]) -> None:
+    """The left eigenvector of eigenvalue 1 of the regular face rule (9, 3, 1, 3)/16: weight 1/4 per corner."""
+    pieces = RegularPieces(ds5["scheme"]["definition"])
+    assert pieces.dual
+    assert pieces.mask == {(dx, dy): fmpq(1, 4) for dx in (-H, H) for dy in (-H, H)}
+
+
+def test_dual_pieces_are_the_biquadratic_b_spline(ds5: dict[str, Any]) -> None:
+    definition = ds5["scheme"]["definition"]
+    pieces = derive_all(definition)
+    assert pieces._verified == {((0, 0), (U, 0), (U, U), (0, U))}
+    expected = tensor(QUADRATIC_B_SPLINE, QUADRATIC_B_SPLINE)
+    for cell in ring_cells(definition):
+        assert pieces.basis(cell) == expected
+
+
+@pytest.mark.parametrize("n", [3, 5, 8])
+def test_dual_basis_equals_the_producers_bezier_conversion(n: int) -> None:
+    result = certify("doo-sabin", n)
+    assert result.certificate is not None
+    definition = result.certificate["scheme"]["definition"]
+    pieces = regular_pieces(definition)
+    for cell in ring_cells(definition):
+        mine = {p: exact_bernstein(phi) for p, phi in pieces.basis(cell).items()}
+        theirs = producer_bezier(tuple(REGULAR_FACE.weights), n, cell)
+        assert len(mine) == 9
+        assert mine == theirs
+        # the ball conversion used by the checker's map verification encloses the exact coefficients
+        for p, phi in pieces.basis(cell).items():
+            balls = square_bernstein(phi, 2, 2, (Fraction(0), Fraction(0)), (Fraction(1), Fraction(1)))
+            assert all(ball.contains(exact) for ball, exact in zip(balls, theirs[p], strict=True))
+
+
+@pytest.mark.parametrize(
+    ("weights", "why"),
+    [
+        # the tensor square of the two-point rule (2/3, 1/3): only Chaikin's (3/4, 1/4) reproduces quadratics
+        (("4/9", "2/9", "1/9", "2/9"), "not a spline"),
+        # symbol (1 + x)(1 + y)(x + y)(1 + xy)/4: the four-direction (Zwart-Powell) box spline, piecewise
+        # quadratic over the triangles cut by the diagonals, not one biquadratic per unit square
+        (("1/2", "1/4", "0", "1/4"), "Zwart-Powell"),
+    ],
+)
+def test_non_biquadratic_face_rules_are_rejected(ds5: dict[str, Any], weights: tuple[str, ...], why: str) -> None:
+    definition = with_face(ds5["scheme"]["definition"], list(weights))
+    with pytest.raises(SchemeError, match="inconsistent"):  # the producer agrees: no biquadratic conversion exists
+        producer_bezier(tuple(fmpq(w) for w in weights), 5, ring_cells(definition)[0])
+    pieces = regular_pieces(definition)
+    assert pieces is not regular_pieces(ds5["scheme"]["definition"])
+    for cell in ring_cells(definition):
+        for _ in range(2):  # the rejection is cached, not forgotten
+            with pytest.raises(CheckFailure, match=NOT_POLYNOMIAL + r" \(2, 2\) over the ring cells"):
+                pieces.basis(cell)
+
+
+def test_centroid_face_rule_gives_bilinear_pieces(ds5: dict[str, Any]) -> None:
+    """Every new point at its face's centroid: the limit interpolates the centroids linearly (lower degree)."""
+    definition = with_face(ds5["scheme"]["definition"], ["1/4"] * 4)
+    pieces = derive_all(definition)
+    linear = [{(0, 0): fmpq(1, 2), (1, 0): fmpq(-1, 2)}, {(0, 0): fmpq(1, 2)}, {(1, 0): fmpq(1, 2)}]
+    expected = tensor(linear, linear)
+    for cell in ring_cells(definition):
+        basis = pieces.basis(cell)
+        assert basis == expected
+        theirs = producer_bezier((fmpq(1, 4),) * 4, 5, cell)
+        assert {p: exact_bernstein(phi) for p, phi in basis.items()} == theirs
+
+
+def test_a_face_rule_without_a_unique_limit_is_rejected(ds5: dict[str, Any]) -> None:
+    """Each new point copies its corner: the knot's face never contracts (eigenvalue 1 four times)."""
+    definition = with_face(ds5["scheme"]["definition"], ["1", "0", "0", "0"])
+    with pytest.raises(CheckFailure, match="no unique limit mask"):
+        RegularPieces(definition)
+
+
+def test_a_wrong_dual_fit_is_caught_by_the_refinement_relation(ds5: dict[str, Any]) -> None:
+    pieces = RegularPieces(ds5["scheme"]["definition"])
+    cell = ring_cells(ds5["scheme"]["definition"])[0]
+    fitted = pieces._fitted(((0, 0), (U, 0), (U, U), (0, U)))
+    offset = (H, H)
+    fitted[offset] = {**fitted[offset], (1, 1): fitted[offset].get((1, 1), fmpq(0)) + fmpq(1, 1000)}
+    with pytest.raises(CheckFailure, match=NOT_POLYNOMIAL + r" \(2, 2\)"):
+        pieces.basis(cell)
+
+
+def test_dual_cells_must_be_unit_squares(ds5: dict[str, Any]) -> None:
+    pieces = regular_pieces(ds5["scheme"]["definition"])
+    with pytest.raises(CheckFailure, match="unit squares"):
+        pieces.basis(((6, 0), (12, 0), (6, 6)))
+    with pytest.raises(CheckFailure, match="unit square"):
+        pieces.basis(((6, 0), (18, 0), (18, 12), (6, 12)))
+
+
+@pytest.mark.parametrize(
+    ("patches", "recorded"),
+    [({"template": "bicubic"}, "['bicubic', [2, 2]]"), ({"degree": [3, 3]}, "['biquadratic-dual', [3, 3]]")],
+)
+def test_a_dual_definition_with_another_layout_is_refused(
+    ds5: dict[str, Any], patches: dict[str, Any], recorded: str
+) -> None:
+    definition = copy.deepcopy(ds5["scheme"]["definition"])
+    definition["patches"].update(patches)
+    with pytest.raises(CheckFailure, match=re.escape("layout biquadratic-dual of degree [2, 2], not " + recorded)):
+        regular_pieces(definition)
+
+
+def test_dual_pieces_depend_only_on_the_regular_rule(ds5: dict[str, Any]) -> None:
+    other = certify("doo-sabin", 7).certificate
+    assert other is not None
+    pieces = regular_pieces(ds5["scheme"]["definition"])
+    assert regular_pieces(other["scheme"]["definition"]) is pieces
+    cell = ring_cells(ds5["scheme"]["definition"])[0]
+    assert pieces.basis(cell) is pieces.basis(cell)
