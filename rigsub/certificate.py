@@ -23,6 +23,7 @@ from flint import acb, fmpq
 
 from rigsub.analysis.certify import CertifyResult
 from rigsub.analysis.cones import ConeProof
+from rigsub.core.balls import precision
 from rigsub.core.bernstein import TensorBezier, TriBezier
 from rigsub.core.cyclotomic import Cyclo, Exact
 from rigsub.core.schema import SCHEMA, SCHEMA_VERSION, complex_ball, dumps, rational, real_ball
@@ -164,7 +165,8 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> dict
     elif cones is not None and cones.eigenvector:
         data["eigenvector"] = _eigenvector(proofs, cones.index, cones.eigenvector)
     if cones is not None:
-        data["cones"] = _cones(cones)
+        with precision(result.precision):
+            data["cones"] = _cones(cones)
     if cmap is not None:
         char: dict[str, Any] = {
             "normalisation": complex_ball(cmap.normalisation),

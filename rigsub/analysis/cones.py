@@ -372,11 +372,11 @@ def prove_cones(
             f"X: {whole[2]})"
         )
         return dataclasses.replace(proof, reason=reason)
-    _, condition, reason = search.failure
+    truth, condition, reason = search.failure
     return dataclasses.replace(
         proof,
         truth=Truth.UNKNOWN,
         condition=condition,
         reason=f"{reason} (on a cell refined {depth} times)",
-        escalate=True,
+        escalate=truth is Truth.UNKNOWN,
     )

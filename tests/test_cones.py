@@ -1,0 +1,134 @@
+"""The cone test (umlauf2003 Thm 1): midpoint scheme, cross-validation with the Bézier methods, negative controls."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import mpmath
+import pytest
+from flint import acb, arb, fmpq
+
+from rigsub import certify, check
+from rigsub.analysis.cones import Cone, cone_conditions
+from rigsub.core.balls import precision
+from rigsub.core.truth import Truth
+from rigsub.schemes import get_scheme
+from rigsub.schemes.base import Scheme
+from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
+
+
+def cone(direction: tuple[int, int], *angles_deg: float) -> Cone:
+    values = tuple(acb(arb(mpmath.cos(mpmath.radians(a))), arb(mpmath.sin(mpmath.radians(a)))) for a in angles_deg)
+    return Cone(direction, tuple((6 * k, 0) for k in range(len(values))), values)
+
+
+def test_constructed_nets_fail_with_the_condition_named() -> None:
+    truth, condition, reason = cone_conditions(cone((1, 0), -40, -10), cone((0, 1), 10, 40))
+    assert truth is Truth.TRUE and condition == ""
+    assert "spans 80.00° < 180°" in reason and "20.00° apart" in reason
+    # crossing cones: a ∇(0,1)-difference below the axis
+    truth, condition, reason = cone_conditions(cone((1, 0), -40, -10), cone((0, 1), -5, 40))
+    assert truth is Truth.FALSE and condition == "(5)"
+    assert "below the axis of symmetry (B3 reaches -5.00°)" in reason
+    truth, condition, reason = cone_conditions(cone((1, 0), -40, 3), cone((0, 1), 10, 40))
+    assert truth is Truth.FALSE and condition == "(5)" and "B1 reaches 3.00°" in reason
+    # not in a half-plane: B1 ∪ B3 spans 200 degrees
+    truth, condition, reason = cone_conditions(cone((1, 0), -100, -10), cone((0, 1), 10, 100))
+    assert truth is Truth.FALSE and condition == "(4)" and "spans 200.00°" in reason
+    # a difference that may vanish
+    zero = Cone((1, 0), ((6, 0),), (acb(arb(0, 1e-30), arb(0, 1e-30)),))
+    truth, condition, reason = cone_conditions(zero, cone((0, 1), 10))
+    assert truth is Truth.UNKNOWN and condition == "2" and "not provably nonzero" in reason
+
+
+@pytest.mark.parametrize("n", range(4, 61))
+def test_midpoint_scheme_is_certified_by_the_cone_test(n: int) -> None:
+    r = certify("midpoint", n, method="cones")
+    assert r.verdict == "certified", r.reason
+    assert r.checks["regularity"].method == "cone-test"
+    assert r.checks["injectivity"].method == "cone-test"
+    assert abs(r.spectrum.lambda_ball - (7 + 4 * mpmath.cos(2 * mpmath.pi / n)) / 18) < 1e-30  # umlauf2003 §3
+    if n in (4, 5, 12, 60):
+        report = check(r.certificate)
+        assert report.ok and report.verdict == "certified", report.reasons
+
+
+def test_midpoint_valence_3_is_refuted_by_the_spectrum() -> None:
+    r = certify("midpoint", 3)
+    assert r.verdict == "refuted"
+    assert "5/18" in r.reason and "multiplicity 3" in r.reason  # triple subdominant eigenvalue (umlauf2003 §3)
+    assert check(r.certificate).ok
+
+
+@pytest.mark.parametrize(("name", "n", "angle"), [("midpoint", 6, 30), ("loop", 6, 30), ("catmull-clark", 4, 45)])
+def test_regular_valence_has_one_direction_per_cone(name: str, n: int, angle: int) -> None:
+    # at the regular valence the characteristic map is affine: every ∇(1,0)-difference has the direction of E_0,
+    # at -pi/n after normalisation, every ∇(0,1)-difference that of E_1, at +pi/n
+    r = certify(name, n, method="cones")
+    below, above = r.proofs.cones.cones  # type: ignore[union-attr]
+    with precision(r.precision):
+        reference = arb.pi() * angle / 180
+        assert all(abs(w.arg() + reference) < 1e-30 for w in below.values)
+        assert all(abs(w.arg() - reference) < 1e-30 for w in above.values)
+
+
+def test_normalised_cones_are_mirror_images() -> None:
+    r = certify("midpoint", 7, method="cones")
+    below, above = r.proofs.cones.cones  # type: ignore[union-attr]
+    mirrored = dict(zip(below.bases, below.values, strict=True))
+    for (x, y), w in zip(above.bases, above.values, strict=True):
+        assert mirrored[(y, x)].conjugate().overlaps(w)
+
+
+@pytest.mark.parametrize("name", ["loop", "loop-warren", "catmull-clark"])
+def test_cone_test_agrees_with_the_bezier_methods(name: str) -> None:
+    # umlauf2003 §4: the cone test applies to Loop and Catmull-Clark. Where it decides it must agree with the
+    # Bézier verdict; where it does not it says which condition failed. Loop at n = 3: the v-derivative is
+    # horizontal on the edge v = 0 (Y_v = 0 there, as for Cor. 4.3), so the mirror-image cones touch.
+    scheme = get_scheme(name)
+    undecided = []
+    for n in range(3, 41):
+        both = certify(scheme, n, method="all")
+        assert both.verdict == "certified"
+        cones = both.injectivity_methods["cones"]
+        assert cones.verdict in ("certified", "inconclusive")
+        if cones.verdict == "inconclusive":
+            undecided.append((n, both.proofs.cones.condition))  # type: ignore[union-attr]
+    assert undecided == ([] if name == "catmull-clark" else [(3, "(5)")])
+
+
+@pytest.mark.parametrize("n", [3, 4, 5, 8, 13, 40])
+def test_doo_sabin_is_certified_by_both_methods(n: int) -> None:
+    for method in ("bezier", "winding", "cones"):
+        r = certify("doo-sabin", n, method=method)
+        assert r.verdict == "certified", (method, r.reason)
+        assert abs(r.spectrum.lambda_ball - fmpq(1, 2)) < 1e-40
+    assert check(certify("doo-sabin", n).certificate).ok
+
+
+class _Interpolating(Scheme):
+    """Edge points 9/16, 9/16, -1/16, -1/16; old points kept: negative weights, no convex difference scheme."""
+
+    name = "interpolating-test"
+
+    def rules(self, n: int) -> SchemeRules:
+        keep = VertexStencil(center=fmpq(1), edge=fmpq(0))
+        step = PrimalSplit(regular_vertex=keep, extraordinary_vertex=keep, edge=EdgeStencil(fmpq(9, 16), fmpq(-1, 16)))
+        return SchemeRules(self.name, LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), (step,))
+
+
+@pytest.mark.parametrize("n", [4, 5, 7])
+def test_scheme_without_convex_difference_schemes_is_never_certified_by_cones(n: int) -> None:
+    r = certify(_Interpolating(), n, method="cones")
+    assert r.verdict != "certified"
+    if r.proofs is not None and r.proofs.cones is not None:
+        assert r.proofs.cones.truth is Truth.UNKNOWN and r.proofs.cones.condition == "1"
+        assert "condition 1 fails" in r.proofs.cones.reason
+
+
+def test_doo_sabin_with_a_folding_map_is_never_certified_by_cones() -> None:
+    for lam in ("9/10", "19/20"):
+        r = certify("doo-sabin", 3, method="cones", **{"lambda": lam})
+        assert r.verdict == "inconclusive"
+        assert r.proofs.cones.condition in ("(4)", "(5)")  # type: ignore[union-attr]
