@@ -54,7 +54,6 @@ from rigsub.subdivision.differences import (
 from rigsub.subdivision.lattice import UNIT, Charts, LatticeKind
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, children
-from rigsub.subdivision.rules import SchemeRules
 
 SEGMENT_CELLS: dict[LatticeKind, tuple[tuple[Point, ...], ...]] = {
     LatticeKind.TRIANGLE: LOOP_RING,
@@ -187,41 +186,73 @@ def _faithful(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, point: Po
     return {k: v for k, v in expected.items() if v != 0} == actual
 
 
-def regular_refinement(rules: SchemeRules, analysis: DifferenceAnalysis, nets: SegmentNets) -> str | None:
-    """Check exactly that the model behind the cone test describes the scheme: returns the first violation or None.
+def _stencil_points(analysis: DifferenceAnalysis, point: Point) -> list[Point]:
+    """The old chart-0 points that the regular mask uses for the new point ``point``."""
+    offset = analysis.offset
+    ix, iy = (point[0] - offset) // UNIT, (point[1] - offset) // UNIT
+    return [
+        ((ix - kx) // 2 * UNIT + offset, (iy - ky) // 2 * UNIT + offset)
+        for kx, ky in analysis.mask
+        if (ix - kx) % 2 == 0 and (iy - ky) % 2 == 0
+    ]
+
+
+def _away_from_centre(charts: Charts, analysis: DifferenceAnalysis, point: Point) -> bool:
+    """Whether the regular stencil of ``point`` uses only points of sectors n-1, 0, 1 other than the centre, each at
+    its own chart-0 position: then only regular rules act there and chart 0 is the mesh (the operators' rules
+    differ from the regular ones at the centre alone)."""
+    for q in _stencil_points(analysis, point):
+        label = charts.canonical(0, *q)
+        if label[0] < 0 or label[0] not in (0, 1, charts.valence - 1) or charts.in_chart(label, 0) != q:
+            return False
+    return True
+
+
+def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets) -> str | None:
+    """Check that the model behind the cone test describes the scheme: returns the first violation or None.
 
     The test computes the differences of refined nets in chart 0 by the
     regular mask. That is the scheme's refinement of the labelled points when
     the net points of the segment lie in the neighbourhood and, at every
-    level, each net point's row of S (untuned, extended to the radius the
-    nets reach) equals the regular mask read through the charts; then by the
-    lattice identity a(z)(z^-e - 1) = b(z)(z^-2e - 1) the refined
-    differences are the difference scheme applied to the parent's.
+    level, each net point refines by the regular mask read through the charts:
+    inside the neighbourhood its row of the untuned S must equal it exactly;
+    outside, its stencil must stay away from the centre in sectors n-1, 0, 1
+    (else the rows of a larger exact S are compared). Then by the lattice
+    identity a(z)(z^-e - 1) = b(z)(z^-2e - 1) the refined differences are the
+    difference scheme applied to the parent's.
     """
-    kind = rules.lattice
-    cells: list[tuple[Point, ...]] = list(SEGMENT_CELLS[kind])
+    rules = matrix.rules
+    charts = matrix.charts
+    cells: list[tuple[Point, ...]] = list(SEGMENT_CELLS[rules.lattice])
+    limit = rules.radius * UNIT
+    for cell in cells:
+        for e in CONE_DIRECTIONS:
+            for p in _net_points(cell, e, nets):
+                if charts.norm(charts.canonical(0, *p)) > limit:
+                    return f"the net of cell {cell} leaves the neighbourhood"
     level = [child for cell in cells for child in children(cell)]
     reach = max(
-        Charts(kind, rules.valence).norm(Charts(kind, rules.valence).canonical(0, *p))
+        charts.norm(charts.canonical(0, *p))
         for cell in level
         for e in CONE_DIRECTIONS
         for p in _net_points(cell, e, nets)
     )
-    radius = max(Fraction(rules.radius), Fraction(reach, UNIT))
-    matrix = build_subdivision_matrix(dataclasses.replace(rules, tuning=(), radius=radius))
-    charts = matrix.charts
-    for cell in cells:
-        for e in CONE_DIRECTIONS:
-            for p in _net_points(cell, e, nets):
-                if charts.norm(charts.canonical(0, *p)) > rules.radius * UNIT:
-                    return f"the net of cell {cell} leaves the neighbourhood"
+    extended: SubdivisionMatrix | None = None
     while level:
         near = []
         for cell in level:
             points = [p for e in CONE_DIRECTIONS for p in _net_points(cell, e, nets)]
-            inside = [p for p in points if charts.norm(charts.canonical(0, *p)) <= radius * UNIT]
+            inside = [p for p in points if charts.norm(charts.canonical(0, *p)) <= reach]
             for p in inside:
-                if not _faithful(matrix, analysis, p):
+                if charts.norm(charts.canonical(0, *p)) <= limit:
+                    faithful = _faithful(matrix, analysis, p)
+                elif _away_from_centre(charts, analysis, p):
+                    continue
+                else:
+                    if extended is None:
+                        extended = build_subdivision_matrix(dataclasses.replace(rules, radius=Fraction(reach, UNIT)))
+                    faithful = _faithful(extended, analysis, p)
+                if not faithful:
                     label = charts.canonical(0, *p)
                     return f"the refined net point {label} is not refined by the regular stencils in chart 0"
             if inside:
@@ -327,7 +358,10 @@ def prove_cones(
     if unusable:
         return ConeProof(Truth.UNKNOWN, "1", f"condition 1 fails: {unusable[0].reason()}", schemes=schemes)
     nets = segment_nets(analysis, kind)
-    problem = regular_refinement(matrix.rules, analysis, nets)
+    base = matrix
+    if matrix.rules.tuning:
+        base = build_subdivision_matrix(dataclasses.replace(matrix.rules, tuning=()))
+    problem = regular_refinement(base, analysis, nets)
     if problem is not None:
         reason = f"the segment net is not refined regularly: {problem}"
         return ConeProof(Truth.UNKNOWN, "net", reason, nets=nets, schemes=schemes)

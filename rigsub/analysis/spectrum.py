@@ -501,12 +501,13 @@ def _exact_witness(members: list[_Member]) -> tuple[tuple[int, Exact], ...]:
 
 
 def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | None:
-    flags = [has_jordan_block(spectra.exact_block(m.block), m.ev.exact(), m.ev.multiplicity) for m in attaining]
-    if any(f is True for f in flags):
-        return True
-    if all(f is False for f in flags):
-        return False
-    return None
+    undecided = False
+    for m in attaining:
+        flag = has_jordan_block(spectra.exact_block(m.block), m.ev.exact(), m.ev.multiplicity)
+        if flag is True:
+            return True
+        undecided = undecided or flag is None
+    return None if undecided else False
 
 
 def _exact_zero(x: AlgebraicNumber) -> bool:

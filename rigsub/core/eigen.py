@@ -142,7 +142,10 @@ def has_jordan_block(matrix: ExactMatrix, value: AlgebraicNumber, multiplicity: 
     if multiplicity == 1:
         return False
     if value.exact is not None:
-        geometric = matrix.size - matrix.shifted(value.exact).rank()
+        shifted = matrix.shifted(value.exact)
+        if shifted.rank_lower_bound() > matrix.size - multiplicity:
+            return True
+        geometric = matrix.size - shifted.rank()
         return geometric < multiplicity
     p_of_m = matrix.evaluate_poly(value.poly)
     if p_of_m.rank() == (p_of_m @ p_of_m).rank():

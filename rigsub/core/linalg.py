@@ -201,6 +201,26 @@ class ExactMatrix:
         """An acb_mat containing the exact matrix (working precision)."""
         return acb_mat([[exact_ball(self.entry(i, j)) for j in range(self.size)] for i in range(self.size)])
 
+    def rank_lower_bound(self) -> int:
+        """A proved lower bound on the rank: Gaussian elimination in ball arithmetic, pivoting on an entry whose
+        ball excludes 0 (the true pivot is then nonzero and the true eliminated matrix lies in the balls)."""
+        rows = [[exact_ball(self.entry(i, j)) for j in range(self.size)] for i in range(self.size)]
+        count = 0
+        while rows:
+            best = None
+            for r, row in enumerate(rows):
+                for c, x in enumerate(row):
+                    if not x.contains(0) and (best is None or abs(x).mid() > abs(rows[best[0]][best[1]]).mid()):
+                        best = (r, c)
+            if best is None:
+                return count
+            r, c = best
+            pivot_row = rows.pop(r)
+            inverse = 1 / pivot_row[c]
+            rows = [[x - row[c] * inverse * y for x, y in zip(row, pivot_row, strict=True)] for row in rows]
+            count += 1
+        return count
+
 
 def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:
     """Characteristic polynomial via exact reduction to upper Hessenberg form (Cohen, Alg. 2.2.9)."""
