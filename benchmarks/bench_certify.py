@@ -1,4 +1,4 @@
-"""Benchmark of certify and check: per valence (n in 5, 50, 500) and for `rigsub certify loop --valence 3..100`.
+"""Benchmark of certify (each method) and check per valence (n = 5, 50, 500); `rigsub certify loop -n 3..100`.
 
 Prints markdown tables with medians over repeats (same process, warm caches),
 the spectrum-only time beside each, and the ratio check / certify.
@@ -34,21 +34,28 @@ def median_time(fn: Callable[[], Any], repeats: int) -> float:
 
 def per_valence(repeats: int) -> list[str]:
     rows = [
-        "| scheme | n | spectrum only | certify | check | check / certify |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| scheme | n | spectrum only | Bézier (Cor. 4.3) | cone test | certify (all methods) | check | "
+        "cones / Bézier |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for name in ("loop", "catmull-clark"):
+    for name in ("loop", "catmull-clark", "doo-sabin", "midpoint"):
         scheme = get_scheme(name)
         for n in (5, 50, 500):
             result = certify(scheme, n)
-            assert result.verdict == "certified"
+            assert result.verdict == "certified", (name, n, result.reason)
             check(result.certificate)  # warm both sides' caches
             t_spec = median_time(lambda scheme=scheme, n=n: analyse_spectrum(scheme, n), repeats)
-            t_cert = median_time(lambda scheme=scheme, n=n: certify(scheme, n), repeats)
+            t_cones = median_time(lambda scheme=scheme, n=n: certify(scheme, n, method="cones"), repeats)
+            t_all = median_time(lambda scheme=scheme, n=n: certify(scheme, n), repeats)
             t_check = median_time(lambda r=result: check(r.certificate), repeats)
+            if scheme.patch_layout is None:
+                bezier, ratio = "-", "-"
+            else:
+                t_bezier = median_time(lambda scheme=scheme, n=n: certify(scheme, n, method="bezier"), repeats)
+                bezier, ratio = f"{1e3 * t_bezier:.1f} ms", f"{t_cones / t_bezier:.2f}"
             rows.append(
-                f"| {name} | {n} | {1e3 * t_spec:.1f} ms | {1e3 * t_cert:.1f} ms | {1e3 * t_check:.1f} ms | "
-                f"{t_check / t_cert:.2f} |"
+                f"| {name} | {n} | {1e3 * t_spec:.1f} ms | {bezier} | {1e3 * t_cones:.1f} ms | {1e3 * t_all:.1f} ms | "
+                f"{1e3 * t_check:.1f} ms | {ratio} |"
             )
     return rows
 

@@ -54,14 +54,14 @@ def certify(
     *,
     prec: int = DEFAULT_PRECISION,
     depth: int = DEFAULT_DEPTH,
-    method: str = "all",
+    method: str = "auto",
     **params: object,
 ) -> CertifyResult:
     """Prove (or refute) that ``scheme`` is C1 at valence ``n``; the result carries its certificate.
 
     >>> r = certify("catmull-clark", 5)
     >>> r.verdict, r.checks["injectivity"].method
-    ('certified', 'bezier-x_v + zorin-index + cone-test')
+    ('certified', 'bezier-x_v + zorin-index')
     >>> check(r.certificate).ok
     True
     """

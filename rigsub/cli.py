@@ -421,11 +421,12 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument(
         "--method",
         choices=METHODS,
-        default="all",
+        default="auto",
         help=(
-            "'bezier' (Cor. 4.3 on the Bézier pieces), 'winding' (Bézier Jacobian + Zorin's index), 'cones' "
-            "(the cone test on the ∇-differences of the control net) or 'all' (default: every method the scheme "
-            "supports; the certificate records which method proved what)"
+            "'auto' (default: the Bézier methods where the scheme has polynomial pieces, the cone test where it "
+            "has none or where they leave the map undecided), 'all' (every method, to cross-validate), 'bezier' "
+            "(Cor. 4.3 on the Bézier pieces), 'winding' (Bézier Jacobian + Zorin's index) or 'cones' (the cone "
+            "test on the ∇-differences of the control net). Certificates record which method proved what."
         ),
     )
     cp.add_argument(

@@ -94,7 +94,7 @@ def test_doo_sabin_with_a_large_subdominant_eigenvalue_is_not_regular(lam: str, 
     # Doo-Sabin's n-gon rule with eigenvalue lambda in blocks 1, n-1 (all other rules regular): for lambda close
     # to 1 the ring is pulled so far outwards that the first segment folds over: its Jacobian changes sign between
     # the corner (1, 0) and the bisector point (1, 1). A rigorous witness: two points of opposite proved sign.
-    r = certify("doo-sabin", n, **{"lambda": lam})
+    r = certify("doo-sabin", n, method="all", **{"lambda": lam})
     assert r.verdict == "refuted"
     assert r.checks["spectrum"].verdict == "certified"
     assert r.checks["regularity"].verdict == "refuted"
@@ -145,7 +145,8 @@ def test_tuning_that_keeps_lambda_keeps_the_certificate() -> None:
 
 def test_certify_and_check_commands(tmp_path, capsys) -> None:
     out = tmp_path / "certs"
-    code = main(["certify", "catmull-clark", "-n", "3..5", "--out", str(out), "--json", "--progress", "never"])
+    argv = ["certify", "catmull-clark", "-n", "3..5", "--method", "all", "--out", str(out), "--json"]
+    code = main([*argv, "--progress", "never"])
     lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     assert code == 0 and [d["valence"] for d in lines] == [3, 4, 5]
     for d in lines:

@@ -110,12 +110,10 @@ def test_dropped_patch(cc7: dict[str, Any]) -> None:
 
 def test_unproved_leaf_and_missing_winding_piece(loop5: dict[str, Any]) -> None:
     data = copy.deepcopy(loop5)
-    data["cones"]["truth"] = "unknown"
     data["characteristic_map"]["regularity"]["trees"][0] = "?"
     data["characteristic_map"]["cor_4_3"]["truth"] = "unknown"
     failed(data, "not proved")
     data = copy.deepcopy(loop5)
-    data["cones"]["truth"] = "unknown"
     data["characteristic_map"]["cor_4_3"]["truth"] = "unknown"
     data["characteristic_map"]["winding"]["pieces"].pop()
     failed(data, "do not cover")
@@ -167,7 +165,6 @@ def test_ring_cells_must_be_the_segment_domain(loop5: dict[str, Any]) -> None:
     del cells[2]
     data["characteristic_map"]["patches"].pop(2)
     data["scheme"]["sha256"] = definition_hash(data["scheme"]["definition"])
-    data["cones"]["truth"] = "unknown"
     failed(data, "segment domain Omega")
 
 

@@ -41,7 +41,9 @@ from rigsub.subdivision.patches import PatchBasis, derive_patch_basis
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
-METHODS = ("all", "bezier", "winding", "cones")
+METHODS = ("auto", "all", "bezier", "winding", "cones")
+"""auto: the Bézier methods where the scheme has polynomial pieces, the cone test where it has none or where they
+leave the map undecided; all: every method (cross-validation); or one method alone."""
 DEFAULT_DEPTH = 6
 
 
@@ -116,7 +118,7 @@ def certify_valence(
     prec: int = DEFAULT_PRECISION,
     max_prec: int | None = None,
     depth: int = DEFAULT_DEPTH,
-    method: str = "all",
+    method: str = "auto",
 ) -> CertifyResult:
     """Prove or refute C1 at valence n; precision (and depth) escalate automatically up to ``max_prec``."""
     if method not in METHODS:
@@ -200,8 +202,8 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         lam = spectrum.lambda_eigenvalue
         assert lam is not None
         blocked = _map_not_defined(matrix, lam.ball)
-        wants_bezier = method in ("all", "bezier", "winding")
-        if blocked is None and wants_bezier and scheme.patch_layout is None and method != "all":
+        wants_bezier = method in ("auto", "all", "bezier", "winding")
+        if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
         if blocked is not None:
             checks["regularity"] = Check(INCONCLUSIVE, "-", blocked)
@@ -216,16 +218,32 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
                 checks["regularity"] = Check(INCONCLUSIVE, "-", made)
                 return _result(scheme, n, INCONCLUSIVE, made, spectrum, bits, depth, proofs, checks, {})
             cmap = made
-            regular = prove_regular(cmap, depth) if method in ("all", "winding") else None
-            derivative = prove_positive_v_derivative(cmap, depth) if method in ("all", "bezier") else None
-            winding = prove_winding(cmap, depth + 4) if method in ("all", "winding") else None
+            regular = prove_regular(cmap, depth) if method in ("auto", "all", "winding") else None
+            derivative = prove_positive_v_derivative(cmap, depth) if method in ("auto", "all", "bezier") else None
+            winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None
             if regular is not None and regular.truth is Truth.UNKNOWN:
                 zero = exact_jacobian_zero(matrix, spectra, lam, basis)
         cones = None
-        if method in ("all", "cones"):
+        if method in ("all", "cones") or (method == "auto" and not _bezier_decides(regular, derivative, winding)):
             cones = prove_cones(matrix, spectra, lam, difference_schemes(matrix.rules), depth)
     proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero, cones)
     return _combine(scheme, proofs, bits, depth, checks)
+
+
+def _bezier_decides(
+    regular: RegularityProof | None, derivative: DerivativeProof | None, winding: WindingProof | None
+) -> bool:
+    """Whether the Bézier methods proved regularity and injectivity, or refuted the map."""
+    proved = [p.truth for p in (regular, derivative) if p is not None]
+    if regular is not None and regular.truth is Truth.FALSE:
+        return True
+    injective = (derivative is not None and derivative.truth is Truth.TRUE) or (
+        winding is not None
+        and regular is not None
+        and regular.truth is Truth.TRUE
+        and winding.truth is not Truth.UNKNOWN
+    )
+    return Truth.TRUE in proved and injective
 
 
 def _map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
