@@ -84,7 +84,8 @@ class SpectrumResult:
     witness: tuple[tuple[int, Exact], ...] = ()
     """For a refutation by an exact tie: (block, exact eigenvalue) pairs that a checker can verify exactly."""
     mu_witness: tuple[tuple[int, Exact], ...] = ()
-    """When mu = lambda^2 exactly: (1, lambda) then (block, exact eigenvalue of modulus mu) pairs."""
+    """When mu = lambda^2 exactly: (1, lambda), then a defective eigenvalue of modulus mu (divergent) or every
+    eigenvalue of modulus mu (bounded), as (block, exact value) pairs."""
     lambda_eigenvalue: Eigenvalue | None = field(default=None, compare=False, repr=False)
     """The proved subdominant eigenvalue of block 1 (certified spectra only)."""
 
@@ -451,7 +452,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             mu_ball = mu_ball.intersection(abs(m.ev.ball))
         mu_blocks = tuple(sorted({b for m in attaining for b in (m.block, (n - m.block) % n)}))
         relation = _compare_modulus(top.ev, lam_ball * lam_ball, lam_sq)
-        defective = _any_defective(spectra, attaining)
+        defective, first_defective = _any_defective(spectra, attaining)
     mu_witness: tuple[tuple[int, Exact], ...] = ()
     if relation == "less":
         curvature = "flat"
@@ -459,7 +460,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         curvature = "divergent"
     else:
         curvature = {True: "divergent", False: "bounded", None: "undecided"}[defective]
-        mu_witness = _exact_witness([lam, *attaining])
+        mu_witness = _exact_witness([lam, *([first_defective] if first_defective is not None else attaining)])
     p_star: arb | str | None
     if relation == "greater":
         two_log = 2 * lam_ball.log()
@@ -500,14 +501,15 @@ def _exact_witness(members: list[_Member]) -> tuple[tuple[int, Exact], ...]:
     return tuple(pairs)
 
 
-def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | None:
+def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> tuple[bool | None, _Member | None]:
+    """Whether some eigenvalue of modulus mu has a Jordan block, and the first one that does."""
     undecided = False
     for m in attaining:
         flag = has_jordan_block(spectra.exact_block(m.block), m.ev.exact(), m.ev.multiplicity)
         if flag is True:
-            return True
+            return True, m
         undecided = undecided or flag is None
-    return None if undecided else False
+    return (None if undecided else False), None
 
 
 def _exact_zero(x: AlgebraicNumber) -> bool:

@@ -303,6 +303,8 @@ class _Checker:
         self.verified.append(f"mu, its blocks {sorted(attaining)} and the curvature class ({found}) re-derived")
 
     def _exact_curvature(self, witness: list[dict[str, Any]], discs: list[Disc]) -> str:
+        """divergent: one witness of modulus lambda^2 with a Jordan block; bounded: every eigenvalue of modulus mu is
+        witnessed, and none has a Jordan block (exact ranks)."""
         if len(witness) < 2 or int(need(witness[0], "block")) != 1:
             raise CheckFailure("mu = lambda^2 is not decided by balls and no exact witness is recorded")
         lam = Num.read(need(witness[0], "value"))
@@ -310,7 +312,6 @@ class _Checker:
         if not evaluate(chi, lam).is_zero() or lam != lam.conjugate() or not acb(self.lam).overlaps(lam.ball()):
             raise CheckFailure("the exact lambda of the curvature witness does not verify")
         fourth = lam * lam * lam * lam
-        defective = False
         covered = []
         for item in witness[1:]:
             j, x = int(need(item, "block")) % self.n, Num.read(need(item, "value"))
@@ -322,12 +323,13 @@ class _Checker:
             if len(home) != 1:
                 raise CheckFailure("an exact mu witness is not in one verified disc")
             shifted = [[a - (x if r == c else ZERO) for c, a in enumerate(row)] for r, row in enumerate(block)]
-            defective = defective or rank(shifted) != len(block) - home[0].multiplicity
+            if rank(shifted) != len(block) - home[0].multiplicity:
+                return "divergent"
             covered.append(home[0])
         for d in discs:
             if d not in covered and abs(abs(d.centre) - self.lam * self.lam) < d.radius:
                 raise CheckFailure("an eigenvalue of modulus mu has no exact witness")
-        return "divergent" if defective else "bounded"
+        return "bounded"
 
     def _verify_spectral_refutation(self, spectrum: dict[str, Any]) -> None:
         """A refutation is re-derived: an eigenvalue provably too large, or an exact tie verified exactly."""
