@@ -6,13 +6,15 @@ import argparse
 import json
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections import Counter
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from rich import box
-from rich.console import Console
+from rich.console import Console, Group
 from rich.table import Table
 
 from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
@@ -23,6 +25,10 @@ from rigsub.check import CheckReport
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
 from rigsub.core.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
+from rigsub.sweep.engine import pending, sweep, workers_from
+from rigsub.sweep.report import Change, Summary, write_report
+from rigsub.sweep.store import Store, canonical_params
+from rigsub.sweep.tasks import Task
 from rigsub.ui.progress import MODES, Reporter
 from rigsub.version import __version__, versions
 
@@ -200,7 +206,8 @@ def certify_table(results: Sequence[CertifyResult], title: str) -> Table:
     return table
 
 
-def command_certify(args: argparse.Namespace) -> int:
+def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, int | None]:
+    """(scheme, valences, --prec, --max-prec) of certify and sweep, every value checked."""
     scheme = scheme_from_args(args)
     valences = parse_valences(args.valence)
     for n in valences:
@@ -208,6 +215,11 @@ def command_certify(args: argparse.Namespace) -> int:
     bits, top = precision_from_args(args)
     if not 0 <= args.depth <= 16:
         raise RigsubError(f"--depth {args.depth} is out of range (accepted: 0..16)")
+    return scheme, valences, bits, top
+
+
+def command_certify(args: argparse.Namespace) -> int:
+    scheme, valences, bits, top = certify_options(args)
     out = None if args.no_certificates else Path(args.out)
     results = []
     with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
@@ -242,37 +254,131 @@ def certificate_files(paths: Sequence[str]) -> list[Path]:
     return files
 
 
+def _check_text(item: tuple[str, str]) -> tuple[str, CheckReport]:
+    """(name, certificate text) -> (name, report): the unit of a parallel check (runs in a worker process)."""
+    name, text = item
+    return name, check_and_bind(text)
+
+
 def command_check(args: argparse.Namespace) -> int:
-    files = certificate_files(args.paths)
-    reports = []
-    with Reporter(len(files), "check", args.progress) as reporter:
-        for path in files:
+    if bool(args.paths) == bool(args.store):
+        raise RigsubError("check takes certificate files or directories, or --store FILE (one of the two)")
+    items: list[tuple[str, str | None]] = []
+    unreadable: dict[str, str] = {}
+    if args.store:
+        with Store(args.store, create=False) as store:
+            for row in store.rows():
+                if row.certificate is not None:
+                    items.append((f"{row.label()} n={row.valence} ({row.version})", row.certificate))
+    else:
+        for path in certificate_files(args.paths):
             try:
-                text = path.read_text()
+                items.append((str(path), path.read_text()))
             except (OSError, UnicodeDecodeError) as err:
-                report = CheckReport(False, None, None, None, (f"unreadable file: {err}",))
-            else:
-                report = check_and_bind(text)
-            reports.append((path, report))
-            reporter.finished(path.name, "ok" if report.ok else "failed")
+                unreadable[str(path)] = f"unreadable file: {err}"
+                items.append((str(path), None))
+    readable = [(name, text) for name, text in items if text is not None]
+    reports: dict[str, CheckReport] = {n: CheckReport(False, None, None, None, (r,)) for n, r in unreadable.items()}
+    workers = workers_from(args.workers)
+    with Reporter(len(items), "check", args.progress) as reporter, ProcessPoolExecutor(max_workers=workers) as pool:
+        results: Iterator[tuple[str, CheckReport]] = (
+            map(_check_text, readable)
+            if workers == 1 or len(readable) < 2
+            else pool.map(_check_text, readable, chunksize=max(1, len(readable) // (8 * workers)))
+        )
+        for name, report in results:
+            reports[name] = report
+            reporter.finished(name, "ok" if report.ok else "failed")
             if args.json:
-                print(json.dumps({"file": str(path), **report.to_json()}), flush=True)
+                print(json.dumps({"file": name, **report.to_json()}), flush=True)
+        for name in unreadable:
+            reporter.finished(name, "failed")
     if not args.json:
-        table = Table(title="Independent check of certificates")
-        for name in ("file", "scheme", "n", "claimed", "check", "reason"):
-            table.add_column(name)
-        for path, report in reports:
+        table = Table(title="Independent check of certificates" + (f" in {args.store}" if args.store else ""))
+        for column in ("certificate", "scheme", "n", "claimed", "check", "reason"):
+            table.add_column(column)
+        for name, _ in items:
+            report = reports[name]
+            if args.store and report.ok and not args.all:
+                continue
             status = "[green]ok[/green]" if report.ok else "[red]FAILED[/red]"
             table.add_row(
-                str(path),
+                name,
                 report.scheme or "-",
                 str(report.valence or "-"),
                 report.verdict or "-",
                 status,
                 "; ".join(report.reasons) if report.reasons else f"{len(report.verified)} claims re-derived",
             )
+        failed = sum(not r.ok for r in reports.values())
+        table.caption = f"{len(items) - failed} of {len(items)} certificates check" + (
+            "" if not args.store or args.all else " (only failures listed; --all lists every one)"
+        )
         Console().print(table)
-    return EXIT_OK if all(r.ok for _, r in reports) else EXIT_REFUTED
+    return EXIT_OK if all(r.ok for r in reports.values()) else EXIT_REFUTED
+
+
+def command_sweep(args: argparse.Namespace) -> int:
+    scheme, valences, bits, top = certify_options(args)
+    workers = workers_from(args.workers)
+    params = tuple(sorted(scheme.canonical_params().items()))
+    tasks = [Task(scheme.name, params, n, bits, top, args.depth, args.method) for n in valences]
+    with Store(args.store) as store:
+        todo = len(pending(store, tasks))
+        with Reporter(todo, f"sweep {scheme.label()}", args.progress) as reporter:
+
+            def finished(task: Task, verdict: str) -> None:
+                reporter.finished(f"n={task.valence}", verdict)
+
+            summary = sweep(
+                store, tasks, workers=workers, executor=args.executor, scheduler=args.scheduler, on_result=finished
+            )
+        key = canonical_params(dict(params))
+        verdicts = {r.valence: r.verdict for r in store.rows(scheme.name) if r.params == key and r.valence in valences}
+    counts = Counter(verdicts.values())
+    line = ", ".join(f"{v} {counts[v]}" for v in ("certified", "refuted", "inconclusive", "error") if counts[v])
+    print(
+        f"{scheme.label()}: {len(valences)} valences, {summary.stored} computed now, {summary.skipped} already "
+        f"stored, {summary.seconds:.1f} s ({workers} workers, {args.executor}); {line}; store {args.store}"
+    )
+    return exit_code(["refuted" if v == "error" else v for v in verdicts.values()])
+
+
+def command_report(args: argparse.Namespace) -> int:
+    out = Path(args.out) if args.out else None
+    with Store(args.store, create=False) as store:
+        if args.against:
+            with Store(args.against, create=False) as previous:
+                text, summaries, changes = write_report(store, previous, out)
+        else:
+            text, summaries, changes = write_report(store, None, out)
+    if args.json:
+        print(json.dumps({"report": text, "worse": [c.valence for c in changes or [] if c.worse]}))
+    else:
+        Console().print(report_tables(summaries, changes))
+        if out is not None:
+            print(f"wrote {out / 'report.md'}")
+    return EXIT_REFUTED if any(c.worse for c in changes or []) else EXIT_OK
+
+
+def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None) -> Group:
+    table = Table(title="Summary per scheme", box=box.SIMPLE_HEAD)
+    for column in ("scheme", "certified", "refuted", "inconclusive", "error", "gap λ-μ", "time per valence"):
+        table.add_column(column)
+    for summary in summaries:
+        table.add_row(*summary.row())
+    parts: list[Any] = [table]
+    if changes is not None:
+        diff = Table(title=f"Changes against the previous store ({sum(c.worse for c in changes)} worse)")
+        for column in ("scheme", "n", "before", "after", "detail"):
+            diff.add_column(column)
+        for c in changes:
+            style = "red" if c.worse else ""
+            diff.add_row(
+                c.label, str(c.valence), c.before, f"[{style}]{c.after}[/{style}]" if style else c.after, c.detail
+            )
+        parts.append(diff if changes else "no verdict or enclosure changed")
+    return Group(*parts)
 
 
 def command_plot(args: argparse.Namespace) -> int:
@@ -446,10 +552,51 @@ def build_parser() -> argparse.ArgumentParser:
         ),
         epilog="Exit codes: 0 every file checks, 1 some file fails (the reason is printed), 2 usage error.",
     )
-    ck.add_argument("paths", nargs="+", metavar="FILE_OR_DIR", help="certificate files or directories of them")
-    ck.add_argument("--json", action="store_true", help="one JSON object per file per line")
+    ck.add_argument("paths", nargs="*", metavar="FILE_OR_DIR", help="certificate files or directories of them")
+    ck.add_argument("--store", metavar="FILE", help="re-verify every certificate in a sweep store instead")
+    ck.add_argument("--all", action="store_true", help="with --store: list every certificate, not only failures")
+    ck.add_argument("--workers", default="1", metavar="N|auto", help="parallel checker processes (default 1)")
+    ck.add_argument("--json", action="store_true", help="one JSON object per certificate per line")
     ck.add_argument("--progress", choices=MODES, default="auto", help="progress on stderr")
     ck.set_defaults(handler=command_check)
+    sw = sub.add_parser(
+        "sweep",
+        help="certify a valence range in parallel into a resumable store",
+        description=(
+            "Runs certify for every valence of the range that the store does not hold yet (for this scheme, "
+            "parameters and rigsub version), in parallel worker processes or on a Dask cluster, and stores each "
+            "result and certificate as it finishes (SQLite, WAL mode). Killed at any moment, the same command "
+            "resumes where it stopped; two sweeps may share a store. A task that fails is stored as an error "
+            "with its traceback and the sweep goes on."
+        ),
+        epilog="Exit codes: 0 all certified, 1 some refuted or failed, 2 usage error, 3 some inconclusive.",
+    )
+    _add_scheme_arguments(sw)
+    sw.add_argument("--store", required=True, metavar="FILE", help="the result store (created if missing)")
+    sw.add_argument("--workers", default="auto", metavar="N|auto", help="worker processes (default: every core)")
+    sw.add_argument(
+        "--executor", choices=("local", "dask"), default="local", help="local processes (default) or a Dask cluster"
+    )
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="the Dask scheduler, e.g. tcp://10.0.0.5:8786")
+    sw.add_argument("--depth", type=int, default=DEFAULT_DEPTH, metavar="D", help="as for certify")
+    sw.add_argument("--method", choices=METHODS, default="auto", help="as for certify (default auto)")
+    sw.set_defaults(handler=command_sweep)
+    rp = sub.add_parser(
+        "report",
+        help="summarise a store, compare it with a previous one, write markdown and plots",
+        description=(
+            "Per scheme: the valences certified / refuted / inconclusive / failed, the smallest and largest "
+            "spectral gap lambda - mu, the time per valence; with --against, every valence whose verdict or "
+            "enclosure changed. With --out, writes report.md, report.json and PNG plots of lambda(n), mu(n), "
+            "p*(n) and the time per valence (plots need rigsub[plot])."
+        ),
+        epilog="Exit codes: 0 nothing got worse, 1 a verdict got worse against --against, 2 usage error.",
+    )
+    rp.add_argument("store", metavar="STORE", help="the store of tonight's sweeps")
+    rp.add_argument("--against", metavar="PREVIOUS", help="a previous store (last night's) to compare with")
+    rp.add_argument("--out", metavar="DIR", help="write report.md, report.json and the plots here")
+    rp.add_argument("--json", action="store_true", help="the report and the worse valences as one JSON object")
+    rp.set_defaults(handler=command_report)
     pl = sub.add_parser(
         "plot",
         help="draw the characteristic map (control net and a few rings) as a PNG",

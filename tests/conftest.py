@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 import mpmath
 import pytest
+
+from rigsub.check.pieces import RegularPieces
 
 mpmath.mp.dps = 60
 
@@ -54,3 +57,19 @@ def assert_block_spectrum(listing: list[dict], block: int, expected: list[tuple[
 @pytest.fixture(autouse=True)
 def _mp_precision() -> None:
     mpmath.mp.dps = 60
+
+
+Cell = tuple[tuple[int, int], ...]
+
+
+def ring_cells(definition: dict[str, Any]) -> list[Cell]:
+    """The ring cells recorded in a scheme definition."""
+    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition["patches"]["ring_cells"]]
+
+
+def derive_all(definition: dict[str, Any]) -> RegularPieces:
+    """A fresh (uncached) derivation of the checker's pieces over every ring cell."""
+    pieces = RegularPieces(definition)
+    for cell in ring_cells(definition):
+        pieces.basis(cell)
+    return pieces

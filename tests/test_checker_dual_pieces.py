@@ -20,8 +20,7 @@ from rigsub.core.errors import SchemeError
 from rigsub.schemes.doo_sabin import REGULAR_FACE, DooSabin, doo_sabin_weights
 from rigsub.subdivision.patches import derive_patch_basis
 from rigsub.subdivision.rules import DualSplit, FaceCornerStencil
-
-Cell = tuple[tuple[int, int], ...]
+from tests.conftest import Cell, derive_all, ring_cells
 
 NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"
 H = 3  # half a lattice step in units of 1/6
@@ -33,22 +32,10 @@ def ds5() -> dict[str, Any]:
     return certify("doo-sabin", 5).certificate  # type: ignore[return-value]
 
 
-def ring_cells(definition: dict[str, Any]) -> list[Cell]:
-    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition["patches"]["ring_cells"]]
-
-
 def with_face(definition: dict[str, Any], weights: list[str]) -> dict[str, Any]:
     out = copy.deepcopy(definition)
     out["steps"][0]["regular_face"] = weights
     return out
-
-
-def derive_all(definition: dict[str, Any]) -> RegularPieces:
-    """A fresh (uncached) derivation over every ring cell."""
-    pieces = RegularPieces(definition)
-    for cell in ring_cells(definition):
-        pieces.basis(cell)
-    return pieces
 
 
 def exact_bernstein(poly: Poly) -> list[fmpq]:

@@ -14,8 +14,7 @@ from rigsub.check import check_certificate
 from rigsub.check.pieces import RegularPieces, regular_pieces
 from rigsub.check.rebuild import CheckFailure
 from rigsub.core.balls import fmpq
-
-Cell = tuple[tuple[int, int], ...]
+from tests.conftest import derive_all, ring_cells
 
 NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"
 
@@ -30,22 +29,10 @@ def cc5() -> dict[str, Any]:
     return certify("catmull-clark", 5).certificate  # type: ignore[return-value]
 
 
-def ring_cells(definition: dict[str, Any]) -> list[Cell]:
-    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition["patches"]["ring_cells"]]
-
-
 def with_stencils(definition: dict[str, Any], **replaced: Any) -> dict[str, Any]:
     out = copy.deepcopy(definition)
     out["steps"][0].update(replaced)
     return out
-
-
-def derive_all(definition: dict[str, Any]) -> RegularPieces:
-    """A fresh (uncached) derivation over every ring cell."""
-    pieces = RegularPieces(definition)
-    for cell in ring_cells(definition):
-        pieces.basis(cell)
-    return pieces
 
 
 @pytest.mark.parametrize("scheme", ["loop", "loop-warren", "catmull-clark"])

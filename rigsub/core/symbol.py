@@ -21,7 +21,7 @@ from flint import acb, acb_poly, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_pol
 
 from rigsub.core.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
 from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField
+from rigsub.core.cyclotomic import CyclotomicField, exact_is_zero
 from rigsub.core.eigen import Eigenvalue
 from rigsub.core.errors import PrecisionExhausted
 from rigsub.core.linalg import ExactMatrix
@@ -259,6 +259,8 @@ class _ExactRoot:
         coeffs = []
         for k, a in enumerate(self.factor.coefficients):
             coeffs.append(field.from_exponents({j * (e + s * k): c for e, c in enumerate(a.coeffs())}))
+        if len(coeffs) == 2 and exact_is_zero(coeffs[0]):  # the factor z: the eigenvalue 0, no inversion needed
+            return AlgebraicNumber.of_exact(coeffs[0])
         poly = FieldPoly(coeffs).monic()
         pieces = [poly]
         if poly.is_rational() and poly.degree > 1:  # the factor may split over Q at this root of unity

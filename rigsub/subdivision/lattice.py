@@ -134,6 +134,18 @@ class Charts:
         s, x, y = label
         return self.canonical(-s - 1, y, x)
 
+    def labels_within(self, radius: int, center: CenterKind) -> set[Label]:
+        """Every lattice point of norm <= ``radius`` (units): vertices around a vertex, face centres' corners
+        (half-integer points) around a face; the centre itself for a vertex."""
+        first = UNIT // 2 if center is CenterKind.FACE else 0
+        out: set[Label] = {CENTER} if center is CenterKind.VERTEX else set()
+        for s in range(self.valence):
+            for x in range(first or UNIT, radius + 1, UNIT):
+                for y in range(first, radius + 1, UNIT):
+                    if self.norm((s, x, y)) <= radius:
+                        out.add((s, x, y))
+        return out
+
     def norm(self, label: Label) -> int:
         """The ring norm of a label in units of 1/UNIT: x + y on triangles, max(x, y) on squares."""
         if label == CENTER:

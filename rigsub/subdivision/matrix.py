@@ -80,8 +80,7 @@ def build_subdivision_matrix(rules: SchemeRules) -> SubdivisionMatrix:
     charts = Charts(rules.lattice, n)
     radius = in_units(rules.radius)
     coarse_rings = math.ceil(rules.radius / 2) + 1
-    outline = neighbourhood_mesh(rules.lattice, rules.center, n, math.ceil(rules.radius) + 1)
-    targets = {v for v in outline.vertices() if charts.norm(v) <= radius}
+    targets = charts.labels_within(radius, rules.center)
     last = len(rules.steps) - 1
     for _attempt in range(4):
         mesh = neighbourhood_mesh(rules.lattice, rules.center, n, coarse_rings)

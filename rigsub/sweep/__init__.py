@@ -1,0 +1,1 @@
+"""Sweeps over valence ranges: parallel certify runs, a resumable result store, nightly reports."""

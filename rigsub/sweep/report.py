@@ -1,0 +1,245 @@
+"""The nightly report of a store: a summary per scheme, the changes against a previous store, plots.
+
+A verdict gets worse when a valence that was certified is not any more, when
+a result turns into an error, or when a stored valence is missing; those are
+what a nightly job alerts on.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from rigsub.sweep.store import Row, Store
+from rigsub.sweep.tasks import ERROR
+
+VERDICTS = ("certified", "refuted", "inconclusive", ERROR)
+
+
+def latest(store: Store) -> dict[tuple[str, str, int], Row]:
+    """The newest row of each (scheme, parameters, valence), whatever the rigsub version that wrote it."""
+    out: dict[tuple[str, str, int], Row] = {}
+    for row in store.rows():
+        key = (row.scheme, row.params, row.valence)
+        if key not in out or row.created >= out[key].created:
+            out[key] = row
+    return out
+
+
+def _mid(ball: dict[str, str] | None) -> Fraction | None:
+    return None if ball is None else Fraction(ball["mid"])
+
+
+def _ranges(valences: list[int]) -> str:
+    """'3..7, 9, 12..13'."""
+    parts: list[str] = []
+    for n in sorted(valences):
+        if parts and parts[-1].split("..")[-1] == str(n - 1):
+            parts[-1] = f"{parts[-1].split('..')[0]}..{n}"
+        else:
+            parts.append(str(n))
+    return ", ".join(parts) if parts else "-"
+
+
+@dataclass(frozen=True)
+class Summary:
+    """One scheme with its parameters: valences per verdict, the spectral gap lambda - mu, time per valence."""
+
+    label: str
+    valences: dict[str, list[int]]
+    smallest_gap: tuple[int, Fraction] | None
+    largest_gap: tuple[int, Fraction] | None
+    median_seconds: float
+    slowest: tuple[int, float]
+
+    def row(self) -> list[str]:
+        gap = "-"
+        if self.smallest_gap is not None and self.largest_gap is not None:
+            (n0, g0), (n1, g1) = self.smallest_gap, self.largest_gap
+            gap = f"{float(g0):.4g} (n={n0}) .. {float(g1):.4g} (n={n1})"
+        return [
+            self.label,
+            *(_ranges(self.valences.get(v, [])) for v in VERDICTS),
+            gap,
+            f"{self.median_seconds:.3f} s (max {self.slowest[1]:.2f} s at n={self.slowest[0]})",
+        ]
+
+
+def summarise(rows: dict[tuple[str, str, int], Row]) -> list[Summary]:
+    groups: dict[str, list[Row]] = {}
+    for row in rows.values():
+        groups.setdefault(row.label(), []).append(row)
+    out = []
+    for label, members in sorted(groups.items()):
+        valences: dict[str, list[int]] = {}
+        gaps = []
+        for row in members:
+            valences.setdefault(row.verdict, []).append(row.valence)
+            lam, mu = _mid(row.ball("lambda")), _mid(row.ball("mu"))
+            if lam is not None and mu is not None:
+                gaps.append((row.valence, lam - mu))
+        slowest = max(members, key=lambda r: r.seconds)
+        out.append(
+            Summary(
+                label,
+                valences,
+                min(gaps, key=lambda g: g[1]) if gaps else None,
+                max(gaps, key=lambda g: g[1]) if gaps else None,
+                statistics.median(r.seconds for r in members),
+                (slowest.valence, slowest.seconds),
+            )
+        )
+    return out
+
+
+@dataclass(frozen=True)
+class Change:
+    """A valence whose verdict or enclosure differs from the previous store's."""
+
+    label: str
+    valence: int
+    before: str
+    after: str
+    detail: str
+    worse: bool
+
+
+def _worse(before: str, after: str) -> bool:
+    return (before == "certified" and after != "certified") or (after in (ERROR, "missing") and before != after)
+
+
+def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str, int], Row]) -> list[Change]:
+    changes = []
+    for key in sorted(set(now) | set(previous)):
+        new, old = now.get(key), previous.get(key)
+        label = (new or old).label()  # type: ignore[union-attr]
+        if new is None:
+            assert old is not None
+            changes.append(Change(label, key[2], old.verdict, "missing", "not in this store", True))
+            continue
+        if old is None:
+            changes.append(Change(label, key[2], "new", new.verdict, "not in the previous store", False))
+            continue
+        details = []
+        for name, title in (("lambda", "λ"), ("mu", "μ"), ("p_star", "p*")):
+            if new.ball(name) != old.ball(name):
+                details.append(f"{title} {_show(old.ball(name))} -> {_show(new.ball(name))}")
+        if new.verdict != old.verdict or details:
+            if new.verdict != old.verdict:
+                details.insert(0, new.reason)
+            changes.append(
+                Change(label, key[2], old.verdict, new.verdict, "; ".join(details), _worse(old.verdict, new.verdict))
+            )
+    return changes
+
+
+def _show(ball: dict[str, str] | None) -> str:
+    return "-" if ball is None else f"{float(Fraction(ball['mid'])):.10g}±{float(Fraction(ball['rad'])):.1e}"
+
+
+def markdown(summaries: list[Summary], changes: list[Change] | None, plots: list[str], source: str) -> str:
+    lines = [f"# rigsub report: {source}", "", "## Summary", ""]
+    header = ["scheme", *VERDICTS, "gap λ-μ (smallest .. largest)", "time per valence (median)"]
+    lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(s.row()) + " |" for s in summaries]
+    if changes is not None:
+        worse = [c for c in changes if c.worse]
+        lines += ["", f"## Changes against the previous store ({len(changes)}, {len(worse)} worse)", ""]
+        if changes:
+            lines += ["| scheme | n | before | after | worse | detail |", "|---|---:|---|---|---|---|"]
+            lines += [
+                f"| {c.label} | {c.valence} | {c.before} | {c.after} | {'**yes**' if c.worse else ''} | {c.detail} |"
+                for c in changes
+            ]
+        else:
+            lines.append("No verdict or enclosure changed.")
+    if plots:
+        lines += ["", "## Plots", ""] + [f"![{Path(p).stem}]({Path(p).name})" for p in plots]
+    return "\n".join(lines) + "\n"
+
+
+def plot(rows: dict[tuple[str, str, int], Row], out: Path) -> list[str]:
+    """PNG plots of lambda(n), mu(n), p*(n) (error bars: the enclosures) and time per valence; [] without
+    matplotlib (the extra rigsub[plot])."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return []
+    groups: dict[str, list[Row]] = {}
+    for row in rows.values():
+        groups.setdefault(row.label(), []).append(row)
+    written = []
+    for name, title in (("lambda", "λ(n)"), ("mu", "μ(n)"), ("p_star", "p*(n)"), ("seconds", "time per valence (s)")):
+        figure, axes = plt.subplots(figsize=(7, 4))
+        for label, members in sorted(groups.items()):
+            members.sort(key=lambda r: r.valence)
+            if name == "seconds":
+                axes.plot([r.valence for r in members], [r.seconds for r in members], ".", label=label)
+                continue
+            points = [(r.valence, r.ball(name)) for r in members if r.ball(name) is not None]
+            if points:
+                xs = [n for n, _ in points]
+                ys = [float(Fraction(b["mid"])) for _, b in points]  # type: ignore[index]
+                errors = [float(Fraction(b["rad"])) for _, b in points]  # type: ignore[index]
+                axes.errorbar(xs, ys, yerr=errors, fmt=".", label=label)
+        axes.set_xlabel("valence n")
+        axes.set_title(title)
+        axes.legend(fontsize="small")
+        path = out / f"{name}.png"
+        figure.savefig(path, dpi=110, bbox_inches="tight")
+        plt.close(figure)
+        written.append(str(path))
+    return written
+
+
+def write_report(
+    store: Store, previous: Store | None, out: Path | None
+) -> tuple[str, list[Summary], list[Change] | None]:
+    """The markdown report (written with its plots into ``out`` when given), the summaries and the changes."""
+    now = latest(store)
+    summaries = summarise(now)
+    changes = compare(now, latest(previous)) if previous is not None else None
+    plots: list[str] = []
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        plots = plot(now, out)
+    text = markdown(summaries, changes, plots, str(store.path))
+    if out is not None:
+        (out / "report.md").write_text(text)
+        (out / "report.json").write_text(json.dumps(_as_json(summaries, changes), indent=1))
+    return text, summaries, changes
+
+
+def _as_json(summaries: list[Summary], changes: list[Change] | None) -> dict[str, Any]:
+    return {
+        "summaries": [
+            {
+                "scheme": s.label,
+                "valences": s.valences,
+                "smallest_gap": None if s.smallest_gap is None else [s.smallest_gap[0], str(s.smallest_gap[1])],
+                "largest_gap": None if s.largest_gap is None else [s.largest_gap[0], str(s.largest_gap[1])],
+                "median_seconds": s.median_seconds,
+            }
+            for s in summaries
+        ],
+        "changes": None
+        if changes is None
+        else [
+            {
+                "scheme": c.label,
+                "valence": c.valence,
+                "before": c.before,
+                "after": c.after,
+                "worse": c.worse,
+                "detail": c.detail,
+            }
+            for c in changes
+        ],
+    }

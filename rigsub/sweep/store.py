@@ -1,0 +1,201 @@
+"""The result store of sweeps: one SQLite database (WAL mode), one row per (scheme, parameters, valence, version).
+
+Every result is written in its own transaction with INSERT OR IGNORE on the
+primary key, so a sweep killed at any moment (kill -9 included) leaves only
+whole rows, a rerun skips what is stored, and two sweeps writing the same
+store at once neither corrupt it nor duplicate a row (SQLite serialises the
+writers; the busy timeout makes the loser wait).
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+import zlib
+from collections.abc import Iterator
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from rigsub.core.errors import RigsubError
+
+STORE_VERSION = 1
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS results (
+    scheme TEXT NOT NULL,
+    params TEXT NOT NULL,
+    valence INTEGER NOT NULL,
+    version TEXT NOT NULL,
+    verdict TEXT NOT NULL,
+    reason TEXT NOT NULL,
+    method TEXT NOT NULL,
+    lambda TEXT,
+    mu TEXT,
+    p_star TEXT,
+    curvature TEXT,
+    precision INTEGER,
+    depth INTEGER,
+    seconds REAL NOT NULL,
+    attempts INTEGER NOT NULL,
+    worker TEXT NOT NULL,
+    created TEXT NOT NULL,
+    certificate BLOB,
+    traceback TEXT,
+    PRIMARY KEY (scheme, params, valence, version)
+);
+"""
+
+
+@dataclass(frozen=True)
+class Row:
+    """One stored result. Balls (lambda, mu, p_star) are JSON text of {"mid", "rad"} decimals; ``certificate`` is
+    the certificate's JSON text; an ``error`` verdict carries the traceback."""
+
+    scheme: str
+    params: str
+    valence: int
+    version: str
+    verdict: str
+    reason: str
+    method: str
+    lambda_: str | None
+    mu: str | None
+    p_star: str | None
+    curvature: str | None
+    precision: int | None
+    depth: int | None
+    seconds: float
+    attempts: int
+    worker: str
+    created: str
+    certificate: str | None
+    traceback: str | None
+
+    @property
+    def key(self) -> tuple[str, str, int, str]:
+        return (self.scheme, self.params, self.valence, self.version)
+
+    def label(self) -> str:
+        params = json.loads(self.params)
+        inner = ", ".join(f"{k}={v}" for k, v in params.items())
+        return f"{self.scheme}({inner})" if inner else self.scheme
+
+    def ball(self, name: str) -> dict[str, str] | None:
+        value = {"lambda": self.lambda_, "mu": self.mu, "p_star": self.p_star}[name]
+        if value is None:
+            return None
+        data = json.loads(value)
+        return data if isinstance(data, dict) else None
+
+
+COLUMNS = [f.name.rstrip("_") for f in fields(Row)]
+
+
+def canonical_params(params: dict[str, str]) -> str:
+    """Parameters as canonical JSON (sorted keys): part of a row's key."""
+    return json.dumps(dict(sorted(params.items())), separators=(",", ":"))
+
+
+class Store:
+    """A sweep store; opening creates it (and its schema) if it does not exist."""
+
+    def __init__(self, path: str | Path, create: bool = True) -> None:
+        self.path = Path(path)
+        if not create and not self.path.exists():
+            raise RigsubError(f"no store at '{self.path}'")
+        try:
+            self.db = sqlite3.connect(self.path, timeout=120, isolation_level=None)
+            self.db.execute("PRAGMA busy_timeout = 120000")
+            self.db.execute("PRAGMA journal_mode = WAL")
+            self.db.execute("PRAGMA synchronous = NORMAL")
+            with self.transaction():
+                for statement in _statements(SCHEMA):
+                    self.db.execute(statement)
+                found = self.db.execute("SELECT value FROM meta WHERE key = 'store_version'").fetchone()
+                if found is None:
+                    self.db.execute("INSERT INTO meta VALUES ('store_version', ?)", (str(STORE_VERSION),))
+                elif found[0] != str(STORE_VERSION):
+                    raise RigsubError(
+                        f"'{self.path}' is a store of version {found[0]}, this rigsub reads {STORE_VERSION}"
+                    )
+        except sqlite3.DatabaseError as err:
+            raise RigsubError(f"'{self.path}' is not a rigsub store (SQLite: {err})") from None
+
+    def transaction(self) -> _Transaction:
+        return _Transaction(self.db)
+
+    def close(self) -> None:
+        self.db.close()
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def done(self, scheme: str, params: str, version: str) -> set[int]:
+        """The valences already stored for this scheme, parameters and rigsub version."""
+        cursor = self.db.execute(
+            "SELECT valence FROM results WHERE scheme = ? AND params = ? AND version = ?", (scheme, params, version)
+        )
+        return {int(v) for (v,) in cursor}
+
+    def add(self, row: Row) -> bool:
+        """Store one result atomically; False (and nothing changed) when its key is already stored.
+
+        The certificate is stored zlib-compressed (its JSON repeats long dyadic numbers).
+        """
+        values = [getattr(row, f.name) for f in fields(Row)]
+        if row.certificate is not None:
+            values[COLUMNS.index("certificate")] = zlib.compress(row.certificate.encode())
+        placeholders = ", ".join("?" for _ in values)
+        with self.transaction():
+            cursor = self.db.execute(
+                f"INSERT OR IGNORE INTO results ({', '.join(COLUMNS)}) VALUES ({placeholders})", values
+            )
+        return cursor.rowcount == 1
+
+    def rows(self, scheme: str | None = None) -> Iterator[Row]:
+        """Rows in (scheme, params, version, valence) order."""
+        query = f"SELECT {', '.join(COLUMNS)} FROM results"
+        args: tuple[Any, ...] = ()
+        if scheme is not None:
+            query += " WHERE scheme = ?"
+            args = (scheme,)
+        query += " ORDER BY scheme, params, version, valence"
+        position = COLUMNS.index("certificate")
+        for values in self.db.execute(query, args):
+            stored = values[position]
+            if isinstance(stored, bytes):
+                try:
+                    text: str | None = zlib.decompress(stored).decode()
+                except (zlib.error, UnicodeDecodeError):
+                    text = "<the stored certificate is not readable: corrupt compressed data>"
+            else:
+                text = stored
+            yield Row(*(text if k == position else v for k, v in enumerate(values)))  # type: ignore[arg-type]
+
+    def count(self) -> int:
+        return int(self.db.execute("SELECT COUNT(*) FROM results").fetchone()[0])
+
+    def integrity(self) -> str:
+        return str(self.db.execute("PRAGMA integrity_check").fetchone()[0])
+
+
+class _Transaction:
+    """BEGIN IMMEDIATE ... COMMIT (ROLLBACK on error): a writer holds the lock for the whole transaction."""
+
+    def __init__(self, db: sqlite3.Connection) -> None:
+        self.db = db
+
+    def __enter__(self) -> None:
+        self.db.execute("BEGIN IMMEDIATE")
+
+    def __exit__(self, exc_type: type[BaseException] | None, *rest: object) -> None:
+        self.db.execute("COMMIT" if exc_type is None else "ROLLBACK")
+
+
+def _statements(script: str) -> list[str]:
+    return [s.strip() for s in script.split(";") if s.strip()]

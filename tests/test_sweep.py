@@ -1,0 +1,214 @@
+"""Sweeps: the resumable store, interruption and concurrency, worker failures, the Dask backend, reports."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+import zlib
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from rigsub.cli import main
+from rigsub.core.errors import RigsubError
+from rigsub.sweep.engine import sweep
+from rigsub.sweep.store import Store
+from rigsub.sweep.tasks import Task, run_task
+
+PYTHON = [sys.executable, "-m", "rigsub"]
+
+
+def tasks(scheme: str, valences: range) -> list[Task]:
+    return [Task(scheme, (), n, 128, None, 6, "auto") for n in valences]
+
+
+def verdicts(path: Path) -> dict[tuple[str, int], str]:
+    with Store(path, create=False) as store:
+        return {(r.scheme, r.valence): r.verdict for r in store.rows()}
+
+
+def rows_per_key(path: Path) -> int:
+    db = sqlite3.connect(path)
+    top = db.execute(
+        "SELECT MAX(c) FROM (SELECT COUNT(*) AS c FROM results GROUP BY scheme, params, valence, version)"
+    ).fetchone()[0]
+    db.close()
+    return int(top)
+
+
+def test_store_keeps_one_row_per_key_and_rejects_other_files(tmp_path: Path) -> None:
+    path = tmp_path / "s.db"
+    with Store(path) as store:
+        summary = sweep(store, tasks("loop", range(3, 7)), workers=1)
+        assert summary.stored == 4 and summary.counts["certified"] == 4
+        again = sweep(store, tasks("loop", range(3, 9)), workers=2)
+        assert again.stored == 2 and again.skipped == 4
+        row = next(store.rows())
+        assert not store.add(row)
+        assert store.count() == 6 and store.integrity() == "ok"
+        assert json.loads(row.lambda_ or "{}")["mid"].startswith("0.2499999")  # Loop n = 3: lambda = 1/4
+        assert row.certificate is not None and json.loads(row.certificate)["valence"] == 3
+    (tmp_path / "junk.db").write_text("not a database " * 100)
+    with pytest.raises(RigsubError, match="not a rigsub store"):
+        Store(tmp_path / "junk.db")
+    with pytest.raises(RigsubError, match="no store"):
+        Store(tmp_path / "missing.db", create=False)
+
+
+def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path: Path) -> None:
+    interrupted, reference = tmp_path / "interrupted.db", tmp_path / "reference.db"
+    argv = ["sweep", "loop", "--valence", "3..160", "--workers", "2", "--progress", "never"]
+    process = subprocess.Popen([*PYTHON, *argv, "--store", str(interrupted)], start_new_session=True)
+    deadline = time.time() + 120
+    stored = 0
+    while time.time() < deadline and process.poll() is None:
+        if interrupted.exists():
+            try:
+                with Store(interrupted, create=False) as store:
+                    stored = store.count()
+            except (RigsubError, sqlite3.OperationalError):
+                stored = 0
+            if stored >= 10:
+                break
+        time.sleep(0.02)
+    assert process.poll() is None, "the sweep finished before it could be interrupted"
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    with Store(interrupted, create=False) as store:
+        partial = store.count()
+        assert store.integrity() == "ok"
+    assert 10 <= partial < 158
+    assert main([*argv, "--store", str(interrupted)]) == 0
+    assert main([*argv, "--store", str(reference)]) == 0
+    assert verdicts(interrupted) == verdicts(reference)
+    assert len(verdicts(interrupted)) == 158 and rows_per_key(interrupted) == 1
+
+
+def test_two_concurrent_sweeps_share_a_store(tmp_path: Path) -> None:
+    path = tmp_path / "shared.db"
+    runs = [
+        subprocess.Popen(
+            [*PYTHON, "sweep", "loop", "-n", span, "--store", str(path), "--workers", "1", "--progress", "never"]
+        )
+        for span in ("3..70", "40..100")
+    ]
+    assert [p.wait(timeout=300) for p in runs] == [0, 0]
+    found = verdicts(path)
+    assert sorted(n for _, n in found) == list(range(3, 101))
+    assert set(found.values()) == {"certified"} and rows_per_key(path) == 1
+    with Store(path, create=False) as store:
+        assert store.integrity() == "ok"
+
+
+def _dies_on(valence: int, marker: Path | None) -> Any:
+    """A runner whose worker process dies at ``valence`` (every time, or only while ``marker`` does not exist)."""
+    return _Dying(valence, str(marker) if marker else None)
+
+
+class _Dying:
+    def __init__(self, valence: int, marker: str | None) -> None:
+        self.valence, self.marker = valence, marker
+
+    def __call__(self, task: Task) -> dict[str, Any]:
+        if task.valence == self.valence:
+            if self.marker is None:
+                os._exit(3)
+            if not os.path.exists(self.marker):
+                Path(self.marker).write_text("died once")
+                os._exit(3)
+        return run_task(task)
+
+
+def test_dead_workers_are_retried_and_hopeless_tasks_recorded(tmp_path: Path) -> None:
+    with Store(tmp_path / "s.db") as store:
+        summary = sweep(store, tasks("loop", range(3, 12)), workers=2, run=_dies_on(7, tmp_path / "once"))
+        assert summary.stored == 9 and summary.counts == {"certified": 9}
+        rows = {r.valence: r for r in store.rows()}
+        assert rows[7].attempts == 2 and rows[7].verdict == "certified"
+    with Store(tmp_path / "t.db") as store:
+        summary = sweep(store, tasks("loop", range(3, 12)), workers=2, run=_dies_on(5, None))
+        rows = {r.valence: r for r in store.rows()}
+        assert rows[5].verdict == "error" and "died" in (rows[5].traceback or "")
+        assert {r.verdict for n, r in rows.items() if n != 5} == {"certified"} and len(rows) == 9
+
+
+def test_exceptions_become_error_rows_with_a_traceback(tmp_path: Path) -> None:
+    with Store(tmp_path / "s.db") as store:
+        sweep(store, [Task("loop", (("alpha", "not-a-number"),), 5, 128, None, 6, "auto")], workers=1)
+        row = next(store.rows())
+        assert row.verdict == "error" and "not an exact rational" in row.reason
+        assert "Traceback" in (row.traceback or "")
+
+
+def test_dask_backend_gives_the_local_verdicts(tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    local, remote = tmp_path / "local.db", tmp_path / "dask.db"
+    work = tasks("loop", range(3, 16)) + tasks("midpoint", range(3, 9))
+    with Store(local) as store:
+        sweep(store, work, workers=2)
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, host="127.0.0.1", processes=True, dashboard_address=None
+        ) as cluster,
+        Store(remote) as store,
+    ):
+        summary = sweep(store, work, workers=2, executor="dask", scheduler=cluster.scheduler_address)
+        assert summary.stored == len(work)
+    assert verdicts(remote) == verdicts(local)
+    assert verdicts(local)[("midpoint", 3)] == "refuted"
+
+
+def test_check_store_reports_a_corrupt_certificate(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "s.db"
+    assert main(["sweep", "loop", "-n", "3..9", "--store", str(path), "--workers", "1", "--progress", "never"]) == 0
+    assert main(["check", "--store", str(path), "--workers", "2", "--progress", "never"]) == 0
+    db = sqlite3.connect(path)
+    text = zlib.decompress(db.execute("SELECT certificate FROM results WHERE valence = 7").fetchone()[0]).decode()
+    data = json.loads(text)
+    data["spectrum"]["lambda"]["mid"] = "1*2^-1"
+    db.execute("UPDATE results SET certificate = ? WHERE valence = 7", (json.dumps(data),))
+    db.execute("UPDATE results SET certificate = ? WHERE valence = 8", (b"\x78\x9c" + b"garbage",))
+    db.commit()
+    db.close()
+    capsys.readouterr()
+    assert main(["check", "--store", str(path), "--json", "--progress", "never"]) == 1
+    reports = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    failed = {r["file"] for r in reports if not r["ok"]}
+    assert failed == {"loop n=7 (0.1.0)", "loop n=8 (0.1.0)"}
+
+
+def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    before, after = tmp_path / "before.db", tmp_path / "after.db"
+    for path in (before, after):
+        assert main(["sweep", "loop", "-n", "3..8", "--store", str(path), "--workers", "1", "--progress", "never"]) == 0
+    assert main(["report", str(after), "--against", str(before), "--out", str(tmp_path / "r")]) == 0
+    db = sqlite3.connect(after)
+    db.execute("UPDATE results SET verdict = 'inconclusive', reason = 'undecided' WHERE valence = 5")
+    db.commit()
+    db.close()
+    capsys.readouterr()
+    assert main(["report", str(after), "--against", str(before), "--json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["worse"] == [5]
+    assert main(["report", str(after), "--against", str(before), "--out", str(tmp_path / "r")]) == 1
+    text = (tmp_path / "r" / "report.md").read_text()
+    assert "| loop | 5 | certified | inconclusive | **yes** |" in text
+    assert "| loop | 3..4, 6..8 | - | 5 | - |" in text
+
+
+def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    store = str(tmp_path / "s.db")
+    assert main(["sweep", "loop", "-n", "3..5", "--store", store, "--workers", "0"]) == 2
+    assert "--workers: '0' is not a positive integer or 'auto'" in capsys.readouterr().err
+    assert main(["sweep", "loop", "-n", "3..5", "--store", store, "--executor", "dask"]) == 2
+    assert "needs --scheduler" in capsys.readouterr().err
+    assert main(["sweep", "nope", "-n", "3", "--store", store]) == 2
+    assert main(["report", str(tmp_path / "missing.db")]) == 2
+    assert "no store" in capsys.readouterr().err
+    assert main(["check"]) == 2
