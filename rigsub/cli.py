@@ -555,7 +555,9 @@ def build_parser() -> argparse.ArgumentParser:
     ck.add_argument("paths", nargs="*", metavar="FILE_OR_DIR", help="certificate files or directories of them")
     ck.add_argument("--store", metavar="FILE", help="re-verify every certificate in a sweep store instead")
     ck.add_argument("--all", action="store_true", help="with --store: list every certificate, not only failures")
-    ck.add_argument("--workers", default="1", metavar="N|auto", help="parallel checker processes (default 1)")
+    ck.add_argument(
+        "--workers", default="auto", metavar="N|auto", help="parallel checker processes (default: every core)"
+    )
     ck.add_argument("--json", action="store_true", help="one JSON object per certificate per line")
     ck.add_argument("--progress", choices=MODES, default="auto", help="progress on stderr")
     ck.set_defaults(handler=command_check)

@@ -160,7 +160,18 @@ def test_dask_backend_gives_the_local_verdicts(tmp_path: Path) -> None:
     ):
         summary = sweep(store, work, workers=2, executor="dask", scheduler=cluster.scheduler_address)
         assert summary.stored == len(work)
-    assert verdicts(remote) == verdicts(local)
+        # a worker that dies mid-task: the nanny restarts it and the scheduler runs the task again
+        retried = tasks("loop", range(20, 24))
+        summary = sweep(
+            store,
+            retried,
+            workers=2,
+            executor="dask",
+            scheduler=cluster.scheduler_address,
+            run=_dies_on(21, tmp_path / "died"),
+        )
+        assert summary.counts == {"certified": 4} and (tmp_path / "died").exists()
+    assert {k: v for k, v in verdicts(remote).items() if k[1] < 20 or k[0] == "midpoint"} == verdicts(local)
     assert verdicts(local)[("midpoint", 3)] == "refuted"
 
 
