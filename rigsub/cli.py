@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from collections import Counter
@@ -25,6 +26,7 @@ from rigsub.check import CheckReport
 from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
 from rigsub.core.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
+from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.engine import pending, sweep, workers_from
 from rigsub.sweep.report import Change, Summary, write_report
 from rigsub.sweep.store import Store, canonical_params
@@ -418,6 +420,42 @@ def command_schemes(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def command_differences(args: argparse.Namespace) -> int:
+    scheme = get_scheme(args.scheme, parse_params(args.param))
+    analysis = difference_schemes(scheme.rules(max(scheme.minimum_valence, 3)))
+    rows: list[dict[str, Any]] = []
+    for e, difference in analysis.schemes.items():
+        stencils: dict[str, str] = {}
+        if difference.mask is not None:
+            for gamma, weights in sorted(difference.stencils().items()):
+                denominator = math.lcm(*(int(w.q) for w in weights.values()))
+                terms = ", ".join(f"{int(w * denominator)}@{k}" for k, w in sorted(weights.items()))
+                stencils[f"{gamma}"] = f"({terms})/{denominator}"
+        rows.append(
+            {
+                "direction": list(e),
+                "scalar": difference.mask is not None,
+                "convex": difference.convex,
+                "convergent": difference.convergent() is not None,
+                "usable": difference.usable,
+                "reason": difference.reason(),
+                "stencils": stencils,
+            }
+        )
+    if args.json:
+        print(json.dumps({"scheme": scheme.label(), "directions": rows}))
+    else:
+        table = Table(title=f"∇-difference schemes of {scheme.label()} (regular stencils; umlauf2005 Thm 2.3-2.5)")
+        for column in ("direction", "scalar", "convex", "convergent", "stencils (new 2i+γ: weight@old offset)"):
+            table.add_column(column)
+        for row in rows:
+            marks = ["✓" if row[k] else "✗" for k in ("scalar", "convex", "convergent")]
+            text = "\n".join(f"γ={g}: {t}" for g, t in row["stencils"].items()) or row["reason"]
+            table.add_row(f"∇{tuple(row['direction'])}", *marks, text)
+        Console().print(table)
+    return EXIT_OK if all(r["usable"] for r in rows) else EXIT_INCONCLUSIVE
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors and exit code 2."""
 
@@ -612,6 +650,19 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--rings", type=int, default=4, help="number of rings drawn (default 4)")
     pl.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS", help="precision in bits")
     pl.set_defaults(handler=command_plot)
+    df = sub.add_parser(
+        "differences",
+        help="the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)",
+        description=(
+            "For each lattice direction e: whether the ∇_e-differences obey a scalar scheme (1 + z^-e divides "
+            "the symbol), its stencils (exact), whether the divided scheme uses convex combinations only and "
+            "whether it converges (contractive second differences). Exit 0 when every direction is usable."
+        ),
+    )
+    df.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    df.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
+    df.add_argument("--json", action="store_true", help="one JSON object")
+    df.set_defaults(handler=command_differences)
     sc = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
     sc.set_defaults(handler=command_schemes)
     return parser

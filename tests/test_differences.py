@@ -162,3 +162,17 @@ def test_contraction_norms() -> None:
     assert power_norm(q, 2) == fmpq(1, 16)
     stationary = {(0, 0): fmpq(1), (1, 0): fmpq(1), (0, 1): fmpq(1), (1, 1): fmpq(1)}
     assert power_norm(stationary, 3) == 1
+
+
+def test_differences_command(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from rigsub.cli import main
+
+    assert main(["differences", "midpoint", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    first = data["directions"][0]
+    assert first["direction"] == [1, 0] and first["convex"] and first["convergent"]
+    assert first["stencils"]["(0, 1)"] == "(2@(-1, 1), 5@(0, 0), 2@(0, 1))/18"
+    assert main(["differences", "doo-sabin"]) == 0
+    assert main(["differences", "nope"]) == 2
