@@ -34,7 +34,7 @@ def median_time(fn: Callable[[], Any], repeats: int) -> float:
 
 def per_valence(repeats: int) -> list[str]:
     rows = [
-        "| scheme | n | spectrum only | Bézier (Cor. 4.3) | cone test | certify (all methods) | check | "
+        "| scheme | n | spectrum only | Bézier (Cor. 4.3) | cone test | certify (default: auto) | check | "
         "cones / Bézier |",
         "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
