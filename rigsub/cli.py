@@ -29,7 +29,7 @@ from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.engine import pending, sweep, workers_from
 from rigsub.sweep.report import Change, Summary, write_report
-from rigsub.sweep.store import Store, canonical_params
+from rigsub.sweep.store import Row, Store, canonical_params
 from rigsub.sweep.tasks import Task
 from rigsub.ui.progress import MODES, Reporter
 from rigsub.version import __version__, versions
@@ -262,16 +262,36 @@ def _check_text(item: tuple[str, str]) -> tuple[str, CheckReport]:
     return name, check_and_bind(text)
 
 
+def _bound_to_row(report: CheckReport, row: Row) -> CheckReport:
+    """A verified certificate must say what its store row says (scheme, parameters, valence, verdict)."""
+    claimed = json.loads(row.certificate or "{}")
+    params = claimed.get("scheme", {}).get("params", {})
+    stored = (row.scheme, json.loads(row.params), row.valence, row.verdict)
+    if (report.scheme, params, report.valence, report.verdict) == stored:
+        return report
+    return replace(
+        report,
+        ok=False,
+        reasons=(
+            f"the store row says {row.label()} n={row.valence} {row.verdict}, its certificate is for "
+            f"{report.scheme} {params} n={report.valence} {report.verdict}",
+        ),
+    )
+
+
 def command_check(args: argparse.Namespace) -> int:
     if bool(args.paths) == bool(args.store):
         raise RigsubError("check takes certificate files or directories, or --store FILE (one of the two)")
     items: list[tuple[str, str | None]] = []
     unreadable: dict[str, str] = {}
+    rows: dict[str, Row] = {}
     if args.store:
         with Store(args.store, create=False) as store:
             for row in store.rows():
                 if row.certificate is not None:
-                    items.append((f"{row.label()} n={row.valence} ({row.version})", row.certificate))
+                    name = f"{row.label()} n={row.valence} ({row.version})"
+                    items.append((name, row.certificate))
+                    rows[name] = row
     else:
         for path in certificate_files(args.paths):
             try:
@@ -289,6 +309,8 @@ def command_check(args: argparse.Namespace) -> int:
             else pool.map(_check_text, readable, chunksize=max(1, len(readable) // (8 * workers)))
         )
         for name, report in results:
+            if name in rows and report.ok:
+                report = _bound_to_row(report, rows[name])
             reports[name] = report
             reporter.finished(name, "ok" if report.ok else "failed")
             if args.json:

@@ -286,3 +286,28 @@ def test_altered_differences_and_cones_are_rejected(midpoint5: dict[str, Any]) -
     data = copy.deepcopy(midpoint5)
     data["cones"]["normalisation"]["re"] = shift_ball(data["cones"]["normalisation"]["re"], "1/10")
     failed(data, "cone normalisation")
+
+
+def test_forged_refutation_with_an_undecided_spectrum_is_rejected(loop5: dict[str, Any]) -> None:
+    data = copy.deepcopy(loop5)
+    data["claim"]["verdict"] = "refuted"
+    data["claim"]["checks"]["spectrum"]["verdict"] = "inconclusive"
+    failed(data, "refuted verdict with an undecided spectrum")
+    data["claim"]["checks"]["spectrum"]["verdict"] = "whatever"
+    failed(data, "unknown spectral verdict")
+
+
+def test_malformed_sections_fail_the_check_without_a_traceback(loop5: dict[str, Any]) -> None:
+    data = copy.deepcopy(loop5)
+    data["cones"] = []
+    data["characteristic_map"]["cor_4_3"]["truth"] = "unknown"
+    data["characteristic_map"]["winding"]["truth"] = "unknown"
+    report = check_certificate(data)
+    assert not report.ok and report.reasons[0].startswith("malformed certificate")
+    data = copy.deepcopy(loop5)
+    deep: Any = "+"
+    for _ in range(1500):
+        deep = [deep, "+", "+", "+"]
+    data["characteristic_map"]["regularity"]["trees"][0] = deep
+    report = check_certificate(data)
+    assert not report.ok

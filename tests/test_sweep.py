@@ -134,8 +134,10 @@ def test_dead_workers_are_retried_and_hopeless_tasks_recorded(tmp_path: Path) ->
     with Store(tmp_path / "t.db") as store:
         summary = sweep(store, tasks("loop", range(3, 12)), workers=2, run=_dies_on(5, None))
         rows = {r.valence: r for r in store.rows()}
-        assert rows[5].verdict == "error" and "died" in (rows[5].traceback or "")
+        assert rows[5].verdict == "error" and "died" in (rows[5].traceback or "") and rows[5].attempts == 4
         assert {r.verdict for n, r in rows.items() if n != 5} == {"certified"} and len(rows) == 9
+        # only the killer's group of the rerun is run alone: the others finish in the first two rounds
+        assert sum(r.attempts > 2 for n, r in rows.items() if n != 5) <= 1
 
 
 def test_exceptions_become_error_rows_with_a_traceback(tmp_path: Path) -> None:
@@ -188,10 +190,15 @@ def test_check_store_reports_a_corrupt_certificate(tmp_path: Path, capsys: pytes
     db.commit()
     db.close()
     capsys.readouterr()
+    db = sqlite3.connect(path)
+    db.execute("UPDATE results SET verdict = 'refuted' WHERE valence = 4")  # the row no longer says what is proved
+    db.commit()
+    db.close()
     assert main(["check", "--store", str(path), "--json", "--progress", "never"]) == 1
     reports = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
-    failed = {r["file"] for r in reports if not r["ok"]}
-    assert failed == {"loop n=7 (0.1.0)", "loop n=8 (0.1.0)"}
+    failed = {r["file"]: r["reasons"] for r in reports if not r["ok"]}
+    assert set(failed) == {"loop n=4 (0.1.0)", "loop n=7 (0.1.0)", "loop n=8 (0.1.0)"}
+    assert "the store row says loop n=4 refuted" in failed["loop n=4 (0.1.0)"][0]
 
 
 def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -211,6 +218,14 @@ def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixt
     text = (tmp_path / "r" / "report.md").read_text()
     assert "| loop | 5 | certified | inconclusive | **yes** |" in text
     assert "| loop | 3..4, 6..8 | - | 5 | - |" in text
+    # a refuted valence that is certified the next night contradicts one of them: also worse
+    db = sqlite3.connect(before)
+    db.execute("UPDATE results SET verdict = 'refuted' WHERE valence = 6")
+    db.commit()
+    db.close()
+    capsys.readouterr()
+    assert main(["report", str(after), "--against", str(before), "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["worse"] == [5, 6]
 
 
 def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

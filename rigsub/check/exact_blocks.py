@@ -203,3 +203,13 @@ def rank(entries: Matrix) -> int:
             rows[i] = [a - factor * b for a, b in zip(rows[i], rows[count], strict=True)]
         count += 1
     return count
+
+
+def root_order(poly: Poly, x: Num) -> int:
+    """The multiplicity of x as a root of ``poly`` (exactly: how many derivatives vanish at x)."""
+    order = 0
+    current = _trim(list(poly))
+    while len(current) > 1 and evaluate(current, x).is_zero():
+        order += 1
+        current = [c * Num.rational(fmpq(k)) for k, c in enumerate(current)][1:]
+    return order

@@ -19,7 +19,7 @@ from fractions import Fraction
 from typing import Any
 
 from rigsub.check.cones import RING, in_cell, verify_cones
-from rigsub.check.exact_blocks import apply_tuning, charpoly, evaluate, exact_block, rank, zeta_power
+from rigsub.check.exact_blocks import apply_tuning, charpoly, evaluate, exact_block, rank, root_order, zeta_power
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.numbers import ZERO, Num
 from rigsub.check.pieces import (
@@ -105,10 +105,20 @@ def check_certificate(data: dict[str, Any] | str) -> CheckReport:
             raise SchemaError(f"unknown verdict {verdict!r} (accepted: {', '.join(VERDICTS)})")
         verified = _Checker(certificate).run()
         return CheckReport(True, verdict, scheme, valence, (), time.perf_counter() - start, tuple(verified))
-    except (SchemaError, CheckFailure, ValueError, TypeError, KeyError, IndexError, ZeroDivisionError) as err:
+    except (
+        SchemaError,
+        CheckFailure,
+        ValueError,
+        TypeError,
+        KeyError,
+        IndexError,
+        ZeroDivisionError,
+        AttributeError,
+        RecursionError,
+    ) as err:
         kind = (
             "malformed certificate"
-            if isinstance(err, (SchemaError, TypeError, KeyError, IndexError))
+            if isinstance(err, (SchemaError, TypeError, KeyError, IndexError, AttributeError, RecursionError))
             else "check failed"
         )
         return CheckReport(False, verdict, scheme, valence, (f"{kind}: {err}",), time.perf_counter() - start)
@@ -148,14 +158,16 @@ class _Checker:
                 return self.verified
             self._verify_spectrum(spectrum)
             spectral_claim = need(c, "claim", "checks", "spectrum", "verdict")
+            if spectral_claim not in VERDICTS:
+                raise SchemaError(f"unknown spectral verdict {spectral_claim!r} (accepted: {', '.join(VERDICTS)})")
             if spectral_claim == "refuted":
                 self._verify_spectral_refutation(spectrum)
                 if claim != "refuted":
                     raise CheckFailure("the spectrum is refuted but the verdict claimed is " + claim)
                 return self.verified
             if spectral_claim != "certified":
-                if claim == "certified":
-                    raise CheckFailure("certified verdict without certified spectrum")
+                if claim != "inconclusive":
+                    raise CheckFailure(f"a {claim} verdict with an undecided spectrum")
                 return self.verified
             self._verify_spectral_conditions(spectrum)
             self._verify_curvature(spectrum)
@@ -274,10 +286,14 @@ class _Checker:
         moduli = [(j, d, abs(d.centre) - d.radius, abs(d.centre) + d.radius) for j, d in others]
         if not moduli:
             raise CheckFailure("no eigenvalue besides 1 and lambda")
-        low = max((lo for _, _, lo, _ in moduli), key=lambda v: float(v.mid()))
-        high = max((hi for _, _, _, hi in moduli), key=lambda v: float(v.mid()))
+        low = max((lo for _, _, lo, _ in moduli), key=lambda v: float(v.mid()))  # any disc's bound is one
+        cover = moduli[0][3]
+        for _, _, _, hi in moduli[1:]:
+            cover = cover.union(hi)
+        high = arb(cover.upper())  # an upper bound of every modulus
+        span = low.union(high)  # mu lies in [low, high]
         mu = read_real(need(spectrum, "mu"))
-        if not mu.overlaps(low.union(high)):
+        if not mu.overlaps(span):
             raise CheckFailure("the recorded mu is not the largest modulus after 1 and lambda")
         attaining = {j for j, _, lo, hi in moduli if not hi < mu and not lo > mu}
         recorded = {int(b) % self.n for b in need(spectrum, "mu_blocks")}
@@ -287,16 +303,17 @@ class _Checker:
         lam2 = self.lam * self.lam
         curvature = need(spectrum, "curvature")
         p_star = need(spectrum, "p_star")
-        if mu < lam2:
+        if high < lam2:
             found = "flat"
-        elif mu > lam2:
+        elif low > lam2:
             found = "divergent"
         else:
             found = self._exact_curvature(need(spectrum, "mu_witness"), [d for _, d, _, _ in moduli])
         if found != curvature:
             raise CheckFailure(f"the curvature class is {found}, not the recorded {curvature}")
-        if mu > lam2:
-            if p_star == "inf" or not read_real(p_star).overlaps(2 * self.lam.log() / (2 * self.lam.log() - mu.log())):
+        if low > lam2:
+            expected = 2 * self.lam.log() / (2 * self.lam.log() - span.log())
+            if p_star == "inf" or not read_real(p_star).overlaps(expected):
                 raise CheckFailure("the recorded p* is inconsistent with lambda and mu")
         elif p_star != "inf":
             raise CheckFailure("p* must be infinite unless mu > lambda^2")
@@ -323,11 +340,11 @@ class _Checker:
             if len(home) != 1:
                 raise CheckFailure("an exact mu witness is not in one verified disc")
             shifted = [[a - (x if r == c else ZERO) for c, a in enumerate(row)] for r, row in enumerate(block)]
-            if rank(shifted) != len(block) - home[0].multiplicity:
+            if len(block) - rank(shifted) < root_order(charpoly(block), x):
                 return "divergent"
             covered.append(home[0])
         for d in discs:
-            if d not in covered and abs(abs(d.centre) - self.lam * self.lam) < d.radius:
+            if d not in covered and not abs(abs(d.centre) - self.lam * self.lam) >= d.radius:
                 raise CheckFailure("an eigenvalue of modulus mu has no exact witness")
         return "bounded"
 
@@ -338,9 +355,11 @@ class _Checker:
         if any(abs(d.centre).abs_lower() - d.radius > 1 for _, d in others):
             self.verified.append("refuted: an eigenvalue has modulus > 1")
             return
-        block1 = sorted(self.discs[1], key=lambda d: -float(abs(d.centre).mid()))
-        top = block1[0]
-        if any(j not in (1,) and (abs(d.centre).abs_lower() - d.radius) > top.modulus_upper() for j, d in others):
+        cover = self.discs[1][0].modulus_upper()
+        for d in self.discs[1][1:]:
+            cover = cover.union(d.modulus_upper())
+        top = arb(cover.upper())  # an upper bound of every block-1 modulus
+        if any(j not in (1,) and (abs(d.centre).abs_lower() - d.radius) > top for j, d in others):
             self.verified.append("refuted: an eigenvalue of another block exceeds block 1's largest (Lemma 3.2)")
             return
         witness = need(spectrum, "exact_witness")

@@ -2,10 +2,10 @@
 
 The coordinating process is the only writer of the store; workers return
 plain data. A worker that dies takes its task back to the queue: locally the
-pool is rebuilt and the unfinished tasks are retried one by one in a fresh
-process (so only the task that kills its worker is charged), on Dask the
-scheduler reschedules it; a task that still fails after ``retries`` is
-stored as an error with its traceback, and the sweep goes on.
+pool is rebuilt and the unfinished tasks are run again a pool's width at a
+time, then suspects alone; on Dask the scheduler reschedules it. A task that
+still fails after ``retries`` is stored as an error with its traceback, and
+the sweep goes on.
 """
 
 from __future__ import annotations
@@ -68,20 +68,26 @@ def workers_from(text: str) -> int:
 
 
 def run_local(tasks: Sequence[Task], workers: int, sink: Sink, run: Runner = run_task, retries: int = RETRIES) -> None:
-    """Run tasks in a pool of worker processes; ``sink`` receives each outcome in the coordinating process."""
+    """Run tasks in a pool of worker processes; ``sink`` receives each outcome in the coordinating process.
+
+    When a worker dies the pool breaks for every unfinished task. Those are
+    run again in pools of ``workers`` tasks at a time, so a break narrows the
+    suspects to one such group; suspects run alone, and a task whose worker
+    dies ``retries`` more times is stored as an error.
+    """
     if not tasks:
         return
     orphans = _pool_round(list(tasks), workers, sink, run)
-    attempts: Counter[Task] = Counter({task: 1 for task in orphans})
-    while orphans:
-        task = orphans.pop()
-        if _pool_round([task], 1, sink, run, attempts[task] + 1):
-            attempts[task] += 1
-            if attempts[task] > retries:
-                trace = f"the worker process died on each of {attempts[task]} attempts"
-                sink(task, failure("worker process died", trace), attempts[task])
-            else:
-                orphans.append(task)
+    suspects = []
+    for start in range(0, len(orphans), workers):
+        suspects += _pool_round(orphans[start : start + workers], workers, sink, run, attempt=2)
+    for task in suspects:
+        for attempt in range(3, retries + 3):
+            if not _pool_round([task], 1, sink, run, attempt):
+                break
+        else:
+            trace = f"the worker process running this task died on each of {retries + 2} attempts"
+            sink(task, failure("worker process died", trace), retries + 2)
 
 
 def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner, attempt: int = 1) -> list[Task]:

@@ -1,8 +1,9 @@
 """The nightly report of a store: a summary per scheme, the changes against a previous store, plots.
 
-A verdict gets worse when a valence that was certified is not any more, when
-a result turns into an error, or when a stored valence is missing; those are
-what a nightly job alerts on.
+A verdict gets worse when a valence that was certified or refuted is not any
+more (a certified valence now refuted, or the reverse, means one of the two
+nights is wrong), when a result turns into an error, or when a stored valence
+is missing; those are what a nightly job alerts on.
 """
 
 from __future__ import annotations
@@ -109,7 +110,11 @@ class Change:
 
 
 def _worse(before: str, after: str) -> bool:
-    return (before == "certified" and after != "certified") or (after in (ERROR, "missing") and before != after)
+    """Lost certificates, lost refutations (a refuted valence certified or undecided now means one of the two
+    nights is wrong or a negative control stopped working), new errors and missing valences."""
+    if before == after:
+        return False
+    return before in ("certified", "refuted") or after in (ERROR, "missing")
 
 
 def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str, int], Row]) -> list[Change]:

@@ -51,7 +51,8 @@ CREATE TABLE IF NOT EXISTS results (
 @dataclass(frozen=True)
 class Row:
     """One stored result. Balls (lambda, mu, p_star) are JSON text of {"mid", "rad"} decimals; ``certificate`` is
-    the certificate's JSON text; an ``error`` verdict carries the traceback."""
+    the certificate's JSON text; an ``error`` verdict carries the traceback; ``attempts`` is the round in which
+    the task finished (1 unless a worker process died)."""
 
     scheme: str
     params: str
