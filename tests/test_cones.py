@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from fractions import Fraction
 
 import mpmath
@@ -132,3 +133,44 @@ def test_doo_sabin_with_a_folding_map_is_never_certified_by_cones() -> None:
         r = certify("doo-sabin", 3, method="cones", **{"lambda": lam})
         assert r.verdict == "inconclusive"
         assert r.proofs.cones.condition in ("(4)", "(5)")  # type: ignore[union-attr]
+
+
+@pytest.mark.parametrize("name", ["loop", "catmull-clark", "doo-sabin", "midpoint"])
+def test_far_cells_refine_by_the_regular_mask(name: str) -> None:
+    """The bound beyond which the cone test stops comparing rows with S (analysis.cones.far_norm) is sound:
+    every net point of every descendant cell (to level 4) whose anchor lies beyond it has exactly the regular
+    row in a larger exact S; the checker derives the same bound from the certificate by its own code."""
+    from rigsub.analysis.cones import _cell_norm, _faithful, _net_points, far_norm, segment_nets
+    from rigsub.check.cones import AXES, RING, Nets, far_bound, regular_mask, verify_difference_scheme
+    from rigsub.subdivision.differences import difference_schemes
+    from rigsub.subdivision.lattice import UNIT
+    from rigsub.subdivision.matrix import build_subdivision_matrix
+    from rigsub.subdivision.patches import children
+
+    for n in (3, 5):
+        rules = get_scheme(name).rules(n)
+        analysis = difference_schemes(rules)
+        nets = segment_nets(analysis, rules.lattice)
+        far = far_norm(rules.lattice, analysis, nets)
+        level = [c for cell in RING[rules.lattice.value] for c in children(cell)]
+        beyond: set[tuple[int, int]] = set()
+        for _ in range(4):
+            for cell in level:
+                if far <= _cell_norm(rules.lattice, cell) < far + 3 * UNIT:
+                    beyond |= {p for e in AXES for p in _net_points(cell, e, nets)}
+            level = [c for cell in level for c in children(cell)]
+        assert beyond
+        charts = build_subdivision_matrix(rules).charts
+        reach = max(charts.norm(charts.canonical(0, *p)) for p in beyond)
+        extended = build_subdivision_matrix(dataclasses.replace(rules, radius=Fraction(reach, UNIT)))
+        assert all(_faithful(extended, analysis, p) for p in beyond)
+
+    certificate = certify(name, 5, method="cones").certificate
+    data = certificate["cones"]
+    a, offset = regular_mask(certificate["scheme"]["definition"])
+    divided = {
+        (int(d["direction"][0]), int(d["direction"][1])): verify_difference_scheme(a, d)
+        for d in data["difference_schemes"]
+    }
+    recorded = Nets(data["nets"], divided, offset, RING[rules.lattice.value])
+    assert far_bound(rules.lattice is LatticeKind.TRIANGLE, a, offset, recorded) == far

@@ -208,57 +208,93 @@ def _away_from_centre(charts: Charts, analysis: DifferenceAnalysis, point: Point
     return True
 
 
+def _drop(kind: LatticeKind, shift: tuple[Fraction, Fraction]) -> Fraction:
+    """A lower bound on N(a + shift) - N(a) for every a, where N is the chart norm extended to the plane."""
+    return shift[0] + shift[1] if kind is LatticeKind.TRIANGLE else min(shift)
+
+
+def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets) -> Fraction:
+    """A bound F such that every cell of the closed quadrant whose anchor has norm N >= F, and every descendant of
+    it, has only net points that refine by the regular mask read in chart 0.
+
+    With N(x, y) = x + y (triangles) or max(x, y) (squares) on the whole chart
+    plane: a chart-0 point with N > 0 is not the centre and lies in sector 0,
+    1 or n-1 at its own chart-0 position (canonical form), so the mesh there
+    is the regular lattice. A net point is p = anchor + t (t from the cell's
+    template), its stencil points are q = p/2 + offset/2 - k UNIT/2 (k in the
+    mask); N is positively homogeneous and N(a + s) >= N(a) + drop(s), so
+    N(q) >= (N(anchor) + min drop(t)) / 2 + min drop(offset/2 - k UNIT/2).
+    F >= 1 makes that (and N(p)) positive. Scheme definitions distinguish only the
+    rules of the extraordinary element, whose stencils contain the centre or
+    points with N <= 0, so such a net point has the regular rule. Children's
+    anchors are at least twice their parent's (coordinates double), so the
+    bound is inherited by every descendant.
+    """
+    templates = [t for e in CONE_DIRECTIONS for net in nets[e].values() for t in net]
+    shifted = [(t[0] + e[0] * UNIT, t[1] + e[1] * UNIT) for t in templates for e in ((0, 0), *CONE_DIRECTIONS)]
+    net_drop = min(_drop(kind, (Fraction(x), Fraction(y))) for x, y in shifted)
+    half = Fraction(analysis.offset, 2)
+    stencil_drop = min(
+        _drop(kind, (half - Fraction(kx * UNIT, 2), half - Fraction(ky * UNIT, 2))) for kx, ky in analysis.mask
+    )
+    return max(Fraction(1), max(-net_drop, -2 * stencil_drop - net_drop) + 1)
+
+
+def _cell_norm(kind: LatticeKind, cell: Sequence[Point]) -> int:
+    """N of the cell's anchor (min x, min y): a lower bound of N over the cell."""
+    x, y = min(p[0] for p in cell), min(p[1] for p in cell)
+    return x + y if kind is LatticeKind.TRIANGLE else max(x, y)
+
+
 def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets) -> str | None:
     """Check that the model behind the cone test describes the scheme: returns the first violation or None.
 
     The test computes the differences of refined nets in chart 0 by the
     regular mask. That is the scheme's refinement of the labelled points when
     the net points of the segment lie in the neighbourhood and, at every
-    level, each net point refines by the regular mask read through the charts:
-    inside the neighbourhood its row of the untuned S must equal it exactly;
-    outside, its stencil must stay away from the centre in sectors n-1, 0, 1
-    (else the rows of a larger exact S are compared). Then by the lattice
-    identity a(z)(z^-e - 1) = b(z)(z^-2e - 1) the refined differences are the
+    level, each net point refines by the regular mask read through the charts.
+    Cells at least ``far_norm`` from the centre (and their descendants) do so
+    by construction; for the others, inside the neighbourhood each net point's
+    row of the untuned S must equal the mask exactly; outside, its stencil must
+    stay away from the centre in sectors n-1, 0, 1, else the rows of a larger
+    exact S are compared. Then by the lattice identity
+    a(z)(z^-e - 1) = b(z)(z^-2e - 1) the refined differences are the
     difference scheme applied to the parent's.
     """
     rules = matrix.rules
     charts = matrix.charts
-    cells: list[tuple[Point, ...]] = list(SEGMENT_CELLS[rules.lattice])
+    kind = rules.lattice
+    cells: list[tuple[Point, ...]] = list(SEGMENT_CELLS[kind])
     limit = rules.radius * UNIT
     for cell in cells:
         for e in CONE_DIRECTIONS:
             for p in _net_points(cell, e, nets):
                 if charts.norm(charts.canonical(0, *p)) > limit:
                     return f"the net of cell {cell} leaves the neighbourhood"
+    far = far_norm(kind, analysis, nets)
     level = [child for cell in cells for child in children(cell)]
-    reach = max(
-        charts.norm(charts.canonical(0, *p))
-        for cell in level
-        for e in CONE_DIRECTIONS
-        for p in _net_points(cell, e, nets)
-    )
-    extended: SubdivisionMatrix | None = None
+    outside: set[Point] = set()
     while level:
-        near = []
-        for cell in level:
-            points = [p for e in CONE_DIRECTIONS for p in _net_points(cell, e, nets)]
-            inside = [p for p in points if charts.norm(charts.canonical(0, *p)) <= reach]
-            for p in inside:
+        near = [cell for cell in level if _cell_norm(kind, cell) < far]
+        for cell in near:
+            for p in {p for e in CONE_DIRECTIONS for p in _net_points(cell, e, nets)}:
                 if charts.norm(charts.canonical(0, *p)) <= limit:
-                    faithful = _faithful(matrix, analysis, p)
-                elif _away_from_centre(charts, analysis, p):
-                    continue
-                else:
-                    if extended is None:
-                        extended = build_subdivision_matrix(dataclasses.replace(rules, radius=Fraction(reach, UNIT)))
-                    faithful = _faithful(extended, analysis, p)
-                if not faithful:
-                    label = charts.canonical(0, *p)
-                    return f"the refined net point {label} is not refined by the regular stencils in chart 0"
-            if inside:
-                near.append(cell)
+                    if not _faithful(matrix, analysis, p):
+                        return _unfaithful(charts, p)
+                elif not _away_from_centre(charts, analysis, p):
+                    outside.add(p)
         level = [child for cell in near for child in children(cell)]
+    if outside:
+        reach = max(charts.norm(charts.canonical(0, *p)) for p in outside)
+        extended = build_subdivision_matrix(dataclasses.replace(rules, radius=Fraction(reach, UNIT)))
+        for p in sorted(outside):
+            if not _faithful(extended, analysis, p):
+                return _unfaithful(charts, p)
     return None
+
+
+def _unfaithful(charts: Charts, p: Point) -> str:
+    return f"the refined net point {charts.canonical(0, *p)} is not refined by the regular stencils in chart 0"
 
 
 def cone_bases(kind: LatticeKind, nets: SegmentNets) -> dict[Index, tuple[Point, ...]]:

@@ -246,26 +246,49 @@ class Nets:
 def verify_regular_refinement(
     rebuild: Rebuild, a: Mask, offset: int, nets: Nets, ring: tuple[Cell, ...], radius: int
 ) -> None:
-    """Net points of the segment lie in the neighbourhood; at every level, every net point near the centre (up to
-    the norm that refined nets reach) has the regular stencil read in chart 0 (checker's own rows)."""
+    """Net points of the segment lie in the neighbourhood; at every level, every net point of a cell nearer the
+    centre than ``far_bound`` has the regular stencil read in chart 0 (checker's own rows); farther cells and
+    their descendants have it by the bound's argument."""
     grid = rebuild.grid
     for cell in ring:
         for p in nets.points(cell):
             if grid.norm(grid.canon(0, *p)) > radius:
                 raise CheckFailure("a cone net point lies outside the neighbourhood")
+    far = far_bound(grid.triangular, a, offset, nets)
     level = [child for cell in ring for child in split(cell)]
-    reach = max(grid.norm(grid.canon(0, *p)) for cell in level for p in nets.points(cell))
     while level:
-        near = []
-        for cell in level:
-            inside = [p for p in nets.points(cell) if grid.norm(grid.canon(0, *p)) <= reach]
-            for p in inside:
+        near = [cell for cell in level if _plane_norm(grid.triangular, *key_of(cell)[1]) < far]
+        for cell in near:
+            for p in nets.points(cell):
                 label = grid.canon(0, *p)
                 if label == CENTRE or not _regular_row(rebuild, grid, a, offset, p):
                     raise CheckFailure(f"the refined net point {label} is not refined by the regular stencils")
-            if inside:
-                near.append(cell)
         level = [child for cell in near for child in split(cell)]
+
+
+def _plane_norm(triangular: bool, x: Fraction | int, y: Fraction | int) -> Fraction:
+    """The ring norm continued to the whole chart plane: x + y on triangles, max(x, y) on squares."""
+    return Fraction(x + y) if triangular else Fraction(max(x, y))
+
+
+def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets) -> Fraction:
+    """A norm F >= 1 of cell anchors beyond which net points, and their stencil points, all have plane norm > 0.
+
+    A chart-0 point of positive plane norm is neither the centre nor outside sectors n-1, 0, 1 (it is its own
+    canonical position), so the lattice there is regular and the scheme's rules there are the regular ones (a
+    definition distinguishes only the extraordinary element's rules, whose stencils reach norm <= 0). For a
+    net point p = anchor + t and a stencil point q = p/2 + offset/2 - k U/2, the norm is positively
+    homogeneous with N(c + s) >= N(c) + (s_x + s_y, resp. min(s_x, s_y)). Children's anchors are at least
+    twice their parent's, so a cell beyond F has only descendants beyond F.
+    """
+
+    def least(shifts: list[tuple[Fraction, Fraction]]) -> Fraction:
+        return min(sx + sy if triangular else min(sx, sy) for sx, sy in shifts)
+
+    bases = [t for e in AXES for shape in nets.shapes[e].values() for t in shape]
+    net = least([(Fraction(tx + dx * U), Fraction(ty + dy * U)) for tx, ty in bases for dx, dy in ((0, 0), *AXES)])
+    stencil = least([(Fraction(offset - kx * U, 2), Fraction(offset - ky * U, 2)) for kx, ky in a])
+    return max(Fraction(1), 1 - net, 1 - net - 2 * stencil)
 
 
 def _regular_row(rebuild: Rebuild, grid: Grid, a: Mask, offset: int, p: Point) -> bool:
