@@ -42,6 +42,13 @@ def rows_per_key(path: Path) -> int:
     return int(top)
 
 
+def _execute(store: Path, statement: str) -> None:
+    db = sqlite3.connect(store)
+    db.execute(statement)
+    db.commit()
+    db.close()
+
+
 def test_store_keeps_one_row_per_key_and_rejects_other_files(tmp_path: Path) -> None:
     path = tmp_path / "s.db"
     with Store(path) as store:
@@ -190,10 +197,7 @@ def test_check_store_reports_a_corrupt_certificate(tmp_path: Path, capsys: pytes
     db.commit()
     db.close()
     capsys.readouterr()
-    db = sqlite3.connect(path)
-    db.execute("UPDATE results SET verdict = 'refuted' WHERE valence = 4")  # the row no longer says what is proved
-    db.commit()
-    db.close()
+    _execute(path, "UPDATE results SET verdict = 'refuted' WHERE valence = 4")  # the row no longer says what is proved
     assert main(["check", "--store", str(path), "--json", "--progress", "never"]) == 1
     reports = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     failed = {r["file"]: r["reasons"] for r in reports if not r["ok"]}
@@ -206,23 +210,16 @@ def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixt
     for path in (before, after):
         assert main(["sweep", "loop", "-n", "3..8", "--store", str(path), "--workers", "1", "--progress", "never"]) == 0
     assert main(["report", str(after), "--against", str(before), "--out", str(tmp_path / "r")]) == 0
-    db = sqlite3.connect(after)
-    db.execute("UPDATE results SET verdict = 'inconclusive', reason = 'undecided' WHERE valence = 5")
-    db.commit()
-    db.close()
+    _execute(after, "UPDATE results SET verdict = 'inconclusive', reason = 'undecided' WHERE valence = 5")
     capsys.readouterr()
     assert main(["report", str(after), "--against", str(before), "--json"]) == 1
-    data = json.loads(capsys.readouterr().out)
-    assert data["worse"] == [5]
+    assert json.loads(capsys.readouterr().out)["worse"] == [5]
     assert main(["report", str(after), "--against", str(before), "--out", str(tmp_path / "r")]) == 1
     text = (tmp_path / "r" / "report.md").read_text()
     assert "| loop | 5 | certified | inconclusive | **yes** |" in text
     assert "| loop | 3..4, 6..8 | - | 5 | - |" in text
     # a refuted valence that is certified the next night contradicts one of them: also worse
-    db = sqlite3.connect(before)
-    db.execute("UPDATE results SET verdict = 'refuted' WHERE valence = 6")
-    db.commit()
-    db.close()
+    _execute(before, "UPDATE results SET verdict = 'refuted' WHERE valence = 6")
     capsys.readouterr()
     assert main(["report", str(after), "--against", str(before), "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["worse"] == [5, 6]
