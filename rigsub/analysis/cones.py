@@ -222,8 +222,10 @@ def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets)
     1 or n-1 at its own chart-0 position (canonical form), so the mesh there
     is the regular lattice. A net point is p = anchor + t (t from the cell's
     template), its stencil points are q = p/2 + offset/2 - k UNIT/2 (k in the
-    mask); N is positively homogeneous and N(a + s) >= N(a) + drop(s), so
-    N(q) >= (N(anchor) + min drop(t)) / 2 + min drop(offset/2 - k UNIT/2).
+    mask's bounding box, so that a zero weight cannot hide a point of an
+    element's stencil; the corner of largest k is the worst case, as drop
+    decreases in k); N is positively homogeneous and N(a + s) >= N(a) + drop(s), so
+    N(q) >= (N(anchor) + min drop(t)) / 2 + drop(offset/2 - k_max UNIT/2).
     F >= 1 makes that (and N(p)) positive. Scheme definitions distinguish only the
     rules of the extraordinary element, whose stencils contain the centre or
     points with N <= 0, so such a net point has the regular rule. Children's
@@ -234,9 +236,8 @@ def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets)
     shifted = [(t[0] + e[0] * UNIT, t[1] + e[1] * UNIT) for t in templates for e in ((0, 0), *CONE_DIRECTIONS)]
     net_drop = min(_drop(kind, (Fraction(x), Fraction(y))) for x, y in shifted)
     half = Fraction(analysis.offset, 2)
-    stencil_drop = min(
-        _drop(kind, (half - Fraction(kx * UNIT, 2), half - Fraction(ky * UNIT, 2))) for kx, ky in analysis.mask
-    )
+    top_x, top_y = max(k[0] for k in analysis.mask), max(k[1] for k in analysis.mask)
+    stencil_drop = _drop(kind, (half - Fraction(top_x * UNIT, 2), half - Fraction(top_y * UNIT, 2)))
     return max(Fraction(1), max(-net_drop, -2 * stencil_drop - net_drop) + 1)
 
 
@@ -254,7 +255,8 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
     the net points of the segment lie in the neighbourhood and, at every
     level, each net point refines by the regular mask read through the charts.
     Cells at least ``far_norm`` from the centre (and their descendants) do so
-    by construction; for the others, inside the neighbourhood each net point's
+    by construction; for the others (each point once: S is the same at every
+    level), inside the neighbourhood each net point's
     row of the untuned S must equal the mask exactly; outside, its stencil must
     stay away from the centre in sectors n-1, 0, 1, else the rows of a larger
     exact S are compared. Then by the lattice identity
@@ -274,10 +276,13 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
     far = far_norm(kind, analysis, nets)
     level = [child for cell in cells for child in children(cell)]
     outside: set[Point] = set()
+    checked: set[Point] = set()
     while level:
         near = [cell for cell in level if _cell_norm(kind, cell) < far]
         for cell in near:
-            for p in {p for e in CONE_DIRECTIONS for p in _net_points(cell, e, nets)}:
+            points = {p for e in CONE_DIRECTIONS for p in _net_points(cell, e, nets)} - checked
+            checked |= points
+            for p in points:
                 if charts.norm(charts.canonical(0, *p)) <= limit:
                     if not _faithful(matrix, analysis, p):
                         return _unfaithful(charts, p)

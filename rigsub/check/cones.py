@@ -247,8 +247,9 @@ def verify_regular_refinement(
     rebuild: Rebuild, a: Mask, offset: int, nets: Nets, ring: tuple[Cell, ...], radius: int
 ) -> None:
     """Net points of the segment lie in the neighbourhood; at every level, every net point of a cell nearer the
-    centre than ``far_bound`` has the regular stencil read in chart 0 (checker's own rows); farther cells and
-    their descendants have it by the bound's argument."""
+    centre than ``far_bound`` has the regular stencil read in chart 0 (checker's own rows; S is the same at
+    every level, so each point is compared once); farther cells and their descendants have it by the bound's
+    argument."""
     grid = rebuild.grid
     for cell in ring:
         for p in nets.points(cell):
@@ -256,10 +257,12 @@ def verify_regular_refinement(
                 raise CheckFailure("a cone net point lies outside the neighbourhood")
     far = far_bound(grid.triangular, a, offset, nets)
     level = [child for cell in ring for child in split(cell)]
+    checked: set[Point] = set()
     while level:
         near = [cell for cell in level if _plane_norm(grid.triangular, *key_of(cell)[1]) < far]
         for cell in near:
-            for p in nets.points(cell):
+            for p in nets.points(cell) - checked:
+                checked.add(p)
                 label = grid.canon(0, *p)
                 if label == CENTRE or not _regular_row(rebuild, grid, a, offset, p):
                     raise CheckFailure(f"the refined net point {label} is not refined by the regular stencils")
@@ -277,7 +280,8 @@ def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets) -> Fraction:
     A chart-0 point of positive plane norm is neither the centre nor outside sectors n-1, 0, 1 (it is its own
     canonical position), so the lattice there is regular and the scheme's rules there are the regular ones (a
     definition distinguishes only the extraordinary element's rules, whose stencils reach norm <= 0). For a
-    net point p = anchor + t and a stencil point q = p/2 + offset/2 - k U/2, the norm is positively
+    net point p = anchor + t and a stencil point q = p/2 + offset/2 - k U/2 (k anywhere in the mask's bounding
+    box: a zero weight must not hide a point of an element's stencil), the norm is positively
     homogeneous with N(c + s) >= N(c) + (s_x + s_y, resp. min(s_x, s_y)). Children's anchors are at least
     twice their parent's, so a cell beyond F has only descendants beyond F.
     """
@@ -287,7 +291,12 @@ def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets) -> Fraction:
 
     bases = [t for e in AXES for shape in nets.shapes[e].values() for t in shape]
     net = least([(Fraction(tx + dx * U), Fraction(ty + dy * U)) for tx, ty in bases for dx, dy in ((0, 0), *AXES)])
-    stencil = least([(Fraction(offset - kx * U, 2), Fraction(offset - ky * U, 2)) for kx, ky in a])
+    box = [
+        (kx, ky)
+        for kx in range(min(k[0] for k in a), max(k[0] for k in a) + 1)
+        for ky in range(min(k[1] for k in a), max(k[1] for k in a) + 1)
+    ]
+    stencil = least([(Fraction(offset - kx * U, 2), Fraction(offset - ky * U, 2)) for kx, ky in box])
     return max(Fraction(1), 1 - net, 1 - net - 2 * stencil)
 
 
