@@ -16,7 +16,7 @@ from rigsub.core.truth import Truth
 from rigsub.schemes import get_scheme
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.lattice import CenterKind, LatticeKind
-from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
+from rigsub.subdivision.rules import DualCentroid, EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
 
 
 def cone(direction: tuple[int, int], *angles_deg: float) -> Cone:
@@ -117,6 +117,40 @@ class _Interpolating(Scheme):
         keep = VertexStencil(center=fmpq(1), edge=fmpq(0))
         step = PrimalSplit(regular_vertex=keep, extraordinary_vertex=keep, edge=EdgeStencil(fmpq(9, 16), fmpq(-1, 16)))
         return SchemeRules(self.name, LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), (step,))
+
+
+class _CentreWeightedMidpoint(Scheme):
+    """The midpoint scheme's steps with the extraordinary vertex moved to (1/2) v + (1/2n) sum of its neighbours:
+    convex difference schemes and a spectrum that certifies, but the point (0, 6, 0) next to the centre no longer
+    refines by the regular mask, so the cone test's model does not describe the scheme."""
+
+    name = "centre-weighted-midpoint-test"
+
+    def rules(self, n: int) -> SchemeRules:
+        keep = VertexStencil(center=fmpq(1), edge=fmpq(0))
+        moved = VertexStencil(center=fmpq(1, 2), edge=fmpq(1, 2 * n))
+        split = PrimalSplit(regular_vertex=keep, extraordinary_vertex=moved, edge=EdgeStencil(fmpq(1, 2), fmpq(0)))
+        steps = (split, DualCentroid(), DualCentroid())
+        return SchemeRules(self.name, LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), steps)
+
+
+@pytest.mark.parametrize("n", [4, 5, 7])
+def test_irregularly_refined_net_is_never_certified_by_cones(n: int) -> None:
+    r = certify(_CentreWeightedMidpoint(), n, method="cones")
+    assert r.verdict == "inconclusive"
+    assert r.proofs.cones.condition == "net"  # type: ignore[union-attr]
+    assert "the refined net point (0, 6, 0) is not refined by the regular stencils" in r.reason
+
+
+def test_checker_rejects_a_cone_proof_whose_net_is_not_refined_regularly(monkeypatch: pytest.MonkeyPatch) -> None:
+    import rigsub.analysis.cones
+
+    monkeypatch.setattr(rigsub.analysis.cones, "regular_refinement", lambda *_: None)  # a producer that skips it
+    forged = certify(_CentreWeightedMidpoint(), 5, method="cones")
+    assert forged.verdict == "certified"
+    report = check(forged.certificate)
+    assert not report.ok
+    assert "the refined net point (0, 6, 0) is not refined by the regular stencils" in report.reasons[0]
 
 
 @pytest.mark.parametrize("n", [4, 5, 7])

@@ -226,7 +226,10 @@ def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets)
     element's stencil; the corner of largest k is the worst case, as drop
     decreases in k); N is positively homogeneous and N(a + s) >= N(a) + drop(s), so
     N(q) >= (N(anchor) + min drop(t)) / 2 + drop(offset/2 - k_max UNIT/2).
-    F >= 1 makes that (and N(p)) positive. Scheme definitions distinguish only the
+    F >= 1 makes that (and N(p)) positive. On triangles N > 0 is a half-plane;
+    on squares it is three quadrants, but the whole stencil box lies above its
+    corner of largest k, so in x > 0 or in y > 0: a half-plane of two sectors
+    laid out exactly as in chart 0. Scheme definitions distinguish only the
     rules of the extraordinary element, whose stencils contain the centre or
     points with N <= 0, so such a net point has the regular rule. Children's
     anchors are at least twice their parent's (coordinates double), so the

@@ -282,7 +282,9 @@ def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets) -> Fraction:
     definition distinguishes only the extraordinary element's rules, whose stencils reach norm <= 0). For a
     net point p = anchor + t and a stencil point q = p/2 + offset/2 - k U/2 (k anywhere in the mask's bounding
     box: a zero weight must not hide a point of an element's stencil), the norm is positively
-    homogeneous with N(c + s) >= N(c) + (s_x + s_y, resp. min(s_x, s_y)). Children's anchors are at least
+    homogeneous with N(c + s) >= N(c) + (s_x + s_y, resp. min(s_x, s_y)). On squares N > 0 is not convex, but the
+    stencil box lies above its corner of largest k, hence in x > 0 or in y > 0, two sectors exactly as in chart
+    0. Children's anchors are at least
     twice their parent's, so a cell beyond F has only descendants beyond F.
     """
 
