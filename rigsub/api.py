@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import keyword
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -16,12 +17,16 @@ from rigsub.schemes import Scheme, get_scheme
 
 
 def resolve_scheme(scheme: str | Scheme, params: dict[str, object]) -> Scheme:
-    """A Scheme from a name and parameters, or the Scheme itself (then no parameters may be given)."""
+    """A Scheme from a name and parameters, or the Scheme itself (then no parameters may be given).
+
+    A parameter named by a Python keyword may be passed with a trailing underscore (``lambda_="1/3"``).
+    """
     if isinstance(scheme, Scheme):
         if params:
             raise TypeError("parameters are part of a Scheme object; pass them to get_scheme instead")
         return scheme
-    return get_scheme(scheme, params)
+    named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
+    return get_scheme(scheme, named)
 
 
 def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **params: object) -> SpectrumResult:
@@ -42,6 +47,8 @@ def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **p
     (True, True)
     >>> spectrum("loop", 5, alpha="2").verdict        # alpha outside umlauf2000 (5.1)
     'refuted'
+    >>> spectrum("doo-sabin", 5, lambda_="1/3", mu="1/9").reason[:16]     # lambda_ for the keyword lambda
+    '1 > lambda = 1/3'
     >>> spectrum("midpoint", 3).reason[:39]
     'lambda = 5/18 is not double: block 0 al'
     """

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import math
 import os
+import re
 import sys
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
@@ -30,7 +32,7 @@ from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.engine import pending, sweep, workers_from
 from rigsub.sweep.report import Change, Summary, write_report
 from rigsub.sweep.store import Row, Store, canonical_params
-from rigsub.sweep.tasks import Task
+from rigsub.sweep.tasks import ERROR, Task
 from rigsub.ui.progress import MODES, Reporter
 from rigsub.version import __version__, versions
 
@@ -41,6 +43,11 @@ EXIT_INCONCLUSIVE = 3
 EXIT_PIPE_CLOSED = 141
 
 MAX_VALENCE = 100_000
+
+
+def _console() -> Console:
+    """A terminal's own width; piped into a file or a log, wide enough that no table cell is cut."""
+    return Console() if sys.stdout.isatty() else Console(width=240)
 
 
 def parse_valences(text: str) -> list[int]:
@@ -153,6 +160,8 @@ def spectrum_table(results: Sequence[SpectrumResult], title: str) -> Table:
 
 
 def command_spectrum(args: argparse.Namespace) -> int:
+    if args.full and not args.json:
+        raise RigsubError("--full lists the eigenvalues in the JSON output: use it with --json")
     scheme = scheme_from_args(args)
     valences = parse_valences(args.valence)
     for n in valences:
@@ -167,7 +176,7 @@ def command_spectrum(args: argparse.Namespace) -> int:
             if args.json:
                 print(json.dumps(result.to_json(full=args.full)), flush=True)
     if not args.json:
-        Console().print(spectrum_table(results, f"Spectrum of {scheme.label()} (Reif's conditions)"))
+        _console().print(spectrum_table(results, f"Spectrum of {scheme.label()} (Reif's conditions)"))
     return exit_code([r.verdict for r in results])
 
 
@@ -220,9 +229,23 @@ def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, i
     return scheme, valences, bits, top
 
 
+def output_directory(text: str, option: str = "--out") -> Path:
+    """The directory an option names, created if missing; checked to be writable before any work starts."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise RigsubError(f"{option} '{text}' is a file; give a directory (created if missing)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise RigsubError(f"{option} '{text}': cannot create the directory ({err.strerror})") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise RigsubError(f"{option} '{text}': the directory is not writable")
+    return path
+
+
 def command_certify(args: argparse.Namespace) -> int:
     scheme, valences, bits, top = certify_options(args)
-    out = None if args.no_certificates else Path(args.out)
+    out = None if args.no_certificates else output_directory(args.out)
     results = []
     with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
         for n in valences:
@@ -235,7 +258,7 @@ def command_certify(args: argparse.Namespace) -> int:
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
-        Console().print(certify_table(results, f"C1 certificates for {scheme.label()}"))
+        _console().print(certify_table(results, f"C1 certificates for {scheme.label()}"))
     return exit_code([r.verdict for r in results])
 
 
@@ -245,7 +268,7 @@ def certificate_files(paths: Sequence[str]) -> list[Path]:
     for text in paths:
         path = Path(text)
         if path.is_dir():
-            found = sorted(path.glob("*.json"))
+            found = sorted(path.glob("*.json"), key=_natural)
             if not found:
                 raise RigsubError(f"directory '{text}' holds no certificates (*.json)")
             files.extend(found)
@@ -254,6 +277,11 @@ def certificate_files(paths: Sequence[str]) -> list[Path]:
         else:
             raise RigsubError(f"no such file or directory: '{text}'")
     return files
+
+
+def _natural(path: Path) -> list[str | int]:
+    """Sort key that puts loop-n9 before loop-n10."""
+    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path.name)]
 
 
 def _check_text(item: tuple[str, str]) -> tuple[str, CheckReport]:
@@ -288,10 +316,13 @@ def command_check(args: argparse.Namespace) -> int:
     if args.store:
         with Store(args.store, create=False) as store:
             for row in store.rows():
+                name = f"{row.label()} n={row.valence} ({row.version})"
                 if row.certificate is not None:
-                    name = f"{row.label()} n={row.valence} ({row.version})"
                     items.append((name, row.certificate))
                     rows[name] = row
+                elif row.verdict != ERROR:
+                    unreadable[name] = f"the store row says {row.verdict} but holds no certificate"
+                    items.append((name, None))
     else:
         for path in certificate_files(args.paths):
             try:
@@ -317,6 +348,8 @@ def command_check(args: argparse.Namespace) -> int:
                 print(json.dumps({"file": name, **report.to_json()}), flush=True)
         for name in unreadable:
             reporter.finished(name, "failed")
+            if args.json:
+                print(json.dumps({"file": name, **reports[name].to_json()}), flush=True)
     if not args.json:
         table = Table(title="Independent check of certificates" + (f" in {args.store}" if args.store else ""))
         for column in ("certificate", "scheme", "n", "claimed", "check", "reason"):
@@ -338,12 +371,15 @@ def command_check(args: argparse.Namespace) -> int:
         table.caption = f"{len(items) - failed} of {len(items)} certificates check" + (
             "" if not args.store or args.all else " (only failures listed; --all lists every one)"
         )
-        Console().print(table)
+        _console().print(table)
     return EXIT_OK if all(r.ok for r in reports.values()) else EXIT_REFUTED
 
 
 def command_sweep(args: argparse.Namespace) -> int:
     scheme, valences, bits, top = certify_options(args)
+    if args.scheduler and args.executor != "dask":
+        raise RigsubError("--scheduler names a Dask scheduler: use it with --executor dask")
+    _store_directory(args.store)
     workers = workers_from(args.workers)
     params = tuple(sorted(scheme.canonical_params().items()))
     tasks = [Task(scheme.name, params, n, bits, top, args.depth, args.method) for n in valences]
@@ -363,13 +399,31 @@ def command_sweep(args: argparse.Namespace) -> int:
     line = ", ".join(f"{v} {counts[v]}" for v in ("certified", "refuted", "inconclusive", "error") if counts[v])
     print(
         f"{scheme.label()}: {len(valences)} valences, {summary.stored} computed now, {summary.skipped} already "
-        f"stored, {summary.seconds:.1f} s ({workers} workers, {args.executor}); {line}; store {args.store}"
+        f"stored, {summary.seconds:.1f} s ({_workers_text(workers, args.executor)}); {line}; store {args.store}"
     )
     return exit_code(["refuted" if v == "error" else v for v in verdicts.values()])
 
 
+def _store_directory(text: str) -> None:
+    """A store's directory must exist (the store itself is created)."""
+    parent = Path(text).parent
+    if not parent.is_dir():
+        raise RigsubError(f"--store '{text}': the directory '{parent}' does not exist")
+
+
+def _workers_text(workers: int, executor: str) -> str:
+    if executor == "dask":
+        return "Dask cluster"
+    return f"{workers} worker{'s' if workers != 1 else ''}, local"
+
+
 def command_report(args: argparse.Namespace) -> int:
-    out = Path(args.out) if args.out else None
+    out = output_directory(args.out) if args.out else None
+    if out is not None and importlib.util.find_spec("matplotlib") is None:
+        print(
+            "rigsub: note: matplotlib is not installed, so the report has no plots (pip install 'rigsub[plot]')",
+            file=sys.stderr,
+        )
     with Store(args.store, create=False) as store:
         if args.against:
             with Store(args.against, create=False) as previous:
@@ -379,7 +433,7 @@ def command_report(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"report": text, "worse": [c.valence for c in changes or [] if c.worse]}))
     else:
-        Console().print(report_tables(summaries, changes))
+        _console().print(report_tables(summaries, changes))
         if out is not None:
             print(f"wrote {out / 'report.md'}")
     return EXIT_REFUTED if any(c.worse for c in changes or []) else EXIT_OK
@@ -412,6 +466,9 @@ def command_plot(args: argparse.Namespace) -> int:
         raise RigsubError("plot takes one valence (e.g. --valence 7)")
     n = valences[0]
     scheme.check_valence(n)
+    if args.rings < 1:
+        raise RigsubError(f"--rings {args.rings}: draw at least one ring (accepted: 1 or more)")
+    image = _image_path(args.out)
     if scheme.patch_layout is None:
         raise RigsubError(f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(_drawable())})")
     result = certify_valence(scheme, n, prec=int(args.prec))
@@ -420,9 +477,25 @@ def command_plot(args: argparse.Namespace) -> int:
     from rigsub.ui.plot import plot_characteristic_map
 
     title = f"characteristic map of {scheme.label()}, n = {n} ({result.verdict})"
-    path = plot_characteristic_map(result.proofs.cmap, scheme.patch_layout, Path(args.out), title, rings=args.rings)
+    path = plot_characteristic_map(result.proofs.cmap, scheme.patch_layout, image, title, rings=args.rings)
     print(f"wrote {path} ({result.verdict}: {result.reason})")
     return exit_code([result.verdict])
+
+
+IMAGE_FORMATS = (".png", ".pdf", ".svg")
+
+
+def _image_path(text: str) -> Path:
+    """The plot's output file: a known image format in an existing, writable directory."""
+    path = Path(text)
+    if path.suffix.lower() not in IMAGE_FORMATS:
+        raise RigsubError(f"--out '{text}': unknown image format (accepted: {', '.join(IMAGE_FORMATS)})")
+    folder = path.parent
+    if not folder.is_dir():
+        raise RigsubError(f"--out '{text}': the directory '{folder}' does not exist")
+    if not os.access(folder, os.W_OK):
+        raise RigsubError(f"--out '{text}': the directory '{folder}' is not writable")
+    return path
 
 
 def _drawable() -> list[str]:
@@ -438,7 +511,7 @@ def command_schemes(args: argparse.Namespace) -> int:
         cls = SCHEMES[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
         table.add_row(name, params, cls.summary)
-    Console().print(table)
+    _console().print(table)
     return EXIT_OK
 
 
@@ -474,7 +547,7 @@ def command_differences(args: argparse.Namespace) -> int:
             marks = ["✓" if row[k] else "✗" for k in ("scalar", "convex", "convergent")]
             text = "\n".join(f"γ={g}: {t}" for g, t in row["stencils"].items()) or row["reason"]
             table.add_row(f"∇{tuple(row['direction'])}", *marks, text)
-        Console().print(table)
+        _console().print(table)
     return EXIT_OK if all(r["usable"] for r in rows) else EXIT_INCONCLUSIVE
 
 
@@ -668,7 +741,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
     pl.add_argument("--valence", "-n", required=True, metavar="N", help="one valence")
     pl.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
-    pl.add_argument("--out", required=True, metavar="FILE.png", help="output image")
+    pl.add_argument("--out", required=True, metavar="FILE.png", help="output image (.png, .pdf or .svg)")
     pl.add_argument("--rings", type=int, default=4, help="number of rings drawn (default 4)")
     pl.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS", help="precision in bits")
     pl.set_defaults(handler=command_plot)
@@ -704,6 +777,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return handler(args)
     except RigsubError as err:
         print(f"rigsub: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as err:
+        print(f"rigsub: error: {err.strerror or err}: {err.filename or ''}".rstrip(": "), file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("rigsub: interrupted", file=sys.stderr)

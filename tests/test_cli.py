@@ -129,6 +129,7 @@ def test_progress_lines_in_logs() -> None:
     )
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 3 and lines[-1].startswith("[3/3]") and "certified 3" in lines[-1]
+    assert ", eta 0:00:0" in lines[0] and "eta" not in lines[-1]
     assert len(done.stdout.strip().splitlines()) == 3
 
 
@@ -139,3 +140,58 @@ def test_plot_writes_a_png(tmp_path, capsys: pytest.CaptureFixture[str]) -> None
     assert code == 0 and target.stat().st_size > 10_000 and target.read_bytes()[:4] == b"\x89PNG"
     code, _, err = run(capsys, "plot", "midpoint", "--valence", "5", "--out", str(target))
     assert code == 2 and "no polynomial pieces" in err
+
+
+def test_bad_output_and_option_combinations_are_usage_errors(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    a_file = tmp_path / "a-file"
+    a_file.write_text("")
+    cases = [
+        (["certify", "loop", "-n", "5", "--out", str(a_file)], "is a file; give a directory"),
+        (["plot", "loop", "-n", "5", "--out", str(tmp_path / "x.foo")], "unknown image format (accepted: .png"),
+        (["plot", "loop", "-n", "5", "--out", str(tmp_path / "no" / "x.png")], "does not exist"),
+        (["plot", "loop", "-n", "5", "--out", str(tmp_path / "x.png"), "--rings", "0"], "at least one ring"),
+        (["report", str(tmp_path / "s.db"), "--out", str(a_file)], "is a file; give a directory"),
+        (["spectrum", "loop", "-n", "5", "--full"], "use it with --json"),
+        (["sweep", "loop", "-n", "5", "--store", str(tmp_path / "no" / "s.db")], "does not exist"),
+        (
+            ["sweep", "loop", "-n", "5", "--store", str(tmp_path / "s.db"), "--scheduler", "tcp://h:1"],
+            "--executor dask",
+        ),
+    ]
+    for argv, fragment in cases:
+        code, _, err = run(capsys, *argv)
+        assert code == 2, argv
+        assert fragment in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "s.db").exists()
+
+
+def test_check_reports_missing_and_unreadable_certificates(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    import sqlite3
+
+    store = tmp_path / "s.db"
+    assert main(["sweep", "loop", "-n", "3..6", "--store", str(store), "--workers", "1", "--progress", "never"]) == 0
+    db = sqlite3.connect(store)
+    db.execute("UPDATE results SET certificate = NULL WHERE valence = 5")
+    db.commit()
+    db.close()
+    capsys.readouterr()
+    code, out, _ = run(capsys, "check", "--store", str(store), "--json", "--progress", "never")
+    assert code == 1
+    failed = {r["file"]: r["reasons"] for r in map(json.loads, out.splitlines()) if not r["ok"]}
+    assert failed == {"loop n=5 (0.1.0)": ["the store row says certified but holds no certificate"]}
+    binary = tmp_path / "binary.json"
+    binary.write_bytes(b"\xff\xfe\x00")
+    code, out, _ = run(capsys, "check", "--json", str(binary))
+    assert code == 1
+    (report,) = map(json.loads, out.splitlines())
+    assert report["ok"] is False and report["reasons"][0].startswith("unreadable file")
+
+
+def test_report_shows_enclosure_changes_with_the_digits_that_differ() -> None:
+    from rigsub.sweep.report import _show_pair
+
+    before = {"mid": "0.62420970982345678901234567", "rad": "2e-23"}
+    after = {"mid": "0.62420970982345678901239999", "rad": "2e-23"}
+    shown = _show_pair(before, after)
+    assert shown[0] != shown[1] and shown[0].startswith("0.6242097098234567890123")
+    assert _show_pair("inf", before)[0] == "∞"

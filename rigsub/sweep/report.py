@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import statistics
 from dataclasses import dataclass
+from decimal import Decimal, localcontext
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -131,8 +132,9 @@ def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str,
             continue
         details = []
         for name, title in (("lambda", "λ"), ("mu", "μ"), ("p_star", "p*")):
-            if new.ball(name) != old.ball(name):
-                details.append(f"{title} {_show(old.ball(name))} -> {_show(new.ball(name))}")
+            before, after = _value(old, name), _value(new, name)
+            if before != after:
+                details.append(f"{title} {' -> '.join(_show_pair(before, after))}")
         if new.verdict != old.verdict or details:
             if new.verdict != old.verdict:
                 details.insert(0, new.reason)
@@ -142,8 +144,35 @@ def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str,
     return changes
 
 
-def _show(ball: dict[str, str] | None) -> str:
-    return "-" if ball is None else f"{float(Fraction(ball['mid'])):.10g}±{float(Fraction(ball['rad'])):.1e}"
+Value = dict[str, str] | str | None
+"""A stored enclosure: a ball {"mid", "rad"}, "inf" (p* of flat curvature) or None (not computed)."""
+
+
+def _value(row: Row, name: str) -> Value:
+    text = {"lambda": row.lambda_, "mu": row.mu, "p_star": row.p_star}[name]
+    data = None if text is None else json.loads(text)
+    return data if isinstance(data, dict | str) else None
+
+
+def _show_pair(before: Value, after: Value) -> tuple[str, str]:
+    """The two enclosures with as many digits as it takes to see that they differ (up to 40)."""
+    for digits in (10, 20, 30, 40):
+        shown = _show(before, digits), _show(after, digits)
+        if shown[0] != shown[1]:
+            break
+    return shown
+
+
+def _show(value: Value, digits: int) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, str):
+        return "∞" if value == "inf" else value
+    exact = Fraction(value["mid"])
+    with localcontext() as context:
+        context.prec = 60
+        mid = Decimal(exact.numerator) / Decimal(exact.denominator)
+    return f"{mid:.{digits}g}±{float(Fraction(value['rad'])):.2e}"
 
 
 def markdown(summaries: list[Summary], changes: list[Change] | None, plots: list[str], source: str) -> str:

@@ -80,8 +80,16 @@ class Reporter:
         if self._bar is not None and self._task is not None:
             self._bar.update(self._task, advance=1, rate=rate, counts=self.counts_text())
         elif self._lines:
+            left = self.total - self.done
+            eta = f", eta {_clock(left * elapsed / self.done)}" if left and elapsed > 0 else ""
             print(
-                f"[{self.done}/{self.total}] {self.description} {item}: {verdict} ({rate}; {self.counts_text()})",
+                f"[{self.done}/{self.total}] {self.description} {item}: {verdict} ({rate}{eta}; {self.counts_text()})",
                 file=sys.stderr,
                 flush=True,
             )
+
+
+def _clock(seconds: float) -> str:
+    """h:mm:ss, as the bar shows it."""
+    whole = round(seconds)
+    return f"{whole // 3600}:{whole // 60 % 60:02d}:{whole % 60:02d}"
