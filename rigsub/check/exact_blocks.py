@@ -6,6 +6,7 @@ here uses ring operations and exact inverses in Q(zeta_n) only.
 
 from __future__ import annotations
 
+from math import gcd
 from typing import Any
 
 from rigsub.check.lattice import CENTRE, Label
@@ -42,22 +43,26 @@ def exact_block(rows: dict[Label, Row], n: int, j: int, order: list[tuple[int, i
 
 
 def charpoly(entries: Matrix) -> Poly:
-    """det(z I - A) low degree first, by Berkowitz's division-free algorithm."""
-    size = len(entries)
-    vect = [ONE, ZERO - entries[0][0]]
+    """det(z I - A) low degree first, by Berkowitz's division-free algorithm (all arithmetic in one Q(zeta_N),
+    N the least common order of the entries, so that no operation re-embeds its operands)."""
+    order = 1
+    for line in entries:
+        for x in line:
+            order = order * x.order // gcd(order, x.order)
+    a = [[Num(order, x.lifted(order)) for x in line] for line in entries]
+    one, zero = Num(order, fmpq_poly([1])), Num(order, fmpq_poly([]))
+    size = len(a)
+    vect = [one, zero - a[0][0]]
     for k in range(1, size):
-        row = [entries[k][i] for i in range(k)]
-        v = [entries[i][k] for i in range(k)]
-        column = [ONE, ZERO - entries[k][k]]
+        row = [a[k][i] for i in range(k)]
+        v = [a[i][k] for i in range(k)]
+        column = [one, zero - a[k][k]]
         for _ in range(k):
-            total = ZERO
-            for a, b in zip(row, v, strict=True):
-                total = total + a * b
-            column.append(ZERO - total)
-            v = [_dot(entries[i][:k], v) for i in range(k)]
+            column.append(zero - _dot(row, v, zero))
+            v = [_dot(a[i][:k], v, zero) for i in range(k)]
         new = []
         for i in range(k + 2):
-            acc = ZERO
+            acc = zero
             for m in range(min(i, k) + 1):
                 if i - m < len(column):
                     acc = acc + column[i - m] * vect[m]
@@ -66,8 +71,8 @@ def charpoly(entries: Matrix) -> Poly:
     return list(reversed(vect))
 
 
-def _dot(a: list[Num], b: list[Num]) -> Num:
-    total = ZERO
+def _dot(a: list[Num], b: list[Num], zero: Num = ZERO) -> Num:
+    total = zero
     for x, y in zip(a, b, strict=True):
         total = total + x * y
     return total
