@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -17,6 +18,7 @@ import pytest
 
 from rigsub.cli import main
 from rigsub.core.errors import RigsubError
+from rigsub.sweep import engine
 from rigsub.sweep.engine import sweep
 from rigsub.sweep.store import Store
 from rigsub.sweep.tasks import Task, run_task
@@ -113,23 +115,33 @@ def test_two_concurrent_sweeps_share_a_store(tmp_path: Path) -> None:
         assert store.integrity() == "ok"
 
 
-def _dies_on(valence: int, marker: Path | None) -> Any:
-    """A runner whose worker process dies at ``valence`` (every time, or only while ``marker`` does not exist)."""
-    return _Dying(valence, str(marker) if marker else None)
+def _dies_on(valence: int, marker: Path | None, *, kill: bool = False) -> Any:
+    """A runner whose worker process dies at ``valence`` (every time, or only while ``marker`` does not exist):
+    by ``os._exit(3)``, or with ``kill`` by SIGKILL as from ``kill -9`` or the out-of-memory killer."""
+    return _Dying(valence, str(marker) if marker else None, kill)
 
 
 class _Dying:
-    def __init__(self, valence: int, marker: str | None) -> None:
-        self.valence, self.marker = valence, marker
+    def __init__(self, valence: int, marker: str | None, kill: bool = False) -> None:
+        self.valence, self.marker, self.kill = valence, marker, kill
 
     def __call__(self, task: Task) -> dict[str, Any]:
         if task.valence == self.valence:
             if self.marker is None:
-                os._exit(3)
+                self._die()
             if not os.path.exists(self.marker):
                 Path(self.marker).write_text("died once")
-                os._exit(3)
+                self._die()
         return run_task(task)
+
+    def _die(self) -> None:
+        if self.kill:
+            os.kill(os.getpid(), signal.SIGKILL)
+        os._exit(3)
+
+
+def _die_at_start(*args: object) -> None:
+    os._exit(4)
 
 
 def test_dead_workers_are_retried_and_hopeless_tasks_recorded(tmp_path: Path) -> None:
@@ -142,9 +154,58 @@ def test_dead_workers_are_retried_and_hopeless_tasks_recorded(tmp_path: Path) ->
         summary = sweep(store, tasks("loop", range(3, 12)), workers=2, run=_dies_on(5, None))
         rows = {r.valence: r for r in store.rows()}
         assert rows[5].verdict == "error" and "died" in (rows[5].traceback or "") and rows[5].attempts == 4
+        assert re.search(r"attempt 4: alone, its process \d+ exited with status 3", rows[5].traceback or "")
         assert {r.verdict for n, r in rows.items() if n != 5} == {"certified"} and len(rows) == 9
-        # only the killer's group of the rerun is run alone: the others finish in the first two rounds
-        assert sum(r.attempts > 2 for n, r in rows.items() if n != 5) <= 1
+        # only the killer is run alone more than once: the others finish on attempt 1, or 2 if running beside it
+        assert all(r.attempts <= 2 for n, r in rows.items() if n != 5)
+        assert sum(r.attempts > 1 for n, r in rows.items() if n != 5) <= 1
+
+
+@pytest.mark.parametrize("workers", [2, 3])
+def test_one_worker_death_charges_only_the_tasks_running_beside_it(tmp_path: Path, workers: int) -> None:
+    reference, killed = tmp_path / "reference.db", tmp_path / "killed.db"
+    work = tasks("loop", range(3, 33))
+    with Store(reference) as store:
+        sweep(store, work, workers=workers)
+    with Store(killed) as store:
+        summary = sweep(store, work, workers=workers, run=_dies_on(20, tmp_path / "once", kill=True))
+        assert (tmp_path / "once").exists()
+        assert summary.stored == 30 and summary.counts == {"certified": 30}
+        rows = {r.valence: r for r in store.rows()}
+    assert rows[20].attempts == 2
+    # the tasks queued when the pool broke are not suspects: they run again in a full pool on attempt 1
+    retried = sorted(n for n, r in rows.items() if r.attempts > 1)
+    assert 20 in retried and len(retried) <= workers, retried
+    assert max(r.attempts for r in rows.values()) == 2
+    assert verdicts(killed) == verdicts(reference) and len(rows) == 30 and rows_per_key(killed) == 1
+    with Store(reference, create=False) as store:
+        assert {r.valence: (r.lambda_, r.mu) for r in store.rows()} == {n: (r.lambda_, r.mu) for n, r in rows.items()}
+
+
+def test_a_task_that_always_kills_its_worker_is_an_error_row_and_the_rest_certified(tmp_path: Path) -> None:
+    with Store(tmp_path / "s.db") as store:
+        summary = sweep(store, tasks("loop", range(3, 33)), workers=2, run=_dies_on(20, None, kill=True))
+        assert summary.stored == 30 and summary.counts == {"certified": 29, "error": 1}
+        rows = {r.valence: r for r in store.rows()}
+    killer = rows[20]
+    assert killer.verdict == "error" and killer.attempts == 4 and "worker process died" in killer.reason
+    trace = killer.traceback or ""
+    assert "loop n=20" in trace and "attempt 1: the pool of 2 worker processes it ran in broke" in trace
+    for attempt in (2, 3, 4):
+        assert re.search(rf"attempt {attempt}: alone, its process \d+ was killed by SIGKILL", trace)
+    assert killer.worker.endswith(trace.rsplit("its process ", 1)[1].split()[0])
+    others = {n: r for n, r in rows.items() if n != 20}
+    assert {r.verdict for r in others.values()} == {"certified"} and len(others) == 29
+    # the killer's neighbour in the first pool is retried once; nobody else is charged
+    assert sum(r.attempts > 1 for r in others.values()) <= 1 and max(r.attempts for r in others.values()) <= 2
+
+
+def test_workers_that_die_before_any_task_starts_stop_the_sweep(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(engine, "_init_worker", _die_at_start)
+    with Store(tmp_path / "s.db") as store, pytest.raises(RigsubError, match="before starting any task"):
+        sweep(store, tasks("loop", range(3, 6)), workers=2)
 
 
 def test_exceptions_become_error_rows_with_a_traceback(tmp_path: Path) -> None:
@@ -157,11 +218,13 @@ def test_exceptions_become_error_rows_with_a_traceback(tmp_path: Path) -> None:
 
 def test_dask_backend_gives_the_local_verdicts(tmp_path: Path) -> None:
     distributed = pytest.importorskip("distributed")
+    dask = pytest.importorskip("dask")
     local, remote = tmp_path / "local.db", tmp_path / "dask.db"
     work = tasks("loop", range(3, 16)) + tasks("midpoint", range(3, 9))
     with Store(local) as store:
         sweep(store, work, workers=2)
     with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 1}),
         distributed.LocalCluster(
             n_workers=2, threads_per_worker=1, host="127.0.0.1", processes=True, dashboard_address=None
         ) as cluster,
@@ -180,6 +243,22 @@ def test_dask_backend_gives_the_local_verdicts(tmp_path: Path) -> None:
             run=_dies_on(21, tmp_path / "died"),
         )
         assert summary.counts == {"certified": 4} and (tmp_path / "died").exists()
+        # ... and the row counts both starts (recorded in the scheduler's task metadata, which outlives the worker);
+        # a neighbour may honestly have run twice too, if its result was lost with the worker before it was fetched
+        attempts = {r.valence: r.attempts for r in store.rows() if r.valence >= 20}
+        assert attempts[21] == 2 and max(attempts.values()) == 2, attempts
+        # a task that kills every worker it starts on: KilledWorker after allowed-failures + 1 starts, all counted
+        summary = sweep(
+            store,
+            tasks("loop", range(30, 31)),
+            workers=2,
+            executor="dask",
+            scheduler=cluster.scheduler_address,
+            run=_dies_on(30, None),
+        )
+        assert summary.counts == {"error": 1}
+        row = next(r for r in store.rows() if r.valence == 30)
+        assert row.verdict == "error" and "KilledWorker" in row.reason and row.attempts == 2
     assert {k: v for k, v in verdicts(remote).items() if k[1] < 20 or k[0] == "midpoint"} == verdicts(local)
     assert verdicts(local)[("midpoint", 3)] == "refuted"
 

@@ -1,23 +1,30 @@
 """Run a sweep: the valences not yet stored, in parallel worker processes or on a Dask cluster, stored as they finish.
 
 The coordinating process is the only writer of the store; workers return
-plain data. A worker that dies takes its task back to the queue: locally the
-pool is rebuilt and the unfinished tasks are run again a pool's width at a
-time, then suspects alone; on Dask the scheduler reschedules it. A task that
-still fails after ``retries`` is stored as an error with its traceback, and
-the sweep goes on.
+plain data. A worker that dies breaks a local pool: the tasks that had not
+started run in a fresh pool as if nothing happened, the ones that were
+running are retried alone, so only a task that kills its worker is charged;
+on Dask the scheduler reschedules the task. A task that still fails after
+``retries`` is stored as an error saying how it failed, and the sweep goes
+on. ``attempts`` in a row is the attempt on which the task finished.
 """
 
 from __future__ import annotations
 
+import functools
+import multiprocessing
 import os
+import signal
+import socket
 import time
 import traceback
+import uuid
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
+from multiprocessing.connection import Connection
 from typing import Any
 
 from rigsub.core.errors import RigsubError
@@ -70,49 +77,174 @@ def workers_from(text: str) -> int:
 def run_local(tasks: Sequence[Task], workers: int, sink: Sink, run: Runner = run_task, retries: int = RETRIES) -> None:
     """Run tasks in a pool of worker processes; ``sink`` receives each outcome in the coordinating process.
 
-    When a worker dies the pool breaks for every unfinished task. Those are
-    run again in pools of ``workers`` tasks at a time, so a break narrows the
-    suspects to one such group; suspects run alone, and a task whose worker
-    dies ``retries`` more times is stored as an error.
+    Every task goes to one pool, whose workers mark a task as started (one
+    byte in shared memory) before running it. A worker that dies breaks the
+    pool for every unfinished task: those that had not started go to a fresh
+    pool of ``workers`` unchanged (still attempt 1); those that were running
+    (at most ``workers``) are the suspects. Each suspect first runs alone in a
+    process of its own (attempt 2, 3, ...), so a death there is its own: an
+    innocent suspect finishes on attempt 2, and a task whose process dies on
+    1 + ``retries`` attempts alone is stored as an error saying how it died.
     """
-    if not tasks:
-        return
-    orphans = _pool_round(list(tasks), workers, sink, run)
-    suspects = []
-    for start in range(0, len(orphans), workers):
-        suspects += _pool_round(orphans[start : start + workers], workers, sink, run, attempt=2)
-    for task in suspects:
-        for attempt in range(3, retries + 3):
-            if not _pool_round([task], 1, sink, run, attempt):
-                break
+    todo = list(tasks)
+    barren = 0
+    while todo:
+        unstarted, suspects = _pool_round(todo, workers, sink, run)
+        if unstarted and len(unstarted) == len(todo):  # broken before any task started or finished
+            barren += 1
+            if barren == 3:
+                raise RigsubError(f"the worker processes died before starting any task, {barren} pools in a row")
         else:
-            trace = f"the worker process running this task died on each of {retries + 2} attempts"
-            sink(task, failure("worker process died", trace), retries + 2)
+            barren = 0
+        for task in suspects:
+            _isolate(task, min(workers, len(todo)), sink, run, retries)
+        todo = unstarted
 
 
-def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner, attempt: int = 1) -> list[Task]:
-    """One pool for ``tasks``; returns the tasks whose worker died (the pool breaks for all unfinished ones)."""
-    orphans: list[Task] = []
-    with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
-        futures: dict[Future[dict[str, Any]], Task] = {pool.submit(run, task): task for task in tasks}
+_WORKER: tuple[Any, Runner] | None = None
+
+
+def _init_worker(started: Any, run: Runner) -> None:
+    global _WORKER
+    _WORKER = (started, run)
+
+
+def _run_marked(index: int, task: Task) -> dict[str, Any]:
+    """In a pool worker: mark task ``index`` of the round as started, then run it."""
+    assert _WORKER is not None
+    started, run = _WORKER
+    started[index] = 1
+    return run(task)
+
+
+def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner) -> tuple[list[Task], list[Task]]:
+    """One pool for ``tasks`` (attempt 1); if it breaks: (the tasks that had not started, those that were running)."""
+    started = multiprocessing.RawArray("b", len(tasks))
+    broken: list[int] = []
+    futures: dict[Future[dict[str, Any]], int] = {}
+    with ProcessPoolExecutor(
+        max_workers=min(workers, len(tasks)), initializer=_init_worker, initargs=(started, run)
+    ) as pool:
         try:
+            for index, task in enumerate(tasks):
+                try:
+                    futures[pool.submit(_run_marked, index, task)] = index
+                except BrokenProcessPool:  # broke already: the rest never reached it
+                    broken += range(index, len(tasks))
+                    break
             for future in as_completed(futures):
-                task = futures[future]
+                index = futures[future]
                 try:
                     outcome = future.result()
                 except BrokenProcessPool:
-                    orphans.append(task)
+                    broken.append(index)
                     continue
-                sink(task, outcome, attempt)
-        except BaseException:
+                except Exception as err:  # the runner raised, or its result could not be sent back
+                    outcome = failure(f"{type(err).__name__}: {err}", "".join(traceback.format_exception(err)))
+                sink(tasks[index], outcome, 1)
+        except BaseException:  # KeyboardInterrupt, or the store failed: finish no more tasks than running now
             for future in futures:
                 future.cancel()
             raise
-    return orphans
+    broken.sort()
+    return [tasks[i] for i in broken if not started[i]], [tasks[i] for i in broken if started[i]]
+
+
+def _isolate(task: Task, width: int, sink: Sink, run: Runner, retries: int) -> None:
+    """Run a suspect alone until it finishes (attempt 2, 3, ...) or its process has died 1 + ``retries`` times."""
+    deaths = [f"attempt 1: the pool of {width} worker processes it ran in broke (a worker died, not necessarily its)"]
+    worker = "-"
+    for attempt in range(2, retries + 3):
+        outcome, pid, exitcode = _run_alone(task, run)
+        if outcome is not None:
+            sink(task, outcome, attempt)
+            return
+        worker = f"{socket.gethostname()}:{pid}"
+        deaths.append(f"attempt {attempt}: alone, its process {pid} {_death(exitcode)}")
+    trace = "\n".join([f"the worker process running {task.label()} died without a result or an exception:", *deaths])
+    sink(task, failure(f"worker process died on each of {retries + 2} attempts", trace, worker=worker), retries + 2)
+
+
+def _run_alone(task: Task, run: Runner) -> tuple[dict[str, Any] | None, int | None, int | None]:
+    """Run one task in a process of its own: (its outcome, or None if the process died; its pid; its exit code)."""
+    context = multiprocessing.get_context()
+    reader, writer = context.Pipe(duplex=False)
+    process = context.Process(target=_alone_main, args=(run, task, writer), name=f"rigsub {task.label()}")
+    process.start()
+    writer.close()
+    try:
+        try:
+            outcome: dict[str, Any] | None = reader.recv()
+        except EOFError:
+            outcome = None
+        process.join()
+    except BaseException:
+        process.terminate()
+        process.join()
+        raise
+    finally:
+        reader.close()
+    return outcome, process.pid, process.exitcode
+
+
+def _alone_main(run: Runner, task: Task, writer: Connection) -> None:
+    try:
+        outcome = run(task)
+    except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the coordinating process stops the sweep
+        return
+    except Exception as err:  # an error row, as when a pool worker's runner raises
+        outcome = failure(f"{type(err).__name__}: {err}", traceback.format_exc())
+    try:
+        writer.send(outcome)
+    except OSError:  # the coordinating process is gone
+        pass
+    except Exception as err:  # the outcome could not be pickled
+        writer.send(failure(f"the result could not be sent back: {type(err).__name__}: {err}", traceback.format_exc()))
+    writer.close()
+
+
+def _death(exitcode: int | None) -> str:
+    """How a process ended, from its exit code."""
+    if exitcode is None:
+        return "ended without an exit status"
+    if exitcode < 0:
+        try:
+            name = signal.Signals(-exitcode).name
+        except ValueError:
+            name = f"signal {-exitcode}"
+        hint = " (also what the out-of-memory killer sends)" if -exitcode == signal.SIGKILL else ""
+        return f"was killed by {name}{hint}"
+    return f"exited with status {exitcode}"
+
+
+STARTS = "rigsub-starts"
+
+
+def counted_run(run: Runner, task: Task) -> dict[str, Any]:
+    """On a Dask worker: record this start in the scheduler's metadata of the running task, then run the task.
+
+    The record is acknowledged before the task starts, so it outlives a
+    worker process that dies running it; the scheduler drops it when the
+    task is forgotten.
+    """
+    try:
+        from distributed import get_client, get_worker
+
+        get_client().set_metadata([get_worker().get_current_task(), STARTS, uuid.uuid4().hex], True)
+    except Exception:  # bookkeeping only: the task runs regardless
+        pass
+    return run(task)
 
 
 def run_dask(tasks: Sequence[Task], scheduler: str, sink: Sink, run: Runner = run_task, retries: int = RETRIES) -> None:
-    """Run tasks on the Dask cluster at ``scheduler`` (requires the extra rigsub[dask]); results come back here."""
+    """Run tasks on the Dask cluster at ``scheduler`` (requires the extra rigsub[dask]); results come back here.
+
+    A task whose worker dies is rescheduled by the scheduler (up to its
+    ``allowed-failures``, then it fails with KilledWorker). Every start is
+    recorded in the scheduler's metadata of the task, so ``attempts`` is the
+    number of times the task started (tasks merely queued on a worker that
+    died are not counted, unlike the scheduler's own ``suspicious`` count).
+    """
     try:
         from distributed import Client
         from distributed import as_completed as dask_completed
@@ -123,7 +255,7 @@ def run_dask(tasks: Sequence[Task], scheduler: str, sink: Sink, run: Runner = ru
     except (OSError, TimeoutError) as err:
         raise RigsubError(f"cannot reach the Dask scheduler at '{scheduler}': {err}") from None
     try:
-        futures = client.map(run, list(tasks), pure=False, retries=retries)
+        futures = client.map(functools.partial(counted_run, run), list(tasks), pure=False, retries=retries)
         by_key = {f.key: task for f, task in zip(futures, tasks, strict=True)}
         for future in dask_completed(futures):
             task = by_key[future.key]
@@ -132,7 +264,11 @@ def run_dask(tasks: Sequence[Task], scheduler: str, sink: Sink, run: Runner = ru
             except Exception as err:  # KilledWorker after the scheduler's retries, or a lost connection
                 detail = "".join(traceback.format_exception(err))
                 outcome = failure(f"{type(err).__name__}: {err}", detail)
-            sink(task, outcome, 1)
+            try:
+                starts = len(client.get_metadata([future.key, STARTS], {}))
+            except Exception:  # the scheduler is gone: the outcome is still worth storing
+                starts = 1
+            sink(task, outcome, max(starts, 1))
     finally:
         client.close()
 

@@ -51,8 +51,8 @@ CREATE TABLE IF NOT EXISTS results (
 @dataclass(frozen=True)
 class Row:
     """One stored result. Balls (lambda, mu, p_star) are JSON text of {"mid", "rad"} decimals; ``certificate`` is
-    the certificate's JSON text; an ``error`` verdict carries the traceback; ``attempts`` is the round in which
-    the task finished (1 unless a worker process died)."""
+    the certificate's JSON text; an ``error`` verdict carries the traceback; ``attempts`` is the attempt on which
+    the task finished (1 unless a worker process died while it was running)."""
 
     scheme: str
     params: str
