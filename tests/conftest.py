@@ -9,12 +9,23 @@ import mpmath
 import pytest
 
 from rigsub.check.pieces import RegularPieces
+from rigsub.core.balls import precision
 
 mpmath.mp.dps = 60
 
 
 REFERENCE_ERROR = mpmath.mpf(10) ** -50
 """Bound on the error of a closed form evaluated by mpmath at 60 digits."""
+
+
+def contains_exact(ball: Any, exact: Any) -> bool:
+    """Does a ball contain an exact rational? The rational is converted at a precision far above the ball's
+    radius, so the answer does not depend on how it happens to round at the working precision (which differs
+    between FLINT builds and CPUs). Exact values compare exactly."""
+    if not hasattr(ball, "contains"):
+        return bool(ball == exact)
+    with precision(4096):
+        return bool(ball.contains(exact))
 
 
 def in_interval(value: mpmath.mpf, ball: dict[str, str]) -> bool:

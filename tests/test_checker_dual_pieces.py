@@ -20,7 +20,7 @@ from rigsub.core.errors import SchemeError
 from rigsub.schemes.doo_sabin import REGULAR_FACE, DooSabin, doo_sabin_weights
 from rigsub.subdivision.patches import derive_patch_basis
 from rigsub.subdivision.rules import DualSplit, FaceCornerStencil
-from tests.conftest import Cell, derive_all, ring_cells
+from tests.conftest import Cell, contains_exact, derive_all, ring_cells
 
 NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"
 H = 3  # half a lattice step in units of 1/6
@@ -129,7 +129,7 @@ def test_dual_basis_equals_the_producers_bezier_conversion(n: int) -> None:
         # the ball conversion used by the checker's map verification encloses the exact coefficients
         for p, phi in pieces.basis(cell).items():
             balls = square_bernstein(phi, 2, 2, (Fraction(0), Fraction(0)), (Fraction(1), Fraction(1)))
-            assert all(ball.contains(exact) for ball, exact in zip(balls, theirs[p], strict=True))
+            assert all(contains_exact(ball, exact) for ball, exact in zip(balls, theirs[p], strict=True))
 
 
 @pytest.mark.parametrize(

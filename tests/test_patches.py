@@ -15,6 +15,7 @@ from rigsub.core.bernstein import TensorBezier, TriBezier, tri_indices
 from rigsub.schemes import get_scheme
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, derive_patch_basis, template_points
+from tests.conftest import contains_exact
 
 F = Fraction
 
@@ -45,7 +46,7 @@ def _compare(basis, scheme, pieces) -> None:
                 mine = square_bernstein(poly, 3, 3, (F(0), F(0)), (F(1), F(1))) if poly else [0] * 16
             column = [row[c] for row in basis.matrix(cell)]
             for a, b in zip(mine, column, strict=True):
-                assert a.contains(b) if hasattr(a, "contains") else a == b
+                assert contains_exact(a, b)
                 assert not hasattr(a, "real") or a.real.rad() < 1e-30
 
 

@@ -77,13 +77,14 @@ def workers_from(text: str) -> int:
 def run_local(tasks: Sequence[Task], workers: int, sink: Sink, run: Runner = run_task, retries: int = RETRIES) -> None:
     """Run tasks in a pool of worker processes; ``sink`` receives each outcome in the coordinating process.
 
-    Every task goes to one pool, whose workers mark a task as started (one
-    byte in shared memory) before running it. A worker that dies breaks the
-    pool for every unfinished task: those that had not started go to a fresh
-    pool of ``workers`` unchanged (still attempt 1); those that were running
-    (at most ``workers``) are the suspects. Each suspect first runs alone in a
-    process of its own (attempt 2, 3, ...), so a death there is its own: an
-    innocent suspect finishes on attempt 2, and a task whose process dies on
+    Every task goes to one pool, whose workers mark a task as running, then
+    done (one byte in shared memory). A worker that dies breaks the pool for
+    every unfinished task: those not running (not started, or done with their
+    result lost in the broken pool) go to a fresh pool of ``workers``
+    unchanged (still attempt 1); those that were running (at most
+    ``workers``) are the suspects. Each suspect first runs alone in a process
+    of its own (attempt 2, 3, ...), so a death there is its own: an innocent
+    suspect finishes on attempt 2, and a task whose process dies on
     1 + ``retries`` attempts alone is stored as an error saying how it died.
     """
     todo = list(tasks)
@@ -110,11 +111,13 @@ def _init_worker(started: Any, run: Runner) -> None:
 
 
 def _run_marked(index: int, task: Task) -> dict[str, Any]:
-    """In a pool worker: mark task ``index`` of the round as started, then run it."""
+    """In a pool worker: mark task ``index`` of the round as running (1), run it, mark it as done (2)."""
     assert _WORKER is not None
     started, run = _WORKER
     started[index] = 1
-    return run(task)
+    outcome = run(task)
+    started[index] = 2
+    return outcome
 
 
 def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner) -> tuple[list[Task], list[Task]]:
@@ -147,7 +150,8 @@ def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner) -> tup
                 future.cancel()
             raise
     broken.sort()
-    return [tasks[i] for i in broken if not started[i]], [tasks[i] for i in broken if started[i]]
+    # a task done whose result the broken pool lost is not a suspect: it runs again like one not started
+    return [tasks[i] for i in broken if started[i] != 1], [tasks[i] for i in broken if started[i] == 1]
 
 
 def _isolate(task: Task, width: int, sink: Sink, run: Runner, retries: int) -> None:
