@@ -15,13 +15,15 @@ recorded refinement tree is re-proved.
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from rigsub.check.fields import at, boolean, choice, complex_ball, integer, listing, real_ball, text
 from rigsub.check.lattice import CENTRE, Grid, U
 from rigsub.check.rebuild import CheckFailure, Rebuild
-from rigsub.core.balls import acb, fmpq
-from rigsub.core.schema import SchemaError, read_complex, read_rational, read_real
+from rigsub.core.balls import acb, acb_mat, arb, fmpq, fmpq_mat
+from rigsub.core.schema import SchemaError, read_rational
 from rigsub.core.schema import field as need
 
 Point = tuple[int, int]
@@ -65,10 +67,13 @@ def key_of(cell: Cell) -> tuple[tuple[Point, ...], Point]:
 
 def _read_mask(data: Any) -> Mask:
     out: Mask = {}
-    for item in data:
-        if not isinstance(item, list) or len(item) != 3:
+    for item in listing(data, "a difference mask"):
+        if not isinstance(item, list) or len(item) != 3 or type(item[0]) is not int or type(item[1]) is not int:
             raise SchemaError(f"malformed mask entry {item!r}")
-        out[(int(item[0]), int(item[1]))] = read_rational(item[2])
+        key = (item[0], item[1])
+        if key in out:
+            raise CheckFailure(f"a difference mask records the entry at {key} twice")
+        out[key] = read_rational(item[2])
     return out
 
 
@@ -133,31 +138,69 @@ def _coset_sums(mask: Mask) -> dict[Point, fmpq]:
     return sums
 
 
-def verify_difference_scheme(a: Mask, data: dict[str, Any]) -> Mask:
-    """Re-derive one recorded ∇_e-difference scheme; returns the divided mask 2b."""
-    e = (int(need(data, "direction", 0)), int(need(data, "direction", 1)))
-    raw = need(data, "mask")
+def _direction(data: Any, where: str) -> Point:
+    pair = listing(data, where)
+    if len(pair) != 2:
+        raise SchemaError(f"{where} must be a direction [x, y], got {pair!r}")
+    return integer(pair[0], at(where, 0)), integer(pair[1], at(where, 1))
+
+
+def verify_difference_scheme(a: Mask, data: dict[str, Any], where: str = "cones.difference_schemes") -> Mask:
+    """Re-derive one recorded ∇_e-difference scheme of a proved cone test; returns the divided mask 2b."""
+    divided, _ = derive_difference_scheme(a, data, where, required=True)
+    assert divided is not None
+    return divided
+
+
+def derive_difference_scheme(a: Mask, data: dict[str, Any], where: str, required: bool) -> tuple[Mask | None, bool]:
+    """Re-derive one recorded ∇_e-difference scheme: (the divided mask 2b or None, whether it is usable).
+
+    Every recorded fact is compared with the checker's: the mask must factor a, ``convex`` must be whether 2b
+    is convex, each recorded contraction must factor 2b with the recorded norm of its recorded power (exactly)
+    below 1. ``required`` (a proved cone test): the scheme must also be convex and convergent.
+    """
+    e = _direction(need(data, "direction", at=where), at(where, "direction"))
+    raw = need(data, "mask", at=where)
+    convex_recorded = boolean(need(data, "convex", at=where), at(where, "convex"))
+    contractions = listing(need(data, "contractions", at=where), at(where, "contractions"))
     if raw is None:
-        raise CheckFailure(f"no ∇{e}-difference scheme is recorded")
+        if required:
+            raise CheckFailure(f"no ∇{e}-difference scheme is recorded")
+        if convex_recorded or contractions:
+            raise CheckFailure(f"{where}: without a mask there is no convex or contractive ∇{e}-difference scheme")
+        return None, False
     b = _read_mask(raw)
     if _times_factor(b, e) != a:
         raise CheckFailure(f"the recorded ∇{e}-difference mask does not factor the regular mask: (1 + z^-e) b != a")
     divided = {k: 2 * w for k, w in b.items()}
-    if any(w < 0 for w in divided.values()) or any(s != 1 for s in _coset_sums(divided).values()):
+    convex = all(w >= 0 for w in divided.values()) and all(s == 1 for s in _coset_sums(divided).values())
+    if convex_recorded != convex:
+        raise CheckFailure(
+            f"{at(where, 'convex')} is {str(convex_recorded).lower()}, but the divided ∇{e}-difference scheme is "
+            + ("convex" if convex else "not convex")
+        )
+    if required and not convex:
         raise CheckFailure(f"the divided ∇{e}-difference scheme is not convex")
     good = []
-    for item in need(data, "contractions"):
-        f = (int(need(item, "direction", 0)), int(need(item, "direction", 1)))
-        q = _read_mask(need(item, "mask"))
+    for i, item in enumerate(contractions):
+        place = at(at(where, "contractions"), i)
+        f = _direction(need(item, "direction", at=place), at(place, "direction"))
+        q = _read_mask(need(item, "mask", at=place))
         if _times_factor(q, f) != divided:
             raise CheckFailure(f"a recorded second-difference mask of ∇{e} does not factor 2b")
-        steps = int(need(item, "steps"))
-        if not 1 <= steps <= 8 or not _impulse_norm(q, steps) < 1:
+        steps = need(item, "steps", at=place)
+        if type(steps) is not int or not 1 <= steps <= 8:
+            raise CheckFailure(f"the ∇{f}-differences of the divided ∇{e}-scheme are not contractive ({place}.steps)")
+        norm = _impulse_norm(q, steps)
+        if read_rational(need(item, "norm", at=place)) != norm:
+            raise CheckFailure(f"{at(place, 'norm')} is not ||∇{f}^{steps}|| = {norm} of the divided ∇{e}-scheme")
+        if not norm < 1:
             raise CheckFailure(f"the ∇{f}-differences of the divided ∇{e}-scheme are not contractive")
         good.append(f)
-    if not any(u[0] * v[1] - u[1] * v[0] != 0 for i, u in enumerate(good) for v in good[i + 1 :]):
+    convergent = any(u[0] * v[1] - u[1] * v[0] != 0 for i, u in enumerate(good) for v in good[i + 1 :])
+    if required and not convergent:
         raise CheckFailure(f"the divided ∇{e}-scheme is not shown convergent (two independent directions needed)")
-    return divided
+    return divided, convex and convergent
 
 
 def in_cell(cell: Cell, x: Fraction, y: Fraction) -> bool:
@@ -176,13 +219,20 @@ class Nets:
     def __init__(self, data: Any, divided: dict[Point, Mask], offset: int, ring: tuple[Cell, ...]) -> None:
         self.offset = offset
         self.divided = divided
+        self._children: dict[Cell, list[tuple[Cell, dict[Point, acb_mat]]]] = {}
         self.shapes: dict[Point, dict[tuple[Point, ...], frozenset[Point]]] = {}
-        for entry in data:
-            e = (int(need(entry, "direction", 0)), int(need(entry, "direction", 1)))
+        for i, entry in enumerate(data):
+            where = f"cones.nets[{i}]"
+            e = _direction(need(entry, "direction", at=where), at(where, "direction"))
+            if e in self.shapes:
+                raise CheckFailure(f"{where}: the ∇{e} nets are recorded twice")
             shapes = {}
-            for shape in need(entry, "shapes"):
-                corners = tuple(sorted((int(p[0]), int(p[1])) for p in need(shape, "corners")))
-                shapes[corners] = frozenset((int(q[0]), int(q[1])) for q in need(shape, "bases"))
+            for k, shape in enumerate(need(entry, "shapes", at=where)):
+                place = at(at(where, "shapes"), k)
+                corners = tuple(sorted(_points(need(shape, "corners", at=place), at(place, "corners"))))
+                if corners in shapes:
+                    raise CheckFailure(f"{place}: the net of shape {list(corners)} is recorded twice")
+                shapes[corners] = frozenset(_points(need(shape, "bases", at=place), at(place, "bases")))
             self.shapes[e] = shapes
         if set(self.shapes) != set(AXES):
             raise CheckFailure("the cone nets are not recorded for both axis directions")
@@ -234,6 +284,34 @@ class Nets:
             if (ix - kx) % 2 == 0 and (iy - ky) % 2 == 0:
                 out.append((((ix - kx) // 2 * U + self.offset, (iy - ky) // 2 * U + self.offset), w))
         return out
+
+    def children(self, cell: Cell) -> list[tuple[Cell, dict[Point, acb_mat]]]:
+        """For each child (split4 order) of a cell given relative to its anchor: the child relative to its own
+        anchor, and per direction the matrix taking the cell's ∇_e-differences (in the order of ``bases``) to the
+        child's: the divided scheme's weights, exactly, as ball matrices (cached).
+
+        Refining doubles coordinates, so the sources of a child's difference lie at the same offsets from the
+        parent's anchor wherever the cell is: the matrices depend on the relative corners only.
+        """
+        if cell not in self._children:
+            out = []
+            for child in split(cell):
+                _, (x0, y0) = key_of(child)
+                matrices = {}
+                for e in AXES:
+                    parent = self.bases(cell, e)
+                    position = {q: i for i, q in enumerate(parent)}
+                    rows = self.bases(child, e)
+                    matrix = fmpq_mat(len(rows), len(parent))
+                    for r, q in enumerate(rows):
+                        for old, w in self.sources(q, e):
+                            if old not in position:
+                                raise CheckFailure(f"the ∇{e} net of shape {list(cell)} is not closed under refinement")
+                            matrix[r, position[old]] += w
+                    matrices[e] = acb_mat(matrix)
+                out.append((tuple((x - x0, y - y0) for x, y in child), matrices))
+            self._children[cell] = out
+        return self._children[cell]
 
     def points(self, cell: Cell) -> set[Point]:
         out = set()
@@ -319,49 +397,203 @@ def _regular_row(rebuild: Rebuild, grid: Grid, a: Mask, offset: int, p: Point) -
     return {k: v for k, v in expected.items() if v != 0} == actual
 
 
-def axis_conditions(values: dict[Point, dict[Point, acb]]) -> bool:
+Values = dict[Point, acb_mat]
+"""For each axis direction, a cell's differences as a column in the order of ``Nets.bases``."""
+
+
+def _entries(column: acb_mat) -> list[acb]:
+    return [column[i, 0] for i in range(column.nrows())]
+
+
+def axis_conditions(values: Values) -> bool:
     """Every ∇(1,0)-difference in {Re > 0, Im < 0} and every ∇(0,1)-difference in {Re > 0, Im > 0}: conditions
     2, (4), (5) of umlauf2003 Thm 1 for a normalised (symmetric) segment."""
-    first, second = values[AXES[0]].values(), values[AXES[1]].values()
+    first, second = _entries(values[AXES[0]]), _entries(values[AXES[1]])
     return all(w.real > 0 and w.imag < 0 for w in first) and all(w.real > 0 and w.imag > 0 for w in second)
 
 
-def replay(cell: Cell, values: dict[Point, dict[Point, acb]], tree: Any, nets: Nets, path: str = "") -> None:
-    """Re-prove every leaf of a recorded refinement tree (raises on the first leaf that does not verify)."""
+def condition_4_fails(values: Values) -> bool:
+    """Condition (4) provably fails: a difference has Re < 0 (B1 ∪ B3 is not in an open half-plane)."""
+    return any(w.real < 0 for e in AXES for w in _entries(values[e]))
+
+
+def condition_5_fails(values: Values) -> bool:
+    """Condition (5) provably fails: a ∇(1,0)-difference above or a ∇(0,1)-difference below the axis of symmetry."""
+    first, second = _entries(values[AXES[0]]), _entries(values[AXES[1]])
+    return any(w.imag > 0 for w in first) or any(w.imag < 0 for w in second)
+
+
+def axis_failure(values: Values) -> bool:
+    """A condition provably fails (umlauf2003 Thm 1's (4) or (5) in axis form)."""
+    return condition_4_fails(values) or condition_5_fails(values)
+
+
+LEAVES = {"true": ("+",), "unknown": ("+", "-", "?")}
+"""The leaves a cone tree of a proved ('true') or undecided cone test may hold."""
+
+
+def replay(
+    cell: Cell,
+    values: Values,
+    tree: Any,
+    nets: Nets,
+    depth: int,
+    allowed: tuple[str, ...] = ("+",),
+    path: str = "",
+    where: str = "cones.trees",
+    failures: list[Values] | None = None,
+) -> set[str]:
+    """Re-prove every leaf of a recorded refinement tree (raises on the first leaf that does not verify).
+
+    '+': the conditions hold; '-': a condition provably fails; '?': undecided. '-' and '?' stand only on the
+    finest level (``depth``), where the search stops; cells are split only above it. Returns the leaf kinds seen.
+    ``cell`` may be given relative to its anchor (the refinement does not depend on where the cell is).
+    """
     if isinstance(tree, list):
+        if len(path) >= depth:
+            raise CheckFailure(f"{where}: cone tree node {path or 'root'} is split below the recorded depth {depth}")
         if len(tree) != 4:
             raise CheckFailure(f"cone tree node {path or 'root'} does not have four subtrees")
-        for i, (child, sub) in enumerate(zip(split(cell), tree, strict=True)):
-            refined = {
-                e: {q: sum((values[e][old] * w for old, w in nets.sources(q, e)), acb(0)) for q in nets.bases(child, e)}
-                for e in AXES
-            }
-            replay(child, refined, sub, nets, f"{path}{i}")
-        return
-    if tree != "+":
-        raise CheckFailure(f"cone tree leaf {path or 'root'} is '{tree}', not proved")
-    if not axis_conditions(values):
+        kinds: set[str] = set()
+        _, (x0, y0) = key_of(cell)
+        relative = tuple((x - x0, y - y0) for x, y in cell)
+        for i, ((child, matrices), sub) in enumerate(zip(nets.children(relative), tree, strict=True)):
+            refined = {e: matrices[e] * values[e] for e in AXES}
+            kinds |= replay(child, refined, sub, nets, depth, allowed, f"{path}{i}", where, failures)
+        return kinds
+    if tree not in allowed:
+        if tree in ("-", "?"):
+            raise CheckFailure(f"cone tree leaf {path or 'root'} is '{tree}', not proved")
+        raise CheckFailure(f"{where}: cone tree leaf {path or 'root'} is {tree!r}, not one of {', '.join(allowed)}")
+    if tree == "+" and not axis_conditions(values):
         raise CheckFailure(f"the cone conditions do not verify on cone tree leaf {path or 'root'}")
+    if tree == "-":
+        if not axis_failure(values):
+            raise CheckFailure(f"{where}: cone tree leaf {path or 'root'} records a failure that does not hold")
+        if failures is not None:
+            failures.append(values)
+    if tree in ("-", "?") and len(path) != depth:
+        raise CheckFailure(f"{where}: cone tree leaf {path or 'root'} is '{tree}' above the recorded depth {depth}")
+    return {tree}
 
 
-def verify_cones(data: dict[str, Any], rebuild: Rebuild, definition: dict[str, Any], control: Any, radius: int) -> str:
-    """Re-derive a recorded cone proof; returns what was verified (raises CheckFailure otherwise)."""
+def _points(data: Any, where: str) -> list[Point]:
+    out = []
+    for i, p in enumerate(listing(data, where)):
+        pair = listing(p, at(where, i))
+        if len(pair) != 2:
+            raise SchemaError(f"{at(where, i)} must be a point [x, y], got {pair!r}")
+        out.append((integer(pair[0], at(at(where, i), 0)), integer(pair[1], at(at(where, i), 1))))
+    return out
+
+
+def _least(balls: list[arb]) -> arb:
+    out = balls[0]
+    for b in balls[1:]:
+        out = out.min(b)
+    return out
+
+
+def _largest(balls: list[arb]) -> arb:
+    out = balls[0]
+    for b in balls[1:]:
+        out = out.max(b)
+    return out
+
+
+@dataclass(frozen=True)
+class ConeResult:
+    """A re-derived cone test: its truth ('true', 'unknown'), what was verified, and, for an undecided test, why
+    its recorded failing ``condition`` is not the re-derived one (None when it is)."""
+
+    truth: str
+    note: str
+    condition_problem: str | None = None
+
+
+CONDITIONS = ("1", "net", "eigenvector", "normalisation", "2", "(4)", "(5)")
+"""What an undecided cone test failed on: 1 a difference scheme (not convex and convergent), net the regular
+refinement of the segment net, eigenvector or normalisation the control net, 2 / (4) / (5) umlauf2003 Thm 1's
+conditions on the differences."""
+
+
+def _condition_problem(condition: str, expected: tuple[str, ...], why: str) -> str | None:
+    if condition in expected:
+        return None
+    return f"cones.condition is {condition!r}, but {why} (expected {' or '.join(repr(c) for c in expected)})"
+
+
+def verify_cones(
+    data: dict[str, Any], rebuild: Rebuild, definition: dict[str, Any], control: Any, radius: int, depth: int
+) -> ConeResult:
+    """Re-derive a recorded cone test; raises CheckFailure when a recorded fact is not re-derived.
+
+    A proved test ('true') is re-proved entirely. An undecided one is held to the same standard for what it
+    records: its difference schemes' facts, and, when it records the differences, the nets, the refinement, the
+    differences, their cones and every leaf of its trees ('+' re-proved, '-' a provable failure); its failing
+    condition must be what the checker finds where that is decided exactly or by a provable failure.
+    """
+    truth = choice(need(data, "truth", at="cones"), "cones.truth", ("true", "unknown"))
+    condition = text(need(data, "condition", at="cones"), "cones.condition")
+    if condition and condition not in CONDITIONS:
+        raise SchemaError(f"cones.condition must be one of {', '.join(repr(c) for c in CONDITIONS)}, got {condition!r}")
+    text(need(data, "reason", at="cones"), "cones.reason")
+    proved = truth == "true"
+    if proved and condition:
+        raise CheckFailure(f"cones.condition is {condition!r}, but a proved cone test has no failing condition")
     kind = need(definition, "lattice")
     ring = RING[kind]
     a, offset = regular_mask(definition)
-    divided = {}
-    for entry in need(data, "difference_schemes"):
-        e = (int(need(entry, "direction", 0)), int(need(entry, "direction", 1)))
-        divided[e] = verify_difference_scheme(a, entry)
+    divided: dict[Point, Mask | None] = {}
+    usable = True
+    for i, entry in enumerate(listing(need(data, "difference_schemes", at="cones"), "cones.difference_schemes")):
+        where = f"cones.difference_schemes[{i}]"
+        e = _direction(need(entry, "direction", at=where), at(where, "direction"))
+        if e in divided:
+            raise CheckFailure(f"{where}: the ∇{e}-difference scheme is recorded twice")
+        divided[e], good = derive_difference_scheme(a, entry, where, proved)
+        usable = usable and good
     if set(divided) != set(AXES):
         raise CheckFailure("the difference schemes of both axis directions are needed")
-    nets = Nets(need(data, "nets"), divided, offset, ring)
+    anchor_data = need(data, "anchor", at="cones")
+    normalisation = need(data, "normalisation", at="cones")
+    differences = listing(need(data, "differences", at="cones"), "cones.differences")
+    trees = listing(need(data, "trees", at="cones"), "cones.trees")
+    nets_data = listing(need(data, "nets", at="cones"), "cones.nets")
+    recorded = [anchor_data is not None, normalisation is not None, bool(differences), bool(trees)]
+    if not any(recorded) and not proved:
+        note = "undecided cone test: its difference schemes re-derived"
+        if not usable:
+            problem = _condition_problem(condition, ("1",), "a difference scheme is not convex and convergent")
+            return ConeResult(truth, note, problem)
+        if not nets_data:
+            raise CheckFailure("cones.nets is not recorded, but both difference schemes are convex and convergent")
+        nets = Nets(nets_data, {e: m for e, m in divided.items() if m is not None}, offset, ring)
+        try:
+            verify_regular_refinement(rebuild, a, offset, nets, ring, radius)
+            regular = True
+        except CheckFailure:
+            regular = False
+        expected: tuple[str, ...] = ("eigenvector", "normalisation")
+        if not regular:
+            expected = ("net", *expected)
+        why = "the difference schemes are usable and no differences are recorded"
+        if regular:
+            why += "; the segment net is refined regularly"
+        return ConeResult(truth, note + ", nets re-derived", _condition_problem(condition, expected, why))
+    if not all(recorded):
+        missing = ["anchor", "normalisation", "differences", "trees"][recorded.index(False)]
+        raise CheckFailure(f"cones.{missing} is not recorded, but the cone test records other differences data")
+    if not usable:
+        raise CheckFailure("cones.differences are recorded, but a difference scheme is not convex and convergent")
+    masks = {e: m for e, m in divided.items() if m is not None}
+    nets = Nets(nets_data, masks, offset, ring)
     verify_regular_refinement(rebuild, a, offset, nets, ring, radius)
     anchor = (U + offset, U + offset)
-    if [int(v) for v in need(data, "anchor")] != list(anchor):
+    if _points([anchor_data], "cones.anchor") != [anchor]:
         raise CheckFailure("the cone normalisation is not at the bisector point")
     base = control(*anchor).conjugate()
-    stored = read_complex(need(data, "normalisation"))
+    stored = complex_ball(normalisation, "cones.normalisation")
     if stored.overlaps(base):
         factor = base
     elif stored.overlaps(-base):
@@ -372,21 +604,63 @@ def verify_cones(data: dict[str, Any], rebuild: Rebuild, definition: dict[str, A
     for e in AXES:
         bases = sorted({q for cell in ring for q in nets.bases(cell, e)})
         values[e] = {q: (control(q[0] + e[0] * U, q[1] + e[1] * U) - control(*q)) * factor for q in bases}
-    for entry in need(data, "differences"):
-        e = (int(need(entry, "direction", 0)), int(need(entry, "direction", 1)))
-        recorded = [(int(q[0]), int(q[1])) for q in need(entry, "bases")]
-        if e not in values or sorted(recorded) != sorted(values[e]):
+    seen: set[Point] = set()
+    for i, entry in enumerate(differences):
+        where = f"cones.differences[{i}]"
+        e = _direction(need(entry, "direction", at=where), at(where, "direction"))
+        if e in seen:
+            raise CheckFailure(f"{where}: the ∇{e}-differences are recorded twice")
+        seen.add(e)
+        bases_recorded = _points(need(entry, "bases", at=where), at(where, "bases"))
+        if e not in values or sorted(bases_recorded) != sorted(values[e]):
             raise CheckFailure(f"the recorded ∇{e}-differences are not those of the segment net")
-        for q, v in zip(recorded, need(entry, "values"), strict=True):
-            if not read_complex(v).overlaps(values[e][q]):
+        recorded_values = listing(need(entry, "values", at=where), at(where, "values"))
+        if len(recorded_values) != len(bases_recorded):
+            raise CheckFailure(
+                f"{at(where, 'values')} holds {len(recorded_values)} values for {len(bases_recorded)} base points"
+            )
+        for j, (q, v) in enumerate(zip(bases_recorded, recorded_values, strict=True)):
+            if not complex_ball(v, at(at(where, "values"), j)).overlaps(values[e][q]):
                 raise CheckFailure(f"the recorded ∇{e}-difference at {q} is inconsistent with the verified one")
-        low, high = (read_real(x) for x in need(entry, "cone"))
+        cone = listing(need(entry, "cone", at=where), at(where, "cone"))
+        if len(cone) != 2:
+            raise SchemaError(f"{at(where, 'cone')} must be the two bounds [lowest, highest] of the angles")
+        low, high = (real_ball(x, at(at(where, "cone"), j)) for j, x in enumerate(cone))
         args = [w.arg() for w in values[e].values()]
-        if not (any(low.overlaps(t) for t in args) and any(high.overlaps(t) for t in args)):
-            raise CheckFailure(f"the recorded cone B{e} is inconsistent with the verified differences")
-    trees = need(data, "trees")
-    if len(trees) != len(ring):
-        raise CheckFailure(f"{len(trees)} cone trees recorded, the segment has {len(ring)} cells")
-    for cell, tree in zip(ring, trees, strict=True):
-        replay(cell, {e: {q: values[e][q] for q in nets.bases(cell, e)} for e in AXES}, tree, nets)
-    return "cone test re-proved: difference schemes factor a, convex and contractive; nets closed; every leaf holds"
+        if not low.overlaps(_least(args)):
+            raise CheckFailure(
+                f"the recorded cone B{e} is inconsistent with the verified differences: {at(where, 'cone')}[0] is "
+                "not their smallest argument"
+            )
+        if not high.overlaps(_largest(args)):
+            raise CheckFailure(
+                f"the recorded cone B{e} is inconsistent with the verified differences: {at(where, 'cone')}[1] is "
+                "not their largest argument"
+            )
+    if seen != set(AXES):
+        raise CheckFailure("cones.differences must record the differences of both axis directions")
+    if len(trees) < len(ring):
+        raise SchemaError(
+            f"missing field cones.trees[{len(trees)}]: {len(trees)} cone trees recorded, the segment has "
+            f"{len(ring)} cells"
+        )
+    if len(trees) > len(ring):
+        raise CheckFailure(f"{len(trees)} cone trees recorded (cones.trees), the segment has {len(ring)} cells")
+    failures: list[Values] = []
+    for k, (cell, tree) in enumerate(zip(ring, trees, strict=True)):
+        start = {e: acb_mat([[values[e][q]] for q in nets.bases(cell, e)]) for e in AXES}
+        replay(cell, start, tree, nets, depth, LEAVES[truth], "", f"cones.trees[{k}]", failures)
+    if proved:
+        return ConeResult(
+            truth,
+            "cone test re-proved: difference schemes factor a, convex and contractive; nets closed; every leaf holds",
+        )
+    note = "undecided cone test: every recorded leaf re-derived ('+' proved, '-' provably failing)"
+    if not failures:
+        expected = ("2", "(4)", "(5)")
+        problem = _condition_problem(condition, expected, "the differences are recorded and no leaf fails")
+        return ConeResult(truth, note, problem)
+    first = failures[0]
+    expected = tuple(c for c, fails in (("(4)", condition_4_fails(first)), ("(5)", condition_5_fails(first))) if fails)
+    problem = _condition_problem(condition, expected, "the first failing leaf of the cone trees fails it")
+    return ConeResult(truth, note, problem)

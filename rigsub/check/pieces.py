@@ -226,6 +226,58 @@ def square_bernstein(
     return [product[i, j].real if real else product[i, j] for i in range(du + 1) for j in range(dv + 1)]
 
 
+@cache
+def triangle_split_matrices(degree: int) -> tuple[acb_mat, acb_mat, acb_mat, acb_mat]:
+    """For the four sub-triangles of the midpoint split (order of the sign trees): the exact matrix taking a
+    polynomial's Bernstein coefficients on a triangle to those on the sub-triangle (in ``triangle_bernstein``'s
+    order). Collocation: the parent's Bernstein polynomial at the child's principal lattice, then the inverse
+    collocation matrix. The entries are dyadic (de Casteljau at 1/2), so the ball matrices are exact, and the
+    same matrices relate every sub-triangle to its parent (the split is affine-invariant).
+    """
+    d = degree
+    indices = [(i, j, d - i - j) for i in range(d, -1, -1) for j in range(d - i, -1, -1)]
+    inverse = _tri_collocation_inverse(d)
+    half = Fraction(1, 2)
+    p0, p1, p2 = (Fraction(0), Fraction(0)), (Fraction(1), Fraction(0)), (Fraction(0), Fraction(1))
+
+    def mid(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction]) -> tuple[Fraction, Fraction]:
+        return ((a[0] + b[0]) * half, (a[1] + b[1]) * half)
+
+    m01, m12, m20 = mid(p0, p1), mid(p1, p2), mid(p2, p0)
+    out = []
+    for q0, q1, q2 in ([p0, m01, m20], [m01, p1, m12], [m20, m12, p2], [m01, m12, m20]):
+        values = fmpq_mat(len(indices), len(indices))
+        for r, (i, j, k) in enumerate(indices):
+            s = (i * q0[0] + j * q1[0] + k * q2[0]) / d
+            t = (i * q0[1] + j * q1[1] + k * q2[1]) / d
+            barycentric = (fmpq((1 - s - t).numerator, (1 - s - t).denominator), _q(s), _q(t))
+            for c, (a, b, e) in enumerate(indices):
+                weight = fmpq(factorial(d), factorial(a) * factorial(b) * factorial(e))
+                values[r, c] = weight * barycentric[0] ** a * barycentric[1] ** b * barycentric[2] ** e
+        matrix = fmpq_mat([list(row) for row in inverse]) * values
+        out.append(acb_mat(matrix))
+    return out[0], out[1], out[2], out[3]
+
+
+@cache
+def line_split_matrices(degree: int) -> tuple[acb_mat, acb_mat]:
+    """The exact matrices taking Bernstein coefficients on an interval to those on its lower and upper halves."""
+    inverse = fmpq_mat([list(row) for row in _line_collocation_inverse(degree)])
+    out = []
+    for lo in (Fraction(0), Fraction(1, 2)):
+        values = fmpq_mat(degree + 1, degree + 1)
+        for r in range(degree + 1):
+            t = _q(lo + Fraction(r, 2 * degree))
+            for c in range(degree + 1):
+                values[r, c] = comb(degree, c) * t**c * (1 - t) ** (degree - c)
+        out.append(acb_mat(inverse * values))
+    return out[0], out[1]
+
+
+def _q(x: Fraction) -> fmpq:
+    return fmpq(x.numerator, x.denominator)
+
+
 def line_bernstein(values_at: Any, degree: int, t0: Fraction, t1: Fraction) -> list[Any]:
     """Bernstein coefficients on [t0, t1] of a polynomial curve given as a function of the parameter."""
     values = [values_at(t0 + (t1 - t0) * Fraction(r, degree)) for r in range(degree + 1)]
@@ -604,10 +656,12 @@ __all__ = [
     "Row",
     "chart_derivatives",
     "line_bernstein",
+    "line_split_matrices",
     "poly_add",
     "poly_eval",
     "poly_mul",
     "regular_pieces",
     "square_bernstein",
     "triangle_bernstein",
+    "triangle_split_matrices",
 ]

@@ -1,13 +1,19 @@
 """Re-derive every claim of a certificate; never trust its recorded verdict.
 
-Order of the checks: schema and definition hash; the subdivision matrix
-rebuilt from the definition with exact invariance, affine and symmetry
-checks; every recorded eigenvalue verified (Pellet discs covering each
-block); the spectral conditions (or the refutation) from those discs; lambda
-and the eigenvector enclosed again (Krawczyk); the characteristic map
-recomputed from the checker's own polynomial pieces and compared with the
-recorded Bézier data; every sign leaf of the recorded trees re-proved; the
-winding pieces re-proved.
+Order of the checks: schema, field layout and definition hash; the recorded
+scalars (versions, time, precision, depth); the subdivision matrix rebuilt
+from the definition with exact invariance, affine and symmetry checks; every
+recorded eigenvalue verified (Pellet discs covering each block); the spectral
+conditions (or the refutation) from those discs, and every recorded spectral
+quantity compared with its re-derivation; lambda and the eigenvector
+enclosed again (Krawczyk); the characteristic map recomputed from the
+checker's own polynomial pieces and compared with the recorded Bézier data;
+every recorded proof about the map re-derived whatever its truth (sign
+trees, witnesses, winding pieces and number, the cone test's schemes, nets,
+differences, cones and trees); finally the verdict and the per-check claims
+(``claim.checks``) derived from what was verified and compared with the
+recorded ones. A recorded field that is false is a failed check even when the
+verdict does not depend on it.
 """
 
 from __future__ import annotations
@@ -18,30 +24,37 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from rigsub.check.charmap import MapClaims, local_coordinates
 from rigsub.check.cones import RING, in_cell, verify_cones
 from rigsub.check.exact_blocks import apply_tuning, charpoly, evaluate, exact_block, rank, root_order, zeta_power
+from rigsub.check.fields import (
+    at,
+    boolean,
+    check_layout,
+    choice,
+    complex_ball,
+    integer,
+    listing,
+    real_ball,
+    text,
+    timestamp,
+)
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.numbers import ZERO, Num
-from rigsub.check.pieces import (
-    chart_derivatives,
-    line_bernstein,
-    poly_add,
-    poly_eval,
-    poly_mul,
-    regular_pieces,
-    square_bernstein,
-    triangle_bernstein,
-)
+from rigsub.check.outcome import INCONCLUSIVE, NOT_APPLICABLE, UNDECIDED, Outcome, derive_outcome
+from rigsub.check.pieces import chart_derivatives, poly_add, poly_eval, regular_pieces
 from rigsub.check.rebuild import CheckFailure, Rebuild, check_structure
 from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, verify_block
 from rigsub.check.vector import verified_eigenvector
 from rigsub.core.balls import acb, acb_poly, arb, fmpq, precision
-from rigsub.core.schema import SchemaError, dumps, loads, read_complex, read_real
+from rigsub.core.schema import SchemaError, dumps, loads
 from rigsub.core.schema import field as need
-from rigsub.core.truth import Truth
 
 GUARD_BITS = 64
+MAX_RECORDED_PRECISION = 2**16
 VERDICTS = ("certified", "refuted", "inconclusive")
+SPECTRAL_METHOD = "certified-eigenvalues"
+SECTIONS = ("eigenvector", "characteristic_map", "cones")
 
 
 @dataclass(frozen=True)
@@ -71,21 +84,10 @@ class CheckReport:
 Cell = tuple[tuple[int, int], ...]
 
 
-def _pair(p: Any) -> tuple[int, int]:
+def _pair(p: Any, where: str = "a point") -> tuple[int, int]:
     if not isinstance(p, list) or len(p) != 2:
-        raise SchemaError(f"expected a point [x, y], got {p!r}")
-    return int(p[0]), int(p[1])
-
-
-def _local(cell: Cell, point: tuple[Fraction, Fraction]) -> tuple[Fraction, Fraction]:
-    """Local affine coordinates (s, t) of a chart point in a cell (corner 0 + s a + t b)."""
-    (x0, y0), a, b = cell[0], cell[1], cell[-1]
-    px, py = point[0] - x0, point[1] - y0
-    if len(cell) == 4:
-        return px / U, py / U
-    ax, ay, bx, by = a[0] - x0, a[1] - y0, b[0] - x0, b[1] - y0
-    det = Fraction(ax * by - ay * bx)
-    return (px * by - py * bx) / det, (ax * py - ay * px) / det
+        raise SchemaError(f"expected a point [x, y] at {where}, got {p!r}")
+    return integer(p[0], at(where, 0)), integer(p[1], at(where, 1))
 
 
 def _disc_ball(disc: Disc) -> acb:
@@ -96,14 +98,17 @@ def check_certificate(data: dict[str, Any] | str) -> CheckReport:
     """Verify a certificate (parsed JSON or its text). Bad input is a failed check with the reason, never an error."""
     start = time.perf_counter()
     scheme = valence = verdict = None
+    checker: _Checker | None = None
     try:
         certificate = loads(data) if isinstance(data, str) else loads(dumps(data))
-        scheme = str(need(certificate, "scheme", "name"))
-        valence = int(need(certificate, "valence"))
+        check_layout(certificate)
+        scheme = text(need(certificate, "scheme", "name"), "scheme.name")
+        valence = integer(need(certificate, "valence"), "valence", 3)
         verdict = str(need(certificate, "claim", "verdict"))
         if verdict not in VERDICTS:
             raise SchemaError(f"unknown verdict {verdict!r} (accepted: {', '.join(VERDICTS)})")
-        verified = _Checker(certificate).run()
+        checker = _Checker(certificate)
+        verified = checker.run()
         return CheckReport(True, verdict, scheme, valence, (), time.perf_counter() - start, tuple(verified))
     except (
         SchemaError,
@@ -121,22 +126,30 @@ def check_certificate(data: dict[str, Any] | str) -> CheckReport:
             if isinstance(err, (SchemaError, TypeError, KeyError, IndexError, AttributeError, RecursionError))
             else "check failed"
         )
-        return CheckReport(False, verdict, scheme, valence, (f"{kind}: {err}",), time.perf_counter() - start)
+        message = str(err)
+        if not isinstance(err, (SchemaError, CheckFailure)) and checker is not None:
+            message = f"in {checker.where}: {message}"
+        return CheckReport(False, verdict, scheme, valence, (f"{kind}: {message}",), time.perf_counter() - start)
 
 
 class _Checker:
     def __init__(self, certificate: dict[str, Any]) -> None:
         self.c = certificate
         self.verified: list[str] = []
+        self.where = "the certificate"
+        self.vector: list[acb] | None = None
+        self.cone_problem: str | None = None
 
     def run(self) -> list[str]:
         c = self.c
+        self._verify_record()
+        self.where = "scheme.definition"
         definition = need(c, "scheme", "definition")
         digest = hashlib.sha256(dumps(definition).encode()).hexdigest()
         if digest != need(c, "scheme", "sha256"):
             raise CheckFailure("the scheme definition does not match its SHA-256")
         self.n = int(need(definition, "valence"))
-        if self.n != int(need(c, "valence")):
+        if self.n != need(c, "valence"):
             raise CheckFailure("the certificate's valence differs from its scheme definition")
         self.definition = definition
         self.rebuild = Rebuild(definition)
@@ -149,12 +162,17 @@ class _Checker:
             f"S rebuilt exactly ({len(self.rows)} points): invariant, affine, rotation/reflection symmetric"
         )
         claim = need(c, "claim", "verdict")
-        bits = int(need(c, "precision")) + GUARD_BITS
-        with precision(bits):
+        with precision(self.prec + GUARD_BITS):
+            self.where = "spectrum"
             spectrum = need(c, "spectrum")
             if spectrum is None:
                 if claim != "inconclusive":
                     raise CheckFailure(f"a {claim} certificate without spectral data")
+                self._no_sections("the certificate records no spectrum")
+                recorded = need(c, "claim", "checks", "spectrum", "verdict")
+                if recorded != INCONCLUSIVE:
+                    raise CheckFailure(f"claim.checks.spectrum.verdict is {recorded!r}, but no spectrum is recorded")
+                self._verify_checks(Outcome(INCONCLUSIVE, UNDECIDED, UNDECIDED))
                 return self.verified
             self._verify_spectrum(spectrum)
             spectral_claim = need(c, "claim", "checks", "spectrum", "verdict")
@@ -164,52 +182,98 @@ class _Checker:
                 self._verify_spectral_refutation(spectrum)
                 if claim != "refuted":
                     raise CheckFailure("the spectrum is refuted but the verdict claimed is " + claim)
+                self._verify_unproved_spectrum(spectrum, "refuted")
+                self._no_sections("the spectrum is refuted")
+                not_applicable = (NOT_APPLICABLE, "-")
+                self._verify_checks(Outcome("refuted", not_applicable, not_applicable))
                 return self.verified
             if spectral_claim != "certified":
                 if claim != "inconclusive":
                     raise CheckFailure(f"a {claim} verdict with an undecided spectrum")
+                self._verify_unproved_spectrum(spectrum, "inconclusive")
+                self._no_sections("the spectrum is undecided")
+                self._verify_checks(Outcome(INCONCLUSIVE, UNDECIDED, UNDECIDED))
                 return self.verified
             self._verify_spectral_conditions(spectrum)
             self._verify_curvature(spectrum)
-            char = need(c, "characteristic_map")
-            cones = need(c, "cones")
-            vector_data = need(c, "eigenvector")
-            if char is not None and char.get("exact_zero") is not None:
-                self._verify_exact_zero(char["exact_zero"])
-            if claim == "inconclusive":
-                return self.verified
-            if vector_data is None or (char is None and cones is None):
-                raise CheckFailure(f"a {claim} certificate without characteristic-map or cone data")
-            self._verify_map_is_defined()
-            self._verify_eigenvector(vector_data)
-            regular = injective = Truth.UNKNOWN
-            refutation = None
-            if char is not None:
-                regular, injective, refutation = self._verify_map(char)
-            if cones is not None and cones.get("truth") == "true":
-                self.verified.append(
-                    verify_cones(cones, self.rebuild, self.definition, self._control, self.rebuild.radius)
-                )
-                if refutation is not None:
-                    raise CheckFailure(f"the cone test certifies a map that is refuted ({refutation})")
-                regular = injective = Truth.TRUE
-            if refutation is not None:
-                if claim != "refuted":
-                    raise CheckFailure(f"a verified refutation ({refutation}) contradicts the claimed verdict")
-                return self.verified
-            if claim == "refuted":
-                raise CheckFailure("the refutation is not re-derivable from the recorded data")
-            if not (regular is Truth.TRUE and injective is Truth.TRUE):
-                raise CheckFailure("regularity and injectivity are not both re-derived")
+            self._same_spectral_verdict(spectrum, "certified")
+            if listing(need(spectrum, "exact_witness"), "spectrum.exact_witness"):
+                raise CheckFailure("spectrum.exact_witness records a refutation witness, but the spectrum is certified")
+            outcome = self._verify_map_proofs(claim)
+            self._verify_verdict(claim, outcome)
+            if self.cone_problem is not None:
+                raise CheckFailure(self.cone_problem)
+            self._verify_checks(outcome)
         return self.verified
+
+    # -- recorded scalars and claims -----------------------------------------------------------------------------------
+    def _verify_record(self) -> None:
+        """Versions, creation time, precision, depth, parameters and the claim's texts: well-formed."""
+        c = self.c
+        self.where = "the certificate's header"
+        for key, value in c["versions"].items():
+            if not isinstance(value, str) or not value:
+                raise SchemaError(f"versions.{key} must be a version string, got {value!r}")
+        timestamp(c["created"], "created")
+        self.prec = integer(c["precision"], "precision", 1, MAX_RECORDED_PRECISION)
+        self.depth = integer(c["depth"], "depth", 0)
+        text(c["scheme"]["sha256"], "scheme.sha256")
+        params = c["scheme"]["params"]
+        if not isinstance(params, dict) or not all(isinstance(v, str) for v in params.values()):
+            raise SchemaError(f"scheme.params must map parameter names to exact values 'p/q', got {params!r}")
+        text(c["claim"]["reason"], "claim.reason")
+        for name, check in c["claim"]["checks"].items():
+            for key in ("verdict", "method", "reason"):
+                text(check[key], f"claim.checks.{name}.{key}")
+
+    def _same_spectral_verdict(self, spectrum: dict[str, Any], verdict: str) -> None:
+        recorded = choice(need(spectrum, "verdict"), "spectrum.verdict", VERDICTS)
+        if recorded != verdict:
+            raise CheckFailure(f"spectrum.verdict is '{recorded}', but claim.checks.spectrum.verdict is '{verdict}'")
+        method = need(self.c, "claim", "checks", "spectrum", "method")
+        if method != SPECTRAL_METHOD:
+            raise CheckFailure(f"claim.checks.spectrum.method is {method!r}, but the spectrum is '{SPECTRAL_METHOD}'")
+
+    def _no_sections(self, why: str) -> None:
+        for key in SECTIONS:
+            if self.c[key] is not None:
+                raise CheckFailure(f"{key} is recorded, but {why}: there is no characteristic map to record")
+
+    def _verify_verdict(self, claim: str, outcome: Outcome) -> None:
+        derived = outcome.verdict
+        if derived == "refuted" and claim != "refuted":
+            raise CheckFailure(f"a verified refutation ({outcome.refutation}) contradicts the claimed verdict")
+        if claim == "refuted" and derived != "refuted":
+            raise CheckFailure("the refutation is not re-derivable from the recorded data")
+        if claim == "certified" and derived != "certified":
+            raise CheckFailure("regularity and injectivity are not both re-derived")
+        if claim == "inconclusive" and derived == "certified":
+            raise CheckFailure("the recorded proofs certify regularity and injectivity; the verdict is inconclusive")
+
+    def _verify_checks(self, outcome: Outcome) -> None:
+        """claim.checks.regularity and .injectivity: the verdict and method(s) the verified proofs give."""
+        self.where = "claim.checks"
+        for name, (verdict, method) in (("regularity", outcome.regularity), ("injectivity", outcome.injectivity)):
+            recorded = self.c["claim"]["checks"][name]
+            theirs = (recorded["verdict"], set(recorded["method"].split(" + ")))
+            if theirs != (verdict, set(method.split(" + "))):
+                raise CheckFailure(
+                    f"claim.checks.{name} records '{recorded['verdict']}' by '{recorded['method']}', but the "
+                    f"recorded proofs give '{verdict}' by '{method}'"
+                )
 
     # -- spectrum ----------------------------------------------------------------------------------------------
     def _verify_spectrum(self, spectrum: dict[str, Any]) -> None:
         n = self.n
         self.order = sector_order(self.rows)
-        recorded = {int(need(b, "block")): b for b in need(spectrum, "blocks")}
-        if sorted(recorded) != list(range(n // 2 + 1)):
-            raise CheckFailure(f"eigenvalues are recorded for blocks {sorted(recorded)}, expected 0..{n // 2}")
+        blocks = listing(need(spectrum, "blocks"), "spectrum.blocks")
+        recorded = {
+            integer(need(b, "block", at=f"spectrum.blocks[{i}]"), f"spectrum.blocks[{i}].block"): b
+            for i, b in enumerate(blocks)
+        }
+        if sorted(recorded) != list(range(n // 2 + 1)) or len(blocks) != len(recorded):
+            listed = sorted(integer(b["block"], "spectrum.blocks[].block") for b in blocks)
+            raise CheckFailure(f"eigenvalues are recorded for blocks {listed}, expected 0..{n // 2} once each")
         self.discs: dict[int, list[Disc]] = {}
         self.polys = {}
         self.blocks = {}
@@ -217,9 +281,11 @@ class _Checker:
         for j in range(n // 2 + 1):
             block = fourier.block(j)
             poly = block.charpoly()
-            values = [
-                (read_complex(need(e, "value")), int(need(e, "multiplicity"))) for e in need(recorded[j], "eigenvalues")
-            ]
+            values = []
+            for i, e in enumerate(need(recorded[j], "eigenvalues")):
+                where = f"spectrum.blocks[{j}].eigenvalues[{i}]"
+                multiplicity = integer(need(e, "multiplicity", at=where), at(where, "multiplicity"), 1)
+                values.append((complex_ball(need(e, "value", at=where), at(where, "value")), multiplicity))
             self.discs[j] = verify_block(poly, values, j)
             self.polys[j] = poly
             self.blocks[j] = block
@@ -242,12 +308,12 @@ class _Checker:
         characteristic polynomial (S commutes with the reflection) to
         themselves, so that root is real.
         """
-        stored = read_real(need(spectrum, "lambda"))
+        stored = real_ball(need(spectrum, "lambda"), "spectrum.lambda")
         candidates = [d for d in self.discs[1] if _disc_ball(d).overlaps(acb(stored))]
         if len(candidates) != 1 or candidates[0].multiplicity != 1:
             raise CheckFailure("the recorded lambda is not a verified simple eigenvalue of block 1")
         disc = candidates[0]
-        floor = arb(2) ** (-(int(need(self.c, "precision")) - 16))
+        floor = arb(2) ** (-(self.prec - 16))
         radius = max(disc.radius * 2 + floor, arb(abs(disc.centre.imag).abs_upper()) * 2, key=lambda v: float(v.mid()))
         tight = krawczyk_root(self.polys[1], acb(disc.centre.real.mid()), arb(radius))
         if tight is None:
@@ -275,12 +341,15 @@ class _Checker:
         self.verified.append("1 simple; lambda real, positive, simple in blocks 1 and n-1; all others |z| < lambda")
 
     def _verify_curvature(self, spectrum: dict[str, Any]) -> None:
-        """mu (largest modulus after 1 and lambda), the blocks attaining it, the curvature class and p*.
+        """mu (largest modulus after 1 and lambda), the blocks attaining it, the curvature class, p*, and whether an
+        eigenvalue of modulus mu has a Jordan block.
 
         mu = lambda^2 exactly needs the recorded exact witness: lambda and every
         eigenvalue of modulus mu, each verified a root of its block's
         characteristic polynomial, |z|^2 = lambda^4 exactly, and the Jordan
-        structure from exact ranks (bounded: no Jordan block).
+        structure from exact ranks (bounded: no Jordan block). Otherwise no
+        witness is recorded, and an eigenvalue of modulus mu that is simple in
+        its block has no Jordan block.
         """
         others = [(j, d) for j, d in self._all_discs() if d is not self.unit and d is not self.lam_disc]
         moduli = [(j, d, abs(d.centre) - d.radius, abs(d.centre) + d.radius) for j, d in others]
@@ -292,37 +361,56 @@ class _Checker:
             cover = cover.union(hi)
         high = arb(cover.upper())  # an upper bound of every modulus
         span = low.union(high)  # mu lies in [low, high]
-        mu = read_real(need(spectrum, "mu"))
+        mu = real_ball(need(spectrum, "mu"), "spectrum.mu")
         if not mu.overlaps(span):
             raise CheckFailure("the recorded mu is not the largest modulus after 1 and lambda")
-        attaining = {j for j, _, lo, hi in moduli if not hi < mu and not lo > mu}
-        recorded = {int(b) % self.n for b in need(spectrum, "mu_blocks")}
-        recorded = {min(b, self.n - b) for b in recorded}
-        if attaining != recorded:
-            raise CheckFailure(f"mu is attained in blocks {sorted(attaining)}, not the recorded {sorted(recorded)}")
+        attaining = [(j, d) for j, d, lo, hi in moduli if not hi < mu and not lo > mu]
+        n = self.n
+        expected = sorted({b for j, _ in attaining for b in (j, (n - j) % n)})
+        recorded = [
+            integer(b, f"spectrum.mu_blocks[{i}]")
+            for i, b in enumerate(listing(need(spectrum, "mu_blocks"), "spectrum.mu_blocks"))
+        ]
+        if recorded != expected:
+            raise CheckFailure(f"mu is attained in blocks {expected}, not the recorded {recorded} (spectrum.mu_blocks)")
         lam2 = self.lam * self.lam
         curvature = need(spectrum, "curvature")
         p_star = need(spectrum, "p_star")
-        if high < lam2:
-            found = "flat"
-        elif low > lam2:
-            found = "divergent"
+        witness = listing(need(spectrum, "mu_witness"), "spectrum.mu_witness")
+        defective: bool | None
+        if high < lam2 or low > lam2:
+            found = "flat" if high < lam2 else "divergent"
+            if witness:
+                raise CheckFailure("spectrum.mu_witness records an exact witness of mu = lambda^2, but they differ")
+            defective = False if all(d.multiplicity == 1 for _, d in attaining) else None
         else:
-            found = self._exact_curvature(need(spectrum, "mu_witness"), [d for _, d, _, _ in moduli])
+            found = self._exact_curvature(witness, [d for _, d, _, _ in moduli])
+            defective = found == "divergent"
         if found != curvature:
             raise CheckFailure(f"the curvature class is {found}, not the recorded {curvature}")
         if low > lam2:
-            expected = 2 * self.lam.log() / (2 * self.lam.log() - span.log())
-            if p_star == "inf" or not read_real(p_star).overlaps(expected):
+            expected_p = 2 * self.lam.log() / (2 * self.lam.log() - span.log())
+            if p_star == "inf" or not real_ball(p_star, "spectrum.p_star").overlaps(expected_p):
                 raise CheckFailure("the recorded p* is inconsistent with lambda and mu")
         elif p_star != "inf":
             raise CheckFailure("p* must be infinite unless mu > lambda^2")
-        self.verified.append(f"mu, its blocks {sorted(attaining)} and the curvature class ({found}) re-derived")
+        recorded_defective = need(spectrum, "mu_defective")
+        if defective is None:
+            # an eigenvalue of modulus mu is multiple in its block: its Jordan structure is not re-derived here
+            if recorded_defective is not None:
+                boolean(recorded_defective, "spectrum.mu_defective")
+        elif recorded_defective is not defective:
+            raise CheckFailure(
+                f"spectrum.mu_defective is {recorded_defective!r}, but an eigenvalue of modulus mu "
+                + ("has" if defective else "has no")
+                + " Jordan block"
+            )
+        self.verified.append(f"mu, its blocks {[j for j, _ in attaining]} and the curvature class ({found}) re-derived")
 
-    def _exact_curvature(self, witness: list[dict[str, Any]], discs: list[Disc]) -> str:
-        """divergent: one witness of modulus lambda^2 with a Jordan block; bounded: every eigenvalue of modulus mu is
-        witnessed, and none has a Jordan block (exact ranks)."""
-        if len(witness) < 2 or int(need(witness[0], "block")) != 1:
+    def _exact_curvature(self, witness: list[Any], discs: list[Disc]) -> str:
+        """divergent: a witness of modulus lambda^2 with a Jordan block; bounded: every eigenvalue of modulus mu is
+        witnessed, and none has a Jordan block (exact ranks). Every recorded witness is verified."""
+        if len(witness) < 2 or need(witness[0], "block", at="spectrum.mu_witness[0]") != 1:
             raise CheckFailure("mu = lambda^2 is not decided by balls and no exact witness is recorded")
         lam = Num.read(need(witness[0], "value"))
         chi = charpoly(exact_block(self.rows, self.n, 1, self.order))
@@ -330,9 +418,12 @@ class _Checker:
             raise CheckFailure("the exact lambda of the curvature witness does not verify")
         fourth = lam * lam * lam * lam
         covered = []
-        for item in witness[1:]:
-            j, x = int(need(item, "block")) % self.n, Num.read(need(item, "value"))
-            j = min(j, self.n - j)
+        defective = False
+        for i, item in enumerate(witness[1:], start=1):
+            place = f"spectrum.mu_witness[{i}]"
+            j, x = integer(need(item, "block", at=place), at(place, "block")), Num.read(need(item, "value"))
+            if not 0 <= j <= self.n // 2:
+                raise CheckFailure(f"{place} names block {j}, not one of 0..{self.n // 2}")
             block = exact_block(self.rows, self.n, j, self.order)
             if not evaluate(charpoly(block), x).is_zero() or x * x.conjugate() != fourth:
                 raise CheckFailure(f"the exact witness {x.ball()} of block {j} does not have modulus lambda^2")
@@ -341,18 +432,43 @@ class _Checker:
                 raise CheckFailure("an exact mu witness is not in one verified disc")
             shifted = [[a - (x if r == c else ZERO) for c, a in enumerate(row)] for r, row in enumerate(block)]
             if len(block) - rank(shifted) < root_order(charpoly(block), x):
-                return "divergent"
+                defective = True
             covered.append(home[0])
+        if defective:
+            return "divergent"
         for d in discs:
             if d not in covered and not abs(abs(d.centre) - self.lam * self.lam) >= d.radius:
                 raise CheckFailure("an eigenvalue of modulus mu has no exact witness")
         return "bounded"
 
+    def _verify_unproved_spectrum(self, spectrum: dict[str, Any], verdict: str) -> None:
+        """A spectrum that is not certified has no mu, curvature or p*; a recorded lambda must be of block 1."""
+        self._same_spectral_verdict(spectrum, verdict)
+        for key, empty in (
+            ("mu", None),
+            ("mu_blocks", []),
+            ("curvature", "undecided"),
+            ("p_star", None),
+            ("mu_defective", None),
+            ("mu_witness", []),
+        ):
+            value = need(spectrum, key)
+            if value != empty:
+                raise CheckFailure(f"spectrum.{key} records {value!r}, but only a certified spectrum has it")
+        lam = need(spectrum, "lambda")
+        if lam is None:
+            return
+        value = acb(real_ball(lam, "spectrum.lambda"))
+        if not any(_disc_ball(d).overlaps(value) for d in self.discs[1]):
+            raise CheckFailure("spectrum.lambda is not an eigenvalue of block 1")
+
     def _verify_spectral_refutation(self, spectrum: dict[str, Any]) -> None:
         """A refutation is re-derived: an eigenvalue provably too large, or an exact tie verified exactly."""
         unit = self._unit_disc()
         others = [(j, d) for j, d in self._all_discs() if d is not unit]
+        witness = listing(need(spectrum, "exact_witness"), "spectrum.exact_witness")
         if any(abs(d.centre).abs_lower() - d.radius > 1 for _, d in others):
+            self._verify_witness_values(witness)
             self.verified.append("refuted: an eigenvalue has modulus > 1")
             return
         cover = self.discs[1][0].modulus_upper()
@@ -360,28 +476,35 @@ class _Checker:
             cover = cover.union(d.modulus_upper())
         top = arb(cover.upper())  # an upper bound of every block-1 modulus
         if any(j not in (1,) and (abs(d.centre).abs_lower() - d.radius) > top for j, d in others):
+            self._verify_witness_values(witness)
             self.verified.append("refuted: an eigenvalue of another block exceeds block 1's largest (Lemma 3.2)")
             return
-        witness = need(spectrum, "exact_witness")
         if witness:
             self._verify_exact_tie(witness)
             return
         raise CheckFailure("the refutation is not re-derivable from the recorded data")
 
-    def _verify_exact_tie(self, witness: list[dict[str, Any]]) -> None:
-        """Exact witnesses: each value is a root of its block's characteristic polynomial; the first has the largest
-        modulus in block 1; a second value equal to it must be a new occurrence (another block than 1 and n-1, or a
-        verified multiple root of block 1), and a second value of the same modulus must be another number."""
+    def _verify_witness_values(self, witness: list[Any]) -> list[tuple[int, Num]]:
+        """Each recorded exact witness is an eigenvalue of its block (a root of its exact characteristic polynomial)."""
         n = self.n
         values = []
-        for item in witness:
-            j, x = int(need(item, "block")), Num.read(need(item, "value"))
+        for i, item in enumerate(witness):
+            place = f"spectrum.exact_witness[{i}]"
+            j, x = integer(need(item, "block", at=place), at(place, "block")), Num.read(need(item, "value", at=place))
             if not 0 <= j <= n // 2:
                 raise CheckFailure(f"an exact witness names block {j}, not one of 0..{n // 2}")
             chi = charpoly(exact_block(self.rows, n, j, self.order))
             if not evaluate(chi, x).is_zero():
-                raise CheckFailure(f"the exact witness is not an eigenvalue of block {j}")
+                raise CheckFailure(f"the exact witness is not an eigenvalue of block {j} ({place})")
             values.append((j, x))
+        return values
+
+    def _verify_exact_tie(self, witness: list[Any]) -> None:
+        """Exact witnesses: each value is a root of its block's characteristic polynomial; the first has the largest
+        modulus in block 1; a second value equal to it must be a new occurrence (another block than 1 and n-1, or a
+        verified multiple root of block 1), and a second value of the same modulus must be another number."""
+        n = self.n
+        values = self._verify_witness_values(witness)
         if not 1 <= len(values) <= 2:
             raise CheckFailure("an exact witness has one or two values")
         (j1, a), (j2, b) = values[0], values[-1]
@@ -410,12 +533,54 @@ class _Checker:
         else:
             raise CheckFailure("the exact witness shows no tie")
 
+    # -- the characteristic map and the proofs about it ------------------------------------------------------------
+    def _verify_map_proofs(self, claim: str) -> Outcome:
+        """Everything recorded about the characteristic map, re-derived; the outcome it gives."""
+        c = self.c
+        char, cones, vector_data = need(c, "characteristic_map"), need(c, "cones"), need(c, "eigenvector")
+        zero = char.get("exact_zero") if char is not None else None
+        if claim != "inconclusive" and (vector_data is None or (char is None and cones is None)):
+            raise CheckFailure(f"a {claim} certificate without characteristic-map or cone data")
+        if vector_data is not None:
+            self.where = "eigenvector"
+            self._verify_map_is_defined()
+            self._verify_eigenvector(vector_data)
+        elif char is not None:
+            raise CheckFailure("characteristic_map is recorded without the eigenvector it is made of")
+        if zero is not None:
+            self.where = "characteristic_map.exact_zero"
+            self._verify_exact_zero(zero)
+        truths: dict[str, str | None] = {"regularity": None, "cor_4_3": None, "winding": None}
+        if char is not None:
+            self.where = "characteristic_map"
+            claims = self._verify_map(char)
+            for key in truths:
+                if key in char:
+                    self.where = f"characteristic_map.{key}"
+                    proof = char[key]
+                    if key == "regularity":
+                        truths[key] = claims.verify_regularity(proof)
+                    elif key == "cor_4_3":
+                        truths[key] = claims.verify_cor_4_3(proof)
+                    else:
+                        truths[key] = claims.verify_winding(proof)
+            self.verified.extend(claims.verified)
+        cone_truth = None
+        self.cone_problem = None
+        if cones is not None:
+            self.where = "cones"
+            result = verify_cones(cones, self.rebuild, self.definition, self._control, self.rebuild.radius, self.depth)
+            cone_truth, self.cone_problem = result.truth, result.condition_problem
+            self.verified.append(result.note)
+        return derive_outcome(truths["regularity"], truths["cor_4_3"], truths["winding"], cone_truth, zero is not None)
+
     def _verify_exact_zero(self, data: dict[str, Any]) -> None:
         """An exact eigenvector of block 1 and a point where the Jacobian vanishes exactly (the map is not regular)."""
-        labels = [_pair(p) for p in need(self.c, "eigenvector", "labels")]
-        lam = Num.read(need(data, "lambda"))
-        recorded = [Num.read(v) for v in need(data, "eigenvector")]
-        index = int(need(data, "index"))
+        where = "characteristic_map.exact_zero"
+        labels = [_pair(p, f"eigenvector.labels[{i}]") for i, p in enumerate(need(self.c, "eigenvector", "labels"))]
+        lam = Num.read(need(data, "lambda", at=where))
+        recorded = [Num.read(v) for v in listing(need(data, "eigenvector", at=where), at(where, "eigenvector"))]
+        index = integer(need(data, "index", at=where), at(where, "index"), 0, max(len(recorded) - 1, 0))
         if sorted(labels) != self.order or len(recorded) != len(labels) or recorded[index] != Num.rational(fmpq(1)):
             raise CheckFailure("the exact eigenvector is malformed")
         by_label = dict(zip(labels, recorded, strict=True))
@@ -430,14 +595,14 @@ class _Checker:
         if not abs(lam.ball() - acb(self.lam)) < arb(2) ** -20:
             raise CheckFailure("the exact eigenvector belongs to another eigenvalue than lambda")
         cells = self._ring_cells()
-        k = int(need(data, "patch"))
+        k = integer(need(data, "patch", at=where), at(where, "patch"), 0, len(cells) - 1)
         cell = cells[k]
-        point = _pair(need(data, "point"))
+        point = _pair(need(data, "point", at=where), at(where, "point"))
         if not in_cell(cell, Fraction(point[0]), Fraction(point[1])):
             raise CheckFailure(f"the exact zero {point} does not lie in patch {k}")
         grid = self.rebuild.grid
         position = {p: i for i, p in enumerate(self.order)}
-        s, t = _local(cell, (Fraction(point[0]), Fraction(point[1])))
+        s, t = local_coordinates(cell, (Fraction(point[0]), Fraction(point[1])))
         xu = xv = Num.rational(fmpq(0))
         for (dx, dy), phi in regular_pieces(self.definition).basis(cell).items():
             label = grid.canon(0, cell[0][0] + dx, cell[0][1] + dy)
@@ -451,13 +616,13 @@ class _Checker:
             raise CheckFailure("the Jacobian does not vanish at the recorded point")
         self.verified.append(f"the Jacobian vanishes exactly at {point} (patch {k}): the map is not regular")
 
-    # -- characteristic map ---------------------------------------------------------------------------------------
     def _ring_cells(self) -> list[tuple[tuple[int, int], ...]]:
         """The definition's ring cells, which must be the segment domain Omega (the checker's own copy)."""
         patches = need(self.definition, "patches")
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces")
-        cells = [tuple(_pair(p) for p in cell) for cell in need(patches, "ring_cells")]
+        where = "scheme.definition.patches.ring_cells"
+        cells = [tuple(_pair(p, where) for p in cell) for cell in need(patches, "ring_cells")]
         if cells != list(RING[need(self.definition, "lattice")]):
             raise CheckFailure("the ring cells are not the segment domain Omega")
         return cells
@@ -481,11 +646,20 @@ class _Checker:
                     )
 
     def _verify_eigenvector(self, vector_data: dict[str, Any]) -> None:
-        labels = [_pair(p) for p in need(vector_data, "labels")]
+        block = integer(need(vector_data, "block", at="eigenvector"), "eigenvector.block")
+        if block != 1:
+            raise CheckFailure(f"eigenvector.block is {block}, but lambda and its verified eigenvector are in block 1")
+        labels = [
+            _pair(p, f"eigenvector.labels[{i}]")
+            for i, p in enumerate(listing(need(vector_data, "labels", at="eigenvector"), "eigenvector.labels"))
+        ]
         if sorted(labels) != self.order:
             raise CheckFailure("the eigenvector labels are not the sector-0 points of the neighbourhood")
-        stored = [read_complex(e) for e in need(vector_data, "entries")]
-        index = int(need(vector_data, "index"))
+        entries = listing(need(vector_data, "entries", at="eigenvector"), "eigenvector.entries")
+        if len(entries) != len(labels):
+            raise CheckFailure(f"eigenvector.entries holds {len(entries)} entries for {len(labels)} labels")
+        stored = [complex_ball(e, f"eigenvector.entries[{i}]") for i, e in enumerate(entries)]
+        index = integer(need(vector_data, "index", at="eigenvector"), "eigenvector.index", 0, len(labels) - 1)
         mine = {p: i for i, p in enumerate(self.order)}
         start = [acb(0)] * len(self.order)
         for p, v in zip(labels, stored, strict=True):
@@ -500,14 +674,16 @@ class _Checker:
 
     def _control(self, x: int, y: int) -> acb:
         """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry."""
+        if self.vector is None:
+            raise CheckFailure("the certificate records control-net data but no eigenvector")
         label = self.rebuild.grid.canon(0, x, y)
         if label == CENTRE:
             return acb(0)
         s, px, py = label
         return self.vector[self.position[(px, py)]] * acb(fmpq(2 * s, self.n)).exp_pi_i()
 
-    # -- characteristic map ---------------------------------------------------------------------------------------
-    def _verify_map(self, char: dict[str, Any]) -> tuple[Truth, Truth, str | None]:
+    def _verify_map(self, char: dict[str, Any]) -> MapClaims:
+        """The normalised segment from the checker's own pieces and eigenvector, compared with the recorded one."""
         definition = self.definition
         patches_def = need(definition, "patches")
         cells = self._ring_cells()
@@ -525,210 +701,38 @@ class _Checker:
         if anchor.contains(0):
             raise CheckFailure("the map at the bisector point is not provably nonzero")
         factor = anchor.conjugate()
-        if not factor.overlaps(read_complex(need(char, "normalisation"))):
+        if not factor.overlaps(complex_ball(need(char, "normalisation"), "characteristic_map.normalisation")):
             raise CheckFailure("the recorded normalisation is inconsistent")
-        self.maps = [{k: v * factor for k, v in poly.items()} for poly in raw]
-        self.cells = cells
-        self.degree = need(patches_def, "degree")
+        maps = [{k: v * factor for k, v in poly.items()} for poly in raw]
+        claims = MapClaims(cells, maps, need(patches_def, "degree"), self.depth, self.n)
         recorded_patches = need(char, "patches")
         if len(recorded_patches) != len(cells):
             raise CheckFailure(f"{len(recorded_patches)} patches recorded, the ring has {len(cells)}")
-        for k, (cell, poly, item) in enumerate(zip(cells, self.maps, recorded_patches, strict=True)):
-            if [_pair(p) for p in need(item, "cell")] != list(cell):
+        for k, (cell, poly, item) in enumerate(zip(cells, maps, recorded_patches, strict=True)):
+            where = f"characteristic_map.patches[{k}]"
+            recorded_cell = [
+                _pair(p, f"{where}.cell[{i}]") for i, p in enumerate(listing(need(item, "cell"), f"{where}.cell"))
+            ]
+            if recorded_cell != list(cell):
                 raise CheckFailure(f"patch {k} is recorded over the wrong cell")
-            mine_coeffs = self._bernstein(k, poly, ())
-            theirs = [read_complex(z) for z in need(item, "bezier")]
+            mine_coeffs = claims.bernstein(k, poly, ())
+            theirs = [
+                complex_ball(z, f"{where}.bezier[{i}]")
+                for i, z in enumerate(listing(need(item, "bezier"), f"{where}.bezier"))
+            ]
             if len(theirs) != len(mine_coeffs) or any(
                 not a.overlaps(b) for a, b in zip(theirs, mine_coeffs, strict=True)
             ):
                 raise CheckFailure(f"the recorded Bézier coefficients of patch {k} are inconsistent")
         self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
-        return self._verify_proofs(char)
+        return claims
 
     def _at_point(self, cells: list[tuple[tuple[int, int], ...]], polys: list[Any], point: tuple[int, int]) -> acb:
         for cell, poly in zip(cells, polys, strict=True):
             if point in cell:
-                s, t = _local(cell, (Fraction(point[0]), Fraction(point[1])))
+                s, t = local_coordinates(cell, (Fraction(point[0]), Fraction(point[1])))
                 return poly_eval(poly, s, t)
         raise CheckFailure("no ring cell has the bisector point as a corner")
-
-    def _subcell(self, k: int, path: tuple[int, ...]) -> list[tuple[Fraction, Fraction]]:
-        triangle = len(self.cells[k]) == 3
-        corners = (
-            [(Fraction(0), Fraction(0)), (Fraction(1), Fraction(0)), (Fraction(0), Fraction(1))]
-            if triangle
-            else [(Fraction(0), Fraction(0)), (Fraction(1), Fraction(1))]
-        )
-        for step in path:
-            if triangle:
-                p0, p1, p2 = corners
-
-                def mid(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction]) -> tuple[Fraction, Fraction]:
-                    return ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
-
-                m01, m12, m20 = mid(p0, p1), mid(p1, p2), mid(p2, p0)
-                corners = [[p0, m01, m20], [m01, p1, m12], [m20, m12, p2], [m01, m12, m20]][step]
-            else:
-                (x0, y0), (x1, y1) = corners
-                xm, ym = (x0 + x1) / 2, (y0 + y1) / 2
-                xs = (x0, xm) if step in (0, 3) else (xm, x1)
-                ys = (y0, ym) if step in (0, 1) else (ym, y1)
-                corners = [(xs[0], ys[0]), (xs[1], ys[1])]
-        return corners
-
-    def _bernstein(self, k: int, poly: Any, path: tuple[int, ...], degree: Any = None) -> list[Any]:
-        degree = self.degree if degree is None else degree
-        corners = self._subcell(k, path)
-        if len(self.cells[k]) == 3:
-            return triangle_bernstein(poly, int(degree), corners)
-        du, dv = degree
-        return square_bernstein(poly, int(du), int(dv), corners[0], corners[1])
-
-    def _leaves_positive(
-        self, k: int, poly: Any, degree: Any, tree: Any, sign: int, path: tuple[int, ...] = ()
-    ) -> None:
-        if isinstance(tree, list):
-            if len(tree) != 4:
-                raise CheckFailure(f"patch {k}: a split node needs four subtrees")
-            for i, sub in enumerate(tree):
-                self._leaves_positive(k, poly, degree, sub, sign, (*path, i))
-            return
-        if tree != "+":
-            raise CheckFailure(f"patch {k}: a leaf at {list(path)} is '{tree}', not proved")
-        if not all(c * sign > 0 for c in self._bernstein(k, poly, path, degree)):
-            raise CheckFailure(f"patch {k}: the sign at leaf {list(path)} does not verify")
-
-    def _components(self, k: int) -> tuple[Any, Any]:
-        poly = self.maps[k]
-        return ({key: v.real for key, v in poly.items()}, {key: v.imag for key, v in poly.items()})
-
-    def _jacobian(self, k: int) -> Any:
-        x, y = self._components(k)
-        xu, xv = chart_derivatives(self.cells[k], x)
-        yu, yv = chart_derivatives(self.cells[k], y)
-        return poly_add(poly_mul(xu, yv), poly_mul(xv, yu), -1)
-
-    def _verify_proofs(self, char: dict[str, Any]) -> tuple[Truth, Truth, str | None]:
-        """(regularity, injectivity, a verified refutation or None) from the recorded Bézier proofs."""
-        triangle = len(self.cells[0]) == 3
-        d = self.degree
-        jac_degree = 2 * int(d) - 2 if triangle else [2 * int(d[0]) - 1, 2 * int(d[1]) - 1]
-        vd_degree = int(d) - 1 if triangle else [int(d[0]), int(d[1]) - 1]
-        regular = injective = Truth.UNKNOWN
-        reg = char.get("regularity")
-        if reg is not None and reg.get("truth") == "true":
-            sign = int(need(reg, "sign"))
-            trees = need(reg, "trees")
-            for k in range(len(self.cells)):
-                self._leaves_positive(k, self._jacobian(k), jac_degree, need(trees, k), sign)
-            regular = Truth.TRUE
-            self.verified.append("Jacobian of one strict sign on every recorded leaf")
-        elif reg is not None and reg.get("truth") == "false":
-            self._verify_sign_change(reg)
-            return Truth.FALSE, Truth.UNKNOWN, "the Jacobian changes sign"
-        cor = char.get("cor_4_3")
-        if cor is not None and cor.get("truth") == "true":
-            trees = need(cor, "trees")
-            for k in range(len(self.cells)):
-                x, y = self._components(k)
-                self._leaves_positive(k, chart_derivatives(self.cells[k], x)[1], vd_degree, need(trees, k, 0), 1)
-                self._leaves_positive(k, chart_derivatives(self.cells[k], y)[1], vd_degree, need(trees, k, 1), 1)
-            regular = injective = Truth.TRUE
-            self.verified.append("x_v > 0 componentwise on every recorded leaf (umlauf2000 Cor. 4.3)")
-        wind = char.get("winding")
-        if wind is not None and wind.get("truth") in ("true", "false") and regular is Truth.TRUE:
-            winding = self._verify_winding(need(wind, "pieces"))
-            half = arb(1) / 2
-            if abs(winding - 1) < half or abs(winding + 1) < half:
-                injective = Truth.TRUE
-                self.verified.append("the ring's boundary winds once around 0 (Zorin's index)")
-            elif wind.get("truth") == "false" and abs(winding - 1) > half and abs(winding + 1) > half:
-                self.verified.append("refuted: the ring's boundary does not wind once around 0")
-                return regular, Truth.FALSE, "the ring's boundary does not wind once around 0"
-        return regular, injective, None
-
-    def _verify_sign_change(self, reg: dict[str, Any]) -> None:
-        signs = []
-        for w in need(reg, "witnesses"):
-            k = int(need(w, "patch"))
-            point = (Fraction(need(w, "point", 0)), Fraction(need(w, "point", 1)))
-            if not in_cell(self.cells[k], *point):
-                raise CheckFailure(f"the sign witness {point} does not lie in patch {k}")
-            s, t = _local(self.cells[k], point)
-            value = poly_eval(self._jacobian(k), s, t)
-            signs.append(1 if value > 0 else (-1 if value < 0 else 0))
-        if 1 in signs and -1 in signs:
-            self.verified.append("refuted: the Jacobian is provably positive and negative at two points")
-            return
-        raise CheckFailure("the recorded sign change of the Jacobian does not verify")
-
-    def _outer_chain(self) -> list[tuple[int, tuple[int, int], tuple[int, int]]]:
-        def norm(p: tuple[int, int]) -> int:
-            return p[0] + p[1] if len(self.cells[0]) == 3 else max(p)
-
-        outer = max(norm(p) for cell in self.cells for p in cell)
-        edges = [
-            (k, cell[i], cell[(i + 1) % len(cell)])
-            for k, cell in enumerate(self.cells)
-            for i in range(len(cell))
-            if norm(cell[i]) == outer and norm(cell[(i + 1) % len(cell)]) == outer
-        ]
-        chain = []
-        point = min((p for _, a, b in edges for p in (a, b) if p[1] == 0), default=None)
-        if point is None:
-            raise CheckFailure("the outer boundary does not start on the ray E_0")
-        pool = list(edges)
-        while pool:
-            item = next((e for e in pool if point in (e[1], e[2])), None)
-            if item is None:
-                raise CheckFailure("the outer boundary is not a chain")
-            pool.remove(item)
-            k, a, b = item
-            other = b if point == a else a
-            chain.append((k, point, other))
-            point = other
-        return chain
-
-    def _verify_winding(self, pieces: list[Any]) -> arb:
-        chain = self._outer_chain()
-        degree = int(self.degree) if len(self.cells[0]) == 3 else int(self.degree[0])
-        covered: dict[int, list[tuple[Fraction, Fraction]]] = {e: [] for e in range(len(chain))}
-        total = arb(0)
-        for item in pieces:
-            e, t0, t1 = int(item[0]), Fraction(item[1]), Fraction(item[2])
-            if e not in covered or not 0 <= t0 < t1 <= 1:
-                raise CheckFailure(f"winding piece {item} is malformed")
-            k, start, end = chain[e]
-            s0, q0 = _local(self.cells[k], (Fraction(start[0]), Fraction(start[1])))
-            s1, q1 = _local(self.cells[k], (Fraction(end[0]), Fraction(end[1])))
-            poly = self.maps[k]
-
-            def at(
-                t: Fraction,
-                poly: Any = poly,
-                s0: Fraction = s0,
-                q0: Fraction = q0,
-                s1: Fraction = s1,
-                q1: Fraction = q1,
-            ) -> acb:
-                return poly_eval(poly, s0 + (s1 - s0) * t, q0 + (q1 - q0) * t)
-
-            control = line_bernstein(at, degree, t0, t1)
-            direction = (control[0] + control[-1]).conjugate()
-            if not all((direction * z).real > 0 for z in control):
-                raise CheckFailure(f"winding piece {item} is not in a half-plane avoiding 0")
-            total += (control[-1] / control[0]).arg()
-            covered[e].append((t0, t1))
-        for e, spans in covered.items():
-            spans.sort()
-            position = Fraction(0)
-            for t0, t1 in spans:
-                if t0 != position:
-                    raise CheckFailure(f"the winding pieces do not cover boundary edge {e}")
-                position = t1
-            if position != 1:
-                raise CheckFailure(f"the winding pieces do not cover boundary edge {e}")
-        return total * self.n / (2 * arb.pi())
 
 
 __all__ = ["CheckReport", "check_certificate"]

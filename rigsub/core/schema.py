@@ -99,19 +99,37 @@ def loads(text: str) -> dict[str, Any]:
         raise SchemaError("a certificate is a JSON object")
     if data.get("schema") != SCHEMA:
         raise SchemaError(f"not a rigsub certificate (schema {data.get('schema')!r})")
-    if data.get("schema_version") != SCHEMA_VERSION:
-        raise SchemaError(
-            f"unsupported schema version {data.get('schema_version')!r} (this checker reads {SCHEMA_VERSION})"
-        )
+    version = data.get("schema_version")
+    if type(version) is not int:
+        raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {version!r}")
+    if version != SCHEMA_VERSION:
+        raise SchemaError(f"unsupported schema version {version!r} (this checker reads {SCHEMA_VERSION})")
     return data
 
 
-def field(data: Any, *path: str | int) -> Any:
-    """data[path...] or a SchemaError naming the missing field."""
-    current = data
+def field_path(where: str, *path: str | int) -> str:
+    """'where.a[2].b': list indices in brackets, object keys after dots."""
+    out = where
     for key in path:
+        out = f"{out}[{key}]" if isinstance(key, int) else (f"{out}.{key}" if out else str(key))
+    return out
+
+
+def field(data: Any, *path: str | int, at: str = "") -> Any:
+    """data[path...] or a SchemaError naming the missing field (``at``: the path of ``data`` in the certificate).
+
+    A missing object key is named with the object that lacks it ('missing field trees in cones'), a missing
+    list entry by its full path ('missing field cones.trees[2]').
+    """
+    current = data
+    for depth, key in enumerate(path):
         try:
+            if isinstance(key, int) and (not isinstance(current, list) or key < 0):
+                raise IndexError(key)
             current = current[key]
         except (KeyError, IndexError, TypeError):
-            raise SchemaError(f"missing field {'.'.join(map(str, path))}") from None
+            parent = field_path(at, *path[:depth])
+            if isinstance(key, int):
+                raise SchemaError(f"missing field {field_path(parent, key)}") from None
+            raise SchemaError(f"missing field {key}" + (f" in {parent}" if parent else "")) from None
     return current

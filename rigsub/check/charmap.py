@@ -1,0 +1,442 @@
+"""The recorded proofs about the characteristic map, re-derived from the checker's own pieces of the normalised segment.
+
+Each proof records a truth ('true', 'false', 'unknown') and the data that
+decides it; every piece of that data is re-derived, whatever the truth, and
+the truth must be what the data proves:
+
+- sign trees (the Jacobian's sign, umlauf2000 Cor. 4.3's x_v > 0): a leaf '+'
+  has Bernstein coefficients of the sign (the basis is a nonnegative
+  partition of unity), a leaf '-' a corner of the other sign, a leaf '?' is
+  undecided and stands on the recorded depth; cells split only above it;
+- sign-change witnesses: corners of recorded sub-cells where the Jacobian
+  provably has each sign;
+- the winding number of the ring's outer boundary (Zorin's index test): the
+  boundary curve cut into Bézier pieces each in an open half-plane avoiding 0,
+  the change of argument summed; pieces halve their edge up to depth + 4 times.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+from rigsub.check.cones import in_cell
+from rigsub.check.fields import TRUTHS, at, choice, integer, listing, real_ball
+from rigsub.check.lattice import U
+from rigsub.check.pieces import (
+    chart_derivatives,
+    line_bernstein,
+    line_split_matrices,
+    poly_add,
+    poly_eval,
+    poly_mul,
+    square_bernstein,
+    triangle_bernstein,
+    triangle_split_matrices,
+)
+from rigsub.check.rebuild import CheckFailure
+from rigsub.core.balls import acb, acb_mat, arb
+from rigsub.core.schema import SchemaError, read_rational
+from rigsub.core.schema import field as need
+
+Cell = tuple[tuple[int, int], ...]
+Point = tuple[Fraction, Fraction]
+LEAVES = {"true": ("+",), "unknown": ("+", "?"), "false": ("+", "?", "-")}
+"""The leaves a sign tree may hold when its proof is 'true', 'unknown' or 'false' (which ends in a '-')."""
+
+
+def local_coordinates(cell: Cell, point: Point) -> Point:
+    """Local affine coordinates (s, t) of a chart point in a cell (corner 0 + s a + t b)."""
+    (x0, y0), a, b = cell[0], cell[1], cell[-1]
+    px, py = point[0] - x0, point[1] - y0
+    if len(cell) == 4:
+        return px / U, py / U
+    ax, ay, bx, by = a[0] - x0, a[1] - y0, b[0] - x0, b[1] - y0
+    det = Fraction(ax * by - ay * bx)
+    return (px * by - py * bx) / det, (ax * py - ay * px) / det
+
+
+def _fraction(data: Any, where: str) -> Fraction:
+    try:
+        q = read_rational(data)
+    except SchemaError:
+        raise SchemaError(f"{where} must be an exact rational 'p/q', got {data!r}") from None
+    return Fraction(int(q.p), int(q.q))
+
+
+Grid = list[tuple[int, int]]
+"""Local corners of a sub-cell at level L as integers: the corners are these over 2^L (exact, and fast)."""
+
+_ROOT: dict[bool, Grid] = {True: [(0, 0), (1, 0), (0, 1)], False: [(0, 0), (1, 1)]}
+"""A whole cell: a triangle's three corners; a square's lower-left and upper-right corners."""
+
+
+def _child(triangle: bool, corners: Grid, step: int) -> Grid:
+    """The corners (one level finer) of sub-cell ``step`` (split4 order) of the sub-cell with ``corners``."""
+    if triangle:
+        (ax, ay), (bx, by), (cx, cy) = corners
+        p0, p1, p2 = (2 * ax, 2 * ay), (2 * bx, 2 * by), (2 * cx, 2 * cy)
+        m01, m12, m20 = (ax + bx, ay + by), (bx + cx, by + cy), (cx + ax, cy + ay)
+        return [[p0, m01, m20], [m01, p1, m12], [m20, m12, p2], [m01, m12, m20]][step]
+    (x0, y0), (x1, y1) = corners
+    xm, ym = x0 + x1, y0 + y1
+    xs = (2 * x0, xm) if step in (0, 3) else (xm, 2 * x1)
+    ys = (2 * y0, ym) if step in (0, 1) else (ym, 2 * y1)
+    return [(xs[0], ys[0]), (xs[1], ys[1])]
+
+
+def _local(corners: Grid, level: int) -> list[Point]:
+    scale = 2**level
+    return [(Fraction(x, scale), Fraction(y, scale)) for x, y in corners]
+
+
+def _split(triangle: bool, degree: Any, coefficients: acb_mat, step: int) -> acb_mat:
+    """The Bernstein coefficients on sub-cell ``step`` (split4 order) from those on its parent."""
+    if triangle:
+        return triangle_split_matrices(int(degree))[step] * coefficients
+    lower_u, upper_u = line_split_matrices(int(degree[0]))
+    lower_v, upper_v = line_split_matrices(int(degree[1]))
+    along_u = lower_u if step in (0, 3) else upper_u
+    along_v = lower_v if step in (0, 1) else upper_v
+    return along_u * coefficients * along_v.transpose()
+
+
+def _entries(coefficients: acb_mat) -> list[arb]:
+    return [coefficients[i, j].real for i in range(coefficients.nrows()) for j in range(coefficients.ncols())]
+
+
+def _corner_entries(triangle: bool, coefficients: acb_mat) -> list[arb]:
+    """The coefficients at the cell's corners (its values there), in the order of ``MapClaims.corners``."""
+    if triangle:
+        n = coefficients.nrows()
+        d = next(d for d in range(n) if (d + 1) * (d + 2) // 2 == n)
+        return [coefficients[0, 0].real, coefficients[d * (d + 1) // 2, 0].real, coefficients[n - 1, 0].real]
+    du, dv = coefficients.nrows() - 1, coefficients.ncols() - 1
+    return [coefficients[0, 0].real, coefficients[du, 0].real, coefficients[du, dv].real, coefficients[0, dv].real]
+
+
+class MapClaims:
+    """The normalised segment's pieces (complex polynomials over the ring cells) and the proofs recorded about it."""
+
+    def __init__(self, cells: list[Cell], maps: list[Any], degree: Any, depth: int, n: int) -> None:
+        self.cells = cells
+        self.maps = maps
+        self.degree = degree
+        self.depth = depth
+        self.n = n
+        self.verified: list[str] = []
+        triangle = len(cells[0]) == 3
+        d = degree
+        self.jac_degree = 2 * int(d) - 2 if triangle else [2 * int(d[0]) - 1, 2 * int(d[1]) - 1]
+        self.vd_degree = int(d) - 1 if triangle else [int(d[0]), int(d[1]) - 1]
+
+    # -- geometry of sub-cells -----------------------------------------------------------------------------------------
+    def subcell(self, k: int, path: tuple[int, ...]) -> list[Point]:
+        """Local corners of the sub-cell at ``path``: a triangle's three, or a square's lower-left and upper-right."""
+        triangle = len(self.cells[k]) == 3
+        corners = _ROOT[triangle]
+        for step in path:
+            corners = _child(triangle, corners, step)
+        return _local(corners, len(path))
+
+    def corners(self, k: int, path: tuple[int, ...]) -> list[Point]:
+        """The sub-cell's corners in chart coordinates, in the order of its Bézier corner coefficients."""
+        cell = self.cells[k]
+        local = self.subcell(k, path)
+        (x0, y0) = cell[0]
+        if len(cell) == 4:
+            (s0, t0), (s1, t1) = local
+            return [(x0 + s * U, y0 + t * U) for s, t in ((s0, t0), (s1, t0), (s1, t1), (s0, t1))]
+        (ax, ay), (bx, by) = (cell[1][0] - x0, cell[1][1] - y0), (cell[2][0] - x0, cell[2][1] - y0)
+        return [(x0 + s * ax + t * bx, y0 + s * ay + t * by) for s, t in local]
+
+    def bernstein(self, k: int, poly: Any, path: tuple[int, ...], degree: Any = None) -> list[Any]:
+        """Bernstein coefficients of a piece on the sub-cell at ``path`` (collocation, exact up to the balls)."""
+        degree = self.degree if degree is None else degree
+        corners = self.subcell(k, path)
+        if len(self.cells[k]) == 3:
+            return triangle_bernstein(poly, int(degree), corners)
+        du, dv = degree
+        return square_bernstein(poly, int(du), int(dv), corners[0], corners[1])
+
+    # -- the polynomials the proofs are about --------------------------------------------------------------------------
+    def components(self, k: int) -> tuple[Any, Any]:
+        poly = self.maps[k]
+        return ({key: v.real for key, v in poly.items()}, {key: v.imag for key, v in poly.items()})
+
+    def jacobian(self, k: int) -> Any:
+        x, y = self.components(k)
+        xu, xv = chart_derivatives(self.cells[k], x)
+        yu, yv = chart_derivatives(self.cells[k], y)
+        return poly_add(poly_mul(xu, yv), poly_mul(xv, yu), -1)
+
+    def v_derivatives(self, k: int) -> tuple[Any, Any]:
+        x, y = self.components(k)
+        return chart_derivatives(self.cells[k], x)[1], chart_derivatives(self.cells[k], y)[1]
+
+    # -- sign trees --------------------------------------------------------------------------------------------------
+    def replay_sign(
+        self,
+        k: int,
+        poly: Any,
+        degree: Any,
+        tree: Any,
+        sign: int,
+        where: str,
+        allowed: tuple[str, ...],
+        path: tuple[int, ...] = (),
+        coefficients: acb_mat | None = None,
+    ) -> set[str]:
+        """Re-derive every leaf of a recorded sign tree of ``sign * poly`` on patch k; returns the leaf kinds seen.
+
+        The Bernstein coefficients of a sub-cell come from its parent's by the exact split matrices (de Casteljau
+        at 1/2). A search that ends in a sign change ('-' allowed) stops there, so its nodes on the way may hold
+        fewer than four subtrees, the last of which holds the '-'.
+        """
+        triangle = len(self.cells[k]) == 3
+        if coefficients is None:
+            coefficients = self._root_coefficients(k, poly, degree)
+        if isinstance(tree, list):
+            if len(path) >= self.depth:
+                raise CheckFailure(f"{where}: the cell at {list(path)} is split below the recorded depth {self.depth}")
+            partial = "-" in allowed and 1 <= len(tree) <= 4
+            if len(tree) != 4 and not partial:
+                raise CheckFailure(f"patch {k}: a split node needs four subtrees ({where} at {list(path)})")
+            kinds: set[str] = set()
+            last: set[str] = set()
+            for i, sub in enumerate(tree):
+                child = _split(triangle, degree, coefficients, i)
+                last = self.replay_sign(k, poly, degree, sub, sign, where, allowed, (*path, i), child)
+                kinds |= last
+            if len(tree) < 4 and "-" not in last:
+                raise CheckFailure(f"{where}: the node at {list(path)} has {len(tree)} subtrees without a sign change")
+            return kinds
+        if tree not in allowed:
+            if allowed == ("+",):
+                raise CheckFailure(f"patch {k}: a leaf at {list(path)} is '{tree}', not proved")
+            raise CheckFailure(f"{where}: the leaf at {list(path)} is {tree!r}, not one of {', '.join(allowed)}")
+        if tree == "+":
+            if not all(c * sign > 0 for c in _entries(coefficients)):
+                raise CheckFailure(f"patch {k}: the sign at leaf {list(path)} does not verify")
+        elif tree == "-":
+            if not any(c * sign < 0 for c in _corner_entries(triangle, coefficients)):
+                raise CheckFailure(f"{where}: the sign change recorded at leaf {list(path)} does not verify")
+        elif len(path) != self.depth:
+            raise CheckFailure(f"{where}: the undecided leaf at {list(path)} is above the recorded depth {self.depth}")
+        return {tree}
+
+    def _root_coefficients(self, k: int, poly: Any, degree: Any) -> acb_mat:
+        """The Bernstein coefficients on the whole cell: a column (triangle) or a (du+1) x (dv+1) matrix (square)."""
+        values = self.bernstein(k, poly, (), degree)
+        if len(self.cells[k]) == 3:
+            return acb_mat([[acb(v)] for v in values])
+        du, dv = int(degree[0]), int(degree[1])
+        return acb_mat([[acb(values[i * (dv + 1) + j]) for j in range(dv + 1)] for i in range(du + 1)])
+
+    def _trees(self, trees: list[Any], truth: str, where: str) -> None:
+        """As many trees as patches; a refuting search stops at its patch, so it may record fewer."""
+        count, cells = len(trees), len(self.cells)
+        if count > cells:
+            raise CheckFailure(f"{where} records {count} trees for the {cells} patches of the ring")
+        if count < cells and not (truth == "false" and count >= 1):
+            raise SchemaError(f"missing field {at(where, count)}: {count} trees recorded for {cells} patches")
+
+    def verify_regularity(self, reg: dict[str, Any]) -> str:
+        """The Jacobian's recorded sign proof: 'true' (one strict sign), 'false' (a verified sign change), 'unknown'."""
+        where = "characteristic_map.regularity"
+        truth = choice(need(reg, "truth", at=where), at(where, "truth"), TRUTHS)
+        sign = integer(need(reg, "sign", at=where), at(where, "sign"), -1, 1)
+        trees = listing(need(reg, "trees", at=where), at(where, "trees"))
+        witnesses = listing(need(reg, "witnesses", at=where), at(where, "witnesses"))
+        if truth != "false" and witnesses:
+            raise CheckFailure(
+                f"{where}.witnesses records a sign change of the Jacobian, but its sign proof is '{truth}' "
+                f"({where}.truth): only a refuted sign has witnesses"
+            )
+        if sign == 0:
+            if truth != "unknown" or trees:
+                raise CheckFailure(f"{where}.sign is 0: no reference sign, so nothing can be proved or refuted")
+            return truth
+        trees_at = at(where, "trees")
+        self._trees(trees, truth, trees_at)
+        last: set[str] = set()
+        for k, tree in enumerate(trees):
+            last = self.replay_sign(k, self.jacobian(k), self.jac_degree, tree, sign, at(trees_at, k), LEAVES[truth])
+        if truth == "true":
+            self.verified.append("Jacobian of one strict sign on every recorded leaf")
+        elif truth == "false":
+            if "-" not in last:
+                raise CheckFailure(f"{where}.truth is 'false', but its last tree holds no sign change ('-')")
+            self._verify_sign_change(witnesses, sign, where)
+        return truth
+
+    def _verify_sign_change(self, witnesses: list[Any], sign: int, where: str) -> None:
+        """Two witnesses: the reference point (of the recorded sign) and a corner of the other sign."""
+        signs = []
+        for i, w in enumerate(witnesses):
+            place = at(at(where, "witnesses"), i)
+            k = integer(need(w, "patch", at=place), at(place, "patch"), 0, len(self.cells) - 1)
+            if len(listing(need(w, "point", at=place), at(place, "point"))) != 2:
+                raise SchemaError(f"{place}.point must be a point [x, y]")
+            point = (_fraction(w["point"][0], at(place, "point[0]")), _fraction(w["point"][1], at(place, "point[1]")))
+            if not in_cell(self.cells[k], *point):
+                raise CheckFailure(f"the sign witness {point} does not lie in patch {k}")
+            path = tuple(
+                integer(step, at(at(place, "path"), j), 0, 3)
+                for j, step in enumerate(listing(need(w, "path", at=place), at(place, "path")))
+            )
+            if len(path) > self.depth:
+                raise CheckFailure(f"{place}.path is below the recorded depth {self.depth}")
+            corner = integer(need(w, "corner", at=place), at(place, "corner"), 0, len(self.cells[k]) - 1)
+            if self.corners(k, path)[corner] != point:
+                raise CheckFailure(f"{place}.point is not corner {corner} of the sub-cell at {list(path)} of patch {k}")
+            s, t = local_coordinates(self.cells[k], point)
+            value = poly_eval(self.jacobian(k), s, t)
+            if not real_ball(need(w, "value", at=place), at(place, "value")).overlaps(value):
+                raise CheckFailure(f"{place}.value is not the Jacobian's value at {place}.point")
+            signs.append(1 if value > 0 else (-1 if value < 0 else 0))
+        if len(signs) != 2 or signs[0] != sign or signs[1] != -sign:
+            raise CheckFailure("the recorded sign change of the Jacobian does not verify")
+        self.verified.append("refuted: the Jacobian is provably positive and negative at two points")
+
+    def verify_cor_4_3(self, cor: dict[str, Any]) -> str:
+        """umlauf2000 Cor. 4.3's recorded proof of x_v > 0 componentwise: per patch, a tree for X_v and one for Y_v."""
+        where = "characteristic_map.cor_4_3"
+        truth = choice(need(cor, "truth", at=where), at(where, "truth"), TRUTHS)
+        trees = listing(need(cor, "trees", at=where), at(where, "trees"))
+        trees_at = at(where, "trees")
+        self._trees(trees, truth, trees_at)
+        last: set[str] = set()
+        for k, pair in enumerate(trees):
+            if len(listing(pair, at(trees_at, k))) > 2:
+                raise CheckFailure(f"{at(trees_at, k)} holds {len(pair)} trees, not the two of X_v and Y_v")
+            last = set()
+            for c, derivative in enumerate(self.v_derivatives(k)):
+                tree = need(trees, k, c, at=trees_at)
+                place = at(at(trees_at, k), c)
+                last |= self.replay_sign(k, derivative, self.vd_degree, tree, 1, place, LEAVES[truth])
+        if truth == "true":
+            self.verified.append("x_v > 0 componentwise on every recorded leaf (umlauf2000 Cor. 4.3)")
+        elif truth == "false" and "-" not in last:
+            raise CheckFailure(f"{where}.truth is 'false', but its last trees hold no negative x_v ('-')")
+        return truth
+
+    # -- the winding number ------------------------------------------------------------------------------------------
+    def verify_winding(self, wind: dict[str, Any]) -> str:
+        """The recorded winding number of the ring's boundary: re-derived from the recorded pieces and compared."""
+        where = "characteristic_map.winding"
+        truth = choice(need(wind, "truth", at=where), at(where, "truth"), TRUTHS)
+        recorded = need(wind, "winding", at=where)
+        pieces = listing(need(wind, "pieces", at=where), at(where, "pieces"))
+        total, uncovered = self._winding(pieces, at(where, "pieces"))
+        if truth == "unknown" and recorded is None:
+            return truth
+        if uncovered is not None:
+            raise CheckFailure(f"the winding pieces do not cover boundary edge {uncovered}")
+        if recorded is None:
+            raise CheckFailure(f"{where}.winding is not recorded, but {where}.truth is '{truth}'")
+        winding = total * self.n / (2 * arb.pi())
+        value = real_ball(recorded, at(where, "winding"))
+        if not value.overlaps(winding):
+            raise CheckFailure(
+                f"{where}.winding records {value.mid().str(6, radius=False)}, but the re-derived winding number is "
+                f"{winding.str(6, radius=False)}"
+            )
+        half = arb(1) / 2
+        once = abs(winding - 1) < half or abs(winding + 1) < half
+        other = abs(winding - 1) > half and abs(winding + 1) > half
+        if truth == "true" and not once:
+            raise CheckFailure(f"{where}.truth is 'true', but the re-derived winding number is not provably +-1")
+        if truth == "false" and not other:
+            raise CheckFailure(f"{where}.truth is 'false', but the re-derived winding number may be +-1")
+        if truth == "true":
+            self.verified.append("the ring's boundary winds once around 0 (Zorin's index)")
+        elif truth == "false":
+            self.verified.append("refuted: the ring's boundary does not wind once around 0")
+        return truth
+
+    def _outer_chain(self) -> list[tuple[int, tuple[int, int], tuple[int, int]]]:
+        def norm(p: tuple[int, int]) -> int:
+            return p[0] + p[1] if len(self.cells[0]) == 3 else max(p)
+
+        outer = max(norm(p) for cell in self.cells for p in cell)
+        edges = [
+            (k, cell[i], cell[(i + 1) % len(cell)])
+            for k, cell in enumerate(self.cells)
+            for i in range(len(cell))
+            if norm(cell[i]) == outer and norm(cell[(i + 1) % len(cell)]) == outer
+        ]
+        chain = []
+        point = min((p for _, a, b in edges for p in (a, b) if p[1] == 0), default=None)
+        if point is None:
+            raise CheckFailure("the outer boundary does not start on the ray E_0")
+        pool = list(edges)
+        while pool:
+            item = next((e for e in pool if point in (e[1], e[2])), None)
+            if item is None:
+                raise CheckFailure("the outer boundary is not a chain")
+            pool.remove(item)
+            k, a, b = item
+            other = b if point == a else a
+            chain.append((k, point, other))
+            point = other
+        return chain
+
+    def _winding(self, pieces: list[Any], where: str) -> tuple[arb, int | None]:
+        """The change of argument along the recorded pieces, and the first boundary edge they do not cover (or None).
+
+        Each piece [edge, t0, t1] is a dyadic interval of its edge reached by at most depth + 4 halvings, its
+        Bézier control points in an open half-plane avoiding 0; the pieces may not overlap.
+        """
+        chain = self._outer_chain()
+        degree = int(self.degree) if len(self.cells[0]) == 3 else int(self.degree[0])
+        covered: dict[int, list[tuple[Fraction, Fraction]]] = {e: [] for e in range(len(chain))}
+        total = arb(0)
+        finest = Fraction(1, 2 ** (self.depth + 4))
+        for i, item in enumerate(pieces):
+            place = at(where, i)
+            if not isinstance(item, list) or len(item) != 3:
+                raise SchemaError(f"{place} must be [edge, t0, t1], got {item!r}")
+            e = integer(item[0], at(place, 0))
+            t0, t1 = _fraction(item[1], at(place, 1)), _fraction(item[2], at(place, 2))
+            if e not in covered or not 0 <= t0 < t1 <= 1:
+                raise CheckFailure(f"winding piece {item} is malformed")
+            length = t1 - t0
+            if length.numerator != 1 or length.denominator & (length.denominator - 1) or (t0 / length).denominator != 1:
+                raise CheckFailure(f"{place} is not a dyadic piece of its edge (halved from [0, 1])")
+            if length < finest:
+                raise CheckFailure(f"{place} halves its edge more than the recorded depth + 4 = {self.depth + 4} times")
+            k, start, end = chain[e]
+            s0, q0 = local_coordinates(self.cells[k], (Fraction(start[0]), Fraction(start[1])))
+            s1, q1 = local_coordinates(self.cells[k], (Fraction(end[0]), Fraction(end[1])))
+            poly = self.maps[k]
+
+            def value_at(
+                t: Fraction,
+                poly: Any = poly,
+                s0: Fraction = s0,
+                q0: Fraction = q0,
+                s1: Fraction = s1,
+                q1: Fraction = q1,
+            ) -> acb:
+                return poly_eval(poly, s0 + (s1 - s0) * t, q0 + (q1 - q0) * t)
+
+            control = line_bernstein(value_at, degree, t0, t1)
+            direction = (control[0] + control[-1]).conjugate()
+            if not all((direction * z).real > 0 for z in control):
+                raise CheckFailure(f"winding piece {item} is not in a half-plane avoiding 0")
+            total += (control[-1] / control[0]).arg()
+            covered[e].append((t0, t1))
+        uncovered = None
+        for e, spans in covered.items():
+            spans.sort()
+            position = Fraction(0)
+            for t0, t1 in spans:
+                if t0 < position:
+                    raise CheckFailure(f"{where}: the winding pieces of boundary edge {e} overlap")
+                if t0 != position and uncovered is None:
+                    uncovered = e
+                position = t1
+            if position != 1 and uncovered is None:
+                uncovered = e
+        return total, uncovered
