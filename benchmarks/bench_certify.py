@@ -9,27 +9,14 @@ the spectrum-only time beside each, and the ratio check / certify.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import statistics
 import tempfile
-import time
-from collections.abc import Callable
-from typing import Any
+
+from timing import command_time, median_time
 
 from rigsub import certify, check
 from rigsub.analysis.spectrum import analyse_spectrum
-from rigsub.cli import main
 from rigsub.schemes import get_scheme
-
-
-def median_time(fn: Callable[[], Any], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def per_valence(repeats: int) -> list[str]:
@@ -58,15 +45,6 @@ def per_valence(repeats: int) -> list[str]:
                 f"{1e3 * t_check:.1f} ms | {ratio} |"
             )
     return rows
-
-
-def command_time(argv: list[str]) -> float:
-    start = time.perf_counter()
-    with contextlib.redirect_stdout(io.StringIO()):
-        code = main(argv)
-    if code != 0:
-        raise SystemExit(f"{' '.join(argv)} exited with {code}")
-    return time.perf_counter() - start
 
 
 def whole_range(repeats: int) -> list[str]:

@@ -11,28 +11,15 @@ the wall time of ``rigsub spectrum loop --valence 3..200``.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
-import statistics
-import time
 
 import numpy as np
+from timing import command_time, median_time
 
 from rigsub.analysis.blocks import block_spectra
 from rigsub.approx.float_blocks import float_blocks
-from rigsub.cli import main
 from rigsub.core.balls import DEFAULT_PRECISION, precision
 from rigsub.schemes import get_scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-
-
-def median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def eigen_rows(repeats: int) -> list[str]:
@@ -62,16 +49,6 @@ def eigen_rows(repeats: int) -> list[str]:
                 f"{1e3 * t_cert:.2f} ms | {1e3 * t_np:.2f} ms | {t_cert / t_np:.1f} |"
             )
     return rows
-
-
-def command_time(argv: list[str]) -> float:
-    start = time.perf_counter()
-    with contextlib.redirect_stdout(io.StringIO()):
-        code = main(argv)
-    elapsed = time.perf_counter() - start
-    if code != 0:
-        raise SystemExit(f"{' '.join(argv)} exited with {code}")
-    return elapsed
 
 
 def main_bench() -> None:

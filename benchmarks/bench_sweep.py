@@ -10,27 +10,20 @@ markdown tables.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import math
 import os
 import tempfile
-import time
 from pathlib import Path
 
-from rigsub.cli import main
+from timing import command_time
+
+from rigsub.cli import parse_valences
 from rigsub.sweep.store import Store
 
 
 def timed_sweep(scheme: str, span: str, workers: str, store: Path) -> float:
     argv = ["sweep", scheme, "--valence", span, "--store", str(store), "--workers", workers, "--progress", "never"]
-    start = time.perf_counter()
-    with contextlib.redirect_stdout(io.StringIO()):
-        code = main(argv)
-    elapsed = time.perf_counter() - start
-    if code not in (0, 1, 3):
-        raise SystemExit(f"sweep exited with {code}")
-    return elapsed
+    return command_time(argv, accepted=(0, 1, 3))
 
 
 def fit_line(xs: list[float], ys: list[float]) -> tuple[float, float, float]:
@@ -51,6 +44,8 @@ def main_benchmark() -> None:
     parser.add_argument("--range", default="3..1000")
     parser.add_argument("--scheme", default="loop")
     args = parser.parse_args()
+    if sum(n >= 50 for n in parse_valences(args.range)) < 3:
+        raise SystemExit("the power-law fit needs at least 3 valences >= 50 in --range (e.g. 3..1000)")
     cores = os.cpu_count() or 1
     with tempfile.TemporaryDirectory() as tmp:
         t_all = timed_sweep(args.scheme, args.range, "auto", Path(tmp) / "auto.db")
