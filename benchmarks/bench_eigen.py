@@ -17,7 +17,7 @@ from timing import command_time, median_time
 
 from rigsub.analysis.blocks import block_spectra
 from rigsub.approx.float_blocks import float_blocks
-from rigsub.core.balls import DEFAULT_PRECISION, precision
+from rigsub.kernel.balls import DEFAULT_PRECISION, precision
 from rigsub.schemes import get_scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 

@@ -1,6 +1,28 @@
-"""rigsub: rigorous verification of C1 smoothness of subdivision surfaces at extraordinary vertices."""
+"""rigsub: rigorous verification of C1 smoothness of subdivision surfaces at extraordinary vertices.
 
-from rigsub.api import certify, check, spectrum
+The names below load lazily (PEP 562): ``import rigsub.check`` loads the checker and the kernel only,
+nothing of the producer.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from rigsub.version import __version__
 
+if TYPE_CHECKING:
+    from rigsub.api import certify, check, spectrum
+
+_LAZY = {"certify": "rigsub.api", "check": "rigsub.api", "spectrum": "rigsub.api"}
+
 __all__ = ["__version__", "certify", "check", "spectrum"]
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rigsub' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value

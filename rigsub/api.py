@@ -11,8 +11,8 @@ from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valenc
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
 from rigsub.certificate import bind_to_scheme, build_certificate
 from rigsub.check import CheckReport, check_certificate
-from rigsub.core.balls import DEFAULT_PRECISION
-from rigsub.core.schema import loads
+from rigsub.kernel.balls import DEFAULT_PRECISION
+from rigsub.kernel.schema import loads
 from rigsub.schemes import Scheme, get_scheme
 
 
@@ -40,7 +40,7 @@ def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **p
     >>> r.verdict, r.lambda_blocks, r.curvature
     ('certified', (1, 4), 'bounded')
     >>> from flint import arb
-    >>> from rigsub.core.balls import precision
+    >>> from rigsub.kernel.balls import precision
     >>> with precision(256):
     ...     closed_form = arb(3) / 8 + arb.cos_pi_fmpq(fmpq(2, 5)) / 4     # 3/8 + cos(2 pi/5)/4
     >>> bool(r.lambda_ball.contains(closed_form)), float(r.lambda_ball.rad()) < 1e-30

@@ -23,10 +23,10 @@ from flint import acb, fmpq
 
 from rigsub.analysis.certify import CertifyResult
 from rigsub.analysis.cones import ConeProof
-from rigsub.core.balls import precision
-from rigsub.core.bernstein import TensorBezier, TriBezier
-from rigsub.core.cyclotomic import Cyclo, Exact
-from rigsub.core.schema import SCHEMA, SCHEMA_VERSION, complex_ball, dumps, rational, real_ball
+from rigsub.exact.bernstein import TensorBezier, TriBezier
+from rigsub.exact.cyclotomic import Cyclo, Exact
+from rigsub.kernel.balls import precision
+from rigsub.kernel.schema import SCHEMA, SCHEMA_VERSION, complex_ball, dumps, rational, real_ball
 from rigsub.subdivision.patches import PatchLayout
 from rigsub.subdivision.rules import DualCentroid, DualSplit, PrimalSplit, SchemeRules
 from rigsub.version import versions
@@ -308,7 +308,7 @@ def bind_to_scheme(data: dict[str, Any]) -> tuple[bool | None, str]:
     ties those rules to a name. (None, note) for schemes rigsub does not ship
     (tuned or user-made): their rules are reported, not named.
     """
-    from rigsub.core.errors import RigsubError
+    from rigsub.kernel.errors import RigsubError
     from rigsub.schemes import SCHEMES, get_scheme
 
     scheme = data["scheme"]

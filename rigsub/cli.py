@@ -25,8 +25,8 @@ from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumR
 from rigsub.api import check_and_bind
 from rigsub.certificate import build_certificate, write_certificate
 from rigsub.check import CheckReport
-from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION
+from rigsub.kernel.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.engine import pending, sweep, workers_from

@@ -9,7 +9,7 @@ import mpmath
 import pytest
 
 from rigsub.check.pieces import RegularPieces
-from rigsub.core.balls import precision
+from rigsub.kernel.balls import precision
 
 mpmath.mp.dps = 60
 

@@ -8,8 +8,8 @@ from flint import arb, fmpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rigsub.core.balls import precision
-from rigsub.core.bernstein import BezierCurve, TensorBezier, TriBezier, tri_indices
+from rigsub.exact.bernstein import BezierCurve, TensorBezier, TriBezier, tri_indices
+from rigsub.kernel.balls import precision
 
 rationals = st.builds(fmpq, st.integers(-20, 20), st.integers(1, 9))
 points = st.tuples(st.integers(0, 12), st.integers(0, 12)).filter(lambda p: p[0] + p[1] <= 12)

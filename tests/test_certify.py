@@ -7,11 +7,12 @@ import json
 import pytest
 from flint import acb_mat, fmpq
 
-from rigsub import certify, check
+from rigsub import certify
 from rigsub.analysis.blocks import block_spectra
+from rigsub.api import check
 from rigsub.cli import main
-from rigsub.core.balls import precision
-from rigsub.core.eigen import eigenvector_enclosure
+from rigsub.exact.eigen import eigenvector_enclosure
+from rigsub.kernel.balls import precision
 from rigsub.schemes import get_scheme
 from rigsub.schemes.tuned import ReplaceEigenvalue, SwapRoots, Tuned
 from rigsub.subdivision.lattice import UNIT

@@ -9,10 +9,11 @@ from typing import Any
 import pytest
 from flint import fmpq
 
-from rigsub import certify, check
+from rigsub import certify
+from rigsub.api import check
 from rigsub.certificate import definition_hash
 from rigsub.check import check_certificate
-from rigsub.core.schema import dumps
+from rigsub.kernel.schema import dumps
 from rigsub.schemes import get_scheme
 from rigsub.schemes.tuned import ReplaceEigenvalue, SwapRoots, Tuned
 

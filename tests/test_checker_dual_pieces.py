@@ -15,8 +15,8 @@ from rigsub import certify
 from rigsub.check import check_certificate
 from rigsub.check.pieces import Poly, RegularPieces, regular_pieces, square_bernstein
 from rigsub.check.rebuild import CheckFailure
-from rigsub.core.balls import fmpq
-from rigsub.core.errors import SchemeError
+from rigsub.kernel.balls import fmpq
+from rigsub.kernel.errors import SchemeError
 from rigsub.schemes.doo_sabin import REGULAR_FACE, DooSabin, doo_sabin_weights
 from rigsub.subdivision.patches import derive_patch_basis
 from rigsub.subdivision.rules import DualSplit, FaceCornerStencil

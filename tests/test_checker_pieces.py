@@ -13,7 +13,7 @@ from rigsub.certificate import definition_hash
 from rigsub.check import check_certificate
 from rigsub.check.pieces import RegularPieces, regular_pieces
 from rigsub.check.rebuild import CheckFailure
-from rigsub.core.balls import fmpq
+from rigsub.kernel.balls import fmpq
 from tests.conftest import derive_all, ring_cells
 
 NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"

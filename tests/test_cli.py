@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from rigsub.cli import main, parse_valences
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.errors import RigsubError
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:

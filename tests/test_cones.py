@@ -9,10 +9,11 @@ import mpmath
 import pytest
 from flint import acb, arb, fmpq
 
-from rigsub import certify, check
+from rigsub import certify
 from rigsub.analysis.cones import Cone, cone_conditions
-from rigsub.core.balls import precision
-from rigsub.core.truth import Truth
+from rigsub.api import check
+from rigsub.kernel.balls import precision
+from rigsub.kernel.truth import Truth
 from rigsub.schemes import get_scheme
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.lattice import CenterKind, LatticeKind

@@ -7,8 +7,8 @@ from flint import fmpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField, real_sign, simplify
+from rigsub.exact.cyclotomic import CyclotomicField, real_sign, simplify
+from rigsub.kernel.balls import precision
 from tests.conftest import cos2pi
 
 

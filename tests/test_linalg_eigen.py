@@ -9,10 +9,10 @@ from flint import fmpq, fmpq_mat
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField
-from rigsub.core.eigen import certified_spectrum, has_jordan_block
-from rigsub.core.linalg import ExactMatrix
+from rigsub.exact.cyclotomic import CyclotomicField
+from rigsub.exact.eigen import certified_spectrum, has_jordan_block
+from rigsub.exact.linalg import ExactMatrix
+from rigsub.kernel.balls import precision
 
 
 def random_cyclo_matrix(rng: random.Random, size: int, order: int, density: float) -> ExactMatrix:
@@ -44,7 +44,7 @@ def test_rational_charpoly_agrees_with_flint() -> None:
         entries = [[fmpq(rng.randint(-5, 5), rng.randint(1, 4)) for _ in range(4)] for _ in range(4)]
         m = ExactMatrix.from_dense(entries)
         reference = fmpq_mat(4, 4, [x for row in entries for x in row]).charpoly()
-        from rigsub.core.linalg import _hessenberg_charpoly
+        from rigsub.exact.linalg import _hessenberg_charpoly
 
         assert [str(c) for c in _hessenberg_charpoly(m.dense()).coeffs] == [str(c) for c in reference.coeffs()]
 

@@ -10,8 +10,8 @@ from flint import fmpq
 
 from rigsub.certificate import scheme_definition
 from rigsub.check.pieces import RegularPieces, square_bernstein, triangle_bernstein
-from rigsub.core.balls import precision
-from rigsub.core.bernstein import TensorBezier, TriBezier, tri_indices
+from rigsub.exact.bernstein import TensorBezier, TriBezier, tri_indices
+from rigsub.kernel.balls import precision
 from rigsub.schemes import get_scheme
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, derive_patch_basis, template_points

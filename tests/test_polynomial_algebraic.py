@@ -7,10 +7,10 @@ from flint import fmpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rigsub.core.algebraic import AlgebraicNumber
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField
-from rigsub.core.polynomial import FieldPoly
+from rigsub.exact.algebraic import AlgebraicNumber
+from rigsub.exact.cyclotomic import CyclotomicField
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.balls import precision
 
 
 @settings(max_examples=40, deadline=None)

@@ -8,14 +8,14 @@ from flint import acb, arb, fmpq, fmpq_poly
 from rigsub import certify, spectrum
 from rigsub.analysis.spectrum import NeedPrecision, _largest_modulus, _Member
 from rigsub.check import check_certificate
-from rigsub.core.algebraic import AlgebraicNumber
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField, exact_ball
-from rigsub.core.eigen import Eigenvalue
-from rigsub.core.errors import PrecisionExhausted, SchemeError
-from rigsub.core.polynomial import FieldPoly
-from rigsub.core.symbol import SymbolFactor, _ExactRoot
-from rigsub.core.truth import Truth
+from rigsub.exact.algebraic import AlgebraicNumber
+from rigsub.exact.cyclotomic import CyclotomicField, exact_ball
+from rigsub.exact.eigen import Eigenvalue
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.exact.symbol import SymbolFactor, _ExactRoot
+from rigsub.kernel.balls import precision
+from rigsub.kernel.errors import PrecisionExhausted, SchemeError
+from rigsub.kernel.truth import Truth
 from rigsub.schemes import get_scheme
 from rigsub.schemes.tuned import ReplaceEigenvalue, Tuned
 from rigsub.subdivision.patches import QUAD_RING, PatchLayout, Template, _solve, shape

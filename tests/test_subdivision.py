@@ -8,10 +8,10 @@ import itertools
 import pytest
 from flint import fmpq
 
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import Cyclo, CyclotomicField, simplify
-from rigsub.core.eigen import certified_spectrum
-from rigsub.core.errors import SchemeError
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, simplify
+from rigsub.exact.eigen import certified_spectrum
+from rigsub.kernel.balls import precision
+from rigsub.kernel.errors import SchemeError
 from rigsub.schemes import get_scheme
 from rigsub.schemes.loop import loop_alpha
 from rigsub.subdivision.fourier import dihedral_real_block, fourier_block, sector_symbol, symbol_spectrum

@@ -17,7 +17,7 @@ from typing import Any
 import pytest
 
 from rigsub.cli import main
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.errors import RigsubError
 from rigsub.sweep import engine
 from rigsub.sweep.engine import sweep
 from rigsub.sweep.store import Store

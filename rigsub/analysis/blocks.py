@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rigsub.core.eigen import Eigenvalue, certified_spectrum
-from rigsub.core.linalg import ExactMatrix
+from rigsub.exact.eigen import Eigenvalue, certified_spectrum
+from rigsub.exact.linalg import ExactMatrix
 from rigsub.subdivision.fourier import fourier_block, sector_symbol, symbol_spectrum
 from rigsub.subdivision.matrix import SubdivisionMatrix
 

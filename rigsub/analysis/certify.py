@@ -30,9 +30,9 @@ from rigsub.analysis.spectrum import (
     inconclusive_spectrum,
 )
 from rigsub.analysis.winding import WindingProof, prove_winding
-from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
-from rigsub.core.errors import PrecisionExhausted, RigsubError
-from rigsub.core.truth import Truth
+from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
+from rigsub.kernel.errors import PrecisionExhausted, RigsubError
+from rigsub.kernel.truth import Truth
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT

@@ -21,8 +21,8 @@ from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.approx.float_blocks import float_block
-from rigsub.core.bernstein import TensorBezier, TriBezier
-from rigsub.core.eigen import Eigenvalue, eigenvector_enclosure
+from rigsub.exact.bernstein import TensorBezier, TriBezier
+from rigsub.exact.eigen import Eigenvalue, eigenvector_enclosure
 from rigsub.subdivision.lattice import CENTER, UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.patches import PatchBasis, Point, template_points

@@ -38,8 +38,8 @@ from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import control_values, subdominant_eigenvector
-from rigsub.core.eigen import Eigenvalue
-from rigsub.core.truth import Truth
+from rigsub.exact.eigen import Eigenvalue
+from rigsub.kernel.truth import Truth
 from rigsub.subdivision.differences import (
     CONE_DIRECTIONS,
     DifferenceAnalysis,

@@ -16,9 +16,9 @@ from flint import fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import Patch
-from rigsub.core.bernstein import TensorBezier, TriBezier
-from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
-from rigsub.core.eigen import Eigenvalue
+from rigsub.exact.bernstein import TensorBezier, TriBezier
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
+from rigsub.exact.eigen import Eigenvalue
 from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.patches import PatchBasis, Point

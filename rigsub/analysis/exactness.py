@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from flint import acb, fmpq
 
-from rigsub.core.algebraic import AlgebraicNumber
-from rigsub.core.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
-from rigsub.core.eigen import Eigenvalue
-from rigsub.core.errors import PrecisionExhausted
-from rigsub.core.polynomial import FieldPoly
-from rigsub.core.truth import Truth
+from rigsub.exact.algebraic import AlgebraicNumber
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
+from rigsub.exact.eigen import Eigenvalue
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.truth import Truth
 
 
 def conjugate(x: Exact) -> Exact:

@@ -16,7 +16,7 @@ from flint import arb
 
 from rigsub.analysis.characteristic import Bezier, CharacteristicMap, Patch
 from rigsub.analysis.signs import SignProof, Witness, prove_sign, subcell
-from rigsub.core.truth import Truth
+from rigsub.kernel.truth import Truth
 from rigsub.subdivision.lattice import UNIT
 
 

@@ -14,8 +14,8 @@ from fractions import Fraction
 
 from flint import arb
 
-from rigsub.core.bernstein import TensorBezier, TriBezier
-from rigsub.core.truth import Truth
+from rigsub.exact.bernstein import TensorBezier, TriBezier
+from rigsub.kernel.truth import Truth
 
 Bezier = TriBezier | TensorBezier
 Tree = str | list["Tree"]

@@ -22,12 +22,12 @@ from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra, block_spectra
 from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
-from rigsub.core.algebraic import AlgebraicNumber
-from rigsub.core.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
-from rigsub.core.cyclotomic import Cyclo, Exact, exact_is_zero
-from rigsub.core.eigen import Eigenvalue, has_jordan_block
-from rigsub.core.errors import PrecisionExhausted
-from rigsub.core.truth import Truth
+from rigsub.exact.algebraic import AlgebraicNumber
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero
+from rigsub.exact.eigen import Eigenvalue, has_jordan_block
+from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
+from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.truth import Truth
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 

@@ -17,8 +17,8 @@ from fractions import Fraction
 from flint import arb, fmpq
 
 from rigsub.analysis.characteristic import CharacteristicMap, Patch
-from rigsub.core.bernstein import BezierCurve, TensorBezier, TriBezier
-from rigsub.core.truth import Truth
+from rigsub.exact.bernstein import BezierCurve, TensorBezier, TriBezier
+from rigsub.kernel.truth import Truth
 from rigsub.subdivision.patches import Point
 
 

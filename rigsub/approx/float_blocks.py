@@ -6,8 +6,8 @@ import cmath
 
 import numpy as np
 
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import Exact, exact_ball
+from rigsub.exact.cyclotomic import Exact, exact_ball
+from rigsub.kernel.balls import precision
 from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
 

@@ -35,9 +35,9 @@ from rigsub.check.pieces import (
     triangle_split_matrices,
 )
 from rigsub.check.rebuild import CheckFailure
-from rigsub.core.balls import acb, acb_mat, arb
-from rigsub.core.schema import SchemaError, read_rational
-from rigsub.core.schema import field as need
+from rigsub.kernel.balls import acb, acb_mat, arb
+from rigsub.kernel.schema import SchemaError, read_rational
+from rigsub.kernel.schema import field as need
 
 Cell = tuple[tuple[int, int], ...]
 Point = tuple[Fraction, Fraction]

@@ -22,9 +22,9 @@ from typing import Any
 from rigsub.check.fields import at, boolean, choice, complex_ball, integer, listing, real_ball, text
 from rigsub.check.lattice import CENTRE, Grid, U
 from rigsub.check.rebuild import CheckFailure, Rebuild
-from rigsub.core.balls import acb, acb_mat, arb, fmpq, fmpq_mat
-from rigsub.core.schema import SchemaError, read_rational
-from rigsub.core.schema import field as need
+from rigsub.kernel.balls import acb, acb_mat, arb, fmpq, fmpq_mat
+from rigsub.kernel.schema import SchemaError, read_rational
+from rigsub.kernel.schema import field as need
 
 Point = tuple[int, int]
 Mask = dict[Point, fmpq]

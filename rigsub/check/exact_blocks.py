@@ -12,7 +12,7 @@ from typing import Any
 from rigsub.check.lattice import CENTRE, Label
 from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.rebuild import CheckFailure, Row
-from rigsub.core.balls import fmpq, fmpq_poly
+from rigsub.kernel.balls import fmpq, fmpq_poly
 
 Matrix = list[list[Num]]
 Poly = list[Num]

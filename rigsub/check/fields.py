@@ -11,8 +11,8 @@ from __future__ import annotations
 import datetime
 from typing import Any
 
-from rigsub.core.balls import acb, arb
-from rigsub.core.schema import SCHEMA_VERSION, SchemaError, read_complex, read_real
+from rigsub.kernel.balls import acb, arb
+from rigsub.kernel.schema import SCHEMA_VERSION, SchemaError, read_complex, read_real
 
 TRUTHS = ("true", "false", "unknown")
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 from math import gcd
 from typing import Any
 
-from rigsub.core.balls import acb, acb_poly, ctx, fmpq, fmpq_poly, fmpz_poly
-from rigsub.core.schema import SchemaError, read_rational
+from rigsub.kernel.balls import acb, acb_poly, ctx, fmpq, fmpq_poly, fmpz_poly
+from rigsub.kernel.schema import SchemaError, read_rational
 
 _MODULI: dict[int, fmpq_poly] = {}
 

@@ -44,7 +44,7 @@ from typing import Any
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.numbers import Num
 from rigsub.check.rebuild import CheckFailure, H, Rebuild, Row
-from rigsub.core.balls import acb, acb_mat, arb, fmpq, fmpq_mat
+from rigsub.kernel.balls import acb, acb_mat, arb, fmpq, fmpq_mat
 
 _PIECES: dict[str, RegularPieces] = {}
 

@@ -16,8 +16,8 @@ from typing import Any
 
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.numbers import ONE, ZERO, Num
-from rigsub.core.balls import fmpq
-from rigsub.core.schema import SchemaError, field
+from rigsub.kernel.balls import fmpq
+from rigsub.kernel.schema import SchemaError, field
 
 Row = dict[Label, Num]
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from rigsub.check.lattice import CENTRE, Label
 from rigsub.check.rebuild import CheckFailure, Row
-from rigsub.core.balls import acb, acb_mat, acb_poly, arb, ctx, fmpq
+from rigsub.kernel.balls import acb, acb_mat, acb_poly, arb, ctx, fmpq
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from rigsub.check.rebuild import CheckFailure
-from rigsub.core.balls import acb, acb_mat, arb
+from rigsub.kernel.balls import acb, acb_mat, arb
 
 
 def _inflate(z: acb, amount: arb) -> acb:

@@ -46,9 +46,9 @@ from rigsub.check.pieces import chart_derivatives, poly_add, poly_eval, regular_
 from rigsub.check.rebuild import CheckFailure, Rebuild, check_structure
 from rigsub.check.spectral import Disc, FourierBlocks, krawczyk_root, sector_order, verify_block
 from rigsub.check.vector import verified_eigenvector
-from rigsub.core.balls import acb, acb_poly, arb, fmpq, precision
-from rigsub.core.schema import SchemaError, dumps, loads
-from rigsub.core.schema import field as need
+from rigsub.kernel.balls import acb, acb_poly, arb, fmpq, precision
+from rigsub.kernel.schema import SchemaError, dumps, loads
+from rigsub.kernel.schema import field as need
 
 GUARD_BITS = 64
 MAX_RECORDED_PRECISION = 2**16

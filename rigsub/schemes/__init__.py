@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.base import Parameter, Scheme, parse_rational
 from rigsub.schemes.catmull_clark import CatmullClark
 from rigsub.schemes.doo_sabin import DooSabin

@@ -9,7 +9,7 @@ from fractions import Fraction
 
 from flint import fmpq
 
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.errors import RigsubError
 from rigsub.subdivision.patches import PatchLayout
 from rigsub.subdivision.rules import SchemeRules
 

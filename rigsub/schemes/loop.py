@@ -6,7 +6,7 @@ from fractions import Fraction
 
 from flint import fmpq
 
-from rigsub.core.cyclotomic import CyclotomicField, Exact, simplify
+from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
 from rigsub.schemes.base import Parameter, Scheme
 from rigsub.subdivision.lattice import CenterKind, LatticeKind
 from rigsub.subdivision.patches import LOOP_RING, PatchLayout, Template

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 from flint import fmpq
 
-from rigsub.core.errors import SchemeError
+from rigsub.kernel.errors import SchemeError
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.fourier import fourier_block
 from rigsub.subdivision.matrix import build_subdivision_matrix

@@ -23,7 +23,7 @@ from functools import lru_cache
 
 from flint import fmpq
 
-from rigsub.core.errors import SchemeError
+from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.lattice import UNIT, CenterKind, Charts, LatticeKind
 from rigsub.subdivision.matrix import build_subdivision_matrix
 from rigsub.subdivision.rules import SchemeRules, regular_version

@@ -15,9 +15,9 @@ from functools import lru_cache
 
 from flint import fmpq
 
-from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, simplify
-from rigsub.core.linalg import ExactMatrix
-from rigsub.core.symbol import LaurentMatrix, SymbolSpectrum
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, simplify
+from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.symbol import LaurentMatrix, SymbolSpectrum
 from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
 

@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 
 from flint import fmpq
 
-from rigsub.core.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
-from rigsub.core.errors import SchemeError
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
+from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.lattice import CENTER, Charts, Label, in_units
 from rigsub.subdivision.mesh import Mesh, neighbourhood_mesh
 from rigsub.subdivision.refine import Stencil, refine

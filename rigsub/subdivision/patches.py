@@ -20,8 +20,8 @@ from functools import lru_cache
 
 from flint import fmpq, fmpq_mat
 
-from rigsub.core.bernstein import TensorBezier, TriBezier, tri_indices
-from rigsub.core.errors import SchemeError
+from rigsub.exact.bernstein import TensorBezier, TriBezier, tri_indices
+from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.lattice import UNIT, Charts, Label
 from rigsub.subdivision.matrix import build_subdivision_matrix
 from rigsub.subdivision.rules import SchemeRules, regular_version

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from flint import fmpq
 
-from rigsub.core.cyclotomic import Exact, exact_is_zero, simplify
+from rigsub.exact.cyclotomic import Exact, exact_is_zero, simplify
 from rigsub.subdivision.lattice import CENTER, Label
 from rigsub.subdivision.mesh import Face, Mesh
 from rigsub.subdivision.rules import DualCentroid, DualSplit, FaceCornerStencil, Operator, PrimalSplit

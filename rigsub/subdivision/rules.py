@@ -6,8 +6,8 @@ import dataclasses
 from dataclasses import dataclass
 from fractions import Fraction
 
-from rigsub.core.balls import Rational
-from rigsub.core.cyclotomic import Exact
+from rigsub.exact.cyclotomic import Exact
+from rigsub.kernel.balls import Rational
 from rigsub.subdivision.lattice import CenterKind, LatticeKind
 
 

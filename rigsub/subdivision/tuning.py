@@ -16,9 +16,9 @@ import dataclasses
 
 from flint import acb, acb_poly, fmpq
 
-from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
-from rigsub.core.errors import SchemeError
-from rigsub.core.polynomial import FieldPoly
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.fourier import fourier_block
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.rules import EigenvalueReplacement, SchemeRules

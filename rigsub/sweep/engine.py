@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from typing import Any
 
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.errors import RigsubError
 from rigsub.sweep.store import Store, canonical_params
 from rigsub.sweep.tasks import Task, failure, make_row, run_task
 from rigsub.version import __version__

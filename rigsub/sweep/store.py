@@ -17,7 +17,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from rigsub.core.errors import RigsubError
+from rigsub.kernel.errors import RigsubError
 
 STORE_VERSION = 1
 

@@ -13,8 +13,8 @@ from typing import Any
 
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
-from rigsub.core.balls import ball_to_json
-from rigsub.core.schema import dumps
+from rigsub.kernel.balls import ball_to_json
+from rigsub.kernel.schema import dumps
 from rigsub.schemes import get_scheme
 from rigsub.sweep.store import Row, canonical_params
 from rigsub.version import __version__

@@ -6,8 +6,8 @@ import cmath
 from pathlib import Path
 
 from rigsub.analysis.characteristic import CharacteristicMap
-from rigsub.core.bernstein import TensorBezier, TriBezier
-from rigsub.core.errors import RigsubError
+from rigsub.exact.bernstein import TensorBezier, TriBezier
+from rigsub.kernel.errors import RigsubError
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.patches import PatchLayout
 

@@ -19,13 +19,13 @@ from typing import Any, cast
 
 from flint import acb, acb_poly, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
 
-from rigsub.core.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
-from rigsub.core.balls import precision
-from rigsub.core.cyclotomic import CyclotomicField, exact_is_zero
-from rigsub.core.eigen import Eigenvalue
-from rigsub.core.errors import PrecisionExhausted
-from rigsub.core.linalg import ExactMatrix
-from rigsub.core.polynomial import FieldPoly
+from rigsub.exact.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
+from rigsub.exact.cyclotomic import CyclotomicField, exact_is_zero
+from rigsub.exact.eigen import Eigenvalue
+from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.balls import precision
+from rigsub.kernel.errors import PrecisionExhausted
 
 Laurent = dict[int, fmpq]
 """A Laurent polynomial sum c_e omega^e, as a map exponent -> nonzero rational coefficient."""

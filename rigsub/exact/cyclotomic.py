@@ -7,8 +7,8 @@ from typing import Union
 
 from flint import acb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
 
-from rigsub.core.balls import MAX_PRECISION, precision
-from rigsub.core.errors import PrecisionExhausted
+from rigsub.kernel.balls import MAX_PRECISION, precision
+from rigsub.kernel.errors import PrecisionExhausted
 
 Exact = Union[fmpq, "Cyclo"]
 

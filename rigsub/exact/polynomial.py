@@ -7,7 +7,7 @@ from typing import cast
 
 from flint import acb, acb_poly, fmpq, fmpq_poly
 
-from rigsub.core.cyclotomic import Cyclo, CyclotomicField, Exact, exact_ball, exact_is_zero, simplify
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_ball, exact_is_zero, simplify
 
 
 def _inverse(x: Exact) -> Exact:

@@ -7,8 +7,8 @@ from typing import cast
 
 from flint import acb_mat, fmpq, fmpq_mat
 
-from rigsub.core.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
-from rigsub.core.polynomial import FieldPoly
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
+from rigsub.exact.polynomial import FieldPoly
 
 
 def _inverse(x: Exact) -> Exact:

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from flint import acb, acb_poly, arb, ctx, fmpq
 
-from rigsub.core.balls import MAX_PRECISION, precision
-from rigsub.core.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
-from rigsub.core.errors import PrecisionExhausted
-from rigsub.core.polynomial import FieldPoly
-from rigsub.core.truth import Truth
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.balls import MAX_PRECISION, precision
+from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.truth import Truth
 
 GUARD_BITS = 32
 """Extra bits used to evaluate exact coefficients, so roots can be refined to about the working precision."""

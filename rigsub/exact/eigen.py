@@ -6,11 +6,11 @@ from collections.abc import Callable
 
 from flint import acb, acb_mat, fmpq
 
-from rigsub.core.algebraic import AlgebraicNumber, isolate_roots
-from rigsub.core.cyclotomic import Exact, exact_ball, exact_is_zero
-from rigsub.core.errors import PrecisionExhausted
-from rigsub.core.linalg import ExactMatrix
-from rigsub.core.polynomial import FieldPoly
+from rigsub.exact.algebraic import AlgebraicNumber, isolate_roots
+from rigsub.exact.cyclotomic import Exact, exact_ball, exact_is_zero
+from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.errors import PrecisionExhausted
 
 
 class Eigenvalue:

@@ -1,1 +1,0 @@
-"""Trusted primitives: balls, three-valued truth, exact cyclotomic numbers, certified eigen-enclosures."""
