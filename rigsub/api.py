@@ -10,9 +10,11 @@ from typing import Any
 from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
 from rigsub.certificate import bind_to_scheme, build_certificate
-from rigsub.check import CheckReport, check_certificate
+from rigsub.check.report import CheckReport
+from rigsub.check.verify import check_certificate
 from rigsub.kernel.balls import DEFAULT_PRECISION
-from rigsub.kernel.schema import loads
+from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.model import read_certificate
 from rigsub.schemes import Scheme, get_scheme
 
 
@@ -76,24 +78,26 @@ def certify(
     result = certify_valence(chosen, n, prec=prec, depth=depth, method=method)
     if result.proofs is None:
         return result
-    return replace(result, certificate=build_certificate(result, chosen.patch_layout))
+    return replace(result, certificate=build_certificate(result, chosen.patch_layout).to_json())
 
 
 def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
-    """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker, then check that
-    its rules are those of the shipped scheme it names."""
+    """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker, then bind it: are
+    its rules those of the shipped scheme it names? (``bound``/``binding``; ok is False when they differ.)"""
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
         certificate = Path(certificate).read_text()
     return check_and_bind(certificate)
 
 
 def check_and_bind(certificate: dict[str, Any] | str) -> CheckReport:
-    """The checker's report on a certificate (parsed or JSON text), failed when its rules are not those of the
-    shipped scheme it names."""
+    """The checker's report on a certificate (parsed or JSON text) and its binding to rigsub's shipped rules."""
     report = check_certificate(certificate)
     if not report.ok:
         return report
-    bound, note = bind_to_scheme(loads(certificate) if isinstance(certificate, str) else certificate)
-    if bound is False:
-        return replace(report, ok=False, reasons=(note,))
-    return replace(report, verified=(*report.verified, note))
+    try:
+        binding = bind_to_scheme(read_certificate(certificate))
+    except SchemaError as err:
+        return replace(report, ok=False, bound=False, binding=f"not bound: {err}")
+    if binding.bound is False:
+        return replace(report, ok=False, bound=False, binding=binding.note, reasons=(f"binding: {binding.note}",))
+    return replace(report, bound=binding.bound, binding=binding.note)

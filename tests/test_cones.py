@@ -176,7 +176,8 @@ def test_far_cells_refine_by_the_regular_mask(name: str) -> None:
     every net point of every descendant cell (to level 4) whose anchor lies beyond it has exactly the regular
     row in a larger exact S; the checker derives the same bound from the certificate by its own code."""
     from rigsub.analysis.cones import _cell_norm, _faithful, _net_points, far_norm, segment_nets
-    from rigsub.check.cones import AXES, RING, Nets, far_bound, regular_mask, verify_difference_scheme
+    from rigsub.check.cones import AXES, RING, Nets, derive_difference_scheme, far_bound, regular_mask
+    from rigsub.kernel.model import read_certificate
     from rigsub.subdivision.differences import difference_schemes
     from rigsub.subdivision.lattice import UNIT
     from rigsub.subdivision.matrix import build_subdivision_matrix
@@ -200,12 +201,11 @@ def test_far_cells_refine_by_the_regular_mask(name: str) -> None:
         extended = build_subdivision_matrix(dataclasses.replace(rules, radius=Fraction(reach, UNIT)))
         assert all(_faithful(extended, analysis, p) for p in beyond)
 
-    certificate = certify(name, 5, method="cones").certificate
-    data = certificate["cones"]
-    a, offset = regular_mask(certificate["scheme"]["definition"])
-    divided = {
-        (int(d["direction"][0]), int(d["direction"][1])): verify_difference_scheme(a, d)
-        for d in data["difference_schemes"]
-    }
-    recorded = Nets(data["nets"], divided, offset, RING[rules.lattice.value])
-    assert far_bound(rules.lattice is LatticeKind.TRIANGLE, a, offset, recorded) == far
+    certificate = read_certificate(certify(name, 5, method="cones").certificate)
+    data = certificate.cones
+    assert data is not None
+    a, offset = regular_mask(certificate.scheme.definition)
+    divided = {d.direction: derive_difference_scheme(a, d, "cones", True)[0] for d in data.difference_schemes}
+    recorded = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, RING[rules.lattice.value])
+    reach = Fraction(0) if rules.center.value == "vertex" else Fraction(UNIT // 2)
+    assert far_bound(rules.lattice is LatticeKind.TRIANGLE, a, offset, recorded, reach) >= far

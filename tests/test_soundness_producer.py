@@ -16,6 +16,7 @@ from rigsub.exact.symbol import SymbolFactor, _ExactRoot
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import PrecisionExhausted, SchemeError
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import SpectralCondition
 from rigsub.schemes import get_scheme
 from rigsub.schemes.tuned import ReplaceEigenvalue, Tuned
 from rigsub.subdivision.patches import QUAD_RING, PatchLayout, Template, _solve, shape
@@ -55,7 +56,11 @@ def test_exact_tie_in_block_1_is_refuted_for_the_tie_with_a_checkable_witness(pr
         "(-1/2, 1/2): 4 eigenvalues of S have it, not 2"
     )
     assert [(c.name, c.truth) for c in s.conditions] == [("dominant", Truth.TRUE), ("double", Truth.FALSE)]
-    assert s.witness == ((1, -HALF), (1, HALF))
+    assert s.refutation is not None
+    condition, shown = s.refutation
+    assert condition is SpectralCondition.DOUBLE
+    assert sorted(ev.exact().exact for _, ev in shown) == [-HALF, HALF]
+    assert {j for j, _ in shown} == {1}
     report = check_certificate(r.certificate)
     assert report.ok, report.reasons
     assert report.verdict == "refuted"

@@ -23,11 +23,12 @@ from flint import acb, arb, fmpq
 from rigsub.analysis.blocks import BlockSpectra, block_spectra
 from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
 from rigsub.exact.algebraic import AlgebraicNumber
-from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero
+from rigsub.exact.cyclotomic import Cyclo, exact_is_zero
 from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.kernel.errors import PrecisionExhausted
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import SpectralCondition
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 
@@ -81,11 +82,8 @@ class SpectrumResult:
     matrix_size: int
     precision: int
     eigenvalues: tuple[ListedEigenvalue, ...]
-    witness: tuple[tuple[int, Exact], ...] = ()
-    """For a refutation by an exact tie: (block, exact eigenvalue) pairs that a checker can verify exactly."""
-    mu_witness: tuple[tuple[int, Exact], ...] = ()
-    """When mu = lambda^2 exactly: (1, lambda), then a defective eigenvalue of modulus mu (divergent) or every
-    eigenvalue of modulus mu (bounded), as (block, exact value) pairs."""
+    refutation: tuple[SpectralCondition, tuple[tuple[int, Eigenvalue], ...]] | None = None
+    """For a refutation: the condition that fails and every eigenvalue (block, eigenvalue) that shows it."""
     lambda_eigenvalue: Eigenvalue | None = field(default=None, compare=False, repr=False)
     """The proved subdominant eigenvalue of block 1 (certified spectra only)."""
 
@@ -296,6 +294,8 @@ def _largest_modulus(block: list[_Member]) -> list[_Member]:
 
 
 def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> SpectrumResult:
+    """The spectral verdict, condition by condition in the order of the module docstring; a refutation carries
+    every eigenvalue that shows its condition fails (the checker derives the same, rigsub.check.conditions)."""
     n = matrix.valence
     conditions: list[Condition] = []
     members = _members(spectra)
@@ -319,10 +319,17 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             p_star=None,
             subdominant=None,
             mu_defective=None,
-            witness=(),
+            refutation=None,
         )
         fields.update(extra)
         return SpectrumResult(verdict=verdict, reason=reason, conditions=tuple(conditions), **base, **fields)  # type: ignore[arg-type]
+
+    def refute(
+        condition: SpectralCondition, detail: str, reason: str, shown: list[_Member], **extra: Any
+    ) -> SpectrumResult:
+        conditions.append(Condition(condition.value, Truth.FALSE, detail))
+        witnesses = tuple((m.block, m.ev) for m in shown)
+        return finish(REFUTED, reason, refutation=(condition, witnesses), **extra)
 
     # -- dominant eigenvalue 1 (exists exactly: rows of S sum to 1) --------------
     units = [m for m in members if m.block == 0 and _is_one(m.ev)]
@@ -330,15 +337,15 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         raise PrecisionExhausted("the eigenvalue 1 of block 0 was not identified")
     unit = units[0]
     if unit.ev.multiplicity > 1:
-        conditions.append(Condition("dominant", Truth.FALSE, f"1 has multiplicity {unit.ev.multiplicity} in block 0"))
-        return finish(REFUTED, f"lambda_0 = 1 is not simple: multiplicity {unit.ev.multiplicity} in block 0")
+        detail = f"1 has multiplicity {unit.ev.multiplicity} in block 0"
+        return refute(SpectralCondition.DOMINANT, detail, f"lambda_0 = 1 is not simple: {detail}", [unit])
     others = [m for m in members if m is not unit]
-    for m in others:
-        relation = _compare_modulus(m.ev, arb(1), ONE)
-        if relation != "less":
-            detail = f"block {m.block} has eigenvalue {describe(m.ev)} with |z| {'=' if relation == 'equal' else '>'} 1"
-            conditions.append(Condition("dominant", Truth.FALSE, detail))
-            return finish(REFUTED, f"lambda_0 = 1 is not dominant: {detail}", witness=_exact_witness([m]))
+    outside = [(m, relation) for m in others if (relation := _compare_modulus(m.ev, arb(1), ONE)) != "less"]
+    if outside:
+        m, relation = outside[0]
+        detail = f"block {m.block} has eigenvalue {describe(m.ev)} with |z| {'=' if relation == 'equal' else '>'} 1"
+        reason = f"lambda_0 = 1 is not dominant: {detail}"
+        return refute(SpectralCondition.DOMINANT, detail, reason, [m for m, _ in outside])
     conditions.append(Condition("dominant", Truth.TRUE, "1 is simple and every other eigenvalue has |z| < 1"))
 
     # -- the subdominant candidate: the eigenvalue of largest modulus of block 1 ------
@@ -350,18 +357,20 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             f"block 1's largest modulus {show(abs(leaders[0].ev.ball))} is attained by {len(leaders)} eigenvalues "
             f"({', '.join(describe(m.ev) for m in leaders)}): {total} eigenvalues of S have it, not 2"
         )
-        name = "real" if any(not m.ev.ball.imag.contains(0) for m in leaders) else "double"
-        conditions.append(Condition(name, Truth.FALSE, detail))
-        return finish(
-            REFUTED, f"no unique subdominant eigenvalue lambda: {detail}", witness=_exact_witness(leaders[:2])
-        )
+        realness = [_lambda_real(m.ev, [o.ev for o in block1 if o is not m]) for m in leaders]
+        if Truth.UNKNOWN in realness:
+            raise NeedPrecision("realness of block 1's leading eigenvalues not decided")
+        condition = SpectralCondition.REAL if Truth.FALSE in realness else SpectralCondition.DOUBLE
+        return refute(condition, detail, f"no unique subdominant eigenvalue lambda: {detail}", leaders)
     lam = leaders[0]
     lam_ev = lam.ev
     lam_exact = lam_ev.exact()
     real = _lambda_real(lam_ev, [m.ev for m in block1 if m is not lam])
     if real is Truth.FALSE:
-        conditions.append(Condition("real", Truth.FALSE, f"the largest eigenvalue of block 1 is {show(lam_ev.ball)}"))
-        return finish(REFUTED, f"the subdominant candidate of block 1 is not real: {show(lam_ev.ball)}")
+        detail = f"the largest eigenvalue of block 1 is {show(lam_ev.ball)}"
+        return refute(
+            SpectralCondition.REAL, detail, f"the subdominant candidate of block 1 is not real: {detail}", [lam]
+        )
     if real is Truth.UNKNOWN:
         raise NeedPrecision("realness of the block-1 eigenvalue not decided")
     how = (
@@ -372,8 +381,9 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     conditions.append(Condition("real", Truth.TRUE, how))
     if not lam_ev.ball.real > 0:
         if lam_ev.ball.real < 0 or (lam_exact.exact is not None and _exact_zero(lam_exact)):
-            conditions.append(Condition("positive", Truth.FALSE, f"lambda = {show(lam_ev.ball)}"))
-            return finish(REFUTED, f"the subdominant candidate lambda = {show(lam_ev.ball)} is not positive")
+            detail = f"lambda = {show(lam_ev.ball)}"
+            reason = f"the subdominant candidate lambda = {show(lam_ev.ball)} is not positive"
+            return refute(SpectralCondition.POSITIVE, detail, reason, [lam])
         raise NeedPrecision("sign of lambda not decided")
     conditions.append(Condition("positive", Truth.TRUE, f"lambda = {show(lam_ev.ball)} > 0"))
     lam_ball = lam_ev.ball.real
@@ -381,53 +391,58 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         weak = has_jordan_block(spectra.exact_block(1), lam_exact, lam_ev.multiplicity)
         kind = "with a Jordan block (weakly subdominant)" if weak else "non-defective"
         detail = f"lambda has algebraic multiplicity {lam_ev.multiplicity} in block 1, {kind}"
-        conditions.append(Condition("double", Truth.FALSE, detail))
-        return finish(
-            REFUTED,
+        return refute(
+            SpectralCondition.DOUBLE,
+            detail,
             f"lambda is not double: {detail}",
+            [lam],
             lambda_ball=lam_ball,
             lambda_blocks=(1, n - 1),
-            subdominant="weak" if weak else None,
         )
     conditions.append(
         Condition("double", Truth.TRUE, "lambda is simple in blocks 1 and n-1: double, geometric multiplicity 2")
     )
 
     rest = [m for m in others if m is not lam]
+    above: list[_Member] = []
+    same: list[_Member] = []
+    tied: list[_Member] = []
     for m in rest:
         relation = _compare_modulus(m.ev, lam_ball, lam_exact)
-        if relation == "less":
-            continue
-        value = describe(m.ev)
-        if relation == "equal":
-            if m.ev.exact().equals(lam_exact):
-                total = 2 + sum(x.copies * x.ev.multiplicity for x in rest if x.ev.exact().equals(lam_exact))
-                detail = f"block {m.block} also has the eigenvalue {value}: multiplicity {total} in S, not 2"
-                conditions.append(Condition("double", Truth.FALSE, detail))
-                return finish(
-                    REFUTED,
-                    f"lambda = {describe(lam_ev)} is not double: {detail}",
-                    lambda_ball=lam_ball,
-                    witness=_exact_witness([lam, m]),
-                )
-            detail = (
-                f"block {m.block} has eigenvalue {value} of modulus lambda = {describe(lam_ev)} (|lambda_3| = lambda)"
-            )
-            conditions.append(Condition("gap", Truth.FALSE, detail))
-            return finish(
-                REFUTED,
-                f"lambda is not strictly subdominant: {detail}",
-                lambda_ball=lam_ball,
-                witness=_exact_witness([lam, m]),
-            )
+        if relation == "greater":
+            above.append(m)
+        elif relation == "equal":
+            (same if m.ev.exact().equals(lam_exact) else tied).append(m)
+    if above:
+        m = above[0]
         excess = abs(m.ev.ball) - lam_ball
         detail = (
-            f"block {m.block} has eigenvalue {value} with |z| exceeding block 1's {describe(lam_ev)} by "
-            f"{show(excess, 3)}"
+            f"block {m.block} has eigenvalue {describe(m.ev)} with |z| exceeding block 1's {describe(lam_ev)} by "
+            f"{show(excess, 3)} (umlauf2000 Lemma 3.2)"
         )
-        name = "gap" if m.block in (1, n - 1) else "blocks"
-        conditions.append(Condition(name, Truth.FALSE, detail + ("" if name == "gap" else " (umlauf2000 Lemma 3.2)")))
-        return finish(REFUTED, f"the subdominant eigenvalue does not come from blocks 1, n-1: {detail}")
+        reason = f"the subdominant eigenvalue does not come from blocks 1, n-1: {detail}"
+        return refute(
+            SpectralCondition.BLOCKS, detail, reason, [lam, *above], lambda_ball=lam_ball, lambda_blocks=(1, n - 1)
+        )
+    if same:
+        total = 2 + sum(x.copies * x.ev.multiplicity for x in same)
+        detail = (
+            f"block {same[0].block} also has the eigenvalue {describe(same[0].ev)}: multiplicity {total} in S, not 2"
+        )
+        reason = f"lambda = {describe(lam_ev)} is not double: {detail}"
+        return refute(
+            SpectralCondition.DOUBLE, detail, reason, [lam, *same], lambda_ball=lam_ball, lambda_blocks=(1, n - 1)
+        )
+    if tied:
+        m = tied[0]
+        detail = (
+            f"block {m.block} has eigenvalue {describe(m.ev)} of modulus lambda = {describe(lam_ev)} "
+            "(|lambda_3| = lambda)"
+        )
+        reason = f"lambda is not strictly subdominant: {detail}"
+        return refute(
+            SpectralCondition.GAP, detail, reason, [lam, *tied], lambda_ball=lam_ball, lambda_blocks=(1, n - 1)
+        )
     conditions.append(Condition("blocks", Truth.TRUE, "no other block has an eigenvalue of modulus >= lambda"))
     conditions.append(Condition("gap", Truth.TRUE, "every other eigenvalue has modulus < lambda"))
 
@@ -452,15 +467,13 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             mu_ball = mu_ball.intersection(abs(m.ev.ball))
         mu_blocks = tuple(sorted({b for m in attaining for b in (m.block, (n - m.block) % n)}))
         relation = _compare_modulus(top.ev, lam_ball * lam_ball, lam_sq)
-        defective, first_defective = _any_defective(spectra, attaining)
-    mu_witness: tuple[tuple[int, Exact], ...] = ()
+        defective = _any_defective(spectra, attaining)
     if relation == "less":
         curvature = "flat"
     elif relation == "greater":
         curvature = "divergent"
     else:
         curvature = {True: "divergent", False: "bounded", None: "undecided"}[defective]
-        mu_witness = _exact_witness([lam, *([first_defective] if first_defective is not None else attaining)])
     p_star: arb | str | None
     if relation == "greater":
         two_log = 2 * lam_ball.log()
@@ -485,31 +498,19 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         p_star=p_star,
         subdominant="strong",
         mu_defective=defective,
-        mu_witness=mu_witness,
         lambda_eigenvalue=lam_ev,
     )
 
 
-def _exact_witness(members: list[_Member]) -> tuple[tuple[int, Exact], ...]:
-    """(block, exact value) for each member whose eigenvalue lies in the field (else no exact witness)."""
-    pairs = []
-    for m in members:
-        value = m.ev.exact().exact
-        if value is None:
-            return ()
-        pairs.append((m.block, value))
-    return tuple(pairs)
-
-
-def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> tuple[bool | None, _Member | None]:
-    """Whether some eigenvalue of modulus mu has a Jordan block, and the first one that does."""
+def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | None:
+    """Whether some eigenvalue of modulus mu has a Jordan block (None when that is not decided)."""
     undecided = False
     for m in attaining:
         flag = has_jordan_block(spectra.exact_block(m.block), m.ev.exact(), m.ev.multiplicity)
         if flag is True:
-            return True, m
+            return True
         undecided = undecided or flag is None
-    return (None if undecided else False), None
+    return None if undecided else False
 
 
 def _exact_zero(x: AlgebraicNumber) -> bool:

@@ -20,12 +20,13 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from rigsub.check.cones import in_cell
-from rigsub.check.fields import TRUTHS, at, choice, integer, listing, real_ball
+from flint import acb, acb_mat, arb
+
+from rigsub.check.enclosures import inside
+from rigsub.check.geometry import in_cell, local_coordinates
 from rigsub.check.lattice import U
 from rigsub.check.pieces import (
     chart_derivatives,
-    line_bernstein,
     line_split_matrices,
     poly_add,
     poly_eval,
@@ -34,34 +35,15 @@ from rigsub.check.pieces import (
     triangle_bernstein,
     triangle_split_matrices,
 )
-from rigsub.check.rebuild import CheckFailure
-from rigsub.kernel.balls import acb, acb_mat, arb
-from rigsub.kernel.schema import SchemaError, read_rational
-from rigsub.kernel.schema import field as need
+from rigsub.check.report import CheckFailure
+from rigsub.kernel.codec import Tree
+from rigsub.kernel.model import Cor43, Regularity, SignWitness
+from rigsub.kernel.truth import Truth
 
 Cell = tuple[tuple[int, int], ...]
 Point = tuple[Fraction, Fraction]
-LEAVES = {"true": ("+",), "unknown": ("+", "?"), "false": ("+", "?", "-")}
+LEAVES = {Truth.TRUE: ("+",), Truth.UNKNOWN: ("+", "?"), Truth.FALSE: ("+", "?", "-")}
 """The leaves a sign tree may hold when its proof is 'true', 'unknown' or 'false' (which ends in a '-')."""
-
-
-def local_coordinates(cell: Cell, point: Point) -> Point:
-    """Local affine coordinates (s, t) of a chart point in a cell (corner 0 + s a + t b)."""
-    (x0, y0), a, b = cell[0], cell[1], cell[-1]
-    px, py = point[0] - x0, point[1] - y0
-    if len(cell) == 4:
-        return px / U, py / U
-    ax, ay, bx, by = a[0] - x0, a[1] - y0, b[0] - x0, b[1] - y0
-    det = Fraction(ax * by - ay * bx)
-    return (px * by - py * bx) / det, (ax * py - ay * px) / det
-
-
-def _fraction(data: Any, where: str) -> Fraction:
-    try:
-        q = read_rational(data)
-    except SchemaError:
-        raise SchemaError(f"{where} must be an exact rational 'p/q', got {data!r}") from None
-    return Fraction(int(q.p), int(q.q))
 
 
 Grid = list[tuple[int, int]]
@@ -196,7 +178,7 @@ class MapClaims:
         triangle = len(self.cells[k]) == 3
         if coefficients is None:
             coefficients = self._root_coefficients(k, poly, degree)
-        if isinstance(tree, list):
+        if isinstance(tree, tuple):
             if len(path) >= self.depth:
                 raise CheckFailure(f"{where}: the cell at {list(path)} is split below the recorded depth {self.depth}")
             partial = "-" in allowed and 1 <= len(tree) <= 4
@@ -233,210 +215,77 @@ class MapClaims:
         du, dv = int(degree[0]), int(degree[1])
         return acb_mat([[acb(values[i * (dv + 1) + j]) for j in range(dv + 1)] for i in range(du + 1)])
 
-    def _trees(self, trees: list[Any], truth: str, where: str) -> None:
+    def _trees(self, trees: tuple[Tree, ...], truth: Truth, where: str) -> None:
         """As many trees as patches; a refuting search stops at its patch, so it may record fewer."""
         count, cells = len(trees), len(self.cells)
         if count > cells:
             raise CheckFailure(f"{where} records {count} trees for the {cells} patches of the ring")
-        if count < cells and not (truth == "false" and count >= 1):
-            raise SchemaError(f"missing field {at(where, count)}: {count} trees recorded for {cells} patches")
+        if count < cells and not (truth is Truth.FALSE and count >= 1):
+            raise CheckFailure(f"{where}: {count} trees recorded for {cells} patches")
 
-    def verify_regularity(self, reg: dict[str, Any]) -> str:
-        """The Jacobian's recorded sign proof: 'true' (one strict sign), 'false' (a verified sign change), 'unknown'."""
+    def verify_regularity(self, reg: Regularity) -> Truth:
+        """The Jacobian's recorded sign proof: true (one strict sign), false (a verified sign change), unknown."""
         where = "characteristic_map.regularity"
-        truth = choice(need(reg, "truth", at=where), at(where, "truth"), TRUTHS)
-        sign = integer(need(reg, "sign", at=where), at(where, "sign"), -1, 1)
-        trees = listing(need(reg, "trees", at=where), at(where, "trees"))
-        witnesses = listing(need(reg, "witnesses", at=where), at(where, "witnesses"))
-        if truth != "false" and witnesses:
+        truth, sign = reg.truth, reg.sign
+        if truth is not Truth.FALSE and reg.witnesses:
             raise CheckFailure(
-                f"{where}.witnesses records a sign change of the Jacobian, but its sign proof is '{truth}' "
+                f"{where}.witnesses records a sign change of the Jacobian, but its sign proof is '{truth.value}' "
                 f"({where}.truth): only a refuted sign has witnesses"
             )
         if sign == 0:
-            if truth != "unknown" or trees:
+            if truth is not Truth.UNKNOWN or reg.trees:
                 raise CheckFailure(f"{where}.sign is 0: no reference sign, so nothing can be proved or refuted")
             return truth
-        trees_at = at(where, "trees")
-        self._trees(trees, truth, trees_at)
+        trees_at = f"{where}.trees"
+        self._trees(reg.trees, truth, trees_at)
         last: set[str] = set()
-        for k, tree in enumerate(trees):
-            last = self.replay_sign(k, self.jacobian(k), self.jac_degree, tree, sign, at(trees_at, k), LEAVES[truth])
-        if truth == "true":
+        for k, tree in enumerate(reg.trees):
+            last = self.replay_sign(k, self.jacobian(k), self.jac_degree, tree, sign, f"{trees_at}[{k}]", LEAVES[truth])
+        if truth is Truth.TRUE:
             self.verified.append("Jacobian of one strict sign on every recorded leaf")
-        elif truth == "false":
+        elif truth is Truth.FALSE:
             if "-" not in last:
                 raise CheckFailure(f"{where}.truth is 'false', but its last tree holds no sign change ('-')")
-            self._verify_sign_change(witnesses, sign, where)
+            self._verify_sign_change(reg.witnesses, sign, where)
         return truth
 
-    def _verify_sign_change(self, witnesses: list[Any], sign: int, where: str) -> None:
+    def _verify_sign_change(self, witnesses: tuple[SignWitness, ...], sign: int, where: str) -> None:
         """Two witnesses: the reference point (of the recorded sign) and a corner of the other sign."""
         signs = []
         for i, w in enumerate(witnesses):
-            place = at(at(where, "witnesses"), i)
-            k = integer(need(w, "patch", at=place), at(place, "patch"), 0, len(self.cells) - 1)
-            if len(listing(need(w, "point", at=place), at(place, "point"))) != 2:
-                raise SchemaError(f"{place}.point must be a point [x, y]")
-            point = (_fraction(w["point"][0], at(place, "point[0]")), _fraction(w["point"][1], at(place, "point[1]")))
-            if not in_cell(self.cells[k], *point):
-                raise CheckFailure(f"the sign witness {point} does not lie in patch {k}")
-            path = tuple(
-                integer(step, at(at(place, "path"), j), 0, 3)
-                for j, step in enumerate(listing(need(w, "path", at=place), at(place, "path")))
-            )
-            if len(path) > self.depth:
+            place = f"{where}.witnesses[{i}]"
+            if w.patch >= len(self.cells):
+                raise CheckFailure(f"{place}.patch {w.patch} is not a patch of the ring")
+            k = w.patch
+            if not in_cell(self.cells[k], *w.point):
+                raise CheckFailure(f"the sign witness {w.point} does not lie in patch {k}")
+            if len(w.path) > self.depth:
                 raise CheckFailure(f"{place}.path is below the recorded depth {self.depth}")
-            corner = integer(need(w, "corner", at=place), at(place, "corner"), 0, len(self.cells[k]) - 1)
-            if self.corners(k, path)[corner] != point:
-                raise CheckFailure(f"{place}.point is not corner {corner} of the sub-cell at {list(path)} of patch {k}")
-            s, t = local_coordinates(self.cells[k], point)
+            if w.corner >= len(self.cells[k]) or self.corners(k, w.path)[w.corner] != w.point:
+                raise CheckFailure(f"{place}.point is not corner {w.corner} of the sub-cell at {list(w.path)}")
+            s, t = local_coordinates(self.cells[k], w.point)
             value = poly_eval(self.jacobian(k), s, t)
-            if not real_ball(need(w, "value", at=place), at(place, "value")).overlaps(value):
-                raise CheckFailure(f"{place}.value is not the Jacobian's value at {place}.point")
+            inside(w.value, value, f"{place}.value (the Jacobian at {place}.point)")
             signs.append(1 if value > 0 else (-1 if value < 0 else 0))
         if len(signs) != 2 or signs[0] != sign or signs[1] != -sign:
             raise CheckFailure("the recorded sign change of the Jacobian does not verify")
         self.verified.append("refuted: the Jacobian is provably positive and negative at two points")
 
-    def verify_cor_4_3(self, cor: dict[str, Any]) -> str:
+    def verify_cor_4_3(self, cor: Cor43) -> Truth:
         """umlauf2000 Cor. 4.3's recorded proof of x_v > 0 componentwise: per patch, a tree for X_v and one for Y_v."""
         where = "characteristic_map.cor_4_3"
-        truth = choice(need(cor, "truth", at=where), at(where, "truth"), TRUTHS)
-        trees = listing(need(cor, "trees", at=where), at(where, "trees"))
-        trees_at = at(where, "trees")
-        self._trees(trees, truth, trees_at)
+        truth = cor.truth
+        trees_at = f"{where}.trees"
+        self._trees(tuple(Tree(pair) for pair in cor.trees), truth, trees_at)
         last: set[str] = set()
-        for k, pair in enumerate(trees):
-            if len(listing(pair, at(trees_at, k))) > 2:
-                raise CheckFailure(f"{at(trees_at, k)} holds {len(pair)} trees, not the two of X_v and Y_v")
+        for k, pair in enumerate(cor.trees):
+            if len(pair) != 2:
+                raise CheckFailure(f"{trees_at}[{k}] holds {len(pair)} trees, not the two of X_v and Y_v")
             last = set()
-            for c, derivative in enumerate(self.v_derivatives(k)):
-                tree = need(trees, k, c, at=trees_at)
-                place = at(at(trees_at, k), c)
-                last |= self.replay_sign(k, derivative, self.vd_degree, tree, 1, place, LEAVES[truth])
-        if truth == "true":
+            for c, (derivative, tree) in enumerate(zip(self.v_derivatives(k), pair, strict=True)):
+                last |= self.replay_sign(k, derivative, self.vd_degree, tree, 1, f"{trees_at}[{k}][{c}]", LEAVES[truth])
+        if truth is Truth.TRUE:
             self.verified.append("x_v > 0 componentwise on every recorded leaf (umlauf2000 Cor. 4.3)")
-        elif truth == "false" and "-" not in last:
+        elif truth is Truth.FALSE and "-" not in last:
             raise CheckFailure(f"{where}.truth is 'false', but its last trees hold no negative x_v ('-')")
         return truth
-
-    # -- the winding number ------------------------------------------------------------------------------------------
-    def verify_winding(self, wind: dict[str, Any]) -> str:
-        """The recorded winding number of the ring's boundary: re-derived from the recorded pieces and compared."""
-        where = "characteristic_map.winding"
-        truth = choice(need(wind, "truth", at=where), at(where, "truth"), TRUTHS)
-        recorded = need(wind, "winding", at=where)
-        pieces = listing(need(wind, "pieces", at=where), at(where, "pieces"))
-        total, uncovered = self._winding(pieces, at(where, "pieces"))
-        if truth == "unknown" and recorded is None:
-            return truth
-        if uncovered is not None:
-            raise CheckFailure(f"the winding pieces do not cover boundary edge {uncovered}")
-        if recorded is None:
-            raise CheckFailure(f"{where}.winding is not recorded, but {where}.truth is '{truth}'")
-        winding = total * self.n / (2 * arb.pi())
-        value = real_ball(recorded, at(where, "winding"))
-        if not value.overlaps(winding):
-            raise CheckFailure(
-                f"{where}.winding records {value.mid().str(6, radius=False)}, but the re-derived winding number is "
-                f"{winding.str(6, radius=False)}"
-            )
-        half = arb(1) / 2
-        once = abs(winding - 1) < half or abs(winding + 1) < half
-        other = abs(winding - 1) > half and abs(winding + 1) > half
-        if truth == "true" and not once:
-            raise CheckFailure(f"{where}.truth is 'true', but the re-derived winding number is not provably +-1")
-        if truth == "false" and not other:
-            raise CheckFailure(f"{where}.truth is 'false', but the re-derived winding number may be +-1")
-        if truth == "true":
-            self.verified.append("the ring's boundary winds once around 0 (Zorin's index)")
-        elif truth == "false":
-            self.verified.append("refuted: the ring's boundary does not wind once around 0")
-        return truth
-
-    def _outer_chain(self) -> list[tuple[int, tuple[int, int], tuple[int, int]]]:
-        def norm(p: tuple[int, int]) -> int:
-            return p[0] + p[1] if len(self.cells[0]) == 3 else max(p)
-
-        outer = max(norm(p) for cell in self.cells for p in cell)
-        edges = [
-            (k, cell[i], cell[(i + 1) % len(cell)])
-            for k, cell in enumerate(self.cells)
-            for i in range(len(cell))
-            if norm(cell[i]) == outer and norm(cell[(i + 1) % len(cell)]) == outer
-        ]
-        chain = []
-        point = min((p for _, a, b in edges for p in (a, b) if p[1] == 0), default=None)
-        if point is None:
-            raise CheckFailure("the outer boundary does not start on the ray E_0")
-        pool = list(edges)
-        while pool:
-            item = next((e for e in pool if point in (e[1], e[2])), None)
-            if item is None:
-                raise CheckFailure("the outer boundary is not a chain")
-            pool.remove(item)
-            k, a, b = item
-            other = b if point == a else a
-            chain.append((k, point, other))
-            point = other
-        return chain
-
-    def _winding(self, pieces: list[Any], where: str) -> tuple[arb, int | None]:
-        """The change of argument along the recorded pieces, and the first boundary edge they do not cover (or None).
-
-        Each piece [edge, t0, t1] is a dyadic interval of its edge reached by at most depth + 4 halvings, its
-        Bézier control points in an open half-plane avoiding 0; the pieces may not overlap.
-        """
-        chain = self._outer_chain()
-        degree = int(self.degree) if len(self.cells[0]) == 3 else int(self.degree[0])
-        covered: dict[int, list[tuple[Fraction, Fraction]]] = {e: [] for e in range(len(chain))}
-        total = arb(0)
-        finest = Fraction(1, 2 ** (self.depth + 4))
-        for i, item in enumerate(pieces):
-            place = at(where, i)
-            if not isinstance(item, list) or len(item) != 3:
-                raise SchemaError(f"{place} must be [edge, t0, t1], got {item!r}")
-            e = integer(item[0], at(place, 0))
-            t0, t1 = _fraction(item[1], at(place, 1)), _fraction(item[2], at(place, 2))
-            if e not in covered or not 0 <= t0 < t1 <= 1:
-                raise CheckFailure(f"winding piece {item} is malformed")
-            length = t1 - t0
-            if length.numerator != 1 or length.denominator & (length.denominator - 1) or (t0 / length).denominator != 1:
-                raise CheckFailure(f"{place} is not a dyadic piece of its edge (halved from [0, 1])")
-            if length < finest:
-                raise CheckFailure(f"{place} halves its edge more than the recorded depth + 4 = {self.depth + 4} times")
-            k, start, end = chain[e]
-            s0, q0 = local_coordinates(self.cells[k], (Fraction(start[0]), Fraction(start[1])))
-            s1, q1 = local_coordinates(self.cells[k], (Fraction(end[0]), Fraction(end[1])))
-            poly = self.maps[k]
-
-            def value_at(
-                t: Fraction,
-                poly: Any = poly,
-                s0: Fraction = s0,
-                q0: Fraction = q0,
-                s1: Fraction = s1,
-                q1: Fraction = q1,
-            ) -> acb:
-                return poly_eval(poly, s0 + (s1 - s0) * t, q0 + (q1 - q0) * t)
-
-            control = line_bernstein(value_at, degree, t0, t1)
-            direction = (control[0] + control[-1]).conjugate()
-            if not all((direction * z).real > 0 for z in control):
-                raise CheckFailure(f"winding piece {item} is not in a half-plane avoiding 0")
-            total += (control[-1] / control[0]).arg()
-            covered[e].append((t0, t1))
-        uncovered = None
-        for e, spans in covered.items():
-            spans.sort()
-            position = Fraction(0)
-            for t0, t1 in spans:
-                if t0 < position:
-                    raise CheckFailure(f"{where}: the winding pieces of boundary edge {e} overlap")
-                if t0 != position and uncovered is None:
-                    uncovered = e
-                position = t1
-            if position != 1 and uncovered is None:
-                uncovered = e
-        return total, uncovered

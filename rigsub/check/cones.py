@@ -14,66 +14,33 @@ recorded refinement tree is re-proved.
 
 from __future__ import annotations
 
-import copy
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
 
-from rigsub.check.fields import at, boolean, choice, complex_ball, integer, listing, real_ball, text
+from flint import acb, acb_mat, arb, fmpq, fmpq_mat
+
+from rigsub.check.enclosures import inside
+from rigsub.check.geometry import RING, Cell, Point, in_cell, key_of, split
 from rigsub.check.lattice import CENTRE, Grid, U
-from rigsub.check.rebuild import CheckFailure, Rebuild
-from rigsub.kernel.balls import acb, acb_mat, arb, fmpq, fmpq_mat
-from rigsub.kernel.schema import SchemaError, read_rational
-from rigsub.kernel.schema import field as need
+from rigsub.check.neighbourhood import Neighbourhood, exact
+from rigsub.check.operators import operator_for
+from rigsub.check.report import CheckFailure, NotDecided
+from rigsub.kernel.codec import Tree
+from rigsub.kernel.model import Cones, Definition, DifferenceScheme, MaskEntry, Net
+from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import ConeCondition
 
-Point = tuple[int, int]
 Mask = dict[Point, fmpq]
-Cell = tuple[Point, ...]
 AXES: tuple[Point, Point] = ((1, 0), (0, 1))
 
-RING = {
-    "triangle": (((U, 0), (2 * U, 0), (U, U)), ((0, U), (U, U), (0, 2 * U)), ((U, 0), (U, U), (0, U))),
-    "quad": (
-        ((U, 0), (2 * U, 0), (2 * U, U), (U, U)),
-        ((U, U), (2 * U, U), (2 * U, 2 * U), (U, 2 * U)),
-        ((0, U), (U, U), (U, 2 * U), (0, 2 * U)),
-    ),
-}
-"""The segment domain Omega (umlauf2000 §2) as chart cells, the checker's own copy."""
 
-
-def split(cell: Cell) -> list[Cell]:
-    """The four cells of the refined lattice (doubled coordinates) covering ``cell``, in split4 order."""
-    if len(cell) == 3:
-        a, b, c = cell
-
-        def mid(p: Point, q: Point) -> Point:
-            return (p[0] + q[0], p[1] + q[1])
-
-        ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
-        a2, b2, c2 = (2 * a[0], 2 * a[1]), (2 * b[0], 2 * b[1]), (2 * c[0], 2 * c[1])
-        return [(a2, ab, ca), (ab, b2, bc), (ca, bc, c2), (ab, bc, ca)]
-    x, y = 2 * cell[0][0], 2 * cell[0][1]
-    return [
-        tuple((x + dx + i, y + dy + j) for i, j in ((0, 0), (U, 0), (U, U), (0, U)))
-        for dx, dy in ((0, 0), (U, 0), (U, U), (0, U))
-    ]
-
-
-def key_of(cell: Cell) -> tuple[tuple[Point, ...], Point]:
-    anchor = (min(p[0] for p in cell), min(p[1] for p in cell))
-    return tuple(sorted((x - anchor[0], y - anchor[1]) for x, y in cell)), anchor
-
-
-def _read_mask(data: Any) -> Mask:
+def _read_mask(entries: tuple[MaskEntry, ...], where: str) -> Mask:
     out: Mask = {}
-    for item in listing(data, "a difference mask"):
-        if not isinstance(item, list) or len(item) != 3 or type(item[0]) is not int or type(item[1]) is not int:
-            raise SchemaError(f"malformed mask entry {item!r}")
-        key = (item[0], item[1])
-        if key in out:
-            raise CheckFailure(f"a difference mask records the entry at {key} twice")
-        out[key] = read_rational(item[2])
+    for entry in entries:
+        if entry.index in out:
+            raise CheckFailure(f"{where} records the entry at {entry.index} twice")
+        out[entry.index] = entry.weight
     return out
 
 
@@ -102,26 +69,22 @@ def _impulse_norm(mask: Mask, steps: int) -> fmpq:
     return max(sums.values())
 
 
-def regular_mask(definition: dict[str, Any]) -> tuple[Mask, int]:
-    """The mask of the regular stencils, from the checker's own rows at the regular valence; and the lattice offset."""
-    regular = copy.deepcopy(definition)
-    triangle = need(definition, "lattice") == "triangle"
-    regular["valence"] = 6 if triangle else 4
-    regular["radius"] = "6"
-    regular["tuning"] = []
-    for step in regular["steps"]:
-        if step.get("op") == "primal-split":
-            step["extraordinary_vertex"] = step["regular_vertex"]
-        elif step.get("op") == "dual-split":
-            step["extraordinary_face"] = step["regular_face"]
-    rebuild = Rebuild(regular)
-    grid = rebuild.grid
-    offset = U // 2 if need(definition, "center") == "face" else 0
+def regular_mask(definition: Definition) -> tuple[Mask, int]:
+    """The mask of the regular stencils, from the operator's own rows at the regular valence; and the lattice offset
+    (half a step for face-centred nets)."""
+    kind = operator_for(definition.operator)
+    grid = Grid(kind.lattice, kind.regular_valence)
+    regular = {
+        name: {key: exact(w, kind.regular_valence, f"scheme.definition.regular.{name}.{key}") for key, w in ws.items()}
+        for name, ws in definition.regular.items()
+    }
+    operator = kind(regular, grid)
+    offset = U // 2 if kind.centre == "face" else 0
     mask: Mask = {}
     for gx in (0, 1):
         for gy in (0, 1):
             p = (2 * U + gx * U + offset, 2 * U + gy * U + offset)
-            for label, weight in rebuild.row(grid.canon(0, *p)).items():
+            for label, weight in operator.row(grid.canon(0, *p)).items():
                 w = weight.as_rational()
                 if w is None:
                     raise CheckFailure("the regular stencils are not rational")
@@ -138,64 +101,44 @@ def _coset_sums(mask: Mask) -> dict[Point, fmpq]:
     return sums
 
 
-def _direction(data: Any, where: str) -> Point:
-    pair = listing(data, where)
-    if len(pair) != 2:
-        raise SchemaError(f"{where} must be a direction [x, y], got {pair!r}")
-    return integer(pair[0], at(where, 0)), integer(pair[1], at(where, 1))
-
-
-def verify_difference_scheme(a: Mask, data: dict[str, Any], where: str = "cones.difference_schemes") -> Mask:
-    """Re-derive one recorded ∇_e-difference scheme of a proved cone test; returns the divided mask 2b."""
-    divided, _ = derive_difference_scheme(a, data, where, required=True)
-    assert divided is not None
-    return divided
-
-
-def derive_difference_scheme(a: Mask, data: dict[str, Any], where: str, required: bool) -> tuple[Mask | None, bool]:
+def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, required: bool) -> tuple[Mask | None, bool]:
     """Re-derive one recorded ∇_e-difference scheme: (the divided mask 2b or None, whether it is usable).
 
     Every recorded fact is compared with the checker's: the mask must factor a, ``convex`` must be whether 2b
     is convex, each recorded contraction must factor 2b with the recorded norm of its recorded power (exactly)
     below 1. ``required`` (a proved cone test): the scheme must also be convex and convergent.
     """
-    e = _direction(need(data, "direction", at=where), at(where, "direction"))
-    raw = need(data, "mask", at=where)
-    convex_recorded = boolean(need(data, "convex", at=where), at(where, "convex"))
-    contractions = listing(need(data, "contractions", at=where), at(where, "contractions"))
-    if raw is None:
+    e = data.direction
+    if data.mask is None:
         if required:
             raise CheckFailure(f"no ∇{e}-difference scheme is recorded")
-        if convex_recorded or contractions:
+        if data.convex or data.contractions:
             raise CheckFailure(f"{where}: without a mask there is no convex or contractive ∇{e}-difference scheme")
         return None, False
-    b = _read_mask(raw)
+    b = _read_mask(data.mask, f"{where}.mask")
     if _times_factor(b, e) != a:
         raise CheckFailure(f"the recorded ∇{e}-difference mask does not factor the regular mask: (1 + z^-e) b != a")
     divided = {k: 2 * w for k, w in b.items()}
     convex = all(w >= 0 for w in divided.values()) and all(s == 1 for s in _coset_sums(divided).values())
-    if convex_recorded != convex:
+    if data.convex != convex:
         raise CheckFailure(
-            f"{at(where, 'convex')} is {str(convex_recorded).lower()}, but the divided ∇{e}-difference scheme is "
+            f"{where}.convex is {str(data.convex).lower()}, but the divided ∇{e}-difference scheme is "
             + ("convex" if convex else "not convex")
         )
     if required and not convex:
         raise CheckFailure(f"the divided ∇{e}-difference scheme is not convex")
     good = []
-    for i, item in enumerate(contractions):
-        place = at(at(where, "contractions"), i)
-        f = _direction(need(item, "direction", at=place), at(place, "direction"))
-        q = _read_mask(need(item, "mask", at=place))
+    for i, item in enumerate(data.contractions):
+        place = f"{where}.contractions[{i}]"
+        f = item.direction
+        q = _read_mask(item.mask, f"{place}.mask")
         if _times_factor(q, f) != divided:
-            raise CheckFailure(f"a recorded second-difference mask of ∇{e} does not factor 2b")
-        steps = need(item, "steps", at=place)
-        if type(steps) is not int or not 1 <= steps <= 8:
-            raise CheckFailure(f"the ∇{f}-differences of the divided ∇{e}-scheme are not contractive ({place}.steps)")
-        norm = _impulse_norm(q, steps)
-        if read_rational(need(item, "norm", at=place)) != norm:
-            raise CheckFailure(f"{at(place, 'norm')} is not ||∇{f}^{steps}|| = {norm} of the divided ∇{e}-scheme")
+            raise CheckFailure(f"a recorded second-difference mask of ∇{e} does not factor 2b ({place})")
+        norm = _impulse_norm(q, item.steps)
+        if item.norm != norm:
+            raise CheckFailure(f"{place}.norm is not ||∇{f}^{item.steps}|| = {norm} of the divided ∇{e}-scheme")
         if not norm < 1:
-            raise CheckFailure(f"the ∇{f}-differences of the divided ∇{e}-scheme are not contractive")
+            raise CheckFailure(f"the ∇{f}-differences of the divided ∇{e}-scheme are not contractive ({place})")
         good.append(f)
     convergent = any(u[0] * v[1] - u[1] * v[0] != 0 for i, u in enumerate(good) for v in good[i + 1 :])
     if required and not convergent:
@@ -203,36 +146,25 @@ def derive_difference_scheme(a: Mask, data: dict[str, Any], where: str, required
     return divided, convex and convergent
 
 
-def in_cell(cell: Cell, x: Fraction, y: Fraction) -> bool:
-    if len(cell) == 4:
-        return cell[0][0] <= x <= cell[2][0] and cell[0][1] <= y <= cell[2][1]
-    crosses = [
-        (cell[(i + 1) % 3][0] - cell[i][0]) * (y - cell[i][1]) - (cell[(i + 1) % 3][1] - cell[i][1]) * (x - cell[i][0])
-        for i in range(3)
-    ]
-    return all(c >= 0 for c in crosses) or all(c <= 0 for c in crosses)
-
-
 class Nets:
     """Recorded derivative nets, verified: edge differences included, closed under the difference scheme."""
 
-    def __init__(self, data: Any, divided: dict[Point, Mask], offset: int, ring: tuple[Cell, ...]) -> None:
+    def __init__(self, data: tuple[Net, ...], divided: dict[Point, Mask], offset: int, ring: tuple[Cell, ...]) -> None:
         self.offset = offset
         self.divided = divided
         self._children: dict[Cell, list[tuple[Cell, dict[Point, acb_mat]]]] = {}
         self.shapes: dict[Point, dict[tuple[Point, ...], frozenset[Point]]] = {}
         for i, entry in enumerate(data):
             where = f"cones.nets[{i}]"
-            e = _direction(need(entry, "direction", at=where), at(where, "direction"))
+            e = entry.direction
             if e in self.shapes:
                 raise CheckFailure(f"{where}: the ∇{e} nets are recorded twice")
-            shapes = {}
-            for k, shape in enumerate(need(entry, "shapes", at=where)):
-                place = at(at(where, "shapes"), k)
-                corners = tuple(sorted(_points(need(shape, "corners", at=place), at(place, "corners"))))
+            shapes: dict[tuple[Point, ...], frozenset[Point]] = {}
+            for k, shape in enumerate(entry.shapes):
+                corners = tuple(sorted(shape.corners))
                 if corners in shapes:
-                    raise CheckFailure(f"{place}: the net of shape {list(corners)} is recorded twice")
-                shapes[corners] = frozenset(_points(need(shape, "bases", at=place), at(place, "bases")))
+                    raise CheckFailure(f"{where}.shapes[{k}]: the net of shape {list(corners)} is recorded twice")
+                shapes[corners] = frozenset(shape.bases)
             self.shapes[e] = shapes
         if set(self.shapes) != set(AXES):
             raise CheckFailure("the cone nets are not recorded for both axis directions")
@@ -321,19 +253,18 @@ class Nets:
         return out
 
 
-def verify_regular_refinement(
-    rebuild: Rebuild, a: Mask, offset: int, nets: Nets, ring: tuple[Cell, ...], radius: int
-) -> None:
+def verify_regular_refinement(space: Neighbourhood, a: Mask, offset: int, nets: Nets, ring: tuple[Cell, ...]) -> None:
     """Net points of the segment lie in the neighbourhood; at every level, every net point of a cell nearer the
-    centre than ``far_bound`` has the regular stencil read in chart 0 (checker's own rows; S is the same at
-    every level, so each point is compared once); farther cells and their descendants have it by the bound's
-    argument."""
-    grid = rebuild.grid
+    centre than ``far_bound`` has the regular stencil read in chart 0 (the checker's own rows, stated rows
+    included; S is the same at every level, so each point is compared once); farther cells and their descendants
+    have it by the bound's argument."""
+    grid = space.grid
     for cell in ring:
         for p in nets.points(cell):
-            if grid.norm(grid.canon(0, *p)) > radius:
+            if grid.norm(grid.canon(0, *p)) > space.radius:
                 raise CheckFailure("a cone net point lies outside the neighbourhood")
-    far = far_bound(grid.triangular, a, offset, nets)
+    reach = max((Fraction(grid.norm(label)) for label in space.stated), default=Fraction(0))
+    far = far_bound(grid.triangular, a, offset, nets, reach)
     level = [child for cell in ring for child in split(cell)]
     checked: set[Point] = set()
     while level:
@@ -342,7 +273,7 @@ def verify_regular_refinement(
             for p in nets.points(cell) - checked:
                 checked.add(p)
                 label = grid.canon(0, *p)
-                if label == CENTRE or not _regular_row(rebuild, grid, a, offset, p):
+                if label == CENTRE or not _regular_row(space, grid, a, offset, p):
                     raise CheckFailure(f"the refined net point {label} is not refined by the regular stencils")
         level = [child for cell in near for child in split(cell)]
 
@@ -352,18 +283,18 @@ def _plane_norm(triangular: bool, x: Fraction | int, y: Fraction | int) -> Fract
     return Fraction(x + y) if triangular else Fraction(max(x, y))
 
 
-def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets) -> Fraction:
-    """A norm F >= 1 of cell anchors beyond which net points, and their stencil points, all have plane norm > 0.
+def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets, reach: Fraction) -> Fraction:
+    """A norm F >= 1 of cell anchors beyond which net points have plane norm > max(0, reach) and their stencil
+    points plane norm > 0.
 
     A chart-0 point of positive plane norm is neither the centre nor outside sectors n-1, 0, 1 (it is its own
-    canonical position), so the lattice there is regular and the scheme's rules there are the regular ones (a
-    definition distinguishes only the extraordinary element's rules, whose stencils reach norm <= 0). For a
-    net point p = anchor + t and a stencil point q = p/2 + offset/2 - k U/2 (k anywhere in the mask's bounding
-    box: a zero weight must not hide a point of an element's stencil), the norm is positively
-    homogeneous with N(c + s) >= N(c) + (s_x + s_y, resp. min(s_x, s_y)). On squares N > 0 is not convex, but the
-    stencil box lies above its corner of largest k, hence in x > 0 or in y > 0, two sectors exactly as in chart
-    0. Children's anchors are at least
-    twice their parent's, so a cell beyond F has only descendants beyond F.
+    canonical position), so the lattice there is regular; a point farther than every stated row (``reach``, the
+    largest norm of a point whose row the definition states) has the operator's regular rule. For a net point
+    p = anchor + t and a stencil point q = p/2 + offset/2 - k U/2 (k anywhere in the mask's bounding box: a zero
+    weight must not hide a point of an element's stencil), the norm is positively homogeneous with
+    N(c + s) >= N(c) + (s_x + s_y, resp. min(s_x, s_y)). On squares N > 0 is not convex, but the stencil box lies
+    above its corner of largest k, hence in x > 0 or in y > 0, two sectors exactly as in chart 0. Children's
+    anchors are at least twice their parent's, so a cell beyond F has only descendants beyond F.
     """
 
     def least(shifts: list[tuple[Fraction, Fraction]]) -> Fraction:
@@ -377,19 +308,19 @@ def far_bound(triangular: bool, a: Mask, offset: int, nets: Nets) -> Fraction:
         for ky in range(min(k[1] for k in a), max(k[1] for k in a) + 1)
     ]
     stencil = least([(Fraction(offset - kx * U, 2), Fraction(offset - ky * U, 2)) for kx, ky in box])
-    return max(Fraction(1), 1 - net, 1 - net - 2 * stencil)
+    return max(Fraction(1), 1 + reach - net, 1 - net - 2 * stencil)
 
 
-def _regular_row(rebuild: Rebuild, grid: Grid, a: Mask, offset: int, p: Point) -> bool:
+def _regular_row(space: Neighbourhood, grid: Grid, a: Mask, offset: int, p: Point) -> bool:
     ix, iy = (p[0] - offset) // U, (p[1] - offset) // U
-    expected: dict[Any, fmpq] = {}
+    expected: dict[tuple[int, int, int], fmpq] = {}
     for (kx, ky), w in a.items():
         if (ix - kx) % 2 or (iy - ky) % 2:
             continue
         old = grid.canon(0, (ix - kx) // 2 * U + offset, (iy - ky) // 2 * U + offset)
         expected[old] = expected.get(old, fmpq(0)) + w
     actual = {}
-    for label, weight in rebuild.row(grid.canon(0, *p)).items():
+    for label, weight in space.row(grid.canon(0, *p)).items():
         value = weight.as_rational()
         if value is None:
             return False
@@ -428,14 +359,14 @@ def axis_failure(values: Values) -> bool:
     return condition_4_fails(values) or condition_5_fails(values)
 
 
-LEAVES = {"true": ("+",), "unknown": ("+", "-", "?")}
+LEAVES = {Truth.TRUE: ("+",), Truth.UNKNOWN: ("+", "-", "?")}
 """The leaves a cone tree of a proved ('true') or undecided cone test may hold."""
 
 
 def replay(
     cell: Cell,
     values: Values,
-    tree: Any,
+    tree: Tree | str,
     nets: Nets,
     depth: int,
     allowed: tuple[str, ...] = ("+",),
@@ -449,7 +380,7 @@ def replay(
     finest level (``depth``), where the search stops; cells are split only above it. Returns the leaf kinds seen.
     ``cell`` may be given relative to its anchor (the refinement does not depend on where the cell is).
     """
-    if isinstance(tree, list):
+    if isinstance(tree, tuple):
         if len(path) >= depth:
             raise CheckFailure(f"{where}: cone tree node {path or 'root'} is split below the recorded depth {depth}")
         if len(tree) != 4:
@@ -477,16 +408,6 @@ def replay(
     return {tree}
 
 
-def _points(data: Any, where: str) -> list[Point]:
-    out = []
-    for i, p in enumerate(listing(data, where)):
-        pair = listing(p, at(where, i))
-        if len(pair) != 2:
-            raise SchemaError(f"{at(where, i)} must be a point [x, y], got {pair!r}")
-        out.append((integer(pair[0], at(at(where, i), 0)), integer(pair[1], at(at(where, i), 1))))
-    return out
-
-
 def _least(balls: list[arb]) -> arb:
     out = balls[0]
     for b in balls[1:]:
@@ -503,80 +424,66 @@ def _largest(balls: list[arb]) -> arb:
 
 @dataclass(frozen=True)
 class ConeResult:
-    """A re-derived cone test: its truth ('true', 'unknown'), what was verified, and, for an undecided test, why
-    its recorded failing ``condition`` is not the re-derived one (None when it is)."""
+    """A re-derived cone test: its truth (true or unknown), what was verified, and, for an undecided test, why its
+    recorded failing ``condition`` is not the re-derived one (None when it is)."""
 
-    truth: str
+    truth: Truth
     note: str
     condition_problem: str | None = None
 
 
-CONDITIONS = ("1", "net", "eigenvector", "normalisation", "2", "(4)", "(5)")
-"""What an undecided cone test failed on: 1 a difference scheme (not convex and convergent), net the regular
-refinement of the segment net, eigenvector or normalisation the control net, 2 / (4) / (5) umlauf2003 Thm 1's
-conditions on the differences."""
-
-
-def _condition_problem(condition: str, expected: tuple[str, ...], why: str) -> str | None:
+def _condition_problem(condition: ConeCondition | None, expected: tuple[ConeCondition, ...], why: str) -> str | None:
     if condition in expected:
         return None
-    return f"cones.condition is {condition!r}, but {why} (expected {' or '.join(repr(c) for c in expected)})"
+    shown = "null" if condition is None else repr(condition.value)
+    return f"cones.condition is {shown}, but {why} (expected {' or '.join(repr(c.value) for c in expected)})"
 
 
-def verify_cones(
-    data: dict[str, Any], rebuild: Rebuild, definition: dict[str, Any], control: Any, radius: int, depth: int
-) -> ConeResult:
+def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int], acb], depth: int) -> ConeResult:
     """Re-derive a recorded cone test; raises CheckFailure when a recorded fact is not re-derived.
 
-    A proved test ('true') is re-proved entirely. An undecided one is held to the same standard for what it
-    records: its difference schemes' facts, and, when it records the differences, the nets, the refinement, the
-    differences, their cones and every leaf of its trees ('+' re-proved, '-' a provable failure); its failing
-    condition must be what the checker finds where that is decided exactly or by a provable failure.
+    A proved test is re-proved entirely. An undecided one is held to the same standard for what it records: its
+    difference schemes' facts, and, when it records the differences, the nets, the refinement, the differences,
+    their cones and every leaf of its trees ('+' re-proved, '-' a provable failure); its failing condition must
+    be what the checker finds where that is decided exactly or by a provable failure.
     """
-    truth = choice(need(data, "truth", at="cones"), "cones.truth", ("true", "unknown"))
-    condition = text(need(data, "condition", at="cones"), "cones.condition")
-    if condition and condition not in CONDITIONS:
-        raise SchemaError(f"cones.condition must be one of {', '.join(repr(c) for c in CONDITIONS)}, got {condition!r}")
-    text(need(data, "reason", at="cones"), "cones.reason")
-    proved = truth == "true"
-    if proved and condition:
-        raise CheckFailure(f"cones.condition is {condition!r}, but a proved cone test has no failing condition")
-    kind = need(definition, "lattice")
-    ring = RING[kind]
+    truth, condition = data.truth, data.condition
+    if truth is Truth.FALSE:
+        raise CheckFailure("cones.truth is 'false': the cone test proves, or leaves undecided; it never refutes")
+    proved = truth is Truth.TRUE
+    if proved and condition is not None:
+        raise CheckFailure(f"cones.condition is {condition.value!r}, but a proved cone test has no failing condition")
+    definition = space.definition
+    ring = RING[definition.lattice.value]
     a, offset = regular_mask(definition)
     divided: dict[Point, Mask | None] = {}
     usable = True
-    for i, entry in enumerate(listing(need(data, "difference_schemes", at="cones"), "cones.difference_schemes")):
+    for i, entry in enumerate(data.difference_schemes):
         where = f"cones.difference_schemes[{i}]"
-        e = _direction(need(entry, "direction", at=where), at(where, "direction"))
+        e = entry.direction
         if e in divided:
             raise CheckFailure(f"{where}: the ∇{e}-difference scheme is recorded twice")
         divided[e], good = derive_difference_scheme(a, entry, where, proved)
         usable = usable and good
     if set(divided) != set(AXES):
         raise CheckFailure("the difference schemes of both axis directions are needed")
-    anchor_data = need(data, "anchor", at="cones")
-    normalisation = need(data, "normalisation", at="cones")
-    differences = listing(need(data, "differences", at="cones"), "cones.differences")
-    trees = listing(need(data, "trees", at="cones"), "cones.trees")
-    nets_data = listing(need(data, "nets", at="cones"), "cones.nets")
-    recorded = [anchor_data is not None, normalisation is not None, bool(differences), bool(trees)]
+    recorded = [data.anchor is not None, data.normalisation is not None, bool(data.differences), bool(data.trees)]
     if not any(recorded) and not proved:
         note = "undecided cone test: its difference schemes re-derived"
         if not usable:
-            problem = _condition_problem(condition, ("1",), "a difference scheme is not convex and convergent")
-            return ConeResult(truth, note, problem)
-        if not nets_data:
+            why = "a difference scheme is not convex and convergent"
+            return ConeResult(truth, note, _condition_problem(condition, (ConeCondition.DIFFERENCE_SCHEMES,), why))
+        if not data.nets:
             raise CheckFailure("cones.nets is not recorded, but both difference schemes are convex and convergent")
-        nets = Nets(nets_data, {e: m for e, m in divided.items() if m is not None}, offset, ring)
+        nets = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, ring)
         try:
-            verify_regular_refinement(rebuild, a, offset, nets, ring, radius)
+            verify_regular_refinement(space, a, offset, nets, ring)
             regular = True
         except CheckFailure:
             regular = False
-        expected: tuple[str, ...] = ("eigenvector", "normalisation")
+        expected: tuple[ConeCondition, ...] = (ConeCondition.EIGENVECTOR, ConeCondition.NORMALISATION)
         if not regular:
-            expected = ("net", *expected)
+            expected = (ConeCondition.NET, *expected)
         why = "the difference schemes are usable and no differences are recorded"
         if regular:
             why += "; the segment net is refined regularly"
@@ -587,67 +494,49 @@ def verify_cones(
     if not usable:
         raise CheckFailure("cones.differences are recorded, but a difference scheme is not convex and convergent")
     masks = {e: m for e, m in divided.items() if m is not None}
-    nets = Nets(nets_data, masks, offset, ring)
-    verify_regular_refinement(rebuild, a, offset, nets, ring, radius)
+    nets = Nets(data.nets, masks, offset, ring)
+    verify_regular_refinement(space, a, offset, nets, ring)
     anchor = (U + offset, U + offset)
-    if _points([anchor_data], "cones.anchor") != [anchor]:
+    if data.anchor != anchor:
         raise CheckFailure("the cone normalisation is not at the bisector point")
+    assert data.normalisation is not None
     base = control(*anchor).conjugate()
-    stored = complex_ball(normalisation, "cones.normalisation")
-    if stored.overlaps(base):
+    stored = data.normalisation
+    if stored.overlaps(base) and not stored.overlaps(-base):
         factor = base
-    elif stored.overlaps(-base):
+    elif stored.overlaps(-base) and not stored.overlaps(base):
         factor = -base
-    else:
+    elif not stored.overlaps(base) and not stored.overlaps(-base):
         raise CheckFailure("the recorded cone normalisation is inconsistent with the verified eigenvector")
+    else:
+        raise NotDecided("the cone normalisation's sign is not decided at this precision")
+    inside(stored, factor, "cones.normalisation")
     values: dict[Point, dict[Point, acb]] = {}
     for e in AXES:
         bases = sorted({q for cell in ring for q in nets.bases(cell, e)})
         values[e] = {q: (control(q[0] + e[0] * U, q[1] + e[1] * U) - control(*q)) * factor for q in bases}
     seen: set[Point] = set()
-    for i, entry in enumerate(differences):
+    for i, diffs in enumerate(data.differences):
         where = f"cones.differences[{i}]"
-        e = _direction(need(entry, "direction", at=where), at(where, "direction"))
+        e = diffs.direction
         if e in seen:
             raise CheckFailure(f"{where}: the ∇{e}-differences are recorded twice")
         seen.add(e)
-        bases_recorded = _points(need(entry, "bases", at=where), at(where, "bases"))
-        if e not in values or sorted(bases_recorded) != sorted(values[e]):
+        if e not in values or sorted(diffs.bases) != sorted(values[e]):
             raise CheckFailure(f"the recorded ∇{e}-differences are not those of the segment net")
-        recorded_values = listing(need(entry, "values", at=where), at(where, "values"))
-        if len(recorded_values) != len(bases_recorded):
-            raise CheckFailure(
-                f"{at(where, 'values')} holds {len(recorded_values)} values for {len(bases_recorded)} base points"
-            )
-        for j, (q, v) in enumerate(zip(bases_recorded, recorded_values, strict=True)):
-            if not complex_ball(v, at(at(where, "values"), j)).overlaps(values[e][q]):
-                raise CheckFailure(f"the recorded ∇{e}-difference at {q} is inconsistent with the verified one")
-        cone = listing(need(entry, "cone", at=where), at(where, "cone"))
-        if len(cone) != 2:
-            raise SchemaError(f"{at(where, 'cone')} must be the two bounds [lowest, highest] of the angles")
-        low, high = (real_ball(x, at(at(where, "cone"), j)) for j, x in enumerate(cone))
+        if len(diffs.values) != len(diffs.bases):
+            raise CheckFailure(f"{where}.values holds {len(diffs.values)} values for {len(diffs.bases)} base points")
+        for j, (q, v) in enumerate(zip(diffs.bases, diffs.values, strict=True)):
+            inside(v, values[e][q], f"{where}.values[{j}] (the ∇{e}-difference at {q})")
         args = [w.arg() for w in values[e].values()]
-        if not low.overlaps(_least(args)):
-            raise CheckFailure(
-                f"the recorded cone B{e} is inconsistent with the verified differences: {at(where, 'cone')}[0] is "
-                "not their smallest argument"
-            )
-        if not high.overlaps(_largest(args)):
-            raise CheckFailure(
-                f"the recorded cone B{e} is inconsistent with the verified differences: {at(where, 'cone')}[1] is "
-                "not their largest argument"
-            )
+        inside(diffs.cone[0], _least(args), f"{where}.cone[0] (the smallest argument of B{e})")
+        inside(diffs.cone[1], _largest(args), f"{where}.cone[1] (the largest argument of B{e})")
     if seen != set(AXES):
         raise CheckFailure("cones.differences must record the differences of both axis directions")
-    if len(trees) < len(ring):
-        raise SchemaError(
-            f"missing field cones.trees[{len(trees)}]: {len(trees)} cone trees recorded, the segment has "
-            f"{len(ring)} cells"
-        )
-    if len(trees) > len(ring):
-        raise CheckFailure(f"{len(trees)} cone trees recorded (cones.trees), the segment has {len(ring)} cells")
+    if len(data.trees) != len(ring):
+        raise CheckFailure(f"{len(data.trees)} cone trees recorded (cones.trees), the segment has {len(ring)} cells")
     failures: list[Values] = []
-    for k, (cell, tree) in enumerate(zip(ring, trees, strict=True)):
+    for k, (cell, tree) in enumerate(zip(ring, data.trees, strict=True)):
         start = {e: acb_mat([[values[e][q]] for q in nets.bases(cell, e)]) for e in AXES}
         replay(cell, start, tree, nets, depth, LEAVES[truth], "", f"cones.trees[{k}]", failures)
     if proved:
@@ -657,10 +546,16 @@ def verify_cones(
         )
     note = "undecided cone test: every recorded leaf re-derived ('+' proved, '-' provably failing)"
     if not failures:
-        expected = ("2", "(4)", "(5)")
-        problem = _condition_problem(condition, expected, "the differences are recorded and no leaf fails")
-        return ConeResult(truth, note, problem)
+        expected = (ConeCondition.NONZERO, ConeCondition.HALF_PLANE, ConeCondition.DISJOINT)
+        return ConeResult(truth, note, _condition_problem(condition, expected, "no recorded leaf fails"))
     first = failures[0]
-    expected = tuple(c for c, fails in (("(4)", condition_4_fails(first)), ("(5)", condition_5_fails(first))) if fails)
-    problem = _condition_problem(condition, expected, "the first failing leaf of the cone trees fails it")
-    return ConeResult(truth, note, problem)
+    expected = tuple(
+        c
+        for c, fails in (
+            (ConeCondition.HALF_PLANE, condition_4_fails(first)),
+            (ConeCondition.DISJOINT, condition_5_fails(first)),
+        )
+        if fails
+    )
+    why = "the first failing leaf of the cone trees fails it"
+    return ConeResult(truth, note, _condition_problem(condition, expected, why))

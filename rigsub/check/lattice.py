@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rigsub.kernel.schema import COORDINATE_UNIT
+from rigsub.kernel.model import COORDINATE_UNIT
 
 U = COORDINATE_UNIT
 CENTRE = (-1, 0, 0)

@@ -3,45 +3,50 @@
 from __future__ import annotations
 
 from math import gcd
-from typing import Any
 
-from rigsub.kernel.balls import acb, acb_poly, ctx, fmpq, fmpq_poly, fmpz_poly
-from rigsub.kernel.schema import SchemaError, read_rational
+from flint import acb, acb_poly, ctx, fmpq, fmpq_poly, fmpz_poly
+
+from rigsub.kernel.encoding import ExactValue
 
 _MODULI: dict[int, fmpq_poly] = {}
+_MODULI_LIMIT = 64
 
 
 def _modulus(order: int) -> fmpq_poly:
-    if order not in _MODULI:
-        _MODULI[order] = fmpq_poly(fmpz_poly.cyclotomic(order).coeffs())
-    return _MODULI[order]
+    modulus = _MODULI.get(order)
+    if modulus is None:
+        if len(_MODULI) >= _MODULI_LIMIT:
+            _MODULI.clear()
+        modulus = fmpq_poly(fmpz_poly.cyclotomic(order).coeffs())
+        _MODULI[order] = modulus
+    return modulus
 
 
 class Num:
-    """p(zeta_N) with p reduced modulo the N-th cyclotomic polynomial (rationals: N = 1)."""
+    """p(zeta_N) with p reduced modulo the N-th cyclotomic polynomial (rationals: N = 1), immutable."""
 
     __slots__ = ("_ball", "order", "poly")
 
     def __init__(self, order: int, poly: fmpq_poly) -> None:
         self.order = order
-        self.poly = poly % _modulus(order) if poly.degree() >= _modulus(order).degree() else poly
+        modulus = _modulus(order)
+        self.poly = poly % modulus if poly.degree() >= modulus.degree() else poly
         self._ball: tuple[int, acb] | None = None
 
     @staticmethod
-    def rational(q: fmpq) -> Num:
+    def rational(q: fmpq | int) -> Num:
         return Num(1, fmpq_poly([q]))
 
     @staticmethod
-    def read(data: Any) -> Num:
-        """A weight of a scheme definition: 'p/q' or {'order': N, 'coeffs': [...]}."""
-        if isinstance(data, str):
-            return Num.rational(read_rational(data))
-        if isinstance(data, dict) and set(data) == {"order", "coeffs"}:
-            order = data["order"]
-            if not isinstance(order, int) or order < 1 or not isinstance(data["coeffs"], list):
-                raise SchemaError(f"malformed cyclotomic weight {data!r}")
-            return Num(order, fmpq_poly([read_rational(c) for c in data["coeffs"]]))
-        raise SchemaError(f"malformed weight {data!r}")
+    def of(value: ExactValue) -> Num:
+        """The number a certificate records (its order was bounded when it was read)."""
+        return Num(value.order, fmpq_poly(list(value.coeffs)))
+
+    @staticmethod
+    def zeta(order: int, exponent: int = 1) -> Num:
+        """zeta_order^exponent."""
+        exponent %= order
+        return ONE if exponent == 0 else Num(order, fmpq_poly([1]).left_shift(exponent))
 
     def lifted(self, order: int) -> fmpq_poly:
         """The same number as a polynomial in zeta_order (order a multiple of self.order)."""
@@ -57,6 +62,10 @@ class Num:
     def _common(self, other: Num) -> tuple[int, fmpq_poly, fmpq_poly]:
         if self.order == other.order:
             return self.order, self.poly, other.poly
+        if other.poly.degree() <= 0:
+            return self.order, self.poly, other.poly
+        if self.poly.degree() <= 0:
+            return other.order, self.poly, other.poly
         order = self.order * other.order // gcd(self.order, other.order)
         return order, self.lifted(order), other.lifted(order)
 
@@ -72,6 +81,9 @@ class Num:
         order, a, b = self._common(other)
         return Num(order, a * b)
 
+    def __neg__(self) -> Num:
+        return Num(self.order, -self.poly)
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Num):
             return NotImplemented
@@ -84,6 +96,8 @@ class Num:
         """The exact inverse (ZeroDivisionError for 0)."""
         if self.poly.is_zero():
             raise ZeroDivisionError("inverse of zero")
+        if self.poly.degree() == 0:
+            return Num(1, fmpq_poly([1 / self.poly[0]]))
         g, s, _ = self.poly.xgcd(_modulus(self.order))
         return Num(self.order, s / g)
 
@@ -94,11 +108,13 @@ class Num:
         """zeta -> zeta^-1."""
         if self.poly.degree() <= 0:
             return self
-        coeffs = self.poly.coeffs()
         dense = [fmpq(0)] * self.order
-        for k, c in enumerate(coeffs):
+        for k, c in enumerate(self.poly.coeffs()):
             dense[(-k) % self.order] += c
         return Num(self.order, fmpq_poly(dense))
+
+    def is_real(self) -> bool:
+        return self == self.conjugate()
 
     def as_rational(self) -> fmpq | None:
         """The value when it is rational (a constant polynomial), else None."""
@@ -116,6 +132,10 @@ class Num:
             self._ball = (prec, value)
         return self._ball[1]
 
+    def __repr__(self) -> str:
+        q = self.as_rational()
+        return str(q) if q is not None else f"Num({self.order}, {self.poly})"
 
-ZERO = Num.rational(fmpq(0))
-ONE = Num.rational(fmpq(1))
+
+ZERO = Num.rational(0)
+ONE = Num.rational(1)

@@ -41,12 +41,19 @@ from itertools import permutations
 from math import comb, factorial
 from typing import Any
 
-from rigsub.check.lattice import CENTRE, Grid, Label, U
-from rigsub.check.numbers import Num
-from rigsub.check.rebuild import CheckFailure, H, Rebuild, Row
-from rigsub.kernel.balls import acb, acb_mat, arb, fmpq, fmpq_mat
+from flint import acb, acb_mat, arb, fmpq, fmpq_mat
 
+from rigsub.check.lattice import CENTRE, Grid, Label, U
+from rigsub.check.neighbourhood import exact
+from rigsub.check.numbers import Num
+from rigsub.check.operators import Operator, Row, operator_for
+from rigsub.check.report import CheckFailure
+from rigsub.kernel.codec import write
+from rigsub.kernel.model import Definition, dumps
+
+H = U // 2
 _PIECES: dict[str, RegularPieces] = {}
+_PIECES_LIMIT = 32
 
 Poly = dict[tuple[int, int], Any]
 """sum c_ij s^i t^j with s, t local affine coordinates of a cell."""
@@ -284,37 +291,28 @@ def line_bernstein(values_at: Any, degree: int, t0: Fraction, t1: Fraction) -> l
     return _apply(_line_collocation_inverse(degree), values)
 
 
-def regular_pieces(definition: dict[str, Any]) -> RegularPieces:
-    """The (cached) pieces of a definition's regular part: they depend only on the regular stencils."""
-    import json
-
-    key = json.dumps(
-        [
-            [step.get("op") for step in definition["steps"]],
-            definition["lattice"],
-            definition["steps"][0].get("regular_vertex"),
-            definition["steps"][0].get("edge"),
-            definition["steps"][0].get("face_corner"),
-            definition["steps"][0].get("regular_face"),
-            definition.get("center"),
-            _layout(definition),
-        ],
-        sort_keys=True,
-    )
-    if key not in _PIECES:
-        _PIECES[key] = RegularPieces(definition)
-    return _PIECES[key]
+def regular_pieces(definition: Definition) -> RegularPieces:
+    """The (cached) pieces of a definition's regular part: they depend only on its operator, regular stencils and
+    patch layout."""
+    key = dumps([definition.operator, write(definition.regular), write(definition.patches)])
+    pieces = _PIECES.get(key)
+    if pieces is None:
+        if len(_PIECES) >= _PIECES_LIMIT:
+            _PIECES.clear()
+        pieces = RegularPieces(definition)
+        _PIECES[key] = pieces
+    return pieces
 
 
 class _RowCache(dict[Label, Row]):
-    """Rows of the regular lattice computed on demand (the checker's point rules work for any point)."""
+    """Rows of the regular lattice computed on demand (the operator's rules work for any point)."""
 
-    def __init__(self, rebuild: Rebuild) -> None:
+    def __init__(self, operator: Operator) -> None:
         super().__init__()
-        self.rebuild = rebuild
+        self.operator = operator
 
     def __missing__(self, label: Label) -> Row:
-        row = self.rebuild.row(label)
+        row = self.operator.row(label)
         self[label] = row
         return row
 
@@ -327,38 +325,28 @@ class RegularPieces:
     otherwise it raises ``CheckFailure`` (and raises it again on every call).
     """
 
-    def __init__(self, definition: dict[str, Any]) -> None:
-        regular = dict(definition)
-        kind = definition["lattice"]
-        ops = [step.get("op") for step in definition["steps"]]
-        step = dict(definition["steps"][0])
-        if ops == ["primal-split"]:
+    def __init__(self, definition: Definition) -> None:
+        kind = operator_for(definition.operator)
+        layout = definition.patches
+        if kind.name in ("primal-triangle", "primal-quad"):
             self.dual = False
-            step["extraordinary_vertex"] = step["regular_vertex"]
-        elif ops == ["dual-split"]:
+        elif kind.name == "dual-quad":
             self.dual = True
-            if kind != "quad" or definition.get("center") != "face":
-                raise CheckFailure("dual polynomial pieces are checked on square nets around a face only")
-            layout = _layout(definition)
-            if layout is not None and layout != ("biquadratic-dual", [2, 2]):
-                raise CheckFailure(
-                    f"a dual-split scheme has the layout biquadratic-dual of degree [2, 2], not {list(layout)}"
-                )
-            step["extraordinary_face"] = step["regular_face"]
+            if layout is not None and (layout.template.value, list(layout.degree)) != ("biquadratic-dual", [2, 2]):
+                raise CheckFailure("a dual-quad scheme has the layout biquadratic-dual of degree [2, 2]")
         else:
-            raise CheckFailure(
-                "polynomial pieces are checked for primal box-spline schemes and dual-split schemes only"
-            )
-        regular["steps"] = [step]
-        regular["valence"] = 6 if kind == "triangle" else 4
-        regular["radius"] = "16"
-        self.rebuild = Rebuild(regular)
-        self.grid: Grid = self.rebuild.grid
-        self.level1 = _RowCache(self.rebuild)
+            raise CheckFailure(f"polynomial pieces are checked for primal and dual-quad schemes, not {kind.name}")
+        self.grid: Grid = Grid(kind.lattice, kind.regular_valence)
+        regular = {
+            name: {
+                key: exact(w, kind.regular_valence, f"scheme.definition.regular.{name}.{key}") for key, w in ws.items()
+            }
+            for name, ws in definition.regular.items()
+        }
+        self.level1 = _RowCache(kind(regular, self.grid))
         g = self.grid
         if self.dual:
-            # the face around the knot (U, U), and the face around the same knot one level down (at (2U, 2U)),
-            # read through the regular face rule (not the centre face's branch of the rebuild)
+            # the face around the knot (U, U), and the face around the same knot one level down (at (2U, 2U))
             corners = [(-H, -H), (H, -H), (H, H), (-H, H)]
             coarse = [g.canon(0, U + dx, U + dy) for dx, dy in corners]
             fine = [g.canon(0, 2 * U + dx, 2 * U + dy) for dx, dy in corners]
@@ -579,14 +567,6 @@ class RegularPieces:
             if _nonzero(refined.get(p, {})) != _nonzero(restricted.get(p, {})):
                 return f"the refined pieces differ from the restricted piece at control point {p}, child {list(child)}"
         return ""
-
-
-def _layout(definition: dict[str, Any]) -> tuple[Any, Any] | None:
-    """(template, degree) of the definition's recorded patch layout, if it records one."""
-    patches = definition.get("patches")
-    if not isinstance(patches, dict):
-        return None
-    return patches.get("template"), patches.get("degree")
 
 
 def _shape(cell: Cell) -> Cell:

@@ -45,6 +45,10 @@ class Eigenvalue:
         """The exact value when it lies in the coefficient field."""
         return self.exact().exact
 
+    def known_field_value(self) -> Exact | None:
+        """The exact value when it has already been computed and lies in the coefficient field (no new work)."""
+        return None if self._exact is None else self._exact.exact
+
     def with_multiplicity(self, multiplicity: int) -> Eigenvalue:
         return Eigenvalue(self.ball, multiplicity, self.exact())
 

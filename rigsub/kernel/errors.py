@@ -1,4 +1,4 @@
-"""Errors a user can act on (bad scheme, parameter, range, file), as opposed to bugs."""
+"""Errors: a user's bad input (one line: what is wrong, what is accepted), undecided comparisons, bad certificates."""
 
 
 class RigsubError(Exception):
@@ -11,3 +11,8 @@ class SchemeError(RigsubError):
 
 class PrecisionExhausted(Exception):
     """Enclosures did not decide even at the largest precision allowed."""
+
+
+class SchemaError(ValueError):
+    """A certificate that is not well-formed (missing or unknown field, wrong type or version, size out of range);
+    the message names the field's path."""

@@ -14,7 +14,7 @@ from typing import Any
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
 from rigsub.kernel.balls import ball_to_json
-from rigsub.kernel.schema import dumps
+from rigsub.kernel.model import dumps
 from rigsub.schemes import get_scheme
 from rigsub.sweep.store import Row, canonical_params
 from rigsub.version import __version__
@@ -49,7 +49,7 @@ def run_task(task: Task) -> dict[str, Any]:
         )
         certificate = None
         if result.proofs is not None:
-            certificate = dumps(build_certificate(result, scheme.patch_layout))
+            certificate = dumps(build_certificate(result, scheme.patch_layout).to_json())
         spectrum = result.spectrum
 
         def ball(x: Any) -> str | None:

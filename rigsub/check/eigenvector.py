@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from rigsub.check.rebuild import CheckFailure
-from rigsub.kernel.balls import acb, acb_mat, arb
+from flint import acb, acb_mat, arb
+
+from rigsub.check.report import NotDecided
 
 
 def _inflate(z: acb, amount: arb) -> acb:
@@ -53,4 +54,4 @@ def verified_eigenvector(block: acb_mat, eigenvalue: acb, index: int, start: lis
             for i, k in enumerate(others):
                 vector[k] = image[i, 0]
             return vector
-    raise CheckFailure("the eigenvector enclosure does not verify (Krawczyk inclusion fails)")
+    raise NotDecided("the eigenvector enclosure does not verify (Krawczyk inclusion fails) at this precision")

@@ -1,0 +1,219 @@
+"""The checker's exact polynomials and matrices over Q(zeta_N): characteristic polynomials, Euclid, square-free
+parts, root orders and ranks, with ring operations and exact inverses only.
+
+Polynomials are lists of Num coefficients, low degree first, without trailing zeros (the zero polynomial is []).
+"""
+
+from __future__ import annotations
+
+from math import gcd
+
+from flint import acb_poly, fmpq_poly
+
+from rigsub.check.numbers import ONE, ZERO, Num
+
+Matrix = list[list[Num]]
+Poly = list[Num]
+
+
+def trim(p: Poly) -> Poly:
+    p = list(p)
+    while p and p[-1].is_zero():
+        p.pop()
+    return p
+
+
+def add(a: Poly, b: Poly) -> Poly:
+    size = max(len(a), len(b))
+    return trim([(a[i] if i < len(a) else ZERO) + (b[i] if i < len(b) else ZERO) for i in range(size)])
+
+
+def sub(a: Poly, b: Poly) -> Poly:
+    size = max(len(a), len(b))
+    return trim([(a[i] if i < len(a) else ZERO) - (b[i] if i < len(b) else ZERO) for i in range(size)])
+
+
+def mul(a: Poly, b: Poly) -> Poly:
+    if not a or not b:
+        return []
+    out = [ZERO] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        if x.is_zero():
+            continue
+        for k, y in enumerate(b):
+            out[i + k] = out[i + k] + x * y
+    return trim(out)
+
+
+def scale(p: Poly, c: Num) -> Poly:
+    return trim([x * c for x in p])
+
+
+def monic(p: Poly) -> Poly:
+    p = trim(p)
+    return scale(p, p[-1].inverse()) if p else p
+
+
+def divmod_poly(a: Poly, b: Poly) -> tuple[Poly, Poly]:
+    """Exact Euclidean division (ZeroDivisionError for b = 0)."""
+    b = trim(b)
+    if not b:
+        raise ZeroDivisionError("polynomial division by zero")
+    remainder = trim(a)
+    inverse = b[-1].inverse()
+    quotient = [ZERO] * max(len(remainder) - len(b) + 1, 1)
+    while len(remainder) >= len(b):
+        shift = len(remainder) - len(b)
+        c = remainder[-1] * inverse
+        quotient[shift] = c
+        remainder = sub(remainder, [ZERO] * shift + [c * x for x in b])
+    return trim(quotient), remainder
+
+
+def gcd_poly(a: Poly, b: Poly) -> Poly:
+    """The monic greatest common divisor (Euclid); [] only if both are zero."""
+    a, b = trim(a), trim(b)
+    while b:
+        a, b = b, monic(divmod_poly(a, b)[1])
+    return monic(a)
+
+
+def derivative(p: Poly) -> Poly:
+    return trim([c * Num.rational(k) for k, c in enumerate(p)][1:])
+
+
+def evaluate(p: Poly, x: Num) -> Num:
+    total = ZERO
+    for c in reversed(p):
+        total = total * x + c
+    return total
+
+
+def root_order(p: Poly, x: Num) -> int:
+    """The multiplicity of x as a root of p, exactly (how many derivatives vanish at x)."""
+    order = 0
+    current = trim(p)
+    while len(current) > 1 and evaluate(current, x).is_zero():
+        order += 1
+        current = derivative(current)
+    return order
+
+
+def squarefree_factors(p: Poly) -> list[tuple[Poly, int]]:
+    """Yun's algorithm: monic, square-free, pairwise coprime f_i of positive degree with p = lc * prod f_i^i."""
+    p = monic(p)
+    if len(p) <= 1:
+        return []
+    dp = derivative(p)
+    a = gcd_poly(p, dp)
+    b = divmod_poly(p, a)[0]
+    c = divmod_poly(dp, a)[0]
+    d = sub(c, derivative(b))
+    factors: list[tuple[Poly, int]] = []
+    i = 1
+    while len(b) > 1:
+        g = gcd_poly(b, d)
+        if len(g) > 1:
+            factors.append((g, i))
+        b = divmod_poly(b, g)[0]
+        c = divmod_poly(d, g)[0]
+        d = sub(c, derivative(b))
+        i += 1
+    return factors
+
+
+def common_field(entries: Matrix) -> int:
+    """The least order N with every entry in Q(zeta_N)."""
+    order = 1
+    for line in entries:
+        for x in line:
+            order = order * x.order // gcd(order, x.order)
+    return order
+
+
+def charpoly(entries: Matrix) -> Poly:
+    """det(z I - A) low degree first, by Berkowitz's division-free algorithm, in one field Q(zeta_N)."""
+    size = len(entries)
+    if size == 0:
+        return [ONE]
+    order = common_field(entries)
+    a = [[Num(order, x.lifted(order)) for x in line] for line in entries]
+    one, zero = Num(order, fmpq_poly([1])), Num(order, fmpq_poly([]))
+    vect = [one, zero - a[0][0]]
+    for k in range(1, size):
+        row = [a[k][i] for i in range(k)]
+        v = [a[i][k] for i in range(k)]
+        column = [one, zero - a[k][k]]
+        for _ in range(k):
+            column.append(zero - _dot(row, v, zero))
+            v = [_dot(a[i][:k], v, zero) for i in range(k)]
+        new = []
+        for i in range(k + 2):
+            acc = zero
+            for m in range(min(i, k) + 1):
+                if i - m < len(column):
+                    acc = acc + column[i - m] * vect[m]
+            new.append(acc)
+        vect = new
+    return trim(list(reversed(vect)))
+
+
+def _dot(a: list[Num], b: list[Num], zero: Num = ZERO) -> Num:
+    total = zero
+    for x, y in zip(a, b, strict=True):
+        total = total + x * y
+    return total
+
+
+def rank(entries: Matrix) -> int:
+    """The exact rank, by Gaussian elimination in Q(zeta_N)."""
+    rows = [list(r) for r in entries]
+    count = 0
+    width = len(rows[0]) if rows else 0
+    for column in range(width):
+        pivot = next((i for i in range(count, len(rows)) if not rows[i][column].is_zero()), None)
+        if pivot is None:
+            continue
+        rows[count], rows[pivot] = rows[pivot], rows[count]
+        inverse = rows[count][column].inverse()
+        for i in range(count + 1, len(rows)):
+            if rows[i][column].is_zero():
+                continue
+            factor = rows[i][column] * inverse
+            rows[i] = [a - factor * b for a, b in zip(rows[i], rows[count], strict=True)]
+        count += 1
+    return count
+
+
+def shifted(entries: Matrix, x: Num) -> Matrix:
+    """A - x I."""
+    return [[a - (x if r == c else ZERO) for c, a in enumerate(row)] for r, row in enumerate(entries)]
+
+
+def matrix_poly(entries: Matrix, p: Poly) -> Matrix:
+    """p(A) exactly (Horner)."""
+    size = len(entries)
+    result = [[ZERO] * size for _ in range(size)]
+    for c in reversed(p):
+        product = [[_dot(result[i], [entries[k][j] for k in range(size)]) for j in range(size)] for i in range(size)]
+        result = [[product[i][j] + (c if i == j else ZERO) for j in range(size)] for i in range(size)]
+    return result
+
+
+def inverse_mod(a: Poly, modulus: Poly) -> Poly | None:
+    """a^-1 modulo ``modulus`` (extended Euclid), or None when they share a factor."""
+    r0, r1 = trim(modulus), divmod_poly(a, modulus)[1]
+    s0: Poly = []
+    s1: Poly = [ONE]
+    while r1:
+        q, r = divmod_poly(r0, r1)
+        r0, r1 = r1, r
+        s0, s1 = s1, sub(s0, mul(q, s1))
+    if len(r0) != 1:
+        return None
+    return divmod_poly(scale(s0, r0[0].inverse()), modulus)[1]
+
+
+def ball_poly(p: Poly) -> acb_poly:
+    """An acb_poly whose coefficient balls contain the exact coefficients (working precision)."""
+    return acb_poly([c.ball() for c in p])

@@ -1,0 +1,312 @@
+"""The checker's own spectrum of a block: every distinct eigenvalue with an isolating ball and its exact algebraic
+multiplicity; and exact comparisons (equality, moduli) where balls cannot decide.
+
+Method, per block: the strongly connected components of the coupling pattern order the block triangularly. A
+1 x 1 component's eigenvalue is its exact entry (an element of Q(zeta_N)). A larger component's ball
+characteristic polynomial goes to Arb's validated root isolation (each ball then holds exactly one root, which
+is simple); when that fails (a multiple root), the component's exact characteristic polynomial is split into
+square-free parts by Yun's algorithm and their roots isolated. Equal eigenvalues of different components are
+merged after an exact equality test, never by proximity of balls. NotDecided is raised where the balls at this
+precision do not decide (the check then escalates precision).
+
+An eigenvalue keeps an exact handle: its value when it lies in the field, else a square-free exact polynomial
+of which it is a root, with a ball that isolates it among that polynomial's roots.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from flint import acb, acb_mat, acb_poly, arb, ctx
+
+from rigsub.check.algebra import (
+    Matrix,
+    Poly,
+    ball_poly,
+    charpoly,
+    evaluate,
+    gcd_poly,
+    monic,
+    squarefree_factors,
+    trim,
+)
+from rigsub.check.numbers import ONE, ZERO, Num
+from rigsub.check.report import NotDecided
+
+
+@dataclass
+class Root:
+    """A distinct eigenvalue: ``ball`` isolates it among the block's eigenvalues (and among the roots of ``poly``);
+    ``multiplicity`` is exact; ``value`` its exact value when it lies in the field; ``poly`` produces an exact
+    polynomial of which it is a simple root."""
+
+    ball: acb
+    multiplicity: int
+    value: Num | None = None
+    make_poly: Callable[[], Poly] | None = field(default=None, repr=False)
+    _poly: Poly | None = field(default=None, repr=False)
+
+    def poly(self) -> Poly:
+        if self._poly is None:
+            if self.value is not None:
+                self._poly = [ZERO - self.value, ONE]
+            else:
+                assert self.make_poly is not None
+                self._poly = self.make_poly()
+        return self._poly
+
+
+def components(pattern: list[set[int]]) -> list[list[int]]:
+    """Strongly connected components of a dependency pattern (row i depends on column j), in an order that makes
+    the matrix block upper triangular (Tarjan, iterative)."""
+    index: dict[int, int] = {}
+    low: dict[int, int] = {}
+    on_stack: set[int] = set()
+    stack: list[int] = []
+    out: list[list[int]] = []
+    counter = 0
+    for root in range(len(pattern)):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(pattern[root])))]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, successors = work[-1]
+            advanced = False
+            for succ in successors:
+                if succ not in index:
+                    index[succ] = low[succ] = counter
+                    counter += 1
+                    stack.append(succ)
+                    on_stack.add(succ)
+                    work.append((succ, iter(sorted(pattern[succ]))))
+                    advanced = True
+                    break
+                if succ in on_stack:
+                    low[node] = min(low[node], index[succ])
+            if advanced:
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                component = []
+                while True:
+                    w = stack.pop()
+                    on_stack.discard(w)
+                    component.append(w)
+                    if w == node:
+                        break
+                out.append(sorted(component))
+    out.reverse()
+    return out
+
+
+def block_roots(parts: list[list[int]], ball: acb_mat, exact: Callable[[list[int]], Matrix], size: int) -> list[Root]:
+    """Every distinct eigenvalue of a block with exact multiplicities (``parts``: its triangular components; ``ball``:
+    the block in balls; ``exact(part)``: the exact diagonal block of a component)."""
+    roots: list[Root] = []
+    for part in parts:
+        if len(part) == 1:
+            value = exact(part)[0][0]
+            roots.append(Root(value.ball(), 1, value))
+            continue
+        sub = acb_mat([[ball[a, b] for b in part] for a in part])
+        try:
+            balls = isolated(sub.charpoly())
+        except ValueError:
+            roots.extend(_exact_roots(charpoly(exact(part))))
+            continue
+
+        def make(part: list[int] = part) -> Poly:
+            return monic(charpoly(exact(part)))
+
+        roots.extend(Root(b, 1, None, make) for b in balls)
+    merged = merge(roots)
+    if sum(r.multiplicity for r in merged) != size:
+        raise NotDecided("the eigenvalue count of a block does not match its size")
+    return merged
+
+
+def isolated(poly: acb_poly) -> list[acb]:
+    """Balls each holding exactly one root of every polynomial in the ball polynomial (Arb's validated isolation,
+    refined towards the working precision); ValueError when the roots are not isolated (e.g. a multiple root)."""
+    bits = int(ctx.prec)
+    if poly.degree() == 1:
+        c0, c1 = poly.coeffs()
+        return [-c0 / c1]
+    return list(poly.roots(tol=arb(2) ** (-(bits - 16)), maxprec=2 * bits))
+
+
+def _exact_roots(chi: Poly) -> list[Root]:
+    out = []
+    for factor, multiplicity in squarefree_factors(chi):
+        if len(factor) == 2:
+            value = ZERO - factor[0]
+            out.append(Root(value.ball(), multiplicity, value))
+            continue
+        try:
+            balls = isolated(ball_poly(factor))
+        except ValueError:
+            raise NotDecided("the roots of a square-free factor are not isolated at this precision") from None
+        out.extend(Root(b, multiplicity, None, None, factor) for b in balls)
+    return out
+
+
+def merge(roots: list[Root]) -> list[Root]:
+    """Equal eigenvalues (decided exactly where balls overlap) merged, multiplicities added."""
+    merged: list[Root] = []
+    for root in roots:
+        for k, seen in enumerate(merged):
+            if seen.ball.overlaps(root.ball) and equal(seen, root):
+                merged[k] = Root(
+                    seen.ball,
+                    seen.multiplicity + root.multiplicity,
+                    seen.value if seen.value is not None else root.value,
+                    seen.make_poly,
+                    seen._poly,
+                )
+                break
+        else:
+            merged.append(root)
+    for a in range(len(merged)):
+        for b in range(a + 1, len(merged)):
+            if merged[a].ball.overlaps(merged[b].ball):
+                raise NotDecided("two distinct eigenvalues of a block are not separated at this precision")
+    return merged
+
+
+# -- exact comparisons --------------------------------------------------------------------------------------------
+
+
+def is_root(root: Root, q: Poly) -> bool:
+    """Exactly: is the number a root of the exact polynomial q?"""
+    if root.value is not None:
+        return evaluate(q, root.value).is_zero()
+    common = gcd_poly(root.poly(), q)
+    if len(common) <= 1:
+        return False
+    if len(common) == len(root.poly()):
+        return True
+    try:
+        balls = isolated(ball_poly(common)) if len(common) > 2 else [(ZERO - common[0]).ball()]
+    except ValueError:
+        raise NotDecided("a common factor's roots are not isolated") from None
+    if any(root.ball.contains(b) for b in balls):
+        return True
+    if all(not root.ball.overlaps(b) for b in balls):
+        return False
+    raise NotDecided("a root of a common factor is not separated from the number's ball")
+
+
+def equal(a: Root, b: Root) -> bool:
+    """Exactly: a = b."""
+    if not a.ball.overlaps(b.ball):
+        return False
+    if a.value is not None and b.value is not None:
+        return a.value == b.value
+    if a.value is not None or b.value is not None:
+        known, other = (a, b) if a.value is not None else (b, a)
+        assert known.value is not None
+        if not evaluate(other.poly(), known.value).is_zero():
+            return False
+        if other.ball.contains(known.value.ball()):
+            return True
+        raise NotDecided("an exact value is not separated from an eigenvalue's ball")
+    common = gcd_poly(a.poly(), b.poly())
+    if len(common) <= 1:
+        return False
+    try:
+        balls = isolated(ball_poly(common)) if len(common) > 2 else [(ZERO - common[0]).ball()]
+    except ValueError:
+        raise NotDecided("a common factor's roots are not isolated") from None
+    decided = True
+    for r in balls:
+        in_a, in_b = a.ball.contains(r), b.ball.contains(r)
+        if in_a and in_b:
+            return True
+        out_a, out_b = not a.ball.overlaps(r), not b.ball.overlaps(r)
+        if not (out_a or out_b or (in_a and out_b) or (in_b and out_a)):
+            decided = False
+    if decided:
+        return False
+    raise NotDecided("equality of two algebraic eigenvalues is not decided at this precision")
+
+
+def negated(root: Root) -> Root:
+    """-root, with the same exact handle negated."""
+    if root.value is not None:
+        return Root(-root.ball, root.multiplicity, ZERO - root.value)
+    flipped = monic([c if k % 2 == 0 else ZERO - c for k, c in enumerate(root.poly())])
+    return Root(-root.ball, root.multiplicity, None, None, flipped)
+
+
+def provably_real(root: Root, others: list[Root]) -> bool:
+    """Whether a distinct eigenvalue of a block whose characteristic polynomial is real is real: its conjugate is an
+    eigenvalue of the same multiplicity, so a disc symmetric about the real axis that holds it and meets no other
+    eigenvalue's ball holds its conjugate too (False when its ball excludes the real axis; NotDecided otherwise)."""
+    if root.value is not None:
+        return root.value.is_real()
+    if not root.ball.imag.contains(0):
+        return False
+    centre = acb(root.ball.real.mid())
+    radius = arb(abs(root.ball - centre).abs_upper())
+    disc = acb(arb(centre.real, radius), arb(0, radius))
+    if all(not disc.overlaps(o.ball) for o in others if o is not root):
+        return True
+    raise NotDecided("realness of an eigenvalue is not decided at this precision")
+
+
+def modulus_is(root: Root, target: Root, others: list[Root]) -> bool:
+    """Exactly: |root| = target for a real target >= 0 (raises NotDecided where no exact route applies)."""
+    if root.value is not None:
+        norm = root.value * root.value.conjugate()
+        if target.value is not None:
+            return norm == target.value * target.value
+        return is_root(target, [ZERO - norm, ZERO, ONE])
+    if provably_real(root, others):
+        return equal(root, target) or equal(negated(root), target)
+    raise NotDecided("the modulus of a non-real algebraic eigenvalue is compared only by balls")
+
+
+def modulus_is_square(root: Root, target: Root, others: list[Root]) -> bool:
+    """Exactly: |root| = target^2 for a real target > 0 (mu against lambda^2; raises NotDecided otherwise)."""
+    if root.value is not None:
+        norm = root.value * root.value.conjugate()
+        if target.value is not None:
+            square = target.value * target.value
+            return norm == square * square
+        return is_root(target, [ZERO - norm, ZERO, ZERO, ZERO, ONE])
+    if not provably_real(root, others):
+        raise NotDecided("the modulus of a non-real algebraic eigenvalue is compared only by balls")
+    return any(_is_square_of(candidate, target) for candidate in (root, negated(root)))
+
+
+def _is_square_of(root: Root, target: Root) -> bool:
+    """Exactly: root = target^2 (root a real algebraic number, isolated by its ball among its polynomial's roots)."""
+    square_ball = target.ball * target.ball
+    if not square_ball.overlaps(root.ball):
+        return False
+    if target.value is not None:
+        return equal(root, Root(square_ball, 1, target.value * target.value))
+    f = root.poly()
+    composed = trim([f[k // 2] if k % 2 == 0 else ZERO for k in range(2 * len(f) - 1)])
+    if not is_root(target, composed):
+        return False
+    if root.ball.contains(square_ball):
+        return True
+    raise NotDecided("a square is not separated from an eigenvalue's ball")
+
+
+def exact_value(root: Root) -> Num | None:
+    """The eigenvalue's value when it lies in the field (a linear exact polynomial), else None."""
+    if root.value is not None:
+        return root.value
+    p = root.poly()
+    if len(p) == 2:
+        return ZERO - p[0] * p[1].inverse()
+    return None

@@ -1,0 +1,170 @@
+"""The checker's rows of S from a scheme definition: the operator's regular rules and the stated rows, checked
+exactly for invariance, affine invariance, real weights and the rotation and reflection symmetries.
+
+The rows are built point by point from the chart coordinates of each new point (a different algorithm from the
+producer's mesh refinement). S commutes with the rotation of sectors by construction (a point of sector s has
+the row of its sector-0 copy, rotated); the centre's row is checked to be rotation invariant, and every row
+against the reflection.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from rigsub.check.lattice import CENTRE, Grid, Label, U
+from rigsub.check.numbers import ONE, Num
+from rigsub.check.operators import Operator, Row, add, operator_for
+from rigsub.check.report import CheckFailure
+from rigsub.kernel.encoding import ExactValue
+from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.limits import MAX_RADIUS, max_order
+from rigsub.kernel.model import Definition, RowEntry
+
+H = U // 2
+
+
+def exact(value: ExactValue, valence: int, where: str) -> Num:
+    """A recorded weight as the checker's number, its field bounded for this valence before it is built."""
+    bound = max_order(valence)
+    if value.order > bound:
+        raise SchemaError(f"{where}: a weight in Q(zeta_{value.order}), beyond the bound {bound} for valence {valence}")
+    return Num.of(value)
+
+
+class Neighbourhood:
+    """The labels of the centre and sector 0 within the definition's radius, and their rows of S."""
+
+    def __init__(self, definition: Definition, valence: int | None = None, radius: Fraction | None = None) -> None:
+        n = definition.valence if valence is None else valence
+        self.n = n
+        self.definition = definition
+        self.lattice = definition.lattice.value
+        self.centre_kind = definition.centre.value
+        radius = definition.radius if radius is None else radius
+        if not 0 < radius <= MAX_RADIUS or (radius * U).denominator != 1:
+            raise SchemaError(
+                f"scheme.definition.radius must be a multiple of 1/{U} in (0, {MAX_RADIUS}], got {radius}"
+            )
+        self.radius = int(radius * U)
+        self.grid = Grid(self.lattice, n)
+        kind = operator_for(definition.operator)
+        if (kind.lattice, kind.centre) != (self.lattice, self.centre_kind):
+            raise SchemaError(
+                f"operator {kind.name} refines {kind.lattice} nets around a {kind.centre}, not {self.lattice} nets "
+                f"around a {self.centre_kind}"
+            )
+        regular = {
+            name: {key: exact(w, n, f"scheme.definition.regular.{name}.{key}") for key, w in weights.items()}
+            for name, weights in definition.regular.items()
+        }
+        self.operator: Operator = kind(regular, self.grid)
+        self.labels = self._labels()
+        self.stated = self._stated() if valence is None else {}
+        if valence is None and n != kind.regular_valence:
+            for point in self.operator.extraordinary():
+                if point not in self.stated:
+                    raise CheckFailure(f"the definition states no row for the extraordinary point {point}")
+
+    def _labels(self) -> list[Label]:
+        out: list[Label] = [CENTRE] if self.centre_kind == "vertex" else []
+        first = U if self.centre_kind == "vertex" else H
+        low_y = 0 if self.centre_kind == "vertex" else H
+        for x in range(first, self.radius + U, U):
+            for y in range(low_y, self.radius + U, U):
+                if self.grid.norm((0, x, y)) <= self.radius:
+                    out.append((0, x, y))
+        return out
+
+    def contains(self, label: Label) -> bool:
+        if label == CENTRE:
+            return self.centre_kind == "vertex"
+        return self.grid.canon(*label) == label and self.grid.norm(label) <= self.radius and self._on_lattice(label)
+
+    def _on_lattice(self, label: Label) -> bool:
+        offset = 0 if self.centre_kind == "vertex" else H
+        return (label[1] - offset) % U == 0 and (label[2] - offset) % U == 0
+
+    def _stated(self) -> dict[Label, Row]:
+        n = self.n
+        out: dict[Label, Row] = {}
+        for i, stated in enumerate(self.definition.extraordinary):
+            where = f"scheme.definition.extraordinary[{i}]"
+            point = CENTRE if stated.point == "centre" else (0, *stated.point)
+            if point not in self.labels:
+                raise CheckFailure(f"{where}.point {stated.point} is not a point of the neighbourhood's sector 0")
+            if point in out:
+                raise CheckFailure(f"{where}: the row of {stated.point} is stated twice")
+            row: Row = {}
+            for k, entry in enumerate(stated.row):
+                for label in self._entry_labels(entry, f"{where}.row[{k}]"):
+                    add(row, label, exact(entry.weight, n, f"{where}.row[{k}].weight"))
+            out[point] = row
+        return out
+
+    def _entry_labels(self, entry: RowEntry, where: str) -> list[Label]:
+        if entry.at == "centre":
+            if entry.sector is not None:
+                raise SchemaError(f"{where}: the centre has no sector")
+            if self.centre_kind != "vertex":
+                raise CheckFailure(f"{where}: a dual net has no point at the centre")
+            return [CENTRE]
+        x, y = entry.at
+        if entry.sector is not None and entry.sector >= self.n:
+            raise SchemaError(f"{where}.sector must be in 0..{self.n - 1}, got {entry.sector}")
+        sectors = range(self.n) if entry.sector is None else [entry.sector]
+        labels = [(k, x, y) for k in sectors]
+        if not self.contains((0, x, y)):
+            raise CheckFailure(f"{where}.at {[x, y]} is not a point of the neighbourhood")
+        return labels
+
+    def row(self, label: Label) -> Row:
+        """The row of any point: the stated one, or the operator's regular rule read around the point."""
+        stated = self.stated.get(label)
+        return stated if stated is not None else self.operator.row(label)
+
+    def rows(self) -> dict[Label, Row]:
+        """The rows of the centre and of sector 0 (the whole S: other sectors are rotations)."""
+        return {label: self.row(label) for label in self.labels}
+
+    def rotated(self, row: Row, steps: int) -> Row:
+        return {self.grid.rotate_by(k, steps): w for k, w in row.items()}
+
+    def sector_order(self) -> list[tuple[int, int]]:
+        return sorted((x, y) for (s, x, y) in self.labels if (s, x, y) != CENTRE)
+
+
+def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> None:
+    """Exactly: invariance of the neighbourhood, rows summing to 1, real weights, rotation and reflection symmetry.
+
+    ``rows`` holds the centre and sector 0; rows of other sectors are their rotations, so S commutes with the
+    rotation exactly when the centre's row is rotation invariant, and with the reflection when the reflection of
+    each of these rows is the row of the reflected point.
+    """
+    g = neighbourhood.grid
+    for label, row in rows.items():
+        weights: dict[int, tuple[Num, int]] = {}
+        for old, w in row.items():
+            if not neighbourhood.contains(old):
+                raise CheckFailure(f"the neighbourhood is not invariant: point {label} depends on {old}")
+            seen = weights.get(id(w))
+            weights[id(w)] = (w, 1 if seen is None else seen[1] + 1)
+        total = Num.rational(0)
+        for w, count in weights.values():
+            if not w.is_real():
+                raise CheckFailure(f"a weight of point {label} is not real")
+            total = total + w * Num.rational(count)
+        if total != ONE:
+            raise CheckFailure(f"the row of point {label} does not sum to 1")
+
+    def row_of(label: Label) -> Row:
+        if label == CENTRE:
+            return rows[CENTRE]
+        return neighbourhood.rotated(rows[(0, label[1], label[2])], label[0])
+
+    if CENTRE in rows and neighbourhood.rotated(rows[CENTRE], 1) != rows[CENTRE]:
+        raise CheckFailure("S does not commute with the rotation at the centre")
+    for label, row in rows.items():
+        image = row_of(g.reflect(label))
+        reflected = {g.reflect(k): w for k, w in row.items()}
+        if image != reflected:
+            raise CheckFailure(f"S does not commute with the reflection at point {label}")

@@ -1,0 +1,49 @@
+"""The checker's answer for one certificate, and the exceptions that end a check."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+class CheckFailure(Exception):
+    """A claim that is provably false, or that the recorded data does not prove; the message names the field."""
+
+
+class NotDecided(Exception):
+    """A comparison the checker's enclosures did not decide at this precision (the check escalates)."""
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """ok, the verdict that was re-derived (when ok), the scheme and valence, the reasons of a failure, and what was
+    verified; ``seconds`` the time taken and ``precision`` the bits that decided.
+
+    ``bound`` and ``binding`` are filled by the producer's binding (rigsub.api.check), never by the checker: whether
+    the recorded rules are rigsub's own for the shipped scheme they name (True), differ (False; then ok is False),
+    or belong to a user-defined scheme (None), and the note that says so."""
+
+    ok: bool
+    verdict: str | None
+    scheme: str | None
+    valence: int | None
+    reasons: tuple[str, ...]
+    seconds: float = 0.0
+    verified: tuple[str, ...] = field(default=())
+    precision: int | None = None
+    bound: bool | None = None
+    binding: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "ok": self.ok,
+            "verdict": self.verdict,
+            "scheme": self.scheme,
+            "valence": self.valence,
+            "reasons": list(self.reasons),
+            "verified": list(self.verified),
+            "precision": self.precision,
+            "bound": self.bound,
+            "binding": self.binding,
+            "seconds": round(self.seconds, 4),
+        }

@@ -1,0 +1,115 @@
+"""The rotation symmetry's Fourier blocks, for the checker: S^_j = sum_k S[(0,p),(k,q)] omega^(jk), exact and in
+balls (umlauf2000 §3); block 0 carries the centre as its first row and column.
+
+S commutes with the rotation (by construction of the rows) and with the reflection (checked exactly), so S is
+similar to the direct sum of S^_0, ..., S^_(n-1) with S^_(n-j) = conj(S^_j), and each S^_j is similar to a real
+matrix (the reflection composed with complex conjugation maps mode j to itself): its characteristic polynomial is
+real. Blocks 0 and n/2 occur once in S, every other block j <= n/2 twice (j and n - j).
+
+The coupling pattern (p depends on q in some sector) is the same for every j, so its strongly connected
+components order every block triangularly at once: the eigenvalues of S^_j are those of its diagonal blocks.
+"""
+
+from __future__ import annotations
+
+from flint import acb, acb_mat, ctx, fmpq
+
+from rigsub.check.lattice import CENTRE, Label
+from rigsub.check.numbers import ZERO, Num
+from rigsub.check.operators import Row
+
+
+class RotationBlocks:
+    """The Fourier blocks of the rows of the centre and sector 0."""
+
+    def __init__(self, rows: dict[Label, Row], n: int, order: list[tuple[int, int]]) -> None:
+        self.n = n
+        self.order = order
+        self.has_centre = CENTRE in rows
+        position = {p: i for i, p in enumerate(order)}
+        self.terms: list[list[tuple[int, int, Num]]] = []
+        self.to_centre: list[Num] = []
+        for x, y in order:
+            terms, centre = [], ZERO
+            for (s, cx, cy), w in rows[(0, x, y)].items():
+                if (s, cx, cy) == CENTRE:
+                    centre = centre + w
+                else:
+                    terms.append((position[(cx, cy)], s, w))
+            self.terms.append(terms)
+            self.to_centre.append(centre)
+        self.centre_row = [ZERO] * (len(order) + 1)
+        if self.has_centre:
+            for label, w in rows[CENTRE].items():
+                k = 0 if label == CENTRE else 1 + position[(label[1], label[2])]
+                self.centre_row[k] = self.centre_row[k] + w
+        self._powers: tuple[int, list[acb]] | None = None
+
+    def indices(self) -> range:
+        """The blocks that represent the spectrum: 0..n/2 (block n - j is the conjugate of block j)."""
+        return range(self.n // 2 + 1)
+
+    def copies(self, j: int) -> int:
+        """How often block j's eigenvalues occur in S: once for j = 0 and j = n/2, else twice (j and n - j)."""
+        return 1 if j == 0 or 2 * j == self.n else 2
+
+    def offset(self, j: int) -> int:
+        return 1 if self.has_centre and j % self.n == 0 else 0
+
+    def size(self, j: int) -> int:
+        return len(self.order) + self.offset(j)
+
+    def pattern(self, j: int) -> list[set[int]]:
+        """The coupling pattern of block j (structural nonzeros, the same for every j != 0)."""
+        offset = self.offset(j)
+        out: list[set[int]] = [set() for _ in range(self.size(j))]
+        for r, terms in enumerate(self.terms):
+            out[r + offset] |= {q + offset for q, _, _ in terms}
+            if offset and not self.to_centre[r].is_zero():
+                out[r + offset].add(0)
+        if offset:
+            out[0] = {k for k, w in enumerate(self.centre_row) if not w.is_zero()}
+        return out
+
+    def exact(self, j: int, rows: list[int] | None = None, columns: list[int] | None = None) -> list[list[Num]]:
+        """S^_j (or its submatrix on ``rows`` x ``columns``) exactly, over Q(zeta_n) and the weights' fields."""
+        n, offset = self.n, self.offset(j)
+        size = self.size(j)
+        rows = list(range(size)) if rows is None else rows
+        columns = list(range(size)) if columns is None else columns
+        where = {c: i for i, c in enumerate(columns)}
+        out = [[ZERO] * len(columns) for _ in rows]
+        for i, r in enumerate(rows):
+            if offset and r == 0:
+                for c in columns:
+                    out[i][where[c]] = self.centre_row[c]
+                continue
+            for q, s, w in self.terms[r - offset]:
+                c = q + offset
+                if c in where:
+                    out[i][where[c]] = out[i][where[c]] + w * Num.zeta(n, j * s)
+            if offset and 0 in where:
+                out[i][where[0]] = self.to_centre[r - offset]
+        return out
+
+    def ball(self, j: int) -> acb_mat:
+        """S^_j in balls at the working precision."""
+        n, offset = self.n, self.offset(j)
+        powers = self._zeta_powers()
+        size = self.size(j)
+        entries = [[acb(0)] * size for _ in range(size)]
+        for r, terms in enumerate(self.terms):
+            row = entries[r + offset]
+            for q, s, w in terms:
+                row[q + offset] += w.ball() * powers[(j * s) % n]
+            if offset:
+                row[0] = self.to_centre[r].ball()
+        if offset:
+            entries[0] = [w.ball() for w in self.centre_row]
+        return acb_mat(entries)
+
+    def _zeta_powers(self) -> list[acb]:
+        prec = int(ctx.prec)
+        if self._powers is None or self._powers[0] != prec:
+            self._powers = (prec, [acb(fmpq(2 * k, self.n)).exp_pi_i() if k else acb(1) for k in range(self.n)])
+        return self._powers[1]

@@ -1,0 +1,142 @@
+"""Lossless JSON encodings of the numbers a certificate holds: dyadic balls, rationals, elements of Q(zeta_N).
+
+A real ball is {"mid": "M*2^E", "rad": "M*2^E"} with integers M, E: the binary midpoint and radius exactly,
+so a reader gets back precisely the ball that was written. A rational is "p/q" (or "p"); an element of
+Q(zeta_N) is {"order": N, "coeffs": ["p/q", ...]}, the coefficients of a polynomial in zeta_N = exp(2 pi i/N).
+Every reader bounds the sizes it accepts (rigsub.kernel.limits) before converting.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any
+
+from flint import acb, arb, arf, fmpq, fmpz
+
+from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.limits import MAX_DIGITS, MAX_DYADIC_EXPONENT, MAX_ORDER
+
+_INTEGER = re.compile(r"-?[0-9]+")
+_RATIONAL = re.compile(r"(-?[0-9]+)(?:/([0-9]+))?")
+
+
+def read_integer_text(text: str, where: str) -> fmpz:
+    """An integer written in decimal, at most MAX_DIGITS digits."""
+    if len(text) > MAX_DIGITS + 1:
+        raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
+    if not _INTEGER.fullmatch(text):
+        raise SchemaError(f"{where}: expected an integer, got {text[:40]!r}")
+    return fmpz(text)
+
+
+def dyadic(x: arf | arb) -> str:
+    """An exact binary number as 'M*2^E'."""
+    man, exp = x.man_exp()
+    return f"{int(man)}*2^{int(exp)}"
+
+
+def read_dyadic(text: Any, where: str) -> arf:
+    """The exact binary number M*2^E."""
+    if not isinstance(text, str):
+        raise SchemaError(f"{where}: expected a dyadic number 'M*2^E', got {str(text)[:40]}")
+    man_text, sep, exp_text = text.partition("*2^")
+    if not sep:
+        raise SchemaError(f"{where}: malformed dyadic number {text[:40]!r} (expected 'M*2^E')")
+    man = read_integer_text(man_text, where)
+    exp = read_integer_text(exp_text, where)
+    if abs(exp) > MAX_DYADIC_EXPONENT:
+        raise SchemaError(f"{where}: dyadic exponent {exp} out of range (|E| <= {MAX_DYADIC_EXPONENT})")
+    return arf((man, exp))
+
+
+def real_ball(x: arb) -> dict[str, str]:
+    """A real ball, losslessly."""
+    if not x.is_finite():
+        raise ValueError("cannot record a non-finite ball")
+    return {"mid": dyadic(x.mid()), "rad": dyadic(x.rad())}
+
+
+def read_real_ball(data: Any, where: str) -> arb:
+    """The ball [mid - rad, mid + rad]: the midpoint exactly as written, the radius rounded up to Arb's radius
+    precision (never rounded at the working precision)."""
+    if not isinstance(data, dict) or set(data) != {"mid", "rad"}:
+        raise SchemaError(f"{where}: expected a ball {{'mid', 'rad'}}, got {str(data)[:60]}")
+    mid, rad = read_dyadic(data["mid"], f"{where}.mid"), read_dyadic(data["rad"], f"{where}.rad")
+    if rad < 0:
+        raise SchemaError(f"{where}: negative ball radius")
+    return arb(mid, rad)
+
+
+def complex_ball(z: acb) -> dict[str, dict[str, str]]:
+    """A complex ball as two real balls, losslessly."""
+    return {"re": real_ball(z.real), "im": real_ball(z.imag)}
+
+
+def read_complex_ball(data: Any, where: str) -> acb:
+    if not isinstance(data, dict) or set(data) != {"re", "im"}:
+        raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {str(data)[:60]}")
+    return acb(read_real_ball(data["re"], f"{where}.re"), read_real_ball(data["im"], f"{where}.im"))
+
+
+def rational(q: fmpq) -> str:
+    """'p/q', or 'p' for an integer."""
+    return str(q) if q.q != 1 else str(q.p)
+
+
+def read_rational(text: Any, where: str) -> fmpq:
+    """An exact rational 'p/q' or 'p' (q > 0, at most MAX_DIGITS digits each)."""
+    if not isinstance(text, str):
+        raise SchemaError(f"{where}: expected an exact rational 'p/q', got {str(text)[:40]}")
+    if len(text) > 2 * MAX_DIGITS + 2:
+        raise SchemaError(f"{where}: a rational of more than {MAX_DIGITS} digits")
+    match = _RATIONAL.fullmatch(text)
+    if match is None:
+        raise SchemaError(f"{where}: expected an exact rational 'p/q', got {text[:40]!r}")
+    numerator = fmpz(match.group(1))
+    denominator = fmpz(match.group(2)) if match.group(2) is not None else fmpz(1)
+    if denominator == 0:
+        raise SchemaError(f"{where}: zero denominator")
+    return fmpq(numerator, denominator)
+
+
+@dataclass(frozen=True)
+class ExactValue:
+    """An element of Q(zeta_order) as the coefficients (low degree first) of a polynomial in zeta_order.
+
+    A neutral exchange form: the producer converts from its field elements, the checker into its own.
+    ``order`` 1 with one coefficient is a rational.
+    """
+
+    order: int
+    coeffs: tuple[fmpq, ...]
+
+    @staticmethod
+    def of_rational(q: fmpq) -> ExactValue:
+        return ExactValue(1, (q,))
+
+    def rational_value(self) -> fmpq | None:
+        """The value when it is written as a rational (a constant polynomial), else None."""
+        if len(self.coeffs) > 1 and any(c != 0 for c in self.coeffs[1:]):
+            return None
+        return self.coeffs[0] if self.coeffs else fmpq(0)
+
+    def to_json(self) -> str | dict[str, Any]:
+        q = self.rational_value()
+        if q is not None:
+            return rational(q)
+        return {"order": self.order, "coeffs": [rational(c) for c in self.coeffs]}
+
+    @staticmethod
+    def read(data: Any, where: str) -> ExactValue:
+        """A weight: 'p/q' or {'order': N, 'coeffs': [...]} with 1 <= N <= MAX_ORDER and at most N coefficients."""
+        if isinstance(data, str):
+            return ExactValue.of_rational(read_rational(data, where))
+        if not isinstance(data, dict) or set(data) != {"order", "coeffs"}:
+            raise SchemaError(f"{where}: expected 'p/q' or {{'order': N, 'coeffs': [...]}}, got {str(data)[:60]}")
+        order, coeffs = data["order"], data["coeffs"]
+        if type(order) is not int or not 1 <= order <= MAX_ORDER:
+            raise SchemaError(f"{where}.order must be an integer in 1..{MAX_ORDER}, got {str(order)[:20]}")
+        if not isinstance(coeffs, list) or len(coeffs) > order:
+            raise SchemaError(f"{where}.coeffs must be a list of at most {order} rationals")
+        return ExactValue(order, tuple(read_rational(c, f"{where}.coeffs[{i}]") for i, c in enumerate(coeffs)))

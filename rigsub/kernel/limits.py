@@ -1,0 +1,38 @@
+"""The documented bounds on every size a certificate can state, validated before any work that grows with it."""
+
+from __future__ import annotations
+
+MAX_VALENCE = 100_000
+"""Largest valence the producer certifies and the checker checks."""
+MAX_DEPTH = 16
+"""Largest subdivision depth of a Bézier patch or a difference net (trees are at most this deep)."""
+MIN_PRECISION = 32
+MAX_PRECISION = 2048
+"""Working precision in bits: the producer's range, and the range of a certificate's recorded precision."""
+MAX_CHECK_PRECISION = 8192
+"""The checker escalates its own precision up to max(4 * recorded, 1024) bits, never beyond this."""
+MAX_TUNED_VALENCE = 1000
+"""Largest valence of a tuned definition (tuning is recomputed from exact characteristic polynomials in Q(zeta_n))."""
+MAX_RADIUS = 8
+"""Largest neighbourhood radius, in lattice steps."""
+MAX_ORDER = 4 * MAX_VALENCE
+"""Largest order N of a cyclotomic field Q(zeta_N) holding a weight; it must also be at most ORDER_PER_VALENCE * n
+(or MIN_ORDER_BOUND) for a definition at valence n."""
+ORDER_PER_VALENCE = 16
+MIN_ORDER_BOUND = 4096
+MAX_DIGITS = 20_000
+"""Largest number of decimal digits of an integer (a numerator, denominator, mantissa or exponent)."""
+MAX_DYADIC_EXPONENT = 10**6
+MAX_TEXT = 10_000
+"""Longest free text (a reason, a name, a version)."""
+MAX_ITEMS = 1_000_000
+"""Longest list of any kind."""
+MAX_TREE_NODES = 500_000
+"""Most nodes of all sign and cone trees of one certificate together."""
+MAX_FILE_BYTES = 256 * 2**20
+"""Largest certificate file read (bytes)."""
+
+
+def max_order(valence: int) -> int:
+    """The largest cyclotomic order a weight of a definition at this valence may have."""
+    return min(MAX_ORDER, max(ORDER_PER_VALENCE * valence, MIN_ORDER_BOUND))

@@ -1,0 +1,483 @@
+"""The certificate model (schema version 3): every claim of a C1 proof and the data that proves it.
+
+The producer builds these objects and writes them (``to_json``); the checker reads them (``read_certificate``)
+and re-derives every claim. A recorded number is a hint or a claim, never a premise: enclosures are claims
+that the checker accepts only when its own enclosure lies inside the recorded one; verdicts, classes, blocks
+and methods are claims compared with what the checker derives; trees and indices are hints that can only
+make a check fail, never make a false claim pass.
+
+Coordinates are integers in units of 1/COORDINATE_UNIT of a lattice step (chart coordinates of sector 0).
+"""
+
+from __future__ import annotations
+
+import datetime
+import hashlib
+import json
+import typing
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Annotated, Any, Literal
+
+from flint import acb, arb, fmpq
+
+from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, json_name, write
+from rigsub.kernel.encoding import ExactValue
+from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.limits import MAX_DEPTH, MAX_FILE_BYTES, MAX_PRECISION, MAX_VALENCE, MIN_PRECISION
+from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import (
+    Centre,
+    CheckVerdict,
+    ConeCondition,
+    Curvature,
+    Lattice,
+    Method,
+    SpectralCondition,
+    Subdominance,
+    Symmetry,
+    Template,
+    Verdict,
+)
+
+SCHEMA = "rigsub-certificate"
+SCHEMA_VERSION = 3
+COORDINATE_UNIT = 6
+"""Chart coordinates in certificates are integers in units of 1/6 of a lattice step."""
+
+Point = tuple[int, int]
+"""A chart point of sector 0 (units of 1/COORDINATE_UNIT)."""
+Centred = Point | Literal["centre"]
+"""A chart point of sector 0, or the extraordinary vertex."""
+Sector = Annotated[int, Range(0, MAX_VALENCE - 1)]
+Count = Annotated[int, Range(0, None)]
+
+
+# -- the scheme ---------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RowEntry:
+    """One weight of a stated row: at the centre, at (k, x, y) for every sector k (``sector`` null), or at one
+    sector k."""
+
+    at: Centred
+    sector: Sector | None
+    weight: ExactValue
+
+
+@dataclass(frozen=True)
+class StatedRow:
+    """The row of S of one new point near the extraordinary element (sector 0 or the centre), given exactly:
+    it replaces the operator's regular rule there (the extraordinary rules of the scheme)."""
+
+    point: Centred
+    row: tuple[RowEntry, ...]
+
+
+@dataclass(frozen=True)
+class Tuning:
+    """umlauf2005 Procedure 6.4 in block ``block`` (and its conjugate): every root x of ``target`` (monic,
+    coefficients low to high) becomes image(x), every eigenvector kept."""
+
+    block: int
+    target: tuple[ExactValue, ...]
+    image: tuple[ExactValue, ...]
+
+
+@dataclass(frozen=True)
+class Patches:
+    """The polynomial pieces of the regular part and the cells of one segment of the ring (umlauf2000 §2)."""
+
+    template: Template
+    degree: Annotated[tuple[int, ...], MaxItems(2)]
+    """(d,) for the total degree on triangles, (du, dv) on squares."""
+    ring_cells: Annotated[tuple[tuple[Point, ...], ...], MaxItems(64)]
+    unit: Literal[6]
+
+
+@dataclass(frozen=True)
+class Definition:
+    """The exact rule set at one valence: what the checker rebuilds S from.
+
+    ``operator`` names a refinement operator (rigsub.check.operators) with its ``regular`` stencils;
+    ``extraordinary`` states the rows of the new points whose rules are not the regular ones.
+    """
+
+    name: str
+    lattice: Lattice
+    centre: Centre
+    valence: Annotated[int, Range(3, MAX_VALENCE)]
+    radius: Fraction
+    operator: str
+    regular: dict[str, dict[str, ExactValue]]
+    extraordinary: tuple[StatedRow, ...]
+    tuning: Annotated[tuple[Tuning, ...], MaxItems(64)]
+    patches: Patches | None
+
+    def sha256(self) -> str:
+        """The SHA-256 of the definition's canonical JSON."""
+        return hashlib.sha256(dumps(write(self)).encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class SchemeRecord:
+    name: str
+    params: dict[str, str]
+    definition: Definition
+    sha256: str
+
+
+@dataclass(frozen=True)
+class Versions:
+    rigsub: str
+    python_flint: str = field(metadata=json_name("python-flint"))
+    flint: str
+
+
+# -- the claims -------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CheckClaim:
+    """The verdict of one part of the proof, the methods that decided it, and why."""
+
+    verdict: CheckVerdict
+    methods: Annotated[tuple[Method, ...], MaxItems(8)]
+    reason: str
+
+
+@dataclass(frozen=True)
+class Checks:
+    spectrum: CheckClaim
+    regularity: CheckClaim
+    injectivity: CheckClaim
+
+
+@dataclass(frozen=True)
+class Claim:
+    """The verdict, the reason, each part's verdict, and each injectivity route's verdict (cor-4.3, winding,
+    cones: those that ran)."""
+
+    verdict: Verdict
+    reason: str
+    checks: Checks
+    routes: dict[str, CheckVerdict]
+
+
+# -- the spectrum -----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Eigen:
+    """A distinct eigenvalue of a block: an enclosure, its exact algebraic multiplicity in the block, and its
+    exact value when it lies in a cyclotomic field."""
+
+    value: acb
+    multiplicity: Annotated[int, Range(1, None)]
+    exact: ExactValue | None
+
+
+@dataclass(frozen=True)
+class BlockSpectrum:
+    block: Count
+    eigenvalues: tuple[Eigen, ...]
+
+
+@dataclass(frozen=True)
+class Witness:
+    """An eigenvalue of block ``block`` that shows a spectral condition fails."""
+
+    block: Count
+    value: acb
+    exact: ExactValue | None
+
+
+@dataclass(frozen=True)
+class Refutation:
+    """The spectral condition that fails and the eigenvalues that show it."""
+
+    condition: SpectralCondition
+    witnesses: Annotated[tuple[Witness, ...], MaxItems(4)]
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """Every distinct eigenvalue of every block of the symmetry, and the spectral claims."""
+
+    symmetry: Symmetry
+    verdict: Verdict
+    blocks: tuple[BlockSpectrum, ...]
+    lambda_: arb | None = field(metadata=json_name("lambda"))
+    lambda_blocks: tuple[Count, ...] = ()
+    mu: arb | None = None
+    mu_blocks: tuple[Count, ...] = ()
+    curvature: Curvature = Curvature.UNDECIDED
+    p_star: arb | Literal["inf"] | None = None
+    subdominance: Subdominance | None = None
+    mu_defective: bool | None = None
+    refutation: Refutation | None = None
+
+
+# -- the characteristic map -------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Eigenvector:
+    """The subdominant eigenvector of block ``block``, with entry ``index`` fixed to 1, over sector 0's points."""
+
+    block: Count
+    index: Count
+    labels: tuple[Point, ...]
+    entries: tuple[acb, ...]
+
+
+@dataclass(frozen=True)
+class BezierPatch:
+    cell: tuple[Point, ...]
+    bezier: tuple[acb, ...]
+
+
+@dataclass(frozen=True)
+class SignWitness:
+    """A corner of a recorded sub-cell (reached by ``path`` of split indices) where the Jacobian has a proved sign."""
+
+    patch: Count
+    path: Annotated[tuple[Annotated[int, Range(0, 3)], ...], MaxItems(MAX_DEPTH)]
+    corner: Annotated[int, Range(0, 3)]
+    point: tuple[Fraction, Fraction]
+    value: arb
+
+
+@dataclass(frozen=True)
+class Regularity:
+    """The Jacobian's sign proof: one tree per patch (a refuting search may stop early) and, when refuted, the two
+    points of opposite sign."""
+
+    sign: Annotated[int, Range(-1, 1)]
+    truth: Truth
+    trees: tuple[Tree, ...]
+    witnesses: Annotated[tuple[SignWitness, ...], MaxItems(2)]
+
+
+@dataclass(frozen=True)
+class Cor43:
+    """umlauf2000 Cor. 4.3: per patch, the sign trees of X_v and Y_v."""
+
+    truth: Truth
+    trees: tuple[Annotated[tuple[Tree, ...], MaxItems(2)], ...]
+
+
+@dataclass(frozen=True)
+class WindingPiece:
+    """The dyadic interval [start, end] of outer boundary edge ``edge``, a Bézier piece in an open half-plane
+    through 0."""
+
+    edge: Count
+    start: Fraction
+    end: Fraction
+
+
+@dataclass(frozen=True)
+class Winding:
+    truth: Truth
+    winding: arb | None
+    pieces: tuple[WindingPiece, ...]
+
+
+@dataclass(frozen=True)
+class ExactZero:
+    """An exact eigenvector of lambda (exact in Q(zeta_N)) and a cell corner where the Jacobian vanishes exactly."""
+
+    patch: Count
+    point: Point
+    index: Count
+    eigenvalue: ExactValue
+    eigenvector: tuple[ExactValue, ...]
+
+
+@dataclass(frozen=True)
+class CharacteristicMap:
+    """The normalised segment's Bézier pieces and the proofs about the map (those that ran)."""
+
+    normalisation: acb
+    patches: Annotated[tuple[BezierPatch, ...], MaxItems(64)]
+    regularity: Regularity | None
+    cor_4_3: Cor43 | None
+    winding: Winding | None
+    exact_zero: ExactZero | None
+
+
+# -- the cone test ----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class MaskEntry:
+    index: Point
+    weight: fmpq
+
+
+@dataclass(frozen=True)
+class Contraction:
+    direction: Point
+    mask: tuple[MaskEntry, ...]
+    steps: Annotated[int, Range(1, 6)]
+    norm: fmpq
+
+
+@dataclass(frozen=True)
+class DifferenceScheme:
+    """A ∇_e-difference scheme of the regular mask (umlauf2005 Thm 2.3-2.5): its mask (None if 1 + z^-e does
+    not divide), convexity, and the contractions that prove convergence."""
+
+    direction: Point
+    mask: tuple[MaskEntry, ...] | None
+    convex: bool
+    contractions: tuple[Contraction, ...]
+
+
+@dataclass(frozen=True)
+class NetShape:
+    corners: tuple[Point, ...]
+    bases: tuple[Point, ...]
+
+
+@dataclass(frozen=True)
+class Net:
+    direction: Point
+    shapes: tuple[NetShape, ...]
+
+
+@dataclass(frozen=True)
+class Differences:
+    """The ∇_e-differences of the normalised segment net at the base points, and the cone of their arguments."""
+
+    direction: Point
+    bases: tuple[Point, ...]
+    values: tuple[acb, ...]
+    cone: tuple[arb, arb]
+
+
+@dataclass(frozen=True)
+class Cones:
+    """The cone test (umlauf2003 Thm 1): difference schemes, derivative nets, level-0 differences, refinement
+    trees; ``condition`` names where it stopped (null when proved)."""
+
+    truth: Truth
+    condition: ConeCondition | None
+    reason: str
+    difference_schemes: Annotated[tuple[DifferenceScheme, ...], MaxItems(4)]
+    anchor: Point | None
+    normalisation: acb | None
+    nets: Annotated[tuple[Net, ...], MaxItems(4)]
+    differences: Annotated[tuple[Differences, ...], MaxItems(4)]
+    trees: tuple[Tree, ...]
+
+
+# -- the certificate --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """One C1 certificate (certified, refuted or inconclusive) for one scheme at one valence."""
+
+    schema: Literal["rigsub-certificate"]
+    schema_version: Literal[3]
+    versions: Versions
+    created: str
+    scheme: SchemeRecord
+    valence: Annotated[int, Range(3, MAX_VALENCE)]
+    precision: Annotated[int, Range(MIN_PRECISION, MAX_PRECISION)]
+    depth: Annotated[int, Range(0, MAX_DEPTH)]
+    claim: Claim
+    spectrum: Spectrum | None
+    eigenvector: Eigenvector | None
+    characteristic_map: CharacteristicMap | None
+    cones: Cones | None
+
+    def to_json(self) -> dict[str, Any]:
+        return typing.cast(dict[str, Any], write(self))
+
+
+def dumps(data: Any) -> str:
+    """The canonical JSON text (sorted keys, no spaces) used for files and hashes."""
+    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+
+
+def read_certificate(source: str | bytes | dict[str, Any]) -> Certificate:
+    """Parse and validate a certificate (its text, or the parsed JSON), checking schema name and version first.
+
+    Raises SchemaError naming the field for anything malformed, oversized or of an unknown version.
+    """
+    if isinstance(source, (str, bytes)):
+        if len(source) > MAX_FILE_BYTES:
+            raise SchemaError(f"a certificate larger than {MAX_FILE_BYTES} bytes")
+        try:
+            data = json.loads(source, parse_constant=_no_constant)
+        except (json.JSONDecodeError, UnicodeDecodeError) as err:
+            raise SchemaError(f"not JSON: {err}") from None
+        except RecursionError:
+            raise SchemaError("not JSON that this checker reads: nested too deeply") from None
+    else:
+        data = source
+    if not isinstance(data, dict):
+        raise SchemaError("a certificate is a JSON object")
+    if data.get("schema") != SCHEMA:
+        raise SchemaError(f"not a rigsub certificate (schema {str(data.get('schema'))[:40]!r})")
+    version = data.get("schema_version")
+    if type(version) is not int:
+        raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {str(version)[:20]}")
+    if version != SCHEMA_VERSION:
+        raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
+    certificate = Reader().read(Certificate, data)
+    try:
+        datetime.datetime.fromisoformat(certificate.created)
+    except ValueError:
+        raise SchemaError(f"created must be an ISO 8601 date and time, got {certificate.created[:40]!r}") from None
+    return certificate
+
+
+def _no_constant(name: str) -> None:
+    raise SchemaError(f"not JSON: {name} is not a number a certificate may hold")
+
+
+__all__ = [
+    "COORDINATE_UNIT",
+    "SCHEMA",
+    "SCHEMA_VERSION",
+    "BezierPatch",
+    "BlockSpectrum",
+    "Certificate",
+    "CharacteristicMap",
+    "CheckClaim",
+    "Checks",
+    "Claim",
+    "Cones",
+    "Contraction",
+    "Cor43",
+    "Definition",
+    "DifferenceScheme",
+    "Differences",
+    "Eigen",
+    "Eigenvector",
+    "ExactValue",
+    "ExactZero",
+    "MaskEntry",
+    "Net",
+    "NetShape",
+    "Patches",
+    "Refutation",
+    "Regularity",
+    "RowEntry",
+    "SchemeRecord",
+    "SignWitness",
+    "Spectrum",
+    "StatedRow",
+    "Tuning",
+    "Versions",
+    "Winding",
+    "WindingPiece",
+    "Witness",
+    "dumps",
+    "read_certificate",
+]

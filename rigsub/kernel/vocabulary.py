@@ -1,0 +1,133 @@
+"""The shared vocabularies of producer, certificate and checker: verdicts, methods, conditions, classes."""
+
+from __future__ import annotations
+
+import enum
+
+
+class Verdict(enum.StrEnum):
+    """The answer for one scheme and valence: proved, disproved with a rigorous witness, or not decided."""
+
+    CERTIFIED = "certified"
+    REFUTED = "refuted"
+    INCONCLUSIVE = "inconclusive"
+
+
+class CheckVerdict(enum.StrEnum):
+    """The answer of one part of a proof (spectrum, regularity, injectivity, or one injectivity method)."""
+
+    CERTIFIED = "certified"
+    REFUTED = "refuted"
+    INCONCLUSIVE = "inconclusive"
+    NOT_APPLICABLE = "not-applicable"
+
+
+class Method(enum.StrEnum):
+    """How a part of the proof was decided (the certificate's ``claim.checks.*.methods``)."""
+
+    CERTIFIED_EIGENVALUES = "certified-eigenvalues"
+    """Certified enclosures of every eigenvalue with exact multiplicities (umlauf2000 Thm 3.1, Lemma 3.2)."""
+    BEZIER_JACOBIAN = "bezier-jacobian"
+    """One strict sign of the Jacobian's Bernstein coefficients (subdivided where undecided)."""
+    COR_4_3 = "cor-4.3"
+    """umlauf2000 Cor. 4.3: x_v > 0 componentwise on the normalised segment (regular and injective)."""
+    BEZIER_X_V = "bezier-x_v"
+    """Injectivity by umlauf2000 Cor. 4.3."""
+    ZORIN_INDEX = "zorin-index"
+    """Injectivity by the winding number +-1 of the ring's boundary together with regularity (Zorin)."""
+    CONE_TEST = "cone-test"
+    """umlauf2003 Thm 1 on the ∇-differences of the control net."""
+    EXACT_JACOBIAN = "exact-jacobian"
+    """An exact zero of the Jacobian: the map is provably not regular."""
+
+
+class InjectivityRoute(enum.StrEnum):
+    """The injectivity methods a certificate reports separately (``claim.injectivity_methods``)."""
+
+    COR_4_3 = "cor-4.3"
+    WINDING = "winding"
+    CONES = "cones"
+
+
+class Curvature(enum.StrEnum):
+    """umlauf2005 Thm 5.2 (reif-schroeder2001 Thm 1-2): mu < lambda^2 flat, = bounded, > (or defective) divergent."""
+
+    FLAT = "flat"
+    BOUNDED = "bounded"
+    DIVERGENT = "divergent"
+    UNDECIDED = "undecided"
+
+
+class SpectralCondition(enum.StrEnum):
+    """Reif's spectral conditions (umlauf2000 Thm 3.1 and Lemma 3.2), each certified or refuted separately."""
+
+    DOMINANT = "dominant"
+    """1 is a simple eigenvalue and every other eigenvalue has modulus < 1."""
+    REAL = "real"
+    """The eigenvalue lambda of largest modulus of the subdominant block is real."""
+    POSITIVE = "positive"
+    """lambda > 0."""
+    DOUBLE = "double"
+    """lambda is simple in its block, so double in S with geometric multiplicity 2."""
+    BLOCKS = "blocks"
+    """No other block has an eigenvalue of modulus >= lambda (umlauf2000 Lemma 3.2)."""
+    GAP = "gap"
+    """Every other eigenvalue has modulus < lambda."""
+
+
+class Subdominance(enum.StrEnum):
+    """Whether lambda's eigenvalue is non-defective (strong) or carries a Jordan block (weak)."""
+
+    STRONG = "strong"
+    WEAK = "weak"
+
+
+class Symmetry(enum.StrEnum):
+    """The symmetry whose blocks a spectrum lists."""
+
+    ROTATION = "rotation"
+    """Rotation of sectors with the reflection (dihedral): Fourier blocks 0..n/2 over Q(zeta_n)."""
+
+
+class Lattice(enum.StrEnum):
+    TRIANGLE = "triangle"
+    QUAD = "quad"
+
+
+class Centre(enum.StrEnum):
+    """The extraordinary element: a vertex (primal schemes) or a face (dual schemes)."""
+
+    VERTEX = "vertex"
+    FACE = "face"
+
+
+class Template(enum.StrEnum):
+    """Which control points determine the polynomial piece over a lattice cell."""
+
+    BOX_222 = "box-222"
+    """Quartic three-direction box spline: the cell's corners and their six neighbours."""
+    BICUBIC = "bicubic"
+    """Bicubic B-spline: the 4 x 4 grid around a unit square."""
+    BIQUADRATIC_DUAL = "biquadratic-dual"
+    """Biquadratic B-spline on the dual grid: the 3 x 3 face centres around a square."""
+
+
+class ConeCondition(enum.StrEnum):
+    """Where the cone test (umlauf2003 Thm 1) stopped, or the condition it proved."""
+
+    DIFFERENCE_SCHEMES = "1"
+    """The ∇-differences obey convex, convergent scalar schemes (umlauf2005 Assumption 4.7)."""
+    NET = "net"
+    """The derivative nets are closed and refine regularly."""
+    EIGENVECTOR = "eigenvector"
+    NORMALISATION = "normalisation"
+    NONZERO = "2"
+    """No difference vanishes."""
+    HALF_PLANE = "(4)"
+    """B1 ∪ B3 lies in an open half-plane."""
+    DISJOINT = "(5)"
+    """The cones B1 and B3 are disjoint."""
+
+
+SPECTRUM_CHECKS = ("spectrum", "regularity", "injectivity")
+"""The parts of a C1 proof, in the order the certificate lists them."""
