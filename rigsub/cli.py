@@ -7,11 +7,9 @@ import importlib.util
 import json
 import math
 import os
-import re
 import sys
 from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -22,17 +20,17 @@ from rich.table import Table
 
 from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumResult, analyse_spectrum
-from rigsub.api import check_and_bind
 from rigsub.certificate import build_certificate, write_certificate
-from rigsub.check import CheckReport
+from rigsub.check.report import CheckReport
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
 from rigsub.subdivision.differences import difference_schemes
+from rigsub.sweep.checking import check_items, file_items, store_items
 from rigsub.sweep.engine import pending, sweep, workers_from
 from rigsub.sweep.report import Change, Summary, write_report
-from rigsub.sweep.store import Row, Store, canonical_params
-from rigsub.sweep.tasks import ERROR, Task
+from rigsub.sweep.store import Store, canonical_params
+from rigsub.sweep.tasks import Task
 from rigsub.ui.progress import MODES, Reporter
 from rigsub.version import __version__, versions
 
@@ -262,117 +260,58 @@ def command_certify(args: argparse.Namespace) -> int:
     return exit_code([r.verdict for r in results])
 
 
-def certificate_files(paths: Sequence[str]) -> list[Path]:
-    """Every certificate named on the command line, directories expanded to their *.json files."""
-    files: list[Path] = []
-    for text in paths:
-        path = Path(text)
-        if path.is_dir():
-            found = sorted(path.glob("*.json"), key=_natural)
-            if not found:
-                raise RigsubError(f"directory '{text}' holds no certificates (*.json)")
-            files.extend(found)
-        elif path.is_file():
-            files.append(path)
-        else:
-            raise RigsubError(f"no such file or directory: '{text}'")
-    return files
+def printable(text: str) -> str:
+    """Text with control and invisible characters escaped, so that no name can pose as another ('loop\\u200b')."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
-def _natural(path: Path) -> list[str | int]:
-    """Sort key that puts loop-n9 before loop-n10."""
-    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path.name)]
-
-
-def _check_text(item: tuple[str, str]) -> tuple[str, CheckReport]:
-    """(name, certificate text) -> (name, report): the unit of a parallel check (runs in a worker process)."""
-    name, text = item
-    return name, check_and_bind(text)
-
-
-def _bound_to_row(report: CheckReport, row: Row) -> CheckReport:
-    """A verified certificate must say what its store row says (scheme, parameters, valence, verdict)."""
-    claimed = json.loads(row.certificate or "{}")
-    params = claimed.get("scheme", {}).get("params", {})
-    stored = (row.scheme, json.loads(row.params), row.valence, row.verdict)
-    if (report.scheme, params, report.valence, report.verdict) == stored:
-        return report
-    return replace(
-        report,
-        ok=False,
-        reasons=(
-            f"the store row says {row.label()} n={row.valence} {row.verdict}, its certificate is for "
-            f"{report.scheme} {params} n={report.valence} {report.verdict}",
-        ),
-    )
+def _binding_mark(report: CheckReport) -> str:
+    if report.bound is True:
+        return "rigsub's rules"
+    if report.bound is None and report.binding:
+        return "[yellow]user-defined: rules as recorded[/yellow]"
+    if report.bound is False:
+        return "[red]rules differ[/red]"
+    return "-"
 
 
 def command_check(args: argparse.Namespace) -> int:
     if bool(args.paths) == bool(args.store):
         raise RigsubError("check takes certificate files or directories, or --store FILE (one of the two)")
-    items: list[tuple[str, str | None]] = []
-    unreadable: dict[str, str] = {}
-    rows: dict[str, Row] = {}
-    if args.store:
-        with Store(args.store, create=False) as store:
-            for row in store.rows():
-                name = f"{row.label()} n={row.valence} ({row.version})"
-                if row.certificate is not None:
-                    items.append((name, row.certificate))
-                    rows[name] = row
-                elif row.verdict != ERROR:
-                    unreadable[name] = f"the store row says {row.verdict} but holds no certificate"
-                    items.append((name, None))
-    else:
-        for path in certificate_files(args.paths):
-            try:
-                items.append((str(path), path.read_text()))
-            except (OSError, UnicodeDecodeError) as err:
-                unreadable[str(path)] = f"unreadable file: {err}"
-                items.append((str(path), None))
-    readable = [(name, text) for name, text in items if text is not None]
-    reports: dict[str, CheckReport] = {n: CheckReport(False, None, None, None, (r,)) for n, r in unreadable.items()}
+    items = store_items(args.store) if args.store else file_items(args.paths)
     workers = workers_from(args.workers)
-    with Reporter(len(items), "check", args.progress) as reporter, ProcessPoolExecutor(max_workers=workers) as pool:
-        results: Iterator[tuple[str, CheckReport]] = (
-            map(_check_text, readable)
-            if workers == 1 or len(readable) < 2
-            else pool.map(_check_text, readable, chunksize=max(1, len(readable) // (8 * workers)))
-        )
-        for name, report in results:
-            if name in rows and report.ok:
-                report = _bound_to_row(report, rows[name])
-            reports[name] = report
-            reporter.finished(name, "ok" if report.ok else "failed")
+    with Reporter(len(items), "check", args.progress) as reporter:
+
+        def finished(name: str, report: CheckReport) -> None:
+            reporter.finished(printable(name), "ok" if report.ok else "failed")
             if args.json:
                 print(json.dumps({"file": name, **report.to_json()}), flush=True)
-        for name in unreadable:
-            reporter.finished(name, "failed")
-            if args.json:
-                print(json.dumps({"file": name, **reports[name].to_json()}), flush=True)
+
+        reports = check_items(items, workers, finished)
+    failed = sum(not r.ok for r in reports.values())
     if not args.json:
         table = Table(title="Independent check of certificates" + (f" in {args.store}" if args.store else ""))
-        for column in ("certificate", "scheme", "n", "claimed", "check", "reason"):
+        for column in ("certificate", "scheme", "n", "claimed", "check", "binding", "reason"):
             table.add_column(column)
-        for name, _ in items:
-            report = reports[name]
+        for item in items:
+            report = reports[item.name]
             if args.store and report.ok and not args.all:
                 continue
             status = "[green]ok[/green]" if report.ok else "[red]FAILED[/red]"
             table.add_row(
-                name,
-                report.scheme or "-",
+                printable(item.name),
+                repr(report.scheme) if report.scheme and not report.scheme.isprintable() else (report.scheme or "-"),
                 str(report.valence or "-"),
                 report.verdict or "-",
                 status,
-                "; ".join(report.reasons) if report.reasons else f"{len(report.verified)} claims re-derived",
+                _binding_mark(report),
+                printable("; ".join(report.reasons)) if report.reasons else f"{len(report.verified)} claims re-derived",
             )
-        failed = sum(not r.ok for r in reports.values())
         table.caption = f"{len(items) - failed} of {len(items)} certificates check" + (
             "" if not args.store or args.all else " (only failures listed; --all lists every one)"
         )
         _console().print(table)
-    return EXIT_OK if all(r.ok for r in reports.values()) else EXIT_REFUTED
+    return EXIT_OK if failed == 0 else EXIT_REFUTED
 
 
 def command_sweep(args: argparse.Namespace) -> int:

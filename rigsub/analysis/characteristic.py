@@ -16,11 +16,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
-import numpy as np
 from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
-from rigsub.approx.float_blocks import float_block
+from rigsub.approx.float_blocks import float_hint_index
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.eigen import Eigenvalue, eigenvector_enclosure
 from rigsub.subdivision.lattice import CENTER, UNIT
@@ -75,14 +74,6 @@ class CharacteristicMap:
     normalisation: acb
     control: dict[Point, acb]
     patches: tuple[Patch, ...]
-
-
-def float_hint_index(matrix: SubdivisionMatrix, value: complex) -> int:
-    """The coordinate of largest modulus of a float eigenvector (a hint: any choice is then proved or rejected)."""
-    block = float_block(matrix, 1)
-    values, vectors = np.linalg.eig(block)
-    k = int(np.argmin(np.abs(values - value)))
-    return int(np.argmax(np.abs(vectors[:, k])))
 
 
 def subdominant_eigenvector(

@@ -64,3 +64,11 @@ def float_blocks(matrix: SubdivisionMatrix) -> list[np.ndarray]:
     """Blocks j = 0..floor(n/2) as complex128 arrays."""
     sectors = FloatSectors(matrix)
     return [sectors.block(j) for j in range(matrix.valence // 2 + 1)]
+
+
+def float_hint_index(matrix: SubdivisionMatrix, value: complex) -> int:
+    """The coordinate of largest modulus of a float eigenvector (a hint: any choice is then proved or rejected)."""
+    block = float_block(matrix, 1)
+    values, vectors = np.linalg.eig(block)
+    k = int(np.argmin(np.abs(values - value)))
+    return int(np.argmax(np.abs(vectors[:, k])))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import datetime
-import json
 import os
 import socket
 import time
@@ -13,9 +12,9 @@ from typing import Any
 
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
-from rigsub.kernel.balls import ball_to_json
 from rigsub.kernel.model import dumps
 from rigsub.schemes import get_scheme
+from rigsub.sweep.columns import certificate_columns
 from rigsub.sweep.store import Row, canonical_params
 from rigsub.version import __version__
 
@@ -47,28 +46,26 @@ def run_task(task: Task) -> dict[str, Any]:
         result = certify_valence(
             scheme, task.valence, prec=task.prec, max_prec=task.max_prec, depth=task.depth, method=task.method
         )
-        certificate = None
-        if result.proofs is not None:
-            certificate = dumps(build_certificate(result, scheme.patch_layout).to_json())
-        spectrum = result.spectrum
-
-        def ball(x: Any) -> str | None:
-            if x is None or isinstance(x, str):
-                return None if x is None else json.dumps(x)
-            return json.dumps(ball_to_json(x))
-
-        return {
+        columns: dict[str, Any] = {
             "verdict": result.verdict,
             "reason": result.reason,
-            "lambda_": ball(spectrum.lambda_ball),
-            "mu": ball(spectrum.mu_ball),
-            "p_star": ball(spectrum.p_star),
-            "curvature": spectrum.curvature,
+            "lambda_": None,
+            "mu": None,
+            "p_star": None,
+            "curvature": result.spectrum.curvature,
             "precision": result.precision,
             "depth": result.depth,
+        }
+        text = None
+        if result.proofs is not None:
+            certificate = build_certificate(result, scheme.patch_layout)
+            columns = certificate_columns(certificate)
+            text = dumps(certificate.to_json())
+        return {
+            **columns,
             "seconds": time.perf_counter() - start,
             "worker": worker,
-            "certificate": certificate,
+            "certificate": text,
             "traceback": None,
         }
     except Exception as err:  # a defect or an unexpected input: recorded, the sweep goes on

@@ -1,0 +1,126 @@
+"""Checking many certificates at once: files and directories, or every row of a sweep store, in parallel worker
+processes; each checked by the independent checker, bound to rigsub's shipped rules, and (for a store) bound to
+its row: every column the report shows must be what the verified certificate says."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from rigsub.api import check_and_bind
+from rigsub.check.files import Unreadable, certificate_paths, read_bounded
+from rigsub.check.report import CheckReport
+from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.model import read_certificate
+from rigsub.sweep.columns import BOUND, certificate_columns
+from rigsub.sweep.store import Row, Store
+from rigsub.sweep.tasks import ERROR
+
+
+@dataclass(frozen=True)
+class Item:
+    """One certificate to check: its name (a path, or a store row), its text (None: unreadable, see ``reason``),
+    and the store row it comes from."""
+
+    name: str
+    text: bytes | str | None
+    reason: str | None = None
+    row: Row | None = None
+
+
+def file_items(arguments: list[str]) -> list[Item]:
+    """The certificates named on the command line (directories expanded; FIFOs, devices, oversized files and
+    missing names become unreadable items with the reason)."""
+    items = []
+    for path, skipped in certificate_paths(arguments):
+        if skipped is not None:
+            items.append(Item(str(path), None, f"unreadable: {skipped}"))
+            continue
+        try:
+            items.append(Item(str(path), read_bounded(Path(path))))
+        except Unreadable as err:
+            items.append(Item(str(path), None, f"unreadable: {err}"))
+    return items
+
+
+def store_items(path: str) -> list[Item]:
+    """Every row of a store: rows with a certificate, and rows without one (an error or a missing certificate),
+    which fail the check (a store is verified only when every row is)."""
+    items = []
+    with Store(path, create=False) as store:
+        for row in store.rows():
+            name = f"{row.label()} n={row.valence} ({row.version})"
+            if row.certificate is not None:
+                items.append(Item(name, row.certificate, None, row))
+            elif row.verdict == ERROR:
+                items.append(Item(name, None, f"the row is an error, not a checked result: {row.reason}", row))
+            else:
+                items.append(Item(name, None, f"the store row says {row.verdict} but holds no certificate", row))
+    return items
+
+
+def _check_one(item: Item) -> tuple[str, CheckReport]:
+    """The unit of parallel work (runs in a worker process)."""
+    assert item.text is not None
+    report = check_and_bind(item.text if isinstance(item.text, str) else item.text.decode("utf-8", "replace"))
+    if item.row is not None and report.ok:
+        report = bind_row(report, item.row, item.text)
+    return item.name, report
+
+
+def bind_row(report: CheckReport, row: Row, text: bytes | str) -> CheckReport:
+    """A verified certificate must say what its store row says: scheme, parameters, valence, and every bound column
+    (verdict, reason, lambda, mu, p*, curvature, precision, depth), recomputed from the certificate."""
+    try:
+        certificate = read_certificate(text)
+    except SchemaError as err:
+        return replace(report, ok=False, reasons=(f"the row's certificate is unreadable: {err}",))
+    stored = (row.scheme, json.loads(row.params), row.valence)
+    claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
+    if stored != claimed:
+        return replace(
+            report,
+            ok=False,
+            reasons=(f"the store row is for {stored}, its certificate for {claimed}",),
+        )
+    expected = certificate_columns(certificate)
+    for column in BOUND:
+        value = getattr(row, column)
+        if value != expected[column]:
+            name = column.rstrip("_")
+            return replace(
+                report,
+                ok=False,
+                reasons=(
+                    f"the store row's {name} is {str(value)[:80]!r}, its certificate says "
+                    f"{str(expected[column])[:80]!r}",
+                ),
+            )
+    return report
+
+
+def check_items(
+    items: list[Item], workers: int, on_result: Callable[[str, CheckReport], None]
+) -> dict[str, CheckReport]:
+    """Check every readable item (in ``workers`` processes when there are several), unreadable ones fail with their
+    reason; ``on_result`` is called as each finishes."""
+    reports: dict[str, CheckReport] = {}
+    readable = [item for item in items if item.text is not None]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        results: Iterator[tuple[str, CheckReport]] = (
+            map(_check_one, readable)
+            if workers == 1 or len(readable) < 2
+            else pool.map(_check_one, readable, chunksize=max(1, len(readable) // (8 * workers)))
+        )
+        for name, report in results:
+            reports[name] = report
+            on_result(name, report)
+    for item in items:
+        if item.text is None:
+            report = CheckReport(False, None, None, item.row.valence if item.row else None, (item.reason or "",))
+            reports[item.name] = report
+            on_result(item.name, report)
+    return reports

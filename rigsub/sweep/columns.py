@@ -1,0 +1,38 @@
+"""The store columns a certificate determines (verdict, reason, lambda, mu, p*, curvature, precision, depth): the
+sweep writes them from the certificate, and checking a store recomputes them from the verified certificate."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from rigsub.kernel.balls import ball_to_json, decimal_digits
+from rigsub.kernel.model import Certificate
+
+BOUND = ("verdict", "reason", "lambda_", "mu", "p_star", "curvature", "precision", "depth")
+"""The Row fields that must agree with the row's certificate."""
+
+
+def certificate_columns(certificate: Certificate) -> dict[str, Any]:
+    """The bound columns of a store row, from its certificate (balls as decimal JSON at the certificate's
+    precision; exact and repeatable, so a recomputation gives the same text)."""
+    spectrum = certificate.spectrum
+    digits = decimal_digits(certificate.precision)
+
+    def ball(x: Any) -> str | None:
+        if x is None:
+            return None
+        if isinstance(x, str):
+            return json.dumps(x)
+        return json.dumps(ball_to_json(x, digits))
+
+    return {
+        "verdict": certificate.claim.verdict.value,
+        "reason": certificate.claim.reason,
+        "lambda_": None if spectrum is None else ball(spectrum.lambda_),
+        "mu": None if spectrum is None else ball(spectrum.mu),
+        "p_star": None if spectrum is None else ball(spectrum.p_star),
+        "curvature": None if spectrum is None else spectrum.curvature.value,
+        "precision": certificate.precision,
+        "depth": certificate.depth,
+    }
