@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import math
 from typing import Union
 
 from flint import acb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
@@ -151,14 +152,18 @@ class Cyclo:
     def __pow__(self, exponent: int) -> Cyclo:
         if exponent < 0:
             return self.inverse() ** (-exponent)
-        result = Cyclo(self.field, fmpq_poly([1]))
+        if exponent == 0:
+            return Cyclo(self.field, fmpq_poly([1]))
+        result: Cyclo | None = None
         base = self
-        while exponent:
+        while True:
             if exponent & 1:
-                result = result * base
-            base = base * base
+                result = base if result is None else result * base
             exponent >>= 1
-        return result
+            if not exponent:
+                assert result is not None
+                return result
+            base = base * base
 
     def inverse(self) -> Cyclo:
         """The exact inverse; raises ZeroDivisionError for 0."""
@@ -289,3 +294,101 @@ def real_sign(x: Exact, start_bits: int = 64) -> int:
 
 def _rational_sign(q: fmpq) -> int:
     return (q > 0) - (q < 0)
+
+
+def exact_is_real(x: Exact) -> bool:
+    """Is an exact value real? Decided exactly: a cyclotomic value is real iff it equals its conjugate."""
+    return x.is_real() if isinstance(x, Cyclo) else True
+
+
+def field_order(x: Exact) -> int:
+    """The order N of the field Q(zeta_N) that ``x`` is represented in (1 for a rational)."""
+    return x.field.order if isinstance(x, Cyclo) else 1
+
+
+def embed(x: Exact, order: int) -> Cyclo:
+    """``x`` in Q(zeta_m) as an element of Q(zeta_order) for m | order, exactly: zeta_m = zeta_order^(order/m).
+
+    A rational embeds into every field; ``ValueError`` when m does not divide ``order``.
+    """
+    target = CyclotomicField.of(order)
+    if not isinstance(x, Cyclo):
+        return Cyclo(target, fmpq_poly([x]))
+    m = x.field.order
+    if order % m:
+        raise ValueError(f"Q(zeta_{m}) is not a subfield of Q(zeta_{order})")
+    if m == order:
+        return x
+    ratio = order // m
+    spread = [fmpq(0)] * (ratio * max(x.poly.degree(), 0) + 1)
+    for e, c in enumerate(x.poly.coeffs()):
+        spread[ratio * e] = c
+    return target.element(fmpq_poly(spread))
+
+
+def descend(x: Cyclo, order: int) -> Cyclo | None:
+    """``x`` in Q(zeta_m) as an element of the subfield Q(zeta_order), order | m, or None when it is not in it.
+
+    Exact, one prime p of m/order at a time (Washington, Introduction to Cyclotomic Fields, ch. 2):
+    - p^2 | m: Phi_m(X) = Phi_(m/p)(X^p), so {zeta_m^r : r < p} is a basis over Q(zeta_(m/p)) and x descends
+      iff only exponents divisible by p occur;
+    - p || m: x = sum_(t<p) zeta_p^t Y_t with Y_t in Q(zeta_(m/p)) (zeta_m = zeta_(m/p)^u zeta_p^v where
+      u p + v m/p = 1); {zeta_p^t : 0 < t < p} is a basis, so x descends iff Y_1 = ... = Y_(p-1), to Y_0 - Y_1.
+    """
+    m = x.field.order
+    if m % order:
+        raise ValueError(f"Q(zeta_{order}) is not a subfield of Q(zeta_{m})")
+    current: Cyclo | None = x
+    while current is not None and m != order:
+        p = _smallest_prime_factor(m // order)
+        current = _descend_square(current, p) if (m // p) % p == 0 else _descend_coprime(current, p)
+        m //= p
+    return current
+
+
+def in_field(x: Exact, order: int) -> Cyclo | None:
+    """``x`` as an element of Q(zeta_order) when it lies in that field, else None; decided exactly.
+
+    Q(zeta_m) ∩ Q(zeta_N) = Q(zeta_gcd(m, N)) (Washington, Introduction to Cyclotomic Fields, ch. 2): descend to
+    the intersection, then embed.
+    """
+    if isinstance(x, Cyclo):
+        common = math.gcd(x.field.order, order)
+        lowered = x if common == x.field.order else descend(x, common)
+        if lowered is None:
+            return None
+        x = lowered
+    return embed(x, order)
+
+
+def _smallest_prime_factor(k: int) -> int:
+    p = 2
+    while p * p <= k:
+        if k % p == 0:
+            return p
+        p += 1
+    return k
+
+
+def _descend_square(x: Cyclo, p: int) -> Cyclo | None:
+    coeffs = x.poly.coeffs()
+    if any(c != 0 for e, c in enumerate(coeffs) if e % p):
+        return None
+    return CyclotomicField.of(x.field.order // p).element(fmpq_poly(coeffs[::p]))
+
+
+def _descend_coprime(x: Cyclo, p: int) -> Cyclo | None:
+    low = x.field.order // p
+    field = CyclotomicField.of(low)
+    u = pow(p, -1, low) if low > 1 else 0
+    v = (1 - u * p) // low
+    parts: list[dict[int, fmpq]] = [{} for _ in range(p)]
+    for e, c in enumerate(x.poly.coeffs()):
+        if c != 0:
+            terms = parts[(v * e) % p]
+            exponent = (u * e) % low
+            terms[exponent] = terms.get(exponent, fmpq(0)) + c
+    values = [field.from_exponents(terms) for terms in parts]
+    if any(y != values[1] for y in values[2:]):
+        return None
+    return values[0] - values[1]
