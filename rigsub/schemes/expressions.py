@@ -97,7 +97,8 @@ class Operation:
 
 @dataclass(frozen=True)
 class Sum:
-    """first (+|-) operand (+|-) operand ..., one level of the source (parenthesised sums stay nested)."""
+    """first (+|-) operand (+|-) operand ..., evaluated left to right (a parenthesised sum as a later operand stays
+    nested)."""
 
     first: Node
     rest: tuple[Operation, ...]
@@ -221,6 +222,8 @@ class _Parser:
         while self.peek().text in ("+", "-"):
             op = self.advance()
             rest.append(Operation(op.text, self.term(), op.column))
+        if isinstance(first, Sum) and rest:  # (a - b) - c is a - b - c: the same left-to-right evaluation
+            return Sum(first.first, first.rest + tuple(rest))
         return Sum(first, tuple(rest)) if rest else first
 
     def term(self) -> Node:
@@ -229,6 +232,8 @@ class _Parser:
         while self.peek().text in ("*", "/"):
             op = self.advance()
             rest.append(Operation(op.text, self.unary(), op.column))
+        if isinstance(first, Product) and rest:
+            return Product(first.first, first.rest + tuple(rest))
         return Product(first, tuple(rest)) if rest else first
 
     def unary(self) -> Node:
@@ -507,7 +512,7 @@ def _text(node: Node) -> str:
 
 
 def _number_text(value: fmpq) -> str:
-    """The shorter of the plain decimal and m e k (a literal's value is m * 10^k, so both are exact)."""
+    """The plain decimal, or m e k when that is shorter than a long plain form (a literal's value is m * 10^k)."""
     places = 0
     while 10**places % int(value.q):
         places += 1
@@ -515,7 +520,7 @@ def _number_text(value: fmpq) -> str:
     plain = digits if not places else f"{digits[:-places] or '0'}.{digits[-places:].rjust(places, '0')}"
     significant = digits.rstrip("0") or "0"
     scientific = f"{significant}e{len(digits) - len(significant) - places}"
-    return scientific if len(scientific) < len(plain) else plain
+    return scientific if len(plain) > 12 and len(scientific) < len(plain) else plain
 
 
 # ---------------------------------------------------------------------------------------------------- public
@@ -538,7 +543,17 @@ def _walk(node: Node) -> Iterator[Node]:
 
 @dataclass(frozen=True)
 class Expression:
-    """A parsed expression (immutable), evaluated exactly as often as needed; ``key`` names it in errors."""
+    """A parsed expression (immutable), evaluated exactly as often as needed; ``key`` names it in errors.
+
+    >>> alpha = parse_expression("3/8 + (3/8 + cos(2*pi/n)/4)**2", "parameters.a")
+    >>> alpha.evaluate(3), alpha.evaluate(6)
+    (7/16, 5/8)
+    >>> parse_expression("2*cos(pi/n)**2 - 1 - cos(2*pi/n)", "k").evaluate(7)
+    0
+    >>> w = parse_expression("a/n + cos(2*pi*j/n)/8", "w", ["a"], allow_j=True)
+    >>> w.evaluate(4, 0, {"a": fmpq(1, 2)}), w.names() == {"a", "n", "j"}
+    (1/4, True)
+    """
 
     key: str
     root: Node
@@ -547,7 +562,7 @@ class Expression:
         """The exact value at valence n (neighbour index j; parameter values as evaluated by Parameters.values).
 
         A rational comes back as fmpq, anything else as a Cyclo in the least common field of its cosines and
-        sines, cos(pi p/q) = (zeta_2q^p + zeta_2q^-p)/2 and sin x = cos(x - pi/2) exactly (issue 11);
+        sines, cos(pi p/q) = (zeta_2q^p + zeta_2q^-p)/2 and sin x = cos(x - pi/2) exactly;
         ExpressionError (with key and column) for division by zero, a bad exponent or a bad cos/sin argument.
         """
         return _Evaluation(self.key, n, j, parameters or {}).value(self.root)
@@ -627,6 +642,7 @@ class Parameters:
 
     @property
     def names(self) -> tuple[str, ...]:
+        """The parameter names, in dependency order."""
         return tuple(name for name, _ in self.definitions)
 
     def values(self, n: int) -> dict[str, Exact]:
