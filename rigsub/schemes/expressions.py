@@ -393,6 +393,7 @@ class _Evaluation:
         return simplify(x * y)
 
     def value(self, node: Node) -> Exact:
+        """The value of a tree; its pi part is 0, since the parser admits pi only inside cos and sin."""
         a, _ = self.angle(node)
         return a
 
