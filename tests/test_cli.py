@@ -184,7 +184,7 @@ def test_check_reports_missing_and_unreadable_certificates(tmp_path, capsys: pyt
     code, out, _ = run(capsys, "check", "--json", str(binary))
     assert code == 1
     (report,) = map(json.loads, out.splitlines())
-    assert report["ok"] is False and report["reasons"][0].startswith("unreadable file")
+    assert report["ok"] is False and report["reasons"][0].startswith("malformed certificate: not JSON")
 
 
 def test_report_shows_enclosure_changes_with_the_digits_that_differ() -> None:

@@ -16,8 +16,10 @@ from rigsub.kernel.balls import precision
 from rigsub.kernel.truth import Truth
 from rigsub.schemes import get_scheme
 from rigsub.schemes.base import Scheme
-from rigsub.subdivision.lattice import CenterKind, LatticeKind
-from rigsub.subdivision.rules import DualCentroid, EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
+from rigsub.schemes.midpoint import Midpoint
+from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, LatticeKind
+from rigsub.subdivision.matrix import build_subdivision_matrix
+from rigsub.subdivision.rules import Rules, stated, stencils
 
 
 def cone(direction: tuple[int, int], *angles_deg: float) -> Cone:
@@ -114,25 +116,30 @@ class _Interpolating(Scheme):
 
     name = "interpolating-test"
 
-    def rules(self, n: int) -> SchemeRules:
-        keep = VertexStencil(center=fmpq(1), edge=fmpq(0))
-        step = PrimalSplit(regular_vertex=keep, extraordinary_vertex=keep, edge=EdgeStencil(fmpq(9, 16), fmpq(-1, 16)))
-        return SchemeRules(self.name, LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), (step,))
+    def rules(self, n: int) -> Rules:
+        regular = stencils(
+            {"vertex": {"center": fmpq(1), "edge": fmpq(0)}, "edge": {"endpoint": fmpq(9, 16), "wing": fmpq(-1, 16)}}
+        )
+        keep = stated({CENTER: {CENTER: fmpq(1)}})
+        return Rules(
+            self.name, "primal-triangle", LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), regular, keep
+        )
 
 
 class _CentreWeightedMidpoint(Scheme):
-    """The midpoint scheme's steps with the extraordinary vertex moved to (1/2) v + (1/2n) sum of its neighbours:
-    convex difference schemes and a spectrum that certifies, but the point (0, 6, 0) next to the centre no longer
-    refines by the regular mask, so the cone test's model does not describe the scheme."""
+    """The midpoint scheme with the row of the point (0, 6, 0) next to the centre moved by 1/8 towards the centre:
+    convex difference schemes and a spectrum that certifies, but (0, 6, 0) no longer refines by the regular mask,
+    so the cone test's model does not describe the scheme."""
 
     name = "centre-weighted-midpoint-test"
 
-    def rules(self, n: int) -> SchemeRules:
-        keep = VertexStencil(center=fmpq(1), edge=fmpq(0))
-        moved = VertexStencil(center=fmpq(1, 2), edge=fmpq(1, 2 * n))
-        split = PrimalSplit(regular_vertex=keep, extraordinary_vertex=moved, edge=EdgeStencil(fmpq(1, 2), fmpq(0)))
-        steps = (split, DualCentroid(), DualCentroid())
-        return SchemeRules(self.name, LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), steps)
+    def rules(self, n: int) -> Rules:
+        base = Midpoint().rules(n)
+        point = (0, UNIT, 0)
+        row = dict(build_subdivision_matrix(base).row(point))
+        row[CENTER] = row.get(CENTER, fmpq(0)) + fmpq(1, 8)
+        row[point] = row[point] - fmpq(1, 8)
+        return dataclasses.replace(base, name=self.name, stated=stated({point: row}))
 
 
 @pytest.mark.parametrize("n", [4, 5, 7])
@@ -187,7 +194,8 @@ def test_far_cells_refine_by_the_regular_mask(name: str) -> None:
         rules = get_scheme(name).rules(n)
         analysis = difference_schemes(rules)
         nets = segment_nets(analysis, rules.lattice)
-        far = far_norm(rules.lattice, analysis, nets)
+        reach = Fraction(0) if rules.center is CenterKind.VERTEX else Fraction(UNIT // 2)
+        far = far_norm(rules.lattice, analysis, nets, reach)
         level = [c for cell in RING[rules.lattice.value] for c in children(cell)]
         beyond: set[tuple[int, int]] = set()
         for _ in range(4):

@@ -139,12 +139,15 @@ def test_box_spline_difference_scheme_removes_one_factor(
 
 def test_schemes_without_a_factor_and_non_convex_schemes_are_detected() -> None:
     # the four-point-like interpolating rule on triangles: new edge point 9/16, 9/16, -1/16, -1/16
-    from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
+    from rigsub.subdivision.lattice import CENTER, CenterKind
+    from rigsub.subdivision.rules import Rules, stated, stencils
 
-    keep = VertexStencil(center=fmpq(1), edge=fmpq(0))
-    step = PrimalSplit(regular_vertex=keep, extraordinary_vertex=keep, edge=EdgeStencil(fmpq(9, 16), fmpq(-1, 16)))
-    rules = SchemeRules(
-        "interpolating", LatticeKind.TRIANGLE, get_scheme("loop").rules(5).center, 5, Fraction(3), (step,)
+    regular = stencils(
+        {"vertex": {"center": fmpq(1), "edge": fmpq(0)}, "edge": {"endpoint": fmpq(9, 16), "wing": fmpq(-1, 16)}}
+    )
+    keep = stated({CENTER: {CENTER: fmpq(1)}})
+    rules = Rules(
+        "interpolating", "primal-triangle", LatticeKind.TRIANGLE, CenterKind.VERTEX, 5, Fraction(3), regular, keep
     )
     analysis = difference_schemes(rules)
     for scheme in analysis.schemes.values():

@@ -14,7 +14,6 @@ from rigsub.exact.bernstein import TensorBezier, TriBezier, tri_indices
 from rigsub.kernel.balls import precision
 from rigsub.schemes import get_scheme
 from rigsub.subdivision.lattice import UNIT
-from rigsub.subdivision.matrix import build_subdivision_matrix
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, derive_patch_basis, template_points
 from tests.conftest import contains_exact
 
@@ -30,7 +29,7 @@ def basis_of(name: str):
 def test_subdivision_derivation_equals_limit_interpolation(name: str) -> None:
     # producer: M_child A_i = D_i M_cell; checker: limit values at (i/4, j/4) interpolated. Both exact.
     basis, scheme = basis_of(name)
-    pieces = RegularPieces(scheme_definition(build_subdivision_matrix(scheme.rules(5)), scheme.patch_layout))
+    pieces = RegularPieces(scheme_definition(scheme.rules(5), scheme.patch_layout))
     with precision(256):
         _compare(basis, scheme, pieces)
 

@@ -17,7 +17,7 @@ from rigsub.schemes.loop import loop_alpha
 from rigsub.subdivision.fourier import dihedral_real_block, fourier_block, sector_symbol, symbol_spectrum
 from rigsub.subdivision.lattice import CENTER, UNIT
 from rigsub.subdivision.matrix import build_subdivision_matrix, check_structure
-from rigsub.subdivision.rules import EdgeStencil, PrimalSplit
+from rigsub.subdivision.rules import stencils
 
 q = fmpq
 
@@ -273,23 +273,27 @@ def test_exceptional_orders_are_the_collisions() -> None:
 
 def test_non_affine_rules_are_rejected() -> None:
     rules = get_scheme("loop").rules(5)
-    step = rules.steps[0]
-    assert isinstance(step, PrimalSplit)
-    broken = dataclasses.replace(rules, steps=(dataclasses.replace(step, edge=EdgeStencil(q(3, 8), q(1, 4))),))
+    table = rules.regular_table()
+    table["edge"] = {"endpoint": q(3, 8), "wing": q(1, 4)}
+    broken = dataclasses.replace(rules, regular=stencils(table))
     with pytest.raises(SchemeError, match="sums to"):
         build_subdivision_matrix(broken)
 
 
 def test_broken_symmetry_is_rejected() -> None:
     S = matrix_of("loop", 5)
-    rows = [dict(r) for r in S.rows]
-    i, j = S.index[lab(0, 2, 0)], S.index[lab(0, 1, 1)]
-    k = S.index[lab(0, 2, 0)]
-    rows[i][j] = rows[i][j] + q(1, 100)
-    rows[i][k] = rows[i][k] - q(1, 100)
-    tampered = dataclasses.replace(S, rows=tuple(rows))
+    rows = [dict(r) for r in S.sector_rows]
+    i = S.sector_labels.index((2 * UNIT, 0))
+    rows[i][lab(0, 1, 1)] = rows[i][lab(0, 1, 1)] + q(1, 100)
+    rows[i][lab(0, 2, 0)] = rows[i][lab(0, 2, 0)] - q(1, 100)
+    with pytest.raises(SchemeError, match="commute with the reflection"):
+        check_structure(dataclasses.replace(S, sector_rows=tuple(rows)))
+    assert S.centre_row is not None
+    centre = dict(S.centre_row)
+    centre[lab(0, 1, 0)] = centre[lab(0, 1, 0)] + q(1, 100)
+    centre[lab(1, 1, 0)] = centre[lab(1, 1, 0)] - q(1, 100)
     with pytest.raises(SchemeError, match="commute with the rotation"):
-        check_structure(tampered)
+        check_structure(dataclasses.replace(S, centre_row=centre))
 
 
 def test_charpoly_of_block_zero_has_root_one() -> None:

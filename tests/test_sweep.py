@@ -281,7 +281,7 @@ def test_check_store_reports_a_corrupt_certificate(tmp_path: Path, capsys: pytes
     reports = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     failed = {r["file"]: r["reasons"] for r in reports if not r["ok"]}
     assert set(failed) == {"loop n=4 (0.1.0)", "loop n=7 (0.1.0)", "loop n=8 (0.1.0)"}
-    assert "the store row says loop n=4 refuted" in failed["loop n=4 (0.1.0)"][0]
+    assert "the store row's verdict is 'refuted', its certificate says 'certified'" in failed["loop n=4 (0.1.0)"][0]
 
 
 def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

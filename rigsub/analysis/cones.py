@@ -173,16 +173,15 @@ def _faithful(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, point: Po
     charts = matrix.charts
     offset = analysis.offset
     ix, iy = (point[0] - offset) // UNIT, (point[1] - offset) // UNIT
-    expected: dict[int, fmpq] = {}
+    expected: dict[tuple[int, int, int], fmpq] = {}
     for (kx, ky), w in analysis.mask.items():
         if (ix - kx) % 2 or (iy - ky) % 2:
             continue
         old = charts.canonical(0, (ix - kx) // 2 * UNIT + offset, (iy - ky) // 2 * UNIT + offset)
-        if old not in matrix.index:
+        if not matrix.contains(old):
             return False
-        column = matrix.index[old]
-        expected[column] = expected.get(column, fmpq(0)) + w
-    actual = matrix.rows[matrix.index[charts.canonical(0, *point)]]
+        expected[old] = expected.get(old, fmpq(0)) + w
+    actual = matrix.row(charts.canonical(0, *point))
     return {k: v for k, v in expected.items() if v != 0} == actual
 
 
@@ -213,9 +212,10 @@ def _drop(kind: LatticeKind, shift: tuple[Fraction, Fraction]) -> Fraction:
     return shift[0] + shift[1] if kind is LatticeKind.TRIANGLE else min(shift)
 
 
-def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets) -> Fraction:
+def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets, reach: Fraction) -> Fraction:
     """A bound F such that every cell of the closed quadrant whose anchor has norm N >= F, and every descendant of
-    it, has only net points that refine by the regular mask read in chart 0.
+    it, has only net points that refine by the regular mask read in chart 0 (``reach``: the largest norm of a point
+    whose row the scheme states).
 
     With N(x, y) = x + y (triangles) or max(x, y) (squares) on the whole chart
     plane: a chart-0 point with N > 0 is not the centre and lies in sector 0,
@@ -226,12 +226,11 @@ def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets)
     element's stencil; the corner of largest k is the worst case, as drop
     decreases in k); N is positively homogeneous and N(a + s) >= N(a) + drop(s), so
     N(q) >= (N(anchor) + min drop(t)) / 2 + drop(offset/2 - k_max UNIT/2).
-    F >= 1 makes that (and N(p)) positive. On triangles N > 0 is a half-plane;
+    F >= 1 makes that (and N(p)) positive, and F >= reach + 1 - min drop(t) puts every net point beyond the stated
+    rows, where the operator's regular rules act. On triangles N > 0 is a half-plane;
     on squares it is three quadrants, but the whole stencil box lies above its
     corner of largest k, so in x > 0 or in y > 0: a half-plane of two sectors
-    laid out exactly as in chart 0. Scheme definitions distinguish only the
-    rules of the extraordinary element, whose stencils contain the centre or
-    points with N <= 0, so such a net point has the regular rule. Children's
+    laid out exactly as in chart 0, so such a net point has the regular rule. Children's
     anchors are at least twice their parent's (coordinates double), so the
     bound is inherited by every descendant.
     """
@@ -241,7 +240,7 @@ def far_norm(kind: LatticeKind, analysis: DifferenceAnalysis, nets: SegmentNets)
     half = Fraction(analysis.offset, 2)
     top_x, top_y = max(k[0] for k in analysis.mask), max(k[1] for k in analysis.mask)
     stencil_drop = _drop(kind, (half - Fraction(top_x * UNIT, 2), half - Fraction(top_y * UNIT, 2)))
-    return max(Fraction(1), max(-net_drop, -2 * stencil_drop - net_drop) + 1)
+    return max(Fraction(1), max(-net_drop, -2 * stencil_drop - net_drop, reach - net_drop) + 1)
 
 
 def _cell_norm(kind: LatticeKind, cell: Sequence[Point]) -> int:
@@ -276,7 +275,8 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
             for p in _net_points(cell, e, nets):
                 if charts.norm(charts.canonical(0, *p)) > limit:
                     return f"the net of cell {cell} leaves the neighbourhood"
-    far = far_norm(kind, analysis, nets)
+    stated_reach = max((Fraction(charts.norm(label)) for label, _ in rules.stated), default=Fraction(0))
+    far = far_norm(kind, analysis, nets, stated_reach)
     level = [child for cell in cells for child in children(cell)]
     outside: set[Point] = set()
     checked: set[Point] = set()

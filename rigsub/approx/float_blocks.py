@@ -27,17 +27,15 @@ class FloatSectors:
         self.matrix = matrix
         self.by_sector = np.zeros((n, m, m))
         self.to_centre = np.zeros(m)
-        for i, (x, y) in enumerate(matrix.sector_labels):
-            for col, w in matrix.rows[matrix.index[(0, x, y)]].items():
-                label = matrix.labels[col]
+        for i, row in enumerate(matrix.sector_rows):
+            for label, w in row.items():
                 if label == CENTER:
                     self.to_centre[i] = _float(w)
                 else:
                     self.by_sector[label[0], i, position[(label[1], label[2])]] += _float(w)
         self.centre_row = np.zeros(m + 1)
-        if matrix.has_center:
-            for col, w in matrix.rows[matrix.index[CENTER]].items():
-                label = matrix.labels[col]
+        if matrix.centre_row is not None:
+            for label, w in matrix.centre_row.items():
                 k = 0 if label == CENTER else 1 + position[(label[1], label[2])]
                 self.centre_row[k] += _float(w)
 

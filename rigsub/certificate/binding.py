@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from rigsub.certificate.definition import scheme_definition
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.model import Certificate
-from rigsub.subdivision.matrix import build_subdivision_matrix
 
 
 @dataclass(frozen=True)
@@ -34,7 +33,7 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     try:
         chosen = get_scheme(name, params)
         chosen.check_valence(n)
-        definition = scheme_definition(build_subdivision_matrix(chosen.rules(n)), chosen.patch_layout)
+        definition = scheme_definition(chosen.rules(n), chosen.patch_layout)
     except (RigsubError, ValueError) as err:
         return Binding(False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}")
     if definition.sha256() != scheme.sha256:

@@ -64,7 +64,7 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> Cert
     """The certificate of a certify result: its claims and every proof object that supports them."""
     proofs = result.proofs
     assert proofs is not None
-    definition = scheme_definition(proofs.matrix, layout)
+    definition = scheme_definition(proofs.matrix.rules, layout)
     recorded = versions()
     with precision(result.precision):
         return Certificate(

@@ -11,7 +11,7 @@ from flint import fmpq
 
 from rigsub.kernel.errors import RigsubError
 from rigsub.subdivision.patches import PatchLayout
-from rigsub.subdivision.rules import SchemeRules
+from rigsub.subdivision.rules import Rules
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class Scheme(abc.ABC):
             )
 
     @abc.abstractmethod
-    def rules(self, n: int) -> SchemeRules:
+    def rules(self, n: int) -> Rules:
         """The exact rule set at valence n."""
 
 

@@ -7,12 +7,17 @@ from fractions import Fraction
 from flint import fmpq
 
 from rigsub.schemes.base import Parameter, Scheme
-from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.lattice import CENTER, CenterKind, LatticeKind
 from rigsub.subdivision.patches import QUAD_RING, PatchLayout, Template
-from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
+from rigsub.subdivision.rules import Rules, stated, stencils, vertex_row
 
-EDGE = EdgeStencil(endpoint=fmpq(3, 8), wing=fmpq(1, 16))
-REGULAR_VERTEX = VertexStencil(center=fmpq(9, 16), edge=fmpq(3, 32), diagonal=fmpq(1, 64))
+REGULAR = stencils(
+    {
+        "vertex": {"center": fmpq(9, 16), "edge": fmpq(3, 32), "diagonal": fmpq(1, 64)},
+        "edge": {"endpoint": fmpq(3, 8), "wing": fmpq(1, 16)},
+        "face": {"corner": fmpq(1, 4)},
+    }
+)
 
 
 class CatmullClark(Scheme):
@@ -26,13 +31,19 @@ class CatmullClark(Scheme):
         Parameter("gamma", "weight of each diagonal neighbour of the extraordinary vertex", "1/(4n^2)"),
     )
 
-    def rules(self, n: int) -> SchemeRules:
+    def rules(self, n: int) -> Rules:
         beta = self.param("beta")
         gamma = self.param("gamma")
         beta = fmpq(3, 2 * n * n) if beta is None else beta
         gamma = fmpq(1, 4 * n * n) if gamma is None else gamma
-        centre = VertexStencil(center=1 - n * beta - n * gamma, edge=beta, diagonal=gamma)
-        step = PrimalSplit(
-            regular_vertex=REGULAR_VERTEX, extraordinary_vertex=centre, edge=EDGE, face_corner=fmpq(1, 4)
+        centre = vertex_row(n, 1 - n * beta - n * gamma, beta, gamma)
+        return Rules(
+            self.label(),
+            "primal-quad",
+            LatticeKind.QUAD,
+            CenterKind.VERTEX,
+            n,
+            Fraction(3),
+            REGULAR,
+            stated({CENTER: centre}),
         )
-        return SchemeRules(self.label(), LatticeKind.QUAD, CenterKind.VERTEX, n, Fraction(3), (step,))

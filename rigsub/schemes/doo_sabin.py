@@ -8,11 +8,12 @@ from flint import fmpq
 
 from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
 from rigsub.schemes.base import Parameter, Scheme
-from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.lattice import UNIT, CenterKind, LatticeKind
 from rigsub.subdivision.patches import QUAD_RING, PatchLayout, Template
-from rigsub.subdivision.rules import DualSplit, FaceCornerStencil, SchemeRules
+from rigsub.subdivision.rules import Rules, ngon_row, stated, stencils
 
-REGULAR_FACE = FaceCornerStencil((fmpq(9, 16), fmpq(3, 16), fmpq(1, 16), fmpq(3, 16)))
+REGULAR = stencils({"face": {"corner": fmpq(9, 16), "adjacent": fmpq(3, 16), "opposite": fmpq(1, 16)}})
+H = UNIT // 2
 LAMBDA = fmpq(1, 2)
 MU = fmpq(1, 4)
 
@@ -41,9 +42,9 @@ class DooSabin(Scheme):
         Parameter("mu", "eigenvalue of the n-gon rule in the other blocks j != 0", "1/4"),
     )
 
-    def rules(self, n: int) -> SchemeRules:
+    def rules(self, n: int) -> Rules:
         lam = self.param("lambda")
         mu = self.param("mu")
         weights = doo_sabin_weights(n, LAMBDA if lam is None else lam, MU if mu is None else mu)
-        step = DualSplit(regular_face=REGULAR_FACE, extraordinary_face=FaceCornerStencil(weights))
-        return SchemeRules(self.label(), LatticeKind.QUAD, CenterKind.FACE, n, Fraction(5, 2), (step,))
+        rows = stated({(0, H, H): ngon_row(weights)})
+        return Rules(self.label(), "dual-quad", LatticeKind.QUAD, CenterKind.FACE, n, Fraction(5, 2), REGULAR, rows)

@@ -8,12 +8,13 @@ from flint import fmpq
 
 from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
 from rigsub.schemes.base import Parameter, Scheme
-from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.lattice import CENTER, CenterKind, LatticeKind
 from rigsub.subdivision.patches import LOOP_RING, PatchLayout, Template
-from rigsub.subdivision.rules import EdgeStencil, PrimalSplit, SchemeRules, VertexStencil
+from rigsub.subdivision.rules import Rules, stated, stencils, vertex_row
 
-EDGE = EdgeStencil(endpoint=fmpq(3, 8), wing=fmpq(1, 8))
-REGULAR_VERTEX = VertexStencil(center=fmpq(5, 8), edge=fmpq(1, 16))
+REGULAR = stencils(
+    {"vertex": {"center": fmpq(5, 8), "edge": fmpq(1, 16)}, "edge": {"endpoint": fmpq(3, 8), "wing": fmpq(1, 8)}}
+)
 QUARTIC_BOX_SPLINE = PatchLayout(Template.BOX_222, 4, LOOP_RING)
 
 
@@ -24,11 +25,20 @@ def loop_alpha(n: int) -> Exact:
     return simplify(fmpq(3, 8) + inner * inner)
 
 
-def loop_rules(name: str, n: int, alpha: Exact) -> SchemeRules:
+def loop_rules(name: str, n: int, alpha: Exact) -> Rules:
     """Loop's quadrisection with centre weight ``alpha`` and neighbour weight (1 - alpha)/n at the centre."""
     beta = simplify((1 - alpha) * fmpq(1, n))
-    step = PrimalSplit(regular_vertex=REGULAR_VERTEX, extraordinary_vertex=VertexStencil(alpha, beta), edge=EDGE)
-    return SchemeRules(name, LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), (step,))
+    centre = vertex_row(n, alpha, beta)
+    return Rules(
+        name,
+        "primal-triangle",
+        LatticeKind.TRIANGLE,
+        CenterKind.VERTEX,
+        n,
+        Fraction(3),
+        REGULAR,
+        stated({CENTER: centre}),
+    )
 
 
 class Loop(Scheme):
@@ -41,7 +51,7 @@ class Loop(Scheme):
         Parameter("alpha", "centre weight at the extraordinary vertex (1 - n*beta)", "Loop's original choice"),
     )
 
-    def rules(self, n: int) -> SchemeRules:
+    def rules(self, n: int) -> Rules:
         alpha = self.param("alpha")
         return loop_rules(self.label(), n, loop_alpha(n) if alpha is None else alpha)
 
@@ -53,6 +63,6 @@ class LoopWarren(Scheme):
     patch_layout = QUARTIC_BOX_SPLINE
     summary = "Loop's scheme with Warren's weights beta = 3/(8n) (n > 3), 3/16 (n = 3)"
 
-    def rules(self, n: int) -> SchemeRules:
+    def rules(self, n: int) -> Rules:
         beta = fmpq(3, 16) if n == 3 else fmpq(3, 8 * n)
         return loop_rules(self.label(), n, 1 - n * beta)

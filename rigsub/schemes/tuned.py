@@ -12,7 +12,7 @@ from rigsub.kernel.errors import SchemeError
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.fourier import fourier_block
 from rigsub.subdivision.matrix import build_subdivision_matrix
-from rigsub.subdivision.rules import EigenvalueReplacement, SchemeRules
+from rigsub.subdivision.rules import EigenvalueReplacement, Rules
 
 
 @dataclass(frozen=True)
@@ -23,7 +23,7 @@ class ReplaceEigenvalue:
     old: fmpq
     new: fmpq
 
-    def at(self, rules: SchemeRules) -> EigenvalueReplacement:
+    def at(self, rules: Rules) -> EigenvalueReplacement:
         return EigenvalueReplacement(self.block, (-self.old, fmpq(1)), (self.new,))
 
     def describe(self) -> str:
@@ -38,7 +38,7 @@ class SwapRoots:
     block: int
     point: tuple[int, int]
 
-    def at(self, rules: SchemeRules) -> EigenvalueReplacement:
+    def at(self, rules: Rules) -> EigenvalueReplacement:
         from rigsub.subdivision.lattice import UNIT
 
         matrix = build_subdivision_matrix(dataclasses.replace(rules, tuning=()))
@@ -78,7 +78,7 @@ class Tuned(Scheme):
         params["tuning"] = ",".join(c.describe() for c in self.changes)
         return params
 
-    def rules(self, n: int) -> SchemeRules:
+    def rules(self, n: int) -> Rules:
         base = self.base.rules(n)
         return dataclasses.replace(
             base, name=self.label(), tuning=base.tuning + tuple(c.at(base) for c in self.changes)

@@ -25,8 +25,8 @@ from flint import fmpq
 
 from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.lattice import UNIT, CenterKind, Charts, LatticeKind
-from rigsub.subdivision.matrix import build_subdivision_matrix
-from rigsub.subdivision.rules import SchemeRules, regular_version
+from rigsub.subdivision.matrix import build_subdivision_matrix, regular_version
+from rigsub.subdivision.rules import Rules
 
 Index = tuple[int, int]
 Mask = dict[Index, fmpq]
@@ -227,18 +227,18 @@ def analyse_direction(
     return DifferenceScheme(e, b, convex, tuple(contractions))
 
 
-def lattice_offset(rules: SchemeRules) -> int:
+def lattice_offset(rules: Rules) -> int:
     """The offset of the point lattice in units (UNIT/2 for dual lattices, whose points are face centres)."""
     return UNIT // 2 if rules.center is CenterKind.FACE else 0
 
 
-def regular_mask(rules: SchemeRules) -> Mask:
+def regular_mask(rules: Rules) -> Mask:
     """The mask a of the scheme's regular stencils, read off rows of the exact regular subdivision matrix."""
     return _mask_of(dataclasses.replace(regular_version(rules), name="regular", radius=Fraction(8)))
 
 
 @lru_cache(maxsize=32)
-def _mask_of(regular: SchemeRules) -> Mask:
+def _mask_of(regular: Rules) -> Mask:
     rules = regular
     matrix = build_subdivision_matrix(regular)
     charts = matrix.charts
@@ -248,11 +248,11 @@ def _mask_of(regular: SchemeRules) -> Mask:
     for gx in (0, 1):
         for gy in (0, 1):
             p = (base + gx * UNIT, base + gy * UNIT)
-            row = matrix.rows[matrix.index[charts.canonical(0, *p)]]
-            for column, w in row.items():
+            row = matrix.row(charts.canonical(0, *p))
+            for old, w in row.items():
                 if not isinstance(w, fmpq):
                     raise SchemeError(f"{rules.name}: regular stencils must be rational")
-                q = regular_coordinates(charts, matrix.labels[column])
+                q = regular_coordinates(charts, old)
                 k = ((p[0] - shift) - 2 * (q[0] - shift), (p[1] - shift) - 2 * (q[1] - shift))
                 if k[0] % UNIT or k[1] % UNIT:
                     raise SchemeError(f"{rules.name}: a regular stencil leaves the lattice")
@@ -286,7 +286,7 @@ class DifferenceAnalysis:
         return mask
 
 
-def difference_schemes(rules: SchemeRules) -> DifferenceAnalysis:
+def difference_schemes(rules: Rules) -> DifferenceAnalysis:
     """All ∇-difference schemes of the scheme's regular stencils (umlauf2005 Thm 2.3-2.5, Assumption 4.7)."""
     mask = regular_mask(rules)
     directions = GRID_DIRECTIONS[rules.lattice]

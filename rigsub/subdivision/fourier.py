@@ -27,10 +27,8 @@ def _sector_couplings(matrix: SubdivisionMatrix) -> dict[tuple[int, int], dict[i
     n = matrix.valence
     position = {p: i for i, p in enumerate(matrix.sector_labels)}
     couplings: dict[tuple[int, int], dict[int, Exact]] = {}
-    for i, (x, y) in enumerate(matrix.sector_labels):
-        row = matrix.rows[matrix.index[(0, x, y)]]
-        for col, w in row.items():
-            label = matrix.labels[col]
+    for i, row in enumerate(matrix.sector_rows):
+        for label, w in row.items():
             if label == CENTER:
                 continue
             s, cx, cy = label
@@ -51,17 +49,17 @@ def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
             total = total + (w * field.zeta(j * k) if (j * k) % n else w)
         rows[p + offset][q + offset] = simplify(total)
     if offset:
-        c = matrix.index[CENTER]
-        center_row = matrix.rows[c]
-        rows[0][0] = center_row.get(c, fmpq(0))
-        for col, w in center_row.items():
-            label = matrix.labels[col]
+        centre = matrix.centre_row
+        assert centre is not None
+        position = {p: i for i, p in enumerate(matrix.sector_labels)}
+        rows[0][0] = centre.get(CENTER, fmpq(0))
+        for label, w in centre.items():
             if label == CENTER:
                 continue
-            q = matrix.sector_labels.index((label[1], label[2]))
+            q = position[(label[1], label[2])]
             rows[0][q + 1] = simplify(rows[0].get(q + 1, fmpq(0)) + w)
-        for p, (x, y) in enumerate(matrix.sector_labels):
-            to_centre = matrix.rows[matrix.index[(0, x, y)]].get(c)
+        for p, row in enumerate(matrix.sector_rows):
+            to_centre = row.get(CENTER)
             if to_centre is not None:
                 rows[p + 1][0] = to_centre
     return ExactMatrix(size, rows)

@@ -1,50 +1,98 @@
-"""The exact subdivision matrix S of a scheme at one valence, built from stencils and checked exactly."""
+"""The exact subdivision matrix S of a scheme at one valence, from its operator's regular rows and its stated rows.
+
+With the labelling sector after sector, S commutes with the rotation of sectors, so S is the rows of the centre
+and of sector 0 (the other sectors are their rotations). The rows of sector-0 points under the regular rules do
+not depend on the valence: the stencil of a point of sector 0 (other than the centre) lies in sectors n-1, 0, 1
+and the centre, read through charts that are the same for every n (umlauf2000 §2). They are derived once per
+operator, stencils and radius by refining a mesh of a reference valence, with sector offsets taken relative to
+sector 0; each valence adds the centre's row and the scheme's stated rows, and the exact structure (invariance,
+affine invariance, rotation and reflection symmetry) is checked at every valence.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import cached_property, lru_cache
 
 from flint import fmpq
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
 from rigsub.kernel.errors import SchemeError
-from rigsub.subdivision.lattice import CENTER, Charts, Label, in_units
-from rigsub.subdivision.mesh import Mesh, neighbourhood_mesh
-from rigsub.subdivision.refine import Stencil, refine
-from rigsub.subdivision.rules import SchemeRules
+from rigsub.subdivision.lattice import CENTER, CenterKind, Charts, Label, in_units
+from rigsub.subdivision.mesh import neighbourhood_mesh
+from rigsub.subdivision.operators import Stencil, operator_for
+from rigsub.subdivision.rules import Row, Rules, Stencils
+
+REFERENCE_VALENCE = 8
+"""The valence at which the valence-independent sector rows are derived (offsets -1, 0, 1 are distinct there)."""
+
+RelativeLabel = tuple[int, int, int]
+"""(sector offset from sector 0, x, y), or CENTER."""
 
 
 @dataclass(frozen=True)
-class SubdivisionMatrix:
-    """S with d_(m+1) = S d_m on the labelled neighbourhood (umlauf2000 §2; reif-schroeder2001 (2)).
+class SectorRows:
+    """The regular rows of the sector-0 points of a neighbourhood, with sector offsets relative to sector 0 (absent
+    where the operator leaves a point to statements), and whether the operator gives the centre a rule."""
 
-    ``labels`` lists the neighbourhood: the centre first (primal schemes),
-    then sector after sector in the order of ``sector_labels``. ``rows[i]``
-    maps column indices to exact nonzero weights.
-    """
+    order: tuple[tuple[int, int], ...]
+    rows: dict[tuple[int, int], dict[RelativeLabel, fmpq]]
+    centre: bool
 
-    rules: SchemeRules
-    charts: Charts
-    labels: tuple[Label, ...]
-    rows: tuple[dict[int, Exact], ...]
-    sector_labels: tuple[tuple[int, int], ...]
-    index: dict[Label, int] = field(compare=False, repr=False)
 
-    @property
-    def size(self) -> int:
-        return len(self.labels)
+@lru_cache(maxsize=32)
+def sector_rows(operator: str, radius: Fraction, regular: Stencils) -> SectorRows:
+    """Refine a neighbourhood of the reference valence by the regular rules and read off sector 0's rows."""
+    op = operator_for(operator)
+    table = {name: dict(weights) for name, weights in regular}
+    for weights in table.values():
+        for name, w in weights.items():
+            if not isinstance(w, fmpq):
+                raise SchemeError(f"the regular weight '{name}' is not rational")
+    n = REFERENCE_VALENCE
+    charts = Charts(op.lattice, n)
+    limit = in_units(radius)
+    targets = charts.labels_within(limit, op.center)
+    rings = math.ceil(radius / 2) + 1
+    for _attempt in range(6):
+        mesh = neighbourhood_mesh(op.lattice, op.center, n, rings)
+        _, stencils = op.refine(table, mesh, limit, False)
+        if all(t in stencils for t in targets if _needed(t, op.extraordinary())):
+            break
+        rings += 1
+    else:
+        raise SchemeError(f"operator {operator}: the refined neighbourhood does not cover radius {radius}")
+    order = _sector_order(charts, targets)
+    rows: dict[tuple[int, int], dict[RelativeLabel, fmpq]] = {}
+    for x, y in order:
+        stencil = stencils.get((0, x, y))
+        if stencil is not None:
+            rows[(x, y)] = {_relative(label, n): _rational(w) for label, w in stencil.items()}
+    return SectorRows(tuple(order), rows, CENTER in stencils)
 
-    @property
-    def valence(self) -> int:
-        return self.rules.valence
 
-    @property
-    def has_center(self) -> bool:
-        return self.labels[0] == CENTER
+def _rational(w: Exact) -> fmpq:
+    if not isinstance(w, fmpq):
+        raise SchemeError("the regular stencils must be rational")
+    return w
 
-    def entry(self, row: Label, col: Label) -> Exact:
-        return self.rows[self.index[row]].get(self.index[col], fmpq(0))
+
+def _needed(label: Label, statable: list[Label]) -> bool:
+    """Whether the regular rules must give the row of ``label``: every point of sector 0 but the statable ones."""
+    return label != CENTER and label[0] == 0 and label not in statable
+
+
+def _relative(label: Label, n: int) -> RelativeLabel:
+    if label == CENTER:
+        return label
+    s, x, y = label
+    offset = s if 2 * s <= n else s - n
+    if offset not in (-1, 0, 1):
+        raise SchemeError(f"a regular stencil of sector 0 reaches sector offset {offset}")
+    return (offset, x, y)
 
 
 def _sector_order(charts: Charts, labels: set[Label]) -> list[tuple[int, int]]:
@@ -52,71 +100,111 @@ def _sector_order(charts: Charts, labels: set[Label]) -> list[tuple[int, int]]:
     return sorted(coords, key=lambda p: (charts.norm((0, p[0], p[1])), p[1], p[0]))
 
 
-def _compose(levels: list[dict[Label, Stencil]], target: Label) -> Stencil:
-    if len(levels) == 1:
-        return levels[0][target]
-    current: Stencil = {target: fmpq(1)}
-    for level in reversed(levels):
-        expanded: Stencil = {}
-        for label, weight in current.items():
-            inner = level.get(label)
-            if inner is None:
-                raise KeyError(label)
-            for old, w in inner.items():
-                expanded[old] = simplify(expanded.get(old, fmpq(0)) + weight * w)
-        current = {k: v for k, v in expanded.items() if not exact_is_zero(v)}
-    return current
+@dataclass(frozen=True)
+class SubdivisionMatrix:
+    """S with d_(m+1) = S d_m on the labelled neighbourhood (umlauf2000 §2; reif-schroeder2001 (2)), held as the
+    rows of sector 0 and of the centre (``sector_rows[i]`` is the row of (0, *sector_labels[i])).
+
+    ``labels``, ``rows`` and ``index`` give the whole matrix (the centre first, then sector after sector), built
+    on demand by rotation.
+    """
+
+    rules: Rules
+    charts: Charts
+    sector_labels: tuple[tuple[int, int], ...]
+    sector_rows: tuple[Row, ...]
+    centre_row: Row | None
+
+    @property
+    def valence(self) -> int:
+        return self.rules.valence
+
+    @property
+    def has_center(self) -> bool:
+        return self.centre_row is not None
+
+    @property
+    def size(self) -> int:
+        return len(self.sector_labels) * self.valence + (1 if self.has_center else 0)
+
+    @cached_property
+    def _position(self) -> dict[tuple[int, int], int]:
+        return {p: i for i, p in enumerate(self.sector_labels)}
+
+    def contains(self, label: Label) -> bool:
+        """Whether ``label`` is a point of the neighbourhood."""
+        if label == CENTER:
+            return self.has_center
+        return 0 <= label[0] < self.valence and (label[1], label[2]) in self._position
+
+    def row(self, label: Label) -> Row:
+        """The row of any point of the neighbourhood (old label -> weight)."""
+        if label == CENTER:
+            assert self.centre_row is not None
+            return self.centre_row
+        base = self.sector_rows[self._position[(label[1], label[2])]]
+        return base if label[0] == 0 else {self.charts.rotate(k, label[0]): w for k, w in base.items()}
+
+    @cached_property
+    def labels(self) -> tuple[Label, ...]:
+        out: list[Label] = [CENTER] if self.has_center else []
+        for s in range(self.valence):
+            out.extend((s, x, y) for x, y in self.sector_labels)
+        return tuple(out)
+
+    @cached_property
+    def index(self) -> dict[Label, int]:
+        return {label: i for i, label in enumerate(self.labels)}
+
+    @cached_property
+    def rows(self) -> tuple[dict[int, Exact], ...]:
+        index = self.index
+        return tuple({index[k]: w for k, w in self.row(label).items()} for label in self.labels)
+
+    def entry(self, row: Label, col: Label) -> Exact:
+        return self.row(row).get(col, fmpq(0))
 
 
-def build_subdivision_matrix(rules: SchemeRules) -> SubdivisionMatrix:
-    """The exact subdivision matrix of ``rules`` on its neighbourhood, checked for invariance and symmetry.
+def build_subdivision_matrix(rules: Rules) -> SubdivisionMatrix:
+    """The exact subdivision matrix of ``rules`` on its neighbourhood, checked exactly.
 
-    Raises ``SchemeError`` (one line, naming the violated property) when the
-    neighbourhood is not invariant under subdivision, a row does not sum to 1
-    (affine invariance, reif-schroeder2001 (3)), or S does not commute with
-    the rotation and the reflection of the labelling (umlauf2000 §3).
+    Raises ``SchemeError`` (one line, naming the violated property) when an extraordinary point has no rule, the
+    neighbourhood is not invariant under subdivision, a row does not sum to 1 (affine invariance,
+    reif-schroeder2001 (3)), or S does not commute with the rotation and the reflection of the labelling
+    (umlauf2000 §3).
     """
     n = rules.valence
+    op = operator_for(rules.operator)
+    if (op.lattice, op.center) != (rules.lattice, rules.center):
+        raise SchemeError(
+            f"{rules.name}: operator {op.name} refines {op.lattice.value} nets around a {op.center.value}"
+        )
     charts = Charts(rules.lattice, n)
-    radius = in_units(rules.radius)
-    coarse_rings = math.ceil(rules.radius / 2) + 1
-    targets = charts.labels_within(radius, rules.center)
-    last = len(rules.steps) - 1
-    for _attempt in range(4):
-        mesh = neighbourhood_mesh(rules.lattice, rules.center, n, coarse_rings)
-        levels: list[dict[Label, Stencil]] = []
-        current: Mesh | None = mesh
-        for k, op in enumerate(rules.steps):
-            assert current is not None
-            limit = radius + in_units(2 * (last - k) + 1) if k < last else radius
-            current, stencils = refine(op, current, limit, with_faces=k < last)
-            levels.append(stencils)
-        try:
-            composed = {t: _compose(levels, t) for t in targets}
-            break
-        except KeyError:
-            coarse_rings += 1
-    else:
-        raise SchemeError(f"{rules.name}: the refined neighbourhood does not cover radius {rules.radius}")
-    order = _sector_order(charts, targets)
-    labels: list[Label] = [CENTER] if CENTER in targets else []
-    for s in range(n):
-        labels.extend((s, x, y) for x, y in order)
-    if set(labels) != targets:
-        raise SchemeError(f"{rules.name}: neighbourhood labels are not rotation invariant")
-    index = {lab: i for i, lab in enumerate(labels)}
-    rows: list[dict[int, Exact]] = []
-    for lab in labels:
-        row: dict[int, Exact] = {}
-        for old, w in composed[lab].items():
-            if old not in index:
-                raise SchemeError(
-                    f"{rules.name}: the neighbourhood of radius {radius} is not invariant under subdivision "
-                    f"(a new point depends on {old} outside it)"
-                )
-            row[index[old]] = w
-        rows.append(row)
-    matrix = SubdivisionMatrix(rules, charts, tuple(labels), tuple(rows), tuple(order), index)
+    regular = sector_rows(rules.operator, rules.radius, rules.regular)
+    stated = rules.stated_rows()
+    for label in stated:
+        if label != CENTER and (label[0] != 0 or (label[1], label[2]) not in regular.order):
+            raise SchemeError(f"{rules.name}: a stated row for {label}, not a point of sector 0 of the neighbourhood")
+    defined = n == op.regular_valence or not op.extraordinary()
+    missing = [(0, x, y) for x, y in regular.order if (0, x, y) not in stated and (x, y) not in regular.rows]
+    if rules.center is CenterKind.VERTEX and CENTER not in stated:
+        missing.insert(0, CENTER)
+    if missing and not defined:
+        raise SchemeError(f"{rules.name}: the new point {missing[0]} needs a stated rule ({op.name} has none there)")
+    own = _regular_rows(rules, n, missing) if missing else {}
+    rows: list[Row] = []
+    for x, y in regular.order:
+        label = (0, x, y)
+        if label in stated:
+            rows.append(_clean(stated[label]))
+        elif label in own:
+            rows.append(own[label])
+        else:
+            rows.append({_absolute(k, n): w for k, w in regular.rows[(x, y)].items()})
+    centre: Row | None = None
+    if rules.center is CenterKind.VERTEX:
+        centre = _clean(stated[CENTER]) if CENTER in stated else own[CENTER]
+    matrix = SubdivisionMatrix(rules, charts, regular.order, tuple(rows), centre)
     if rules.tuning:
         from rigsub.subdivision.tuning import tune
 
@@ -126,32 +214,72 @@ def build_subdivision_matrix(rules: SchemeRules) -> SubdivisionMatrix:
     return matrix
 
 
+def _regular_rows(rules: Rules, n: int, labels: list[Label]) -> dict[Label, Row]:
+    """The rows of points next to the extraordinary element by the regular rules at valence n (where the operator
+    defines them: at the regular valence, or at every valence): refine the neighbourhood of valence n."""
+    op = operator_for(rules.operator)
+    table = rules.regular_table()
+    limit = max(Charts(rules.lattice, n).norm(label) for label in labels)
+    for rings in (2, 3, 4, 5):
+        _, stencils = op.refine(table, neighbourhood_mesh(rules.lattice, rules.center, n, rings), limit, False)
+        if all(label in stencils for label in labels):
+            return {label: _clean(stencils[label]) for label in labels}
+    raise SchemeError(f"{rules.name}: no regular rule for the points {labels[:3]} next to the extraordinary element")
+
+
+def _absolute(label: RelativeLabel, n: int) -> Label:
+    return label if label == CENTER else (label[0] % n, label[1], label[2])
+
+
+def _clean(row: Row | Stencil) -> Row:
+    out: Row = {}
+    for label, w in row.items():
+        w = simplify(w) if isinstance(w, Cyclo) else w
+        if not exact_is_zero(w):
+            out[label] = w
+    return out
+
+
+def regular_version(rules: Rules) -> Rules:
+    """The same operator and regular stencils on the regular lattice (regular valence, no stated rows, no tuning)."""
+    valence = operator_for(rules.operator).regular_valence
+    return dataclasses.replace(
+        rules, valence=valence, radius=Fraction(8), name=rules.name + "/regular", stated=(), tuning=()
+    )
+
+
 def check_structure(matrix: SubdivisionMatrix) -> None:
-    """Exact checks: every row sums to 1; S commutes with the sector rotation and with the reflection."""
+    """Exact checks on the rows of the centre and of sector 0: every row's points lie in the neighbourhood and its
+    weights sum to 1; the centre's row is invariant under the rotation of sectors; S commutes with the reflection
+    (the row of each reflected point is the reflected row). The other sectors' rows are rotations, so these
+    checks cover S."""
     name = matrix.rules.name
-    for i, row in enumerate(matrix.rows):
+    charts = matrix.charts
+    own = [((0, x, y), row) for (x, y), row in zip(matrix.sector_labels, matrix.sector_rows, strict=True)]
+    if matrix.centre_row is not None:
+        own.insert(0, (CENTER, matrix.centre_row))
+    for label, row in own:
         total: Exact = fmpq(0)
-        for w in row.values():
+        for old, w in row.items():
+            if not matrix.contains(old):
+                raise SchemeError(
+                    f"{name}: the neighbourhood of radius {matrix.rules.radius} is not invariant under subdivision "
+                    f"(the new point {label} depends on {old} outside it)"
+                )
             total = total + w
         if not exact_is_zero(simplify(total - 1)):
             raise SchemeError(
-                f"{name}: row of point {matrix.labels[i]} sums to {_show(simplify(total))}, not 1 (affine invariance)"
+                f"{name}: row of point {label} sums to {_show(simplify(total))}, not 1 (affine invariance)"
             )
-    charts = matrix.charts
-    index = matrix.index
-    rows = matrix.rows
-    for what, permute in (("rotation of sectors", charts.rotate), ("reflection", charts.reflect)):
-        image = [index[permute(lab)] for lab in matrix.labels]
-        for i, row in enumerate(rows):
-            target = rows[image[i]]
-            if len(target) != len(row):
-                raise SchemeError(f"{name}: S does not commute with the {what} (row {matrix.labels[i]})")
-            for j, w in row.items():
-                other = target.get(image[j])
-                if other is None or other != w:  # exact: canonical forms
-                    raise SchemeError(
-                        f"{name}: S does not commute with the {what} (entry {matrix.labels[i]}, {matrix.labels[j]})"
-                    )
+    if matrix.centre_row is not None:
+        rotated = {charts.rotate(k, 1): w for k, w in matrix.centre_row.items()}
+        if rotated != matrix.centre_row:
+            raise SchemeError(f"{name}: S does not commute with the rotation of sectors (row {CENTER})")
+    for label, row in own:
+        image = matrix.row(charts.reflect(label))
+        reflected = {charts.reflect(k): w for k, w in row.items()}
+        if image != reflected:
+            raise SchemeError(f"{name}: S does not commute with the reflection (row {label})")
 
 
 def _show(x: Exact) -> str:

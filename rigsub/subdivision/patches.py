@@ -23,8 +23,8 @@ from flint import fmpq, fmpq_mat
 from rigsub.exact.bernstein import TensorBezier, TriBezier, tri_indices
 from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.lattice import UNIT, Charts, Label
-from rigsub.subdivision.matrix import build_subdivision_matrix
-from rigsub.subdivision.rules import SchemeRules, regular_version
+from rigsub.subdivision.matrix import build_subdivision_matrix, regular_version
+from rigsub.subdivision.rules import Rules
 
 Point = tuple[int, int]
 """A point of a sector chart in units of 1/UNIT."""
@@ -158,7 +158,7 @@ class PatchBasis:
         return [[(p, w) for p, w in zip(points, row, strict=True) if w != 0] for row in self.matrix(cell)]
 
 
-def derive_patch_basis(rules: SchemeRules, layout: PatchLayout) -> PatchBasis:
+def derive_patch_basis(rules: Rules, layout: PatchLayout) -> PatchBasis:
     """Solve M_child A_i = D_i M_cell (plus affine invariance) exactly for every cell shape.
 
     Raises SchemeError when the regular stencils do not refine templates into
@@ -169,7 +169,7 @@ def derive_patch_basis(rules: SchemeRules, layout: PatchLayout) -> PatchBasis:
 
 
 @lru_cache(maxsize=16)
-def _derive(regular: SchemeRules, layout: PatchLayout) -> PatchBasis:
+def _derive(regular: Rules, layout: PatchLayout) -> PatchBasis:
     matrix = build_subdivision_matrix(regular)
     charts = Charts(regular.lattice, regular.valence)
     offset = (U, U)  # any cell works: the lattice is regular everywhere
@@ -196,7 +196,7 @@ def _derive(regular: SchemeRules, layout: PatchLayout) -> PatchBasis:
             a_rows = []
             for p in fine:
                 row = [fmpq(0)] * len(coarse)
-                for old, w in ((matrix.labels[j], w) for j, w in matrix.rows[matrix.index[label(p)]].items()):
+                for old, w in matrix.row(label(p)).items():
                     if old not in coarse_index:
                         raise SchemeError(f"{regular.name}: refined template leaves the template of its cell")
                     if not isinstance(w, fmpq):

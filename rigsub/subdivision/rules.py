@@ -1,70 +1,24 @@
-"""The vocabulary of stencils: a scheme at one valence is exact data built from these operators."""
+"""What a scheme is at one valence: a refinement operator with its regular stencils, the stated rows of S at the
+new points near the extraordinary element, and optional tuning (data, not code paths).
+
+The same data is the certificate's definition (rigsub.kernel.model.Definition): the checker rebuilds S from it.
+"""
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from fractions import Fraction
 
+from flint import fmpq
+
 from rigsub.exact.cyclotomic import Exact
-from rigsub.kernel.balls import Rational
-from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Label, LatticeKind
 
+Row = dict[Label, Exact]
+"""A row of S: old label -> exact weight."""
 
-@dataclass(frozen=True)
-class VertexStencil:
-    """New position of an old vertex: weights of the vertex, of each edge neighbour, of each face-diagonal neighbour."""
-
-    center: Exact
-    edge: Exact
-    diagonal: Exact = Rational(0)
-
-
-@dataclass(frozen=True)
-class EdgeStencil:
-    """New point on an old edge: weight of each endpoint and of each other corner ("wing") of the two adjacent faces."""
-
-    endpoint: Exact
-    wing: Exact
-
-
-@dataclass(frozen=True)
-class FaceCornerStencil:
-    """New point of a face next to corner i: ``weights[m]`` is the weight of corner i+m (counter-clockwise)."""
-
-    weights: tuple[Exact, ...]
-
-
-@dataclass(frozen=True)
-class PrimalSplit:
-    """Quadrisection: every face splits into four; vertex, edge (and, on squares, face) points by stencils.
-
-    ``extraordinary_vertex`` applies at the centre, ``regular_vertex`` at every other vertex.
-    """
-
-    regular_vertex: VertexStencil
-    extraordinary_vertex: VertexStencil
-    edge: EdgeStencil
-    face_corner: Exact | None = None
-
-
-@dataclass(frozen=True)
-class DualSplit:
-    """Doo–Sabin refinement: one new point per (face, corner); new faces for old faces, edges and vertices.
-
-    ``extraordinary_face`` applies to the central face, ``regular_face`` to every other face.
-    """
-
-    regular_face: FaceCornerStencil
-    extraordinary_face: FaceCornerStencil
-
-
-@dataclass(frozen=True)
-class DualCentroid:
-    """The net of face midpoints: one new point per face (the centroid of its corners), one new face per vertex."""
-
-
-Operator = PrimalSplit | DualSplit | DualCentroid
+H = UNIT // 2
 
 
 @dataclass(frozen=True)
@@ -83,35 +37,60 @@ class EigenvalueReplacement:
     image: tuple[Exact, ...]
 
 
-@dataclass(frozen=True)
-class SchemeRules:
-    """A scheme instantiated at one valence: lattice, central element, neighbourhood radius, and one step of operators.
+Stencils = tuple[tuple[str, tuple[tuple[str, fmpq], ...]], ...]
+"""Regular stencils in hashable form: ((stencil name, ((weight name, weight), ...)), ...)."""
 
-    The subdivision matrix acts on the labels of norm at most ``radius`` (the
-    neighbourhood whose regular part determines one ring of the
-    characteristic map, umlauf2000 §2).
+
+def stencils(table: Mapping[str, Mapping[str, fmpq]]) -> Stencils:
+    """Regular stencils from a table {name: {weight name: weight}} (sorted, hashable)."""
+    return tuple(
+        (name, tuple(sorted((k, fmpq(w)) for k, w in weights.items()))) for name, weights in sorted(table.items())
+    )
+
+
+@dataclass(frozen=True)
+class Rules:
+    """A scheme instantiated at one valence.
+
+    ``operator`` names a refinement operator (rigsub.subdivision.operators) whose ``regular`` stencils act on the
+    regular lattice; ``stated`` gives the rows of S at the new points (sector 0, or the centre) whose rules
+    involve the extraordinary element or differ from the regular ones; ``radius`` bounds the neighbourhood S acts
+    on (the regular part around it determines one ring of the characteristic map, umlauf2000 §2).
     """
 
     name: str
+    operator: str
     lattice: LatticeKind
     center: CenterKind
     valence: int
     radius: Fraction
-    steps: tuple[Operator, ...]
-    tuning: tuple[EigenvalueReplacement, ...] = ()
+    regular: Stencils
+    stated: tuple[tuple[Label, tuple[tuple[Label, Exact], ...]], ...] = field(default=(), compare=False)
+    tuning: tuple[EigenvalueReplacement, ...] = field(default=(), compare=False)
+
+    def regular_table(self) -> dict[str, dict[str, fmpq]]:
+        return {name: dict(weights) for name, weights in self.regular}
+
+    def stated_rows(self) -> dict[Label, Row]:
+        return {label: dict(row) for label, row in self.stated}
 
 
-def regular_version(rules: SchemeRules) -> SchemeRules:
-    """The same stencils on the regular lattice: regular valence, the regular rule also at the centre."""
-    steps: list[Operator] = []
-    for op in rules.steps:
-        if isinstance(op, PrimalSplit):
-            steps.append(dataclasses.replace(op, extraordinary_vertex=op.regular_vertex))
-        elif isinstance(op, DualSplit):
-            steps.append(dataclasses.replace(op, extraordinary_face=op.regular_face))
-        else:
-            steps.append(op)
-    valence = 6 if rules.lattice is LatticeKind.TRIANGLE else 4
-    return dataclasses.replace(
-        rules, valence=valence, radius=Fraction(8), steps=tuple(steps), name=rules.name + "/regular", tuning=()
-    )
+def stated(rows: Mapping[Label, Mapping[Label, Exact]]) -> tuple[tuple[Label, tuple[tuple[Label, Exact], ...]], ...]:
+    """Stated rows in the form Rules keeps."""
+    return tuple((label, tuple(row.items())) for label, row in rows.items())
+
+
+def vertex_row(n: int, center: Exact, edge: Exact, diagonal: Exact | None = None) -> Row:
+    """The centre's row of a vertex rule: ``center`` at the centre, ``edge`` at every edge neighbour and
+    ``diagonal`` at every face-diagonal neighbour (quadrilateral nets)."""
+    row: Row = {CENTER: center}
+    for k in range(n):
+        row[(k, UNIT, 0)] = edge
+        if diagonal is not None:
+            row[(k, UNIT, UNIT)] = diagonal
+    return {label: w for label, w in row.items() if w != 0}
+
+
+def ngon_row(weights: tuple[Exact, ...]) -> Row:
+    """The row of the central n-gon's new point next to its corner 0: weights[m] at corner m (counter-clockwise)."""
+    return {(m, H, H): w for m, w in enumerate(weights) if w != 0}

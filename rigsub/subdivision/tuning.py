@@ -21,7 +21,7 @@ from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.fourier import fourier_block
 from rigsub.subdivision.matrix import SubdivisionMatrix
-from rigsub.subdivision.rules import EigenvalueReplacement, SchemeRules
+from rigsub.subdivision.rules import EigenvalueReplacement, Rules
 
 
 def _conjugate(x: Exact) -> Exact:
@@ -44,7 +44,8 @@ def tuning_polynomial(chi: FieldPoly, replacement: EigenvalueReplacement) -> Fie
 
 
 def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> SubdivisionMatrix:
-    """The subdivision matrix with the roots of one factor of a block (and its conjugate block) replaced."""
+    """The subdivision matrix with the roots of one factor of a block (and its conjugate block) replaced: the sector
+    couplings of sector 0's rows change by (2/n) Re(omega^(-jm) (B' - B)) at every offset m."""
     n = matrix.valence
     j = replacement.block % n
     if j == 0 or 2 * j == n:
@@ -53,7 +54,7 @@ def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> Subdi
     change = block.evaluate_poly(tuning_polynomial(block.charpoly(), replacement))
     field = CyclotomicField.of(n)
     sector = matrix.sector_labels
-    rows = [dict(r) for r in matrix.rows]
+    rows = [dict(r) for r in matrix.sector_rows]
     for p in range(block.size):
         for q in set(change.rows[p]) | set(block.rows[p]):
             delta = simplify(change.entry(p, q) - block.entry(p, q))
@@ -64,16 +65,16 @@ def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> Subdi
                 coupling = simplify((term + _conjugate(term)) * fmpq(1, n))
                 if exact_is_zero(coupling):
                     continue
-                for k in range(n):
-                    r = matrix.index[(k, *sector[p])]
-                    c = matrix.index[((k + m) % n, *sector[q])]
-                    rows[r][c] = simplify(rows[r].get(c, fmpq(0)) + coupling)
-                    if exact_is_zero(rows[r][c]):
-                        del rows[r][c]
-    return dataclasses.replace(matrix, rows=tuple(rows))
+                key = (m, *sector[q])
+                total = simplify(rows[p].get(key, fmpq(0)) + coupling)
+                if exact_is_zero(total):
+                    rows[p].pop(key, None)
+                else:
+                    rows[p][key] = total
+    return dataclasses.replace(matrix, sector_rows=tuple(rows))
 
 
-def introduced_eigenvalues(rules: SchemeRules) -> list[acb] | None:
+def introduced_eigenvalues(rules: Rules) -> list[acb] | None:
     """Enclosures of every eigenvalue that tuning put into blocks 1 and n-1 (the images r(x) of the replaced roots
     x), or None when the replaced roots cannot be isolated.
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from rigsub.api import check_and_bind
 from rigsub.check.files import Unreadable, certificate_paths, read_bounded
 from rigsub.check.report import CheckReport
-from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.errors import RigsubError, SchemaError
 from rigsub.kernel.model import read_certificate
 from rigsub.sweep.columns import BOUND, certificate_columns
 from rigsub.sweep.store import Row, Store
@@ -32,17 +32,24 @@ class Item:
 
 
 def file_items(arguments: list[str]) -> list[Item]:
-    """The certificates named on the command line (directories expanded; FIFOs, devices, oversized files and
-    missing names become unreadable items with the reason)."""
+    """The certificates named on the command line, directories expanded (FIFOs, devices and oversized files become
+    unreadable items with the reason; a name that does not exist, or a directory without certificates, is a usage
+    error)."""
+    for text in arguments:
+        path = Path(text)
+        if not path.exists():
+            raise RigsubError(f"no such file or directory: '{text}'")
+        if path.is_dir() and not any(path.glob("*.json")):
+            raise RigsubError(f"directory '{text}' holds no certificates (*.json)")
     items = []
     for path, skipped in certificate_paths(arguments):
         if skipped is not None:
-            items.append(Item(str(path), None, f"unreadable: {skipped}"))
+            items.append(Item(str(path), None, f"unreadable file: {skipped}"))
             continue
         try:
             items.append(Item(str(path), read_bounded(Path(path))))
         except Unreadable as err:
-            items.append(Item(str(path), None, f"unreadable: {err}"))
+            items.append(Item(str(path), None, f"unreadable file: {err}"))
     return items
 
 

@@ -12,7 +12,7 @@ from typing import Any
 
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
-from rigsub.kernel.model import dumps
+from rigsub.kernel.model import dumps, read_certificate
 from rigsub.schemes import get_scheme
 from rigsub.sweep.columns import certificate_columns
 from rigsub.sweep.store import Row, canonical_params
@@ -58,9 +58,8 @@ def run_task(task: Task) -> dict[str, Any]:
         }
         text = None
         if result.proofs is not None:
-            certificate = build_certificate(result, scheme.patch_layout)
-            columns = certificate_columns(certificate)
-            text = dumps(certificate.to_json())
+            text = dumps(build_certificate(result, scheme.patch_layout).to_json())
+            columns = certificate_columns(read_certificate(text))
         return {
             **columns,
             "seconds": time.perf_counter() - start,

@@ -1,0 +1,37 @@
+"""Primal quadrisection of quadrilateral nets (Catmull–Clark type): vertex, edge and face points by stencils."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from rigsub.subdivision.lattice import CENTER, CenterKind, Label, LatticeKind
+from rigsub.subdivision.mesh import Mesh
+from rigsub.subdivision.operators import Stencil, Table, checked_table
+from rigsub.subdivision.operators.primal_split import primal_split
+
+
+class PrimalQuad:
+    """New vertex point: center * v + edge * (edge neighbours) + diagonal * (face-diagonal neighbours); new edge
+    point: endpoint * (its ends) + wing * (the four other corners of its two faces); new face point: corner * (each
+    corner). The extraordinary vertex's rule is stated by the scheme."""
+
+    name: ClassVar[str] = "primal-quad"
+    lattice: ClassVar[LatticeKind] = LatticeKind.QUAD
+    center: ClassVar[CenterKind] = CenterKind.VERTEX
+    regular_valence: ClassVar[int] = 4
+    layout: ClassVar[dict[str, tuple[str, ...]]] = {
+        "vertex": ("center", "edge", "diagonal"),
+        "edge": ("endpoint", "wing"),
+        "face": ("corner",),
+    }
+
+    def refine(
+        self, table: Table, mesh: Mesh, limit: int, with_faces: bool
+    ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
+
+    def extraordinary(self) -> list[Label]:
+        return [CENTER]
+
+
+OPERATOR = PrimalQuad()

@@ -1,0 +1,32 @@
+"""Primal quadrisection of triangular nets (Loop type): vertex points and edge points by their stencils."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from rigsub.subdivision.lattice import CENTER, CenterKind, Label, LatticeKind
+from rigsub.subdivision.mesh import Mesh
+from rigsub.subdivision.operators import Stencil, Table, checked_table
+from rigsub.subdivision.operators.primal_split import primal_split
+
+
+class PrimalTriangle:
+    """New vertex point: center * v + edge * (each neighbour); new edge point: endpoint * (its ends) + wing * (the
+    opposite corners of its two triangles). The extraordinary vertex's rule is stated by the scheme."""
+
+    name: ClassVar[str] = "primal-triangle"
+    lattice: ClassVar[LatticeKind] = LatticeKind.TRIANGLE
+    center: ClassVar[CenterKind] = CenterKind.VERTEX
+    regular_valence: ClassVar[int] = 6
+    layout: ClassVar[dict[str, tuple[str, ...]]] = {"vertex": ("center", "edge"), "edge": ("endpoint", "wing")}
+
+    def refine(
+        self, table: Table, mesh: Mesh, limit: int, with_faces: bool
+    ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
+
+    def extraordinary(self) -> list[Label]:
+        return [CENTER]
+
+
+OPERATOR = PrimalTriangle()
