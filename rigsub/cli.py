@@ -12,7 +12,7 @@ import sys
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -128,34 +128,37 @@ def exit_code(verdicts: Sequence[str]) -> int:
     return EXIT_OK
 
 
-def spectrum_table(results: Sequence[SpectrumResult], title: str) -> Table:
+@dataclass
+class TableRows:
+    """A results table kept as text while a command runs: per valence its cells, its verdict and, unless certified,
+    a note with the reason. No result object (exact eigenvalues, proofs) outlives its valence, so the memory of a
+    long range stays that of its largest valence."""
+
+    cells: list[tuple[str, ...]] = field(default_factory=list)
+    verdicts: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
+        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[verdict]
+        self.cells.append((str(valence), *cells, f"[{style}]{verdict}[/{style}]"))
+        self.verdicts.append(verdict)
+        if verdict != CERTIFIED:
+            self.notes.append(f"n={valence}: {reason}")
+
+
+def spectrum_cells(r: SpectrumResult) -> tuple[str, ...]:
+    """λ, μ, gap, curvature and p* of one valence, as the spectrum table prints them."""
+    return short(r.lambda_ball), short(r.mu_ball), short(r.gap, 4), r.curvature, short(r.p_star, 5)
+
+
+def spectrum_table(rows: TableRows, title: str) -> Table:
     table = Table(title=title, show_lines=False)
-    for name, justify in (
-        ("n", "right"),
-        ("λ", "left"),
-        ("μ", "left"),
-        ("gap λ-μ", "left"),
-        ("curvature", "left"),
-        ("p*", "left"),
-        ("verdict", "left"),
-    ):
-        table.add_column(name, justify=justify)  # type: ignore[arg-type]
-    notes = []
-    for r in results:
-        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
-        table.add_row(
-            str(r.valence),
-            short(r.lambda_ball),
-            short(r.mu_ball),
-            short(r.gap, 4),
-            r.curvature,
-            short(r.p_star, 5),
-            f"[{style}]{r.verdict}[/{style}]",
-        )
-        if r.verdict != CERTIFIED:
-            notes.append(f"n={r.valence}: {r.reason}")
-    if notes:
-        table.caption = "\n".join(notes)
+    for name in ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict"):
+        table.add_column(name, justify="right" if name == "n" else "left")
+    for cells in rows.cells:
+        table.add_row(*cells)
+    if rows.notes:
+        table.caption = "\n".join(rows.notes)
     return table
 
 
@@ -167,17 +170,17 @@ def command_spectrum(args: argparse.Namespace) -> int:
     for n in valences:
         scheme.check_valence(n)
     bits, top = precision_from_args(args)
-    results = []
+    rows = TableRows()
     with Reporter(len(valences), f"spectrum {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
-            results.append(result)
+            rows.add(n, result.verdict, result.reason, spectrum_cells(result))
             reporter.finished(f"n={n}", result.verdict)
             if args.json:
                 print(json.dumps(result.to_json(full=args.full)), flush=True)
     if not args.json:
-        _console().print(spectrum_table(results, f"Spectrum of {scheme.label()} (Reif's conditions)"))
-    return exit_code([r.verdict for r in results])
+        _console().print(spectrum_table(rows, f"Spectrum of {scheme.label()} (Reif's conditions)"))
+    return exit_code(rows.verdicts)
 
 
 MARK = {
@@ -188,30 +191,25 @@ MARK = {
 }
 
 
-def certify_table(results: Sequence[CertifyResult], title: str) -> Table:
+def certify_cells(r: CertifyResult) -> tuple[str, ...]:
+    """λ, μ and the mark of every check and injectivity method of one valence, as the certify table prints them."""
+    methods = r.injectivity_methods
+    return (
+        short(r.spectrum.lambda_ball, 6),
+        short(r.spectrum.mu_ball, 6),
+        MARK.get(r.checks["spectrum"].verdict, "-"),
+        MARK.get(r.checks["regularity"].verdict, "-"),
+        *(MARK.get(methods[m].verdict, "-") if m in methods else "-" for m in ("cor-4.3", "winding", "cones")),
+    )
+
+
+def certify_table(rows: TableRows, title: str, directory: Path | None) -> Table:
     table = Table(title=title, box=box.SIMPLE_HEAD)
     for name in ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict"):
         table.add_column(name, justify="right" if name == "n" else "left", no_wrap=name == "verdict")
-    notes = []
-    for r in results:
-        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
-        methods = r.injectivity_methods
-        table.add_row(
-            str(r.valence),
-            short(r.spectrum.lambda_ball, 6),
-            short(r.spectrum.mu_ball, 6),
-            MARK.get(r.checks["spectrum"].verdict, "-"),
-            MARK.get(r.checks["regularity"].verdict, "-"),
-            MARK.get(methods["cor-4.3"].verdict, "-") if "cor-4.3" in methods else "-",
-            MARK.get(methods["winding"].verdict, "-") if "winding" in methods else "-",
-            MARK.get(methods["cones"].verdict, "-") if "cones" in methods else "-",
-            f"[{style}]{r.verdict}[/{style}]",
-        )
-        if r.verdict != CERTIFIED:
-            notes.append(f"n={r.valence}: {r.reason}")
-    paths = [r.certificate_path for r in results if r.certificate_path]
-    if paths:
-        notes.insert(0, f"certificates: {Path(paths[0]).parent}/")
+    for cells in rows.cells:
+        table.add_row(*cells)
+    notes = ([f"certificates: {directory}/"] if directory is not None else []) + rows.notes
     if notes:
         table.caption = "\n".join(notes)
     return table
@@ -246,20 +244,22 @@ def output_directory(text: str, option: str = "--out") -> Path:
 def command_certify(args: argparse.Namespace) -> int:
     scheme, valences, bits, top = certify_options(args)
     out = None if args.no_certificates else output_directory(args.out)
-    results = []
+    rows = TableRows()
+    written: Path | None = None
     with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = certify_valence(scheme, n, prec=bits, max_prec=top, depth=args.depth, method=args.method)
             if out is not None and result.proofs is not None:
                 path = write_certificate(build_certificate(result, scheme.patch_layout), out)
                 result = replace(result, certificate_path=str(path))
-            results.append(result)
+                written = path.parent
+            rows.add(n, result.verdict, result.reason, certify_cells(result))
             reporter.finished(f"n={n}", result.verdict)
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
-        _console().print(certify_table(results, f"C1 certificates for {scheme.label()}"))
-    return exit_code([r.verdict for r in results])
+        _console().print(certify_table(rows, f"C1 certificates for {scheme.label()}", written))
+    return exit_code(rows.verdicts)
 
 
 def certificate_files(paths: Sequence[str]) -> list[Path]:

@@ -12,6 +12,10 @@ from rigsub.kernel.errors import PrecisionExhausted
 
 Exact = Union[fmpq, "Cyclo"]
 
+FIELDS_KEPT = 8
+"""Fields shared by ``CyclotomicField.of``: one valence uses a few (Q(zeta_n), Q(zeta_4n), the symbol's orders), and
+each field caches up to N powers of zeta, so a sweep over a long range must not keep the fields of every valence."""
+
 
 class CyclotomicField:
     """The field Q(zeta_N) with zeta_N = exp(2 pi i / N).
@@ -40,9 +44,9 @@ class CyclotomicField:
         self._zeta_balls: dict[int, acb] = {}
 
     @staticmethod
-    @functools.lru_cache(maxsize=256)
+    @functools.lru_cache(maxsize=FIELDS_KEPT)
     def of(order: int) -> CyclotomicField:
-        """The (shared) field Q(zeta_order)."""
+        """The (shared) field Q(zeta_order); the ``FIELDS_KEPT`` most recently used fields are kept."""
         return CyclotomicField(order)
 
     def __repr__(self) -> str:
