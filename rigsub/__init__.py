@@ -1,7 +1,8 @@
 """rigsub: rigorous verification of C1 smoothness of subdivision surfaces at extraordinary vertices.
 
 The names below load lazily (PEP 562): ``import rigsub.check`` loads the checker and the kernel only,
-nothing of the producer.
+nothing of the producer. ``RigsubError`` is the one exception type the API raises for bad input (a one-line
+message: what is wrong, what is accepted).
 """
 
 from __future__ import annotations
@@ -13,10 +14,16 @@ from rigsub.version import __version__
 
 if TYPE_CHECKING:
     from rigsub.api import certify, check, spectrum
+    from rigsub.kernel.errors import RigsubError
 
-_LAZY = {"certify": "rigsub.api", "check": "rigsub.api", "spectrum": "rigsub.api"}
+_LAZY = {
+    "certify": "rigsub.api",
+    "check": "rigsub.api",
+    "spectrum": "rigsub.api",
+    "RigsubError": "rigsub.kernel.errors",
+}
 
-__all__ = ["__version__", "certify", "check", "spectrum"]
+__all__ = ["RigsubError", "__version__", "certify", "check", "spectrum"]
 
 
 def __getattr__(name: str) -> Any:

@@ -1,4 +1,9 @@
-"""The library entry points: ``spectrum``, ``certify`` and ``check``."""
+"""The library entry points: ``spectrum``, ``certify`` and ``check``.
+
+Bad input (an unknown scheme or parameter, a valence, precision, depth or method out of range, an unreadable
+certificate file) raises ``rigsub.RigsubError`` with a one-line message saying what is wrong and what is accepted,
+before any work starts; the checks are those of the command line (``rigsub.options``).
+"""
 
 from __future__ import annotations
 
@@ -12,7 +17,9 @@ from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
 from rigsub.certificate import bind_to_scheme, build_certificate
 from rigsub.check import CheckReport, check_certificate
 from rigsub.kernel.balls import DEFAULT_PRECISION
+from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.schema import loads
+from rigsub.options import checked_depth, checked_method, checked_precision, checked_valence
 from rigsub.schemes import Scheme, get_scheme
 
 
@@ -23,17 +30,20 @@ def resolve_scheme(scheme: str | Scheme, params: dict[str, object]) -> Scheme:
     """
     if isinstance(scheme, Scheme):
         if params:
-            raise TypeError("parameters are part of a Scheme object; pass them to get_scheme instead")
+            raise RigsubError("parameters are part of a Scheme object: pass them to get_scheme instead")
         return scheme
     named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
     return get_scheme(scheme, named)
 
 
-def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **params: object) -> SpectrumResult:
+def spectrum(
+    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+) -> SpectrumResult:
     """Certify or refute the spectral conditions of Reif's theorem for ``scheme`` at valence ``n``.
 
-    Parameters are exact rationals (``alpha="3/8"``, ``beta=fmpq(1, 12)``).
-    The result is immutable; balls enclose the true values.
+    Parameters are exact rationals (``alpha="3/8"``, ``beta=fmpq(1, 12)``). ``prec`` is the starting precision,
+    raised up to ``max_prec`` (default max(4 prec, 1024)) where undecided. The result is immutable; balls enclose
+    the true values. Bad input raises RigsubError (see the module docstring).
 
     >>> from flint import fmpq
     >>> r = spectrum("loop", 5)
@@ -51,8 +61,14 @@ def spectrum(scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, **p
     '1 > lambda = 1/3'
     >>> spectrum("midpoint", 3).reason[:39]
     'lambda = 5/18 is not double: block 0 al'
+    >>> spectrum("loop", 10**6)
+    Traceback (most recent call last):
+    ...
+    rigsub.kernel.errors.RigsubError: valence 1000000 is not allowed for 'loop' (accepted: integers 3..100000)
     """
-    return analyse_spectrum(resolve_scheme(scheme, params), n, prec=prec)
+    chosen = resolve_scheme(scheme, params)
+    bits, top = checked_precision(prec, max_prec)
+    return analyse_spectrum(chosen, checked_valence(chosen, n), prec=bits, max_prec=top)
 
 
 def certify(
@@ -60,11 +76,15 @@ def certify(
     n: int,
     *,
     prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
     depth: int = DEFAULT_DEPTH,
     method: str = "auto",
     **params: object,
 ) -> CertifyResult:
     """Prove (or refute) that ``scheme`` is C1 at valence ``n``; the result carries its certificate.
+
+    Precision and depth escalate from ``prec`` and ``depth`` up to ``max_prec`` where undecided; ``method`` is one
+    of auto, all, bezier, winding, cones (as ``rigsub certify --method``). Bad input raises RigsubError.
 
     >>> r = certify("catmull-clark", 5)
     >>> r.verdict, r.checks["injectivity"].method
@@ -73,7 +93,10 @@ def certify(
     True
     """
     chosen = resolve_scheme(scheme, params)
-    result = certify_valence(chosen, n, prec=prec, depth=depth, method=method)
+    valence = checked_valence(chosen, n)
+    bits, top = checked_precision(prec, max_prec)
+    levels, how = checked_depth(depth), checked_method(method)
+    result = certify_valence(chosen, valence, prec=bits, max_prec=top, depth=levels, method=how)
     if result.proofs is None:
         return result
     return replace(result, certificate=build_certificate(result, chosen.patch_layout))
@@ -83,7 +106,10 @@ def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
     """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker, then check that
     its rules are those of the shipped scheme it names."""
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
-        certificate = Path(certificate).read_text()
+        try:
+            certificate = Path(certificate).read_text()
+        except (OSError, UnicodeDecodeError) as err:
+            raise RigsubError(f"cannot read the certificate '{certificate}': {err}") from None
     return check_and_bind(certificate)
 
 

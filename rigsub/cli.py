@@ -25,8 +25,9 @@ from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumR
 from rigsub.api import check_and_bind
 from rigsub.certificate import build_certificate, write_certificate
 from rigsub.check import CheckReport
-from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION
+from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
+from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.engine import pending, sweep, workers_from
@@ -41,8 +42,6 @@ EXIT_REFUTED = 1
 EXIT_USAGE = 2
 EXIT_INCONCLUSIVE = 3
 EXIT_PIPE_CLOSED = 141
-
-MAX_VALENCE = 100_000
 
 
 def _console() -> Console:
@@ -103,13 +102,12 @@ def scheme_from_args(args: argparse.Namespace) -> Scheme:
 
 def precision_from_args(args: argparse.Namespace) -> tuple[int, int | None]:
     """(--prec, --max-prec), checked."""
-    bits = int(args.prec)
-    if not 32 <= bits <= MAX_PRECISION:
-        raise RigsubError(f"--prec {bits} is out of range (accepted: 32..{MAX_PRECISION} bits)")
-    top = args.max_prec
-    if top is not None and not bits <= top <= MAX_PRECISION:
-        raise RigsubError(f"--max-prec {top} is out of range (accepted: --prec..{MAX_PRECISION} bits)")
-    return bits, top
+    return checked_precision(args.prec, getattr(args, "max_prec", None), ("--prec", "--max-prec"))
+
+
+def valences_from_args(args: argparse.Namespace, scheme: Scheme) -> list[int]:
+    """--valence, every valence checked against the scheme."""
+    return [checked_valence(scheme, n) for n in parse_valences(args.valence)]
 
 
 def short(ball: Any, digits: int = 8) -> str:
@@ -166,9 +164,7 @@ def command_spectrum(args: argparse.Namespace) -> int:
     if args.full and not args.json:
         raise RigsubError("--full lists the eigenvalues in the JSON output: use it with --json")
     scheme = scheme_from_args(args)
-    valences = parse_valences(args.valence)
-    for n in valences:
-        scheme.check_valence(n)
+    valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
     rows = TableRows()
     with Reporter(len(valences), f"spectrum {scheme.label()}", args.progress) as reporter:
@@ -218,12 +214,9 @@ def certify_table(rows: TableRows, title: str, directory: Path | None) -> Table:
 def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, int | None]:
     """(scheme, valences, --prec, --max-prec) of certify and sweep, every value checked."""
     scheme = scheme_from_args(args)
-    valences = parse_valences(args.valence)
-    for n in valences:
-        scheme.check_valence(n)
+    valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
-    if not 0 <= args.depth <= 16:
-        raise RigsubError(f"--depth {args.depth} is out of range (accepted: 0..16)")
+    checked_depth(args.depth, "--depth")
     return scheme, valences, bits, top
 
 
@@ -461,17 +454,17 @@ def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None
 
 def command_plot(args: argparse.Namespace) -> int:
     scheme = scheme_from_args(args)
-    valences = parse_valences(args.valence)
+    valences = valences_from_args(args, scheme)
     if len(valences) != 1:
         raise RigsubError("plot takes one valence (e.g. --valence 7)")
     n = valences[0]
-    scheme.check_valence(n)
+    bits, _ = precision_from_args(args)
     if args.rings < 1:
         raise RigsubError(f"--rings {args.rings}: draw at least one ring (accepted: 1 or more)")
     image = _image_path(args.out)
     if scheme.patch_layout is None:
         raise RigsubError(f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(_drawable())})")
-    result = certify_valence(scheme, n, prec=int(args.prec))
+    result = certify_valence(scheme, n, prec=bits)
     if result.proofs is None or result.proofs.cmap is None:
         raise RigsubError(f"no characteristic map at valence {n}: {result.reason}")
     from rigsub.ui.plot import plot_characteristic_map
