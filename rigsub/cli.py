@@ -8,6 +8,7 @@ import json
 import math
 import os
 import re
+import signal
 import sys
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
@@ -31,6 +32,7 @@ from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checke
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.engine import pending, sweep, workers_from
+from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
 from rigsub.sweep.report import Change, Summary, write_report
 from rigsub.sweep.store import Row, Store, canonical_params
 from rigsub.sweep.tasks import ERROR, Task
@@ -42,6 +44,12 @@ EXIT_REFUTED = 1
 EXIT_USAGE = 2
 EXIT_INCONCLUSIVE = 3
 EXIT_PIPE_CLOSED = 141
+EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread and handled like Ctrl-C: work stops, what was stored stays."""
 
 
 def _console() -> Console:
@@ -326,19 +334,24 @@ def command_check(args: argparse.Namespace) -> int:
     readable = [(name, text) for name, text in items if text is not None]
     reports: dict[str, CheckReport] = {n: CheckReport(False, None, None, None, (r,)) for n, r in unreadable.items()}
     workers = workers_from(args.workers)
-    with Reporter(len(items), "check", args.progress) as reporter, ProcessPoolExecutor(max_workers=workers) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=bind_to_coordinator, initargs=worker_binding())
+    with Reporter(len(items), "check", args.progress) as reporter, pool:
         results: Iterator[tuple[str, CheckReport]] = (
             map(_check_text, readable)
             if workers == 1 or len(readable) < 2
             else pool.map(_check_text, readable, chunksize=max(1, len(readable) // (8 * workers)))
         )
-        for name, report in results:
-            if name in rows and report.ok:
-                report = _bound_to_row(report, rows[name])
-            reports[name] = report
-            reporter.finished(name, "ok" if report.ok else "failed")
-            if args.json:
-                print(json.dumps({"file": name, **report.to_json()}), flush=True)
+        try:
+            for name, report in results:
+                if name in rows and report.ok:
+                    report = _bound_to_row(report, rows[name])
+                reports[name] = report
+                reporter.finished(name, "ok" if report.ok else "failed")
+                if args.json:
+                    print(json.dumps({"file": name, **report.to_json()}), flush=True)
+        except BaseException:  # interrupted: end the checker processes now
+            stop_pool(pool)
+            raise
         for name in unreadable:
             reporter.finished(name, "failed")
             if args.json:
@@ -383,9 +396,15 @@ def command_sweep(args: argparse.Namespace) -> int:
             def finished(task: Task, verdict: str) -> None:
                 reporter.finished(f"n={task.valence}", verdict)
 
-            summary = sweep(
-                store, tasks, workers=workers, executor=args.executor, scheduler=args.scheduler, on_result=finished
-            )
+            try:
+                summary = sweep(
+                    store, tasks, workers=workers, executor=args.executor, scheduler=args.scheduler, on_result=finished
+                )
+            except KeyboardInterrupt as stop:
+                raise type(stop)(
+                    f"every result stored so far is kept in {args.store} ({reporter.done} from this run); "
+                    "run the same command to resume"
+                ) from None
         key = canonical_params(dict(params))
         verdicts = {r.valence: r.verdict for r in store.rows(scheme.name) if r.params == key and r.valence in valences}
     counts = Counter(verdicts.values())
@@ -766,6 +785,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return EXIT_USAGE
     handler: Callable[[argparse.Namespace], int] = args.handler
+    previous = _terminate_like_interrupt()
     try:
         return handler(args)
     except RigsubError as err:
@@ -774,13 +794,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as err:
         print(f"rigsub: error: {err.strerror or err}: {err.filename or ''}".rstrip(": "), file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("rigsub: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as stop:
+        what = "terminated (SIGTERM)" if isinstance(stop, Terminated) else "interrupted"
+        print(f"rigsub: {what}" + (f": {stop}" if str(stop) else ""), file=sys.stderr)
+        return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
     except BrokenPipeError:
         # the reader closed the pipe (e.g. `| head`): stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_PIPE_CLOSED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _terminate_like_interrupt() -> signal.Handlers | Callable[..., Any] | int | None:
+    """Make SIGTERM raise ``Terminated`` in the main thread (as Ctrl-C raises KeyboardInterrupt); the previous
+    handler, to restore, or None when not in the main thread (where no handler can be installed)."""
+
+    def terminate(signum: int, frame: object) -> None:
+        raise Terminated()
+
+    try:
+        return signal.signal(signal.SIGTERM, terminate)
+    except ValueError:
+        return None
 
 
 __all__ = ["__version__", "main", "parse_params", "parse_valences"]

@@ -7,6 +7,9 @@ running are retried alone, so only a task that kills its worker is charged;
 on Dask the scheduler reschedules the task. A task that still fails after
 ``retries`` is stored as an error saying how it failed, and the sweep goes
 on. ``attempts`` in a row is the attempt on which the task finished.
+Every local worker process ends with the coordinating process, however it
+ends (``rigsub.sweep.lifeline``); interrupted, the coordinator ends its
+workers at once and the rows already stored stay.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from rigsub.kernel.errors import RigsubError
+from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
 from rigsub.sweep.store import Store, canonical_params
 from rigsub.sweep.tasks import Task, failure, make_row, run_task
 from rigsub.version import __version__
@@ -105,8 +109,9 @@ def run_local(tasks: Sequence[Task], workers: int, sink: Sink, run: Runner = run
 _WORKER: tuple[Any, Runner] | None = None
 
 
-def _init_worker(started: Any, run: Runner) -> None:
+def _init_worker(started: Any, run: Runner, binding: tuple[int, int | None]) -> None:
     global _WORKER
+    bind_to_coordinator(*binding)
     _WORKER = (started, run)
 
 
@@ -126,7 +131,7 @@ def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner) -> tup
     broken: list[int] = []
     futures: dict[Future[dict[str, Any]], int] = {}
     with ProcessPoolExecutor(
-        max_workers=min(workers, len(tasks)), initializer=_init_worker, initargs=(started, run)
+        max_workers=min(workers, len(tasks)), initializer=_init_worker, initargs=(started, run, worker_binding())
     ) as pool:
         try:
             for index, task in enumerate(tasks):
@@ -145,9 +150,8 @@ def _pool_round(tasks: list[Task], workers: int, sink: Sink, run: Runner) -> tup
                 except Exception as err:  # the runner raised, or its result could not be sent back
                     outcome = failure(f"{type(err).__name__}: {err}", "".join(traceback.format_exception(err)))
                 sink(tasks[index], outcome, 1)
-        except BaseException:  # KeyboardInterrupt, or the store failed: finish no more tasks than running now
-            for future in futures:
-                future.cancel()
+        except BaseException:  # interrupted (Ctrl-C, SIGTERM), or the store failed: end the workers now
+            stop_pool(pool)
             raise
     broken.sort()
     # a task done whose result the broken pool lost is not a suspect: it runs again like one not started
@@ -173,7 +177,9 @@ def _run_alone(task: Task, run: Runner) -> tuple[dict[str, Any] | None, int | No
     """Run one task in a process of its own: (its outcome, or None if the process died; its pid; its exit code)."""
     context = multiprocessing.get_context()
     reader, writer = context.Pipe(duplex=False)
-    process = context.Process(target=_alone_main, args=(run, task, writer), name=f"rigsub {task.label()}")
+    process = context.Process(
+        target=_alone_main, args=(run, task, writer, worker_binding(context)), name=f"rigsub {task.label()}"
+    )
     process.start()
     writer.close()
     try:
@@ -191,7 +197,8 @@ def _run_alone(task: Task, run: Runner) -> tuple[dict[str, Any] | None, int | No
     return outcome, process.pid, process.exitcode
 
 
-def _alone_main(run: Runner, task: Task, writer: Connection) -> None:
+def _alone_main(run: Runner, task: Task, writer: Connection, binding: tuple[int, int | None]) -> None:
+    bind_to_coordinator(*binding)
     try:
         outcome = run(task)
     except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the coordinating process stops the sweep
