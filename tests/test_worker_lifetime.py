@@ -3,6 +3,7 @@ interrupted sweep resumes with the same command, without loss or duplicates."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sqlite3
@@ -109,10 +110,8 @@ def _start(argv: list[str], env: dict[str, str] | None = None) -> subprocess.Pop
 
 
 def _end_group(process: subprocess.Popen[str]) -> None:
-    try:
+    with contextlib.suppress(ProcessLookupError):
         os.killpg(process.pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
     process.wait()
 
 
