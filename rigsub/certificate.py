@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import datetime
 import hashlib
+import json
 import re
 from collections.abc import Sequence
 from fractions import Fraction
@@ -282,13 +283,27 @@ def _witness(patch: int, witness: Any) -> dict[str, Any]:
     }
 
 
+MAX_FILENAME = 120
+"""Certificate file names stay within this many characters (file systems allow 255 bytes)."""
+
+
 def certificate_filename(scheme: str, params: dict[str, str], valence: int) -> str:
-    """'loop-n7.json', 'loop-alpha=1_2-n7.json' (one file per scheme, parameters and valence)."""
-    parts = [scheme]
+    """'loop-n7.json', 'loop-alpha=1_2-n7.json' (one file per scheme, parameters and valence).
+
+    When the readable name would exceed ``MAX_FILENAME`` characters (a 300-digit parameter), the parameters are
+    replaced by the first 16 hex digits of the SHA-256 of their canonical JSON: 'loop-p3f9c...-n7.json'.
+    """
+    name = re.sub(r"[^0-9A-Za-z.+_-]", "_", scheme)
+    parts = [name]
     for key in sorted(params):
         parts.append(f"{key}={re.sub(r'[^0-9A-Za-z.-]', '_', params[key])}")
     parts.append(f"n{valence}")
-    return "-".join(parts) + ".json"
+    readable = "-".join(parts) + ".json"
+    if len(readable) <= MAX_FILENAME:
+        return readable
+    canonical = json.dumps(dict(sorted(params.items())), separators=(",", ":"))
+    digest = hashlib.sha256(f"{scheme}\n{canonical}".encode()).hexdigest()[:16]
+    return f"{name[:48]}-p{digest}-n{valence}.json"
 
 
 def write_certificate(data: dict[str, Any], directory: Path) -> Path:

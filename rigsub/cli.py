@@ -10,6 +10,7 @@ import os
 import re
 import signal
 import sys
+import tempfile
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -229,7 +230,8 @@ def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, i
 
 
 def output_directory(text: str, option: str = "--out") -> Path:
-    """The directory an option names, created if missing; checked to be writable before any work starts."""
+    """The directory an option names, created if missing; a file is written into it and removed before any work
+    starts, so that no work is lost to an output that cannot be written (certificate names are bounded too)."""
     path = Path(text)
     if path.exists() and not path.is_dir():
         raise RigsubError(f"{option} '{text}' is a file; give a directory (created if missing)")
@@ -237,9 +239,18 @@ def output_directory(text: str, option: str = "--out") -> Path:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise RigsubError(f"{option} '{text}': cannot create the directory ({err.strerror})") from None
-    if not os.access(path, os.W_OK | os.X_OK):
-        raise RigsubError(f"{option} '{text}': the directory is not writable")
+    _writable(path, f"{option} '{text}'")
     return path
+
+
+def _writable(folder: Path, what: str) -> None:
+    """Write a file into ``folder`` and remove it: permissions, a read-only file system, a full disk (os.access
+    misses some of them, and says yes to root)."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".rigsub-write-test-"):
+            pass
+    except OSError as err:
+        raise RigsubError(f"{what}: cannot write into the directory '{folder}' ({err.strerror})") from None
 
 
 def command_certify(args: argparse.Namespace) -> int:
@@ -505,8 +516,9 @@ def _image_path(text: str) -> Path:
     folder = path.parent
     if not folder.is_dir():
         raise RigsubError(f"--out '{text}': the directory '{folder}' does not exist")
-    if not os.access(folder, os.W_OK):
-        raise RigsubError(f"--out '{text}': the directory '{folder}' is not writable")
+    _writable(folder, f"--out '{text}'")
+    if len(path.name.encode()) > os.pathconf(folder, "PC_NAME_MAX"):
+        raise RigsubError(f"--out: the file name is too long ({len(path.name.encode())} bytes)")
     return path
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from rigsub.kernel.errors import RigsubError
-from rigsub.schemes.base import Parameter, Scheme, parse_rational
+from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.catmull_clark import CatmullClark
 from rigsub.schemes.doo_sabin import DooSabin
 from rigsub.schemes.loop import Loop, LoopWarren
@@ -19,13 +19,11 @@ def scheme_names() -> list[str]:
 
 
 def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
-    """The scheme called ``name`` with exact parameters (strings like '3/8', ints, or fmpq)."""
+    """The scheme called ``name`` with exact parameters (strings like '3/8', ints, Fractions or fmpq)."""
     cls = SCHEMES.get(name)
     if cls is None:
         raise RigsubError(f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())})")
-    exact = {}
-    for key, value in (params or {}).items():
-        exact[key] = parse_rational(str(value), f"parameter '{key}'")
+    exact = {key: exact_parameter(value, f"parameter '{key}'") for key, value in (params or {}).items()}
     return cls(exact)
 
 

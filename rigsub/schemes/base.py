@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import abc
+import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from flint import fmpq
+from flint import fmpq, fmpz
 
+from rigsub.kernel.balls import rational
 from rigsub.kernel.errors import RigsubError
 from rigsub.subdivision.patches import PatchLayout
 from rigsub.subdivision.rules import SchemeRules
@@ -73,13 +76,51 @@ class Scheme(abc.ABC):
         """The exact rule set at valence n."""
 
 
+MAX_PARAMETER_DIGITS = 4000
+"""Digits of a parameter (numerator and denominator, or a decimal's digits and exponent), below Python's 4300-digit
+limit on converting integers from text, which this bound replaces with a message that says so."""
+
+_RATIONAL = re.compile(r"[+-]?(?:\d+/\d+|(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)")
+
+
 def parse_rational(text: str, what: str) -> fmpq:
-    """An exact rational from 'P/Q', an integer or a finite decimal ('0.375' is exactly 3/8)."""
+    """An exact rational from 'P/Q', an integer or a finite decimal ('0.375' is exactly 3/8, '1e-3' is 1/1000), of
+    at most ``MAX_PARAMETER_DIGITS`` digits."""
     raw = text.strip()
+    accepted = "accepted: an integer, P/Q with Q != 0, or a finite decimal"
+    if not _RATIONAL.fullmatch(raw):
+        raise RigsubError(f"{what}: '{_shorten(text)}' is not an exact rational ({accepted})")
+    mantissa, _, exponent = raw.lower().partition("e")
+    digits = sum(c.isdigit() for c in mantissa)
+    size = f"{digits + abs(int(exponent or 0))}" if len(exponent) <= 8 else "more than 10^8"
+    if len(exponent) > 8 or digits + abs(int(exponent or 0)) > MAX_PARAMETER_DIGITS:
+        raise RigsubError(f"{what}: '{_shorten(text)}' has {size} digits, {_too_many(accepted)}")
     try:
         value = Fraction(raw)
-    except (ValueError, ZeroDivisionError):
-        raise RigsubError(
-            f"{what}: '{text}' is not an exact rational (accepted: an integer, P/Q with Q != 0, or a finite decimal)"
-        ) from None
+    except ZeroDivisionError:
+        quoted = _shorten(text)
+        raise RigsubError(f"{what}: '{quoted}' is not an exact rational: it divides by zero ({accepted})") from None
     return fmpq(value.numerator, value.denominator)
+
+
+def exact_parameter(value: object, what: str) -> fmpq:
+    """A parameter value as an exact rational: a string as ``parse_rational`` reads it; an int, fmpz, fmpq or
+    Fraction as it is (not through its decimal text), of at most ``MAX_PARAMETER_DIGITS`` digits as well."""
+    if isinstance(value, bool):
+        raise RigsubError(f"{what}: {value!r} is not a number (accepted: an exact rational)")
+    if isinstance(value, (int, fmpz, fmpq, Fraction)):
+        exact = rational(value)
+        digits = math.ceil((int(exact.p).bit_length() + int(exact.q).bit_length()) * math.log10(2))
+        if digits > MAX_PARAMETER_DIGITS:
+            raise RigsubError(f"{what}: a rational of about {digits} digits, {_too_many('accepted: a rational')}")
+        return exact
+    return parse_rational(str(value), what)
+
+
+def _too_many(accepted: str) -> str:
+    return f"too many ({accepted} of at most {MAX_PARAMETER_DIGITS} digits)"
+
+
+def _shorten(text: str) -> str:
+    """The text as a message quotes it: at most 40 characters."""
+    return text if len(text) <= 40 else f"{text[:20]}...{text[-12:]}"
