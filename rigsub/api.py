@@ -107,7 +107,7 @@ def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
     its rules are those of the shipped scheme it names."""
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
         try:
-            certificate = Path(certificate).read_text()
+            certificate = Path(certificate).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             raise RigsubError(f"cannot read the certificate '{certificate}': {err}") from None
     return check_and_bind(certificate)

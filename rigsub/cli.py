@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import json
 import math
 import os
 import re
 import signal
+import stat
 import sys
 import tempfile
 from collections import Counter
@@ -38,6 +40,7 @@ from rigsub.sweep.report import Change, Summary, write_report
 from rigsub.sweep.store import Row, Store, canonical_params
 from rigsub.sweep.tasks import ERROR, Task
 from rigsub.ui.progress import MODES, Reporter
+from rigsub.ui.text import degrade_standard_streams, for_stream
 from rigsub.version import __version__, versions
 
 EXIT_OK = 0
@@ -147,7 +150,7 @@ class TableRows:
 
     def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
         style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[verdict]
-        self.cells.append((str(valence), *cells, f"[{style}]{verdict}[/{style}]"))
+        self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
         self.verdicts.append(verdict)
         if verdict != CERTIFIED:
             self.notes.append(f"n={valence}: {reason}")
@@ -161,7 +164,7 @@ def spectrum_cells(r: SpectrumResult) -> tuple[str, ...]:
 def spectrum_table(rows: TableRows, title: str) -> Table:
     table = Table(title=title, show_lines=False)
     for name in ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict"):
-        table.add_column(name, justify="right" if name == "n" else "left")
+        table.add_column(for_stream(name), justify="right" if name == "n" else "left")
     for cells in rows.cells:
         table.add_row(*cells)
     if rows.notes:
@@ -211,7 +214,7 @@ def certify_cells(r: CertifyResult) -> tuple[str, ...]:
 def certify_table(rows: TableRows, title: str, directory: Path | None) -> Table:
     table = Table(title=title, box=box.SIMPLE_HEAD)
     for name in ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict"):
-        table.add_column(name, justify="right" if name == "n" else "left", no_wrap=name == "verdict")
+        table.add_column(for_stream(name), justify="right" if name == "n" else "left", no_wrap=name == "verdict")
     for cells in rows.cells:
         table.add_row(*cells)
     notes = ([f"certificates: {directory}/"] if directory is not None else []) + rows.notes
@@ -338,7 +341,7 @@ def command_check(args: argparse.Namespace) -> int:
     else:
         for path in certificate_files(args.paths):
             try:
-                items.append((str(path), path.read_text()))
+                items.append((str(path), path.read_text(encoding="utf-8")))
             except (OSError, UnicodeDecodeError) as err:
                 unreadable[str(path)] = f"unreadable file: {err}"
                 items.append((str(path), None))
@@ -465,9 +468,9 @@ def command_report(args: argparse.Namespace) -> int:
 def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None) -> Group:
     table = Table(title="Summary per scheme", box=box.SIMPLE_HEAD)
     for column in ("scheme", "certified", "refuted", "inconclusive", "error", "gap λ-μ", "time per valence"):
-        table.add_column(column)
+        table.add_column(for_stream(column))
     for summary in summaries:
-        table.add_row(*summary.row())
+        table.add_row(*map(for_stream, summary.row()))
     parts: list[Any] = [table]
     if changes is not None:
         diff = Table(title=f"Changes against the previous store ({sum(c.worse for c in changes)} worse)")
@@ -475,8 +478,13 @@ def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None
             diff.add_column(column)
         for c in changes:
             style = "red" if c.worse else ""
+            after = for_stream(c.after)
             diff.add_row(
-                c.label, str(c.valence), c.before, f"[{style}]{c.after}[/{style}]" if style else c.after, c.detail
+                c.label,
+                str(c.valence),
+                for_stream(c.before),
+                f"[{style}]{after}[/{style}]" if style else after,
+                for_stream(c.detail),
             )
         parts.append(diff if changes else "no verdict or enclosure changed")
     return Group(*parts)
@@ -534,7 +542,7 @@ def command_schemes(args: argparse.Namespace) -> int:
     for name in scheme_names():
         cls = SCHEMES[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
-        table.add_row(name, params, cls.summary)
+        table.add_row(name, for_stream(params), for_stream(cls.summary))
     _console().print(table)
     return EXIT_OK
 
@@ -564,13 +572,14 @@ def command_differences(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"scheme": scheme.label(), "directions": rows}))
     else:
-        table = Table(title=f"∇-difference schemes of {scheme.label()} (regular stencils; umlauf2005 Thm 2.3-2.5)")
+        title = f"∇-difference schemes of {scheme.label()} (regular stencils; umlauf2005 Thm 2.3-2.5)"
+        table = Table(title=for_stream(title))
         for column in ("direction", "scalar", "convex", "convergent", "stencils (new 2i+γ: weight@old offset)"):
-            table.add_column(column)
+            table.add_column(for_stream(column))
         for row in rows:
             marks = ["✓" if row[k] else "✗" for k in ("scalar", "convex", "convergent")]
             text = "\n".join(f"γ={g}: {t}" for g, t in row["stencils"].items()) or row["reason"]
-            table.add_row(f"∇{tuple(row['direction'])}", *marks, text)
+            table.add_row(*map(for_stream, (f"∇{tuple(row['direction'])}", *marks, text)))
         _console().print(table)
     return EXIT_OK if all(r["usable"] for r in rows) else EXIT_INCONCLUSIVE
 
@@ -788,6 +797,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; returns its exit code. Output degrades to ASCII on streams that are not UTF-8; a reader that
+    goes away (``| head``) ends the command quietly with 141 (128 + SIGPIPE, what a shell reports for a pipe)."""
+    degrade_standard_streams()
+    previous = _terminate_like_interrupt()
+    try:
+        code = _run(argv)
+        sys.stdout.flush()  # a closed pipe shows here, not in the interpreter's last flush
+        return code
+    except BrokenPipeError:
+        if not _writes_to_pipe(sys.stdout):
+            print("rigsub: error: broken pipe", file=sys.stderr)
+            return EXIT_USAGE
+        _discard_stdout()
+        return EXIT_PIPE_CLOSED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -797,12 +826,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return EXIT_USAGE
     handler: Callable[[argparse.Namespace], int] = args.handler
-    previous = _terminate_like_interrupt()
     try:
         return handler(args)
     except RigsubError as err:
         print(f"rigsub: error: {err}", file=sys.stderr)
         return EXIT_USAGE
+    except BrokenPipeError:
+        raise
     except OSError as err:
         print(f"rigsub: error: {err.strerror or err}: {err.filename or ''}".rstrip(": "), file=sys.stderr)
         return EXIT_USAGE
@@ -810,13 +840,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         what = "terminated (SIGTERM)" if isinstance(stop, Terminated) else "interrupted"
         print(f"rigsub: {what}" + (f": {stop}" if str(stop) else ""), file=sys.stderr)
         return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
-    except BrokenPipeError:
-        # the reader closed the pipe (e.g. `| head`): stop quietly
+
+
+def _writes_to_pipe(stream: Any) -> bool:
+    try:
+        mode = os.fstat(stream.fileno()).st_mode
+    except (OSError, ValueError, AttributeError):  # no file descriptor (captured, replaced)
+        return False
+    return stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode)
+
+
+def _discard_stdout() -> None:
+    """Point stdout at /dev/null, so that what is still buffered does not fail again when Python exits."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_PIPE_CLOSED
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
 
 
 def _terminate_like_interrupt() -> signal.Handlers | Callable[..., Any] | int | None:

@@ -246,8 +246,8 @@ def write_report(
         plots = plot(now, out)
     text = markdown(summaries, changes, plots, str(store.path))
     if out is not None:
-        (out / "report.md").write_text(text)
-        (out / "report.json").write_text(json.dumps(_as_json(summaries, changes), indent=1))
+        (out / "report.md").write_text(text, encoding="utf-8")  # whatever the locale's encoding
+        (out / "report.json").write_text(json.dumps(_as_json(summaries, changes), indent=1), encoding="utf-8")
     return text, summaries, changes
 
 
