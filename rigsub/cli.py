@@ -329,7 +329,7 @@ def command_check(args: argparse.Namespace) -> int:
     unreadable: dict[str, str] = {}
     rows: dict[str, Row] = {}
     if args.store:
-        with Store(args.store, create=False) as store:
+        with Store(args.store, read_only=True) as store:
             for row in store.rows():
                 name = f"{row.label()} n={row.valence} ({row.version})"
                 if row.certificate is not None:
@@ -431,10 +431,12 @@ def command_sweep(args: argparse.Namespace) -> int:
 
 
 def _store_directory(text: str) -> None:
-    """A store's directory must exist (the store itself is created)."""
+    """A store's directory must exist (the store itself is created) and take files (the store, its write-ahead
+    log), checked before any work."""
     parent = Path(text).parent
     if not parent.is_dir():
         raise RigsubError(f"--store '{text}': the directory '{parent}' does not exist")
+    _writable(parent, f"--store '{text}'")
 
 
 def _workers_text(workers: int, executor: str) -> str:
@@ -450,9 +452,9 @@ def command_report(args: argparse.Namespace) -> int:
             "rigsub: note: matplotlib is not installed, so the report has no plots (pip install 'rigsub[plot]')",
             file=sys.stderr,
         )
-    with Store(args.store, create=False) as store:
+    with Store(args.store, read_only=True) as store:
         if args.against:
-            with Store(args.against, create=False) as previous:
+            with Store(args.against, read_only=True) as previous:
                 text, summaries, changes = write_report(store, previous, out)
         else:
             text, summaries, changes = write_report(store, None, out)

@@ -100,29 +100,69 @@ def canonical_params(params: dict[str, str]) -> str:
 
 
 class Store:
-    """A sweep store; opening creates it (and its schema) if it does not exist."""
+    """A sweep store. Opened for writing (the default), it is created with its schema if it does not exist; opened
+    ``read_only`` (report, check --store) it is never written, so archived stores in read-only directories, on
+    read-only media or owned by someone else can be read."""
 
-    def __init__(self, path: str | Path, create: bool = True) -> None:
+    def __init__(self, path: str | Path, create: bool = True, *, read_only: bool = False) -> None:
         self.path = Path(path)
-        if not create and not self.path.exists():
+        self.read_only = read_only
+        if (read_only or not create) and not self.path.exists():
             raise RigsubError(f"no store at '{self.path}'")
         try:
-            self.db = sqlite3.connect(self.path, timeout=120, isolation_level=None)
-            self.db.execute("PRAGMA busy_timeout = 120000")
-            self.db.execute("PRAGMA journal_mode = WAL")
-            self.db.execute("PRAGMA synchronous = NORMAL")
-            with self.transaction():
-                for statement in _statements(SCHEMA):
-                    self.db.execute(statement)
-                found = self.db.execute("SELECT value FROM meta WHERE key = 'store_version'").fetchone()
-                if found is None:
-                    self.db.execute("INSERT INTO meta VALUES ('store_version', ?)", (str(STORE_VERSION),))
-                elif found[0] != str(STORE_VERSION):
-                    raise RigsubError(
-                        f"'{self.path}' is a store of version {found[0]}, this rigsub reads {STORE_VERSION}"
-                    )
+            self.db = self._connect_read_only() if read_only else self._connect_for_writing()
+            try:
+                self._check_version()
+            except BaseException:
+                self.db.close()
+                raise
+        except sqlite3.OperationalError as err:
+            action = "read" if read_only else "open for writing"
+            raise RigsubError(f"cannot {action} the store '{self.path}' (SQLite: {err})") from None
         except sqlite3.DatabaseError as err:
             raise RigsubError(f"'{self.path}' is not a rigsub store (SQLite: {err})") from None
+
+    def _connect_for_writing(self) -> sqlite3.Connection:
+        db = sqlite3.connect(self.path, timeout=120, isolation_level=None)
+        db.execute("PRAGMA busy_timeout = 120000")
+        db.execute("PRAGMA journal_mode = WAL")
+        db.execute("PRAGMA synchronous = NORMAL")
+        with _Transaction(db):
+            for statement in _statements(SCHEMA):
+                db.execute(statement)
+            if db.execute("SELECT value FROM meta WHERE key = 'store_version'").fetchone() is None:
+                db.execute("INSERT INTO meta VALUES ('store_version', ?)", (str(STORE_VERSION),))
+        return db
+
+    def _connect_read_only(self) -> sqlite3.Connection:
+        """SQLite's read-only mode (URI mode=ro: no write to the database, its journal or its schema). A reader of a
+        WAL database needs its shared-memory file (-shm) beside it; where that cannot be created (a read-only
+        directory) and no write-ahead log holds unmerged changes, the file is opened as immutable, which needs
+        nothing beside it."""
+        uri = self.path.resolve().as_uri()
+        db = sqlite3.connect(f"{uri}?mode=ro", uri=True, timeout=120, isolation_level=None)
+        try:
+            db.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()
+            return db
+        except sqlite3.OperationalError:
+            db.close()
+            log = Path(f"{self.path}-wal")
+            if log.exists() and log.stat().st_size > 0:
+                raise RigsubError(
+                    f"cannot read the store '{self.path}': its write-ahead log '{log}' holds changes and its directory "
+                    "is not writable (copy the store with its -wal file somewhere writable)"
+                ) from None
+        return sqlite3.connect(f"{uri}?mode=ro&immutable=1", uri=True, isolation_level=None)
+
+    def _check_version(self) -> None:
+        try:
+            found = self.db.execute("SELECT value FROM meta WHERE key = 'store_version'").fetchone()
+            self.db.execute("SELECT COUNT(*) FROM results").fetchone()
+        except sqlite3.OperationalError as err:  # no such table: some other SQLite database
+            raise sqlite3.DatabaseError(str(err)) from None
+        if found is None or found[0] != str(STORE_VERSION):
+            version = "no version" if found is None else f"version {found[0]}"
+            raise RigsubError(f"'{self.path}' is a store of {version}, this rigsub reads {STORE_VERSION}")
 
     def transaction(self) -> _Transaction:
         return _Transaction(self.db)
