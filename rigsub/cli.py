@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import json
 import math
 import os
+import signal
+import stat
 import sys
+import tempfile
 from collections import Counter
 from collections.abc import Callable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -22,8 +26,9 @@ from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certi
 from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, SpectrumResult, analyse_spectrum
 from rigsub.certificate import build_certificate, write_certificate
 from rigsub.check.report import CheckReport
-from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION
+from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
+from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
 from rigsub.schemes import SCHEMES, Scheme, get_scheme, scheme_names
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.sweep.checking import check_items, file_items, store_items
@@ -32,6 +37,7 @@ from rigsub.sweep.report import Change, Summary, write_report
 from rigsub.sweep.store import Store, canonical_params
 from rigsub.sweep.tasks import Task
 from rigsub.ui.progress import MODES, Reporter
+from rigsub.ui.text import degrade_standard_streams, for_stream
 from rigsub.version import __version__, versions
 
 EXIT_OK = 0
@@ -39,8 +45,12 @@ EXIT_REFUTED = 1
 EXIT_USAGE = 2
 EXIT_INCONCLUSIVE = 3
 EXIT_PIPE_CLOSED = 141
+EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
 
-MAX_VALENCE = 100_000
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread and handled like Ctrl-C: work stops, what was stored stays."""
 
 
 def _console() -> Console:
@@ -101,13 +111,12 @@ def scheme_from_args(args: argparse.Namespace) -> Scheme:
 
 def precision_from_args(args: argparse.Namespace) -> tuple[int, int | None]:
     """(--prec, --max-prec), checked."""
-    bits = int(args.prec)
-    if not 32 <= bits <= MAX_PRECISION:
-        raise RigsubError(f"--prec {bits} is out of range (accepted: 32..{MAX_PRECISION} bits)")
-    top = args.max_prec
-    if top is not None and not bits <= top <= MAX_PRECISION:
-        raise RigsubError(f"--max-prec {top} is out of range (accepted: --prec..{MAX_PRECISION} bits)")
-    return bits, top
+    return checked_precision(args.prec, getattr(args, "max_prec", None), ("--prec", "--max-prec"))
+
+
+def valences_from_args(args: argparse.Namespace, scheme: Scheme) -> list[int]:
+    """--valence, every valence checked against the scheme."""
+    return [checked_valence(scheme, n) for n in parse_valences(args.valence)]
 
 
 def short(ball: Any, digits: int = 8) -> str:
@@ -126,34 +135,37 @@ def exit_code(verdicts: Sequence[str]) -> int:
     return EXIT_OK
 
 
-def spectrum_table(results: Sequence[SpectrumResult], title: str) -> Table:
+@dataclass
+class TableRows:
+    """A results table kept as text while a command runs: per valence its cells, its verdict and, unless certified,
+    a note with the reason. No result object (exact eigenvalues, proofs) outlives its valence, so the memory of a
+    long range stays that of its largest valence."""
+
+    cells: list[tuple[str, ...]] = field(default_factory=list)
+    verdicts: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
+        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[verdict]
+        self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
+        self.verdicts.append(verdict)
+        if verdict != CERTIFIED:
+            self.notes.append(f"n={valence}: {reason}")
+
+
+def spectrum_cells(r: SpectrumResult) -> tuple[str, ...]:
+    """λ, μ, gap, curvature and p* of one valence, as the spectrum table prints them."""
+    return short(r.lambda_ball), short(r.mu_ball), short(r.gap, 4), r.curvature, short(r.p_star, 5)
+
+
+def spectrum_table(rows: TableRows, title: str) -> Table:
     table = Table(title=title, show_lines=False)
-    for name, justify in (
-        ("n", "right"),
-        ("λ", "left"),
-        ("μ", "left"),
-        ("gap λ-μ", "left"),
-        ("curvature", "left"),
-        ("p*", "left"),
-        ("verdict", "left"),
-    ):
-        table.add_column(name, justify=justify)  # type: ignore[arg-type]
-    notes = []
-    for r in results:
-        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
-        table.add_row(
-            str(r.valence),
-            short(r.lambda_ball),
-            short(r.mu_ball),
-            short(r.gap, 4),
-            r.curvature,
-            short(r.p_star, 5),
-            f"[{style}]{r.verdict}[/{style}]",
-        )
-        if r.verdict != CERTIFIED:
-            notes.append(f"n={r.valence}: {r.reason}")
-    if notes:
-        table.caption = "\n".join(notes)
+    for name in ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict"):
+        table.add_column(for_stream(name), justify="right" if name == "n" else "left")
+    for cells in rows.cells:
+        table.add_row(*cells)
+    if rows.notes:
+        table.caption = "\n".join(rows.notes)
     return table
 
 
@@ -161,21 +173,19 @@ def command_spectrum(args: argparse.Namespace) -> int:
     if args.full and not args.json:
         raise RigsubError("--full lists the eigenvalues in the JSON output: use it with --json")
     scheme = scheme_from_args(args)
-    valences = parse_valences(args.valence)
-    for n in valences:
-        scheme.check_valence(n)
+    valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
-    results = []
+    rows = TableRows()
     with Reporter(len(valences), f"spectrum {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
-            results.append(result)
+            rows.add(n, result.verdict, result.reason, spectrum_cells(result))
             reporter.finished(f"n={n}", result.verdict)
             if args.json:
                 print(json.dumps(result.to_json(full=args.full)), flush=True)
     if not args.json:
-        _console().print(spectrum_table(results, f"Spectrum of {scheme.label()} (Reif's conditions)"))
-    return exit_code([r.verdict for r in results])
+        _console().print(spectrum_table(rows, f"Spectrum of {scheme.label()} (Reif's conditions)"))
+    return exit_code(rows.verdicts)
 
 
 MARK = {
@@ -186,30 +196,25 @@ MARK = {
 }
 
 
-def certify_table(results: Sequence[CertifyResult], title: str) -> Table:
+def certify_cells(r: CertifyResult) -> tuple[str, ...]:
+    """λ, μ and the mark of every check and injectivity method of one valence, as the certify table prints them."""
+    methods = r.injectivity_methods
+    return (
+        short(r.spectrum.lambda_ball, 6),
+        short(r.spectrum.mu_ball, 6),
+        MARK.get(r.checks["spectrum"].verdict, "-"),
+        MARK.get(r.checks["regularity"].verdict, "-"),
+        *(MARK.get(methods[m].verdict, "-") if m in methods else "-" for m in ("cor-4.3", "winding", "cones")),
+    )
+
+
+def certify_table(rows: TableRows, title: str, directory: Path | None) -> Table:
     table = Table(title=title, box=box.SIMPLE_HEAD)
     for name in ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict"):
-        table.add_column(name, justify="right" if name == "n" else "left", no_wrap=name == "verdict")
-    notes = []
-    for r in results:
-        style = {CERTIFIED: "green", REFUTED: "red", INCONCLUSIVE: "yellow"}[r.verdict]
-        methods = r.injectivity_methods
-        table.add_row(
-            str(r.valence),
-            short(r.spectrum.lambda_ball, 6),
-            short(r.spectrum.mu_ball, 6),
-            MARK.get(r.checks["spectrum"].verdict, "-"),
-            MARK.get(r.checks["regularity"].verdict, "-"),
-            MARK.get(methods["cor-4.3"].verdict, "-") if "cor-4.3" in methods else "-",
-            MARK.get(methods["winding"].verdict, "-") if "winding" in methods else "-",
-            MARK.get(methods["cones"].verdict, "-") if "cones" in methods else "-",
-            f"[{style}]{r.verdict}[/{style}]",
-        )
-        if r.verdict != CERTIFIED:
-            notes.append(f"n={r.valence}: {r.reason}")
-    paths = [r.certificate_path for r in results if r.certificate_path]
-    if paths:
-        notes.insert(0, f"certificates: {Path(paths[0]).parent}/")
+        table.add_column(for_stream(name), justify="right" if name == "n" else "left", no_wrap=name == "verdict")
+    for cells in rows.cells:
+        table.add_row(*cells)
+    notes = ([f"certificates: {directory}/"] if directory is not None else []) + rows.notes
     if notes:
         table.caption = "\n".join(notes)
     return table
@@ -218,17 +223,15 @@ def certify_table(results: Sequence[CertifyResult], title: str) -> Table:
 def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, int | None]:
     """(scheme, valences, --prec, --max-prec) of certify and sweep, every value checked."""
     scheme = scheme_from_args(args)
-    valences = parse_valences(args.valence)
-    for n in valences:
-        scheme.check_valence(n)
+    valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
-    if not 0 <= args.depth <= 16:
-        raise RigsubError(f"--depth {args.depth} is out of range (accepted: 0..16)")
+    checked_depth(args.depth, "--depth")
     return scheme, valences, bits, top
 
 
 def output_directory(text: str, option: str = "--out") -> Path:
-    """The directory an option names, created if missing; checked to be writable before any work starts."""
+    """The directory an option names, created if missing; a file is written into it and removed before any work
+    starts, so that no work is lost to an output that cannot be written (certificate names are bounded too)."""
     path = Path(text)
     if path.exists() and not path.is_dir():
         raise RigsubError(f"{option} '{text}' is a file; give a directory (created if missing)")
@@ -236,28 +239,39 @@ def output_directory(text: str, option: str = "--out") -> Path:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise RigsubError(f"{option} '{text}': cannot create the directory ({err.strerror})") from None
-    if not os.access(path, os.W_OK | os.X_OK):
-        raise RigsubError(f"{option} '{text}': the directory is not writable")
+    _writable(path, f"{option} '{text}'")
     return path
+
+
+def _writable(folder: Path, what: str) -> None:
+    """Write a file into ``folder`` and remove it: permissions, a read-only file system, a full disk (os.access
+    misses some of them, and says yes to root)."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".rigsub-write-test-"):
+            pass
+    except OSError as err:
+        raise RigsubError(f"{what}: cannot write into the directory '{folder}' ({err.strerror})") from None
 
 
 def command_certify(args: argparse.Namespace) -> int:
     scheme, valences, bits, top = certify_options(args)
     out = None if args.no_certificates else output_directory(args.out)
-    results = []
+    rows = TableRows()
+    written: Path | None = None
     with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = certify_valence(scheme, n, prec=bits, max_prec=top, depth=args.depth, method=args.method)
             if out is not None and result.proofs is not None:
                 path = write_certificate(build_certificate(result, scheme.patch_layout), out)
                 result = replace(result, certificate_path=str(path))
-            results.append(result)
+                written = path.parent
+            rows.add(n, result.verdict, result.reason, certify_cells(result))
             reporter.finished(f"n={n}", result.verdict)
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
-        _console().print(certify_table(results, f"C1 certificates for {scheme.label()}"))
-    return exit_code([r.verdict for r in results])
+        _console().print(certify_table(rows, f"C1 certificates for {scheme.label()}", written))
+    return exit_code(rows.verdicts)
 
 
 def printable(text: str) -> str:
@@ -329,9 +343,15 @@ def command_sweep(args: argparse.Namespace) -> int:
             def finished(task: Task, verdict: str) -> None:
                 reporter.finished(f"n={task.valence}", verdict)
 
-            summary = sweep(
-                store, tasks, workers=workers, executor=args.executor, scheduler=args.scheduler, on_result=finished
-            )
+            try:
+                summary = sweep(
+                    store, tasks, workers=workers, executor=args.executor, scheduler=args.scheduler, on_result=finished
+                )
+            except KeyboardInterrupt as stop:
+                raise type(stop)(
+                    f"every result stored so far is kept in {args.store} ({reporter.done} from this run); "
+                    "run the same command to resume"
+                ) from None
         key = canonical_params(dict(params))
         verdicts = {r.valence: r.verdict for r in store.rows(scheme.name) if r.params == key and r.valence in valences}
     counts = Counter(verdicts.values())
@@ -344,10 +364,12 @@ def command_sweep(args: argparse.Namespace) -> int:
 
 
 def _store_directory(text: str) -> None:
-    """A store's directory must exist (the store itself is created)."""
+    """A store's directory must exist (the store itself is created) and take files (the store, its write-ahead
+    log), checked before any work."""
     parent = Path(text).parent
     if not parent.is_dir():
         raise RigsubError(f"--store '{text}': the directory '{parent}' does not exist")
+    _writable(parent, f"--store '{text}'")
 
 
 def _workers_text(workers: int, executor: str) -> str:
@@ -363,9 +385,9 @@ def command_report(args: argparse.Namespace) -> int:
             "rigsub: note: matplotlib is not installed, so the report has no plots (pip install 'rigsub[plot]')",
             file=sys.stderr,
         )
-    with Store(args.store, create=False) as store:
+    with Store(args.store, read_only=True) as store:
         if args.against:
-            with Store(args.against, create=False) as previous:
+            with Store(args.against, read_only=True) as previous:
                 text, summaries, changes = write_report(store, previous, out)
         else:
             text, summaries, changes = write_report(store, None, out)
@@ -381,9 +403,9 @@ def command_report(args: argparse.Namespace) -> int:
 def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None) -> Group:
     table = Table(title="Summary per scheme", box=box.SIMPLE_HEAD)
     for column in ("scheme", "certified", "refuted", "inconclusive", "error", "gap λ-μ", "time per valence"):
-        table.add_column(column)
+        table.add_column(for_stream(column))
     for summary in summaries:
-        table.add_row(*summary.row())
+        table.add_row(*map(for_stream, summary.row()))
     parts: list[Any] = [table]
     if changes is not None:
         diff = Table(title=f"Changes against the previous store ({sum(c.worse for c in changes)} worse)")
@@ -391,8 +413,13 @@ def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None
             diff.add_column(column)
         for c in changes:
             style = "red" if c.worse else ""
+            after = for_stream(c.after)
             diff.add_row(
-                c.label, str(c.valence), c.before, f"[{style}]{c.after}[/{style}]" if style else c.after, c.detail
+                c.label,
+                str(c.valence),
+                for_stream(c.before),
+                f"[{style}]{after}[/{style}]" if style else after,
+                for_stream(c.detail),
             )
         parts.append(diff if changes else "no verdict or enclosure changed")
     return Group(*parts)
@@ -400,17 +427,17 @@ def report_tables(summaries: Sequence[Summary], changes: Sequence[Change] | None
 
 def command_plot(args: argparse.Namespace) -> int:
     scheme = scheme_from_args(args)
-    valences = parse_valences(args.valence)
+    valences = valences_from_args(args, scheme)
     if len(valences) != 1:
         raise RigsubError("plot takes one valence (e.g. --valence 7)")
     n = valences[0]
-    scheme.check_valence(n)
+    bits, _ = precision_from_args(args)
     if args.rings < 1:
         raise RigsubError(f"--rings {args.rings}: draw at least one ring (accepted: 1 or more)")
     image = _image_path(args.out)
     if scheme.patch_layout is None:
         raise RigsubError(f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(_drawable())})")
-    result = certify_valence(scheme, n, prec=int(args.prec))
+    result = certify_valence(scheme, n, prec=bits)
     if result.proofs is None or result.proofs.cmap is None:
         raise RigsubError(f"no characteristic map at valence {n}: {result.reason}")
     from rigsub.ui.plot import plot_characteristic_map
@@ -432,8 +459,9 @@ def _image_path(text: str) -> Path:
     folder = path.parent
     if not folder.is_dir():
         raise RigsubError(f"--out '{text}': the directory '{folder}' does not exist")
-    if not os.access(folder, os.W_OK):
-        raise RigsubError(f"--out '{text}': the directory '{folder}' is not writable")
+    _writable(folder, f"--out '{text}'")
+    if len(path.name.encode()) > os.pathconf(folder, "PC_NAME_MAX"):
+        raise RigsubError(f"--out: the file name is too long ({len(path.name.encode())} bytes)")
     return path
 
 
@@ -449,7 +477,7 @@ def command_schemes(args: argparse.Namespace) -> int:
     for name in scheme_names():
         cls = SCHEMES[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
-        table.add_row(name, params, cls.summary)
+        table.add_row(name, for_stream(params), for_stream(cls.summary))
     _console().print(table)
     return EXIT_OK
 
@@ -479,13 +507,14 @@ def command_differences(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"scheme": scheme.label(), "directions": rows}))
     else:
-        table = Table(title=f"∇-difference schemes of {scheme.label()} (regular stencils; umlauf2005 Thm 2.3-2.5)")
+        title = f"∇-difference schemes of {scheme.label()} (regular stencils; umlauf2005 Thm 2.3-2.5)"
+        table = Table(title=for_stream(title))
         for column in ("direction", "scalar", "convex", "convergent", "stencils (new 2i+γ: weight@old offset)"):
-            table.add_column(column)
+            table.add_column(for_stream(column))
         for row in rows:
             marks = ["✓" if row[k] else "✗" for k in ("scalar", "convex", "convergent")]
             text = "\n".join(f"γ={g}: {t}" for g, t in row["stencils"].items()) or row["reason"]
-            table.add_row(f"∇{tuple(row['direction'])}", *marks, text)
+            table.add_row(*map(for_stream, (f"∇{tuple(row['direction'])}", *marks, text)))
         _console().print(table)
     return EXIT_OK if all(r["usable"] for r in rows) else EXIT_INCONCLUSIVE
 
@@ -703,6 +732,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; returns its exit code. Output degrades to ASCII on streams that are not UTF-8; a reader that
+    goes away (``| head``) ends the command quietly with 141 (128 + SIGPIPE, what a shell reports for a pipe)."""
+    degrade_standard_streams()
+    previous = _terminate_like_interrupt()
+    try:
+        code = _run(argv)
+        sys.stdout.flush()  # a closed pipe shows here, not in the interpreter's last flush
+        return code
+    except BrokenPipeError:
+        if not _writes_to_pipe(sys.stdout):
+            print("rigsub: error: broken pipe", file=sys.stderr)
+            return EXIT_USAGE
+        _discard_stdout()
+        return EXIT_PIPE_CLOSED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -717,16 +766,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RigsubError as err:
         print(f"rigsub: error: {err}", file=sys.stderr)
         return EXIT_USAGE
+    except BrokenPipeError:
+        raise
     except OSError as err:
         print(f"rigsub: error: {err.strerror or err}: {err.filename or ''}".rstrip(": "), file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("rigsub: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        # the reader closed the pipe (e.g. `| head`): stop quietly
+    except KeyboardInterrupt as stop:
+        what = "terminated (SIGTERM)" if isinstance(stop, Terminated) else "interrupted"
+        print(f"rigsub: {what}" + (f": {stop}" if str(stop) else ""), file=sys.stderr)
+        return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
+
+
+def _writes_to_pipe(stream: Any) -> bool:
+    try:
+        mode = os.fstat(stream.fileno()).st_mode
+    except (OSError, ValueError, AttributeError):  # no file descriptor (captured, replaced)
+        return False
+    return stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode)
+
+
+def _discard_stdout() -> None:
+    """Point stdout at /dev/null, so that what is still buffered does not fail again when Python exits."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_PIPE_CLOSED
+
+
+def _terminate_like_interrupt() -> signal.Handlers | Callable[..., Any] | int | None:
+    """Make SIGTERM raise ``Terminated`` in the main thread (as Ctrl-C raises KeyboardInterrupt); the previous
+    handler, to restore, or None when not in the main thread (where no handler can be installed)."""
+
+    def terminate(signum: int, frame: object) -> None:
+        raise Terminated()
+
+    try:
+        return signal.signal(signal.SIGTERM, terminate)
+    except ValueError:
+        return None
 
 
 __all__ = ["__version__", "main", "parse_params", "parse_valences"]

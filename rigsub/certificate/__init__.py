@@ -2,7 +2,14 @@
 
 from rigsub.certificate.binding import bind_to_scheme
 from rigsub.certificate.definition import scheme_definition
-from rigsub.certificate.files import certificate_filename, write_certificate
+from rigsub.certificate.files import MAX_FILENAME, certificate_filename, write_certificate
 from rigsub.certificate.writer import build_certificate
 
-__all__ = ["bind_to_scheme", "build_certificate", "certificate_filename", "scheme_definition", "write_certificate"]
+__all__ = [
+    "MAX_FILENAME",
+    "bind_to_scheme",
+    "build_certificate",
+    "certificate_filename",
+    "scheme_definition",
+    "write_certificate",
+]

@@ -16,6 +16,7 @@ from rigsub.check.report import CheckReport
 from rigsub.kernel.errors import RigsubError, SchemaError
 from rigsub.kernel.model import read_certificate
 from rigsub.sweep.columns import BOUND, certificate_columns
+from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
 from rigsub.sweep.store import Row, Store
 from rigsub.sweep.tasks import ERROR
 
@@ -57,7 +58,7 @@ def store_items(path: str) -> list[Item]:
     """Every row of a store: rows with a certificate, and rows without one (an error or a missing certificate),
     which fail the check (a store is verified only when every row is)."""
     items = []
-    with Store(path, create=False) as store:
+    with Store(path, read_only=True) as store:
         for row in store.rows():
             name = f"{row.label()} n={row.valence} ({row.version})"
             if row.certificate is not None:
@@ -116,15 +117,20 @@ def check_items(
     reason; ``on_result`` is called as each finishes."""
     reports: dict[str, CheckReport] = {}
     readable = [item for item in items if item.text is not None]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=bind_to_coordinator, initargs=worker_binding())
+    with pool:
         results: Iterator[tuple[str, CheckReport]] = (
             map(_check_one, readable)
             if workers == 1 or len(readable) < 2
             else pool.map(_check_one, readable, chunksize=max(1, len(readable) // (8 * workers)))
         )
-        for name, report in results:
-            reports[name] = report
-            on_result(name, report)
+        try:
+            for name, report in results:
+                reports[name] = report
+                on_result(name, report)
+        except BaseException:  # interrupted: end the checker processes now
+            stop_pool(pool)
+            raise
     for item in items:
         if item.text is None:
             report = CheckReport(False, None, None, item.row.valence if item.row else None, (item.reason or "",))
