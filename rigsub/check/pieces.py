@@ -36,7 +36,7 @@ mask gives limit points (the premise of the whole box-spline analysis).
 from __future__ import annotations
 
 from fractions import Fraction
-from functools import cache
+from functools import cache, lru_cache
 from itertools import permutations
 from math import comb, factorial
 from typing import Any
@@ -156,7 +156,7 @@ def _apply(inverse: tuple[tuple[fmpq, ...], ...], values: list[Any]) -> list[Any
     return out
 
 
-@cache
+@lru_cache(maxsize=512)
 def _monomial_to_bernstein(degree: int, corners: tuple[tuple[Fraction, Fraction], ...]) -> acb_mat:
     """The exact matrix taking monomial coefficients (i + j <= degree) to Bernstein coefficients on a triangle."""
     monomials = [(i, j) for i in range(degree + 1) for j in range(degree + 1 - i)]
@@ -195,7 +195,7 @@ def triangle_bernstein(poly: Poly, degree: int, corners: list[tuple[Fraction, Fr
     return [product[r, 0].real if real else product[r, 0] for r in range(product.nrows())]
 
 
-@cache
+@lru_cache(maxsize=512)
 def _line_monomial_to_bernstein(degree: int, lo: Fraction, hi: Fraction) -> acb_mat:
     """x^i (i <= degree) -> Bernstein coefficients of degree ``degree`` on [lo, hi], exactly."""
     inverse = _line_collocation_inverse(degree)

@@ -45,9 +45,15 @@ from rigsub.kernel.errors import SchemaError
 from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
-from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
+from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Template, Verdict
 
 GUARD_BITS = 64
+LAYOUTS = {
+    "primal-triangle": (Template.BOX_222, (4,)),
+    "primal-quad": (Template.BICUBIC, (3, 3)),
+    "dual-quad": (Template.BIQUADRATIC_DUAL, (2, 2)),
+}
+"""The polynomial pieces the checker derives for each operator's regular part (template and degree)."""
 
 
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
@@ -491,6 +497,12 @@ class _Checker:
         patches = self.c.scheme.definition.patches
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
+        expected = LAYOUTS.get(self.c.scheme.definition.operator)
+        if expected is None or (patches.template, patches.degree) != expected:
+            raise CheckFailure(
+                f"scheme.definition.patches: operator '{self.c.scheme.definition.operator}' has no pieces of "
+                f"template {patches.template.value} and degree {list(patches.degree)}"
+            )
         cells = list(patches.ring_cells)
         if cells != list(RING[self.c.scheme.definition.lattice.value]):
             raise CheckFailure("the ring cells are not the segment domain Omega")
