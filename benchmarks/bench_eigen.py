@@ -20,6 +20,7 @@ from rigsub.approx.float_blocks import float_blocks
 from rigsub.kernel.balls import DEFAULT_PRECISION, precision
 from rigsub.schemes import get_scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 
 
 def eigen_rows(repeats: int) -> list[str]:
@@ -34,7 +35,7 @@ def eigen_rows(repeats: int) -> list[str]:
 
             def certified(matrix: SubdivisionMatrix = matrix) -> None:
                 with precision(DEFAULT_PRECISION):
-                    block_spectra(matrix)
+                    block_spectra(RotationSymmetry(matrix))
 
             def floating(blocks: list[np.ndarray] = blocks) -> None:
                 for b in blocks:

@@ -17,6 +17,7 @@ from rigsub.schemes import get_scheme
 from rigsub.schemes.tuned import ReplaceEigenvalue, SwapRoots, Tuned
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import build_subdivision_matrix
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 
 VALENCES = range(3, 41)
 
@@ -45,7 +46,7 @@ def test_eigenvector_enclosure_is_an_eigenvector_and_tight() -> None:
     for name, n in (("loop", 7), ("catmull-clark", 9)):
         matrix = build_subdivision_matrix(get_scheme(name).rules(n))
         with precision(128):
-            spectra = block_spectra(matrix)
+            spectra = block_spectra(RotationSymmetry(matrix))
             block = spectra.exact_block(1)
             lam = max(spectra.spectra[1], key=lambda e: abs(e.ball).mid())
             vector = eigenvector_enclosure(block, lam.ball, 0)

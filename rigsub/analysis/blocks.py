@@ -1,4 +1,4 @@
-"""Certified eigenvalues of every Fourier block of one valence, by the fastest exact route available."""
+"""Certified eigenvalues of every block of a symmetry at one valence, by the fastest exact route available."""
 
 from __future__ import annotations
 
@@ -6,57 +6,42 @@ from dataclasses import dataclass
 
 from rigsub.exact.eigen import Eigenvalue, certified_spectrum
 from rigsub.exact.linalg import ExactMatrix
-from rigsub.subdivision.fourier import fourier_block, sector_symbol, symbol_spectrum
 from rigsub.subdivision.matrix import SubdivisionMatrix
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 
 
 @dataclass
 class BlockSpectra:
-    """Eigenvalues of the Fourier blocks j = 0..floor(n/2) (block n-j holds the conjugates of block j)."""
+    """The eigenvalues of the blocks of a symmetry (for the rotation group: blocks 0..n/2), and the route of each."""
 
-    matrix: SubdivisionMatrix
+    symmetry: RotationSymmetry
     spectra: dict[int, list[Eigenvalue]]
     routes: dict[int, str]
-    _exact_blocks: dict[int, ExactMatrix]
 
     @property
-    def valence(self) -> int:
-        return self.matrix.valence
+    def matrix(self) -> SubdivisionMatrix:
+        return self.symmetry.matrix
 
     def exact_block(self, j: int) -> ExactMatrix:
-        """The exact block S^_j (built on demand)."""
-        block = self._exact_blocks.get(j)
-        if block is None:
-            block = fourier_block(self.matrix, j)
-            self._exact_blocks[j] = block
-        return block
-
-    def mirror(self, j: int) -> int:
-        """The analysed block whose spectrum block j shares (conjugated)."""
-        n = self.valence
-        j %= n
-        return j if 2 * j <= n else n - j
+        return self.symmetry.exact_block(j)
 
 
-def block_spectra(matrix: SubdivisionMatrix) -> BlockSpectra:
+def block_spectra(symmetry: RotationSymmetry) -> BlockSpectra:
     """All block spectra at the working precision.
 
-    Block 0 and blocks at exceptional roots of unity go through the generic
-    exact route (structure, exact characteristic polynomials, square-free
-    factors, validated roots); the others specialise the exact factorisation
-    of the sector symbol (when the sector stencils are rational).
+    Blocks whose eigenvalues the symmetry's symbol gives at a non-exceptional root of unity specialise its exact
+    factorisation; the others (block 0, exceptional orders, irrational sector weights) go through the generic
+    exact route (structure, exact characteristic polynomials, square-free factors, validated roots).
     """
-    n = matrix.valence
-    symbol = sector_symbol(matrix)
-    family = symbol_spectrum(symbol) if symbol is not None else None
+    n = symmetry.n
+    family = symmetry.family()
     spectra: dict[int, list[Eigenvalue]] = {}
     routes: dict[int, str] = {}
-    result = BlockSpectra(matrix, spectra, routes, {})
-    for j in range(n // 2 + 1):
+    for j in symmetry.blocks():
         if j and family is not None and not family.is_exceptional(n, j):
             spectra[j] = family.eigenvalues_at(n, j)
             routes[j] = "symbol"
         else:
-            spectra[j] = certified_spectrum(result.exact_block(j))
+            spectra[j] = certified_spectrum(symmetry.exact_block(j))
             routes[j] = "exact"
-    return result
+    return BlockSpectra(symmetry, spectra, routes)

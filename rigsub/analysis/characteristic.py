@@ -12,7 +12,6 @@ reflection symmetry of S the normalised segment is then symmetric about the
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -22,7 +21,7 @@ from rigsub.analysis.blocks import BlockSpectra
 from rigsub.approx.float_blocks import float_hint_index
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.eigen import Eigenvalue, eigenvector_enclosure
-from rigsub.subdivision.lattice import CENTER, UNIT
+from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.patches import PatchBasis, Point, template_points
 
@@ -79,31 +78,16 @@ class CharacteristicMap:
 def subdominant_eigenvector(
     matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue
 ) -> tuple[list[acb], int] | str:
-    """A proved enclosure of the block-1 eigenvector of lambda (one coordinate fixed to 1) and that coordinate,
-    or the reason it could not be enclosed."""
-    block = spectra.exact_block(1)
-    hint = float_hint_index(matrix, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
+    """A proved enclosure of the eigenvector of lambda in the symmetry's subdominant block (one coordinate fixed to
+    1) and that coordinate, or the reason it could not be enclosed."""
+    j = spectra.symmetry.subdominant_block
+    block = spectra.exact_block(j)
+    hint = float_hint_index(matrix, j, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
     for index in [hint, *[k for k in range(block.size) if k != hint]]:
         vector = eigenvector_enclosure(block, lam.ball, index)
         if vector is not None:
             return list(vector), index
     return "the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)"
-
-
-def control_values(matrix: SubdivisionMatrix, vector: list[acb], points: Iterable[Point]) -> dict[Point, acb]:
-    """The control points of the characteristic map at chart-0 points: omega^s times the block-1 entry of the
-    label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre."""
-    position = {p: i for i, p in enumerate(matrix.sector_labels)}
-    omega = acb(fmpq(2, matrix.valence)).exp_pi_i()
-    out: dict[Point, acb] = {}
-    for point in points:
-        label = matrix.charts.canonical(0, point[0], point[1])
-        if label == CENTER:
-            out[point] = acb(0)
-        else:
-            s, x, y = label
-            out[point] = vector[position[(x, y)]] * omega**s
-    return out
 
 
 def characteristic_map(
@@ -118,7 +102,7 @@ def characteristic_map(
     raw: list[tuple[tuple[Point, ...], list[acb]]] = []
     control: dict[Point, acb] = {}
     for cell in basis.layout.ring_cells:
-        control.update(control_values(matrix, vector, template_points(basis.layout.template, cell)))
+        control.update(spectra.symmetry.control_net(vector, template_points(basis.layout.template, cell)))
         coeffs = [sum((control[p] * w for p, w in row), acb(0)) for row in basis.bezier_weights(cell)]
         raw.append((cell, coeffs))
     anchor = bisector_value(basis, raw)

@@ -37,7 +37,7 @@ from fractions import Fraction
 from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
-from rigsub.analysis.characteristic import control_values, subdominant_eigenvector
+from rigsub.analysis.characteristic import subdominant_eigenvector
 from rigsub.exact.eigen import Eigenvalue
 from rigsub.kernel.truth import Truth
 from rigsub.subdivision.differences import (
@@ -419,7 +419,7 @@ def prove_cones(
     for e, bases in bases_of.items():
         for q in bases:
             points |= {q, (q[0] + e[0] * UNIT, q[1] + e[1] * UNIT)}
-    control = control_values(matrix, vector, points)
+    control = spectra.symmetry.control_net(vector, points)
     pivot = control[anchor]
     if pivot.contains(0):
         reason = "the bisector control point is not provably nonzero"

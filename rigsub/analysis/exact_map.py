@@ -17,9 +17,8 @@ from flint import fmpq
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import Patch
 from rigsub.exact.bernstein import TensorBezier, TriBezier
-from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
 from rigsub.exact.eigen import Eigenvalue
-from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.patches import PatchBasis, Point
 
@@ -46,7 +45,8 @@ def exact_jacobian_zero(
     value = lam.exact().exact
     if value is None:
         return None
-    block = spectra.exact_block(1)
+    symmetry = spectra.symmetry
+    block = spectra.exact_block(symmetry.subdominant_block)
     shifted = block.shifted(value)
     vector = None
     index = -1
@@ -57,16 +57,10 @@ def exact_jacobian_zero(
             break
     if vector is None:
         return None
-    n = matrix.valence
-    field = CyclotomicField.of(n)
-    position = {p: i for i, p in enumerate(matrix.sector_labels)}
+    exact_vector = vector
 
     def control(point: Point) -> Exact:
-        label = matrix.charts.canonical(0, point[0], point[1])
-        if label == CENTER:
-            return fmpq(0)
-        s, x, y = label
-        return simplify(vector[position[(x, y)]] * field.zeta(s)) if s else vector[position[(x, y)]]
+        return symmetry.exact_control(exact_vector, point)
 
     for k, cell in enumerate(basis.layout.ring_cells):
         coeffs = [simplify(sum((control(p) * w for p, w in row), fmpq(0))) for row in basis.bezier_weights(cell)]

@@ -31,6 +31,7 @@ from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import SpectralCondition
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 
 ONE = AlgebraicNumber.of_exact(fmpq(1))
 
@@ -174,7 +175,7 @@ def analyse_spectrum(
     while True:
         with precision(bits):
             try:
-                spectra = block_spectra(matrix)
+                spectra = block_spectra(RotationSymmetry(matrix))
                 return _decide(scheme, matrix, spectra, bits)
             except (NeedPrecision, PrecisionExhausted) as err:
                 last_reason = str(err)
@@ -187,7 +188,7 @@ def analyse_spectrum(
 def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tuple[SpectrumResult, BlockSpectra]:
     """The spectral analysis at a fixed precision, with the block spectra it used (raises when undecided)."""
     with precision(bits):
-        spectra = block_spectra(matrix)
+        spectra = block_spectra(RotationSymmetry(matrix))
         return _decide(scheme, matrix, spectra, bits), spectra
 
 
@@ -214,10 +215,10 @@ def inconclusive_spectrum(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, 
 
 
 def _listing(spectra: BlockSpectra) -> tuple[ListedEigenvalue, ...]:
-    n = spectra.valence
+    n = spectra.symmetry.n
     out = []
     for j in range(n):
-        base = spectra.mirror(j)
+        base = spectra.symmetry.representative(j)
         for ev in spectra.spectra[base]:
             value = ev.ball if base == j else ev.ball.conjugate()
             out.append(ListedEigenvalue(j, value, ev.multiplicity))
@@ -225,10 +226,9 @@ def _listing(spectra: BlockSpectra) -> tuple[ListedEigenvalue, ...]:
 
 
 def _members(spectra: BlockSpectra) -> list[_Member]:
-    n = spectra.valence
     out = []
     for j, evs in spectra.spectra.items():
-        copies = 1 if (j == 0 or 2 * j == n) else 2
+        copies = spectra.symmetry.copies(j)
         for ev in evs:
             out.append(_Member(j, ev, copies))
     return out
@@ -332,7 +332,9 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         return finish(REFUTED, reason, refutation=(condition, witnesses), **extra)
 
     # -- dominant eigenvalue 1 (exists exactly: rows of S sum to 1) --------------
-    units = [m for m in members if m.block == 0 and _is_one(m.ev)]
+    symmetry = spectra.symmetry
+    pair = symmetry.orbit(symmetry.subdominant_block)
+    units = [m for m in members if m.block == symmetry.unit_block and _is_one(m.ev)]
     if len(units) != 1:
         raise PrecisionExhausted("the eigenvalue 1 of block 0 was not identified")
     unit = units[0]
@@ -349,7 +351,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     conditions.append(Condition("dominant", Truth.TRUE, "1 is simple and every other eigenvalue has |z| < 1"))
 
     # -- the subdominant candidate: the eigenvalue of largest modulus of block 1 ------
-    block1 = [m for m in others if m.block == 1]
+    block1 = [m for m in others if m.block == symmetry.subdominant_block]
     leaders = _largest_modulus(block1)
     if len(leaders) > 1:
         total = sum(m.copies * m.ev.multiplicity for m in leaders)
@@ -388,7 +390,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     conditions.append(Condition("positive", Truth.TRUE, f"lambda = {show(lam_ev.ball)} > 0"))
     lam_ball = lam_ev.ball.real
     if lam_ev.multiplicity > 1:
-        weak = has_jordan_block(spectra.exact_block(1), lam_exact, lam_ev.multiplicity)
+        weak = has_jordan_block(spectra.exact_block(symmetry.subdominant_block), lam_exact, lam_ev.multiplicity)
         kind = "with a Jordan block (weakly subdominant)" if weak else "non-defective"
         detail = f"lambda has algebraic multiplicity {lam_ev.multiplicity} in block 1, {kind}"
         return refute(
@@ -397,10 +399,14 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             f"lambda is not double: {detail}",
             [lam],
             lambda_ball=lam_ball,
-            lambda_blocks=(1, n - 1),
+            lambda_blocks=pair,
         )
     conditions.append(
-        Condition("double", Truth.TRUE, "lambda is simple in blocks 1 and n-1: double, geometric multiplicity 2")
+        Condition(
+            "double",
+            Truth.TRUE,
+            f"lambda is simple in blocks {', '.join(map(str, pair))}: double, geometric multiplicity 2",
+        )
     )
 
     rest = [m for m in others if m is not lam]
@@ -420,19 +426,15 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             f"block {m.block} has eigenvalue {describe(m.ev)} with |z| exceeding block 1's {describe(lam_ev)} by "
             f"{show(excess, 3)} (umlauf2000 Lemma 3.2)"
         )
-        reason = f"the subdominant eigenvalue does not come from blocks 1, n-1: {detail}"
-        return refute(
-            SpectralCondition.BLOCKS, detail, reason, [lam, *above], lambda_ball=lam_ball, lambda_blocks=(1, n - 1)
-        )
+        reason = f"the subdominant eigenvalue does not come from blocks {', '.join(map(str, pair))}: {detail}"
+        return refute(SpectralCondition.BLOCKS, detail, reason, [lam, *above], lambda_ball=lam_ball, lambda_blocks=pair)
     if same:
         total = 2 + sum(x.copies * x.ev.multiplicity for x in same)
         detail = (
             f"block {same[0].block} also has the eigenvalue {describe(same[0].ev)}: multiplicity {total} in S, not 2"
         )
         reason = f"lambda = {describe(lam_ev)} is not double: {detail}"
-        return refute(
-            SpectralCondition.DOUBLE, detail, reason, [lam, *same], lambda_ball=lam_ball, lambda_blocks=(1, n - 1)
-        )
+        return refute(SpectralCondition.DOUBLE, detail, reason, [lam, *same], lambda_ball=lam_ball, lambda_blocks=pair)
     if tied:
         m = tied[0]
         detail = (
@@ -440,9 +442,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             "(|lambda_3| = lambda)"
         )
         reason = f"lambda is not strictly subdominant: {detail}"
-        return refute(
-            SpectralCondition.GAP, detail, reason, [lam, *tied], lambda_ball=lam_ball, lambda_blocks=(1, n - 1)
-        )
+        return refute(SpectralCondition.GAP, detail, reason, [lam, *tied], lambda_ball=lam_ball, lambda_blocks=pair)
     conditions.append(Condition("blocks", Truth.TRUE, "no other block has an eigenvalue of modulus >= lambda"))
     conditions.append(Condition("gap", Truth.TRUE, "every other eigenvalue has modulus < lambda"))
 
@@ -465,7 +465,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         mu_ball = abs(top.ev.ball)
         for m in attaining:
             mu_ball = mu_ball.intersection(abs(m.ev.ball))
-        mu_blocks = tuple(sorted({b for m in attaining for b in (m.block, (n - m.block) % n)}))
+        mu_blocks = tuple(sorted({b for m in attaining for b in symmetry.orbit(m.block)}))
         relation = _compare_modulus(top.ev, lam_ball * lam_ball, lam_sq)
         defective = _any_defective(spectra, attaining)
     if relation == "less":
@@ -483,7 +483,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     else:
         p_star = "inf"
     reason = (
-        f"1 > lambda = {describe(lam_ev)} (blocks 1, {n - 1}) > mu = {show(mu_ball)}"
+        f"1 > lambda = {describe(lam_ev)} (blocks {', '.join(map(str, pair))}) > mu = {show(mu_ball)}"
         + (f" (blocks {', '.join(map(str, mu_blocks))})" if mu_blocks else "")
         + f"; curvature {curvature}"
     )
@@ -491,7 +491,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         CERTIFIED,
         reason,
         lambda_ball=lam_ball,
-        lambda_blocks=(1, n - 1),
+        lambda_blocks=pair,
         mu_ball=mu_ball,
         mu_blocks=mu_blocks,
         curvature=curvature,

@@ -64,9 +64,10 @@ def float_blocks(matrix: SubdivisionMatrix) -> list[np.ndarray]:
     return [sectors.block(j) for j in range(matrix.valence // 2 + 1)]
 
 
-def float_hint_index(matrix: SubdivisionMatrix, value: complex) -> int:
-    """The coordinate of largest modulus of a float eigenvector (a hint: any choice is then proved or rejected)."""
-    block = float_block(matrix, 1)
+def float_hint_index(matrix: SubdivisionMatrix, j: int, value: complex) -> int:
+    """The coordinate of largest modulus of a float eigenvector of block j for the eigenvalue nearest ``value`` (a
+    hint: any choice is then proved or rejected)."""
+    block = float_block(matrix, j)
     values, vectors = np.linalg.eig(block)
     k = int(np.argmin(np.abs(values - value)))
     return int(np.argmax(np.abs(vectors[:, k])))

@@ -24,6 +24,7 @@ from rigsub.check.algebra import Matrix, rank, shifted
 from rigsub.check.eigen import Root, equal, is_root, modulus_is, modulus_is_square, negated, provably_real
 from rigsub.check.numbers import ONE, ZERO
 from rigsub.check.report import NotDecided
+from rigsub.check.rotation import RotationBlocks
 from rigsub.kernel.vocabulary import Curvature, SpectralCondition, Subdominance, Verdict
 
 Located = tuple[int, Root]
@@ -52,34 +53,35 @@ class SpectralFacts:
 ONE_ROOT = Root(acb(1), 1, ONE)
 
 
-def derive(roots: dict[int, list[Root]], n: int, exact_block: Callable[[int], Matrix]) -> SpectralFacts:
-    """The spectral verdict from every block's distinct eigenvalues (blocks 0..n/2; ``exact_block(j)`` gives S^_j
-    exactly, for Jordan structure). A refutation carries every eigenvalue that shows its condition fails."""
-    units = [r for r in roots[0] if r.ball.contains(1)]
+def derive(roots: dict[int, list[Root]], blocks: RotationBlocks, exact_block: Callable[[int], Matrix]) -> SpectralFacts:
+    """The spectral verdict from every block's distinct eigenvalues (``exact_block(j)`` gives block j exactly, for
+    Jordan structure). A refutation carries every eigenvalue that shows its condition fails."""
+    home, sub = blocks.unit_block, blocks.subdominant_block
+    units = [r for r in roots[home] if r.ball.contains(1)]
     if len(units) != 1:
         raise NotDecided("the eigenvalue 1 of block 0 is not isolated")
     unit = units[0]
     if unit.multiplicity > 1:
-        return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOMINANT, ((0, unit),))
+        return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOMINANT, ((home, unit),))
     others = [(j, r) for j, rs in roots.items() for r in rs if r is not unit]
     outside = tuple((j, r) for j, r in others if _dominance_fails(r, roots[j], j))
     if outside:
-        return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOMINANT, outside, (0, unit))
-    block1 = roots[1]
+        return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOMINANT, outside, (home, unit))
+    block1 = roots[sub]
     leaders = largest(block1, block1)
     if len(leaders) > 1:
         real = all(provably_real(r, block1) for r in leaders)
         condition = SpectralCondition.DOUBLE if real else SpectralCondition.REAL
-        return SpectralFacts(Verdict.REFUTED, condition, tuple((1, r) for r in leaders), (0, unit))
+        return SpectralFacts(Verdict.REFUTED, condition, tuple((sub, r) for r in leaders), (home, unit))
     lam = leaders[0]
     if not provably_real(lam, block1):
-        return SpectralFacts(Verdict.REFUTED, SpectralCondition.REAL, ((1, lam),), (0, unit))
+        return SpectralFacts(Verdict.REFUTED, SpectralCondition.REAL, ((sub, lam),), (home, unit))
     if not lam.ball.real > 0:
         if lam.ball.real < 0 or is_root(lam, [ZERO, ONE]):
-            return SpectralFacts(Verdict.REFUTED, SpectralCondition.POSITIVE, ((1, lam),), (0, unit))
+            return SpectralFacts(Verdict.REFUTED, SpectralCondition.POSITIVE, ((sub, lam),), (home, unit))
         raise NotDecided("the sign of lambda is not decided")
     if lam.multiplicity > 1:
-        return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOUBLE, ((1, lam),), (0, unit), lam)
+        return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOUBLE, ((sub, lam),), (home, unit), lam)
     rest = [(j, r) for j, r in others if r is not lam]
     above, same, tied = [], [], []
     lam_modulus = lam.ball.real
@@ -101,8 +103,8 @@ def derive(roots: dict[int, list[Root]], n: int, exact_block: Callable[[int], Ma
         (SpectralCondition.GAP, tied),
     ):
         if found:
-            return SpectralFacts(Verdict.REFUTED, condition, ((1, lam), *found), (0, unit), lam)
-    return _curvature(rest, roots, n, lam, unit, exact_block)
+            return SpectralFacts(Verdict.REFUTED, condition, ((sub, lam), *found), (home, unit), lam)
+    return _curvature(rest, roots, blocks, lam, unit, exact_block)
 
 
 def _dominance_fails(r: Root, block: list[Root], j: int) -> bool:
@@ -169,17 +171,17 @@ def _absolute(r: Root) -> Root:
 def _curvature(
     rest: list[Located],
     roots: dict[int, list[Root]],
-    n: int,
+    blocks: RotationBlocks,
     lam: Root,
     unit: Root,
     exact_block: Callable[[int], Matrix],
 ) -> SpectralFacts:
     nonzero = [(j, r) for j, r in rest if not (r.ball.contains(0) and is_root(r, [ZERO, ONE]))]
-    lam_blocks = (1, n - 1)
+    lam_blocks = blocks.orbit(blocks.subdominant_block)
     if not nonzero:
         return SpectralFacts(
             Verdict.CERTIFIED,
-            unit=(0, unit),
+            unit=(blocks.unit_block, unit),
             lam=lam,
             lambda_blocks=lam_blocks,
             mu=arb(0),
@@ -192,7 +194,7 @@ def _curvature(
     mu = abs(attaining[0][1].ball)
     for _, r in attaining[1:]:
         mu = mu.intersection(abs(r.ball))
-    mu_blocks = tuple(sorted({b for j, _ in attaining for b in (j, (n - j) % n)}))
+    mu_blocks = tuple(sorted({b for j, _ in attaining for b in blocks.orbit(j)}))
     lam_ball = lam.ball.real
     square = lam_ball * lam_ball
     top_j, top = attaining[0]
@@ -219,7 +221,7 @@ def _curvature(
         p_star = None if curvature is Curvature.UNDECIDED else "inf"
     return SpectralFacts(
         Verdict.CERTIFIED,
-        unit=(0, unit),
+        unit=(blocks.unit_block, unit),
         lam=lam,
         lambda_blocks=lam_blocks,
         mu=mu,

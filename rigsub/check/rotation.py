@@ -20,7 +20,11 @@ from rigsub.check.operators import Row
 
 
 class RotationBlocks:
-    """The Fourier blocks of the rows of the centre and sector 0."""
+    """The Fourier blocks of the rows of the centre and sector 0. Block 0 holds the eigenvalue 1; block 1 must hold
+    lambda, which it shares with its conjugate block n - 1."""
+
+    unit_block = 0
+    subdominant_block = 1
 
     def __init__(self, rows: dict[Label, Row], n: int, order: list[tuple[int, int]]) -> None:
         self.n = n
@@ -52,6 +56,10 @@ class RotationBlocks:
     def copies(self, j: int) -> int:
         """How often block j's eigenvalues occur in S: once for j = 0 and j = n/2, else twice (j and n - j)."""
         return 1 if j == 0 or 2 * j == self.n else 2
+
+    def orbit(self, j: int) -> tuple[int, ...]:
+        """Block j and its conjugate block n - j."""
+        return tuple(sorted({j % self.n, (self.n - j) % self.n}))
 
     def offset(self, j: int) -> int:
         return 1 if self.has_centre and j % self.n == 0 else 0

@@ -269,7 +269,7 @@ class _Checker:
         """The checker's spectral verdict; None when undecided and the certificate claims it undecided."""
         claimed = self.c.claim.checks.spectrum.verdict
         try:
-            return derive(roots, self.n, self.exact_block)
+            return derive(roots, self.blocks, self.exact_block)
         except NotDecided:
             if claimed is CheckVerdict.INCONCLUSIVE and spectrum.verdict is Verdict.INCONCLUSIVE:
                 self._inconclusive_spectrum(spectrum)
@@ -307,7 +307,7 @@ class _Checker:
             raise CheckFailure("spectrum.refutation is recorded, but the spectrum is certified")
         if spectrum.lambda_ is None or spectrum.mu is None:
             raise CheckFailure("a certified spectrum records lambda and mu")
-        _inside_root(acb(spectrum.lambda_), facts.lam, self.roots[1], "spectrum.lambda")
+        _inside_root(acb(spectrum.lambda_), facts.lam, self.roots[self.blocks.subdominant_block], "spectrum.lambda")
         if spectrum.lambda_blocks != facts.lambda_blocks:
             raise CheckFailure(
                 f"spectrum.lambda_blocks is {list(spectrum.lambda_blocks)}, not {list(facts.lambda_blocks)}"
@@ -384,8 +384,9 @@ class _Checker:
         if spectrum.lambda_ is not None:
             if lam is None:
                 raise CheckFailure("spectrum.lambda is recorded, but the refutation comes before lambda is defined")
-            _inside_root(acb(spectrum.lambda_), lam, self.roots[1], "spectrum.lambda")
-        if spectrum.lambda_blocks != ((1, self.n - 1) if spectrum.lambda_ is not None else ()):
+            _inside_root(acb(spectrum.lambda_), lam, self.roots[self.blocks.subdominant_block], "spectrum.lambda")
+        pair = self.blocks.orbit(self.blocks.subdominant_block)
+        if spectrum.lambda_blocks != (pair if spectrum.lambda_ is not None else ()):
             raise CheckFailure("spectrum.lambda_blocks does not go with spectrum.lambda")
         assert facts.condition is not None
         self.verified.append(f"refuted: condition '{facts.condition.value}' fails, shown by the recorded eigenvalues")
@@ -427,7 +428,7 @@ class _Checker:
             self.verified.extend(claims.verified)
             if char.exact_zero is not None:
                 assert vector_data is not None
-                block1 = self.exact_block(1)
+                block1 = self.exact_block(self.blocks.subdominant_block)
                 labels = list(vector_data.labels)
                 self.verified.append(
                     verify_exact_zero(char.exact_zero, self.space, block1, lam, labels, self.order, cells)
@@ -447,7 +448,7 @@ class _Checker:
         only then is its eigenvector one of the untuned S (p(B) v = p(lambda) v = lambda v), refined around the
         ring by the untuned regular rows."""
         for i, item in enumerate(self.c.scheme.definition.tuning):
-            if item.block % self.n not in (1, self.n - 1):
+            if item.block % self.n not in self.blocks.orbit(self.blocks.subdominant_block):
                 continue
             target = acb_poly([exact(x, self.n, "tuning").ball() for x in item.target])
             try:

@@ -1,0 +1,94 @@
+"""The rotation group of sectors with the reflection (dihedral symmetry): Fourier blocks over Q(zeta_n).
+
+With the labelling sector after sector, S commutes with the rotation of sectors, and the mode-j vectors
+x_(k,p) = omega^(jk) y_p (omega = zeta_n) are invariant: S acts on them by the block
+S^_j[p, q] = sum_k S[(0,p), (k,q)] omega^(jk) (umlauf2000 §3). The centre is fixed by the rotation and appears in
+block 0 only. Since S is real, S^_(n-j) = conj(S^_j), so blocks 0..n/2 carry the spectrum: blocks 0 and n/2 once,
+the others twice. The subdominant eigenvalue must come from blocks 1 and n - 1 (umlauf2000 Lemma 3.2); an
+eigenvector v^ of block 1 gives the control net x_(k,p) = omega^k v^_p of the characteristic map.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+from flint import acb, fmpq
+
+from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
+from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.symbol import LaurentMatrix, SymbolSpectrum
+from rigsub.kernel.vocabulary import Symmetry as SymmetryKind
+from rigsub.subdivision.fourier import fourier_block, sector_symbol, symbol_spectrum
+from rigsub.subdivision.lattice import CENTER, Label
+from rigsub.subdivision.matrix import SubdivisionMatrix
+
+Point = tuple[int, int]
+
+
+class RotationSymmetry:
+    """The Fourier blocks of one subdivision matrix (exact blocks built on demand, the sector symbol once)."""
+
+    kind = SymmetryKind.ROTATION
+    unit_block = 0
+    subdominant_block = 1
+
+    def __init__(self, matrix: SubdivisionMatrix) -> None:
+        self.matrix = matrix
+        self.n = matrix.valence
+        self._exact: dict[int, ExactMatrix] = {}
+        self._symbol: tuple[LaurentMatrix | None] | None = None
+
+    def blocks(self) -> Sequence[int]:
+        return range(self.n // 2 + 1)
+
+    def copies(self, j: int) -> int:
+        return 1 if j == 0 or 2 * j == self.n else 2
+
+    def orbit(self, j: int) -> tuple[int, ...]:
+        return tuple(sorted({j % self.n, (self.n - j) % self.n}))
+
+    def representative(self, j: int) -> int:
+        """The analysed block whose spectrum block j shares (conjugated for j > n/2)."""
+        j %= self.n
+        return j if 2 * j <= self.n else self.n - j
+
+    def exact_block(self, j: int) -> ExactMatrix:
+        block = self._exact.get(j)
+        if block is None:
+            block = fourier_block(self.matrix, j)
+            self._exact[j] = block
+        return block
+
+    def family(self) -> SymbolSpectrum | None:
+        """The exact factorisation of the sector symbol B(omega) (S^_j = B(zeta_n^j), j != 0), when the sector weights
+        are rational; shared by every valence with the same sector rows."""
+        if self._symbol is None:
+            self._symbol = (sector_symbol(self.matrix),)
+        symbol = self._symbol[0]
+        return None if symbol is None else symbol_spectrum(symbol)
+
+    def label_of(self, point: Point) -> Label:
+        return self.matrix.charts.canonical(0, point[0], point[1])
+
+    def exact_control(self, vector: Sequence[Exact], point: Point) -> Exact:
+        """The control point at a chart-0 point from an exact eigenvector of block 1: zeta_n^s v^_p, exactly."""
+        label = self.label_of(point)
+        if label == CENTER:
+            return fmpq(0)
+        s, x, y = label
+        entry = vector[self.matrix.sector_labels.index((x, y))]
+        return simplify(entry * CyclotomicField.of(self.n).zeta(s)) if s else entry
+
+    def control_net(self, vector: Sequence[acb], points: Iterable[Point]) -> dict[Point, acb]:
+        """omega^s times the block-1 entry of the label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre."""
+        position = {p: i for i, p in enumerate(self.matrix.sector_labels)}
+        omega = acb(fmpq(2, self.n)).exp_pi_i()
+        out: dict[Point, acb] = {}
+        for point in points:
+            label = self.label_of(point)
+            if label == CENTER:
+                out[point] = acb(0)
+            else:
+                s, x, y = label
+                out[point] = vector[position[(x, y)]] * omega**s
+        return out
