@@ -6,7 +6,7 @@ import pytest
 from flint import acb, arb, fmpq, fmpq_poly
 
 from rigsub import certify, spectrum
-from rigsub.analysis.spectrum import NeedPrecision, _largest_modulus, _Member
+from rigsub.analysis.spectrum import _largest_modulus, _Member
 from rigsub.check import check_certificate
 from rigsub.exact.algebraic import AlgebraicNumber
 from rigsub.exact.cyclotomic import CyclotomicField, exact_ball
@@ -14,7 +14,7 @@ from rigsub.exact.eigen import Eigenvalue
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.exact.symbol import SymbolFactor, _ExactRoot
 from rigsub.kernel.balls import precision
-from rigsub.kernel.errors import PrecisionExhausted, SchemeError
+from rigsub.kernel.errors import SchemeError, Undecided
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import SpectralCondition
 from rigsub.schemes import get_scheme
@@ -82,7 +82,7 @@ def test_largest_modulus_escalates_a_near_tie_and_then_decides_it() -> None:
         near = -(HALF - fmpq(1, 2**100))
         return members([AlgebraicNumber.of_exact(x) for x in (fmpq(1, 16), near, third)])
 
-    with precision(64), pytest.raises(NeedPrecision):
+    with precision(64), pytest.raises(Undecided):
         _largest_modulus(block1(HALF))
     with precision(128):
         block = block1(HALF)
@@ -103,7 +103,7 @@ def test_exact_root_refuses_a_ball_holding_two_roots() -> None:
     field = CyclotomicField.of(4)
     with precision(128):
         for factor, wide in ((constant_factor(fmpq(-1, 4), 0, 1), 1), (constant_factor(-2, 0, 1), 2)):
-            with pytest.raises(PrecisionExhausted, match="2 candidate roots"):
+            with pytest.raises(Undecided, match="2 candidate roots"):
                 _ExactRoot(factor, field, 1, 0, acb(arb(0, wide)))()
 
 

@@ -24,14 +24,13 @@ from rigsub.analysis.spectrum import (
     CERTIFIED,
     INCONCLUSIVE,
     REFUTED,
-    NeedPrecision,
     SpectrumResult,
     analyse_matrix,
     inconclusive_spectrum,
 )
 from rigsub.analysis.winding import WindingProof, prove_winding
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
-from rigsub.kernel.errors import PrecisionExhausted, RigsubError
+from rigsub.kernel.errors import RigsubError, Undecided
 from rigsub.kernel.truth import Truth
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
@@ -131,7 +130,7 @@ def certify_valence(
     while True:
         try:
             result = _attempt(scheme, matrix, bits, level, method)
-        except (NeedPrecision, PrecisionExhausted) as err:
+        except Undecided as err:
             spectrum = inconclusive_spectrum(scheme, matrix, bits, f"undecided at {bits} bits: {err}")
             result = _result(
                 scheme,
@@ -213,11 +212,11 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         basis = cmap = regular = derivative = winding = zero = None
         if wants_bezier and scheme.patch_layout is not None:
             basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
-            made = characteristic_map(matrix, spectra, lam, basis)
-            if isinstance(made, str):
-                checks["regularity"] = Check(INCONCLUSIVE, "-", made)
-                return _result(scheme, n, INCONCLUSIVE, made, spectrum, bits, depth, proofs, checks, {})
-            cmap = made
+            try:
+                cmap = characteristic_map(matrix, spectra, lam, basis)
+            except Undecided as undecided:
+                checks["regularity"] = Check(INCONCLUSIVE, "-", undecided.reason)
+                return _result(scheme, n, INCONCLUSIVE, undecided.reason, spectrum, bits, depth, proofs, checks, {})
             regular = prove_regular(cmap, depth) if method in ("auto", "all", "winding") else None
             derivative = prove_positive_v_derivative(cmap, depth) if method in ("auto", "all", "bezier") else None
             winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None

@@ -21,6 +21,7 @@ from rigsub.analysis.blocks import BlockSpectra
 from rigsub.approx.float_blocks import float_hint_index
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.eigen import Eigenvalue, eigenvector_enclosure
+from rigsub.kernel.errors import Undecided
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.patches import PatchBasis, Point, template_points
@@ -75,11 +76,9 @@ class CharacteristicMap:
     patches: tuple[Patch, ...]
 
 
-def subdominant_eigenvector(
-    matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue
-) -> tuple[list[acb], int] | str:
+def subdominant_eigenvector(matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue) -> tuple[list[acb], int]:
     """A proved enclosure of the eigenvector of lambda in the symmetry's subdominant block (one coordinate fixed to
-    1) and that coordinate, or the reason it could not be enclosed."""
+    1) and that coordinate; Undecided when no reduced system is provably nonsingular at this precision."""
     j = spectra.symmetry.subdominant_block
     block = spectra.exact_block(j)
     hint = float_hint_index(matrix, j, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
@@ -87,18 +86,16 @@ def subdominant_eigenvector(
         vector = eigenvector_enclosure(block, lam.ball, index)
         if vector is not None:
             return list(vector), index
-    return "the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)"
+    raise Undecided("the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)")
 
 
 def characteristic_map(
     matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue, basis: PatchBasis
-) -> CharacteristicMap | str:
-    """The normalised segment of the characteristic map, or the reason it could not be enclosed."""
+) -> CharacteristicMap:
+    """The normalised segment of the characteristic map (Undecided, with the reason, when it cannot be enclosed
+    and normalised at this precision)."""
     n = matrix.valence
-    enclosure = subdominant_eigenvector(matrix, spectra, lam)
-    if isinstance(enclosure, str):
-        return enclosure
-    vector, used = enclosure
+    vector, used = subdominant_eigenvector(matrix, spectra, lam)
     raw: list[tuple[tuple[Point, ...], list[acb]]] = []
     control: dict[Point, acb] = {}
     for cell in basis.layout.ring_cells:
@@ -107,7 +104,7 @@ def characteristic_map(
         raw.append((cell, coeffs))
     anchor = bisector_value(basis, raw)
     if anchor.contains(0):
-        return "the characteristic map at the bisector point (1,1) is not provably nonzero; cannot normalise"
+        raise Undecided("the characteristic map at the bisector point (1,1) is not provably nonzero; cannot normalise")
     factor = anchor.conjugate()
     patches = []
     for cell, coeffs in raw:

@@ -39,6 +39,7 @@ from flint import acb, arb, fmpq
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import subdominant_eigenvector
 from rigsub.exact.eigen import Eigenvalue
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
 from rigsub.subdivision.differences import (
     CONE_DIRECTIONS,
@@ -249,8 +250,9 @@ def _cell_norm(kind: LatticeKind, cell: Sequence[Point]) -> int:
     return x + y if kind is LatticeKind.TRIANGLE else max(x, y)
 
 
-def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets) -> str | None:
-    """Check that the model behind the cone test describes the scheme: returns the first violation or None.
+def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets) -> None:
+    """Check that the model behind the cone test describes the scheme (Undecided naming the first violation, which
+    more precision cannot change, otherwise).
 
     The test computes the differences of refined nets in chart 0 by the
     regular mask. That is the scheme's refinement of the labelled points when
@@ -274,7 +276,7 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
         for e in CONE_DIRECTIONS:
             for p in _net_points(cell, e, nets):
                 if charts.norm(charts.canonical(0, *p)) > limit:
-                    return f"the net of cell {cell} leaves the neighbourhood"
+                    raise Undecided(f"the net of cell {cell} leaves the neighbourhood", escalate=False)
     stated_reach = max((Fraction(charts.norm(label)) for label, _ in rules.stated), default=Fraction(0))
     far = far_norm(kind, analysis, nets, stated_reach)
     level = [child for cell in cells for child in children(cell)]
@@ -288,7 +290,7 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
             for p in points:
                 if charts.norm(charts.canonical(0, *p)) <= limit:
                     if not _faithful(matrix, analysis, p):
-                        return _unfaithful(charts, p)
+                        raise Undecided(_unfaithful(charts, p), escalate=False)
                 elif not _away_from_centre(charts, analysis, p):
                     outside.add(p)
         level = [child for cell in near for child in children(cell)]
@@ -297,8 +299,7 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
         extended = build_subdivision_matrix(dataclasses.replace(rules, radius=Fraction(reach, UNIT)))
         for p in sorted(outside):
             if not _faithful(extended, analysis, p):
-                return _unfaithful(charts, p)
-    return None
+                raise Undecided(_unfaithful(charts, p), escalate=False)
 
 
 def _unfaithful(charts: Charts, p: Point) -> str:
@@ -405,14 +406,15 @@ def prove_cones(
     base = matrix
     if matrix.rules.tuning:
         base = build_subdivision_matrix(dataclasses.replace(matrix.rules, tuning=()))
-    problem = regular_refinement(base, analysis, nets)
-    if problem is not None:
-        reason = f"the segment net is not refined regularly: {problem}"
+    try:
+        regular_refinement(base, analysis, nets)
+    except Undecided as problem:
+        reason = f"the segment net is not refined regularly: {problem.reason}"
         return ConeProof(Truth.UNKNOWN, "net", reason, nets=nets, schemes=schemes)
-    enclosure = subdominant_eigenvector(matrix, spectra, lam)
-    if isinstance(enclosure, str):
-        return ConeProof(Truth.UNKNOWN, "eigenvector", enclosure, escalate=True, nets=nets, schemes=schemes)
-    vector, index = enclosure
+    try:
+        vector, index = subdominant_eigenvector(matrix, spectra, lam)
+    except Undecided as undecided:
+        return ConeProof(Truth.UNKNOWN, "eigenvector", undecided.reason, escalate=True, nets=nets, schemes=schemes)
     bases_of = cone_bases(kind, nets)
     anchor = bisector_anchor(analysis.offset)
     points = {anchor}

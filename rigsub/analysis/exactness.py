@@ -8,7 +8,7 @@ from rigsub.exact.algebraic import AlgebraicNumber
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
 from rigsub.exact.eigen import Eigenvalue
 from rigsub.exact.polynomial import FieldPoly
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
 
 
@@ -44,7 +44,7 @@ def provably_real(x: AlgebraicNumber) -> Truth:
         return Truth.UNKNOWN
     try:
         centre, radius = x.isolation_disc()
-    except PrecisionExhausted:
+    except Undecided:
         return Truth.UNKNOWN
     inner = radius - abs(centre.imag)
     if inner > 0 and abs(x.ball - acb(centre.real)) < inner:

@@ -26,7 +26,7 @@ from rigsub.exact.algebraic import AlgebraicNumber
 from rigsub.exact.cyclotomic import Cyclo, exact_is_zero
 from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import SpectralCondition
 from rigsub.schemes.base import Scheme
@@ -146,10 +146,6 @@ def describe(ev: Eigenvalue) -> str:
     return show(ev.ball)
 
 
-class NeedPrecision(Exception):
-    """A decision needs more precision."""
-
-
 @dataclass
 class _Member:
     block: int
@@ -177,7 +173,7 @@ def analyse_spectrum(
             try:
                 spectra = block_spectra(RotationSymmetry(matrix))
                 return _decide(scheme, matrix, spectra, bits)
-            except (NeedPrecision, PrecisionExhausted) as err:
+            except Undecided as err:
                 last_reason = str(err)
         if bits * 2 > limit:
             break
@@ -250,7 +246,7 @@ def _compare_modulus(ev: Eigenvalue, target_ball: arb, target: AlgebraicNumber) 
     equal = modulus_equals(ev.exact(), target)
     if equal is True:
         return "equal"
-    raise NeedPrecision(f"|{show(ev.ball)}| not separated from {show(target_ball)}")
+    raise Undecided(f"|{show(ev.ball)}| not separated from {show(target_ball)}")
 
 
 def _compare_moduli(a: _Member, b: _Member, block: list[_Member]) -> str:
@@ -272,7 +268,7 @@ def _compare_moduli(a: _Member, b: _Member, block: list[_Member]) -> str:
             return "equal"
     if moduli_equal(a.ev, b.ev) is True:
         return "equal"
-    raise NeedPrecision(f"|{show(a.ev.ball)}| and |{show(b.ev.ball)}| in block {a.block} not separated")
+    raise Undecided(f"|{show(a.ev.ball)}| and |{show(b.ev.ball)}| in block {a.block} not separated")
 
 
 def _largest_modulus(block: list[_Member]) -> list[_Member]:
@@ -280,7 +276,7 @@ def _largest_modulus(block: list[_Member]) -> list[_Member]:
 
     Floats only order the comparisons (largest midpoint first, so that small
     eigenvalues are compared with the largest one and separate at once);
-    every comparison is decided by balls or exactly, else NeedPrecision.
+    every comparison is decided by balls or exactly, else Undecided.
     """
     order = sorted(range(len(block)), key=lambda k: -abs(block[k].ev.ball).mid())
     top = [order[0]]
@@ -336,7 +332,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     pair = symmetry.orbit(symmetry.subdominant_block)
     units = [m for m in members if m.block == symmetry.unit_block and _is_one(m.ev)]
     if len(units) != 1:
-        raise PrecisionExhausted("the eigenvalue 1 of block 0 was not identified")
+        raise Undecided("the eigenvalue 1 of block 0 was not identified")
     unit = units[0]
     if unit.ev.multiplicity > 1:
         detail = f"1 has multiplicity {unit.ev.multiplicity} in block 0"
@@ -361,7 +357,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         )
         realness = [_lambda_real(m.ev, [o.ev for o in block1 if o is not m]) for m in leaders]
         if Truth.UNKNOWN in realness:
-            raise NeedPrecision("realness of block 1's leading eigenvalues not decided")
+            raise Undecided("realness of block 1's leading eigenvalues not decided")
         condition = SpectralCondition.REAL if Truth.FALSE in realness else SpectralCondition.DOUBLE
         return refute(condition, detail, f"no unique subdominant eigenvalue lambda: {detail}", leaders)
     lam = leaders[0]
@@ -374,7 +370,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             SpectralCondition.REAL, detail, f"the subdominant candidate of block 1 is not real: {detail}", [lam]
         )
     if real is Truth.UNKNOWN:
-        raise NeedPrecision("realness of the block-1 eigenvalue not decided")
+        raise Undecided("realness of the block-1 eigenvalue not decided")
     how = (
         "exact: lambda equals its conjugate in Q(zeta_n)"
         if lam_exact.exact is not None
@@ -386,7 +382,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             detail = f"lambda = {show(lam_ev.ball)}"
             reason = f"the subdominant candidate lambda = {show(lam_ev.ball)} is not positive"
             return refute(SpectralCondition.POSITIVE, detail, reason, [lam])
-        raise NeedPrecision("sign of lambda not decided")
+        raise Undecided("sign of lambda not decided")
     conditions.append(Condition("positive", Truth.TRUE, f"lambda = {show(lam_ev.ball)} > 0"))
     lam_ball = lam_ev.ball.real
     if lam_ev.multiplicity > 1:
@@ -460,7 +456,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             if m is top or abs(m.ev.ball) < abs(top.ev.ball):
                 continue
             if moduli_equal(m.ev, top.ev) is not True:
-                raise NeedPrecision("moduli of the subsubdominant candidates not separated")
+                raise Undecided("moduli of the subsubdominant candidates not separated")
             attaining.append(m)
         mu_ball = abs(top.ev.ball)
         for m in attaining:

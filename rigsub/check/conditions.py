@@ -10,7 +10,7 @@ fail). Then mu is the largest modulus of the others, attained in mu_blocks, comp
 ln mu) when mu > lambda^2.
 
 Comparisons are decided by balls, and where balls cannot decide (ties) exactly (check.eigen); what neither
-decides raises NotDecided, and the check escalates precision.
+decides raises Undecided, and the check escalates precision.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ from flint import acb, arb
 from rigsub.check.algebra import Matrix, rank, shifted
 from rigsub.check.eigen import Root, equal, is_root, modulus_is, modulus_is_square, negated, provably_real
 from rigsub.check.numbers import ONE, ZERO
-from rigsub.check.report import NotDecided
 from rigsub.check.rotation import RotationBlocks
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.vocabulary import Curvature, SpectralCondition, Subdominance, Verdict
 
 Located = tuple[int, Root]
@@ -59,7 +59,7 @@ def derive(roots: dict[int, list[Root]], blocks: RotationBlocks, exact_block: Ca
     home, sub = blocks.unit_block, blocks.subdominant_block
     units = [r for r in roots[home] if r.ball.contains(1)]
     if len(units) != 1:
-        raise NotDecided("the eigenvalue 1 of block 0 is not isolated")
+        raise Undecided("the eigenvalue 1 of block 0 is not isolated")
     unit = units[0]
     if unit.multiplicity > 1:
         return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOMINANT, ((home, unit),))
@@ -79,7 +79,7 @@ def derive(roots: dict[int, list[Root]], blocks: RotationBlocks, exact_block: Ca
     if not lam.ball.real > 0:
         if lam.ball.real < 0 or is_root(lam, [ZERO, ONE]):
             return SpectralFacts(Verdict.REFUTED, SpectralCondition.POSITIVE, ((sub, lam),), (home, unit))
-        raise NotDecided("the sign of lambda is not decided")
+        raise Undecided("the sign of lambda is not decided")
     if lam.multiplicity > 1:
         return SpectralFacts(Verdict.REFUTED, SpectralCondition.DOUBLE, ((sub, lam),), (home, unit), lam)
     rest = [(j, r) for j, r in others if r is not lam]
@@ -92,7 +92,7 @@ def derive(roots: dict[int, list[Root]], blocks: RotationBlocks, exact_block: Ca
         if modulus > lam_modulus:
             above.append((j, r))
         elif not modulus_is(r, lam, roots[j]):
-            raise NotDecided(f"an eigenvalue of block {j} is not separated from lambda in modulus")
+            raise Undecided(f"an eigenvalue of block {j} is not separated from lambda in modulus")
         elif equal(r, lam):
             same.append((j, r))
         else:
@@ -108,7 +108,7 @@ def derive(roots: dict[int, list[Root]], blocks: RotationBlocks, exact_block: Ca
 
 
 def _dominance_fails(r: Root, block: list[Root], j: int) -> bool:
-    """|r| >= 1, proved; NotDecided when the balls and exact tests do not decide."""
+    """|r| >= 1, proved; Undecided when the balls and exact tests do not decide."""
     modulus = abs(r.ball)
     if modulus < 1:
         return False
@@ -116,11 +116,11 @@ def _dominance_fails(r: Root, block: list[Root], j: int) -> bool:
         return True
     if modulus_is(r, ONE_ROOT, block):
         return True
-    raise NotDecided(f"an eigenvalue of block {j} is not separated from the unit circle")
+    raise Undecided(f"an eigenvalue of block {j} is not separated from the unit circle")
 
 
 def largest(candidates: list[Root], block: list[Root]) -> list[Root]:
-    """The eigenvalues of one block that attain its largest modulus (exact ties; NotDecided otherwise)."""
+    """The eigenvalues of one block that attain its largest modulus (exact ties; Undecided otherwise)."""
     return [r for _, r in _largest([(0, r) for r in candidates], {0: block})]
 
 
@@ -153,10 +153,10 @@ def _compare(a: Located, b: Located, roots: dict[int, list[Root]]) -> int:
     if ra.value is not None and rb.value is not None:
         if ra.value * ra.value.conjugate() == rb.value * rb.value.conjugate():
             return 0
-        raise NotDecided("two eigenvalues of different moduli are not separated at this precision")
+        raise Undecided("two eigenvalues of different moduli are not separated at this precision")
     if provably_real(rb, roots[jb]) and modulus_is(ra, _absolute(rb), roots[ja]):
         return 0
-    raise NotDecided("two eigenvalues' moduli are not separated at this precision")
+    raise Undecided("two eigenvalues' moduli are not separated at this precision")
 
 
 def _absolute(r: Root) -> Root:
@@ -165,7 +165,7 @@ def _absolute(r: Root) -> Root:
         return r
     if r.ball.real < 0:
         return negated(r)
-    raise NotDecided("the sign of a real eigenvalue is not decided")
+    raise Undecided("the sign of a real eigenvalue is not decided")
 
 
 def _curvature(
@@ -205,7 +205,7 @@ def _curvature(
     elif modulus_is_square(top, lam, roots[top_j]):
         relation = 0
     else:
-        raise NotDecided("mu is not separated from lambda^2 at this precision")
+        raise Undecided("mu is not separated from lambda^2 at this precision")
     defective = _defective(attaining, exact_block)
     if relation < 0:
         curvature = Curvature.FLAT

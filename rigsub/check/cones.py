@@ -25,8 +25,9 @@ from rigsub.check.geometry import RING, Cell, Point, in_cell, key_of, split
 from rigsub.check.lattice import CENTRE, Grid, U
 from rigsub.check.neighbourhood import Neighbourhood, exact
 from rigsub.check.operators import operator_for
-from rigsub.check.report import CheckFailure, NotDecided
+from rigsub.check.report import CheckFailure
 from rigsub.kernel.codec import Tree
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.model import Cones, Definition, DifferenceScheme, MaskEntry, Net
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import ConeCondition
@@ -509,7 +510,7 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     elif not stored.overlaps(base) and not stored.overlaps(-base):
         raise CheckFailure("the recorded cone normalisation is inconsistent with the verified eigenvector")
     else:
-        raise NotDecided("the cone normalisation's sign is not decided at this precision")
+        raise Undecided("the cone normalisation's sign is not decided at this precision")
     inside(stored, factor, "cones.normalisation")
     values: dict[Point, dict[Point, acb]] = {}
     for e in AXES:

@@ -6,7 +6,7 @@ Method, per block: the strongly connected components of the coupling pattern ord
 characteristic polynomial goes to Arb's validated root isolation (each ball then holds exactly one root, which
 is simple); when that fails (a multiple root), the component's exact characteristic polynomial is split into
 square-free parts by Yun's algorithm and their roots isolated. Equal eigenvalues of different components are
-merged after an exact equality test, never by proximity of balls. NotDecided is raised where the balls at this
+merged after an exact equality test, never by proximity of balls. Undecided is raised where the balls at this
 precision do not decide (the check then escalates precision).
 
 An eigenvalue keeps an exact handle: its value when it lies in the field, else a square-free exact polynomial
@@ -32,7 +32,7 @@ from rigsub.check.algebra import (
     trim,
 )
 from rigsub.check.numbers import ONE, ZERO, Num
-from rigsub.check.report import NotDecided
+from rigsub.kernel.errors import Undecided
 
 
 @dataclass
@@ -128,7 +128,7 @@ def block_roots(parts: list[list[int]], ball: acb_mat, exact: Callable[[list[int
         roots.extend(Root(b, 1, None, make) for b in balls)
     merged = merge(roots)
     if sum(r.multiplicity for r in merged) != size:
-        raise NotDecided("the eigenvalue count of a block does not match its size")
+        raise Undecided("the eigenvalue count of a block does not match its size")
     return merged
 
 
@@ -152,7 +152,7 @@ def _exact_roots(chi: Poly) -> list[Root]:
         try:
             balls = isolated(ball_poly(factor))
         except ValueError:
-            raise NotDecided("the roots of a square-free factor are not isolated at this precision") from None
+            raise Undecided("the roots of a square-free factor are not isolated at this precision") from None
         out.extend(Root(b, multiplicity, None, None, factor) for b in balls)
     return out
 
@@ -176,7 +176,7 @@ def merge(roots: list[Root]) -> list[Root]:
     for a in range(len(merged)):
         for b in range(a + 1, len(merged)):
             if merged[a].ball.overlaps(merged[b].ball):
-                raise NotDecided("two distinct eigenvalues of a block are not separated at this precision")
+                raise Undecided("two distinct eigenvalues of a block are not separated at this precision")
     return merged
 
 
@@ -195,12 +195,12 @@ def is_root(root: Root, q: Poly) -> bool:
     try:
         balls = isolated(ball_poly(common)) if len(common) > 2 else [(ZERO - common[0]).ball()]
     except ValueError:
-        raise NotDecided("a common factor's roots are not isolated") from None
+        raise Undecided("a common factor's roots are not isolated") from None
     if any(root.ball.contains(b) for b in balls):
         return True
     if all(not root.ball.overlaps(b) for b in balls):
         return False
-    raise NotDecided("a root of a common factor is not separated from the number's ball")
+    raise Undecided("a root of a common factor is not separated from the number's ball")
 
 
 def equal(a: Root, b: Root) -> bool:
@@ -216,14 +216,14 @@ def equal(a: Root, b: Root) -> bool:
             return False
         if other.ball.contains(known.value.ball()):
             return True
-        raise NotDecided("an exact value is not separated from an eigenvalue's ball")
+        raise Undecided("an exact value is not separated from an eigenvalue's ball")
     common = gcd_poly(a.poly(), b.poly())
     if len(common) <= 1:
         return False
     try:
         balls = isolated(ball_poly(common)) if len(common) > 2 else [(ZERO - common[0]).ball()]
     except ValueError:
-        raise NotDecided("a common factor's roots are not isolated") from None
+        raise Undecided("a common factor's roots are not isolated") from None
     decided = True
     for r in balls:
         in_a, in_b = a.ball.contains(r), b.ball.contains(r)
@@ -234,7 +234,7 @@ def equal(a: Root, b: Root) -> bool:
             decided = False
     if decided:
         return False
-    raise NotDecided("equality of two algebraic eigenvalues is not decided at this precision")
+    raise Undecided("equality of two algebraic eigenvalues is not decided at this precision")
 
 
 def negated(root: Root) -> Root:
@@ -248,7 +248,7 @@ def negated(root: Root) -> Root:
 def provably_real(root: Root, others: list[Root]) -> bool:
     """Whether a distinct eigenvalue of a block whose characteristic polynomial is real is real: its conjugate is an
     eigenvalue of the same multiplicity, so a disc symmetric about the real axis that holds it and meets no other
-    eigenvalue's ball holds its conjugate too (False when its ball excludes the real axis; NotDecided otherwise)."""
+    eigenvalue's ball holds its conjugate too (False when its ball excludes the real axis; Undecided otherwise)."""
     if root.value is not None:
         return root.value.is_real()
     if not root.ball.imag.contains(0):
@@ -258,11 +258,11 @@ def provably_real(root: Root, others: list[Root]) -> bool:
     disc = acb(arb(centre.real, radius), arb(0, radius))
     if all(not disc.overlaps(o.ball) for o in others if o is not root):
         return True
-    raise NotDecided("realness of an eigenvalue is not decided at this precision")
+    raise Undecided("realness of an eigenvalue is not decided at this precision")
 
 
 def modulus_is(root: Root, target: Root, others: list[Root]) -> bool:
-    """Exactly: |root| = target for a real target >= 0 (raises NotDecided where no exact route applies)."""
+    """Exactly: |root| = target for a real target >= 0 (raises Undecided where no exact route applies)."""
     if root.value is not None:
         norm = root.value * root.value.conjugate()
         if target.value is not None:
@@ -270,11 +270,11 @@ def modulus_is(root: Root, target: Root, others: list[Root]) -> bool:
         return is_root(target, [ZERO - norm, ZERO, ONE])
     if provably_real(root, others):
         return equal(root, target) or equal(negated(root), target)
-    raise NotDecided("the modulus of a non-real algebraic eigenvalue is compared only by balls")
+    raise Undecided("the modulus of a non-real algebraic eigenvalue is compared only by balls")
 
 
 def modulus_is_square(root: Root, target: Root, others: list[Root]) -> bool:
-    """Exactly: |root| = target^2 for a real target > 0 (mu against lambda^2; raises NotDecided otherwise)."""
+    """Exactly: |root| = target^2 for a real target > 0 (mu against lambda^2; raises Undecided otherwise)."""
     if root.value is not None:
         norm = root.value * root.value.conjugate()
         if target.value is not None:
@@ -282,7 +282,7 @@ def modulus_is_square(root: Root, target: Root, others: list[Root]) -> bool:
             return norm == square * square
         return is_root(target, [ZERO - norm, ZERO, ZERO, ZERO, ONE])
     if not provably_real(root, others):
-        raise NotDecided("the modulus of a non-real algebraic eigenvalue is compared only by balls")
+        raise Undecided("the modulus of a non-real algebraic eigenvalue is compared only by balls")
     return any(_is_square_of(candidate, target) for candidate in (root, negated(root)))
 
 
@@ -299,7 +299,7 @@ def _is_square_of(root: Root, target: Root) -> bool:
         return False
     if root.ball.contains(square_ball):
         return True
-    raise NotDecided("a square is not separated from an eigenvalue's ball")
+    raise Undecided("a square is not separated from an eigenvalue's ball")
 
 
 def exact_value(root: Root) -> Num | None:

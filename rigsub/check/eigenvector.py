@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from flint import acb, acb_mat, arb
 
-from rigsub.check.report import NotDecided
+from rigsub.kernel.errors import Undecided
 
 
 def _inflate(z: acb, amount: arb) -> acb:
@@ -54,4 +54,4 @@ def verified_eigenvector(block: acb_mat, eigenvalue: acb, index: int, start: lis
             for i, k in enumerate(others):
                 vector[k] = image[i, 0]
             return vector
-    raise NotDecided("the eigenvector enclosure does not verify (Krawczyk inclusion fails) at this precision")
+    raise Undecided("the eigenvector enclosure does not verify (Krawczyk inclusion fails) at this precision")

@@ -10,10 +10,6 @@ class CheckFailure(Exception):
     """A claim that is provably false, or that the recorded data does not prove; the message names the field."""
 
 
-class NotDecided(Exception):
-    """A comparison the checker's enclosures did not decide at this precision (the check escalates)."""
-
-
 @dataclass(frozen=True)
 class CheckReport:
     """ok, the verdict that was re-derived (when ok), the scheme and valence, the reasons of a failure, and what was

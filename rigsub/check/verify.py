@@ -37,11 +37,11 @@ from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import poly_add, poly_eval, regular_pieces
-from rigsub.check.report import CheckFailure, CheckReport, NotDecided
+from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
-from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.errors import SchemaError, Undecided
 from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
@@ -102,7 +102,7 @@ def _escalating(certificate: Certificate) -> tuple[list[str], int]:
         ctx.prec = bits
         try:
             return checker.run(), bits
-        except NotDecided as err:
+        except Undecided as err:
             if 2 * bits > cap:
                 raise CheckFailure(f"not decided at {bits} bits: {err}") from None
         finally:
@@ -249,7 +249,7 @@ class _Checker:
             if not hits:
                 raise CheckFailure(f"{place}.value holds no eigenvalue of block {j}")
             if len(hits) > 1:
-                raise NotDecided(f"{place}.value meets several eigenvalues of block {j}")
+                raise Undecided(f"{place}.value meets several eigenvalues of block {j}")
             k = hits[0]
             if k in used:
                 raise CheckFailure(f"{place}: block {j}'s eigenvalue is listed twice")
@@ -270,7 +270,7 @@ class _Checker:
         claimed = self.c.claim.checks.spectrum.verdict
         try:
             return derive(roots, self.blocks, self.exact_block)
-        except NotDecided:
+        except Undecided:
             if claimed is CheckVerdict.INCONCLUSIVE and spectrum.verdict is Verdict.INCONCLUSIVE:
                 self._inconclusive_spectrum(spectrum)
                 return None
@@ -347,7 +347,7 @@ class _Checker:
         assert facts.mu is not None
         try:
             inside(recorded, facts.mu, "spectrum.mu")
-        except NotDecided:
+        except Undecided:
             if not recorded.rad().is_zero() or not facts.attaining:
                 raise
             j, top = facts.attaining[0]
@@ -454,7 +454,7 @@ class _Checker:
             try:
                 replaced = list(target.roots())
             except ValueError:
-                raise NotDecided("the roots replaced by tuning are not isolated") from None
+                raise Undecided("the roots replaced by tuning are not isolated") from None
             for x in replaced:
                 image = sum((exact(y, self.n, "tuning").ball() * x**k for k, y in enumerate(item.image)), acb(0))
                 if any(lam.ball.overlaps(v) for v in (image, image.conjugate())):
@@ -523,7 +523,7 @@ class _Checker:
             raw.append(poly)
         anchor = _at_point(cells, raw, (U, U))
         if anchor.contains(0):
-            raise NotDecided("the map at the bisector point is not provably nonzero")
+            raise Undecided("the map at the bisector point is not provably nonzero")
         factor = anchor.conjugate()
         inside(char.normalisation, factor, "characteristic_map.normalisation")
         maps = [{k: v * factor for k, v in poly.items()} for poly in raw]

@@ -7,7 +7,7 @@ from flint import acb, acb_poly, arb, ctx, fmpq
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import MAX_PRECISION, precision
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
 
 GUARD_BITS = 32
@@ -19,7 +19,7 @@ def isolate_ball_roots(poly: acb_poly, target_bits: int | None = None) -> list[a
 
     Arb's validated isolation (``acb_poly_find_roots``); the enclosures are
     refined towards ``target_bits`` (default: the working precision) as far
-    as the coefficient balls allow. Raises ``PrecisionExhausted`` when the
+    as the coefficient balls allow. Raises ``Undecided`` when the
     roots cannot be isolated (a square-full input or too little precision).
     """
     prec = int(ctx.prec)
@@ -36,7 +36,7 @@ def isolate_ball_roots(poly: acb_poly, target_bits: int | None = None) -> list[a
             return list(poly.roots(tol=arb(2) ** (-tol_bits), maxprec=4 * prec))
         except ValueError as err:
             last = err
-    raise PrecisionExhausted(f"root isolation failed at {prec} bits: {last}")
+    raise Undecided(f"root isolation failed at {prec} bits: {last}")
 
 
 def _quadratic_roots(poly: acb_poly) -> list[acb] | None:
@@ -123,13 +123,13 @@ class AlgebraicNumber:
             return centre, arb(own) + 1
         others = [b for b in isolate_roots(self.poly) if not b.overlaps(self.ball)]
         if len(others) != self.poly.degree - 1:
-            raise PrecisionExhausted("root balls overlap; raise the precision")
+            raise Undecided("root balls overlap; raise the precision")
         if not others:
             return centre, arb(own) + 1
         gap = min((abs(b - centre).abs_lower() for b in others), key=lambda v: arb(v).mid())
         radius = arb(gap) / 2
         if not radius > arb(own):
-            raise PrecisionExhausted("isolating disc not separated; raise the precision")
+            raise Undecided("isolating disc not separated; raise the precision")
         return centre, radius
 
     def _decide(self, test: str, other: AlgebraicNumber | FieldPoly) -> bool:
@@ -138,12 +138,12 @@ class AlgebraicNumber:
             with precision(bits):
                 try:
                     verdict = self._attempt(test, other)
-                except PrecisionExhausted:
+                except Undecided:
                     verdict = Truth.UNKNOWN
                 if verdict.decided:
                     return verdict.is_true
             bits *= 2
-        raise PrecisionExhausted(f"could not decide '{test}' up to {MAX_PRECISION} bits")
+        raise Undecided(f"could not decide '{test}' up to {MAX_PRECISION} bits")
 
     def _attempt(self, test: str, other: AlgebraicNumber | FieldPoly) -> Truth:
         me = self.refined()
@@ -206,7 +206,7 @@ class AlgebraicNumber:
             return AlgebraicNumber(square_free, overlapping[0])
         bits = int(ctx.prec) * 2
         if bits > MAX_PRECISION:
-            raise PrecisionExhausted("square of an algebraic number not isolated")
+            raise Undecided("square of an algebraic number not isolated")
         with precision(bits):
             return self.refined().squared()
 

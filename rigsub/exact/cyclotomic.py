@@ -9,7 +9,7 @@ from typing import Union
 from flint import acb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
 
 from rigsub.kernel.balls import MAX_PRECISION, precision
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 
 Exact = Union[fmpq, "Cyclo"]
 
@@ -292,7 +292,7 @@ def real_sign(x: Exact, start_bits: int = 64) -> int:
                 if re < 0:
                     return -1
             bits *= 2
-        raise PrecisionExhausted("sign of a nonzero cyclotomic number not separated from 0")
+        raise Undecided("sign of a nonzero cyclotomic number not separated from 0")
     return _rational_sign(fmpq(x))
 
 

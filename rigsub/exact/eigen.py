@@ -10,7 +10,7 @@ from rigsub.exact.algebraic import AlgebraicNumber, isolate_roots
 from rigsub.exact.cyclotomic import Exact, exact_ball, exact_is_zero
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 
 
 class Eigenvalue:
@@ -99,7 +99,7 @@ def _factor_charpoly(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
     try:
         isolate_roots(poly.monic())
         return [*factors, (poly.monic(), 1)]
-    except PrecisionExhausted:
+    except Undecided:
         return factors + poly.squarefree_decomposition()
 
 
@@ -132,7 +132,7 @@ def certified_spectrum(matrix: ExactMatrix) -> list[Eigenvalue]:
         eigenvalues.extend(_component_eigenvalues(matrix.submatrix(component)))
     merged = merge_equal(eigenvalues)
     if sum(ev.multiplicity for ev in merged) != matrix.size:
-        raise PrecisionExhausted("eigenvalue count does not match the matrix size")
+        raise Undecided("eigenvalue count does not match the matrix size")
     return merged
 
 

@@ -25,7 +25,7 @@ from rigsub.exact.eigen import Eigenvalue
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import precision
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 
 Laurent = dict[int, fmpq]
 """A Laurent polynomial sum c_e omega^e, as a map exponent -> nonzero rational coefficient."""
@@ -279,6 +279,6 @@ class _ExactRoot:
                 ]
             if len(candidates) == 1:
                 return candidates[0]
-        raise PrecisionExhausted(
+        raise Undecided(
             f"symbol root not isolated by its exact polynomial ({len(candidates)} candidate roots); raise the precision"
         )

@@ -9,8 +9,14 @@ class SchemeError(RigsubError):
     """A scheme definition that violates an exact structural requirement."""
 
 
-class PrecisionExhausted(Exception):
-    """Enclosures did not decide even at the largest precision allowed."""
+class Undecided(Exception):
+    """A decision that the enclosures (or the method) did not make, with the reason. ``escalate`` says whether more
+    precision or depth may decide it; the one protocol for "not decided" in producer and checker alike."""
+
+    def __init__(self, reason: str, escalate: bool = True) -> None:
+        super().__init__(reason)
+        self.reason = reason
+        self.escalate = escalate
 
 
 class SchemaError(ValueError):
