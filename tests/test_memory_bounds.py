@@ -36,7 +36,8 @@ def test_commands_keep_no_result_of_an_earlier_valence(
 ) -> None:
     """While valence k is computed, the results (exact eigenvalues, proofs) of valences < k - 1 are gone: the table
     keeps text only."""
-    real = getattr(rigsub.cli, producer)
+    module = getattr(rigsub.cli, command)
+    real = getattr(module, producer)
     earlier: list[weakref.ref[Any]] = []
     alive_at_each_call: list[int] = []
 
@@ -47,7 +48,7 @@ def test_commands_keep_no_result_of_an_earlier_valence(
         earlier.append(weakref.ref(result.spectrum if command == "certify" else result))
         return result
 
-    monkeypatch.setattr(rigsub.cli, producer, tracked)
+    monkeypatch.setattr(module, producer, tracked)
     extra = ["--no-certificates"] if command == "certify" else []
     assert main([command, "loop", "--valence", "3..8", *extra]) == 0
     assert "certified" in capsys.readouterr().out

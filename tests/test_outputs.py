@@ -13,6 +13,7 @@ import pytest
 
 import rigsub
 import rigsub.cli
+import rigsub.sweep.store
 from rigsub.certificate import MAX_FILENAME, certificate_filename
 from rigsub.cli import main
 from rigsub.schemes.base import MAX_PARAMETER_DIGITS
@@ -78,10 +79,11 @@ def test_an_unwritable_output_is_refused_before_any_work(
     def no_work(*args: Any, **kwargs: Any) -> Any:
         raise AssertionError("work started although its output cannot be written")
 
-    monkeypatch.setattr(rigsub.cli, "certify_valence", no_work)
-    monkeypatch.setattr(rigsub.cli, "write_report", no_work)
+    monkeypatch.setattr(rigsub.cli.certify, "certify_valence", no_work)
+    monkeypatch.setattr(rigsub.cli.plot, "certify_valence", no_work)
+    monkeypatch.setattr(rigsub.cli.report, "write_report", no_work)
     store = tmp_path / "s.db"
-    rigsub.cli.Store(store).close()
+    rigsub.sweep.store.Store(store).close()
     argv = {
         "certify": ["certify", "loop", "-n", "5", "--out", str(folder)],
         "report": ["report", str(store), "--out", str(folder)],

@@ -40,7 +40,7 @@ def slow(task):
     time.sleep(0.3)
     return run_task(task)
 
-rigsub.cli.sweep = functools.partial(engine.sweep, run=slow)
+rigsub.cli.sweep.sweep = functools.partial(engine.sweep, run=slow)
 sys.exit(rigsub.cli.main(sys.argv[1:]))
 """
 

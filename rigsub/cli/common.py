@@ -1,0 +1,201 @@
+"""What every command shares: exit codes, the parsing of valences, parameters and precision, output paths."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+from rigsub.kernel.balls import DEFAULT_PRECISION
+from rigsub.kernel.errors import RigsubError
+from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
+from rigsub.schemes import Scheme, get_scheme, scheme_names
+from rigsub.ui.progress import MODES
+
+EXIT_OK = 0
+EXIT_REFUTED = 1
+EXIT_USAGE = 2
+EXIT_INCONCLUSIVE = 3
+EXIT_PIPE_CLOSED = 141
+EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
+
+EXIT_CODES = "Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive."
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread and handled like Ctrl-C: work stops, what was stored stays."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(
+            EXIT_USAGE,
+            f"rigsub: error: {message} (see 'rigsub {self.prog.split()[-1]} --help')\n"
+            if " " in self.prog
+            else f"rigsub: error: {message} (see 'rigsub --help')\n",
+        )
+
+
+def parse_valences(text: str) -> list[int]:
+    """'7', '3..50' or '3..10,12,20..25' -> sorted distinct valences.
+
+    >>> parse_valences("3..5,9,4")
+    [3, 4, 5, 9]
+    """
+    accepted = "accepted: N, A..B or a comma-separated list such as 3..10,12,20..25"
+    values: set[int] = set()
+    for part in text.split(","):
+        item = part.strip()
+        if not item:
+            raise RigsubError(f"malformed valence range '{text}': empty item ({accepted})")
+        if ".." in item:
+            lo_text, _, hi_text = item.partition("..")
+            lo, hi = _valence(lo_text, text, accepted), _valence(hi_text, text, accepted)
+            if lo > hi:
+                raise RigsubError(f"malformed valence range '{item}': {lo} > {hi} ({accepted})")
+            values.update(range(lo, hi + 1))
+        else:
+            values.add(_valence(item, text, accepted))
+    return sorted(values)
+
+
+def _valence(token: str, text: str, accepted: str) -> int:
+    token = token.strip()
+    if not token.isdigit():
+        raise RigsubError(f"malformed valence range '{text}': '{token}' is not a positive integer ({accepted})")
+    if len(token) > len(str(MAX_VALENCE)) or int(token) > MAX_VALENCE:
+        raise RigsubError(f"valence {token[:12]} is too large (at most {MAX_VALENCE})")
+    return int(token)
+
+
+def parse_params(items: Sequence[str] | None) -> dict[str, str]:
+    """['alpha=3/8'] -> {'alpha': '3/8'} (values are checked by the scheme)."""
+    params: dict[str, str] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise RigsubError(f"malformed parameter '{item}' (accepted: NAME=VALUE, e.g. alpha=3/8)")
+        if name.strip() in params:
+            raise RigsubError(f"parameter '{name.strip()}' given twice")
+        params[name.strip()] = value.strip()
+    return params
+
+
+def scheme_from_args(args: argparse.Namespace) -> Scheme:
+    return get_scheme(args.scheme, parse_params(args.param))
+
+
+def precision_from_args(args: argparse.Namespace) -> tuple[int, int | None]:
+    """(--prec, --max-prec), checked."""
+    return checked_precision(args.prec, getattr(args, "max_prec", None), ("--prec", "--max-prec"))
+
+
+def valences_from_args(args: argparse.Namespace, scheme: Scheme) -> list[int]:
+    """--valence, every valence checked against the scheme."""
+    return [checked_valence(scheme, n) for n in parse_valences(args.valence)]
+
+
+def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, int | None]:
+    """(scheme, valences, --prec, --max-prec) of certify and sweep, every value checked."""
+    scheme = scheme_from_args(args)
+    valences = valences_from_args(args, scheme)
+    bits, top = precision_from_args(args)
+    checked_depth(args.depth, "--depth")
+    return scheme, valences, bits, top
+
+
+def exit_code(verdicts: Sequence[str]) -> int:
+    if "refuted" in verdicts:
+        return EXIT_REFUTED
+    if "inconclusive" in verdicts:
+        return EXIT_INCONCLUSIVE
+    return EXIT_OK
+
+
+def output_directory(text: str, option: str = "--out") -> Path:
+    """The directory an option names, created if missing; a file is written into it and removed before any work
+    starts, so that no work is lost to an output that cannot be written (certificate names are bounded too)."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise RigsubError(f"{option} '{text}' is a file; give a directory (created if missing)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise RigsubError(f"{option} '{text}': cannot create the directory ({err.strerror})") from None
+    writable(path, f"{option} '{text}'")
+    return path
+
+
+def writable(folder: Path, what: str) -> None:
+    """Write a file into ``folder`` and remove it: permissions, a read-only file system, a full disk (os.access
+    misses some of them, and says yes to root)."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".rigsub-write-test-"):
+            pass
+    except OSError as err:
+        raise RigsubError(f"{what}: cannot write into the directory '{folder}' ({err.strerror})") from None
+
+
+IMAGE_FORMATS = (".png", ".pdf", ".svg")
+
+
+def image_path(text: str) -> Path:
+    """An output image: a known format in an existing, writable directory, with a name the file system takes."""
+    path = Path(text)
+    if path.suffix.lower() not in IMAGE_FORMATS:
+        raise RigsubError(f"--out '{text}': unknown image format (accepted: {', '.join(IMAGE_FORMATS)})")
+    folder = path.parent
+    if not folder.is_dir():
+        raise RigsubError(f"--out '{text}': the directory '{folder}' does not exist")
+    writable(folder, f"--out '{text}'")
+    if len(path.name.encode()) > os.pathconf(folder, "PC_NAME_MAX"):
+        raise RigsubError(f"--out: the file name is too long ({len(path.name.encode())} bytes)")
+    return path
+
+
+def add_scheme_arguments(p: argparse.ArgumentParser) -> None:
+    """The scheme, its valences and parameters, the precision and the progress mode."""
+    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    p.add_argument(
+        "--valence",
+        "-n",
+        required=True,
+        metavar="RANGE",
+        help=f"valences: N, A..B, or a list like 3..10,12,20..25 (every valence is >= 3 and <= {MAX_VALENCE})",
+    )
+    p.add_argument(
+        "--param",
+        "-p",
+        action="append",
+        metavar="NAME=VALUE",
+        help="exact rational parameter, e.g. alpha=3/8 (repeatable; see 'rigsub schemes')",
+    )
+    p.add_argument(
+        "--prec",
+        type=int,
+        default=DEFAULT_PRECISION,
+        metavar="BITS",
+        help=f"starting precision in bits, 32..2048 (default {DEFAULT_PRECISION}; raised automatically when undecided)",
+    )
+    p.add_argument(
+        "--max-prec",
+        type=int,
+        default=None,
+        metavar="BITS",
+        help="largest precision tried before answering inconclusive, up to 2048 (default max(4*prec, 1024))",
+    )
+    add_progress_argument(p)
+
+
+def add_progress_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--progress",
+        choices=MODES,
+        default="auto",
+        help="progress on stderr: auto (a bar on a terminal), always (a bar, or one line per item in logs), never",
+    )

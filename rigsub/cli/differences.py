@@ -1,0 +1,65 @@
+"""``rigsub differences``: the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from typing import Any
+
+from rigsub.cli.common import EXIT_INCONCLUSIVE, EXIT_OK, parse_params
+from rigsub.schemes import get_scheme, scheme_names
+from rigsub.subdivision.differences import difference_schemes
+from rigsub.ui.tables import console, plain_table
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "differences",
+        help="the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)",
+        description=(
+            "For each lattice direction e: whether the ∇_e-differences obey a scalar scheme (1 + z^-e divides "
+            "the symbol), its stencils (exact), whether the divided scheme uses convex combinations only and "
+            "whether it converges (contractive second differences). Exit 0 when every direction is usable."
+        ),
+    )
+    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    p.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
+    p.add_argument("--json", action="store_true", help="one JSON object")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    scheme = get_scheme(args.scheme, parse_params(args.param))
+    analysis = difference_schemes(scheme.rules(max(scheme.minimum_valence, 3)))
+    rows: list[dict[str, Any]] = []
+    for e, difference in analysis.schemes.items():
+        stencils: dict[str, str] = {}
+        if difference.mask is not None:
+            for gamma, weights in sorted(difference.stencils().items()):
+                denominator = math.lcm(*(int(w.q) for w in weights.values()))
+                terms = ", ".join(f"{int(w * denominator)}@{k}" for k, w in sorted(weights.items()))
+                stencils[f"{gamma}"] = f"({terms})/{denominator}"
+        rows.append(
+            {
+                "direction": list(e),
+                "scalar": difference.mask is not None,
+                "convex": difference.convex,
+                "convergent": difference.convergent() is not None,
+                "usable": difference.usable,
+                "reason": difference.reason(),
+                "stencils": stencils,
+            }
+        )
+    if args.json:
+        print(json.dumps({"scheme": scheme.label(), "directions": rows}))
+    else:
+        cells = []
+        for row in rows:
+            marks = ["✓" if row[k] else "✗" for k in ("scalar", "convex", "convergent")]
+            text = "\n".join(f"γ={g}: {t}" for g, t in row["stencils"].items()) or row["reason"]
+            cells.append((f"∇{tuple(row['direction'])}", *marks, text))
+        title = f"∇-difference schemes of {scheme.label()} (regular stencils; umlauf2005 Thm 2.3-2.5)"
+        columns = ("direction", "scalar", "convex", "convergent", "stencils (new 2i+γ: weight@old offset)")
+        console().print(plain_table(title, columns, cells))
+    return EXIT_OK if all(r["usable"] for r in rows) else EXIT_INCONCLUSIVE

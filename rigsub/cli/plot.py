@@ -1,0 +1,52 @@
+"""``rigsub plot``: draw the characteristic map (control net and a few rings)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from rigsub.analysis.certify import certify_valence
+from rigsub.cli.common import exit_code, image_path, precision_from_args, scheme_from_args, valences_from_args
+from rigsub.kernel.balls import DEFAULT_PRECISION
+from rigsub.kernel.errors import RigsubError
+from rigsub.schemes import SCHEMES, scheme_names
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "plot",
+        help="draw the characteristic map (control net and a few rings) as a PNG",
+        description="Draws the control net of the normalised segment with its rotations and a few rings of the "
+        "characteristic map (umlauf2000 Fig. 3.1). Needs matplotlib (pip install 'rigsub[plot]').",
+    )
+    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    p.add_argument("--valence", "-n", required=True, metavar="N", help="one valence")
+    p.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
+    p.add_argument("--out", required=True, metavar="FILE.png", help="output image (.png, .pdf or .svg)")
+    p.add_argument("--rings", type=int, default=4, help="number of rings drawn (default 4)")
+    p.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS", help="precision in bits")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    scheme = scheme_from_args(args)
+    valences = valences_from_args(args, scheme)
+    if len(valences) != 1:
+        raise RigsubError("plot takes one valence (e.g. --valence 7)")
+    n = valences[0]
+    bits, _ = precision_from_args(args)
+    if args.rings < 1:
+        raise RigsubError(f"--rings {args.rings}: draw at least one ring (accepted: 1 or more)")
+    image = image_path(args.out)
+    if scheme.patch_layout is None:
+        drawable = [name for name in scheme_names() if SCHEMES[name].patch_layout is not None]
+        raise RigsubError(f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(drawable)})")
+    result = certify_valence(scheme, n, prec=bits)
+    if result.proofs is None or result.proofs.cmap is None:
+        raise RigsubError(f"no characteristic map at valence {n}: {result.reason}")
+    from rigsub.ui.plot import plot_characteristic_map
+
+    title = f"characteristic map of {scheme.label()}, n = {n} ({result.verdict})"
+    path = plot_characteristic_map(result.proofs.cmap, scheme.patch_layout, image, title, rings=args.rings)
+    print(f"wrote {path} ({result.verdict}: {result.reason})")
+    return exit_code([result.verdict])

@@ -1,0 +1,90 @@
+"""``rigsub sweep``: certify a valence range in parallel into a resumable store."""
+
+from __future__ import annotations
+
+import argparse
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from rigsub.cli.certify import add_method_arguments
+from rigsub.cli.common import add_scheme_arguments, certify_options, exit_code, writable
+from rigsub.kernel.errors import RigsubError
+from rigsub.sweep.engine import pending, sweep, workers_from
+from rigsub.sweep.store import Store, canonical_params
+from rigsub.sweep.tasks import Task
+from rigsub.ui.progress import Reporter
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="certify a valence range in parallel into a resumable store",
+        description=(
+            "Runs certify for every valence of the range that the store does not hold yet (for this scheme, "
+            "parameters and rigsub version), in parallel worker processes or on a Dask cluster, and stores each "
+            "result and certificate as it finishes (SQLite, WAL mode). Killed at any moment, the same command "
+            "resumes where it stopped; two sweeps may share a store. A task that fails is stored as an error "
+            "with its traceback and the sweep goes on."
+        ),
+        epilog="Exit codes: 0 all certified, 1 some refuted or failed, 2 usage error, 3 some inconclusive.",
+    )
+    add_scheme_arguments(p)
+    p.add_argument("--store", required=True, metavar="FILE", help="the result store (created if missing)")
+    p.add_argument("--workers", default="auto", metavar="N|auto", help="worker processes (default: every core)")
+    p.add_argument(
+        "--executor", choices=("local", "dask"), default="local", help="local processes (default) or a Dask cluster"
+    )
+    p.add_argument("--scheduler", metavar="ADDRESS", help="the Dask scheduler, e.g. tcp://10.0.0.5:8786")
+    add_method_arguments(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    scheme, valences, bits, top = certify_options(args)
+    if args.scheduler and args.executor != "dask":
+        raise RigsubError("--scheduler names a Dask scheduler: use it with --executor dask")
+    _store_directory(args.store)
+    workers = workers_from(args.workers)
+    params = tuple(sorted(scheme.canonical_params().items()))
+    tasks = [Task(scheme.name, params, n, bits, top, args.depth, args.method) for n in valences]
+    with Store(args.store) as store:
+        todo = len(pending(store, tasks))
+        with Reporter(todo, f"sweep {scheme.label()}", args.progress) as reporter:
+
+            def finished(task: Task, verdict: str) -> None:
+                reporter.finished(f"n={task.valence}", verdict)
+
+            try:
+                summary = sweep(
+                    store, tasks, workers=workers, executor=args.executor, scheduler=args.scheduler, on_result=finished
+                )
+            except KeyboardInterrupt as stop:
+                raise type(stop)(
+                    f"every result stored so far is kept in {args.store} ({reporter.done} from this run); "
+                    "run the same command to resume"
+                ) from None
+        key = canonical_params(dict(params))
+        verdicts = {r.valence: r.verdict for r in store.rows(scheme.name) if r.params == key and r.valence in valences}
+    counts = Counter(verdicts.values())
+    line = ", ".join(f"{v} {counts[v]}" for v in ("certified", "refuted", "inconclusive", "error") if counts[v])
+    print(
+        f"{scheme.label()}: {len(valences)} valences, {summary.stored} computed now, {summary.skipped} already "
+        f"stored, {summary.seconds:.1f} s ({_workers_text(workers, args.executor)}); {line}; store {args.store}"
+    )
+    return exit_code(["refuted" if v == "error" else v for v in verdicts.values()])
+
+
+def _store_directory(text: str) -> None:
+    """A store's directory must exist (the store itself is created) and take files (the store, its write-ahead
+    log), checked before any work."""
+    parent = Path(text).parent
+    if not parent.is_dir():
+        raise RigsubError(f"--store '{text}': the directory '{parent}' does not exist")
+    writable(parent, f"--store '{text}'")
+
+
+def _workers_text(workers: int, executor: str) -> str:
+    if executor == "dask":
+        return "Dask cluster"
+    return f"{workers} worker{'s' if workers != 1 else ''}, local"

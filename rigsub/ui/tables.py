@@ -1,0 +1,160 @@
+"""The tables the commands print: results kept as text while a command runs, rendered with rich."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from rich import box
+from rich.console import Console, Group
+from rich.table import Table
+
+from rigsub.ui.text import for_stream
+
+STYLE = {"certified": "green", "refuted": "red", "inconclusive": "yellow"}
+MARK = {
+    "certified": "[green]✓[/green]",
+    "refuted": "[red]✗[/red]",
+    "inconclusive": "[yellow]?[/yellow]",
+    "not-applicable": "n/a",
+}
+
+
+def console() -> Console:
+    """A terminal's own width; piped into a file or a log, wide enough that no table cell is cut."""
+    return Console() if sys.stdout.isatty() else Console(width=240)
+
+
+def printable(text: str) -> str:
+    """Text with control and invisible characters escaped, so that no name can pose as another ('loop\\u200b')."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def short(ball: Any, digits: int = 8) -> str:
+    """A ball's midpoint in a few digits (for reading, never for deciding); '∞' for p* = inf, '-' for none."""
+    if ball is None:
+        return "-"
+    if isinstance(ball, str):
+        return "∞" if ball == "inf" else ball
+    return str(ball.mid().str(digits, radius=False))
+
+
+@dataclass
+class TableRows:
+    """A results table kept as text while a command runs: per valence its cells, its verdict and, unless certified,
+    a note with the reason. No result object (exact eigenvalues, proofs) outlives its valence, so the memory of a
+    long range stays that of its largest valence."""
+
+    cells: list[tuple[str, ...]] = field(default_factory=list)
+    verdicts: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
+        style = STYLE[verdict]
+        self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
+        self.verdicts.append(verdict)
+        if verdict != "certified":
+            self.notes.append(f"n={valence}: {reason}")
+
+
+def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = ()) -> Table:
+    """A table of per-valence results (the first column the valence, the last the verdict), the notes below."""
+    table = Table(title=for_stream(title), box=box.SIMPLE_HEAD)
+    for name in columns:
+        table.add_column(for_stream(name), justify="right" if name == "n" else "left", no_wrap=name == "verdict")
+    for cells in rows.cells:
+        table.add_row(*cells)
+    lines = [*notes, *rows.notes]
+    if lines:
+        table.caption = "\n".join(lines)
+    return table
+
+
+SPECTRUM_COLUMNS = ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict")
+CERTIFY_COLUMNS = ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict")
+
+
+@dataclass(frozen=True)
+class CheckRow:
+    """One certificate's line in the check table."""
+
+    name: str
+    scheme: str | None
+    valence: int | None
+    claimed: str | None
+    ok: bool
+    bound: bool | None
+    binding: str | None
+    reason: str
+
+
+def binding_mark(bound: bool | None, binding: str | None) -> str:
+    if bound is True:
+        return "rigsub's rules"
+    if bound is None and binding:
+        return "[yellow]user-defined: rules as recorded[/yellow]"
+    if bound is False:
+        return "[red]rules differ[/red]"
+    return "-"
+
+
+def check_table(rows: Sequence[CheckRow], title: str, caption: str) -> Table:
+    table = Table(title=title)
+    for column in ("certificate", "scheme", "n", "claimed", "check", "binding", "reason"):
+        table.add_column(column)
+    for row in rows:
+        scheme = row.scheme or "-"
+        table.add_row(
+            printable(row.name),
+            repr(scheme) if not scheme.isprintable() else scheme,
+            str(row.valence or "-"),
+            row.claimed or "-",
+            "[green]ok[/green]" if row.ok else "[red]FAILED[/red]",
+            binding_mark(row.bound, row.binding),
+            printable(row.reason),
+        )
+    table.caption = caption
+    return table
+
+
+def report_tables(summaries: Sequence[Any], changes: Sequence[Any] | None) -> Group:
+    """The store summary (one row per scheme) and, against a previous store, the changes."""
+    table = Table(title="Summary per scheme", box=box.SIMPLE_HEAD)
+    for column in ("scheme", "certified", "refuted", "inconclusive", "error", "gap λ-μ", "time per valence"):
+        table.add_column(for_stream(column))
+    for summary in summaries:
+        table.add_row(*map(for_stream, summary.row()))
+    parts: list[Any] = [table]
+    if changes is not None:
+        diff = Table(title=f"Changes against the previous store ({sum(c.worse for c in changes)} worse)")
+        for column in ("scheme", "n", "before", "after", "detail"):
+            diff.add_column(column)
+        for c in changes:
+            style = "red" if c.worse else ""
+            after = for_stream(c.after)
+            diff.add_row(
+                c.label,
+                str(c.valence),
+                for_stream(c.before),
+                f"[{style}]{after}[/{style}]" if style else after,
+                for_stream(c.detail),
+            )
+        parts.append(diff if changes else "no verdict or enclosure changed")
+    return Group(*parts)
+
+
+def plain_table(title: str, columns: Sequence[str], rows: Sequence[Sequence[str]]) -> Table:
+    """A titled table of text cells."""
+    table = Table(title=for_stream(title))
+    for column in columns:
+        table.add_column(for_stream(column))
+    for row in rows:
+        table.add_row(*map(for_stream, row))
+    return table
+
+
+def directory_note(directory: Path | None) -> list[str]:
+    return [f"certificates: {directory}/"] if directory is not None else []
