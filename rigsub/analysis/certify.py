@@ -36,7 +36,7 @@ from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-from rigsub.subdivision.patches import PatchBasis, derive_patch_basis
+from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_is_regular
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
@@ -204,6 +204,13 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         wants_bezier = method in ("auto", "all", "bezier", "winding")
         if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
+        if wants_bezier and scheme.patch_layout is not None and not ring_is_regular(matrix.rules, scheme.patch_layout):
+            if method in ("bezier", "winding") and blocked is None:
+                blocked = (
+                    "a stated row reaches the ring's control points one level down: the Bézier pieces of the regular "
+                    "part are not the characteristic map (try --method cones)"
+                )
+            wants_bezier = False
         if blocked is not None:
             checks["regularity"] = Check(INCONCLUSIVE, "-", blocked)
             checks["injectivity"] = Check(INCONCLUSIVE, "-", blocked)

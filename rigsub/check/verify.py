@@ -32,7 +32,7 @@ from rigsub.check.eigen import Root, block_roots, components, equal, modulus_is,
 from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
-from rigsub.check.geometry import RING, Cell, local_coordinates
+from rigsub.check.geometry import RING, Cell, local_coordinates, split
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
@@ -514,6 +514,7 @@ class _Checker:
         patches = self.c.scheme.definition.patches
         assert patches is not None
         pieces = regular_pieces(self.c.scheme.definition)
+        self._regular_ring(pieces, cells)
         raw = []
         for cell in cells:
             poly: dict[tuple[int, int], Any] = {}
@@ -542,6 +543,24 @@ class _Checker:
                 inside(theirs, own, f"{where}.bezier[{i}]")
         self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
         return claims
+
+    def _regular_ring(self, pieces: Any, cells: list[Cell]) -> None:
+        """The pieces over the ring are the limit surface only if, one level down, every control point of every
+        sub-cell's template has the regular row: the refined eigenvector is lambda times itself (S v = lambda v), and
+        the two-scale relation of the regular pieces gives the same sub-cell pieces exactly when those rows are
+        regular. Those points are beyond every stated row (the centre's included), and deeper levels, whose norms
+        double, are beyond them too."""
+        grid = self.space.grid
+        reach = max((grid.norm(label) for label in self.space.stated), default=0)
+        for cell in cells:
+            for child in split(cell):
+                for dx, dy in pieces.basis(child):
+                    point = grid.canon(0, child[0][0] + dx, child[0][1] + dy)
+                    if point == CENTRE or grid.norm(point) <= reach:
+                        raise CheckFailure(
+                            f"a control point of the ring refined once, {point}, has a stated row: the Bézier pieces "
+                            "of the regular part are not the characteristic map there"
+                        )
 
     def _compare_outcome(self, outcome: MapOutcome) -> None:
         claim = self.c.claim

@@ -158,6 +158,21 @@ class PatchBasis:
         return [[(p, w) for p, w in zip(points, row, strict=True) if w != 0] for row in self.matrix(cell)]
 
 
+def ring_is_regular(rules: Rules, layout: PatchLayout) -> bool:
+    """Whether, one level down, every control point of every sub-cell of the ring lies beyond the scheme's stated
+    rows (and the centre): then the refined eigenvector (lambda times itself) is also the regularly refined one
+    there, and the pieces over the ring are the characteristic map (umlauf2000 §2's regular part)."""
+    charts = Charts(rules.lattice, rules.valence)
+    reach = max((charts.norm(label) for label, _ in rules.stated), default=0)
+    for cell in layout.ring_cells:
+        for child in children(cell):
+            for point in template_points(layout.template, child):
+                label = charts.canonical(0, *point)
+                if label[0] < 0 or charts.norm(label) <= reach:
+                    return False
+    return True
+
+
 def derive_patch_basis(rules: Rules, layout: PatchLayout) -> PatchBasis:
     """Solve M_child A_i = D_i M_cell (plus affine invariance) exactly for every cell shape.
 
