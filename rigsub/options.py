@@ -37,9 +37,9 @@ def checked_valence(scheme: Scheme, n: object, name: str = "valence") -> int:
     return value
 
 
-def checked_precision(prec: object, max_prec: object | None, names: tuple[str, str] = ("prec", "max_prec")) -> (
-    tuple[int, int | None]
-):
+def checked_precision(
+    prec: object, max_prec: object | None, names: tuple[str, str] = ("prec", "max_prec")
+) -> tuple[int, int | None]:
     """(starting precision, largest precision or None for the default): bits in 32..2048, the largest >= the first."""
     bits = integer(prec, names[0])
     if not MIN_PRECISION <= bits <= MAX_PRECISION:

@@ -28,9 +28,7 @@ def test_shared_fields_are_bounded() -> None:
     assert CyclotomicField.of.cache_info().maxsize == FIELDS_KEPT
 
 
-@pytest.mark.parametrize(
-    ("command", "producer"), [("certify", "certify_valence"), ("spectrum", "analyse_spectrum")]
-)
+@pytest.mark.parametrize(("command", "producer"), [("certify", "certify_valence"), ("spectrum", "analyse_spectrum")])
 def test_commands_keep_no_result_of_an_earlier_valence(
     command: str, producer: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 import zlib
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -61,7 +62,8 @@ def test_store_keeps_one_row_per_key_and_rejects_other_files(tmp_path: Path) -> 
         row = next(store.rows())
         assert not store.add(row)
         assert store.count() == 6 and store.integrity() == "ok"
-        assert json.loads(row.lambda_ or "{}")["mid"].startswith("0.2499999")  # Loop n = 3: lambda = 1/4
+        lam = json.loads(row.lambda_ or "{}")  # Loop n = 3: lambda = 1/4, and the ball is tight
+        assert abs(Fraction(lam["mid"]) - Fraction(1, 4)) <= Fraction(lam["rad"]) < Fraction(1, 10**30)
         assert row.certificate is not None and json.loads(row.certificate)["valence"] == 3
     (tmp_path / "junk.db").write_text("not a database " * 100)
     with pytest.raises(RigsubError, match="not a rigsub store"):

@@ -31,7 +31,7 @@ from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import SpectralCondition
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-from rigsub.subdivision.symmetry.rotation import RotationSymmetry
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry, representative_block
 
 ONE = AlgebraicNumber.of_exact(fmpq(1))
 
@@ -82,11 +82,25 @@ class SpectrumResult:
     mu_defective: bool | None
     matrix_size: int
     precision: int
-    eigenvalues: tuple[ListedEigenvalue, ...]
+    block_eigenvalues: tuple[tuple[int, tuple[tuple[acb, int], ...]], ...] = field(compare=False, repr=False)
+    """The eigenvalues (ball, multiplicity in the block) of the analysed blocks 0..n/2; blocks j > n/2 have the
+    conjugates of block n - j's."""
     refutation: tuple[SpectralCondition, tuple[tuple[int, Eigenvalue], ...]] | None = None
     """For a refutation: the condition that fails and every eigenvalue (block, eigenvalue) that shows it."""
     lambda_eigenvalue: Eigenvalue | None = field(default=None, compare=False, repr=False)
     """The proved subdominant eigenvalue of block 1 (certified spectra only)."""
+
+    @property
+    def eigenvalues(self) -> tuple[ListedEigenvalue, ...]:
+        """Every block's eigenvalues, blocks 0..n-1 (expanded on demand from the analysed blocks)."""
+        n = self.valence
+        spectra = dict(self.block_eigenvalues)
+        out = []
+        for j in range(n if spectra else 0):
+            base = representative_block(n, j)
+            for value, multiplicity in spectra[base]:
+                out.append(ListedEigenvalue(j, value if base == j else value.conjugate(), multiplicity))
+        return tuple(out)
 
     @property
     def gap(self) -> arb | None:
@@ -146,11 +160,15 @@ def describe(ev: Eigenvalue) -> str:
     return show(ev.ball)
 
 
-@dataclass
 class _Member:
-    block: int
-    ev: Eigenvalue
-    copies: int  # multiplicity to account for (block j and its mirror n-j)
+    """An eigenvalue of block ``block``, ``copies`` the number of blocks with its spectrum (j and n - j), and its
+    modulus ball (computed once)."""
+
+    __slots__ = ("block", "copies", "ev", "modulus")
+
+    def __init__(self, block: int, ev: Eigenvalue, copies: int) -> None:
+        self.block, self.ev, self.copies = block, ev, copies
+        self.modulus = abs(ev.ball)
 
 
 def analyse_spectrum(
@@ -210,15 +228,8 @@ def inconclusive_spectrum(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, 
     )
 
 
-def _listing(spectra: BlockSpectra) -> tuple[ListedEigenvalue, ...]:
-    n = spectra.symmetry.n
-    out = []
-    for j in range(n):
-        base = spectra.symmetry.representative(j)
-        for ev in spectra.spectra[base]:
-            value = ev.ball if base == j else ev.ball.conjugate()
-            out.append(ListedEigenvalue(j, value, ev.multiplicity))
-    return tuple(out)
+def _block_eigenvalues(spectra: BlockSpectra) -> tuple[tuple[int, tuple[tuple[acb, int], ...]], ...]:
+    return tuple((j, tuple((ev.ball, ev.multiplicity) for ev in evs)) for j, evs in spectra.spectra.items())
 
 
 def _members(spectra: BlockSpectra) -> list[_Member]:
@@ -236,9 +247,10 @@ def _is_one(ev: Eigenvalue) -> bool:
     return ev.exact().equals(ONE)
 
 
-def _compare_modulus(ev: Eigenvalue, target_ball: arb, target: AlgebraicNumber) -> str:
-    """'less', 'equal' or 'greater': |ev| against a positive real target, exactly when balls overlap."""
-    m = abs(ev.ball)
+def _compare_modulus(ev: Eigenvalue, target_ball: arb, target: AlgebraicNumber, modulus: arb | None = None) -> str:
+    """'less', 'equal' or 'greater': |ev| (``modulus``, when known) against a positive real target, exactly when
+    balls overlap."""
+    m = abs(ev.ball) if modulus is None else modulus
     if m < target_ball:
         return "less"
     if m > target_ball:
@@ -256,7 +268,7 @@ def _compare_moduli(a: _Member, b: _Member, block: list[_Member]) -> str:
     real (S commutes with the reflection, checked exactly), so for a non-real a, conj(a) is an eigenvalue of the
     block; when b's ball is the only one that meets conj(a)'s ball, b = conj(a).
     """
-    ma, mb = abs(a.ev.ball), abs(b.ev.ball)
+    ma, mb = a.modulus, b.modulus
     if ma < mb:
         return "less"
     if ma > mb:
@@ -278,7 +290,7 @@ def _largest_modulus(block: list[_Member]) -> list[_Member]:
     eigenvalues are compared with the largest one and separate at once);
     every comparison is decided by balls or exactly, else Undecided.
     """
-    order = sorted(range(len(block)), key=lambda k: -abs(block[k].ev.ball).mid())
+    order = sorted(range(len(block)), key=lambda k: -block[k].modulus.mid())
     top = [order[0]]
     for k in order[1:]:
         relation = _compare_moduli(block[k], block[top[0]], block)
@@ -295,14 +307,13 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     n = matrix.valence
     conditions: list[Condition] = []
     members = _members(spectra)
-    listing = _listing(spectra)
     base = dict(
         scheme=scheme.name,
         params=tuple(scheme.canonical_params().items()),
         valence=n,
         matrix_size=matrix.size,
         precision=bits,
-        eigenvalues=listing,
+        block_eigenvalues=_block_eigenvalues(spectra),
     )
 
     def finish(verdict: str, reason: str, **extra: Any) -> SpectrumResult:
@@ -338,7 +349,12 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         detail = f"1 has multiplicity {unit.ev.multiplicity} in block 0"
         return refute(SpectralCondition.DOMINANT, detail, f"lambda_0 = 1 is not simple: {detail}", [unit])
     others = [m for m in members if m is not unit]
-    outside = [(m, relation) for m in others if (relation := _compare_modulus(m.ev, arb(1), ONE)) != "less"]
+    one = arb(1)
+    outside = [
+        (m, relation)
+        for m in others
+        if not m.modulus < one and (relation := _compare_modulus(m.ev, one, ONE, m.modulus)) != "less"
+    ]
     if outside:
         m, relation = outside[0]
         detail = f"block {m.block} has eigenvalue {describe(m.ev)} with |z| {'=' if relation == 'equal' else '>'} 1"
@@ -410,14 +426,16 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     same: list[_Member] = []
     tied: list[_Member] = []
     for m in rest:
-        relation = _compare_modulus(m.ev, lam_ball, lam_exact)
+        if m.modulus < lam_ball:
+            continue
+        relation = _compare_modulus(m.ev, lam_ball, lam_exact, m.modulus)
         if relation == "greater":
             above.append(m)
         elif relation == "equal":
             (same if m.ev.exact().equals(lam_exact) else tied).append(m)
     if above:
         m = above[0]
-        excess = abs(m.ev.ball) - lam_ball
+        excess = m.modulus - lam_ball
         detail = (
             f"block {m.block} has eigenvalue {describe(m.ev)} with |z| exceeding block 1's {describe(lam_ev)} by "
             f"{show(excess, 3)} (umlauf2000 Lemma 3.2)"
@@ -443,26 +461,31 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
     conditions.append(Condition("gap", Truth.TRUE, "every other eigenvalue has modulus < lambda"))
 
     # -- mu = |lambda_3| and the curvature class -----------------------------------------
-    nonzero = [m for m in rest if not _exactly_zero_ev(m.ev)]
-    lam_sq = lam_exact.squared()
+    nonzero = [m for m in rest if not (m.ev.ball.contains(0) and _exactly_zero_ev(m.ev))]
     mu_blocks: tuple[int, ...] = ()
     defective: bool | None = False
     if not nonzero:
         mu_ball, relation = arb(0), "less"
     else:
-        top = max(nonzero, key=lambda m: abs(m.ev.ball).mid())
+        top = max(nonzero, key=lambda m: m.modulus.mid())
         attaining = [top]
         for m in nonzero:
-            if m is top or abs(m.ev.ball) < abs(top.ev.ball):
+            if m is top or m.modulus < top.modulus:
                 continue
             if moduli_equal(m.ev, top.ev) is not True:
                 raise Undecided("moduli of the subsubdominant candidates not separated")
             attaining.append(m)
-        mu_ball = abs(top.ev.ball)
+        mu_ball = top.modulus
         for m in attaining:
-            mu_ball = mu_ball.intersection(abs(m.ev.ball))
+            mu_ball = mu_ball.intersection(m.modulus)
         mu_blocks = tuple(sorted({b for m in attaining for b in symmetry.orbit(m.block)}))
-        relation = _compare_modulus(top.ev, lam_ball * lam_ball, lam_sq)
+        lam_sq_ball = lam_ball * lam_ball
+        if top.modulus < lam_sq_ball:
+            relation = "less"
+        elif top.modulus > lam_sq_ball:
+            relation = "greater"
+        else:
+            relation = _compare_modulus(top.ev, lam_sq_ball, lam_exact.squared(), top.modulus)
         defective = _any_defective(spectra, attaining)
     if relation == "less":
         curvature = "flat"
@@ -502,6 +525,8 @@ def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | No
     """Whether some eigenvalue of modulus mu has a Jordan block (None when that is not decided)."""
     undecided = False
     for m in attaining:
+        if m.ev.multiplicity == 1:
+            continue
         flag = has_jordan_block(spectra.exact_block(m.block), m.ev.exact(), m.ev.multiplicity)
         if flag is True:
             return True
@@ -516,6 +541,9 @@ def _exact_zero(x: AlgebraicNumber) -> bool:
 def _exactly_zero_ev(ev: Eigenvalue) -> bool:
     if not ev.ball.contains(0):
         return False
+    known = ev.known_field_value()
+    if known is not None:
+        return exact_is_zero(known)
     return _exact_zero(ev.exact())
 
 

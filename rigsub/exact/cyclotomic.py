@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Union
+from collections.abc import Iterable
+from typing import Any, Union
 
 from flint import acb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
 
@@ -259,6 +260,23 @@ def exact_is_zero(x: Exact) -> bool:
     if isinstance(x, Cyclo):
         return x.is_zero()
     return bool(x == 0)
+
+
+def exact_sum(values: Iterable[Exact]) -> Exact:
+    """The exact sum, simplified: rationals added as rationals, and each cyclotomic element once times the number
+    of times that same object occurs (rows of S repeat one weight object at many labels)."""
+    rational = fmpq(0)
+    repeated: dict[int, list[Any]] = {}
+    for x in values:
+        if isinstance(x, Cyclo):
+            entry = repeated.setdefault(id(x), [x, 0])
+            entry[1] += 1
+        else:
+            rational += x
+    total: Exact = rational
+    for x, count in repeated.values():
+        total = total + x * count
+    return simplify(total)
 
 
 def simplify(x: Exact) -> Exact:

@@ -15,12 +15,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from math import gcd
 from typing import Any, cast
 
-from flint import acb, acb_poly, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
+from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
 
 from rigsub.exact.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
-from rigsub.exact.cyclotomic import CyclotomicField, exact_is_zero
+from rigsub.exact.cyclotomic import CyclotomicField, Exact, exact_is_zero, simplify
 from rigsub.exact.eigen import Eigenvalue
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
@@ -78,18 +79,35 @@ class LaurentMatrix:
                 clean.append((key, terms))
         return LaurentMatrix(size, tuple(clean))
 
+    def __hash__(self) -> int:
+        cached: int | None = self.__dict__.get("_hash")
+        if cached is None:
+            cached = hash((self.size, self.entries))
+            object.__setattr__(self, "_hash", cached)
+        return cached
+
+    def rows_at(self, order: int, power: int) -> list[dict[int, Exact]]:
+        """The rows of B(zeta_order^power), exactly: rational where zeta_order^power = +-1, else over Q(zeta_order)."""
+        rows: list[dict[int, Exact]] = [{} for _ in range(self.size)]
+        if (2 * power) % order == 0:
+            sign = -1 if (power % order) else 1
+            for (i, j), terms in self.entries:
+                rows[i][j] = sum((c if sign == 1 or e % 2 == 0 else -c for e, c in terms), fmpq(0))
+            return rows
+        field = CyclotomicField.of(order)
+        for (i, j), terms in self.entries:
+            reduced: dict[int, fmpq] = {}
+            for e, c in terms:
+                k = (power * e) % order
+                reduced[k] = reduced.get(k, fmpq(0)) + c
+            rows[i][j] = simplify(field.from_exponents(reduced))
+        return rows
+
     def as_dict(self) -> dict[tuple[int, int], Laurent]:
         return {key: dict(terms) for key, terms in self.entries}
 
     def min_exponent(self) -> int:
         return min((e for _, terms in self.entries for e, _ in terms), default=0)
-
-    def exact_at(self, field: CyclotomicField, power: int) -> ExactMatrix:
-        """B(zeta_N^power) as an exact matrix over Q(zeta_N)."""
-        rows: list[dict[int, object]] = [{} for _ in range(self.size)]
-        for (i, j), terms in self.entries:
-            rows[i][j] = field.from_exponents({power * e: c for e, c in terms})
-        return ExactMatrix(self.size, rows)  # type: ignore[arg-type]
 
     def components(self) -> list[list[int]]:
         pattern = ExactMatrix(self.size, [{} for _ in range(self.size)])
@@ -186,6 +204,7 @@ class SymbolSpectrum:
                     collected.append((key, int(e)))
         self.factors = tuple(SymbolFactor(c, e) for c, e in collected)
         self._balls: dict[int, list[list[acb_poly]]] = {}
+        self._linear_roots = tuple(LinearRoot(f, self.shift) if f.degree == 1 else None for f in self.factors)
         self.exceptional_orders = frozenset(self._exceptional_orders())
 
     def _entry_poly(self, terms: Laurent | None) -> fmpq_mpoly:
@@ -214,35 +233,83 @@ class SymbolSpectrum:
         return cached
 
     def is_exceptional(self, order: int, power: int) -> bool:
-        from math import gcd
-
         return (order // gcd(order, power)) in self.exceptional_orders
 
     def eigenvalues_at(self, order: int, power: int) -> list[Eigenvalue]:
         """Certified eigenvalues of B(zeta_order^power) with exact multiplicities (working precision).
 
-        Requires a non-exceptional order of omega = zeta_order^power.
+        Requires a non-exceptional order of omega = zeta_order^power. A linear factor's root is the Laurent
+        polynomial ``LinearRoot`` in omega: exact at once, rational roots shared by every valence, and real
+        ones (symmetric coefficients) enclosed by cosines with an exactly zero imaginary part.
         """
         if self.is_exceptional(order, power):
             raise ValueError("exceptional root of unity: use the generic exact route")
-        field = CyclotomicField.of(order)
         prec = int(ctx.prec)
         out: list[Eigenvalue] = []
-        with precision(prec + GUARD_BITS):
-            omega = acb(fmpq(2 * power, order)).exp_pi_i()
-            unshift = acb(fmpq(-2 * power * self.shift, order)).exp_pi_i()
-            for factor in self.factors:
-                ball_coeffs = [
-                    acb_poly(list(c.coeffs()))(omega) if c.degree() >= 0 else acb(0) for c in factor.coefficients
-                ]
-                if factor.degree == 1:
-                    roots = [-ball_coeffs[0]]
-                else:
-                    roots = isolate_ball_roots(acb_poly(ball_coeffs), target_bits=prec)
-                for y in roots:
+        omega: acb | None = None
+        field: CyclotomicField | None = None
+        ctx.prec = prec + GUARD_BITS
+        try:
+            for index, (factor, root) in enumerate(zip(self.factors, self._linear_roots, strict=True)):
+                if root is not None:
+                    out.append(root.eigenvalue(order, power, factor.exponent, prec))
+                    continue
+                field = field or CyclotomicField.of(order)
+                omega = omega or acb(fmpq(2 * power, order)).exp_pi_i()
+                unshift = acb(fmpq(-2 * power * self.shift, order)).exp_pi_i()
+                ball_coeffs = [c(omega) if c.degree() >= 0 else acb(0) for c in self._coefficient_balls()[index]]
+                for y in isolate_ball_roots(acb_poly(ball_coeffs), target_bits=prec):
                     z = y * unshift
                     out.append(Eigenvalue(z, factor.exponent, _ExactRoot(factor, field, power, self.shift, z)))
+        finally:
+            ctx.prec = prec
         return out
+
+
+class LinearRoot:
+    """The root z = -a_0(omega) omega^(-s) of a linear factor y + a_0(omega) of omega^s B(omega): the Laurent
+    polynomial sum r_e omega^e in omega, exactly (the eigenvalue at every root of unity)."""
+
+    def __init__(self, factor: SymbolFactor, shift: int) -> None:
+        self.terms = {e - shift: -c for e, c in enumerate(factor.coefficients[0].coeffs()) if c != 0}
+        self.symmetric = all(self.terms.get(-e) == c for e, c in self.terms.items())
+        self.constant = self.terms.get(0, fmpq(0))
+        self.cosines = tuple((e, 2 * c) for e, c in self.terms.items() if e > 0)
+        self.rational: AlgebraicNumber | None = None
+        if set(self.terms) <= {0}:
+            self.rational = AlgebraicNumber.of_exact(self.constant)
+        self._balls: dict[int, acb] = {}
+
+    def eigenvalue(self, order: int, power: int, multiplicity: int, prec: int) -> Eigenvalue:
+        """The eigenvalue at omega = zeta_order^power, enclosed at the current (guarded) precision for the working
+        precision ``prec``."""
+        if self.rational is not None:
+            ball = self._balls.get(prec)
+            if ball is None:
+                ball = self._balls[prec] = acb(self.constant)
+            return Eigenvalue(ball, multiplicity, self.rational)
+        ball = self.ball(order, power)
+        return Eigenvalue(ball, multiplicity, lambda: self.exact(order, power, ball))
+
+    def ball(self, order: int, power: int) -> acb:
+        """An enclosure of the root at omega = zeta_order^power at the current precision (real by cosines when the
+        coefficients are symmetric: then the root equals its conjugate exactly)."""
+        if self.symmetric:
+            total = arb(self.constant)
+            for e, c in self.cosines:
+                total += c * arb.cos_pi_fmpq(fmpq(2 * power * e, order))
+            return acb(total)
+        value = acb(0)
+        for e, c in self.terms.items():
+            value += c * acb(fmpq(2 * power * e, order)).exp_pi_i()
+        return value
+
+    def exact(self, order: int, power: int, ball: acb) -> AlgebraicNumber:
+        """The root at omega = zeta_order^power as an element of Q(zeta_order), with its enclosure ``ball``."""
+        value = simplify(
+            CyclotomicField.of(order).from_exponents({(power * e) % order: c for e, c in self.terms.items()})
+        )
+        return AlgebraicNumber(FieldPoly([-value, fmpq(1)]), ball, value)
 
 
 class _ExactRoot:

@@ -15,7 +15,7 @@ from functools import lru_cache
 
 from flint import fmpq
 
-from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, simplify
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_sum, simplify
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.symbol import LaurentMatrix, SymbolSpectrum
 from rigsub.subdivision.lattice import CENTER
@@ -39,30 +39,48 @@ def _sector_couplings(matrix: SubdivisionMatrix) -> dict[tuple[int, int], dict[i
 def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
     """The exact block S^_j over Q(zeta_n); block 0 carries the centre as its first row and column."""
     n = matrix.valence
-    field = CyclotomicField.of(n)
     offset = 1 if (matrix.has_center and j % n == 0) else 0
     size = len(matrix.sector_labels) + offset
     rows: list[dict[int, Exact]] = [{} for _ in range(size)]
-    for (p, q), by_sector in _sector_couplings(matrix).items():
-        total: Exact = fmpq(0)
-        for k, w in by_sector.items():
-            total = total + (w * field.zeta(j * k) if (j * k) % n else w)
-        rows[p + offset][q + offset] = simplify(total)
+    symbol = matrix.regular_symbol
+    if symbol is not None:
+        for p, symbol_row in enumerate(symbol.rows_at(n, j)):
+            rows[p + offset] = {q + offset: w for q, w in symbol_row.items()}
+    else:
+        field = CyclotomicField.of(n)
+        for (p, q), by_sector in _sector_couplings(matrix).items():
+            rows[p + offset][q + offset] = _mode_sum(field, j, by_sector)
     if offset:
         centre = matrix.centre_row
         assert centre is not None
         position = {p: i for i, p in enumerate(matrix.sector_labels)}
         rows[0][0] = centre.get(CENTER, fmpq(0))
+        by_column: dict[int, list[Exact]] = {}
         for label, w in centre.items():
-            if label == CENTER:
-                continue
-            q = position[(label[1], label[2])]
-            rows[0][q + 1] = simplify(rows[0].get(q + 1, fmpq(0)) + w)
+            if label != CENTER:
+                by_column.setdefault(position[(label[1], label[2])] + 1, []).append(w)
+        for column, weights in by_column.items():
+            rows[0][column] = exact_sum(weights)
         for p, row in enumerate(matrix.sector_rows):
             to_centre = row.get(CENTER)
             if to_centre is not None:
                 rows[p + 1][0] = to_centre
     return ExactMatrix(size, rows)
+
+
+def _mode_sum(field: CyclotomicField, j: int, by_sector: dict[int, Exact]) -> Exact:
+    """sum_k w_k zeta_n^(jk), exactly: the rational weights as one element of Q(zeta_n), the others one by one."""
+    n = field.order
+    rational: dict[int, fmpq] = {}
+    others: list[Exact] = []
+    for k, w in by_sector.items():
+        e = (j * k) % n
+        if isinstance(w, Cyclo):
+            others.append(w * field.zeta(e) if e else w)
+        else:
+            rational[e] = rational.get(e, fmpq(0)) + w
+    base: Exact = field.from_exponents(rational) if set(rational) - {0} else rational.get(0, fmpq(0))
+    return exact_sum([base, *others])
 
 
 def sector_symbol(matrix: SubdivisionMatrix) -> LaurentMatrix | None:
@@ -71,6 +89,9 @@ def sector_symbol(matrix: SubdivisionMatrix) -> LaurentMatrix | None:
     Sector offsets k are taken in (-n/2, n/2], so B is the same Laurent matrix
     for every valence whose sector stencils coincide.
     """
+    regular = matrix.regular_symbol
+    if regular is not None:
+        return regular
     n = matrix.valence
     entries: dict[tuple[int, int], dict[int, fmpq]] = {}
     for key, by_sector in _sector_couplings(matrix).items():

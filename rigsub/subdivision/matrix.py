@@ -19,7 +19,8 @@ from functools import cached_property, lru_cache
 
 from flint import fmpq
 
-from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, exact_sum, simplify
+from rigsub.exact.symbol import LaurentMatrix
 from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.lattice import CENTER, CenterKind, Charts, Label, in_units
 from rigsub.subdivision.mesh import neighbourhood_mesh
@@ -41,6 +42,22 @@ class SectorRows:
     order: tuple[tuple[int, int], ...]
     rows: dict[tuple[int, int], dict[RelativeLabel, fmpq]]
     centre: bool
+    checked: set[tuple[int, int]] = dataclasses.field(default_factory=set, compare=False)
+    """The points whose rows have passed check_structure at some valence (a row, and the reflection between two of
+    them, do not depend on the valence: relative sector offsets, n >= 3)."""
+
+    @cached_property
+    def symbol(self) -> LaurentMatrix:
+        """The sector symbol B(omega) of these rows (sector offset k -> omega^k): S^_j = B(zeta_n^j), j != 0, at
+        every valence n >= 3 whose sector-0 rows are all these (the offsets -1, 0, 1 stay distinct mod n)."""
+        position = {p: i for i, p in enumerate(self.order)}
+        entries: dict[tuple[int, int], dict[int, fmpq]] = {}
+        for point, row in self.rows.items():
+            for label, w in row.items():
+                if label != CENTER:
+                    terms = entries.setdefault((position[point], position[(label[1], label[2])]), {})
+                    terms[label[0]] = terms.get(label[0], fmpq(0)) + w
+        return LaurentMatrix.build(len(self.order), entries)
 
 
 @lru_cache(maxsize=32)
@@ -114,6 +131,16 @@ class SubdivisionMatrix:
     sector_labels: tuple[tuple[int, int], ...]
     sector_rows: tuple[Row, ...]
     centre_row: Row | None
+    shared: frozenset[tuple[int, int]] = frozenset()
+    """Sector-0 points whose rows are the operator's valence-independent regular rows (``regular``), unchanged."""
+    regular: SectorRows | None = dataclasses.field(default=None, compare=False, repr=False)
+
+    @property
+    def regular_symbol(self) -> LaurentMatrix | None:
+        """The sector symbol shared by every valence, when every sector-0 row is a regular row (else None)."""
+        if self.regular is None or len(self.shared) != len(self.sector_labels):
+            return None
+        return self.regular.symbol
 
     @property
     def valence(self) -> int:
@@ -193,6 +220,7 @@ def build_subdivision_matrix(rules: Rules) -> SubdivisionMatrix:
         raise SchemeError(f"{rules.name}: the new point {missing[0]} needs a stated rule ({op.name} has none there)")
     own = _regular_rows(rules, n, missing) if missing else {}
     rows: list[Row] = []
+    shared: set[tuple[int, int]] = set()
     for x, y in regular.order:
         label = (0, x, y)
         if label in stated:
@@ -201,16 +229,18 @@ def build_subdivision_matrix(rules: Rules) -> SubdivisionMatrix:
             rows.append(own[label])
         else:
             rows.append({_absolute(k, n): w for k, w in regular.rows[(x, y)].items()})
+            shared.add((x, y))
     centre: Row | None = None
     if rules.center is CenterKind.VERTEX:
         centre = _clean(stated[CENTER]) if CENTER in stated else own[CENTER]
-    matrix = SubdivisionMatrix(rules, charts, regular.order, tuple(rows), centre)
+    matrix = SubdivisionMatrix(rules, charts, regular.order, tuple(rows), centre, frozenset(shared), regular)
     if rules.tuning:
         from rigsub.subdivision.tuning import tune
 
         for replacement in rules.tuning:
             matrix = tune(matrix, replacement)
-    check_structure(matrix)
+    check_structure(matrix, skip=frozenset(regular.checked & matrix.shared))
+    regular.checked.update(matrix.shared)
     return matrix
 
 
@@ -248,29 +278,31 @@ def regular_version(rules: Rules) -> Rules:
     )
 
 
-def check_structure(matrix: SubdivisionMatrix) -> None:
+def check_structure(matrix: SubdivisionMatrix, skip: frozenset[tuple[int, int]] = frozenset()) -> None:
     """Exact checks on the rows of the centre and of sector 0: every row's points lie in the neighbourhood and its
     weights sum to 1; the centre's row is invariant under the rotation of sectors; S commutes with the reflection
     (the row of each reflected point is the reflected row). The other sectors' rows are rotations, so these
-    checks cover S."""
+    checks cover S. Rows of the points in ``skip`` (valence-independent regular rows already checked at another
+    valence) are not checked again, nor the reflection between two of them."""
     name = matrix.rules.name
     charts = matrix.charts
-    own = [((0, x, y), row) for (x, y), row in zip(matrix.sector_labels, matrix.sector_rows, strict=True)]
+    own = [
+        ((0, x, y), row)
+        for (x, y), row in zip(matrix.sector_labels, matrix.sector_rows, strict=True)
+        if (x, y) not in skip or (charts.reflect((0, x, y))[1:] not in skip)
+    ]
     if matrix.centre_row is not None:
         own.insert(0, (CENTER, matrix.centre_row))
     for label, row in own:
-        total: Exact = fmpq(0)
-        for old, w in row.items():
+        for old in row:
             if not matrix.contains(old):
                 raise SchemeError(
                     f"{name}: the neighbourhood of radius {matrix.rules.radius} is not invariant under subdivision "
                     f"(the new point {label} depends on {old} outside it)"
                 )
-            total = total + w
-        if not exact_is_zero(simplify(total - 1)):
-            raise SchemeError(
-                f"{name}: row of point {label} sums to {_show(simplify(total))}, not 1 (affine invariance)"
-            )
+        total = exact_sum(row.values())
+        if total != 1:
+            raise SchemeError(f"{name}: row of point {label} sums to {_show(total)}, not 1 (affine invariance)")
     if matrix.centre_row is not None:
         rotated = {charts.rotate(k, 1): w for k, w in matrix.centre_row.items()}
         if rotated != matrix.centre_row:

@@ -71,7 +71,7 @@ def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> Subdi
                     rows[p].pop(key, None)
                 else:
                     rows[p][key] = total
-    return dataclasses.replace(matrix, sector_rows=tuple(rows))
+    return dataclasses.replace(matrix, sector_rows=tuple(rows), shared=frozenset(), regular=None)
 
 
 def introduced_eigenvalues(rules: Rules) -> list[acb] | None:

@@ -25,6 +25,12 @@ from rigsub.subdivision.matrix import SubdivisionMatrix
 Point = tuple[int, int]
 
 
+def representative_block(n: int, j: int) -> int:
+    """The block among 0..n/2 whose spectrum block j of valence n shares (conjugated when j mod n > n/2)."""
+    j %= n
+    return j if 2 * j <= n else n - j
+
+
 class RotationSymmetry:
     """The Fourier blocks of one subdivision matrix (exact blocks built on demand, the sector symbol once)."""
 
@@ -49,8 +55,7 @@ class RotationSymmetry:
 
     def representative(self, j: int) -> int:
         """The analysed block whose spectrum block j shares (conjugated for j > n/2)."""
-        j %= self.n
-        return j if 2 * j <= self.n else self.n - j
+        return representative_block(self.n, j)
 
     def exact_block(self, j: int) -> ExactMatrix:
         block = self._exact.get(j)
