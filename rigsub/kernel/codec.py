@@ -75,103 +75,22 @@ def _path(where: str, key: str | int) -> str:
     return f"{where}.{key}" if where else key
 
 
+ReadFn = typing.Callable[["Reader", Any, str], Any]
+_READERS: dict[Any, ReadFn] = {}
+
+
 class Reader:
-    """Reads JSON data into model objects; counts tree nodes across one certificate."""
+    """Reads JSON data into model objects; counts tree nodes across one certificate.
+
+    Each layout type is compiled once into a reading function (dispatch on the type hints happens at compile
+    time, not per value)."""
 
     def __init__(self) -> None:
         self.tree_nodes = 0
-        self._hints: dict[type, dict[str, Any]] = {}
 
     def read(self, cls: type[T], data: Any, where: str = "") -> T:
         """An instance of the dataclass ``cls`` from ``data`` (a SchemaError naming the field on any mismatch)."""
-        return typing.cast(T, self._value(cls, data, where))
-
-    def _object(self, cls: type, data: Any, where: str) -> Any:
-        if not isinstance(data, dict):
-            raise SchemaError(f"{where or 'the certificate'} must be an object, got {_kind(data)}")
-        fields = dataclasses.fields(cls)
-        keys = {_key(f) for f in fields}
-        for key in data:
-            if key not in keys:
-                raise SchemaError(f"unexpected field {_path(where, str(key))[:200]} (this schema has no such field)")
-        hints = self._hints.get(cls)
-        if hints is None:
-            hints = typing.get_type_hints(cls, include_extras=True)
-            self._hints[cls] = hints
-        values = {}
-        for f in fields:
-            key = _key(f)
-            if key not in data:
-                raise SchemaError(f"missing field {_path(where, key)}")
-            values[f.name] = self._value(hints[f.name], data[key], _path(where, key))
-        return cls(**values)
-
-    def _value(self, tp: Any, data: Any, where: str) -> Any:
-        origin = typing.get_origin(tp)
-        if origin is typing.Annotated:
-            base, *extras = typing.get_args(tp)
-            value = self._value(base, data, where)
-            for extra in extras:
-                _bound(extra, value, where)
-            return value
-        if origin in (Union, types.UnionType):
-            return self._union(typing.get_args(tp), data, where)
-        if origin is Literal:
-            if data not in typing.get_args(tp) or not isinstance(data, (str, int)):
-                options = ", ".join(repr(o) for o in typing.get_args(tp))
-                raise SchemaError(f"{where} must be one of {options}, got {str(data)[:40]}")
-            return data
-        if origin is tuple:
-            return self._tuple(typing.get_args(tp), data, where)
-        if origin is dict:
-            _, value_type = typing.get_args(tp)
-            if not isinstance(data, dict):
-                raise SchemaError(f"{where} must be an object, got {_kind(data)}")
-            if len(data) > MAX_ITEMS:
-                raise SchemaError(f"{where} holds more than {MAX_ITEMS} entries")
-            out = {}
-            for key, item in data.items():
-                if not isinstance(key, str) or len(key) > MAX_TEXT:
-                    raise SchemaError(f"{where} has a malformed key")
-                out[key] = self._value(value_type, item, _path(where, key))
-            return out
-        if tp is Tree:
-            return self._tree(data, where, 0)
-        if tp is ExactValue:
-            return ExactValue.read(data, where)
-        if dataclasses.is_dataclass(tp):
-            return self._object(typing.cast(type, tp), data, where)
-        if isinstance(tp, type) and issubclass(tp, enum.Enum):
-            allowed = [m.value for m in tp]
-            if not isinstance(data, str) or data not in allowed:
-                raise SchemaError(f"{where} must be one of {', '.join(map(repr, allowed))}, got {str(data)[:40]}")
-            return tp(data)
-        return _scalar(tp, data, where)
-
-    def _union(self, options: tuple[Any, ...], data: Any, where: str) -> Any:
-        if data is None:
-            if type(None) in options:
-                return None
-            raise SchemaError(f"{where} must not be null")
-        literals = [o for o in options if typing.get_origin(o) is Literal]
-        for literal in literals:
-            if data in typing.get_args(literal) and isinstance(data, (str, int)):
-                return data
-        others = [o for o in options if o is not type(None) and typing.get_origin(o) is not Literal]
-        if len(others) != 1:
-            raise SchemaError(f"{where}: ambiguous layout")
-        return self._value(others[0], data, where)
-
-    def _tuple(self, args: tuple[Any, ...], data: Any, where: str) -> tuple[Any, ...]:
-        if not isinstance(data, list):
-            raise SchemaError(f"{where} must be a list, got {_kind(data)}")
-        if len(args) == 2 and args[1] is Ellipsis:
-            if len(data) > MAX_ITEMS:
-                raise SchemaError(f"{where} holds more than {MAX_ITEMS} entries")
-            return tuple(self._value(args[0], item, _path(where, i)) for i, item in enumerate(data))
-        if len(data) != len(args):
-            raise SchemaError(f"{where} must be a list of {len(args)} entries, got {len(data)}")
-        return tuple(self._value(a, item, _path(where, i)) for i, (a, item) in enumerate(zip(args, data, strict=True)))
+        return typing.cast(T, _reader_for(cls)(self, data, where))
 
     def _tree(self, data: Any, where: str, depth: int) -> Any:
         self.tree_nodes += 1
@@ -188,6 +107,148 @@ class Reader:
         return Tree(self._tree(item, _path(where, i), depth + 1) for i, item in enumerate(data))
 
 
+def _reader_for(tp: Any) -> ReadFn:
+    """The compiled reader of a layout type (memoised; a dataclass is registered before its fields are compiled,
+    so a layout may refer to itself)."""
+    fn = _READERS.get(tp)
+    if fn is None:
+        fn = _compile(tp)
+        _READERS[tp] = fn
+    return fn
+
+
+def _compile(tp: Any) -> ReadFn:
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        base, *extras = typing.get_args(tp)
+        inner = _reader_for(base)
+
+        def annotated(reader: Reader, data: Any, where: str) -> Any:
+            value = inner(reader, data, where)
+            for extra in extras:
+                _bound(extra, value, where)
+            return value
+
+        return annotated
+    if origin in (Union, types.UnionType):
+        return _compile_union(typing.get_args(tp))
+    if origin is Literal:
+        allowed = typing.get_args(tp)
+        options = ", ".join(repr(o) for o in allowed)
+
+        def literal(reader: Reader, data: Any, where: str) -> Any:
+            if not isinstance(data, (str, int)) or data not in allowed:
+                raise SchemaError(f"{where} must be one of {options}, got {str(data)[:40]}")
+            return data
+
+        return literal
+    if origin is tuple:
+        return _compile_tuple(typing.get_args(tp))
+    if origin is dict:
+        value_reader = _reader_for(typing.get_args(tp)[1])
+
+        def mapping(reader: Reader, data: Any, where: str) -> Any:
+            if not isinstance(data, dict):
+                raise SchemaError(f"{where} must be an object, got {_kind(data)}")
+            if len(data) > MAX_ITEMS:
+                raise SchemaError(f"{where} holds more than {MAX_ITEMS} entries")
+            out = {}
+            for key, item in data.items():
+                if not isinstance(key, str) or len(key) > MAX_TEXT:
+                    raise SchemaError(f"{where} has a malformed key")
+                out[key] = value_reader(reader, item, _path(where, key))
+            return out
+
+        return mapping
+    if tp is Tree:
+        return lambda reader, data, where: reader._tree(data, where, 0)
+    if tp is ExactValue:
+        return lambda reader, data, where: ExactValue.read(data, where)
+    if dataclasses.is_dataclass(tp):
+        return _compile_object(typing.cast(type, tp))
+    if isinstance(tp, type) and issubclass(tp, enum.Enum):
+        members = {m.value: m for m in tp}
+        shown = ", ".join(map(repr, members))
+
+        def member(reader: Reader, data: Any, where: str) -> Any:
+            if not isinstance(data, str) or data not in members:
+                raise SchemaError(f"{where} must be one of {shown}, got {str(data)[:40]}")
+            return members[data]
+
+        return member
+    scalar = _scalar_reader(tp)
+    return lambda reader, data, where: scalar(data, where)
+
+
+def _compile_object(cls: type) -> ReadFn:
+    fields: list[tuple[str, str, ReadFn]] = []
+    keys: set[str] = set()
+
+    def read_object(reader: Reader, data: Any, where: str) -> Any:
+        if not isinstance(data, dict):
+            raise SchemaError(f"{where or 'the certificate'} must be an object, got {_kind(data)}")
+        for key in data:
+            if key not in keys:
+                raise SchemaError(f"unexpected field {_path(where, str(key))[:200]} (this schema has no such field)")
+        values = {}
+        for name, key, fn in fields:
+            if key not in data:
+                raise SchemaError(f"missing field {_path(where, key)}")
+            values[name] = fn(reader, data[key], _path(where, key))
+        return cls(**values)
+
+    _READERS[cls] = read_object
+    hints = typing.get_type_hints(cls, include_extras=True)
+    for f in dataclasses.fields(cls):
+        fields.append((f.name, _key(f), _reader_for(hints[f.name])))
+        keys.add(_key(f))
+    return read_object
+
+
+def _compile_union(options: tuple[Any, ...]) -> ReadFn:
+    nullable = type(None) in options
+    literal_values = [v for o in options if typing.get_origin(o) is Literal for v in typing.get_args(o)]
+    others = [o for o in options if o is not type(None) and typing.get_origin(o) is not Literal]
+    inner = _reader_for(others[0]) if len(others) == 1 else None
+
+    def union(reader: Reader, data: Any, where: str) -> Any:
+        if data is None:
+            if nullable:
+                return None
+            raise SchemaError(f"{where} must not be null")
+        if isinstance(data, (str, int)) and data in literal_values:
+            return data
+        if inner is None:
+            raise SchemaError(f"{where}: ambiguous layout")
+        return inner(reader, data, where)
+
+    return union
+
+
+def _compile_tuple(args: tuple[Any, ...]) -> ReadFn:
+    if len(args) == 2 and args[1] is Ellipsis:
+        item_reader = _reader_for(args[0])
+
+        def sequence(reader: Reader, data: Any, where: str) -> Any:
+            if not isinstance(data, list):
+                raise SchemaError(f"{where} must be a list, got {_kind(data)}")
+            if len(data) > MAX_ITEMS:
+                raise SchemaError(f"{where} holds more than {MAX_ITEMS} entries")
+            return tuple(item_reader(reader, item, f"{where}[{i}]") for i, item in enumerate(data))
+
+        return sequence
+    readers = [_reader_for(a) for a in args]
+
+    def fixed(reader: Reader, data: Any, where: str) -> Any:
+        if not isinstance(data, list):
+            raise SchemaError(f"{where} must be a list, got {_kind(data)}")
+        if len(data) != len(readers):
+            raise SchemaError(f"{where} must be a list of {len(readers)} entries, got {len(data)}")
+        return tuple(fn(reader, item, f"{where}[{i}]") for i, (fn, item) in enumerate(zip(readers, data, strict=True)))
+
+    return fixed
+
+
 def _kind(data: Any) -> str:
     return "null" if data is None else type(data).__name__
 
@@ -202,53 +263,83 @@ def _bound(extra: Any, value: Any, where: str) -> None:
         raise SchemaError(f"{where} holds {len(value)} entries, at most {extra.count} are allowed")
 
 
-def _scalar(tp: Any, data: Any, where: str) -> Any:
-    if tp is bool:
-        if type(data) is not bool:
-            raise SchemaError(f"{where} must be true or false, got {str(data)[:40]}")
-        return data
-    if tp is int:
-        if type(data) is not int:
-            raise SchemaError(f"{where} must be an integer, got {str(data)[:40]}")
-        return data
-    if tp is str:
-        if not isinstance(data, str):
-            raise SchemaError(f"{where} must be a string, got {_kind(data)}")
-        if len(data) > MAX_TEXT:
-            raise SchemaError(f"{where} is longer than {MAX_TEXT} characters")
-        return data
-    if tp is fmpq:
-        return read_rational(data, where)
-    if tp is Fraction:
-        q = read_rational(data, where)
-        return Fraction(int(q.p), int(q.q))
-    if tp is arb:
-        return read_real_ball(data, where)
-    if tp is acb:
-        return read_complex_ball(data, where)
-    raise TypeError(f"the layout has no reader for {tp!r} ({where})")
+def _read_bool(data: Any, where: str) -> bool:
+    if type(data) is not bool:
+        raise SchemaError(f"{where} must be true or false, got {str(data)[:40]}")
+    return data
+
+
+def _read_int(data: Any, where: str) -> int:
+    if type(data) is not int:
+        raise SchemaError(f"{where} must be an integer, got {str(data)[:40]}")
+    return data
+
+
+def _read_str(data: Any, where: str) -> str:
+    if not isinstance(data, str):
+        raise SchemaError(f"{where} must be a string, got {_kind(data)}")
+    if len(data) > MAX_TEXT:
+        raise SchemaError(f"{where} is longer than {MAX_TEXT} characters")
+    return data
+
+
+def _read_fraction(data: Any, where: str) -> Fraction:
+    q = read_rational(data, where)
+    return Fraction(int(q.p), int(q.q))
+
+
+_SCALARS: dict[Any, typing.Callable[[Any, str], Any]] = {
+    bool: _read_bool,
+    int: _read_int,
+    str: _read_str,
+    fmpq: read_rational,
+    Fraction: _read_fraction,
+    arb: read_real_ball,
+    acb: read_complex_ball,
+}
+
+
+def _scalar_reader(tp: Any) -> typing.Callable[[Any, str], Any]:
+    fn = _SCALARS.get(tp)
+    if fn is None:
+        raise TypeError(f"the layout has no reader for {tp!r}")
+    return fn
+
+
+WriteFn = typing.Callable[[Any], Any]
+_WRITERS: dict[type, WriteFn] = {}
 
 
 def write(value: Any) -> Any:
     """The JSON form of a model object (dataclasses, tuples, enums, numbers and balls)."""
-    if isinstance(value, ExactValue):
-        return value.to_json()
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {_key(f): write(getattr(value, f.name)) for f in dataclasses.fields(value)}
-    if isinstance(value, enum.Enum):
-        return value.value
-    if isinstance(value, (bool, int, str)) or value is None:
-        return value
-    if isinstance(value, tuple):
-        return [write(v) for v in value]
-    if isinstance(value, dict):
-        return {k: write(v) for k, v in value.items()}
-    if isinstance(value, fmpq):
-        return rational(value)
-    if isinstance(value, Fraction):
-        return rational(fmpq(value.numerator, value.denominator))
-    if isinstance(value, arb):
-        return real_ball(value)
-    if isinstance(value, acb):
-        return complex_ball(value)
-    raise TypeError(f"no JSON form for {type(value).__name__}")
+    fn = _WRITERS.get(type(value))
+    if fn is None:
+        fn = _writer_for(type(value))
+        _WRITERS[type(value)] = fn
+    return fn(value)
+
+
+def _writer_for(cls: type) -> WriteFn:
+    """The writer of one runtime type (memoised by ``write``)."""
+    if cls is ExactValue:
+        return lambda value: value.to_json()
+    if dataclasses.is_dataclass(cls):
+        names = [(_key(f), f.name) for f in dataclasses.fields(cls)]
+        return lambda value: {key: write(getattr(value, name)) for key, name in names}
+    if issubclass(cls, enum.Enum):
+        return lambda value: value.value
+    if cls in (bool, int, str, type(None)):
+        return lambda value: value
+    if issubclass(cls, tuple):
+        return lambda value: [write(v) for v in value]
+    if issubclass(cls, dict):
+        return lambda value: {k: write(v) for k, v in value.items()}
+    if cls is fmpq:
+        return rational
+    if cls is Fraction:
+        return lambda value: rational(fmpq(value.numerator, value.denominator))
+    if cls is arb:
+        return real_ball
+    if cls is acb:
+        return complex_ball
+    raise TypeError(f"no JSON form for {cls.__name__}")
