@@ -183,7 +183,7 @@ class MapClaims:
                 raise CheckFailure(f"{where}: the cell at {list(path)} is split below the recorded depth {self.depth}")
             partial = "-" in allowed and 1 <= len(tree) <= 4
             if len(tree) != 4 and not partial:
-                raise CheckFailure(f"patch {k}: a split node needs four subtrees ({where} at {list(path)})")
+                raise CheckFailure(f"{where}: the split node at {list(path)} (patch {k}) needs four subtrees")
             kinds: set[str] = set()
             last: set[str] = set()
             for i, sub in enumerate(tree):
@@ -195,11 +195,11 @@ class MapClaims:
             return kinds
         if tree not in allowed:
             if allowed == ("+",):
-                raise CheckFailure(f"patch {k}: a leaf at {list(path)} is '{tree}', not proved")
+                raise CheckFailure(f"{where}: the leaf at {list(path)} (patch {k}) is '{tree}', not proved")
             raise CheckFailure(f"{where}: the leaf at {list(path)} is {tree!r}, not one of {', '.join(allowed)}")
         if tree == "+":
             if not all(c * sign > 0 for c in _entries(coefficients)):
-                raise CheckFailure(f"patch {k}: the sign at leaf {list(path)} does not verify")
+                raise CheckFailure(f"{where}: the sign at leaf {list(path)} (patch {k}) does not verify")
         elif tree == "-":
             if not any(c * sign < 0 for c in _corner_entries(triangle, coefficients)):
                 raise CheckFailure(f"{where}: the sign change recorded at leaf {list(path)} does not verify")
@@ -258,7 +258,8 @@ class MapClaims:
                 raise CheckFailure(f"{place}.patch {w.patch} is not a patch of the ring")
             k = w.patch
             if not in_cell(self.cells[k], *w.point):
-                raise CheckFailure(f"the sign witness {w.point} does not lie in patch {k}")
+                shown = [str(c) for c in w.point]
+                raise CheckFailure(f"{place}.point {shown} does not lie in patch {k}")
             if len(w.path) > self.depth:
                 raise CheckFailure(f"{place}.path is below the recorded depth {self.depth}")
             if w.corner >= len(self.cells[k]) or self.corners(k, w.path)[w.corner] != w.point:
@@ -268,7 +269,7 @@ class MapClaims:
             inside(w.value, value, f"{place}.value (the Jacobian at {place}.point)")
             signs.append(1 if value > 0 else (-1 if value < 0 else 0))
         if len(signs) != 2 or signs[0] != sign or signs[1] != -sign:
-            raise CheckFailure("the recorded sign change of the Jacobian does not verify")
+            raise CheckFailure(f"{where}.witnesses: the recorded sign change of the Jacobian does not verify")
         self.verified.append("refuted: the Jacobian is provably positive and negative at two points")
 
     def verify_cor_4_3(self, cor: Cor43) -> Truth:

@@ -111,13 +111,15 @@ def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, requir
     e = data.direction
     if data.mask is None:
         if required:
-            raise CheckFailure(f"no ∇{e}-difference scheme is recorded")
+            raise CheckFailure(f"{where}.mask: no ∇{e}-difference scheme is recorded")
         if data.convex or data.contractions:
             raise CheckFailure(f"{where}: without a mask there is no convex or contractive ∇{e}-difference scheme")
         return None, False
     b = _read_mask(data.mask, f"{where}.mask")
     if _times_factor(b, e) != a:
-        raise CheckFailure(f"the recorded ∇{e}-difference mask does not factor the regular mask: (1 + z^-e) b != a")
+        raise CheckFailure(
+            f"{where}.mask: the ∇{e}-difference mask does not factor the regular mask: (1 + z^-e) b != a"
+        )
     divided = {k: 2 * w for k, w in b.items()}
     convex = all(w >= 0 for w in divided.values()) and all(s == 1 for s in _coset_sums(divided).values())
     if data.convex != convex:
@@ -126,7 +128,7 @@ def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, requir
             + ("convex" if convex else "not convex")
         )
     if required and not convex:
-        raise CheckFailure(f"the divided ∇{e}-difference scheme is not convex")
+        raise CheckFailure(f"{where}: the divided ∇{e}-difference scheme is not convex")
     good = []
     for i, item in enumerate(data.contractions):
         place = f"{where}.contractions[{i}]"
@@ -142,7 +144,9 @@ def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, requir
         good.append(f)
     convergent = any(u[0] * v[1] - u[1] * v[0] != 0 for i, u in enumerate(good) for v in good[i + 1 :])
     if required and not convergent:
-        raise CheckFailure(f"the divided ∇{e}-scheme is not shown convergent (two independent directions needed)")
+        raise CheckFailure(
+            f"{where}.contractions: the divided ∇{e}-scheme is not shown convergent (two independent directions needed)"
+        )
     return divided, convex and convergent
 
 
@@ -167,7 +171,7 @@ class Nets:
                 shapes[corners] = frozenset(shape.bases)
             self.shapes[e] = shapes
         if set(self.shapes) != set(AXES):
-            raise CheckFailure("the cone nets are not recorded for both axis directions")
+            raise CheckFailure("cones.nets: the cone nets are not recorded for both axis directions")
         for e in AXES:
             self._verify(e, ring)
 
@@ -180,17 +184,21 @@ class Nets:
                 continue
             seen.add(key)
             if key not in self.shapes[e]:
-                raise CheckFailure(f"no ∇{e} net is recorded for the cell shape {list(key)}")
+                raise CheckFailure(f"cones.nets: no ∇{e} net is recorded for the cell shape {list(key)}")
             corners = tuple(key)
             net = self.shapes[e][key]
             for q in self._edges(corners, e):
                 if q not in net:
-                    raise CheckFailure(f"the ∇{e} net of shape {list(key)} misses the edge difference at {q}")
+                    raise CheckFailure(
+                        f"cones.nets: the ∇{e} net of shape {list(key)} misses the edge difference at {q}"
+                    )
             for child in split(corners):
                 for q in self.bases(child, e):
                     for old, _ in self.sources(q, e):
                         if old not in net:
-                            raise CheckFailure(f"the ∇{e} net of shape {list(key)} is not closed under refinement")
+                            raise CheckFailure(
+                                f"cones.nets: the ∇{e} net of shape {list(key)} is not closed under refinement"
+                            )
                 pending.append(child)
 
     def _edges(self, cell: Cell, e: Point) -> set[Point]:
@@ -205,7 +213,7 @@ class Nets:
     def bases(self, cell: Cell, e: Point) -> list[Point]:
         key, (x0, y0) = key_of(cell)
         if key not in self.shapes[e]:
-            raise CheckFailure(f"no ∇{e} net is recorded for the cell shape {list(key)}")
+            raise CheckFailure(f"cones.nets: no ∇{e} net is recorded for the cell shape {list(key)}")
         return sorted((x0 + dx, y0 + dy) for dx, dy in self.shapes[e][key])
 
     def sources(self, q: Point, e: Point) -> list[tuple[Point, fmpq]]:
@@ -238,7 +246,9 @@ class Nets:
                     for r, q in enumerate(rows):
                         for old, w in self.sources(q, e):
                             if old not in position:
-                                raise CheckFailure(f"the ∇{e} net of shape {list(cell)} is not closed under refinement")
+                                raise CheckFailure(
+                                    f"cones.nets: the ∇{e} net of shape {list(cell)} is not closed under refinement"
+                                )
                             matrix[r, position[old]] += w
                     matrices[e] = acb_mat(matrix)
                 out.append((tuple((x - x0, y - y0) for x, y in child), matrices))
@@ -262,7 +272,7 @@ def verify_regular_refinement(space: Neighbourhood, a: Mask, offset: int, nets: 
     for cell in ring:
         for p in nets.points(cell):
             if grid.norm(grid.canon(0, *p)) > space.radius:
-                raise CheckFailure("a cone net point lies outside the neighbourhood")
+                raise CheckFailure("cones.nets: a cone net point lies outside the neighbourhood")
     reach = max((Fraction(grid.norm(label)) for label in space.stated), default=Fraction(0))
     far = far_bound(grid.triangular, a, offset, nets, reach)
     level = [child for cell in ring for child in split(cell)]
@@ -274,7 +284,9 @@ def verify_regular_refinement(space: Neighbourhood, a: Mask, offset: int, nets: 
                 checked.add(p)
                 label = grid.canon(0, *p)
                 if label == CENTRE or not _regular_row(space, grid, a, offset, p):
-                    raise CheckFailure(f"the refined net point {label} is not refined by the regular stencils")
+                    raise CheckFailure(
+                        f"cones.nets: the refined net point {label} is not refined by the regular stencils"
+                    )
         level = [child for cell in near for child in split(cell)]
 
 
@@ -384,7 +396,7 @@ def replay(
         if len(path) >= depth:
             raise CheckFailure(f"{where}: cone tree node {path or 'root'} is split below the recorded depth {depth}")
         if len(tree) != 4:
-            raise CheckFailure(f"cone tree node {path or 'root'} does not have four subtrees")
+            raise CheckFailure(f"{where}: cone tree node {path or 'root'} does not have four subtrees")
         kinds: set[str] = set()
         _, (x0, y0) = key_of(cell)
         relative = tuple((x - x0, y - y0) for x, y in cell)
@@ -394,10 +406,10 @@ def replay(
         return kinds
     if tree not in allowed:
         if tree in ("-", "?"):
-            raise CheckFailure(f"cone tree leaf {path or 'root'} is '{tree}', not proved")
+            raise CheckFailure(f"{where}: cone tree leaf {path or 'root'} is '{tree}', not proved")
         raise CheckFailure(f"{where}: cone tree leaf {path or 'root'} is {tree!r}, not one of {', '.join(allowed)}")
     if tree == "+" and not axis_conditions(values):
-        raise CheckFailure(f"the cone conditions do not verify on cone tree leaf {path or 'root'}")
+        raise CheckFailure(f"{where}: the cone conditions do not verify on cone tree leaf {path or 'root'}")
     if tree == "-":
         if not axis_failure(values):
             raise CheckFailure(f"{where}: cone tree leaf {path or 'root'} records a failure that does not hold")
@@ -466,7 +478,7 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
         divided[e], good = derive_difference_scheme(a, entry, where, proved)
         usable = usable and good
     if set(divided) != set(AXES):
-        raise CheckFailure("the difference schemes of both axis directions are needed")
+        raise CheckFailure("cones.difference_schemes: the difference schemes of both axis directions are needed")
     recorded = [data.anchor is not None, data.normalisation is not None, bool(data.differences), bool(data.trees)]
     if not any(recorded) and not proved:
         note = "undecided cone test: its difference schemes re-derived"
@@ -498,7 +510,7 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     verify_regular_refinement(space, a, offset, nets, ring)
     anchor = (U + offset, U + offset)
     if data.anchor != anchor:
-        raise CheckFailure("the cone normalisation is not at the bisector point")
+        raise CheckFailure("cones.anchor: the cone normalisation is not at the bisector point")
     assert data.normalisation is not None
     base = control(*anchor).conjugate()
     stored = data.normalisation
@@ -507,7 +519,7 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     elif stored.overlaps(-base) and not stored.overlaps(base):
         factor = -base
     elif not stored.overlaps(base) and not stored.overlaps(-base):
-        raise CheckFailure("the recorded cone normalisation is inconsistent with the verified eigenvector")
+        raise CheckFailure("cones.normalisation: the recorded cone normalisation is inconsistent with the eigenvector")
     else:
         raise NotDecided("the cone normalisation's sign is not decided at this precision")
     inside(stored, factor, "cones.normalisation")
@@ -523,7 +535,7 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
             raise CheckFailure(f"{where}: the ∇{e}-differences are recorded twice")
         seen.add(e)
         if e not in values or sorted(diffs.bases) != sorted(values[e]):
-            raise CheckFailure(f"the recorded ∇{e}-differences are not those of the segment net")
+            raise CheckFailure(f"{where}.bases: the recorded ∇{e}-differences are not those of the segment net")
         if len(diffs.values) != len(diffs.bases):
             raise CheckFailure(f"{where}.values holds {len(diffs.values)} values for {len(diffs.bases)} base points")
         for j, (q, v) in enumerate(zip(diffs.bases, diffs.values, strict=True)):

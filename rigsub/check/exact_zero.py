@@ -52,9 +52,9 @@ def verify_exact_zero(
     cell = cells[zero.patch]
     point = (Fraction(zero.point[0]), Fraction(zero.point[1]))
     if zero.point not in cell:
-        raise CheckFailure(f"the exact zero {list(zero.point)} is not a corner of patch {zero.patch}")
+        raise CheckFailure(f"{where}.point {list(zero.point)} is not a corner of patch {zero.patch}")
     if not in_cell(cell, *point):
-        raise CheckFailure(f"the exact zero {list(zero.point)} does not lie in patch {zero.patch}")
+        raise CheckFailure(f"{where}.point {list(zero.point)} does not lie in patch {zero.patch}")
     grid = space.grid
     position = {p: i for i, p in enumerate(order)}
     s, t = local_coordinates(cell, point)
@@ -68,5 +68,5 @@ def verify_exact_zero(
         xu = xu + entry * Num.rational(poly_eval(du, s, t) if du else 0)
         xv = xv + entry * Num.rational(poly_eval(dv, s, t) if dv else 0)
     if not (xu.conjugate() * xv - xu * xv.conjugate()).is_zero():
-        raise CheckFailure(f"the Jacobian does not vanish at the recorded point {list(zero.point)}")
+        raise CheckFailure(f"{where}.point: the Jacobian does not vanish at {list(zero.point)}")
     return f"the Jacobian vanishes exactly at {list(zero.point)} (patch {zero.patch}): the map is not regular"

@@ -63,7 +63,9 @@ class Neighbourhood:
         if valence is None and n != kind.regular_valence:
             for point in self.operator.extraordinary():
                 if point not in self.stated:
-                    raise CheckFailure(f"the definition states no row for the extraordinary point {point}")
+                    raise CheckFailure(
+                        f"scheme.definition: the definition states no row for the extraordinary point {point}"
+                    )
 
     def _labels(self) -> list[Label]:
         out: list[Label] = [CENTRE] if self.centre_kind == "vertex" else []
@@ -145,16 +147,18 @@ def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> Non
         weights: dict[int, tuple[Num, int]] = {}
         for old, w in row.items():
             if not neighbourhood.contains(old):
-                raise CheckFailure(f"the neighbourhood is not invariant: point {label} depends on {old}")
+                raise CheckFailure(
+                    f"scheme.definition: the neighbourhood is not invariant: point {label} depends on {old}"
+                )
             seen = weights.get(id(w))
             weights[id(w)] = (w, 1 if seen is None else seen[1] + 1)
         total = Num.rational(0)
         for w, count in weights.values():
             if not w.is_real():
-                raise CheckFailure(f"a weight of point {label} is not real")
+                raise CheckFailure(f"scheme.definition: a weight of point {label} is not real")
             total = total + w * Num.rational(count)
         if total != ONE:
-            raise CheckFailure(f"the row of point {label} does not sum to 1")
+            raise CheckFailure(f"scheme.definition: the row of point {label} does not sum to 1")
 
     def row_of(label: Label) -> Row:
         if label == CENTRE:
@@ -162,9 +166,9 @@ def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> Non
         return neighbourhood.rotated(rows[(0, label[1], label[2])], label[0])
 
     if CENTRE in rows and neighbourhood.rotated(rows[CENTRE], 1) != rows[CENTRE]:
-        raise CheckFailure("S does not commute with the rotation at the centre")
+        raise CheckFailure("scheme.definition: S does not commute with the rotation at the centre")
     for label, row in rows.items():
         image = row_of(g.reflect(label))
         reflected = {g.reflect(k): w for k, w in row.items()}
         if image != reflected:
-            raise CheckFailure(f"S does not commute with the reflection at point {label}")
+            raise CheckFailure(f"scheme.definition: S does not commute with the reflection at point {label}")

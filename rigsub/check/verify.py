@@ -113,7 +113,7 @@ class _Checker:
         if definition.sha256() != certificate.scheme.sha256:
             raise CheckFailure("the scheme definition does not match its SHA-256 (scheme.sha256)")
         if definition.valence != certificate.valence:
-            raise CheckFailure("the certificate's valence differs from its scheme definition's")
+            raise CheckFailure("valence: the certificate's valence differs from its scheme definition's")
         self.n = n = certificate.valence
         if definition.tuning and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
@@ -493,7 +493,7 @@ class _Checker:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
         cells = list(patches.ring_cells)
         if cells != list(RING[self.c.scheme.definition.lattice.value]):
-            raise CheckFailure("the ring cells are not the segment domain Omega")
+            raise CheckFailure("scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega")
         return cells
 
     def _segment(self, char: Any, cells: list[Cell]) -> MapClaims:
@@ -517,7 +517,9 @@ class _Checker:
         degree: Any = patches.degree[0] if len(patches.degree) == 1 else list(patches.degree)
         claims = MapClaims(cells, maps, degree, self.c.depth, self.n)
         if len(char.patches) != len(cells):
-            raise CheckFailure(f"{len(char.patches)} patches recorded, the ring has {len(cells)}")
+            raise CheckFailure(
+                f"characteristic_map.patches: {len(char.patches)} patches recorded, the ring has {len(cells)}"
+            )
         for k, (cell, poly, item) in enumerate(zip(cells, maps, char.patches, strict=True)):
             where = f"characteristic_map.patches[{k}]"
             if item.cell != cell:

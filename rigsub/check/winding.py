@@ -31,7 +31,7 @@ def verify_winding(claims: MapClaims, wind: Winding) -> Truth:
     if truth is Truth.UNKNOWN and wind.winding is None:
         return truth
     if uncovered is not None:
-        raise CheckFailure(f"the winding pieces do not cover boundary edge {uncovered}")
+        raise CheckFailure(f"{where}.pieces: the winding pieces do not cover boundary edge {uncovered}")
     if wind.winding is None:
         raise CheckFailure(f"{where}.winding is not recorded, but {where}.truth is '{truth.value}'")
     winding = total * claims.n / (2 * arb.pi())
