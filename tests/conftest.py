@@ -10,6 +10,7 @@ import pytest
 
 from rigsub.check.pieces import RegularPieces
 from rigsub.kernel.balls import precision
+from rigsub.kernel.model import Definition
 
 mpmath.mp.dps = 60
 
@@ -73,12 +74,13 @@ def _mp_precision() -> None:
 Cell = tuple[tuple[int, int], ...]
 
 
-def ring_cells(definition: dict[str, Any]) -> list[Cell]:
+def ring_cells(definition: Definition) -> list[Cell]:
     """The ring cells recorded in a scheme definition."""
-    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition["patches"]["ring_cells"]]
+    assert definition.patches is not None
+    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition.patches.ring_cells]
 
 
-def derive_all(definition: dict[str, Any]) -> RegularPieces:
+def derive_all(definition: Definition) -> RegularPieces:
     """A fresh (uncached) derivation of the checker's pieces over every ring cell."""
     pieces = RegularPieces(definition)
     for cell in ring_cells(definition):

@@ -7,20 +7,21 @@ import dataclasses
 import re
 from fractions import Fraction
 from math import comb
-from typing import Any
 
 import pytest
 
-from rigsub import certify
 from rigsub.check import check_certificate
 from rigsub.check.pieces import Poly, RegularPieces, regular_pieces, square_bernstein
-from rigsub.check.rebuild import CheckFailure
+from rigsub.check.report import CheckFailure
 from rigsub.kernel.balls import fmpq
+from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemeError
+from rigsub.kernel.model import Definition
 from rigsub.schemes.doo_sabin import REGULAR_FACE, DooSabin, doo_sabin_weights
 from rigsub.subdivision.patches import derive_patch_basis
 from rigsub.subdivision.rules import DualSplit, FaceCornerStencil
 from tests.conftest import Cell, contains_exact, derive_all, ring_cells
+from tests.forging import Data, definition_of, genuine
 
 NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"
 H = 3  # half a lattice step in units of 1/6
@@ -28,14 +29,23 @@ U = 6
 
 
 @pytest.fixture(scope="module")
-def ds5() -> dict[str, Any]:
-    return certify("doo-sabin", 5).certificate  # type: ignore[return-value]
+def ds5() -> Data:
+    return genuine("doo-sabin", 5)
 
 
-def with_face(definition: dict[str, Any], weights: list[str]) -> dict[str, Any]:
-    out = copy.deepcopy(definition)
-    out["steps"][0]["regular_face"] = weights
-    return out
+def with_face(data: Data, weights: list[str]) -> Definition:
+    """The definition with the regular face rule (corner, adjacent, opposite, adjacent) replaced."""
+    out = copy.deepcopy(data["scheme"]["definition"])
+    corner, adjacent, opposite, other = weights
+    assert other == adjacent
+    out["regular"]["face"] = {"corner": corner, "adjacent": adjacent, "opposite": opposite}
+    return Reader().read(Definition, out, "scheme.definition")
+
+
+def with_patches(data: Data, **patches: object) -> Definition:
+    out = copy.deepcopy(data["scheme"]["definition"])
+    out["patches"].update(patches)
+    return Reader().read(Definition, out, "scheme.definition")
 
 
 def exact_bernstein(poly: Poly) -> list[fmpq]:
@@ -89,25 +99,24 @@ QUADRATIC_B_SPLINE = [  # on [0, 1], control points at -1/2, 1/2, 3/2
 
 @pytest.mark.parametrize("n", [3, 5, 8])
 def test_doo_sabin_certificate_passes_the_checker(n: int) -> None:
-    result = certify("doo-sabin", n)
-    assert result.verdict == "certified"
-    assert result.certificate is not None
-    assert result.certificate["scheme"]["definition"]["patches"]["template"] == "biquadratic-dual"
-    report = check_certificate(result.certificate)
+    data = genuine("doo-sabin", n)
+    assert data["claim"]["verdict"] == "certified"
+    assert data["scheme"]["definition"]["patches"]["template"] == "biquadratic-dual"
+    report = check_certificate(data)
     assert report.ok, report.reasons
     assert report.verdict == "certified"
     assert "characteristic map recomputed from the checker's own pieces (3 patches)" in report.verified
 
 
-def test_limit_at_a_knot_is_the_face_centroid(ds5: dict[str, Any]) -> None:
+def test_limit_at_a_knot_is_the_face_centroid(ds5: Data) -> None:
     """The left eigenvector of eigenvalue 1 of the regular face rule (9, 3, 1, 3)/16: weight 1/4 per corner."""
-    pieces = RegularPieces(ds5["scheme"]["definition"])
+    pieces = RegularPieces(definition_of(ds5))
     assert pieces.dual
     assert pieces.mask == {(dx, dy): fmpq(1, 4) for dx in (-H, H) for dy in (-H, H)}
 
 
-def test_dual_pieces_are_the_biquadratic_b_spline(ds5: dict[str, Any]) -> None:
-    definition = ds5["scheme"]["definition"]
+def test_dual_pieces_are_the_biquadratic_b_spline(ds5: Data) -> None:
+    definition = definition_of(ds5)
     pieces = derive_all(definition)
     assert pieces._verified == {((0, 0), (U, 0), (U, U), (0, U))}
     expected = tensor(QUADRATIC_B_SPLINE, QUADRATIC_B_SPLINE)
@@ -117,9 +126,7 @@ def test_dual_pieces_are_the_biquadratic_b_spline(ds5: dict[str, Any]) -> None:
 
 @pytest.mark.parametrize("n", [3, 5, 8])
 def test_dual_basis_equals_the_producers_bezier_conversion(n: int) -> None:
-    result = certify("doo-sabin", n)
-    assert result.certificate is not None
-    definition = result.certificate["scheme"]["definition"]
+    definition = definition_of(genuine("doo-sabin", n))
     pieces = regular_pieces(definition)
     for cell in ring_cells(definition):
         mine = {p: exact_bernstein(phi) for p, phi in pieces.basis(cell).items()}
@@ -142,21 +149,21 @@ def test_dual_basis_equals_the_producers_bezier_conversion(n: int) -> None:
         (("1/2", "1/4", "0", "1/4"), "Zwart-Powell"),
     ],
 )
-def test_non_biquadratic_face_rules_are_rejected(ds5: dict[str, Any], weights: tuple[str, ...], why: str) -> None:
-    definition = with_face(ds5["scheme"]["definition"], list(weights))
+def test_non_biquadratic_face_rules_are_rejected(ds5: Data, weights: tuple[str, ...], why: str) -> None:
+    definition = with_face(ds5, list(weights))
     with pytest.raises(SchemeError, match="inconsistent"):  # the producer agrees: no biquadratic conversion exists
         producer_bezier(tuple(fmpq(w) for w in weights), 5, ring_cells(definition)[0])
     pieces = regular_pieces(definition)
-    assert pieces is not regular_pieces(ds5["scheme"]["definition"])
+    assert pieces is not regular_pieces(definition_of(ds5))
     for cell in ring_cells(definition):
         for _ in range(2):  # the rejection is cached, not forgotten
             with pytest.raises(CheckFailure, match=NOT_POLYNOMIAL + r" \(2, 2\) over the ring cells"):
                 pieces.basis(cell)
 
 
-def test_centroid_face_rule_gives_bilinear_pieces(ds5: dict[str, Any]) -> None:
+def test_centroid_face_rule_gives_bilinear_pieces(ds5: Data) -> None:
     """Every new point at its face's centroid: the limit interpolates the centroids linearly (lower degree)."""
-    definition = with_face(ds5["scheme"]["definition"], ["1/4"] * 4)
+    definition = with_face(ds5, ["1/4"] * 4)
     pieces = derive_all(definition)
     linear = [{(0, 0): fmpq(1, 2), (1, 0): fmpq(-1, 2)}, {(0, 0): fmpq(1, 2)}, {(1, 0): fmpq(1, 2)}]
     expected = tensor(linear, linear)
@@ -167,16 +174,16 @@ def test_centroid_face_rule_gives_bilinear_pieces(ds5: dict[str, Any]) -> None:
         assert {p: exact_bernstein(phi) for p, phi in basis.items()} == theirs
 
 
-def test_a_face_rule_without_a_unique_limit_is_rejected(ds5: dict[str, Any]) -> None:
+def test_a_face_rule_without_a_unique_limit_is_rejected(ds5: Data) -> None:
     """Each new point copies its corner: the knot's face never contracts (eigenvalue 1 four times)."""
-    definition = with_face(ds5["scheme"]["definition"], ["1", "0", "0", "0"])
+    definition = with_face(ds5, ["1", "0", "0", "0"])
     with pytest.raises(CheckFailure, match="no unique limit mask"):
         RegularPieces(definition)
 
 
-def test_a_wrong_dual_fit_is_caught_by_the_refinement_relation(ds5: dict[str, Any]) -> None:
-    pieces = RegularPieces(ds5["scheme"]["definition"])
-    cell = ring_cells(ds5["scheme"]["definition"])[0]
+def test_a_wrong_dual_fit_is_caught_by_the_refinement_relation(ds5: Data) -> None:
+    pieces = RegularPieces(definition_of(ds5))
+    cell = ring_cells(definition_of(ds5))[0]
     fitted = pieces._fitted(((0, 0), (U, 0), (U, U), (0, U)))
     offset = (H, H)
     fitted[offset] = {**fitted[offset], (1, 1): fitted[offset].get((1, 1), fmpq(0)) + fmpq(1, 1000)}
@@ -184,31 +191,25 @@ def test_a_wrong_dual_fit_is_caught_by_the_refinement_relation(ds5: dict[str, An
         pieces.basis(cell)
 
 
-def test_dual_cells_must_be_unit_squares(ds5: dict[str, Any]) -> None:
-    pieces = regular_pieces(ds5["scheme"]["definition"])
+def test_dual_cells_must_be_unit_squares(ds5: Data) -> None:
+    pieces = regular_pieces(definition_of(ds5))
     with pytest.raises(CheckFailure, match="unit squares"):
         pieces.basis(((6, 0), (12, 0), (6, 6)))
     with pytest.raises(CheckFailure, match="unit square"):
         pieces.basis(((6, 0), (18, 0), (18, 12), (6, 12)))
 
 
-@pytest.mark.parametrize(
-    ("patches", "recorded"),
-    [({"template": "bicubic"}, "['bicubic', [2, 2]]"), ({"degree": [3, 3]}, "['biquadratic-dual', [3, 3]]")],
-)
-def test_a_dual_definition_with_another_layout_is_refused(
-    ds5: dict[str, Any], patches: dict[str, Any], recorded: str
-) -> None:
-    definition = copy.deepcopy(ds5["scheme"]["definition"])
-    definition["patches"].update(patches)
-    with pytest.raises(CheckFailure, match=re.escape("layout biquadratic-dual of degree [2, 2], not " + recorded)):
+@pytest.mark.parametrize("patches", [{"template": "bicubic"}, {"degree": [3, 3]}, {"degree": [2]}])
+def test_a_dual_definition_with_another_layout_is_refused(ds5: Data, patches: dict[str, object]) -> None:
+    definition = with_patches(ds5, **patches)
+    with pytest.raises(
+        CheckFailure, match=re.escape("a dual-quad scheme has the layout biquadratic-dual of degree [2, 2]")
+    ):
         regular_pieces(definition)
 
 
-def test_dual_pieces_depend_only_on_the_regular_rule(ds5: dict[str, Any]) -> None:
-    other = certify("doo-sabin", 7).certificate
-    assert other is not None
-    pieces = regular_pieces(ds5["scheme"]["definition"])
-    assert regular_pieces(other["scheme"]["definition"]) is pieces
-    cell = ring_cells(ds5["scheme"]["definition"])[0]
+def test_dual_pieces_depend_only_on_the_regular_rule(ds5: Data) -> None:
+    pieces = regular_pieces(definition_of(ds5))
+    assert regular_pieces(definition_of(genuine("doo-sabin", 7))) is pieces
+    cell = ring_cells(definition_of(ds5))[0]
     assert pieces.basis(cell) is pieces.basis(cell)

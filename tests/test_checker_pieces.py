@@ -8,38 +8,39 @@ from typing import Any
 
 import pytest
 
-from rigsub import certify
-from rigsub.certificate import definition_hash
 from rigsub.check import check_certificate
 from rigsub.check.pieces import RegularPieces, regular_pieces
-from rigsub.check.rebuild import CheckFailure
+from rigsub.check.report import CheckFailure
 from rigsub.kernel.balls import fmpq
+from rigsub.kernel.codec import Reader
+from rigsub.kernel.model import Definition
 from tests.conftest import derive_all, ring_cells
+from tests.forging import Data, definition_of, genuine, rehash, rejected
 
 NOT_POLYNOMIAL = "the regular stencils do not generate polynomial pieces of degree"
 
 
 @pytest.fixture(scope="module")
-def loop5() -> dict[str, Any]:
-    return certify("loop", 5).certificate  # type: ignore[return-value]
+def loop5() -> Data:
+    return genuine("loop", 5)
 
 
 @pytest.fixture(scope="module")
-def cc5() -> dict[str, Any]:
-    return certify("catmull-clark", 5).certificate  # type: ignore[return-value]
+def cc5() -> Data:
+    return genuine("catmull-clark", 5)
 
 
-def with_stencils(definition: dict[str, Any], **replaced: Any) -> dict[str, Any]:
-    out = copy.deepcopy(definition)
-    out["steps"][0].update(replaced)
-    return out
+def with_regular(data: Data, **replaced: dict[str, str]) -> Definition:
+    """The certificate's definition with some regular stencils replaced."""
+    out = copy.deepcopy(data["scheme"]["definition"])
+    out["regular"].update(replaced)
+    return Reader().read(Definition, out, "scheme.definition")
 
 
 @pytest.mark.parametrize("scheme", ["loop", "loop-warren", "catmull-clark"])
 def test_genuine_box_spline_schemes_are_reproduced(scheme: str) -> None:
-    result = certify(scheme, 6)
-    assert result.certificate is not None
-    definition = result.certificate["scheme"]["definition"]
+    data = genuine(scheme, 6)
+    definition = definition_of(data)
     pieces = derive_all(definition)
     cells = ring_cells(definition)
     shapes = {tuple((x - c[0][0], y - c[0][1]) for x, y in c) for c in cells}
@@ -52,22 +53,20 @@ def test_genuine_box_spline_schemes_are_reproduced(scheme: str) -> None:
             for k, v in poly.items():
                 total[k] = total.get(k, fmpq(0)) + v
         assert {k: v for k, v in total.items() if v != 0} == {(0, 0): fmpq(1)}
-    report = check_certificate(result.certificate)
+    report = check_certificate(data)
     assert report.ok, report.reasons
 
 
-def test_every_corner_order_of_both_loop_triangles(loop5: dict[str, Any]) -> None:
-    pieces = RegularPieces(loop5["scheme"]["definition"])
+def test_every_corner_order_of_both_loop_triangles(loop5: Data) -> None:
+    pieces = RegularPieces(definition_of(loop5))
     for triangle in (((6, 0), (12, 0), (6, 6)), ((6, 0), (6, 6), (0, 6))):
         for order in permutations(triangle):
             assert pieces.basis(tuple(order))
 
 
-def test_non_box_spline_regular_vertex_is_rejected(loop5: dict[str, Any]) -> None:
-    """The reviewer's definition (/tmp/review/pieces_nonbox.py): Loop's lattice, regular weights 1/2 and 1/12."""
-    definition = with_stencils(
-        loop5["scheme"]["definition"], regular_vertex={"center": "1/2", "edge": "1/12", "diagonal": "0"}
-    )
+def test_non_box_spline_regular_vertex_is_rejected(loop5: Data) -> None:
+    """Loop's lattice with the regular vertex weights 1/2 and 1/12 (affine, symmetric, not a box spline)."""
+    definition = with_regular(loop5, vertex={"center": "1/2", "edge": "1/12"})
     pieces = regular_pieces(definition)
     cell = ring_cells(definition)[0]
     for _ in range(2):  # the rejection is cached, not forgotten
@@ -77,8 +76,8 @@ def test_non_box_spline_regular_vertex_is_rejected(loop5: dict[str, Any]) -> Non
         pieces.basis(ring_cells(definition)[2])
 
 
-def test_non_box_spline_edge_rule_is_rejected(loop5: dict[str, Any]) -> None:
-    definition = with_stencils(loop5["scheme"]["definition"], edge={"endpoint": "5/16", "wing": "3/16"})
+def test_non_box_spline_edge_rule_is_rejected(loop5: Data) -> None:
+    definition = with_regular(loop5, edge={"endpoint": "5/16", "wing": "3/16"})
     with pytest.raises(CheckFailure, match=NOT_POLYNOMIAL + " 4"):
         derive_all(definition)
 
@@ -86,29 +85,39 @@ def test_non_box_spline_edge_rule_is_rejected(loop5: dict[str, Any]) -> None:
 @pytest.mark.parametrize(
     "replaced",
     [
-        {"regular_vertex": {"center": "1/2", "edge": "1/8", "diagonal": "0"}},
+        {"vertex": {"center": "1/2", "edge": "1/8", "diagonal": "0"}},
         {"edge": {"endpoint": "1/2", "wing": "0"}},
     ],
 )
-def test_non_box_spline_quad_stencils_are_rejected(cc5: dict[str, Any], replaced: dict[str, Any]) -> None:
-    definition = with_stencils(cc5["scheme"]["definition"], **replaced)
+def test_non_box_spline_quad_stencils_are_rejected(cc5: Data, replaced: dict[str, dict[str, str]]) -> None:
+    definition = with_regular(cc5, **replaced)
     with pytest.raises(CheckFailure, match=NOT_POLYNOMIAL + r" \(3, 3\)"):
         derive_all(definition)
 
 
-def test_lower_degree_box_splines_are_accepted(loop5: dict[str, Any], cc5: dict[str, Any]) -> None:
+def test_a_non_box_spline_scheme_certificate_is_rejected(loop5: Data) -> None:
+    """The whole certificate, re-hashed, is rejected (its recorded spectrum is not that of the new rules)."""
+    data = copy.deepcopy(loop5)
+    data["scheme"]["definition"]["regular"]["vertex"] = {"center": "1/2", "edge": "1/12"}
+    rejected(rehash(data))
+
+
+def test_lower_degree_box_splines_are_accepted(loop5: Data, cc5: Data) -> None:
     """Linear (triangles) and bilinear (squares) interpolation: polynomial of lower degree, so genuine pieces."""
-    linear = {"regular_vertex": {"center": "1", "edge": "0", "diagonal": "0"}, "edge": {"endpoint": "1/2", "wing": "0"}}
-    for definition in (loop5["scheme"]["definition"], cc5["scheme"]["definition"]):
-        pieces = derive_all(with_stencils(definition, **linear))
+    linear = {"vertex": {"center": "1", "edge": "0"}, "edge": {"endpoint": "1/2", "wing": "0"}}
+    bilinear = {"vertex": {"center": "1", "edge": "0", "diagonal": "0"}, "edge": {"endpoint": "1/2", "wing": "0"}}
+    for data, replaced in ((loop5, linear), (cc5, bilinear)):
+        definition = with_regular(data, **replaced)
+        pieces = derive_all(definition)
         for cell in ring_cells(definition):
             degrees = {sum(k) for poly in pieces.basis(cell).values() for k in poly}
             assert max(degrees) <= 2
 
 
-def test_a_wrong_fit_is_caught_by_the_refinement_relation(loop5: dict[str, Any], cc5: dict[str, Any]) -> None:
+def test_a_wrong_fit_is_caught_by_the_refinement_relation(loop5: Data, cc5: Data) -> None:
     """Independently of the stencils: a fitted piece that is off by one coefficient never becomes a basis."""
-    for definition in (loop5["scheme"]["definition"], cc5["scheme"]["definition"]):
+    for data in (loop5, cc5):
+        definition = definition_of(data)
         pieces = RegularPieces(definition)
         cell = ring_cells(definition)[0]
         shape = tuple((x - cell[0][0], y - cell[0][1]) for x, y in cell)
@@ -119,27 +128,24 @@ def test_a_wrong_fit_is_caught_by_the_refinement_relation(loop5: dict[str, Any],
             pieces.basis(cell)
 
 
-def test_square_cells_must_be_unit_squares(cc5: dict[str, Any]) -> None:
-    pieces = regular_pieces(cc5["scheme"]["definition"])
+def test_square_cells_must_be_unit_squares(cc5: Data) -> None:
+    pieces = regular_pieces(definition_of(cc5))
     with pytest.raises(CheckFailure, match="unit square"):
         pieces.basis(((12, 0), (12, 6), (6, 6), (6, 0)))
     with pytest.raises(CheckFailure, match="unit square"):
         pieces.basis(((6, 0), (18, 0), (18, 12), (6, 12)))
 
 
-def test_certificate_over_a_cell_that_is_not_a_piece_fails(loop5: dict[str, Any]) -> None:
+def test_certificate_over_a_cell_that_is_not_a_piece_fails(loop5: Data) -> None:
     """A ring cell twice the lattice size is not a cell of Omega (and holds four limit pieces, not one quartic)."""
     data = copy.deepcopy(loop5)
     data["scheme"]["definition"]["patches"]["ring_cells"][0] = [[6, 0], [18, 0], [6, 12]]
-    data["scheme"]["sha256"] = definition_hash(data["scheme"]["definition"])
-    report = check_certificate(data)
-    assert not report.ok
-    assert any("segment domain Omega" in r for r in report.reasons), report.reasons
+    rejected(rehash(data), "scheme.definition.patches.ring_cells", "segment domain Omega")
 
 
-def test_pieces_are_cached_per_definition(loop5: dict[str, Any]) -> None:
-    definition = loop5["scheme"]["definition"]
+def test_pieces_are_cached_per_definition(loop5: Data) -> None:
+    definition = definition_of(loop5)
     pieces = regular_pieces(definition)
-    assert regular_pieces(copy.deepcopy(definition)) is pieces
+    assert regular_pieces(definition_of(copy.deepcopy(loop5))) is pieces
     cell = ring_cells(definition)[0]
     assert pieces.basis(cell) is pieces.basis(cell)
