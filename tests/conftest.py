@@ -29,10 +29,18 @@ def contains_exact(ball: Any, exact: Any) -> bool:
         return bool(ball.contains(exact))
 
 
+def json_number(text: str) -> mpmath.mpf:
+    """A number of a JSON ball: the dyadic 'M*2^E' of certificates (exactly), or a decimal."""
+    if "*2^" in text:
+        man, exp = text.split("*2^")
+        return mpmath.ldexp(mpmath.mpf(int(man)), int(exp))
+    return mpmath.mpf(text)
+
+
 def in_interval(value: mpmath.mpf, ball: dict[str, str]) -> bool:
     """Is ``value`` (known to 1e-50) in [mid - rad, mid + rad] of a JSON ball, judged by mpmath at 60 digits."""
-    mid = mpmath.mpf(ball["mid"])
-    rad = mpmath.mpf(ball["rad"])
+    mid = json_number(ball["mid"])
+    rad = json_number(ball["rad"])
     return bool(abs(value - mid) <= rad + REFERENCE_ERROR)
 
 

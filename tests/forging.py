@@ -4,6 +4,7 @@ assertions that a forgery is rejected with a reason naming the field."""
 from __future__ import annotations
 
 import copy
+import os
 from functools import cache
 from typing import Any
 
@@ -62,12 +63,11 @@ def rehash(data: Data) -> Data:
 
 
 def rejected(data: Data | str | bytes, *fragments: str) -> CheckReport:
-    """The checker rejects the certificate, and its reason holds every fragment (the field it names)."""
+    """The checker rejects the certificate, and its reason holds every fragment (the field it names); never as a
+    defect of the checker. SHOW_REASONS=1 prints each reason."""
     report = check_certificate(data)
     assert not report.ok, f"accepted a forgery: {report.verified}"
     reason = " | ".join(report.reasons)
-    import os
-
     if os.environ.get("SHOW_REASONS"):
         print("REASON:", fragments, "=>", reason[:300])
     assert "checker error" not in reason, reason
@@ -145,14 +145,24 @@ def moved(json_ball: dict[str, str], amount: fmpq, radius: fmpq | None = None) -
 
 
 def ball_exact(mid: fmpq, rad: fmpq) -> dict[str, str]:
-    """A JSON ball with exactly this dyadic midpoint (and the radius rounded up to a dyadic)."""
+    """A JSON ball with exactly this dyadic midpoint and the radius rounded up (exact when it is dyadic)."""
+    return {"mid": _exact_dyadic(mid), "rad": _dyadic_above(rad)}
+
+
+def _exact_dyadic(q: fmpq) -> str:
     bits = 0
-    while (mid * 2**bits).q != 1:
+    while (q * 2**bits).q != 1:
         bits += 1
-        assert bits < 4000, "not a dyadic midpoint"
-    scaled = mid * 2**bits
-    up = rad * 2 ** max(bits, 64)
-    return {"mid": f"{int(scaled.p)}*2^{-bits}", "rad": f"{-(-int(up.p) // int(up.q))}*2^{-max(bits, 64)}"}
+        assert bits < 4000, "not a dyadic number"
+    return f"{int((q * 2**bits).p)}*2^{-bits}"
+
+
+def _dyadic_above(q: fmpq, bits: int = 256) -> str:
+    """The least M * 2^-b >= q with b the bits of q's denominator if it is a power of 2, else ``bits``."""
+    if int(q.q) & (int(q.q) - 1) == 0:
+        return _exact_dyadic(q)
+    up = q * 2**bits
+    return f"{-(-int(up.p) // int(up.q))}*2^{-bits}"
 
 
 def shifted(json_ball: dict[str, str], relative: str) -> dict[str, str]:
