@@ -41,7 +41,7 @@ from itertools import permutations
 from math import comb, factorial
 from typing import Any
 
-from flint import acb, acb_mat, arb, fmpq, fmpq_mat
+from flint import acb, acb_mat, arb, ctx, fmpq, fmpq_mat
 
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.neighbourhood import exact
@@ -157,8 +157,10 @@ def _apply(inverse: tuple[tuple[fmpq, ...], ...], values: list[Any]) -> list[Any
 
 
 @cache
-def _monomial_to_bernstein(degree: int, corners: tuple[tuple[Fraction, Fraction], ...]) -> acb_mat:
-    """The exact matrix taking monomial coefficients (i + j <= degree) to Bernstein coefficients on a triangle."""
+def _monomial_to_bernstein(degree: int, corners: tuple[tuple[Fraction, Fraction], ...], prec: int) -> acb_mat:
+    """The exact matrix taking monomial coefficients (i + j <= degree) to Bernstein coefficients on a triangle, in
+    balls at the working precision ``prec`` (part of the cache key: its entries are not all dyadic, so a matrix
+    rounded at one precision must not serve another)."""
     monomials = [(i, j) for i in range(degree + 1) for j in range(degree + 1 - i)]
     inverse = _tri_collocation_inverse(degree)
     points = []
@@ -188,7 +190,7 @@ def triangle_bernstein(poly: Poly, degree: int, corners: list[tuple[Fraction, Fr
     monomials = [(i, j) for i in range(degree + 1) for j in range(degree + 1 - i)]
     if any(key not in monomials for key in poly):
         raise CheckFailure("polynomial degree exceeds the Bernstein degree")
-    matrix = _monomial_to_bernstein(degree, tuple(corners))
+    matrix = _monomial_to_bernstein(degree, tuple(corners), int(ctx.prec))
     column = acb_mat([[acb(poly.get(m, 0))] for m in monomials])
     product = matrix * column
     real = all(isinstance(v, arb) for v in poly.values())
@@ -196,8 +198,9 @@ def triangle_bernstein(poly: Poly, degree: int, corners: list[tuple[Fraction, Fr
 
 
 @cache
-def _line_monomial_to_bernstein(degree: int, lo: Fraction, hi: Fraction) -> acb_mat:
-    """x^i (i <= degree) -> Bernstein coefficients of degree ``degree`` on [lo, hi], exactly."""
+def _line_monomial_to_bernstein(degree: int, lo: Fraction, hi: Fraction, prec: int) -> acb_mat:
+    """x^i (i <= degree) -> Bernstein coefficients of degree ``degree`` on [lo, hi]: exact rationals, in balls at the
+    working precision ``prec`` (part of the cache key, as for ``_monomial_to_bernstein``)."""
     inverse = _line_collocation_inverse(degree)
     nodes = [lo + (hi - lo) * Fraction(r, degree) for r in range(degree + 1)]
     rows = []
@@ -224,10 +227,11 @@ def square_bernstein(
     if any(i > du or j > dv for i, j in poly):
         raise CheckFailure("polynomial degree exceeds the Bernstein degree")
     coefficients = acb_mat([[acb(poly.get((i, j), 0)) for j in range(dv + 1)] for i in range(du + 1)])
+    prec = int(ctx.prec)
     product = (
-        _line_monomial_to_bernstein(du, lo[0], hi[0])
+        _line_monomial_to_bernstein(du, lo[0], hi[0], prec)
         * coefficients
-        * _line_monomial_to_bernstein(dv, lo[1], hi[1]).transpose()
+        * _line_monomial_to_bernstein(dv, lo[1], hi[1], prec).transpose()
     )
     real = all(isinstance(v, arb) for v in poly.values())
     return [product[i, j].real if real else product[i, j] for i in range(du + 1) for j in range(dv + 1)]
