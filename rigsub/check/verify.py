@@ -32,6 +32,7 @@ from rigsub.check.eigen import Root, block_roots, components, equal, modulus_is,
 from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
+from rigsub.check.field import field_order
 from rigsub.check.geometry import RING, Cell, local_coordinates
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
@@ -117,6 +118,7 @@ class _Checker:
         self.n = n = certificate.valence
         if definition.tuning and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
+        field_order(certificate, n)
         self.space = Neighbourhood(definition)
         self.order = self.space.sector_order()
         rows = self.space.rows()
