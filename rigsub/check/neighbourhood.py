@@ -32,7 +32,11 @@ def exact(value: ExactValue, valence: int, where: str) -> Num:
 
 
 class Neighbourhood:
-    """The labels of the centre and sector 0 within the definition's radius, and their rows of S."""
+    """The labels of the centre and sector 0 within the definition's radius, and their rows of S.
+
+    A stated row lists each of its points once (an entry at a point for every sector, or per sector): its entries
+    are then at most as many as the points it names, so the work of reading it grows with the row, not the file.
+    """
 
     def __init__(self, definition: Definition, valence: int | None = None, radius: Fraction | None = None) -> None:
         n = definition.valence if valence is None else valence
@@ -97,9 +101,15 @@ class Neighbourhood:
             if point in out:
                 raise CheckFailure(f"{where}: the row of {stated.point} is stated twice")
             row: Row = {}
+            listed: set[Label] = set()
             for k, entry in enumerate(stated.row):
-                for label in self._entry_labels(entry, f"{where}.row[{k}]"):
-                    add(row, label, exact(entry.weight, n, f"{where}.row[{k}].weight"))
+                labels = self._entry_labels(entry, f"{where}.row[{k}]")
+                if any(label in listed for label in labels):
+                    raise CheckFailure(f"{where}.row[{k}]: the point {_shown(entry)} is listed twice in the row")
+                listed.update(labels)
+                weight = exact(entry.weight, n, f"{where}.row[{k}].weight")
+                for label in labels:
+                    add(row, label, weight)
             out[point] = row
         return out
 
@@ -133,6 +143,11 @@ class Neighbourhood:
 
     def sector_order(self) -> list[tuple[int, int]]:
         return sorted((x, y) for (s, x, y) in self.labels if (s, x, y) != CENTRE)
+
+
+def _shown(entry: RowEntry) -> str:
+    at = "centre" if entry.at == "centre" else str(list(entry.at))
+    return at if entry.sector is None else f"{at} of sector {entry.sector}"
 
 
 def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> None:
