@@ -36,10 +36,14 @@ AXES: tuple[Point, Point] = ((1, 0), (0, 1))
 
 
 def _read_mask(entries: tuple[MaskEntry, ...], where: str) -> Mask:
+    """A recorded mask: its nonzero entries, each once. (A zero weight changes nothing but the work: the impulse
+    norm refines through every entry at every step.)"""
     out: Mask = {}
     for entry in entries:
         if entry.index in out:
             raise CheckFailure(f"{where} records the entry at {entry.index} twice")
+        if entry.weight == 0:
+            raise CheckFailure(f"{where} records a zero weight at {entry.index} (a mask lists its nonzero entries)")
         out[entry.index] = entry.weight
     return out
 
