@@ -110,6 +110,9 @@ class Reader:
         origin = typing.get_origin(tp)
         if origin is typing.Annotated:
             base, *extras = typing.get_args(tp)
+            for extra in extras:  # a list's length before its contents
+                if isinstance(extra, MaxItems) and isinstance(data, (list, dict)):
+                    _bound(extra, data, where)
             value = self._value(base, data, where)
             for extra in extras:
                 _bound(extra, value, where)

@@ -23,7 +23,7 @@ _RATIONAL = re.compile(r"(-?[0-9]+)(?:/([0-9]+))?")
 
 def read_integer_text(text: str, where: str) -> fmpz:
     """An integer written in decimal, at most MAX_DIGITS digits."""
-    if len(text) > MAX_DIGITS + 1:
+    if len(text) - text.startswith("-") > MAX_DIGITS:
         raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
     if not _INTEGER.fullmatch(text):
         raise SchemaError(f"{where}: expected an integer, got {text[:40]!r}")
@@ -93,8 +93,8 @@ def read_rational(text: Any, where: str) -> fmpq:
     match = _RATIONAL.fullmatch(text)
     if match is None:
         raise SchemaError(f"{where}: expected an exact rational 'p/q', got {text[:40]!r}")
-    numerator = fmpz(match.group(1))
-    denominator = fmpz(match.group(2)) if match.group(2) is not None else fmpz(1)
+    numerator = read_integer_text(match.group(1), where)
+    denominator = read_integer_text(match.group(2), where) if match.group(2) is not None else fmpz(1)
     if denominator == 0:
         raise SchemaError(f"{where}: zero denominator")
     return fmpq(numerator, denominator)
