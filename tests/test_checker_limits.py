@@ -257,3 +257,31 @@ def test_integers_are_bounded_in_digits(text: str, ok: bool) -> None:
     else:
         with pytest.raises(SchemaError, match="more than 20000 digits"):
             read_rational(text, "x")
+
+
+def test_output_degrades_to_escapes_on_a_non_utf8_terminal(cc5: Data, tmp_path: Path) -> None:
+    data = copy_of(cc5)
+    data["cones"]["difference_schemes"][0]["mask"][0]["weight"] = "1/17"  # the reason names a ∇-difference mask
+    path = tmp_path / "forged-é.json"
+    path.write_text(json.dumps(data))
+    env = {**os.environ, "PYTHONIOENCODING": "ascii"}
+    done = subprocess.run(
+        [sys.executable, "-m", "rigsub.check", str(path)], capture_output=True, timeout=120, env=env, check=False
+    )
+    assert done.returncode == 1 and b"Traceback" not in done.stderr, done.stderr
+    assert b"FAILED" in done.stdout and b"\\u2207" in done.stdout and b"does not factor" in done.stdout
+
+
+def test_a_closed_pipe_ends_the_checker_quietly(loop5: Data, tmp_path: Path) -> None:
+    for i in range(10):
+        (tmp_path / f"loop-{i}.json").write_text(json.dumps(loop5))
+    process = subprocess.Popen(
+        [sys.executable, "-m", "rigsub.check", str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
+    assert process.stdout is not None and process.stderr is not None
+    first = process.stdout.readline()
+    process.stdout.close()  # the reader goes away (as `| head -1` does)
+    _, errors = process.communicate(timeout=120)
+    assert first.startswith(b"ok")
+    assert b"Traceback" not in errors and b"BrokenPipe" not in errors, errors
+    assert process.returncode == 1  # not every certificate was checked
