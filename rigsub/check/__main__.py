@@ -3,7 +3,9 @@ package and python-flint). Exit 0 when every certificate checks, 1 when one fail
 
 from __future__ import annotations
 
+import io
 import json
+import os
 import sys
 
 from rigsub.check.files import Unreadable, certificate_paths, read_bounded
@@ -14,7 +16,19 @@ USAGE = "usage: python -m rigsub.check [--json] FILE_OR_DIR...  (certificates, o
 
 
 def main(argv: list[str] | None = None) -> int:
-    arguments = list(sys.argv[1:] if argv is None else argv)
+    """Check the certificates named; output that the terminal cannot encode is escaped, and a reader that goes away
+    (a closed pipe) ends the run quietly with exit 1 (not every certificate was checked)."""
+    if isinstance(sys.stdout, io.TextIOWrapper):
+        sys.stdout.reconfigure(errors="backslashreplace")
+    try:
+        return _check(list(sys.argv[1:] if argv is None else argv))
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # nothing more reaches the closed pipe, not even at exit
+        return 1
+
+
+def _check(arguments: list[str]) -> int:
     as_json = "--json" in arguments
     paths = [a for a in arguments if a != "--json"]
     if not paths or any(a.startswith("-") for a in paths) or "-h" in arguments or "--help" in arguments:
