@@ -149,3 +149,23 @@ def test_pieces_are_cached_per_definition(loop5: Data) -> None:
     assert regular_pieces(definition_of(copy.deepcopy(loop5))) is pieces
     cell = ring_cells(definition)[0]
     assert pieces.basis(cell) is pieces.basis(cell)
+
+
+@pytest.mark.parametrize(
+    ("scheme", "patches", "layout"),
+    [
+        ("loop", {"template": "bicubic"}, "box-222 of degree [4]"),
+        ("loop", {"degree": [5]}, "box-222 of degree [4]"),
+        ("loop", {"degree": [4, 4]}, "box-222 of degree [4]"),
+        ("catmull-clark", {"template": "box-222"}, "bicubic of degree [3, 3]"),
+        ("catmull-clark", {"degree": [3]}, "bicubic of degree [3, 3]"),
+        ("catmull-clark", {"degree": [4, 3]}, "bicubic of degree [3, 3]"),
+        ("doo-sabin", {"template": "bicubic", "degree": [3, 3]}, "biquadratic-dual of degree [2, 2]"),
+    ],
+)
+def test_the_recorded_layout_is_the_operators(scheme: str, patches: dict[str, Any], layout: str) -> None:
+    """The patch layout describes the pieces the operator's regular rules generate; another template or degree is a
+    false description (and a degree of the wrong shape crashed the checker)."""
+    data = genuine(scheme, 5)
+    data["scheme"]["definition"]["patches"].update(patches)
+    rejected(rehash(data), "scheme.definition.patches", f"has the layout {layout}")
