@@ -52,6 +52,13 @@ from rigsub.kernel.codec import write
 from rigsub.kernel.model import Definition, dumps
 
 H = U // 2
+LAYOUTS: dict[str, tuple[str, tuple[int, ...]]] = {
+    "primal-triangle": ("box-222", (4,)),
+    "primal-quad": ("bicubic", (3, 3)),
+    "dual-quad": ("biquadratic-dual", (2, 2)),
+}
+"""The pieces each operator's regular rules generate (the template and degree a definition must record): quartic
+three-direction box splines, bicubic B-splines, biquadratic B-splines on the dual grid."""
 _PIECES: dict[str, RegularPieces] = {}
 _PIECES_LIMIT = 32
 
@@ -332,14 +339,15 @@ class RegularPieces:
     def __init__(self, definition: Definition) -> None:
         kind = operator_for(definition.operator)
         layout = definition.patches
-        if kind.name in ("primal-triangle", "primal-quad"):
-            self.dual = False
-        elif kind.name == "dual-quad":
-            self.dual = True
-            if layout is not None and (layout.template.value, list(layout.degree)) != ("biquadratic-dual", [2, 2]):
-                raise CheckFailure("a dual-quad scheme has the layout biquadratic-dual of degree [2, 2]")
-        else:
+        if kind.name not in LAYOUTS:
             raise CheckFailure(f"polynomial pieces are checked for primal and dual-quad schemes, not {kind.name}")
+        template, degree = LAYOUTS[kind.name]
+        if layout is not None and (layout.template.value, layout.degree) != (template, degree):
+            raise CheckFailure(
+                f"scheme.definition.patches: a {kind.name} scheme has the layout {template} of degree {list(degree)}, "
+                f"not {layout.template.value} of degree {list(layout.degree)}"
+            )
+        self.dual = kind.name == "dual-quad"
         self.grid: Grid = Grid(kind.lattice, kind.regular_valence)
         regular = {
             name: {
