@@ -62,12 +62,9 @@ def test_balls_cached_at_one_precision_do_not_serve_another() -> None:
 
 def check_range(name: str, valences: range, method: str, **params: str) -> None:
     for n in valences:
-        result = certify(name, n, method=method, **params)
-        if result.certificate is None:
-            continue
-        report = check_certificate(result.certificate)
+        report = check_certificate(genuine(name, n, method, **params))
         assert report.ok, (name, n, method, params, report.reasons)
-        assert report.verdict == result.verdict, (name, n, method, params)
+        assert report.verdict == producer_verdict(name, n, method, **params), (name, n, method, params)
 
 
 @pytest.mark.parametrize("method", ["auto", "all"])
@@ -80,7 +77,7 @@ def test_every_shipped_scheme_checks_for_valences_3_to_12(name: str, method: str
 @pytest.mark.parametrize("name", SCHEMES)
 def test_every_shipped_scheme_checks_with_each_method(name: str, method: str) -> None:
     low = 4 if method == "bezier" and name in ("loop", "loop-warren") else 3  # n = 3 below: slow, see the slow test
-    check_range(name, range(low, 9), method)
+    check_range(name, range(low, 7), method)
 
 
 @pytest.mark.parametrize(
@@ -117,10 +114,18 @@ def test_tuned_schemes_check(name: str, n: int) -> None:
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("name", SCHEMES)
 def test_every_shipped_scheme_and_method_checks_for_valences_3_to_24(name: str, method: str) -> None:
-    check_range(name, range(3, 25), method)
+    for n in range(3, 25):
+        result = certify(name, n, method=method)  # not kept: these are many
+        assert result.certificate is not None
+        report = check_certificate(result.certificate)
+        assert report.ok and report.verdict == result.verdict, (name, n, method, report.reasons)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", SCHEMES)
 def test_large_valences_check(name: str) -> None:
-    check_range(name, range(40, 201, 40), "auto")
+    for n in range(40, 201, 40):
+        result = certify(name, n)
+        assert result.certificate is not None
+        report = check_certificate(result.certificate)
+        assert report.ok and report.verdict == result.verdict, (name, n, report.reasons)
