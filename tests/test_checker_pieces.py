@@ -169,3 +169,18 @@ def test_the_recorded_layout_is_the_operators(scheme: str, patches: dict[str, An
     data = genuine(scheme, 5)
     data["scheme"]["definition"]["patches"].update(patches)
     rejected(rehash(data), "scheme.definition.patches", f"has the layout {layout}")
+
+
+@pytest.mark.parametrize(
+    "patches",
+    [
+        {"template": "box-222", "degree": [4], "ring_cells": [[[6, 0], [12, 0], [6, 6]]], "unit": 6},
+        {"template": "bicubic", "degree": [3, 3], "ring_cells": [], "unit": 6},
+    ],
+)
+def test_an_operator_without_polynomial_pieces_records_no_layout(patches: dict[str, Any]) -> None:
+    """Midpoint subdivision has no polynomial pieces: a layout recorded for it is false, even where no characteristic
+    map uses it (a cone-test certificate)."""
+    data = genuine("midpoint", 5)
+    data["scheme"]["definition"]["patches"] = patches
+    rejected(rehash(data), "scheme.definition.patches", "midpoint-triangle")
