@@ -302,6 +302,25 @@ def line_bernstein(values_at: Any, degree: int, t0: Fraction, t1: Fraction) -> l
     return _apply(_line_collocation_inverse(degree), values)
 
 
+def check_layout(definition: Definition) -> None:
+    """The recorded patch layout is the one the operator's regular rules generate (none for an operator without
+    polynomial pieces): another template or degree would be a false description of the pieces."""
+    layout = definition.patches
+    expected = LAYOUTS.get(definition.operator)
+    if expected is None:
+        if layout is not None:
+            raise CheckFailure(
+                f"scheme.definition.patches: a {definition.operator} scheme has no polynomial pieces to lay out"
+            )
+        return
+    template, degree = expected
+    if layout is not None and (layout.template.value, layout.degree) != (template, degree):
+        raise CheckFailure(
+            f"scheme.definition.patches: a {definition.operator} scheme has the layout {template} of degree "
+            f"{list(degree)}, not {layout.template.value} of degree {list(layout.degree)}"
+        )
+
+
 def regular_pieces(definition: Definition) -> RegularPieces:
     """The (cached) pieces of a definition's regular part: they depend only on its operator, regular stencils and
     patch layout."""
@@ -338,15 +357,9 @@ class RegularPieces:
 
     def __init__(self, definition: Definition) -> None:
         kind = operator_for(definition.operator)
-        layout = definition.patches
+        check_layout(definition)
         if kind.name not in LAYOUTS:
             raise CheckFailure(f"polynomial pieces are checked for primal and dual-quad schemes, not {kind.name}")
-        template, degree = LAYOUTS[kind.name]
-        if layout is not None and (layout.template.value, layout.degree) != (template, degree):
-            raise CheckFailure(
-                f"scheme.definition.patches: a {kind.name} scheme has the layout {template} of degree {list(degree)}, "
-                f"not {layout.template.value} of degree {list(layout.degree)}"
-            )
         self.dual = kind.name == "dual-quad"
         self.grid: Grid = Grid(kind.lattice, kind.regular_valence)
         regular = {
@@ -647,6 +660,7 @@ __all__ = [
     "RegularPieces",
     "Row",
     "chart_derivatives",
+    "check_layout",
     "line_bernstein",
     "line_split_matrices",
     "poly_add",

@@ -37,7 +37,7 @@ from rigsub.check.geometry import RING, Cell, local_coordinates
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
-from rigsub.check.pieces import poly_add, poly_eval, regular_pieces
+from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport, NotDecided
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.tuning import apply_tuning
@@ -120,6 +120,7 @@ class _Checker:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
         field_order(certificate, n)
         self.space = Neighbourhood(definition)
+        check_layout(definition)
         self.order = self.space.sector_order()
         rows = self.space.rows()
         if definition.tuning:
