@@ -32,7 +32,11 @@ def exact(value: ExactValue, valence: int, where: str) -> Num:
 
 
 class Neighbourhood:
-    """The labels of the centre and sector 0 within the definition's radius, and their rows of S."""
+    """The labels of the centre and sector 0 within the definition's radius, and their rows of S.
+
+    A stated row lists each of its points once (an entry at a point for every sector, or per sector): its entries
+    are then at most as many as the points it names, so the work of reading it grows with the row, not the file.
+    """
 
     def __init__(self, definition: Definition, valence: int | None = None, radius: Fraction | None = None) -> None:
         n = definition.valence if valence is None else valence
@@ -63,7 +67,9 @@ class Neighbourhood:
         if valence is None and n != kind.regular_valence:
             for point in self.operator.extraordinary():
                 if point not in self.stated:
-                    raise CheckFailure(f"the definition states no row for the extraordinary point {point}")
+                    raise CheckFailure(
+                        f"scheme.definition: the definition states no row for the extraordinary point {point}"
+                    )
 
     def _labels(self) -> list[Label]:
         out: list[Label] = [CENTRE] if self.centre_kind == "vertex" else []
@@ -95,9 +101,15 @@ class Neighbourhood:
             if point in out:
                 raise CheckFailure(f"{where}: the row of {stated.point} is stated twice")
             row: Row = {}
+            listed: set[Label] = set()
             for k, entry in enumerate(stated.row):
-                for label in self._entry_labels(entry, f"{where}.row[{k}]"):
-                    add(row, label, exact(entry.weight, n, f"{where}.row[{k}].weight"))
+                labels = self._entry_labels(entry, f"{where}.row[{k}]")
+                if any(label in listed for label in labels):
+                    raise CheckFailure(f"{where}.row[{k}]: the point {_shown(entry)} is listed twice in the row")
+                listed.update(labels)
+                weight = exact(entry.weight, n, f"{where}.row[{k}].weight")
+                for label in labels:
+                    add(row, label, weight)
             out[point] = row
         return out
 
@@ -133,6 +145,11 @@ class Neighbourhood:
         return sorted((x, y) for (s, x, y) in self.labels if (s, x, y) != CENTRE)
 
 
+def _shown(entry: RowEntry) -> str:
+    at = "centre" if entry.at == "centre" else str(list(entry.at))
+    return at if entry.sector is None else f"{at} of sector {entry.sector}"
+
+
 def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> None:
     """Exactly: invariance of the neighbourhood, rows summing to 1, real weights, rotation and reflection symmetry.
 
@@ -145,16 +162,18 @@ def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> Non
         weights: dict[int, tuple[Num, int]] = {}
         for old, w in row.items():
             if not neighbourhood.contains(old):
-                raise CheckFailure(f"the neighbourhood is not invariant: point {label} depends on {old}")
+                raise CheckFailure(
+                    f"scheme.definition: the neighbourhood is not invariant: point {label} depends on {old}"
+                )
             seen = weights.get(id(w))
             weights[id(w)] = (w, 1 if seen is None else seen[1] + 1)
         total = Num.rational(0)
         for w, count in weights.values():
             if not w.is_real():
-                raise CheckFailure(f"a weight of point {label} is not real")
+                raise CheckFailure(f"scheme.definition: a weight of point {label} is not real")
             total = total + w * Num.rational(count)
         if total != ONE:
-            raise CheckFailure(f"the row of point {label} does not sum to 1")
+            raise CheckFailure(f"scheme.definition: the row of point {label} does not sum to 1")
 
     def row_of(label: Label) -> Row:
         if label == CENTRE:
@@ -162,9 +181,9 @@ def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> Non
         return neighbourhood.rotated(rows[(0, label[1], label[2])], label[0])
 
     if CENTRE in rows and neighbourhood.rotated(rows[CENTRE], 1) != rows[CENTRE]:
-        raise CheckFailure("S does not commute with the rotation at the centre")
+        raise CheckFailure("scheme.definition: S does not commute with the rotation at the centre")
     for label, row in rows.items():
         image = row_of(g.reflect(label))
         reflected = {g.reflect(k): w for k, w in row.items()}
         if image != reflected:
-            raise CheckFailure(f"S does not commute with the reflection at point {label}")
+            raise CheckFailure(f"scheme.definition: S does not commute with the reflection at point {label}")

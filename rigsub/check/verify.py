@@ -32,11 +32,12 @@ from rigsub.check.eigen import Root, block_roots, components, equal, modulus_is,
 from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
+from rigsub.check.field import field_order
 from rigsub.check.geometry import RING, Cell, local_coordinates, split
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
-from rigsub.check.pieces import poly_add, poly_eval, regular_pieces
+from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.tuning import apply_tuning
@@ -45,15 +46,9 @@ from rigsub.kernel.errors import SchemaError, Undecided
 from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
-from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Template, Verdict
+from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
 
 GUARD_BITS = 64
-LAYOUTS = {
-    "primal-triangle": (Template.BOX_222, (4,)),
-    "primal-quad": (Template.BICUBIC, (3, 3)),
-    "dual-quad": (Template.BIQUADRATIC_DUAL, (2, 2)),
-}
-"""The polynomial pieces the checker derives for each operator's regular part (template and degree)."""
 
 
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
@@ -119,11 +114,13 @@ class _Checker:
         if definition.sha256() != certificate.scheme.sha256:
             raise CheckFailure("the scheme definition does not match its SHA-256 (scheme.sha256)")
         if definition.valence != certificate.valence:
-            raise CheckFailure("the certificate's valence differs from its scheme definition's")
+            raise CheckFailure("valence: the certificate's valence differs from its scheme definition's")
         self.n = n = certificate.valence
         if definition.tuning and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
+        field_order(certificate, n)
         self.space = Neighbourhood(definition)
+        check_layout(definition)
         self.order = self.space.sector_order()
         rows = self.space.rows()
         if definition.tuning:
@@ -498,15 +495,9 @@ class _Checker:
         patches = self.c.scheme.definition.patches
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
-        expected = LAYOUTS.get(self.c.scheme.definition.operator)
-        if expected is None or (patches.template, patches.degree) != expected:
-            raise CheckFailure(
-                f"scheme.definition.patches: operator '{self.c.scheme.definition.operator}' has no pieces of "
-                f"template {patches.template.value} and degree {list(patches.degree)}"
-            )
         cells = list(patches.ring_cells)
         if cells != list(RING[self.c.scheme.definition.lattice.value]):
-            raise CheckFailure("the ring cells are not the segment domain Omega")
+            raise CheckFailure("scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega")
         return cells
 
     def _segment(self, char: Any, cells: list[Cell]) -> MapClaims:
@@ -531,7 +522,9 @@ class _Checker:
         degree: Any = patches.degree[0] if len(patches.degree) == 1 else list(patches.degree)
         claims = MapClaims(cells, maps, degree, self.c.depth, self.n)
         if len(char.patches) != len(cells):
-            raise CheckFailure(f"{len(char.patches)} patches recorded, the ring has {len(cells)}")
+            raise CheckFailure(
+                f"characteristic_map.patches: {len(char.patches)} patches recorded, the ring has {len(cells)}"
+            )
         for k, (cell, poly, item) in enumerate(zip(cells, maps, char.patches, strict=True)):
             where = f"characteristic_map.patches[{k}]"
             if item.cell != cell:

@@ -124,6 +124,9 @@ def _compile(tp: Any) -> ReadFn:
         inner = _reader_for(base)
 
         def annotated(reader: Reader, data: Any, where: str) -> Any:
+            for extra in extras:  # a list's length before its contents
+                if isinstance(extra, MaxItems) and isinstance(data, (list, dict)):
+                    _bound(extra, data, where)
             value = inner(reader, data, where)
             for extra in extras:
                 _bound(extra, value, where)
