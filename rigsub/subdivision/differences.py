@@ -294,6 +294,62 @@ def difference_schemes(rules: Rules) -> DifferenceAnalysis:
     return DifferenceAnalysis(mask, lattice_offset(rules), schemes)
 
 
+@dataclass(frozen=True)
+class Convergence:
+    """The ∇_e-difference schemes of the regular mask itself along the lattice's edge directions, each with its
+    smallest contractive power found (umlauf2005 Thm 2.3)."""
+
+    contractions: tuple[Contraction, ...]
+
+    def proof(self) -> tuple[Contraction, Contraction] | None:
+        """Two contractive difference schemes along independent directions, if there are."""
+        good = [c for c in self.contractions if c.contractive]
+        for i, first in enumerate(good):
+            for second in good[i + 1 :]:
+                (a, b), (c, d) = first.direction, second.direction
+                if a * d - b * c != 0:
+                    return first, second
+        return None
+
+    def reason(self) -> str:
+        pair = self.proof()
+        if pair is not None:
+            return "convergent: " + ", ".join(f"||{direction_name(c.direction)}^{c.steps}|| = {c.norm}" for c in pair)
+        tried = "; ".join(
+            f"{direction_name(c.direction)}: "
+            + ("no scalar difference scheme" if c.mask is None else f"norm {c.norm} after {c.steps} steps")
+            for c in self.contractions
+        )
+        return f"not proved convergent (no two independent contractive difference schemes: {tried})"
+
+
+def regular_convergence(rules: Rules, max_power: int = MAX_POWER) -> Convergence:
+    """Whether the scheme's regular stencils converge, decided exactly (a sufficient test).
+
+    For a lattice edge direction e with 1 + z^(-e) dividing the regular mask a, the ∇_e-differences of the nets
+    obey the scalar scheme b = a / (1 + z^(-e)) (umlauf2005 after Thm 2.3); a power of it with infinity norm
+    below 1 makes them tend to zero geometrically. Two such directions that are independent (any two of the
+    lattice's edge directions generate the lattice, so every difference of neighbouring points is a sum of two
+    of them) make every ∇_k-difference tend to zero uniformly, and then the nets converge uniformly to a
+    continuous limit (umlauf2005 Thm 2.3, after Dyn 1992). A scheme this does not prove convergent is not
+    thereby proved divergent: the test tries powers up to ``max_power`` and scalar difference schemes only.
+    """
+    mask = regular_mask(rules)
+    found = []
+    for e in GRID_DIRECTIONS[rules.lattice]:
+        b = divide(mask, e)
+        if b is None:
+            found.append(Contraction(e, None, 0, None))
+            continue
+        norm = power_norm(b, 1)
+        steps = 1
+        while norm >= 1 and steps < max_power:
+            steps += 1
+            norm = power_norm(b, steps)
+        found.append(Contraction(e, b, steps, norm))
+    return Convergence(tuple(found))
+
+
 # -- which differences of the control net determine the derivatives over a cell ------------------------------------
 
 ShapeKey = tuple[Point, ...]

@@ -12,6 +12,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 from collections.abc import Mapping
+from fractions import Fraction
 from typing import ClassVar, Protocol
 
 from flint import fmpq
@@ -36,6 +37,12 @@ class Operator(Protocol):
     regular_valence: ClassVar[int]
     layout: ClassVar[dict[str, tuple[str, ...]]]
     """The regular stencils it reads: {stencil name: (weight names)}."""
+    refinement: ClassVar[str]
+    """The kind of refinement (primal, dual, midpoint): with the lattice it names the operator in scheme files."""
+    multiplicity: ClassVar[dict[str, dict[str, int]]]
+    """How many old points each regular weight multiplies: a stencil's weights times these sum to 1."""
+    default_radius: ClassVar[Fraction]
+    """The radius (lattice units) of the neighbourhood S acts on when the scheme states no wider rows."""
 
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import ClassVar
 
 from rigsub.subdivision.lattice import UNIT, CenterKind, Label, LatticeKind
@@ -21,6 +22,9 @@ class DualQuad:
     center: ClassVar[CenterKind] = CenterKind.FACE
     regular_valence: ClassVar[int] = 4
     layout: ClassVar[dict[str, tuple[str, ...]]] = {"face": ("corner", "adjacent", "opposite")}
+    refinement: ClassVar[str] = "dual"
+    multiplicity: ClassVar[dict[str, dict[str, int]]] = {"face": {"corner": 1, "adjacent": 2, "opposite": 1}}
+    default_radius: ClassVar[Fraction] = Fraction(5, 2)
 
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool

@@ -3,6 +3,7 @@ of face midpoints twice; the three mesh steps make one step of the scheme."""
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import ClassVar
 
 from flint import fmpq
@@ -28,6 +29,9 @@ class MidpointTriangle:
     center: ClassVar[CenterKind] = CenterKind.VERTEX
     regular_valence: ClassVar[int] = 6
     layout: ClassVar[dict[str, tuple[str, ...]]] = {}
+    refinement: ClassVar[str] = "midpoint"
+    multiplicity: ClassVar[dict[str, dict[str, int]]] = {}
+    default_radius: ClassVar[Fraction] = Fraction(3)
 
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import ClassVar
 
 from rigsub.subdivision.lattice import CENTER, CenterKind, Label, LatticeKind
@@ -24,6 +25,13 @@ class PrimalQuad:
         "edge": ("endpoint", "wing"),
         "face": ("corner",),
     }
+    refinement: ClassVar[str] = "primal"
+    multiplicity: ClassVar[dict[str, dict[str, int]]] = {
+        "vertex": {"center": 1, "edge": 4, "diagonal": 4},
+        "edge": {"endpoint": 2, "wing": 4},
+        "face": {"corner": 4},
+    }
+    default_radius: ClassVar[Fraction] = Fraction(3)
 
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import ClassVar
 
 from rigsub.subdivision.lattice import CENTER, CenterKind, Label, LatticeKind
@@ -19,6 +20,9 @@ class PrimalTriangle:
     center: ClassVar[CenterKind] = CenterKind.VERTEX
     regular_valence: ClassVar[int] = 6
     layout: ClassVar[dict[str, tuple[str, ...]]] = {"vertex": ("center", "edge"), "edge": ("endpoint", "wing")}
+    refinement: ClassVar[str] = "primal"
+    multiplicity: ClassVar[dict[str, dict[str, int]]] = {"vertex": {"center": 1, "edge": 6}, "edge": {"endpoint": 2, "wing": 2}}
+    default_radius: ClassVar[Fraction] = Fraction(3)
 
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool
