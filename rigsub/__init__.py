@@ -15,15 +15,18 @@ from rigsub.version import __version__
 if TYPE_CHECKING:
     from rigsub.api import certify, check, spectrum
     from rigsub.kernel.errors import RigsubError
+    from rigsub.schemes import Scheme, load_scheme
 
 _LAZY = {
     "certify": "rigsub.api",
     "check": "rigsub.api",
     "spectrum": "rigsub.api",
     "RigsubError": "rigsub.kernel.errors",
+    "Scheme": "rigsub.schemes",
+    "load_scheme": "rigsub.schemes",
 }
 
-__all__ = ["RigsubError", "__version__", "certify", "check", "spectrum"]
+__all__ = ["RigsubError", "Scheme", "__version__", "certify", "check", "load_scheme", "spectrum"]
 
 
 def __getattr__(name: str) -> Any:

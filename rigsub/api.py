@@ -15,30 +15,39 @@ from typing import Any
 from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
 from rigsub.certificate import bind_to_scheme, build_certificate
+from rigsub.certificate.binding import bind_to_file
 from rigsub.check.report import CheckReport
 from rigsub.check.verify import check_certificate
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError, SchemaError
 from rigsub.kernel.model import read_certificate
 from rigsub.options import checked_depth, checked_method, checked_precision, checked_valence
-from rigsub.schemes import Scheme, get_scheme
+from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file
 
 
-def resolve_scheme(scheme: str | Scheme, params: dict[str, object]) -> Scheme:
-    """A Scheme from a name and parameters, or the Scheme itself (then no parameters may be given).
+def resolve_scheme(scheme: str | Path | Scheme, params: dict[str, object]) -> Scheme:
+    """A Scheme from a shipped name or a scheme file (a path, or the file's text) and parameters, or the Scheme
+    itself (a FileScheme takes parameters, which override its file's; other Scheme objects take none).
 
     A parameter named by a Python keyword may be passed with a trailing underscore (``lambda_="1/3"``).
     """
+    named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
+    if isinstance(scheme, FileScheme):
+        return scheme.with_params({**scheme.overrides_text(), **named}) if named else scheme
     if isinstance(scheme, Scheme):
         if params:
             raise RigsubError("parameters are part of a Scheme object: pass them to get_scheme instead")
         return scheme
-    named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
-    return get_scheme(scheme, named)
+    return scheme_by_name_or_file(scheme, named)
 
 
 def spectrum(
-    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+    scheme: str | Path | Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    **params: object,
 ) -> SpectrumResult:
     """Certify or refute the spectral conditions of Reif's theorem for ``scheme`` at valence ``n``.
 
@@ -73,7 +82,7 @@ def spectrum(
 
 
 def certify(
-    scheme: str | Scheme,
+    scheme: str | Path | Scheme,
     n: int,
     *,
     prec: int = DEFAULT_PRECISION,
@@ -103,24 +112,29 @@ def certify(
     return replace(result, certificate=build_certificate(result, chosen.patch_layout).to_json())
 
 
-def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
+def check(certificate: dict[str, Any] | str | Path, *, scheme: FileScheme | str | Path | None = None) -> CheckReport:
     """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker, then bind it: are
-    its rules those of the shipped scheme it names? (``bound``/``binding``; ok is False when they differ.)"""
+    its rules those of the shipped scheme it names? (``bound``/``binding``; ok is False when they differ.) With
+    ``scheme`` (a scheme file, its path or text) the certificate is bound to that file instead: ok only when its
+    rules are the file's, with the certificate's parameters, at its valence."""
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
         try:
             certificate = Path(certificate).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             raise RigsubError(f"cannot read the certificate '{certificate}': {err}") from None
-    return check_and_bind(certificate)
+    chosen = scheme if isinstance(scheme, FileScheme) or scheme is None else load_scheme(scheme)
+    return check_and_bind(certificate, chosen)
 
 
-def check_and_bind(certificate: dict[str, Any] | str) -> CheckReport:
-    """The checker's report on a certificate (parsed or JSON text) and its binding to rigsub's shipped rules."""
+def check_and_bind(certificate: dict[str, Any] | str, scheme: FileScheme | None = None) -> CheckReport:
+    """The checker's report on a certificate (parsed or JSON text) and its binding to rigsub's shipped rules, or to
+    the scheme file ``scheme`` when given."""
     report = check_certificate(certificate)
     if not report.ok:
         return report
     try:
-        binding = bind_to_scheme(read_certificate(certificate))
+        parsed = read_certificate(certificate)
+        binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
     except SchemaError as err:
         return replace(report, ok=False, bound=False, binding=f"not bound: {err}")
     if binding.bound is False:

@@ -7,10 +7,14 @@ a name. A scheme rigsub does not ship is reported as user-defined: the rules pro
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from rigsub.certificate.definition import scheme_definition
 from rigsub.kernel.errors import RigsubError
-from rigsub.kernel.model import Certificate
+from rigsub.kernel.model import Certificate, Definition
+
+if TYPE_CHECKING:
+    from rigsub.schemes.file import FileScheme
 
 
 @dataclass(frozen=True)
@@ -39,3 +43,39 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     if definition.sha256() != scheme.sha256:
         return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at valence {n}")
+
+
+def bind_to_file(certificate: Certificate, scheme: FileScheme) -> Binding:
+    """Compare the certificate's definition with the one the scheme file builds, with the certificate's parameters
+    as overrides, at its valence: bound (True) when they are the same exact rules, else False with what differs."""
+    name, params, n = certificate.scheme.name, dict(certificate.scheme.params), certificate.valence
+    origin = scheme.spec.origin
+    if name != scheme.name:
+        return Binding(False, f"the certificate is for the scheme '{name}', the file {origin} defines '{scheme.name}'")
+    try:
+        chosen = scheme.with_params(params)
+        chosen.check_valence(n)
+        definition = scheme_definition(chosen.rules(n), chosen.patch_layout)
+    except (RigsubError, ValueError) as err:
+        return Binding(False, f"the scheme file {origin} does not take the certificate's parameters: {err}")
+    if definition.sha256() != certificate.scheme.sha256:
+        what = difference(certificate.scheme.definition, definition)
+        label = chosen.label()
+        return Binding(False, f"the recorded rules are not those of {origin} ('{label}') at valence {n}: {what}")
+    return Binding(True, f"the rules are those of the scheme file {origin} ('{chosen.label()}') at valence {n}")
+
+
+def difference(recorded: Definition, built: Definition) -> str:
+    """What differs between two definitions, in a few words (the first difference found)."""
+    for what in ("name", "operator", "lattice", "centre", "radius", "regular", "tuning", "patches"):
+        if getattr(recorded, what) != getattr(built, what):
+            return f"the {what} differs"
+    rows = {row.point: row for row in recorded.extraordinary}
+    for row in built.extraordinary:
+        if row.point not in rows:
+            return f"the file states the row of {row.point}, the certificate does not"
+        if rows.pop(row.point) != row:
+            return f"the stated row of {row.point} differs"
+    if rows:
+        return f"the certificate states the row of {next(iter(rows))}, the file does not"
+    return "their canonical forms differ"

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any
 
 from rigsub.check.report import CheckReport
 from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, add_progress_argument
 from rigsub.kernel.errors import RigsubError
-from rigsub.sweep.checking import check_items, file_items, store_items
+from rigsub.schemes.file import load_scheme, read_text
+from rigsub.sweep.checking import SchemeFileSource, check_items, file_items, store_items
 from rigsub.sweep.engine import workers_from
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CheckRow, check_table, console, printable
@@ -33,6 +35,12 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--store", metavar="FILE", help="re-verify every certificate in a sweep store instead")
     p.add_argument("--all", action="store_true", help="with --store: list every certificate, not only failures")
     p.add_argument(
+        "--scheme-file",
+        metavar="S.toml",
+        help="bind every certificate to this scheme file: it checks only if its rules are the file's (with the "
+        "certificate's parameters, at its valence)",
+    )
+    p.add_argument(
         "--workers", default="auto", metavar="N|auto", help="parallel checker processes (default: every core)"
     )
     p.add_argument("--json", action="store_true", help="one JSON object per certificate per line")
@@ -43,6 +51,10 @@ def add_parser(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     if bool(args.paths) == bool(args.store):
         raise RigsubError("check takes certificate files or directories, or --store FILE (one of the two)")
+    source = None
+    if args.scheme_file:
+        scheme = load_scheme(Path(args.scheme_file))  # a bad file is a usage error before any work
+        source = SchemeFileSource(read_text(Path(args.scheme_file)), scheme.spec.origin)
     items = store_items(args.store) if args.store else file_items(args.paths)
     workers = workers_from(args.workers)
     with Reporter(len(items), "check", args.progress) as reporter:
@@ -52,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
             if args.json:
                 print(json.dumps({"file": name, **report.to_json()}), flush=True)
 
-        reports = check_items(items, workers, finished)
+        reports = check_items(items, workers, finished, source)
     failed = sum(not r.ok for r in reports.values())
     if not args.json:
         rows = []

@@ -11,7 +11,8 @@ from pathlib import Path
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
-from rigsub.schemes import Scheme, get_scheme, scheme_names
+from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file, scheme_names
+from rigsub.schemes.base import parse_rational
 from rigsub.ui.progress import MODES
 
 EXIT_OK = 0
@@ -74,20 +75,95 @@ def _valence(token: str, text: str, accepted: str) -> int:
 
 
 def parse_params(items: Sequence[str] | None) -> dict[str, str]:
-    """['alpha=3/8'] -> {'alpha': '3/8'} (values are checked by the scheme)."""
-    params: dict[str, str] = {}
+    """['alpha=3/8'] -> {'alpha': '3/8'} (values are checked by the scheme).
+
+    >>> parse_params(["alpha=3/8"])
+    {'alpha': '3/8'}
+    """
+    grid = parse_param_grid(items)
+    for name, values in grid.items():
+        if len(values) != 1 or _RANGE in values[0]:
+            raise RigsubError(f"parameter '{name}': a range of values is accepted only by 'rigsub sweep'")
+    return {name: values[0] for name, values in grid.items()}
+
+
+_RANGE = ".."
+MAX_GRID = 10_000
+"""Values of one parameter range, and tasks of a whole grid (valences times parameter values)."""
+
+
+def parse_param_grid(items: Sequence[str] | None) -> dict[str, list[str]]:
+    """['a=1/4..3/4:3', 'b=2'] -> {'a': ['1/4', '1/2', '3/4'], 'b': ['2']}: A..B:K is K exact, evenly spaced
+    rationals from A to B (both included); other values are kept as given (the scheme checks them).
+
+    >>> parse_param_grid(["a=0..1:5"])
+    {'a': ['0', '1/4', '1/2', '3/4', '1']}
+    """
+    grid: dict[str, list[str]] = {}
     for item in items or []:
         name, sep, value = item.partition("=")
-        if not sep or not name.strip() or not value.strip():
-            raise RigsubError(f"malformed parameter '{item}' (accepted: NAME=VALUE, e.g. alpha=3/8)")
-        if name.strip() in params:
-            raise RigsubError(f"parameter '{name.strip()}' given twice")
-        params[name.strip()] = value.strip()
-    return params
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise RigsubError(f"malformed parameter '{item}' (accepted: NAME=VALUE, e.g. alpha=3/8, or NAME=A..B:K)")
+        if name in grid:
+            raise RigsubError(f"parameter '{name}' given twice")
+        grid[name] = _range_values(name, value) if _RANGE in value and ":" in value else [value]
+    return grid
+
+
+def _range_values(name: str, text: str) -> list[str]:
+    accepted = "accepted: A..B:K with exact rationals A < B and an integer K >= 2, e.g. 1/4..3/4:51"
+    span, _, count_text = text.rpartition(":")
+    low_text, _, high_text = span.partition(_RANGE)
+    low = parse_rational(low_text, f"parameter '{name}'")
+    high = parse_rational(high_text, f"parameter '{name}'")
+    if not count_text.strip().isdigit() or len(count_text.strip()) > 6:
+        raise RigsubError(f"parameter '{name}': '{text}' has no count K ({accepted})")
+    count = int(count_text)
+    if count < 2 or not low < high:
+        raise RigsubError(f"parameter '{name}': '{text}' is not a range ({accepted})")
+    if count > MAX_GRID:
+        raise RigsubError(f"parameter '{name}': {count} values (at most {MAX_GRID} are accepted)")
+    return [str(low + (high - low) * i / (count - 1)) for i in range(count)]
+
+
+def scheme_source(args: argparse.Namespace) -> str:
+    """The scheme argument: a shipped name, a path (in place of the name), or --scheme-file (exactly one)."""
+    name, path = getattr(args, "scheme", None), getattr(args, "scheme_file", None)
+    if (name is None) == (path is None):
+        raise RigsubError(
+            "give a scheme: a shipped name (" + ", ".join(scheme_names()) + "), a scheme file's path, or "
+            "--scheme-file FILE (one of them)"
+        )
+    return str(path) if path is not None else str(name)
 
 
 def scheme_from_args(args: argparse.Namespace) -> Scheme:
-    return get_scheme(args.scheme, parse_params(args.param))
+    """The scheme named by the arguments (shipped, or a file) with --param overrides."""
+    source = scheme_source(args)
+    params = parse_params(args.param)
+    if getattr(args, "scheme_file", None) is not None:
+        return load_scheme(Path(source), params)
+    return scheme_by_name_or_file(source, params)
+
+
+def schemes_from_args(args: argparse.Namespace) -> list[Scheme]:
+    """One scheme per point of the --param grid (the product of every parameter's values), in grid order."""
+    source = scheme_source(args)
+    grid = parse_param_grid(args.param)
+    points: list[dict[str, str]] = [{}]
+    for name, values in grid.items():
+        points = [{**point, name: value} for point in points for value in values]
+    if len(points) > MAX_GRID:
+        raise RigsubError(f"the parameter grid has {len(points)} points (at most {MAX_GRID} are accepted)")
+    first: Scheme = (
+        load_scheme(Path(source), points[0])
+        if getattr(args, "scheme_file", None) is not None
+        else scheme_by_name_or_file(source, points[0])
+    )
+    if isinstance(first, FileScheme):
+        return [first, *(first.with_params(point) for point in points[1:])]
+    return [first, *(scheme_by_name_or_file(source, point) for point in points[1:])]
 
 
 def precision_from_args(args: argparse.Namespace) -> tuple[int, int | None]:
@@ -158,22 +234,38 @@ def image_path(text: str) -> Path:
     return path
 
 
-def add_scheme_arguments(p: argparse.ArgumentParser) -> None:
+SCHEME_HELP = (
+    f"a shipped scheme ({', '.join(scheme_names())}) or the path of a scheme file (TOML; README, 'Verify your own "
+    "scheme')"
+)
+
+
+def add_scheme_choice(p: argparse.ArgumentParser, param_help: str | None = None) -> None:
+    """The scheme (a name or a path, or --scheme-file) and its --param overrides."""
+    p.add_argument("scheme", nargs="?", help=SCHEME_HELP)
+    p.add_argument("--scheme-file", metavar="FILE", help="a scheme file (TOML), in place of the scheme name")
+    p.add_argument(
+        "--param",
+        "-p",
+        action="append",
+        metavar="NAME=VALUE",
+        help=param_help
+        or (
+            "parameter override (repeatable): an exact rational such as alpha=3/8; for a scheme file an exact "
+            "expression in n and its other parameters (see 'rigsub schemes')"
+        ),
+    )
+
+
+def add_scheme_arguments(p: argparse.ArgumentParser, param_help: str | None = None) -> None:
     """The scheme, its valences and parameters, the precision and the progress mode."""
-    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    add_scheme_choice(p, param_help)
     p.add_argument(
         "--valence",
         "-n",
         required=True,
         metavar="RANGE",
         help=f"valences: N, A..B, or a list like 3..10,12,20..25 (every valence is >= 3 and <= {MAX_VALENCE})",
-    )
-    p.add_argument(
-        "--param",
-        "-p",
-        action="append",
-        metavar="NAME=VALUE",
-        help="exact rational parameter, e.g. alpha=3/8 (repeatable; see 'rigsub schemes')",
     )
     p.add_argument(
         "--prec",

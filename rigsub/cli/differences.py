@@ -7,8 +7,7 @@ import json
 import math
 from typing import Any
 
-from rigsub.cli.common import EXIT_INCONCLUSIVE, EXIT_OK, parse_params
-from rigsub.schemes import get_scheme, scheme_names
+from rigsub.cli.common import EXIT_INCONCLUSIVE, EXIT_OK, add_scheme_choice, scheme_from_args
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.ui.tables import console, plain_table
 
@@ -23,14 +22,13 @@ def add_parser(sub: Any) -> None:
             "whether it converges (contractive second differences). Exit 0 when every direction is usable."
         ),
     )
-    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
-    p.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
+    add_scheme_choice(p)
     p.add_argument("--json", action="store_true", help="one JSON object")
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    scheme = get_scheme(args.scheme, parse_params(args.param))
+    scheme = scheme_from_args(args)
     analysis = difference_schemes(scheme.rules(max(scheme.minimum_valence, 3)))
     rows: list[dict[str, Any]] = []
     for e, difference in analysis.schemes.items():

@@ -6,7 +6,14 @@ import argparse
 from typing import Any
 
 from rigsub.analysis.certify import certify_valence
-from rigsub.cli.common import exit_code, image_path, precision_from_args, scheme_from_args, valences_from_args
+from rigsub.cli.common import (
+    add_scheme_choice,
+    exit_code,
+    image_path,
+    precision_from_args,
+    scheme_from_args,
+    valences_from_args,
+)
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes import SCHEMES, scheme_names
@@ -19,9 +26,8 @@ def add_parser(sub: Any) -> None:
         description="Draws the control net of the normalised segment with its rotations and a few rings of the "
         "characteristic map (umlauf2000 Fig. 3.1). Needs matplotlib (pip install 'rigsub[plot]').",
     )
-    p.add_argument("scheme", help=f"scheme name ({', '.join(scheme_names())})")
+    add_scheme_choice(p)
     p.add_argument("--valence", "-n", required=True, metavar="N", help="one valence")
-    p.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="exact rational parameter")
     p.add_argument("--out", required=True, metavar="FILE.png", help="output image (.png, .pdf or .svg)")
     p.add_argument("--rings", type=int, default=4, help="number of rings drawn (default 4)")
     p.add_argument("--prec", type=int, default=DEFAULT_PRECISION, metavar="BITS", help="precision in bits")
@@ -40,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
     image = image_path(args.out)
     if scheme.patch_layout is None:
         drawable = [name for name in scheme_names() if SCHEMES[name].patch_layout is not None]
-        raise RigsubError(f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(drawable)})")
+        raise RigsubError(
+            f"'{scheme.name}' has no polynomial pieces to draw (accepted: {', '.join(drawable)}, or a scheme file "
+            "whose regular stencils are its operator's box-spline pieces)"
+        )
     result = certify_valence(scheme, n, prec=bits)
     if result.proofs is None or result.proofs.cmap is None:
         raise RigsubError(f"no characteristic map at valence {n}: {result.reason}")

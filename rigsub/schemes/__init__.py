@@ -1,15 +1,29 @@
-"""The shipped schemes, by name, and the parsing of their exact parameters."""
+"""The shipped schemes by name, scheme files, and the building blocks of a scheme defined in Python.
+
+A scheme is a ``Scheme`` whose ``rules(n)`` returns exact ``Rules``: a refinement operator (``OPERATORS``) with
+its regular stencils (``stencils``) and the stated rows of S near the extraordinary element (``stated``,
+``vertex_row``, ``ngon_row``; labels (sector, x, y) in chart units of 1/``UNIT``, the centre ``CENTER``), and
+optionally its polynomial pieces (``PatchLayout``). ``load_scheme`` reads a scheme file into such a Scheme.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
+from rigsub.exact.cyclotomic import CyclotomicField, Exact
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.catmull_clark import CatmullClark
 from rigsub.schemes.doo_sabin import DooSabin
+from rigsub.schemes.export import export_scheme, shipped_file
+from rigsub.schemes.file import FileScheme, load_scheme, looks_like_text
 from rigsub.schemes.loop import Loop, LoopWarren
 from rigsub.schemes.midpoint import Midpoint
+from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Label, LatticeKind
+from rigsub.subdivision.operators import OPERATORS
+from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, PatchLayout, Template
+from rigsub.subdivision.rules import Row, Rules, ngon_row, stated, stencils, vertex_row
 
 SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint)}
 
@@ -22,9 +36,53 @@ def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
     """The scheme called ``name`` with exact parameters (strings like '3/8', ints, Fractions or fmpq)."""
     cls = SCHEMES.get(name)
     if cls is None:
-        raise RigsubError(f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())})")
+        raise RigsubError(
+            f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())}, or a scheme file: a path ending in .toml)"
+        )
     exact = {key: exact_parameter(value, f"parameter '{key}'") for key, value in (params or {}).items()}
     return cls(exact)
 
 
-__all__ = ["SCHEMES", "Parameter", "Scheme", "get_scheme", "scheme_names"]
+def is_scheme_file(text: str) -> bool:
+    """Whether a scheme argument names a scheme file (or is one's text) rather than a shipped scheme."""
+    return text not in SCHEMES and (looks_like_text(text) or text.endswith(".toml") or Path(text).is_file())
+
+
+def scheme_by_name_or_file(text: str | Path, params: Mapping[str, object] | None = None) -> Scheme:
+    """A shipped scheme by name, or the scheme of a file (path or text), with parameters."""
+    if isinstance(text, Path) or is_scheme_file(text):
+        return load_scheme(text, params)
+    return get_scheme(text, params)
+
+
+__all__ = [
+    "CENTER",
+    "LOOP_RING",
+    "OPERATORS",
+    "QUAD_RING",
+    "SCHEMES",
+    "UNIT",
+    "CenterKind",
+    "CyclotomicField",
+    "Exact",
+    "FileScheme",
+    "Label",
+    "LatticeKind",
+    "Parameter",
+    "PatchLayout",
+    "Row",
+    "Rules",
+    "Scheme",
+    "Template",
+    "export_scheme",
+    "get_scheme",
+    "is_scheme_file",
+    "load_scheme",
+    "ngon_row",
+    "scheme_by_name_or_file",
+    "scheme_names",
+    "shipped_file",
+    "stated",
+    "stencils",
+    "vertex_row",
+]

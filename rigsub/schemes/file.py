@@ -740,6 +740,10 @@ class FileScheme(Scheme):
             return self.name
         return self.name + "(" + ", ".join(f"{k}={v}" for k, v in params.items()) + ")"
 
+    def overrides_text(self) -> dict[str, str]:
+        """The overrides as the expression texts they were given as (canonical)."""
+        return {k: v.default.canonical() for k, v in self.overrides.items()}
+
     def with_params(self, params: Mapping[str, object]) -> FileScheme:
         """The same file with other parameter overrides."""
         return FileScheme(self.spec, params)
@@ -1016,10 +1020,11 @@ def load_scheme(source: str | Path, params: Mapping[str, object] | None = None) 
 
 
 @lru_cache(maxsize=16)
-def _cached(text: str, params: tuple[tuple[str, str], ...]) -> FileScheme:
-    return FileScheme(read_spec(text), dict(params))
+def _cached(text: str, params: tuple[tuple[str, str], ...], origin: str) -> FileScheme:
+    return FileScheme(read_spec(text, origin), dict(params))
 
 
-def scheme_from_source(text: str, params: Mapping[str, str]) -> FileScheme:
-    """A file scheme rebuilt from its canonical text (a sweep worker's way), cached per process."""
-    return _cached(text, tuple(sorted(params.items())))
+def scheme_from_source(text: str, params: Mapping[str, str], origin: str = "<scheme text>") -> FileScheme:
+    """A file scheme rebuilt from its text (a worker process's way: sweep tasks carry the canonical text), cached
+    per process."""
+    return _cached(text, tuple(sorted(params.items())), origin)

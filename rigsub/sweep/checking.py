@@ -4,6 +4,7 @@ its row: every column the report shows must be what the verified certificate say
 
 from __future__ import annotations
 
+import functools
 import json
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
@@ -15,9 +16,10 @@ from rigsub.check.files import Unreadable, certificate_paths, read_bounded
 from rigsub.check.report import CheckReport
 from rigsub.kernel.errors import RigsubError, SchemaError
 from rigsub.kernel.model import read_certificate
+from rigsub.schemes.file import FileScheme, scheme_from_source
 from rigsub.sweep.columns import BOUND, certificate_columns
 from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
-from rigsub.sweep.store import Row, Store
+from rigsub.sweep.store import Row, Store, scheme_name
 from rigsub.sweep.tasks import ERROR
 
 
@@ -70,10 +72,22 @@ def store_items(path: str) -> list[Item]:
     return items
 
 
-def _check_one(item: Item) -> tuple[str, CheckReport]:
+@dataclass(frozen=True)
+class SchemeFileSource:
+    """A scheme file to bind certificates to, as text (worker processes rebuild it) and where it came from."""
+
+    text: str
+    origin: str
+
+    def scheme(self) -> FileScheme:
+        return scheme_from_source(self.text, {}, self.origin)
+
+
+def _check_one(item: Item, source: SchemeFileSource | None = None) -> tuple[str, CheckReport]:
     """The unit of parallel work (runs in a worker process)."""
     assert item.text is not None
-    report = check_and_bind(item.text if isinstance(item.text, str) else item.text.decode("utf-8", "replace"))
+    text = item.text if isinstance(item.text, str) else item.text.decode("utf-8", "replace")
+    report = check_and_bind(text, None if source is None else source.scheme())
     if item.row is not None and report.ok:
         report = bind_row(report, item.row, item.text)
     return item.name, report
@@ -86,7 +100,7 @@ def bind_row(report: CheckReport, row: Row, text: bytes | str) -> CheckReport:
         certificate = read_certificate(text)
     except SchemaError as err:
         return replace(report, ok=False, reasons=(f"the row's certificate is unreadable: {err}",))
-    stored = (row.scheme, json.loads(row.params), row.valence)
+    stored = (scheme_name(row.scheme), json.loads(row.params), row.valence)
     claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
     if stored != claimed:
         return replace(
@@ -111,18 +125,22 @@ def bind_row(report: CheckReport, row: Row, text: bytes | str) -> CheckReport:
 
 
 def check_items(
-    items: list[Item], workers: int, on_result: Callable[[str, CheckReport], None]
+    items: list[Item],
+    workers: int,
+    on_result: Callable[[str, CheckReport], None],
+    source: SchemeFileSource | None = None,
 ) -> dict[str, CheckReport]:
     """Check every readable item (in ``workers`` processes when there are several), unreadable ones fail with their
-    reason; ``on_result`` is called as each finishes."""
+    reason; ``on_result`` is called as each finishes. With ``source`` each is bound to that scheme file."""
     reports: dict[str, CheckReport] = {}
     readable = [item for item in items if item.text is not None]
     pool = ProcessPoolExecutor(max_workers=workers, initializer=bind_to_coordinator, initargs=worker_binding())
     with pool:
+        one = functools.partial(_check_one, source=source)
         results: Iterator[tuple[str, CheckReport]] = (
-            map(_check_one, readable)
+            map(one, readable)
             if workers == 1 or len(readable) < 2
-            else pool.map(_check_one, readable, chunksize=max(1, len(readable) // (8 * workers)))
+            else pool.map(one, readable, chunksize=max(1, len(readable) // (8 * workers)))
         )
         try:
             for name, report in results:

@@ -94,6 +94,12 @@ class Row:
 COLUMNS = [f.name.rstrip("_") for f in fields(Row)]
 
 
+def scheme_name(key: str) -> str:
+    """The scheme name of a store's scheme key: a shipped scheme's name, or 'NAME@DIGEST' for a scheme file (the
+    first 12 hex digits of the SHA-256 of its canonical text, so two files with one name are two keys)."""
+    return key.partition("@")[0]
+
+
 def canonical_params(params: dict[str, str]) -> str:
     """Parameters as canonical JSON (sorted keys): part of a row's key."""
     return json.dumps(dict(sorted(params.items())), separators=(",", ":"))

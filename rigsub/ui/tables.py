@@ -93,9 +93,9 @@ class CheckRow:
 
 def binding_mark(bound: bool | None, binding: str | None) -> str:
     if bound is True:
-        return "rigsub's rules"
+        return "the scheme file's rules" if binding and "scheme file" in binding else "rigsub's rules"
     if bound is None and binding:
-        return "[yellow]user-defined: rules as recorded[/yellow]"
+        return "[yellow]user-defined: the rules proved are those recorded[/yellow]"
     if bound is False:
         return "[red]rules differ[/red]"
     return "-"

@@ -21,7 +21,10 @@ class PrimalTriangle:
     regular_valence: ClassVar[int] = 6
     layout: ClassVar[dict[str, tuple[str, ...]]] = {"vertex": ("center", "edge"), "edge": ("endpoint", "wing")}
     refinement: ClassVar[str] = "primal"
-    multiplicity: ClassVar[dict[str, dict[str, int]]] = {"vertex": {"center": 1, "edge": 6}, "edge": {"endpoint": 2, "wing": 2}}
+    multiplicity: ClassVar[dict[str, dict[str, int]]] = {
+        "vertex": {"center": 1, "edge": 6},
+        "edge": {"endpoint": 2, "wing": 2},
+    }
     default_radius: ClassVar[Fraction] = Fraction(3)
 
     def refine(

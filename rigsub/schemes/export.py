@@ -1,0 +1,43 @@
+"""The shipped schemes as scheme files (rigsub/schemes/files/*.toml): ``rigsub schemes export``.
+
+Each file defines exactly the rules of the shipped module of the same name at every valence (a test compares their
+certificate definitions); the modules stay the reference implementation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from importlib import resources
+
+from rigsub.kernel.errors import RigsubError
+from rigsub.schemes.file import FileScheme, parse_toml, read_spec
+
+
+def shipped_file(name: str) -> str:
+    """The text of the scheme file of the shipped scheme ``name``."""
+    from rigsub.schemes import scheme_names
+
+    if name not in scheme_names():
+        raise RigsubError(f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())})")
+    return resources.files("rigsub.schemes").joinpath("files", f"{name}.toml").read_text(encoding="utf-8")
+
+
+def export_scheme(name: str, params: Mapping[str, str] | None = None, new_name: str | None = None) -> str:
+    """A scheme file for the shipped scheme ``name``: its own file when nothing changes; with ``params`` those
+    parameters' defaults replaced (and the name ``new_name``, by default 'my-NAME': a file named like a shipped
+    scheme must have its rules), in canonical form. The text is checked by reading it back."""
+    text = shipped_file(name)
+    if not params and new_name is None:
+        return text
+    data = parse_toml(text, name)
+    known = list(data.get("parameters", {}))
+    for key, value in (params or {}).items():
+        if key not in known:
+            raise RigsubError(f"scheme '{name}' has no parameter '{key}' (accepted: {', '.join(known) or 'none'})")
+        data["parameters"][key] = value
+    data["name"] = new_name if new_name is not None else (f"my-{name}" if params else name)
+    import tomli_w
+
+    spec = read_spec(tomli_w.dumps(data), f"the export of '{name}'")
+    FileScheme(spec)
+    return spec.text()
