@@ -1,25 +1,114 @@
-"""``rigsub schemes``: the shipped schemes and their parameters."""
+"""``rigsub schemes``: the shipped schemes, the refinement operators, a scheme file's summary, and exports."""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 from typing import Any
 
-from rigsub.cli.common import EXIT_OK
-from rigsub.schemes import SCHEMES, scheme_names
+from rigsub.cli.common import EXIT_OK, parse_params, writable
+from rigsub.kernel.errors import RigsubError
+from rigsub.schemes import OPERATORS, SCHEMES, export_scheme, load_scheme, scheme_names
+from rigsub.schemes.file import NAMED_RULES, PATCHES
 from rigsub.ui.tables import console, plain_table
 
 
 def add_parser(sub: Any) -> None:
-    p = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
+    p = sub.add_parser(
+        "schemes",
+        help="list the shipped schemes and operators; show a scheme file; export a shipped scheme as a file",
+        description=(
+            "Without an action: the shipped schemes and their parameters (--operators: the refinement operators "
+            "with the keys of their regular stencils and extraordinary rules). 'show FILE' reads a scheme file with "
+            "every load-time check and summarises it; 'export NAME' writes a shipped scheme as a scheme file."
+        ),
+    )
+    p.add_argument("--operators", action="store_true", help="list the refinement operators and their stencil keys")
+    actions = p.add_subparsers(dest="action", metavar="ACTION")
+    show = actions.add_parser("show", help="read a scheme file (every load-time check) and summarise it")
+    show.add_argument("file", metavar="FILE", help="the scheme file (TOML)")
+    show.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="parameter override")
+    export = actions.add_parser("export", help="write a shipped scheme as a scheme file")
+    export.add_argument("name", metavar="NAME", help=f"a shipped scheme ({', '.join(scheme_names())})")
+    export.add_argument(
+        "--param", "-p", action="append", metavar="NAME=VALUE", help="replace a parameter's default (renames it)"
+    )
+    export.add_argument("--name", dest="new_name", metavar="NEW", help="the exported scheme's name")
+    export.add_argument("--out", metavar="FILE", help="write here instead of standard output")
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.action == "export":
+        return _export(args)
+    if args.action == "show":
+        return _show(args)
+    if args.operators:
+        return _operators()
     rows = []
     for name in scheme_names():
         cls = SCHEMES[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
         rows.append((name, params, cls.summary))
     console().print(plain_table("Shipped schemes", ("name", "parameters", "description"), rows))
+    print("Scheme files: 'rigsub schemes export NAME' writes one; README, 'Verify your own scheme'.")
+    return EXIT_OK
+
+
+def _operators() -> int:
+    rows = []
+    for name in sorted(OPERATORS):
+        op = OPERATORS[name]
+        regular = "; ".join(f"{stencil}: {', '.join(keys)}" for stencil, keys in op.layout.items()) or "- (fixed)"
+        rules = "; ".join(f"{rule}: {', '.join(keys)}" for rule, keys in NAMED_RULES[name].items())
+        layout = PATCHES.get(name)
+        rows.append(
+            (
+                name,
+                f"{op.lattice.value} / {op.refinement}",
+                op.center.value,
+                regular,
+                (rules + "; " if rules else "") + "rows",
+                str(op.default_radius),
+                layout.template.value if layout else "-",
+            )
+        )
+    columns = (
+        *("operator", "lattice / refinement", "centre"),
+        *("regular stencils", "extraordinary rules", "radius", "patches"),
+    )
+    console().print(plain_table("Refinement operators", columns, rows))
+    return EXIT_OK
+
+
+def _show(args: argparse.Namespace) -> int:
+    scheme = load_scheme(Path(args.file), parse_params(args.param))
+    spec = scheme.spec
+    rows = [
+        ("name", scheme.label()),
+        ("operator", spec.operator),
+        ("radius", str(spec.radius)),
+        ("patches", scheme.patch_layout.template.value if scheme.patch_layout else "none (the cone test only)"),
+        ("parameters", "; ".join(f"{p.name} = {p.default}" for p in scheme.parameters) or "-"),
+        ("stated rows", ", ".join(rule.key for rule in spec.rules) or "-"),
+        ("store key", scheme.store_name),
+    ]
+    console().print(plain_table(f"Scheme file {spec.origin}: every load-time check passed", ("key", "value"), rows))
+    return EXIT_OK
+
+
+def _export(args: argparse.Namespace) -> int:
+    text = export_scheme(args.name, parse_params(args.param), args.new_name)
+    if args.out is None:
+        sys.stdout.write(text)
+        return EXIT_OK
+    path = Path(args.out)
+    if path.is_dir():
+        raise RigsubError(f"--out '{args.out}' is a directory; give a file name")
+    if not path.parent.is_dir():
+        raise RigsubError(f"--out '{args.out}': the directory '{path.parent}' does not exist")
+    writable(path.parent, f"--out '{args.out}'")
+    path.write_text(text, encoding="utf-8")
+    print(f"wrote {path}")
     return EXIT_OK

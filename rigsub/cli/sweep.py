@@ -8,11 +8,20 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.cli.certify import add_method_arguments
-from rigsub.cli.common import add_scheme_arguments, certify_options, exit_code, writable
+from rigsub.cli.common import (
+    MAX_GRID,
+    add_scheme_arguments,
+    exit_code,
+    precision_from_args,
+    schemes_from_args,
+    valences_from_args,
+    writable,
+)
 from rigsub.kernel.errors import RigsubError
+from rigsub.options import checked_depth
 from rigsub.sweep.engine import pending, sweep, workers_from
 from rigsub.sweep.store import Store, canonical_params
-from rigsub.sweep.tasks import Task
+from rigsub.sweep.tasks import Task, task_for
 from rigsub.ui.progress import Reporter
 
 
@@ -29,7 +38,11 @@ def add_parser(sub: Any) -> None:
         ),
         epilog="Exit codes: 0 all certified, 1 some refuted or failed, 2 usage error, 3 some inconclusive.",
     )
-    add_scheme_arguments(p)
+    add_scheme_arguments(
+        p,
+        "parameter (repeatable): an exact value, or A..B:K for K exact, evenly spaced rationals from A to B; several "
+        "ranges sweep their product",
+    )
     p.add_argument("--store", required=True, metavar="FILE", help="the result store (created if missing)")
     p.add_argument("--workers", default="auto", metavar="N|auto", help="worker processes (default: every core)")
     p.add_argument(
@@ -41,16 +54,25 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    scheme, valences, bits, top = certify_options(args)
+    schemes = schemes_from_args(args)
+    scheme = schemes[0]
+    valences = valences_from_args(args, scheme)
+    bits, top = precision_from_args(args)
+    checked_depth(args.depth, "--depth")
     if args.scheduler and args.executor != "dask":
         raise RigsubError("--scheduler names a Dask scheduler: use it with --executor dask")
+    if len(schemes) * len(valences) > MAX_GRID:
+        raise RigsubError(
+            f"{len(valences)} valences times {len(schemes)} parameter points is {len(schemes) * len(valences)} tasks "
+            f"(at most {MAX_GRID} in one sweep)"
+        )
     _store_directory(args.store)
     workers = workers_from(args.workers)
-    params = tuple(sorted(scheme.canonical_params().items()))
-    tasks = [Task(scheme.name, params, n, bits, top, args.depth, args.method) for n in valences]
+    tasks = [task_for(s, n, bits, top, args.depth, args.method) for s in schemes for n in valences]
+    title = scheme.name if len(schemes) > 1 else scheme.label()
     with Store(args.store) as store:
         todo = len(pending(store, tasks))
-        with Reporter(todo, f"sweep {scheme.label()}", args.progress) as reporter:
+        with Reporter(todo, f"sweep {title}", args.progress) as reporter:
 
             def finished(task: Task, verdict: str) -> None:
                 reporter.finished(f"n={task.valence}", verdict)
@@ -64,15 +86,16 @@ def run(args: argparse.Namespace) -> int:
                     f"every result stored so far is kept in {args.store} ({reporter.done} from this run); "
                     "run the same command to resume"
                 ) from None
-        key = canonical_params(dict(params))
-        verdicts = {r.valence: r.verdict for r in store.rows(scheme.name) if r.params == key and r.valence in valences}
-    counts = Counter(verdicts.values())
+        wanted = {(t.scheme, canonical_params(dict(t.params)), t.valence) for t in tasks}
+        verdicts = [r.verdict for r in store.rows(tasks[0].scheme) if (r.scheme, r.params, r.valence) in wanted]
+    counts = Counter(verdicts)
     line = ", ".join(f"{v} {counts[v]}" for v in ("certified", "refuted", "inconclusive", "error") if counts[v])
+    points = f" x {len(schemes)} parameter points" if len(schemes) > 1 else ""
     print(
-        f"{scheme.label()}: {len(valences)} valences, {summary.stored} computed now, {summary.skipped} already "
+        f"{title}: {len(valences)} valences{points}, {summary.stored} computed now, {summary.skipped} already "
         f"stored, {summary.seconds:.1f} s ({_workers_text(workers, args.executor)}); {line}; store {args.store}"
     )
-    return exit_code(["refuted" if v == "error" else v for v in verdicts.values()])
+    return exit_code(["refuted" if v == "error" else v for v in verdicts])
 
 
 def _store_directory(text: str) -> None:

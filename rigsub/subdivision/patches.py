@@ -13,6 +13,7 @@ affine invariance (rows of M sum to 1) this linear system has one solution.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -180,7 +181,7 @@ def derive_patch_basis(rules: Rules, layout: PatchLayout) -> PatchBasis:
     templates (the layout does not describe this scheme) or the solution is
     not unique.
     """
-    return _derive(regular_version(rules), layout)
+    return _derive(dataclasses.replace(regular_version(rules), name="regular"), layout)  # one cache entry per stencils
 
 
 @lru_cache(maxsize=16)

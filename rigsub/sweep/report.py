@@ -8,7 +8,9 @@ is missing; those are what a nightly job alerts on.
 
 from __future__ import annotations
 
+import itertools
 import json
+import re
 import statistics
 from dataclasses import dataclass
 from decimal import Decimal, localcontext
@@ -175,7 +177,163 @@ def _show(value: Value, digits: int) -> str:
     return f"{mid:.{digits}g}±{float(Fraction(value['rad'])):.2e}"
 
 
-def markdown(summaries: list[Summary], changes: list[Change] | None, plots: list[str], source: str) -> str:
+@dataclass(frozen=True)
+class C1Map:
+    """The verdicts of a sweep over valence x one parameter: ``cells[(n, value)]`` is the stored row's verdict
+    (``values`` sorted, exact; the scheme's other parameters are the same in every row)."""
+
+    scheme: str
+    fixed: dict[str, str]
+    parameter: str
+    values: tuple[Fraction, ...]
+    valences: tuple[int, ...]
+    cells: dict[tuple[int, Fraction], Row]
+
+    @property
+    def label(self) -> str:
+        inner = ", ".join(f"{k}={v}" for k, v in self.fixed.items())
+        return f"{self.scheme}({inner})" if inner else self.scheme
+
+    def verdict(self, n: int, value: Fraction) -> str:
+        row = self.cells.get((n, value))
+        return "missing" if row is None else row.verdict
+
+    def certified(self, n: int) -> list[Fraction]:
+        return [v for v in self.values if self.verdict(n, v) == "certified"]
+
+    def band(self, n: int) -> str:
+        """Where valence n is certified, in words: 'a in [1/8, 5/8] (9 of 21 values)', or where not contiguous."""
+        certified = self.certified(n)
+        if not certified:
+            return f"no value of {self.parameter} certified"
+        first, last = self.values.index(certified[0]), self.values.index(certified[-1])
+        contiguous = last - first + 1 == len(certified)
+        shape = "" if contiguous else ", not contiguous"
+        return (
+            f"{self.parameter} in [{certified[0]}, {certified[-1]}] ({len(certified)} of {len(self.values)} "
+            f"values{shape})"
+        )
+
+
+def c1_maps(rows: dict[tuple[str, str, int], Row]) -> list[C1Map]:
+    """The C1 maps of a store: for each scheme whose rows vary exactly one parameter over at least two exact
+    rational values (the others fixed), the grid of verdicts over valence x that parameter."""
+    by_scheme: dict[str, list[Row]] = {}
+    for row in rows.values():
+        by_scheme.setdefault(row.scheme, []).append(row)
+    maps = []
+    for scheme, members in sorted(by_scheme.items()):
+        params = [json.loads(r.params) for r in members]
+        names = sorted({k for p in params for k in p})
+        varying = [k for k in names if len({p.get(k) for p in params}) > 1]
+        if len(varying) != 1 or any(set(p) != set(names) for p in params):
+            continue
+        name = varying[0]
+        try:
+            values = {r: Fraction(p[name]) for r, p in zip(members, params, strict=True)}
+        except (ValueError, ZeroDivisionError):
+            continue  # a parameter given as an expression: no axis
+        fixed = {k: v for k, v in params[0].items() if k != name}
+        cells = {(r.valence, values[r]): r for r in members}
+        maps.append(
+            C1Map(
+                scheme,
+                fixed,
+                name,
+                tuple(sorted(set(values.values()))),
+                tuple(sorted({r.valence for r in members})),
+                cells,
+            )
+        )
+    return maps
+
+
+COLOURS = {
+    "certified": "#2e7d32",
+    "refuted": "#c62828",
+    "inconclusive": "#f9a825",
+    ERROR: "#616161",
+    "missing": "#ffffff",
+}
+
+
+def plot_c1_map(c1: C1Map, path: Path) -> str:
+    """The C1 map as a PNG: the verdict of every (parameter, valence) cell, and lambda, mu against the parameter
+    (one curve per valence; the balls' midpoints, their radii far below the line width)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
+
+    kinds = list(COLOURS)
+    xs = [float(v) for v in c1.values]
+    edges = [
+        xs[0] - (xs[1] - xs[0]) / 2,
+        *((a + b) / 2 for a, b in itertools.pairwise(xs)),
+        xs[-1] + (xs[-1] - xs[-2]) / 2,
+    ]
+    ns = list(c1.valences)
+    rows_edges = [n - 0.5 for n in ns] + [ns[-1] + 0.5]
+    grid = [[kinds.index(c1.verdict(n, v)) for v in c1.values] for n in ns]
+    figure, (heat, lam, mu) = plt.subplots(1, 3, figsize=(16, 5), gridspec_kw={"width_ratios": [1.3, 1, 1]})
+    colours = ListedColormap([COLOURS[k] for k in kinds])
+    heat.pcolormesh(
+        edges,
+        rows_edges,
+        grid,
+        cmap=colours,
+        norm=BoundaryNorm(range(len(kinds) + 1), len(kinds)),
+        edgecolors="#dddddd",
+        linewidth=0.3,
+    )
+    heat.set_xlabel(c1.parameter)
+    heat.set_ylabel("valence n")
+    heat.set_title(f"C1 map of {c1.label}")
+    present = [k for k in kinds if any(c1.verdict(n, v) == k for n in ns for v in c1.values)]
+    heat.legend(
+        handles=[Patch(facecolor=COLOURS[k], edgecolor="#999999", label=k) for k in present],
+        loc="upper left",
+        bbox_to_anchor=(0, -0.12),
+        ncol=len(present),
+        fontsize="small",
+        frameon=False,
+    )
+    cmap = plt.get_cmap("viridis")
+    for axes, name, title in ((lam, "lambda", "λ(n, {p})"), (mu, "mu", "μ(n, {p})")):
+        for i, n in enumerate(ns):
+            mids = [(float(v), _mid(c1.cells[(n, v)].ball(name))) for v in c1.values if (n, v) in c1.cells]
+            points = [(x, float(y)) for x, y in mids if y is not None]
+            if points:
+                axes.plot(
+                    [x for x, _ in points],
+                    [y for _, y in points],
+                    ".-",
+                    markersize=3,
+                    linewidth=0.8,
+                    color=cmap(i / max(1, len(ns) - 1)),
+                    label=f"n={n}",
+                )
+        axes.set_xlabel(c1.parameter)
+        axes.set_title(title.format(p=c1.parameter))
+    if len(ns) <= 12:
+        mu.legend(fontsize="x-small", ncol=2)
+    else:
+        bar = figure.colorbar(plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(ns[0], ns[-1])), ax=mu)
+        bar.set_label("valence n")
+    figure.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(figure)
+    return str(path)
+
+
+def markdown(
+    summaries: list[Summary],
+    changes: list[Change] | None,
+    plots: list[str],
+    source: str,
+    maps: list[C1Map] | None = None,
+) -> str:
     lines = [f"# rigsub report: {source}", "", "## Summary", ""]
     header = ["scheme", *VERDICTS, "gap λ-μ (smallest .. largest)", "time per valence (median)"]
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -191,6 +349,11 @@ def markdown(summaries: list[Summary], changes: list[Change] | None, plots: list
             ]
         else:
             lines.append("No verdict or enclosure changed.")
+    for c1 in maps or []:
+        lines += ["", f"## C1 map of {c1.label} over {c1.parameter} x valence", ""]
+        lines += [f"{len(c1.values)} values of {c1.parameter} from {c1.values[0]} to {c1.values[-1]}.", ""]
+        lines += ["| n | certified |", "|---:|---|"]
+        lines += [f"| {n} | {c1.band(n)} |" for n in c1.valences]
     if plots:
         lines += ["", "## Plots", ""] + [f"![{Path(p).stem}]({Path(p).name})" for p in plots]
     return "\n".join(lines) + "\n"
@@ -225,7 +388,8 @@ def plot(rows: dict[tuple[str, str, int], Row], out: Path) -> list[str]:
                 axes.errorbar(xs, ys, yerr=errors, fmt=".", label=label)
         axes.set_xlabel("valence n")
         axes.set_title(title)
-        axes.legend(fontsize="small")
+        if len(groups) <= 12:
+            axes.legend(fontsize="small")
         path = out / f"{name}.png"
         figure.savefig(path, dpi=110, bbox_inches="tight")
         plt.close(figure)
@@ -239,15 +403,19 @@ def write_report(
     """The markdown report (written with its plots into ``out`` when given), the summaries and the changes."""
     now = latest(store)
     summaries = summarise(now)
+    maps = c1_maps(now)
     changes = compare(now, latest(previous)) if previous is not None else None
     plots: list[str] = []
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         plots = plot(now, out)
-    text = markdown(summaries, changes, plots, str(store.path))
+        if plots:  # matplotlib is there
+            plots += [plot_c1_map(c1, out / f"c1-map-{_slug(c1.label)}.png") for c1 in maps]
+    text = markdown(summaries, changes, plots, str(store.path), maps)
     if out is not None:
         (out / "report.md").write_text(text, encoding="utf-8")  # whatever the locale's encoding
-        (out / "report.json").write_text(json.dumps(_as_json(summaries, changes), indent=1), encoding="utf-8")
+        data = {**_as_json(summaries, changes), "c1_maps": [_map_json(c1) for c1 in maps]}
+        (out / "report.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
     return text, summaries, changes
 
 
@@ -276,4 +444,19 @@ def _as_json(summaries: list[Summary], changes: list[Change] | None) -> dict[str
             }
             for c in changes
         ],
+    }
+
+
+def _slug(label: str) -> str:
+    return re.sub(r"[^0-9A-Za-z.+-]+", "_", label)[:80]
+
+
+def _map_json(c1: C1Map) -> dict[str, Any]:
+    return {
+        "scheme": c1.scheme,
+        "fixed": c1.fixed,
+        "parameter": c1.parameter,
+        "values": [str(v) for v in c1.values],
+        "valences": list(c1.valences),
+        "verdicts": {str(n): [c1.verdict(n, v) for v in c1.values] for n in c1.valences},
     }

@@ -13,9 +13,10 @@ from typing import Any
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
 from rigsub.kernel.model import dumps, read_certificate
-from rigsub.schemes import get_scheme
+from rigsub.schemes import FileScheme, Scheme, get_scheme
+from rigsub.schemes.file import scheme_from_source
 from rigsub.sweep.columns import certificate_columns
-from rigsub.sweep.store import Row, canonical_params
+from rigsub.sweep.store import Row, canonical_params, scheme_name
 from rigsub.version import __version__
 
 ERROR = "error"
@@ -23,7 +24,8 @@ ERROR = "error"
 
 @dataclass(frozen=True)
 class Task:
-    """Certify ``scheme`` (a shipped scheme with exact parameters) at ``valence`` with these options."""
+    """Certify ``scheme`` at ``valence`` with these options: a shipped scheme by name, or a scheme file whose
+    canonical text is ``source`` (the worker rebuilds it; ``scheme`` is then its store key NAME@DIGEST)."""
 
     scheme: str
     params: tuple[tuple[str, str], ...]
@@ -32,9 +34,24 @@ class Task:
     max_prec: int | None
     depth: int
     method: str
+    source: str | None = None
+
+    def build(self) -> Scheme:
+        """The scheme with its parameters, in the worker process."""
+        if self.source is not None:
+            return scheme_from_source(self.source, dict(self.params), scheme_name(self.scheme))
+        return get_scheme(self.scheme, dict(self.params))
 
     def label(self) -> str:
         return f"{self.scheme} n={self.valence}"
+
+
+def task_for(scheme: Scheme, valence: int, prec: int, max_prec: int | None, depth: int, method: str) -> Task:
+    """The task of certifying ``scheme`` at ``valence`` (a scheme file travels as its canonical text)."""
+    params = tuple(sorted(scheme.canonical_params().items()))
+    if isinstance(scheme, FileScheme):
+        return Task(scheme.store_name, params, valence, prec, max_prec, depth, method, scheme.source)
+    return Task(scheme.name, params, valence, prec, max_prec, depth, method)
 
 
 def run_task(task: Task) -> dict[str, Any]:
@@ -42,7 +59,7 @@ def run_task(task: Task) -> dict[str, Any]:
     start = time.perf_counter()
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:
-        scheme = get_scheme(task.scheme, dict(task.params))
+        scheme = task.build()
         result = certify_valence(
             scheme, task.valence, prec=task.prec, max_prec=task.max_prec, depth=task.depth, method=task.method
         )
