@@ -21,7 +21,7 @@ from __future__ import annotations
 import hashlib
 import re
 import tomllib
-from collections.abc import Collection, Mapping
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import lru_cache
@@ -888,8 +888,9 @@ class FileScheme(Scheme):
                 reflected = {charts.reflect(k): w for k, w in row.items()}
                 _compare(key, row, reflected, origin, n, "reflection", self._fail)
                 continue
-            image = _mirror(charts, point)
-            mirrored = {_mirror(charts, k): w for k, w in row.items()}
+            reflection = _mirror(charts, point)
+            image = reflection(point)
+            mirrored = {reflection(k): w for k, w in row.items()}
             if image == point:
                 _compare(key, row, mirrored, origin, n, "reflection that fixes its point", self._fail)
             elif image in rows:
@@ -905,10 +906,17 @@ class FileScheme(Scheme):
         return Rules(self.label(), op.name, op.lattice, op.center, n, self.spec.radius, self.regular, stated(rows))
 
 
-def _mirror(charts: Charts, label: Label) -> Label:
-    """The mirror image of a label in the line that the reflection of sector 0 onto itself fixes: the reflection
-    in the ray E_0 followed by the rotation by one sector (sector 0 to sector 0, (x, y) to (y, x))."""
-    return label if label == CENTER else charts.rotate(charts.reflect(label), 1)
+def _mirror(charts: Charts, point: Label) -> Callable[[Label], Label]:
+    """The reflection that maps the sector-0 point ``point`` to a sector-0 point: the reflection R in the ray E_0
+    for points on it (they are fixed), else R followed by the rotation by one sector ((x, y) -> (y, x), fixing the
+    bisector). S commutes with both (umlauf2000 §3), so the row of the image point is the row mapped by it."""
+    if point == CENTER or point[2] == 0:
+        return charts.reflect
+
+    def across_bisector(label: Label) -> Label:
+        return label if label == CENTER else charts.rotate(charts.reflect(label), 1)
+
+    return across_bisector
 
 
 def _check_sum(key: str, row: Row, n: int, fail: Any) -> None:
