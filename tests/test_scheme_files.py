@@ -405,3 +405,18 @@ def test_the_readme_sweep_as_written_gives_umlauf_5_1(
     code, _, _ = run(capsys, *sweep, "--progress", "never")
     assert code == 1
     check_map_against_umlauf(Path("my-loop.db"), range(3, 21), 51)
+
+
+def test_schemes_export_show_and_operators(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out_file = tmp_path / "cc.toml"
+    code, out, _ = run(capsys, "schemes", "export", "catmull-clark", "--out", str(out_file))
+    assert code == 0 and out_file.read_text(encoding="utf-8") == shipped_file("catmull-clark")
+    code, out, _ = run(capsys, "schemes", "export", "doo-sabin", "-p", "lambda=1/3", "--name", "ds-third")
+    assert code == 0 and load_scheme(out).name == "ds-third"
+    assert load_scheme(out).rules(5).stated_rows() == get_scheme("doo-sabin", {"lambda": "1/3"}).rules(5).stated_rows()
+    code, out, _ = run(capsys, "schemes", "show", str(out_file))
+    assert code == 0 and "every load-time check passed" in out and "bicubic" in out
+    code, out, _ = run(capsys, "schemes", "--operators")
+    assert code == 0
+    for text in ("primal-triangle", "primal-quad", "dual-quad", "midpoint-triangle", "corner, adjacent, opposite"):
+        assert text in out
