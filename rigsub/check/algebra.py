@@ -7,6 +7,7 @@ Polynomials are lists of Num coefficients, low degree first, without trailing ze
 from __future__ import annotations
 
 from math import gcd
+from typing import TypeVar
 
 from flint import acb_poly, fmpq_poly
 
@@ -133,12 +134,20 @@ def common_field(entries: Matrix) -> int:
 
 def charpoly(entries: Matrix) -> Poly:
     """det(z I - A) low degree first, by Berkowitz's division-free algorithm, in one field Q(zeta_N)."""
-    size = len(entries)
-    if size == 0:
+    if not entries:
         return [ONE]
     order = common_field(entries)
     a = [[Num(order, x.lifted(order)) for x in line] for line in entries]
-    one, zero = Num(order, fmpq_poly([1])), Num(order, fmpq_poly([]))
+    return trim(berkowitz(a, Num(order, fmpq_poly([])), Num(order, fmpq_poly([1]))))
+
+
+R = TypeVar("R", Num, fmpq_poly)
+
+
+def berkowitz(a: list[list[R]], zero: R, one: R) -> list[R]:
+    """The coefficients of det(z I - A), low degree first, over any commutative ring (division-free: Berkowitz
+    1984), for a non-empty square matrix."""
+    size = len(a)
     vect = [one, zero - a[0][0]]
     for k in range(1, size):
         row = [a[k][i] for i in range(k)]
@@ -155,10 +164,10 @@ def charpoly(entries: Matrix) -> Poly:
                     acc = acc + column[i - m] * vect[m]
             new.append(acc)
         vect = new
-    return trim(list(reversed(vect)))
+    return list(reversed(vect))
 
 
-def _dot(a: list[Num], b: list[Num], zero: Num = ZERO) -> Num:
+def _dot(a: list[R], b: list[R], zero: R) -> R:
     total = zero
     for x, y in zip(a, b, strict=True):
         total = total + x * y
@@ -195,7 +204,9 @@ def matrix_poly(entries: Matrix, p: Poly) -> Matrix:
     size = len(entries)
     result = [[ZERO] * size for _ in range(size)]
     for c in reversed(p):
-        product = [[_dot(result[i], [entries[k][j] for k in range(size)]) for j in range(size)] for i in range(size)]
+        product = [
+            [_dot(result[i], [entries[k][j] for k in range(size)], ZERO) for j in range(size)] for i in range(size)
+        ]
         result = [[product[i][j] + (c if i == j else ZERO) for j in range(size)] for i in range(size)]
     return result
 

@@ -16,9 +16,9 @@ of which it is a root, with a ball that isolates it among that polynomial's root
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
-from flint import acb, acb_mat, acb_poly, arb, ctx
+from flint import acb, acb_mat, acb_poly, arb, ctx, fmpq
 
 from rigsub.check.algebra import (
     Matrix,
@@ -32,29 +32,85 @@ from rigsub.check.algebra import (
     trim,
 )
 from rigsub.check.numbers import ONE, ZERO, Num
+from rigsub.check.symbol import Laurent, SharedEigenvalues, Symbol, laurent_ball
 from rigsub.kernel.errors import Undecided
 
 
-@dataclass
 class Root:
     """A distinct eigenvalue: ``ball`` isolates it among the block's eigenvalues (and among the roots of ``poly``);
-    ``multiplicity`` is exact; ``value`` its exact value when it lies in the field; ``poly`` produces an exact
+    ``multiplicity`` is exact. In the field: its exact ``value`` (built on demand from ``laurent`` at
+    omega = zeta_n^j, when the eigenvalue is a Laurent polynomial in omega); otherwise ``poly`` produces an exact
     polynomial of which it is a simple root."""
 
-    ball: acb
-    multiplicity: int
-    value: Num | None = None
-    make_poly: Callable[[], Poly] | None = field(default=None, repr=False)
-    _poly: Poly | None = field(default=None, repr=False)
+    __slots__ = ("_poly", "_value", "at", "ball", "laurent", "make_poly", "multiplicity")
+
+    def __init__(
+        self,
+        ball: acb,
+        multiplicity: int,
+        value: Num | None = None,
+        make_poly: Callable[[], Poly] | None = None,
+        poly: Poly | None = None,
+        laurent: Laurent | None = None,
+        at: tuple[int, int] = (1, 0),
+    ) -> None:
+        self.ball = ball
+        self.multiplicity = multiplicity
+        self._value = value
+        self.make_poly = make_poly
+        self._poly = poly
+        self.laurent = laurent
+        self.at = at
+
+    @staticmethod
+    def of_laurent(terms: Laurent, n: int, j: int, multiplicity: int = 1) -> Root:
+        """The eigenvalue sum c_e zeta_n^(j e): a rational (constant terms) at once, else built on demand."""
+        if all(e == 0 for e, _ in terms):
+            value = Num.rational(sum((c for _, c in terms), fmpq(0)))
+            return Root(value.ball(), multiplicity, value, laurent=terms, at=(n, j))
+        return Root(laurent_ball(terms, n, j), multiplicity, laurent=terms, at=(n, j))
+
+    @property
+    def in_field(self) -> bool:
+        """Whether the eigenvalue lies in the field (then ``value`` is its exact value)."""
+        return self._value is not None or self.laurent is not None
+
+    @property
+    def value(self) -> Num | None:
+        if self._value is None and self.laurent is not None:
+            n, j = self.at
+            total = ZERO
+            for e, c in self.laurent:
+                total = total + Num.rational(c) * Num.zeta(n, j * e)
+            self._value = total
+        return self._value
+
+    def is_real_laurent(self) -> bool:
+        """Real by symmetry of its Laurent coefficients (c_e = c_-e: the value equals its conjugate exactly)."""
+        if self.laurent is None:
+            return False
+        terms = dict(self.laurent)
+        return all(terms.get(-e) == c for e, c in terms.items())
+
+    def same_laurent(self, other: Root) -> bool:
+        """Both are the same Laurent polynomial at the same root of unity (hence equal, exactly)."""
+        return self.laurent is not None and self.laurent == other.laurent and self.at == other.at
 
     def poly(self) -> Poly:
         if self._poly is None:
-            if self.value is not None:
-                self._poly = [ZERO - self.value, ONE]
+            value = self.value
+            if value is not None:
+                self._poly = [ZERO - value, ONE]
             else:
                 assert self.make_poly is not None
                 self._poly = self.make_poly()
         return self._poly
+
+    def with_multiplicity(self, multiplicity: int) -> Root:
+        return Root(self.ball, multiplicity, self._value, self.make_poly, self._poly, self.laurent, self.at)
+
+    def __repr__(self) -> str:
+        return f"Root({self.ball}, x{self.multiplicity})"
 
 
 def components(pattern: list[set[int]]) -> list[list[int]]:
@@ -106,12 +162,44 @@ def components(pattern: list[set[int]]) -> list[list[int]]:
     return out
 
 
-def block_roots(parts: list[list[int]], ball: acb_mat, exact: Callable[[list[int]], Matrix], size: int) -> list[Root]:
+@dataclass(frozen=True)
+class SymbolView:
+    """Block j of a symmetry whose blocks are B(zeta_n^j) for one Laurent matrix B (rigsub.check.symbol): the
+    eigenvalue of a 1 x 1 diagonal block is its entry, exactly, and a rational x (a hint) that is an eigenvalue of
+    a larger diagonal block for every omega is that block's eigenvalue in the one isolating ball holding x."""
+
+    symbol: Symbol
+    shared: SharedEigenvalues
+    n: int
+    j: int
+    hints: tuple[fmpq, ...] = ()
+
+    def diagonal(self, i: int) -> Root:
+        return Root.of_laurent(self.symbol.get((i, i), ()), self.n, self.j)
+
+    def known(self, part: list[int], ball: acb) -> Num | None:
+        for x in self.hints:
+            if ball.contains(x) and self.shared.everywhere(part, x):
+                return Num.rational(x)
+        return None
+
+
+def block_roots(
+    parts: list[list[int]],
+    ball: acb_mat,
+    exact: Callable[[list[int]], Matrix],
+    size: int,
+    symbol: SymbolView | None = None,
+) -> list[Root]:
     """Every distinct eigenvalue of a block with exact multiplicities (``parts``: its triangular components; ``ball``:
-    the block in balls; ``exact(part)``: the exact diagonal block of a component)."""
+    the block in balls; ``exact(part)``: the exact diagonal block of a component; ``symbol``: the block as B(omega)
+    at a root of unity, when the symmetry has a rational symbol)."""
     roots: list[Root] = []
     for part in parts:
         if len(part) == 1:
+            if symbol is not None:
+                roots.append(symbol.diagonal(part[0]))
+                continue
             value = exact(part)[0][0]
             roots.append(Root(value.ball(), 1, value))
             continue
@@ -125,7 +213,9 @@ def block_roots(parts: list[list[int]], ball: acb_mat, exact: Callable[[list[int
         def make(part: list[int] = part) -> Poly:
             return monic(charpoly(exact(part)))
 
-        roots.extend(Root(b, 1, None, make) for b in balls)
+        for b in balls:
+            known = None if symbol is None else symbol.known(part, b)
+            roots.append(Root(b, 1, known, None if known is not None else make))
     merged = merge(roots)
     if sum(r.multiplicity for r in merged) != size:
         raise Undecided("the eigenvalue count of a block does not match its size")
@@ -139,6 +229,14 @@ def isolated(poly: acb_poly) -> list[acb]:
     if poly.degree() == 1:
         c0, c1 = poly.coeffs()
         return [-c0 / c1]
+    if poly.degree() == 2:
+        # (-b +- s) / 2a with s enclosing a square root of b^2 - 4ac enclose the two roots of every quadratic in
+        # the ball polynomial; when they are disjoint, each holds exactly one.
+        c, b, a = poly.coeffs()
+        root = (b * b - 4 * a * c).sqrt()
+        pair = [(-b + root) / (2 * a), (-b - root) / (2 * a)]
+        if all(x.is_finite() for x in pair) and not pair[0].overlaps(pair[1]):
+            return pair
     return list(poly.roots(tol=arb(2) ** (-(bits - 16)), maxprec=2 * bits))
 
 
@@ -163,13 +261,8 @@ def merge(roots: list[Root]) -> list[Root]:
     for root in roots:
         for k, seen in enumerate(merged):
             if seen.ball.overlaps(root.ball) and equal(seen, root):
-                merged[k] = Root(
-                    seen.ball,
-                    seen.multiplicity + root.multiplicity,
-                    seen.value if seen.value is not None else root.value,
-                    seen.make_poly,
-                    seen._poly,
-                )
+                keep = seen if seen.in_field or not root.in_field else root
+                merged[k] = keep.with_multiplicity(seen.multiplicity + root.multiplicity)
                 break
         else:
             merged.append(root)
@@ -207,6 +300,8 @@ def equal(a: Root, b: Root) -> bool:
     """Exactly: a = b."""
     if not a.ball.overlaps(b.ball):
         return False
+    if a.same_laurent(b):
+        return True
     if a.value is not None and b.value is not None:
         return a.value == b.value
     if a.value is not None or b.value is not None:
@@ -249,6 +344,8 @@ def provably_real(root: Root, others: list[Root]) -> bool:
     """Whether a distinct eigenvalue of a block whose characteristic polynomial is real is real: its conjugate is an
     eigenvalue of the same multiplicity, so a disc symmetric about the real axis that holds it and meets no other
     eigenvalue's ball holds its conjugate too (False when its ball excludes the real axis; Undecided otherwise)."""
+    if root.is_real_laurent():
+        return True
     if root.value is not None:
         return root.value.is_real()
     if not root.ball.imag.contains(0):

@@ -17,6 +17,7 @@ from flint import acb, acb_mat, ctx, fmpq
 from rigsub.check.lattice import CENTRE, Label
 from rigsub.check.numbers import ZERO, Num
 from rigsub.check.operators import Row
+from rigsub.check.symbol import Laurent
 
 
 class RotationBlocks:
@@ -48,6 +49,28 @@ class RotationBlocks:
                 k = 0 if label == CENTRE else 1 + position[(label[1], label[2])]
                 self.centre_row[k] = self.centre_row[k] + w
         self._powers: tuple[int, list[acb]] | None = None
+        self._symbol: tuple[dict[tuple[int, int], Laurent] | None] | None = None
+
+    def symbol(self) -> dict[tuple[int, int], Laurent] | None:
+        """The sector symbol: for blocks j != 0, S^_j[p, q] = sum_e c_e omega^e at omega = zeta_n^j, with the sector
+        offset s of a coupling as the exponent e = s (s <= n/2) or s - n; None when a sector weight is irrational.
+        (The same Laurent polynomials serve every j, so an eigenvalue that is an entry of a triangular block is
+        known exactly for every j at once.)"""
+        if self._symbol is None:
+            entries: dict[tuple[int, int], dict[int, fmpq]] = {}
+            for r, terms in enumerate(self.terms):
+                for q, s, w in terms:
+                    rational = w.as_rational()
+                    if rational is None:
+                        self._symbol = (None,)
+                        return None
+                    e = s if 2 * s <= self.n else s - self.n
+                    coefficients = entries.setdefault((r, q), {})
+                    coefficients[e] = coefficients.get(e, fmpq(0)) + rational
+            self._symbol = (
+                {key: tuple(sorted((e, c) for e, c in cs.items() if c != 0)) for key, cs in entries.items()},
+            )
+        return self._symbol[0]
 
     def indices(self) -> range:
         """The blocks that represent the spectrum: 0..n/2 (block n - j is the conjugate of block j)."""

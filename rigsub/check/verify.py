@@ -28,7 +28,7 @@ from rigsub.check.algebra import Matrix
 from rigsub.check.charmap import MapClaims
 from rigsub.check.conditions import Located, SpectralFacts, derive
 from rigsub.check.cones import verify_cones
-from rigsub.check.eigen import Root, block_roots, components, equal, modulus_is, provably_real
+from rigsub.check.eigen import Root, SymbolView, block_roots, components, equal, modulus_is, provably_real
 from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
@@ -40,8 +40,10 @@ from rigsub.check.numbers import Num
 from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.rotation import RotationBlocks
+from rigsub.check.symbol import SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
+from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
 from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
@@ -57,7 +59,9 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     start = time.perf_counter()
     certificate: Certificate | None = None
     try:
-        certificate = read_certificate(source)
+        reader = Reader()
+        certificate = read_certificate(source, reader)
+        field_order(reader.orders, certificate.valence)
         verified, bits = _escalating(certificate)
         return CheckReport(
             True,
@@ -118,7 +122,6 @@ class _Checker:
         self.n = n = certificate.valence
         if definition.tuning and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
-        field_order(certificate, n)
         self.space = Neighbourhood(definition)
         check_layout(definition)
         self.order = self.space.sector_order()
@@ -227,9 +230,14 @@ class _Checker:
         if listed != list(self.blocks.indices()):
             raise CheckFailure(f"spectrum.blocks lists blocks {listed[:12]}, expected 0..{n // 2} in order")
         roots: dict[int, list[Root]] = {}
+        symbol = self.blocks.symbol()
+        shared = None if symbol is None else SharedEigenvalues(symbol)
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
-            mine = block_roots(parts, self.blocks.ball(j), self._exact_part(j), self.blocks.size(j))
+            view = None
+            if j and symbol is not None and shared is not None:
+                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues))
+            mine = block_roots(parts, self.blocks.ball(j), self._exact_part(j), self.blocks.size(j), view)
             self._match(mine, spectrum.blocks[j].eigenvalues, j)
             roots[j] = mine
         self.verified.append(f"every eigenvalue of blocks 0..{n // 2} enclosed by the checker; the recorded ones hold")
@@ -570,6 +578,19 @@ class _Checker:
             raise CheckFailure(
                 f"claim.routes is {_routes(claim.routes)}, but the re-derived injectivity routes are {_routes(derived)}"
             )
+
+
+def _rational_hints(recorded: tuple[Any, ...]) -> tuple[fmpq, ...]:
+    """The rationals a block's recorded eigenvalues name (exact values, or real points of radius 0): candidates the
+    checker proves or ignores, never assumes."""
+    hints = []
+    for item in recorded:
+        q = None if item.exact is None else item.exact.rational_value()
+        if q is None and item.value.imag.is_zero() and item.value.real.rad().is_zero():
+            q = _dyadic(item.value.real)
+        if q is not None:
+            hints.append(q)
+    return tuple(hints)
 
 
 def _dyadic(x: arb) -> fmpq:

@@ -87,6 +87,8 @@ class Reader:
 
     def __init__(self) -> None:
         self.tree_nodes = 0
+        self.orders: dict[int, str] = {}
+        """The order N of every Q(zeta_N) an exact value was read in, with the path of its first value."""
 
     def read(self, cls: type[T], data: Any, where: str = "") -> T:
         """An instance of the dataclass ``cls`` from ``data`` (a SchemaError naming the field on any mismatch)."""
@@ -166,7 +168,7 @@ def _compile(tp: Any) -> ReadFn:
     if tp is Tree:
         return lambda reader, data, where: reader._tree(data, where, 0)
     if tp is ExactValue:
-        return lambda reader, data, where: ExactValue.read(data, where)
+        return _read_exact
     if dataclasses.is_dataclass(tp):
         return _compile_object(typing.cast(type, tp))
     if isinstance(tp, type) and issubclass(tp, enum.Enum):
@@ -181,6 +183,12 @@ def _compile(tp: Any) -> ReadFn:
         return member
     scalar = _scalar_reader(tp)
     return lambda reader, data, where: scalar(data, where)
+
+
+def _read_exact(reader: Reader, data: Any, where: str) -> ExactValue:
+    value = ExactValue.read(data, where)
+    reader.orders.setdefault(value.order, where)
+    return value
 
 
 def _compile_object(cls: type) -> ReadFn:

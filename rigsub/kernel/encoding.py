@@ -36,18 +36,25 @@ def dyadic(x: arf | arb) -> str:
     return f"{int(man)}*2^{int(exp)}"
 
 
+_DYADIC = re.compile(r"(-?[0-9]+)\*2\^(-?[0-9]+)")
+
+
 def read_dyadic(text: Any, where: str) -> arf:
-    """The exact binary number M*2^E."""
+    """The exact binary number M*2^E (each part a decimal integer of at most MAX_DIGITS digits)."""
     if not isinstance(text, str):
         raise SchemaError(f"{where}: expected a dyadic number 'M*2^E', got {str(text)[:40]}")
-    man_text, sep, exp_text = text.partition("*2^")
-    if not sep:
+    if len(text) > 2 * MAX_DIGITS + 8:
+        raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
+    match = _DYADIC.fullmatch(text)
+    if match is None:
         raise SchemaError(f"{where}: malformed dyadic number {text[:40]!r} (expected 'M*2^E')")
-    man = read_integer_text(man_text, where)
-    exp = read_integer_text(exp_text, where)
+    man_text, exp_text = match.groups()
+    if len(man_text.lstrip("-")) > MAX_DIGITS or len(exp_text.lstrip("-")) > MAX_DIGITS:
+        raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
+    exp = int(exp_text)
     if abs(exp) > MAX_DYADIC_EXPONENT:
         raise SchemaError(f"{where}: dyadic exponent {exp} out of range (|E| <= {MAX_DYADIC_EXPONENT})")
-    return arf((man, exp))
+    return arf((fmpz(man_text), exp))
 
 
 def real_ball(x: arb) -> dict[str, str]:

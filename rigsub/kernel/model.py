@@ -404,8 +404,9 @@ def dumps(data: Any) -> str:
     return json.dumps(data, sort_keys=True, separators=(",", ":"))
 
 
-def read_certificate(source: str | bytes | dict[str, Any]) -> Certificate:
-    """Parse and validate a certificate (its text, or the parsed JSON), checking schema name and version first.
+def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None = None) -> Certificate:
+    """Parse and validate a certificate (its text, or the parsed JSON), checking schema name and version first;
+    ``reader`` (a fresh one by default) keeps what the reading saw (tree nodes, the fields of the exact values).
 
     Raises SchemaError naming the field for anything malformed, oversized or of an unknown version.
     """
@@ -429,7 +430,7 @@ def read_certificate(source: str | bytes | dict[str, Any]) -> Certificate:
         raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {str(version)[:20]}")
     if version != SCHEMA_VERSION:
         raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
-    certificate = Reader().read(Certificate, data)
+    certificate = (reader or Reader()).read(Certificate, data)
     try:
         datetime.datetime.fromisoformat(certificate.created)
     except ValueError:
