@@ -453,3 +453,57 @@ def test_a_winding_number_other_than_one(every_proof: Data) -> None:
     rejected(data, "characteristic_map.winding.winding")
     data["characteristic_map"]["winding"]["winding"] = ball("1", "2")  # holds 1: a true, wide enclosure
     accepted(data, "certified")
+
+
+# -- the regular pieces are the characteristic map only where the rules are regular -----------------------------
+
+
+RING_RULE = """
+name = "ring-loop"
+lattice = "triangle"
+refinement = "primal"
+
+[regular]
+vertex = { center = "5/8", edge = "1/16" }
+edge = { endpoint = "3/8", wing = "1/8" }
+
+[extraordinary.vertex]
+center = "3/8 + (3/8 + cos(2*pi/n)/4)**2"
+edge = "(1 - (3/8 + (3/8 + cos(2*pi/n)/4)**2))/n"
+
+[[extraordinary.rows]]
+point = "2, 0"
+weights = { "center" = "1/12", "1, 0" = { "j=0" = "1/2", "j=1" = "1/12", "j=-1" = "1/12", default = "0" }, \
+"1, 1" = { "j=0" = "1/12", "j=-1" = "1/12", default = "0" }, "2, 0" = { "j=0" = "1/12", default = "0" } }
+"""
+"""Loop with a vertex rule (1/2, 1/12 instead of 5/8, 1/16) stated at the vertex points of the ring-1 vertices."""
+
+
+def ring_rule_forgery(monkeypatch: pytest.MonkeyPatch, tmp_path: Any) -> Data:
+    """The certificate an unguarded producer writes for RING_RULE at n = 5: its spectrum and eigenvector are those of
+    the stated rules, but the ring is refined by the stated rule, not the box spline's, so its Bézier data are the
+    regular pieces of the eigenvector's net, not this scheme's characteristic map. (rigsub's producer says so and
+    stops at the cone test; the forger lifts that guard.)"""
+    import rigsub.analysis.certify as producer
+    from rigsub import certify, load_scheme
+
+    path = tmp_path / "ring-loop.toml"
+    path.write_text(RING_RULE)
+    scheme = load_scheme(str(path))
+    assert certify(scheme, 5).certificate["characteristic_map"] is None  # type: ignore[index]
+    monkeypatch.setattr(producer, "ring_is_regular", lambda *_: True)
+    result = certify(scheme, 5)
+    assert result.verdict == "certified" and result.certificate is not None
+    data = result.certificate
+    assert [row["point"] for row in data["scheme"]["definition"]["extraordinary"]] == ["centre", [12, 0]]
+    assert data["characteristic_map"] is not None
+    return data
+
+
+def test_stated_rows_away_from_the_extraordinary_element_void_the_regular_map(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Any
+) -> None:
+    data = ring_rule_forgery(monkeypatch, tmp_path)
+    rejected(data, "has a stated row", "not the characteristic map")
+    data["scheme"]["name"] = "loop"  # named after a shipped scheme, its rules are not that scheme's
+    rejected(data, "has a stated row")
