@@ -285,3 +285,26 @@ def test_a_closed_pipe_ends_the_checker_quietly(loop5: Data, tmp_path: Path) -> 
     assert first.startswith(b"ok")
     assert b"Traceback" not in errors and b"BrokenPipe" not in errors, errors
     assert process.returncode == 1  # not every certificate was checked
+
+
+def test_winding_pieces_share_their_edge_curve(loop5: Data, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Many dyadic winding pieces (a genuine subdivision of both boundary edges): each edge's curve is restricted
+    once, not once per piece (the per-piece work was a bivariate evaluation in Python fractions: 3 ms a piece)."""
+    from rigsub.check import pieces, winding
+
+    calls: list[int] = []
+    original = pieces.along_segment
+
+    def counted(*args: Any) -> Any:
+        calls.append(1)
+        return original(*args)
+
+    monkeypatch.setattr(winding, "along_segment", counted)
+    data = copy_of(loop5)
+    data["depth"] = 10
+    k = 64
+    data["characteristic_map"]["winding"]["pieces"] = [
+        {"edge": e, "start": f"{i}/{k}", "end": f"{i + 1}/{k}"} for e in (0, 1) for i in range(k)
+    ]
+    accepted(data, "certified")
+    assert 0 < len(calls) <= 2 * 4  # two edges, at most one restriction each per precision tried
