@@ -296,6 +296,14 @@ def _q(x: Fraction) -> fmpq:
     return fmpq(x.numerator, x.denominator)
 
 
+def along_segment(poly: Poly, start: tuple[Fraction, Fraction], end: tuple[Fraction, Fraction]) -> Poly:
+    """The piece on the segment start + t (end - start) of its local coordinates, as a polynomial in t (keys (k, 0)):
+    the substitution is exact, so the coefficients are sums of the piece's coefficients times rationals."""
+    s = _affine(start[0], end[0] - start[0], Fraction(0))
+    t = _affine(start[1], end[1] - start[1], Fraction(0))
+    return _compose(poly, (s, t))
+
+
 def line_bernstein(values_at: Any, degree: int, t0: Fraction, t1: Fraction) -> list[Any]:
     """Bernstein coefficients on [t0, t1] of a polynomial curve given as a function of the parameter."""
     values = [values_at(t0 + (t1 - t0) * Fraction(r, degree)) for r in range(degree + 1)]
@@ -659,6 +667,7 @@ def _rational(w: Num) -> fmpq:
 __all__ = [
     "RegularPieces",
     "Row",
+    "along_segment",
     "chart_derivatives",
     "check_layout",
     "line_bernstein",

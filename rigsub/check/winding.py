@@ -16,7 +16,7 @@ from flint import acb, arb
 from rigsub.check.charmap import MapClaims
 from rigsub.check.enclosures import inside
 from rigsub.check.geometry import local_coordinates
-from rigsub.check.pieces import line_bernstein, poly_eval
+from rigsub.check.pieces import along_segment, line_bernstein, poly_eval
 from rigsub.check.report import CheckFailure
 from rigsub.kernel.model import Winding, WindingPiece
 from rigsub.kernel.truth import Truth
@@ -92,6 +92,8 @@ def _turning(claims: MapClaims, pieces: tuple[WindingPiece, ...], where: str) ->
     covered: dict[int, list[tuple[Fraction, Fraction]]] = {e: [] for e in range(len(chain))}
     total = arb(0)
     finest = Fraction(1, 2 ** (claims.depth + 4))
+    curves: dict[int, Any] = {}
+    """Each boundary edge's curve, a polynomial in the edge's parameter (made once per edge, not once per piece)."""
     for i, piece in enumerate(pieces):
         place = f"{where}[{i}]"
         e, t0, t1 = piece.edge, piece.start, piece.end
@@ -102,15 +104,14 @@ def _turning(claims: MapClaims, pieces: tuple[WindingPiece, ...], where: str) ->
             raise CheckFailure(f"{place} is not a dyadic piece of its edge (halved from [0, 1])")
         if length < finest:
             raise CheckFailure(f"{place} halves its edge more than the recorded depth + 4 = {claims.depth + 4} times")
-        k, start, end = chain[e]
-        s0, q0 = local_coordinates(cells[k], (Fraction(start[0]), Fraction(start[1])))
-        s1, q1 = local_coordinates(cells[k], (Fraction(end[0]), Fraction(end[1])))
-        poly = claims.maps[k]
+        if e not in curves:
+            k, start, end = chain[e]
+            a = local_coordinates(cells[k], (Fraction(start[0]), Fraction(start[1])))
+            b = local_coordinates(cells[k], (Fraction(end[0]), Fraction(end[1])))
+            curves[e] = along_segment(claims.maps[k], a, b)
 
-        def value_at(
-            t: Fraction, poly: Any = poly, s0: Fraction = s0, q0: Fraction = q0, s1: Fraction = s1, q1: Fraction = q1
-        ) -> acb:
-            return poly_eval(poly, s0 + (s1 - s0) * t, q0 + (q1 - q0) * t)
+        def value_at(t: Fraction, curve: Any = curves[e]) -> acb:
+            return poly_eval(curve, t, Fraction(0))
 
         control = line_bernstein(value_at, degree, t0, t1)
         direction = (control[0] + control[-1]).conjugate()
