@@ -12,6 +12,7 @@ from rigsub.api import check
 from rigsub.check import check_certificate
 from rigsub.kernel.model import dumps
 from tests.forging import (
+    TUNED,
     Data,
     accepted,
     ball,
@@ -58,7 +59,7 @@ def test_untampered_certificates_pass_and_bind(name: str, n: int, params: dict[s
     report = check(data)
     assert report.ok, (name, n, report.reasons)
     assert report.verdict == producer_verdict(name, n, **params)
-    assert report.bound is (None if "-to-" in name or "swap" in name else True)
+    assert report.bound is (None if name in TUNED else True)  # a tuned scheme is not a shipped one
 
 
 def test_changed_eigenvalue(loop5: Data) -> None:

@@ -284,7 +284,7 @@ def exact_zero_near_lambda() -> dict[str, Any]:
     rules = scheme.rules(6)
     matrix = build_subdivision_matrix(rules)
     basis = derive_patch_basis(rules, scheme.patch_layout)
-    other = SimpleNamespace(exact=lambda: SimpleNamespace(exact=NEAR))
+    other = SimpleNamespace(exact=lambda: SimpleNamespace(exact=NEAR))  # stands for the producer's Eigenvalue
     zero = exact_jacobian_zero(matrix, BlockSpectra(RotationSymmetry(matrix), {}, {}), other, basis)  # type: ignore[arg-type]
     assert zero is not None and zero.eigenvalue == NEAR
     record = ExactZero(
