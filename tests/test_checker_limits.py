@@ -308,3 +308,11 @@ def test_winding_pieces_share_their_edge_curve(loop5: Data, monkeypatch: pytest.
     ]
     accepted(data, "certified")
     assert 0 < len(calls) <= 2 * 4  # two edges, at most one restriction each per precision tried
+
+
+@pytest.mark.usefixtures("no_checking")
+def test_a_json_integer_beyond_pythons_digit_limit_is_malformed_input(loop5: Data) -> None:
+    """Python refuses to convert integers of more than 4300 digits; that is bad input, not a defect of the checker."""
+    text = json.dumps(loop5).replace('"depth": 6', '"depth": ' + "9" * 5000, 1)
+    assert "9" * 5000 in text
+    rejected(text, "malformed certificate", "digits")
