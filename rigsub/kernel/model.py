@@ -417,6 +417,8 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
             data = json.loads(source, parse_constant=_no_constant)
         except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise SchemaError(f"not JSON: {err}") from None
+        except ValueError as err:  # an integer beyond Python's digit limit for conversions
+            raise SchemaError(f"not JSON that this checker reads: {str(err)[:120]}") from None
         except RecursionError:
             raise SchemaError("not JSON that this checker reads: nested too deeply") from None
     else:
