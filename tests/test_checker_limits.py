@@ -316,3 +316,21 @@ def test_a_json_integer_beyond_pythons_digit_limit_is_malformed_input(loop5: Dat
     text = json.dumps(loop5).replace('"depth": 6', '"depth": ' + "9" * 5000, 1)
     assert "9" * 5000 in text
     rejected(text, "malformed certificate", "digits")
+
+
+@pytest.mark.usefixtures("no_checking")
+@pytest.mark.parametrize(
+    ("field", "value", "shown"),
+    [
+        ("depth", 10**5000, "got <an integer of about 5001 digits>"),
+        ("valence", [0] * 10**6, "valence must be an integer, got [0, 0, 0, 0, ...]"),
+        ("precision", {"a": {"b": {"c": {"d": 1}}}}, "precision must be an integer, got {'a': {'b': {'c': {...}}}}"),
+    ],
+    ids=["huge-integer", "long-list", "deep-object"],
+)
+def test_rejections_show_any_python_value_briefly(loop5: Data, field: str, value: Any, shown: str) -> None:
+    """A parsed certificate (the library's dict input) may hold what JSON text cannot: an integer beyond Python's
+    4300-digit str() limit made the error message itself fail (reported as a checker defect)."""
+    data = copy_of(loop5)
+    data[field] = value
+    rejected(data, shown)
