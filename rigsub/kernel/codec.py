@@ -28,7 +28,7 @@ from rigsub.kernel.encoding import (
     read_real_ball,
     real_ball,
 )
-from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.errors import SchemaError, brief
 from rigsub.kernel.limits import MAX_DEPTH, MAX_ITEMS, MAX_TEXT, MAX_TREE_NODES
 
 
@@ -103,7 +103,7 @@ class Reader:
                 raise SchemaError(f"{where}: a tree leaf is '+', '-' or '?', got {data[:10]!r}")
             return data
         if not isinstance(data, list) or not 1 <= len(data) <= 4:
-            raise SchemaError(f"{where}: a tree node is a list of 1 to 4 subtrees, got {str(data)[:40]}")
+            raise SchemaError(f"{where}: a tree node is a list of 1 to 4 subtrees, got {brief(data)}")
         if depth >= MAX_DEPTH:
             raise SchemaError(f"{where}: a tree deeper than {MAX_DEPTH} levels")
         return Tree(self._tree(item, _path(where, i), depth + 1) for i, item in enumerate(data))
@@ -143,7 +143,7 @@ def _compile(tp: Any) -> ReadFn:
 
         def literal(reader: Reader, data: Any, where: str) -> Any:
             if not isinstance(data, (str, int)) or data not in allowed:
-                raise SchemaError(f"{where} must be one of {options}, got {str(data)[:40]}")
+                raise SchemaError(f"{where} must be one of {options}, got {brief(data)}")
             return data
 
         return literal
@@ -177,7 +177,7 @@ def _compile(tp: Any) -> ReadFn:
 
         def member(reader: Reader, data: Any, where: str) -> Any:
             if not isinstance(data, str) or data not in members:
-                raise SchemaError(f"{where} must be one of {shown}, got {str(data)[:40]}")
+                raise SchemaError(f"{where} must be one of {shown}, got {brief(data)}")
             return members[data]
 
         return member
@@ -200,7 +200,7 @@ def _compile_object(cls: type) -> ReadFn:
             raise SchemaError(f"{where or 'the certificate'} must be an object, got {_kind(data)}")
         for key in data:
             if key not in keys:
-                raise SchemaError(f"unexpected field {_path(where, str(key))[:200]} (this schema has no such field)")
+                raise SchemaError(f"unexpected field {_path(where, brief(key, 200))} (this schema has no such field)")
         values = {}
         for name, key, fn in fields:
             if key not in data:
@@ -269,20 +269,20 @@ def _bound(extra: Any, value: Any, where: str) -> None:
         low, high = extra.low, extra.high
         if (low is not None and value < low) or (high is not None and value > high):
             bounds = f">= {low}" if high is None else f"<= {high}" if low is None else f"in {low}..{high}"
-            raise SchemaError(f"{where} must be an integer {bounds}, got {value}")
+            raise SchemaError(f"{where} must be an integer {bounds}, got {brief(value)}")
     elif isinstance(extra, MaxItems) and len(value) > extra.count:
         raise SchemaError(f"{where} holds {len(value)} entries, at most {extra.count} are allowed")
 
 
 def _read_bool(data: Any, where: str) -> bool:
     if type(data) is not bool:
-        raise SchemaError(f"{where} must be true or false, got {str(data)[:40]}")
+        raise SchemaError(f"{where} must be true or false, got {brief(data)}")
     return data
 
 
 def _read_int(data: Any, where: str) -> int:
     if type(data) is not int:
-        raise SchemaError(f"{where} must be an integer, got {str(data)[:40]}")
+        raise SchemaError(f"{where} must be an integer, got {brief(data)}")
     return data
 
 

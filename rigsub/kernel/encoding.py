@@ -14,7 +14,7 @@ from typing import Any
 
 from flint import acb, arb, arf, fmpq, fmpz
 
-from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.errors import SchemaError, brief
 from rigsub.kernel.limits import MAX_DIGITS, MAX_DYADIC_EXPONENT, MAX_ORDER
 
 _INTEGER = re.compile(r"-?[0-9]+")
@@ -42,7 +42,7 @@ _DYADIC = re.compile(r"(-?[0-9]+)\*2\^(-?[0-9]+)")
 def read_dyadic(text: Any, where: str) -> arf:
     """The exact binary number M*2^E (each part a decimal integer of at most MAX_DIGITS digits)."""
     if not isinstance(text, str):
-        raise SchemaError(f"{where}: expected a dyadic number 'M*2^E', got {str(text)[:40]}")
+        raise SchemaError(f"{where}: expected a dyadic number 'M*2^E', got {brief(text)}")
     if len(text) > 2 * MAX_DIGITS + 8:
         raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
     match = _DYADIC.fullmatch(text)
@@ -68,7 +68,7 @@ def read_real_ball(data: Any, where: str) -> arb:
     """The ball [mid - rad, mid + rad]: the midpoint exactly as written, the radius rounded up to Arb's radius
     precision (never rounded at the working precision)."""
     if not isinstance(data, dict) or set(data) != {"mid", "rad"}:
-        raise SchemaError(f"{where}: expected a ball {{'mid', 'rad'}}, got {str(data)[:60]}")
+        raise SchemaError(f"{where}: expected a ball {{'mid', 'rad'}}, got {brief(data, 60)}")
     mid, rad = read_dyadic(data["mid"], f"{where}.mid"), read_dyadic(data["rad"], f"{where}.rad")
     if rad < 0:
         raise SchemaError(f"{where}: negative ball radius")
@@ -82,7 +82,7 @@ def complex_ball(z: acb) -> dict[str, dict[str, str]]:
 
 def read_complex_ball(data: Any, where: str) -> acb:
     if not isinstance(data, dict) or set(data) != {"re", "im"}:
-        raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {str(data)[:60]}")
+        raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {brief(data, 60)}")
     return acb(read_real_ball(data["re"], f"{where}.re"), read_real_ball(data["im"], f"{where}.im"))
 
 
@@ -94,7 +94,7 @@ def rational(q: fmpq) -> str:
 def read_rational(text: Any, where: str) -> fmpq:
     """An exact rational 'p/q' or 'p' (q > 0, at most MAX_DIGITS digits each)."""
     if not isinstance(text, str):
-        raise SchemaError(f"{where}: expected an exact rational 'p/q', got {str(text)[:40]}")
+        raise SchemaError(f"{where}: expected an exact rational 'p/q', got {brief(text)}")
     if len(text) > 2 * MAX_DIGITS + 2:
         raise SchemaError(f"{where}: a rational of more than {MAX_DIGITS} digits")
     match = _RATIONAL.fullmatch(text)
@@ -140,10 +140,10 @@ class ExactValue:
         if isinstance(data, str):
             return ExactValue.of_rational(read_rational(data, where))
         if not isinstance(data, dict) or set(data) != {"order", "coeffs"}:
-            raise SchemaError(f"{where}: expected 'p/q' or {{'order': N, 'coeffs': [...]}}, got {str(data)[:60]}")
+            raise SchemaError(f"{where}: expected 'p/q' or {{'order': N, 'coeffs': [...]}}, got {brief(data, 60)}")
         order, coeffs = data["order"], data["coeffs"]
         if type(order) is not int or not 1 <= order <= MAX_ORDER:
-            raise SchemaError(f"{where}.order must be an integer in 1..{MAX_ORDER}, got {str(order)[:20]}")
+            raise SchemaError(f"{where}.order must be an integer in 1..{MAX_ORDER}, got {brief(order, 20)}")
         if not isinstance(coeffs, list) or len(coeffs) > order:
             raise SchemaError(f"{where}.coeffs must be a list of at most {order} rationals")
         return ExactValue(order, tuple(read_rational(c, f"{where}.coeffs[{i}]") for i, c in enumerate(coeffs)))

@@ -1,5 +1,7 @@
 """Errors: a user's bad input (one line: what is wrong, what is accepted), undecided comparisons, bad certificates."""
 
+import reprlib
+
 
 class RigsubError(Exception):
     """A problem with the input, stated in one line: what is wrong and what is accepted."""
@@ -22,3 +24,23 @@ class Undecided(Exception):
 class SchemaError(ValueError):
     """A certificate that is not well-formed (missing or unknown field, wrong type or version, size out of range);
     the message names the field's path."""
+
+
+class _Brief(reprlib.Repr):
+    def repr_int(self, x: int, level: int) -> str:
+        bits = abs(x).bit_length()
+        if bits > 256:  # str() of an integer beyond 4300 digits raises, and a long one says nothing
+            return f"<an integer of about {int(bits * 0.30103) + 1} digits>"
+        return super().repr_int(x, level)
+
+
+_BRIEF = _Brief()
+_BRIEF.maxlevel, _BRIEF.maxlist, _BRIEF.maxdict, _BRIEF.maxother = 3, 4, 4, 40
+
+
+def brief(value: object, limit: int = 40) -> str:
+    """The start of an input value for an error message: bounded work and length, safe for any JSON value (a huge
+    integer, a deeply nested or long list); a string is shown as it is."""
+    if isinstance(value, str):
+        return value[:limit]
+    return _BRIEF.repr(value)[:limit]

@@ -23,7 +23,7 @@ from flint import acb, arb, fmpq
 
 from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, json_name, write
 from rigsub.kernel.encoding import ExactValue
-from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.errors import SchemaError, brief
 from rigsub.kernel.limits import MAX_DEPTH, MAX_FILE_BYTES, MAX_PRECISION, MAX_VALENCE, MIN_PRECISION
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
@@ -426,10 +426,10 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
     if not isinstance(data, dict):
         raise SchemaError("a certificate is a JSON object")
     if data.get("schema") != SCHEMA:
-        raise SchemaError(f"not a rigsub certificate (schema {str(data.get('schema'))[:40]!r})")
+        raise SchemaError(f"not a rigsub certificate (schema {brief(data.get('schema'))!r})")
     version = data.get("schema_version")
     if type(version) is not int:
-        raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {str(version)[:20]}")
+        raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {brief(version, 20)}")
     if version != SCHEMA_VERSION:
         raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
     certificate = (reader or Reader()).read(Certificate, data)
