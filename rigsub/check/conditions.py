@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from flint import acb, arb
+from flint import acb, arb, fmpq
 
 from rigsub.check.algebra import Matrix, rank, shifted
 from rigsub.check.eigen import Root, equal, is_root, modulus_is, modulus_is_square, negated, provably_real
@@ -159,6 +159,13 @@ def _compare(a: Located, b: Located, roots: dict[int, list[Root]]) -> int:
     raise Undecided("two eigenvalues' moduli are not separated at this precision")
 
 
+def _is_zero(r: Root) -> bool:
+    """Exactly: r = 0 (at once for a rational Laurent root; else as a root of z)."""
+    if r.laurent is not None and all(e == 0 for e, _ in r.laurent):
+        return sum((c for _, c in r.laurent), fmpq(0)) == 0
+    return is_root(r, [ZERO, ONE])
+
+
 def _absolute(r: Root) -> Root:
     """|r| for a real r whose sign its ball decides (or that is exactly zero)."""
     if r.ball.real > 0 or (r.value is not None and r.value.is_zero()):
@@ -176,7 +183,7 @@ def _curvature(
     unit: Root,
     exact_block: Callable[[int], Matrix],
 ) -> SpectralFacts:
-    nonzero = [(j, r) for j, r in rest if not (r.ball.contains(0) and is_root(r, [ZERO, ONE]))]
+    nonzero = [(j, r) for j, r in rest if not (r.ball.contains(0) and _is_zero(r))]
     lam_blocks = blocks.orbit(blocks.subdominant_block)
     if not nonzero:
         return SpectralFacts(

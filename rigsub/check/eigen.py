@@ -35,6 +35,9 @@ from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.symbol import Laurent, SharedEigenvalues, Symbol, laurent_ball
 from rigsub.kernel.errors import Undecided
 
+_CONSTANTS: dict[Laurent, Num] = {}
+"""Rational Laurent roots met before (the same in every block and valence); bounded."""
+
 
 class Root:
     """A distinct eigenvalue: ``ball`` isolates it among the block's eigenvalues (and among the roots of ``poly``);
@@ -66,7 +69,11 @@ class Root:
     def of_laurent(terms: Laurent, n: int, j: int, multiplicity: int = 1) -> Root:
         """The eigenvalue sum c_e zeta_n^(j e): a rational (constant terms) at once, else built on demand."""
         if all(e == 0 for e, _ in terms):
-            value = Num.rational(sum((c for _, c in terms), fmpq(0)))
+            value = _CONSTANTS.get(terms)
+            if value is None:
+                if len(_CONSTANTS) >= 256:
+                    _CONSTANTS.clear()
+                value = _CONSTANTS[terms] = Num.rational(sum((c for _, c in terms), fmpq(0)))
             return Root(value.ball(), multiplicity, value, laurent=terms, at=(n, j))
         return Root(laurent_ball(terms, n, j), multiplicity, laurent=terms, at=(n, j))
 
@@ -162,11 +169,12 @@ def components(pattern: list[set[int]]) -> list[list[int]]:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass
 class SymbolView:
     """Block j of a symmetry whose blocks are B(zeta_n^j) for one Laurent matrix B (rigsub.check.symbol): the
-    eigenvalue of a 1 x 1 diagonal block is its entry, exactly, and a rational x (a hint) that is an eigenvalue of
-    a larger diagonal block for every omega is that block's eigenvalue in the one isolating ball holding x."""
+    eigenvalue of a 1 x 1 diagonal block is its entry, exactly; a larger diagonal block's entries are enclosed from
+    B; and the rationals the certificate names (``hints``) that are eigenvalues of a diagonal block for every omega
+    (proved once, exactly) are divided out of its characteristic polynomial."""
 
     symbol: Symbol
     shared: SharedEigenvalues
@@ -177,24 +185,44 @@ class SymbolView:
     def diagonal(self, i: int) -> Root:
         return Root.of_laurent(self.symbol.get((i, i), ()), self.n, self.j)
 
-    def known(self, part: list[int], ball: acb) -> Num | None:
-        for x in self.hints:
-            if ball.contains(x) and self.shared.everywhere(part, x):
-                return Num.rational(x)
+    def ball_part(self, part: list[int]) -> acb_mat:
+        """The diagonal block on ``part`` in balls at the working precision."""
+        return acb_mat([[laurent_ball(self.symbol.get((a, b), ()), self.n, self.j) for b in part] for a in part])
+
+    def shared_roots(self, part: list[int]) -> list[fmpq]:
+        """The distinct hints that are eigenvalues of the diagonal block on ``part`` for every omega."""
+        return [x for x in dict.fromkeys(self.hints) if self.shared.everywhere(part, x)]
+
+
+def _deflated_roots(sub: acb_mat, shared: list[fmpq], make: Callable[[], Poly]) -> list[Root] | None:
+    """The eigenvalues of a diagonal block with the exact eigenvalues ``shared`` divided out: p = prod (z - x) q
+    exactly, so the ball quotient of the ball characteristic polynomial encloses q; its isolated roots and the
+    points x, when all are disjoint, are the block's distinct eigenvalues, each simple. None when they are not
+    disjoint (the caller isolates the whole polynomial)."""
+    poly = sub.charpoly()
+    for x in shared:
+        poly = divmod(poly, acb_poly([-x, 1]))[0]
+    balls = isolated(poly) if poly.degree() >= 1 else []
+    points = [acb(x) for x in shared]
+    if any(b.overlaps(x) for b in balls for x in points):
         return None
+    return [Root(x, 1, Num.rational(q)) for x, q in zip(points, shared, strict=True)] + [
+        Root(b, 1, None, make) for b in balls
+    ]
 
 
 def block_roots(
     parts: list[list[int]],
-    ball: acb_mat,
+    ball_block: Callable[[], acb_mat],
     exact: Callable[[list[int]], Matrix],
     size: int,
     symbol: SymbolView | None = None,
 ) -> list[Root]:
-    """Every distinct eigenvalue of a block with exact multiplicities (``parts``: its triangular components; ``ball``:
-    the block in balls; ``exact(part)``: the exact diagonal block of a component; ``symbol``: the block as B(omega)
-    at a root of unity, when the symmetry has a rational symbol)."""
+    """Every distinct eigenvalue of a block with exact multiplicities (``parts``: its triangular components;
+    ``ball_block()``: the block in balls, built when a component needs it; ``exact(part)``: the exact diagonal block of
+    a component; ``symbol``: the block as B(omega) at a root of unity, when the symmetry has a rational symbol)."""
     roots: list[Root] = []
+    ball: acb_mat | None = None
     for part in parts:
         if len(part) == 1:
             if symbol is not None:
@@ -203,19 +231,26 @@ def block_roots(
             value = exact(part)[0][0]
             roots.append(Root(value.ball(), 1, value))
             continue
-        sub = acb_mat([[ball[a, b] for b in part] for a in part])
+
+        def make(part: list[int] = part) -> Poly:
+            return monic(charpoly(exact(part)))
+
+        if symbol is not None:
+            sub = symbol.ball_part(part)
+            shared = symbol.shared_roots(part)
+            found = _deflated_roots(sub, shared, make) if shared else None
+            if found is not None:
+                roots.extend(found)
+                continue
+        else:
+            ball = ball_block() if ball is None else ball
+            sub = acb_mat([[ball[a, b] for b in part] for a in part])
         try:
             balls = isolated(sub.charpoly())
         except ValueError:
             roots.extend(_exact_roots(charpoly(exact(part))))
             continue
-
-        def make(part: list[int] = part) -> Poly:
-            return monic(charpoly(exact(part)))
-
-        for b in balls:
-            known = None if symbol is None else symbol.known(part, b)
-            roots.append(Root(b, 1, known, None if known is not None else make))
+        roots.extend(Root(b, 1, None, make) for b in balls)
     merged = merge(roots)
     if sum(r.multiplicity for r in merged) != size:
         raise Undecided("the eigenvalue count of a block does not match its size")

@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from fractions import Fraction
+from functools import partial
 from typing import Any
 
 from flint import acb, acb_poly, arb, ctx, fmpq
@@ -237,7 +238,8 @@ class _Checker:
             view = None
             if j and symbol is not None and shared is not None:
                 view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues))
-            mine = block_roots(parts, self.blocks.ball(j), self._exact_part(j), self.blocks.size(j), view)
+            ball_block = partial(self.blocks.ball, j)
+            mine = block_roots(parts, ball_block, self._exact_part(j), self.blocks.size(j), view)
             self._match(mine, spectrum.blocks[j].eigenvalues, j)
             roots[j] = mine
         self.verified.append(f"every eigenvalue of blocks 0..{n // 2} enclosed by the checker; the recorded ones hold")

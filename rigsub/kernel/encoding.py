@@ -36,6 +36,11 @@ def dyadic(x: arf | arb) -> str:
     return f"{int(man)}*2^{int(exp)}"
 
 
+_DYADICS: dict[str, arf] = {}
+_DYADICS_LIMIT = 4096
+"""Recently read dyadic texts (certificates repeat 0, 1/16, ... in every block); bounded."""
+
+
 _DYADIC = re.compile(r"(-?[0-9]+)\*2\^(-?[0-9]+)")
 
 
@@ -45,6 +50,9 @@ def read_dyadic(text: Any, where: str) -> arf:
         raise SchemaError(f"{where}: expected a dyadic number 'M*2^E', got {brief(text)}")
     if len(text) > 2 * MAX_DIGITS + 8:
         raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
+    known = _DYADICS.get(text)
+    if known is not None:
+        return known
     match = _DYADIC.fullmatch(text)
     if match is None:
         raise SchemaError(f"{where}: malformed dyadic number {text[:40]!r} (expected 'M*2^E')")
@@ -54,7 +62,11 @@ def read_dyadic(text: Any, where: str) -> arf:
     exp = int(exp_text)
     if abs(exp) > MAX_DYADIC_EXPONENT:
         raise SchemaError(f"{where}: dyadic exponent {exp} out of range (|E| <= {MAX_DYADIC_EXPONENT})")
-    return arf((fmpz(man_text), exp))
+    value = arf((int(man_text), exp))
+    if len(_DYADICS) >= _DYADICS_LIMIT:
+        _DYADICS.clear()
+    _DYADICS[text] = value
+    return value
 
 
 def real_ball(x: arb) -> dict[str, str]:
@@ -67,7 +79,7 @@ def real_ball(x: arb) -> dict[str, str]:
 def read_real_ball(data: Any, where: str) -> arb:
     """The ball [mid - rad, mid + rad]: the midpoint exactly as written, the radius rounded up to Arb's radius
     precision (never rounded at the working precision)."""
-    if not isinstance(data, dict) or set(data) != {"mid", "rad"}:
+    if not isinstance(data, dict) or len(data) != 2 or "mid" not in data or "rad" not in data:
         raise SchemaError(f"{where}: expected a ball {{'mid', 'rad'}}, got {brief(data, 60)}")
     mid, rad = read_dyadic(data["mid"], f"{where}.mid"), read_dyadic(data["rad"], f"{where}.rad")
     if rad < 0:
@@ -81,14 +93,15 @@ def complex_ball(z: acb) -> dict[str, dict[str, str]]:
 
 
 def read_complex_ball(data: Any, where: str) -> acb:
-    if not isinstance(data, dict) or set(data) != {"re", "im"}:
+    if not isinstance(data, dict) or len(data) != 2 or "re" not in data or "im" not in data:
         raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {brief(data, 60)}")
     return acb(read_real_ball(data["re"], f"{where}.re"), read_real_ball(data["im"], f"{where}.im"))
 
 
 def rational(q: fmpq) -> str:
     """'p/q', or 'p' for an integer."""
-    return str(q) if q.q != 1 else str(q.p)
+    numerator, denominator = int(q.p), int(q.q)
+    return str(numerator) if denominator == 1 else f"{numerator}/{denominator}"
 
 
 def read_rational(text: Any, where: str) -> fmpq:
