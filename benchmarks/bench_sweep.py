@@ -1,10 +1,11 @@
-"""Benchmark of `rigsub sweep loop --valence 3..1000`: total time with every core and with one worker, time per
-valence against n with a linear and a power-law fit.
+"""Benchmark of `rigsub sweep loop --valence 3..1000` against the float64 baseline over the same valences (one core),
+with 1 worker, every core, and a local Dask cluster of as many workers; time per valence against n with a linear
+and a power-law fit.
 
-    python benchmarks/bench_sweep.py [--range 3..1000] [--scheme loop]
+    python benchmarks/bench_sweep.py [--range 3..1000] [--scheme loop] [--no-dask]
 
 Each run starts from an empty store in a temporary directory (the command a nightly job runs) and prints
-markdown tables.
+markdown tables. Speed-ups are only meaningful on an otherwise idle machine: the header prints the load average.
 """
 
 from __future__ import annotations
@@ -15,14 +16,15 @@ import os
 import tempfile
 from pathlib import Path
 
-from timing import command_time
+from baseline import FloatProgram
+from timing import command_time, machine
 
 from rigsub.cli import parse_valences
 from rigsub.sweep.store import Store
 
 
-def timed_sweep(scheme: str, span: str, workers: str, store: Path) -> float:
-    argv = ["sweep", scheme, "--valence", span, "--store", str(store), "--workers", workers, "--progress", "never"]
+def timed_sweep(scheme: str, span: str, store: Path, *extra: str) -> float:
+    argv = ["sweep", scheme, "--valence", span, "--store", str(store), "--progress", "never", *extra]
     return command_time(argv, accepted=(0, 1, 3))
 
 
@@ -39,35 +41,54 @@ def fit_line(xs: list[float], ys: list[float]) -> tuple[float, float, float]:
     return a, b, 1 - residual / total if total else 1.0
 
 
+def dask_sweep(scheme: str, span: str, store: Path, workers: int) -> float | None:
+    """The same sweep on a local Dask cluster of ``workers`` single-threaded processes (None without distributed)."""
+    try:
+        from distributed import LocalCluster
+    except ImportError:
+        return None
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        return timed_sweep(scheme, span, store, "--executor", "dask", "--scheduler", cluster.scheduler_address)
+
+
 def main_benchmark() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--range", default="3..1000")
     parser.add_argument("--scheme", default="loop")
+    parser.add_argument("--no-dask", action="store_true")
     args = parser.parse_args()
-    if sum(n >= 50 for n in parse_valences(args.range)) < 3:
+    valences = parse_valences(args.range)
+    if sum(n >= 50 for n in valences) < 3:
         raise SystemExit("the power-law fit needs at least 3 valences >= 50 in --range (e.g. 3..1000)")
     cores = os.cpu_count() or 1
+    print(f"machine: {machine()}\n")
+    baseline = FloatProgram(args.scheme, valences).seconds()
     with tempfile.TemporaryDirectory() as tmp:
-        t_all = timed_sweep(args.scheme, args.range, "auto", Path(tmp) / "auto.db")
-        with Store(Path(tmp) / "auto.db", create=False) as store:
+        t_one = timed_sweep(args.scheme, args.range, Path(tmp) / "one.db", "--workers", "1")
+        t_all = timed_sweep(args.scheme, args.range, Path(tmp) / "all.db", "--workers", str(cores))
+        t_dask = None if args.no_dask else dask_sweep(args.scheme, args.range, Path(tmp) / "dask.db", cores)
+        with Store(Path(tmp) / "one.db", create=False) as store:
             rows = list(store.rows())
-        t_one = timed_sweep(args.scheme, args.range, "1", Path(tmp) / "one.db")
     counts: dict[str, int] = {}
     for row in rows:
         counts[row.verdict] = counts.get(row.verdict, 0) + 1
-    print(f"## `rigsub sweep {args.scheme} --valence {args.range}` on {cores} cores\n")
-    print("| workers | total | valences | verdicts |")
-    print("|---:|---:|---:|---|")
-    verdict_text = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
-    print(f"| auto ({cores}) | {t_all:.1f} s | {len(rows)} | {verdict_text} |")
-    print(f"| 1 | {t_one:.1f} s | {len(rows)} | |")
-    print(f"\nspeed-up of {cores} workers over 1: {t_one / t_all:.2f}\n")
+    verdicts = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+    print(f"## `rigsub sweep {args.scheme} --valence {args.range}` ({len(rows)} valences: {verdicts})\n")
+    print("| run | total | ratio to the float64 baseline (one core) | speed-up over 1 worker |")
+    print("|---|---:|---:|---:|")
+    print(f"| float64 baseline (benchmarks/baseline.py, spectra only) | {baseline:.1f} s | 1 | |")
+    print(f"| 1 worker | {t_one:.1f} s | {t_one / baseline:.2f} | 1 |")
+    print(f"| {cores} workers (local processes) | {t_all:.1f} s | **{t_all / baseline:.2f}** | {t_one / t_all:.2f} |")
+    if t_dask is not None:
+        ratio, speed_up = t_dask / baseline, t_one / t_dask
+        print(f"| {cores} Dask workers (LocalCluster) | {t_dask:.1f} s | {ratio:.2f} | {speed_up:.2f} |")
+    print()
     xs = [float(r.valence) for r in rows]
     ys = [r.seconds for r in rows]
     a, b, r2 = fit_line(xs, ys)
     big = [(x, y) for x, y in zip(xs, ys, strict=True) if x >= 50]
     _, k, r2_log = fit_line([math.log(x) for x, _ in big], [math.log(y) for _, y in big])
-    print("| time per valence | value |")
+    print("| time per valence (1 worker) | value |")
     print("|---|---:|")
     for lo, hi in ((3, 10), (90, 110), (490, 510), (980, 1000)):
         sample = [y for x, y in zip(xs, ys, strict=True) if lo <= x <= hi]

@@ -51,8 +51,9 @@ CREATE TABLE IF NOT EXISTS results (
 @dataclass(frozen=True)
 class Row:
     """One stored result. Balls (lambda, mu, p_star) are JSON text of {"mid", "rad"} decimals; ``certificate`` is
-    the certificate's JSON text; an ``error`` verdict carries the traceback; ``attempts`` is the attempt on which
-    the task finished (1 unless a worker process died while it was running)."""
+    the certificate's JSON text (rows read from a store), or its zlib compression (a worker's result, stored as it
+    is); an ``error`` verdict carries the traceback; ``attempts`` is the attempt on which the task finished (1
+    unless a worker process died while it was running)."""
 
     scheme: str
     params: str
@@ -71,7 +72,7 @@ class Row:
     attempts: int
     worker: str
     created: str
-    certificate: str | None
+    certificate: str | bytes | None
     traceback: str | None
 
     @property
@@ -192,10 +193,11 @@ class Store:
     def add(self, row: Row) -> bool:
         """Store one result atomically; False (and nothing changed) when its key is already stored.
 
-        The certificate is stored zlib-compressed (its JSON repeats long dyadic numbers).
+        The certificate is stored zlib-compressed (its JSON repeats long dyadic numbers); a worker sends it
+        compressed already.
         """
         values = [getattr(row, f.name) for f in fields(Row)]
-        if row.certificate is not None:
+        if isinstance(row.certificate, str):
             values[COLUMNS.index("certificate")] = zlib.compress(row.certificate.encode())
         placeholders = ", ".join("?" for _ in values)
         with self.transaction():

@@ -7,6 +7,7 @@ import os
 import socket
 import time
 import traceback
+import zlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,15 +74,16 @@ def run_task(task: Task) -> dict[str, Any]:
             "precision": result.precision,
             "depth": result.depth,
         }
-        text = None
+        blob = None
         if result.proofs is not None:
             text = dumps(build_certificate(result, scheme.patch_layout).to_json())
             columns = certificate_columns(read_certificate(text))
+            blob = zlib.compress(text.encode())  # here, in the worker: the coordinator only stores it
         return {
             **columns,
             "seconds": time.perf_counter() - start,
             "worker": worker,
-            "certificate": text,
+            "certificate": blob,
             "traceback": None,
         }
     except Exception as err:  # a defect or an unexpected input: recorded, the sweep goes on

@@ -31,6 +31,7 @@ class MidpointTriangle:
         stencils(regular, self.LAYOUT, self.name)
         self.grid = grid
         self.refine = keep_and_midpoints(grid)
+        self._midpoint_rows: dict[Label, Row] = {}
 
     def extraordinary(self) -> list[Label]:
         return []
@@ -47,8 +48,15 @@ class MidpointTriangle:
         weight = Num.rational(fmpq(1, 3 * len(triangles)))
         for triangle in triangles:
             for corner in triangle:
-                for old, w in self.refine.row(corner).items():
+                for old, w in self._midpoint_row(corner).items():
                     add(row, old, w * weight)
+        return row
+
+    def _midpoint_row(self, label: Label) -> Row:
+        """The midpoint-refined net's row of ``label`` (read only; each computed once per check)."""
+        row = self._midpoint_rows.get(label)
+        if row is None:
+            row = self._midpoint_rows[label] = self.refine.row(label)
         return row
 
 
