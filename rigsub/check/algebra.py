@@ -7,11 +7,11 @@ Polynomials are lists of Num coefficients, low degree first, without trailing ze
 from __future__ import annotations
 
 from math import gcd
-from typing import TypeVar
 
 from flint import acb_poly, fmpq_poly
 
 from rigsub.check.numbers import ONE, ZERO, Num
+from rigsub.kernel.structure import berkowitz
 
 Matrix = list[list[Num]]
 Poly = list[Num]
@@ -138,40 +138,7 @@ def charpoly(entries: Matrix) -> Poly:
         return [ONE]
     order = common_field(entries)
     a = [[Num(order, x.lifted(order)) for x in line] for line in entries]
-    return trim(berkowitz(a, Num(order, fmpq_poly([])), Num(order, fmpq_poly([1]))))
-
-
-R = TypeVar("R", Num, fmpq_poly)
-
-
-def berkowitz(a: list[list[R]], zero: R, one: R) -> list[R]:
-    """The coefficients of det(z I - A), low degree first, over any commutative ring (division-free: Berkowitz
-    1984), for a non-empty square matrix."""
-    size = len(a)
-    vect = [one, zero - a[0][0]]
-    for k in range(1, size):
-        row = [a[k][i] for i in range(k)]
-        v = [a[i][k] for i in range(k)]
-        column = [one, zero - a[k][k]]
-        for _ in range(k):
-            column.append(zero - _dot(row, v, zero))
-            v = [_dot(a[i][:k], v, zero) for i in range(k)]
-        new = []
-        for i in range(k + 2):
-            acc = zero
-            for m in range(min(i, k) + 1):
-                if i - m < len(column):
-                    acc = acc + column[i - m] * vect[m]
-            new.append(acc)
-        vect = new
-    return list(reversed(vect))
-
-
-def _dot(a: list[R], b: list[R], zero: R) -> R:
-    total = zero
-    for x, y in zip(a, b, strict=True):
-        total = total + x * y
-    return total
+    return trim(list(reversed(berkowitz(a, Num(order, fmpq_poly([])), Num(order, fmpq_poly([1]))))))
 
 
 def rank(entries: Matrix) -> int:
@@ -199,14 +166,19 @@ def shifted(entries: Matrix, x: Num) -> Matrix:
     return [[a - (x if r == c else ZERO) for c, a in enumerate(row)] for r, row in enumerate(entries)]
 
 
+def _dot(a: list[Num], b: list[Num]) -> Num:
+    total = ZERO
+    for x, y in zip(a, b, strict=True):
+        total = total + x * y
+    return total
+
+
 def matrix_poly(entries: Matrix, p: Poly) -> Matrix:
     """p(A) exactly (Horner)."""
     size = len(entries)
     result = [[ZERO] * size for _ in range(size)]
     for c in reversed(p):
-        product = [
-            [_dot(result[i], [entries[k][j] for k in range(size)], ZERO) for j in range(size)] for i in range(size)
-        ]
+        product = [[_dot(result[i], [entries[k][j] for k in range(size)]) for j in range(size)] for i in range(size)]
         result = [[product[i][j] + (c if i == j else ZERO) for j in range(size)] for i in range(size)]
     return result
 

@@ -34,6 +34,7 @@ from rigsub.check.algebra import (
 from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.symbol import Laurent, SharedEigenvalues, Symbol, laurent_ball
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.structure import strongly_connected_components
 
 _CONSTANTS: dict[Laurent, Num] = {}
 """Rational Laurent roots met before (the same in every block and valence); bounded."""
@@ -122,51 +123,8 @@ class Root:
 
 def components(pattern: list[set[int]]) -> list[list[int]]:
     """Strongly connected components of a dependency pattern (row i depends on column j), in an order that makes
-    the matrix block upper triangular (Tarjan, iterative)."""
-    index: dict[int, int] = {}
-    low: dict[int, int] = {}
-    on_stack: set[int] = set()
-    stack: list[int] = []
-    out: list[list[int]] = []
-    counter = 0
-    for root in range(len(pattern)):
-        if root in index:
-            continue
-        work = [(root, iter(sorted(pattern[root])))]
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, successors = work[-1]
-            advanced = False
-            for succ in successors:
-                if succ not in index:
-                    index[succ] = low[succ] = counter
-                    counter += 1
-                    stack.append(succ)
-                    on_stack.add(succ)
-                    work.append((succ, iter(sorted(pattern[succ]))))
-                    advanced = True
-                    break
-                if succ in on_stack:
-                    low[node] = min(low[node], index[succ])
-            if advanced:
-                continue
-            work.pop()
-            if work:
-                low[work[-1][0]] = min(low[work[-1][0]], low[node])
-            if low[node] == index[node]:
-                component = []
-                while True:
-                    w = stack.pop()
-                    on_stack.discard(w)
-                    component.append(w)
-                    if w == node:
-                        break
-                out.append(sorted(component))
-    out.reverse()
-    return out
+    the matrix block upper triangular (rigsub.kernel.structure)."""
+    return strongly_connected_components(pattern)
 
 
 @dataclass

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from flint import acb, arb, fmpq, fmpq_poly
 
-from rigsub.check.algebra import berkowitz
+from rigsub.kernel.structure import berkowitz
 
 Laurent = tuple[tuple[int, fmpq], ...]
 """sum c_e omega^e with rational c_e (sorted by e): an exact value at omega = zeta_n^j for every n and j."""
@@ -69,5 +69,5 @@ class SharedEigenvalues:
                 top = max(coefficients, default=-1)
                 line.append(fmpq_poly([coefficients.get(d, fmpq(0)) for d in range(top + 1)]))
             entries.append(line)
-        constant = berkowitz(entries, fmpq_poly([]), fmpq_poly([1]))[0]  # det(0 I - A) = (-1)^m det A
+        constant = berkowitz(entries, fmpq_poly([]), fmpq_poly([1]))[-1]  # det(0 I - A) = (-1)^m det A
         return bool(constant.is_zero())

@@ -9,6 +9,7 @@ from flint import acb_mat, fmpq, fmpq_mat
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
 from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.structure import strongly_connected_components
 
 
 def _inverse(x: Exact) -> Exact:
@@ -63,58 +64,9 @@ class ExactMatrix:
         return ExactMatrix(len(indices), rows)
 
     def block_triangular_components(self) -> list[list[int]]:
-        """Strongly connected components of the exact nonzero pattern, in an order making M block upper triangular.
-
-        Row i depending on column j (an exact nonzero) is an edge i -> j; in the
-        returned order every edge goes to the same or a later component, so
-        the eigenvalues of M are those of the diagonal blocks, with
-        multiplicities (Tarjan's algorithm, iterative).
-        """
-        index: dict[int, int] = {}
-        low: dict[int, int] = {}
-        on_stack: set[int] = set()
-        stack: list[int] = []
-        components: list[list[int]] = []
-        counter = 0
-        for root in range(self.size):
-            if root in index:
-                continue
-            work = [(root, iter(sorted(self.rows[root])))]
-            index[root] = low[root] = counter
-            counter += 1
-            stack.append(root)
-            on_stack.add(root)
-            while work:
-                node, successors = work[-1]
-                advanced = False
-                for succ in successors:
-                    if succ not in index:
-                        index[succ] = low[succ] = counter
-                        counter += 1
-                        stack.append(succ)
-                        on_stack.add(succ)
-                        work.append((succ, iter(sorted(self.rows[succ]))))
-                        advanced = True
-                        break
-                    if succ in on_stack:
-                        low[node] = min(low[node], index[succ])
-                if advanced:
-                    continue
-                work.pop()
-                if work:
-                    parent = work[-1][0]
-                    low[parent] = min(low[parent], low[node])
-                if low[node] == index[node]:
-                    component = []
-                    while True:
-                        w = stack.pop()
-                        on_stack.discard(w)
-                        component.append(w)
-                        if w == node:
-                            break
-                    components.append(sorted(component))
-        components.reverse()
-        return components
+        """Strongly connected components of the exact nonzero pattern, in an order making M block upper triangular
+        (rigsub.kernel.structure): the eigenvalues of M are those of the diagonal blocks, with multiplicities."""
+        return strongly_connected_components([list(row) for row in self.rows])
 
     def charpoly(self) -> FieldPoly:
         """det(z I - M), exactly (FLINT for rational matrices, Hessenberg reduction otherwise)."""

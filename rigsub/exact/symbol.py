@@ -13,10 +13,9 @@ those exceptional orders are left to the generic exact route.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from math import gcd
-from typing import Any, cast
+from typing import cast
 
 from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
 
@@ -27,40 +26,13 @@ from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.structure import berkowitz
 
 Laurent = dict[int, fmpq]
 """A Laurent polynomial sum c_e omega^e, as a map exponent -> nonzero rational coefficient."""
 
 _CTX = fmpq_mpoly_ctx.get(("y", "w"), "lex")
 _Y, _W = _CTX.gens()
-
-
-def berkowitz(entries: Sequence[Sequence[Any]], zero: Any, one: Any) -> list[Any]:
-    """Coefficients [1, c_1, ..., c_n] of det(y I - A) = sum c_k y^(n-k), division-free (Berkowitz 1984)."""
-    n = len(entries)
-    if n == 0:
-        return [one]
-    vect: list[Any] = [one, zero - entries[0][0]]
-    for k in range(1, n):
-        row = [entries[k][j] for j in range(k)]
-        col = [entries[i][k] for i in range(k)]
-        column: list[Any] = [one, zero - entries[k][k]]
-        v = col
-        for _ in range(k):
-            s = zero
-            for a, b in zip(row, v, strict=True):
-                s = s + a * b
-            column.append(zero - s)
-            v = [sum((entries[i][j] * v[j] for j in range(k)), zero) for i in range(k)]
-        new = []
-        for i in range(k + 2):
-            s = zero
-            for m in range(min(i, k) + 1):
-                if i - m < len(column):
-                    s = s + column[i - m] * vect[m]
-            new.append(s)
-        vect = new
-    return vect
 
 
 @dataclass(frozen=True)

@@ -8,13 +8,12 @@ one). Adding an operator is adding a module here that defines ``OPERATOR``.
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
 from typing import Protocol
 
 from rigsub.check.lattice import Grid, Label
 from rigsub.check.numbers import Num
 from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.structure import registered
 
 Row = dict[Label, Num]
 Stencils = dict[str, dict[str, Num]]
@@ -74,17 +73,7 @@ def stencils(regular: Stencils, layout: dict[str, tuple[str, ...]], operator: st
     return regular
 
 
-def _discover() -> dict[str, OperatorType]:
-    found: dict[str, OperatorType] = {}
-    for info in pkgutil.iter_modules(__path__):
-        module = importlib.import_module(f"{__name__}.{info.name}")
-        operator = getattr(module, "OPERATOR", None)
-        if operator is not None:
-            found[operator.name] = operator
-    return found
-
-
-OPERATORS: dict[str, OperatorType] = _discover()
+OPERATORS: dict[str, OperatorType] = registered(__name__, __path__, "OPERATOR")
 
 
 def operator_for(name: str) -> OperatorType:

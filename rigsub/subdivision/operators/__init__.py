@@ -9,8 +9,6 @@ such points are the ones a scheme states rows for. Adding an operator is adding 
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
 from collections.abc import Mapping
 from fractions import Fraction
 from typing import ClassVar, Protocol
@@ -19,6 +17,7 @@ from flint import fmpq
 
 from rigsub.exact.cyclotomic import Exact, exact_is_zero, simplify
 from rigsub.kernel.errors import SchemeError
+from rigsub.kernel.structure import registered
 from rigsub.subdivision.lattice import CenterKind, Label, LatticeKind
 from rigsub.subdivision.mesh import Mesh
 
@@ -82,17 +81,7 @@ def checked_table(table: Table, layout: dict[str, tuple[str, ...]], operator: st
     return table
 
 
-def _discover() -> dict[str, Operator]:
-    found: dict[str, Operator] = {}
-    for info in pkgutil.iter_modules(__path__):
-        module = importlib.import_module(f"{__name__}.{info.name}")
-        operator = getattr(module, "OPERATOR", None)
-        if operator is not None:
-            found[operator.name] = operator
-    return found
-
-
-OPERATORS: dict[str, Operator] = _discover()
+OPERATORS: dict[str, Operator] = registered(__name__, __path__, "OPERATOR")
 
 
 def operator_for(name: str) -> Operator:
