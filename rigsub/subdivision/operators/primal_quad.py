@@ -5,13 +5,11 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import ClassVar
 
-from rigsub.subdivision.lattice import CENTER, CenterKind, Label, LatticeKind
-from rigsub.subdivision.mesh import Mesh
-from rigsub.subdivision.operators import Stencil, Table, checked_table
-from rigsub.subdivision.operators.primal_split import primal_split
+from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.operators.primal_split import PrimalSplitOperator
 
 
-class PrimalQuad:
+class PrimalQuad(PrimalSplitOperator):
     """New vertex point: center * v + edge * (edge neighbours) + diagonal * (face-diagonal neighbours); new edge
     point: endpoint * (its ends) + wing * (the four other corners of its two faces); new face point: corner * (each
     corner). The extraordinary vertex's rule is stated by the scheme."""
@@ -32,14 +30,6 @@ class PrimalQuad:
         "face": {"corner": 4},
     }
     default_radius: ClassVar[Fraction] = Fraction(3)
-
-    def refine(
-        self, table: Table, mesh: Mesh, limit: int, with_faces: bool
-    ) -> tuple[Mesh | None, dict[Label, Stencil]]:
-        return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
-
-    def extraordinary(self) -> list[Label]:
-        return [CENTER]
 
 
 OPERATOR = PrimalQuad()

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from rigsub.subdivision.lattice import Label
+from typing import ClassVar
+
+from rigsub.subdivision.lattice import CENTER, Label
 from rigsub.subdivision.mesh import Face, Mesh
-from rigsub.subdivision.operators import Stencil, Table, add
+from rigsub.subdivision.operators import Stencil, Table, add, checked_table
 
 
 def primal_split(table: Table, mesh: Mesh, limit: int, with_faces: bool) -> tuple[Mesh | None, dict[Label, Stencil]]:
@@ -77,3 +79,20 @@ def primal_split(table: Table, mesh: Mesh, limit: int, with_faces: bool) -> tupl
         return None, stencils
     kept = [f for f in faces if all(v in stencils for v in f)]
     return Mesh(ch, kept), stencils
+
+
+class PrimalSplitOperator:
+    """The refinement and the extraordinary points shared by the primal operators (their stencil layouts differ):
+    one primal split by the regular stencils; the extraordinary vertex's rule is stated by the scheme."""
+
+    name: ClassVar[str]
+    layout: ClassVar[dict[str, tuple[str, ...]]]
+
+    def refine(
+        self, table: Table, mesh: Mesh, limit: int, with_faces: bool
+    ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
+
+    def extraordinary(self) -> list[Label]:
+        return [CENTER]
+

@@ -5,13 +5,11 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import ClassVar
 
-from rigsub.subdivision.lattice import CENTER, CenterKind, Label, LatticeKind
-from rigsub.subdivision.mesh import Mesh
-from rigsub.subdivision.operators import Stencil, Table, checked_table
-from rigsub.subdivision.operators.primal_split import primal_split
+from rigsub.subdivision.lattice import CenterKind, LatticeKind
+from rigsub.subdivision.operators.primal_split import PrimalSplitOperator
 
 
-class PrimalTriangle:
+class PrimalTriangle(PrimalSplitOperator):
     """New vertex point: center * v + edge * (each neighbour); new edge point: endpoint * (its ends) + wing * (the
     opposite corners of its two triangles). The extraordinary vertex's rule is stated by the scheme."""
 
@@ -26,14 +24,6 @@ class PrimalTriangle:
         "edge": {"endpoint": 2, "wing": 2},
     }
     default_radius: ClassVar[Fraction] = Fraction(3)
-
-    def refine(
-        self, table: Table, mesh: Mesh, limit: int, with_faces: bool
-    ) -> tuple[Mesh | None, dict[Label, Stencil]]:
-        return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
-
-    def extraordinary(self) -> list[Label]:
-        return [CENTER]
 
 
 OPERATOR = PrimalTriangle()
