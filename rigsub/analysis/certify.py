@@ -31,12 +31,13 @@ from rigsub.analysis.spectrum import (
 from rigsub.analysis.winding import WindingProof, prove_winding
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.kernel.errors import RigsubError, Undecided
+from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_is_regular
+from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_scale
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
@@ -204,11 +205,14 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         wants_bezier = method in ("auto", "all", "bezier", "winding")
         if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
-        if wants_bezier and scheme.patch_layout is not None and not ring_is_regular(matrix.rules, scheme.patch_layout):
+        layout = scheme.patch_layout
+        scale = None if layout is None else ring_scale(matrix.rules, layout)
+        if wants_bezier and layout is not None and scale is None:
             if method in ("bezier", "winding") and blocked is None:
                 blocked = (
-                    "a stated row reaches the ring's control points one level down: the Bézier pieces of the regular "
-                    "part are not the characteristic map (try --method cones)"
+                    f"a stated row reaches the ring's control points one level down on every ring 2^k Omega, k <= "
+                    f"{MAX_RING_SCALE}: the Bézier pieces of the regular part are not the characteristic map (try "
+                    "--method cones)"
                 )
             wants_bezier = False
         if blocked is not None:
@@ -217,8 +221,8 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             final = _result(scheme, n, INCONCLUSIVE, blocked, spectrum, bits, depth, proofs, checks, {})
             return _with(final, escalate=False)
         basis = cmap = regular = derivative = winding = zero = None
-        if wants_bezier and scheme.patch_layout is not None:
-            basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
+        if wants_bezier and layout is not None and scale is not None:
+            basis = derive_patch_basis(matrix.rules, layout.at_scale(scale))
             try:
                 cmap = characteristic_map(matrix, spectra, lam, basis)
             except Undecided as undecided:

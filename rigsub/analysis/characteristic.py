@@ -12,6 +12,7 @@ reflection symmetry of S the normalised segment is then symmetric about the
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -21,8 +22,9 @@ from rigsub.analysis.blocks import BlockSpectra
 from rigsub.approx.float_blocks import float_hint_index
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.eigen import Eigenvalue, eigenvector_enclosure
-from rigsub.kernel.errors import Undecided
-from rigsub.subdivision.lattice import UNIT
+from rigsub.kernel.errors import SchemeError, Undecided
+from rigsub.subdivision.extension import extension
+from rigsub.subdivision.lattice import CENTER, UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix
 from rigsub.subdivision.patches import PatchBasis, Point, template_points
 
@@ -89,22 +91,50 @@ def subdominant_eigenvector(matrix: SubdivisionMatrix, spectra: BlockSpectra, la
     raise Undecided("the eigenvector of lambda could not be enclosed (reduced systems not provably nonsingular)")
 
 
+def beyond_neighbourhood(
+    matrix: SubdivisionMatrix, vector: Sequence[acb], lam: acb, points: Iterable[Point]
+) -> dict[Point, acb]:
+    """Enclosures of the block-1 eigenvector at the sector-0 copies of those chart-0 ``points`` that lie beyond the
+    neighbourhood, by the eigen-equation solved outwards (rigsub.subdivision.extension: the eigenvector of the whole
+    net, whose map on 2^k Omega is lambda^-k times the map on Omega)."""
+    charts = matrix.charts
+    positions = set()
+    for point in points:
+        label = charts.canonical(0, *point)
+        if label != CENTER and not matrix.contains(label):
+            positions.add((label[1], label[2]))
+    if not positions:
+        return {}
+    try:
+        plan = extension(matrix, positions)
+    except SchemeError as err:
+        raise Undecided(str(err), escalate=False) from None
+    return plan.balls(dict(zip(matrix.sector_labels, vector, strict=True)), lam)
+
+
 def characteristic_map(
     matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue, basis: PatchBasis
 ) -> CharacteristicMap:
-    """The normalised segment of the characteristic map (Undecided, with the reason, when it cannot be enclosed
-    and normalised at this precision)."""
+    """The normalised segment of the characteristic map over the layout's ring (Omega, or 2^k Omega when stated
+    rows reach Omega's refined templates; umlauf2000 §2-3), normalised at the ring's bisector corner (Undecided,
+    with the reason, when it cannot be enclosed and normalised at this precision)."""
     n = matrix.valence
     vector, used = subdominant_eigenvector(matrix, spectra, lam)
+    layout = basis.layout
+    templates = {cell: template_points(layout.template, cell) for cell in layout.ring_cells}
+    beyond = beyond_neighbourhood(matrix, vector, lam.ball, (p for points in templates.values() for p in points))
     raw: list[tuple[tuple[Point, ...], list[acb]]] = []
     control: dict[Point, acb] = {}
-    for cell in basis.layout.ring_cells:
-        control.update(spectra.symmetry.control_net(vector, template_points(basis.layout.template, cell)))
+    for cell in layout.ring_cells:
+        control.update(spectra.symmetry.control_net(vector, templates[cell], beyond))
         coeffs = [sum((control[p] * w for p, w in row), acb(0)) for row in basis.bezier_weights(cell)]
         raw.append((cell, coeffs))
     anchor = bisector_value(basis, raw)
     if anchor.contains(0):
-        raise Undecided("the characteristic map at the bisector point (1,1) is not provably nonzero; cannot normalise")
+        x, y = (c // UNIT for c in layout.bisector_corner)
+        raise Undecided(
+            f"the characteristic map at the bisector point ({x},{y}) is not provably nonzero; cannot normalise"
+        )
     factor = anchor.conjugate()
     patches = []
     for cell, coeffs in raw:
@@ -122,8 +152,9 @@ def characteristic_map(
 
 
 def bisector_value(basis: PatchBasis, raw: list[tuple[tuple[Point, ...], list[acb]]]) -> acb:
-    """The value of the (unnormalised) map at the domain point (1, 1): a corner coefficient of a ring cell."""
-    target = (UNIT, UNIT)
+    """The value of the (unnormalised) map at the ring's bisector corner (2^k, 2^k): a corner coefficient of the
+    first ring cell that has it (the point (1, 1) of Omega: k = 0)."""
+    target = basis.layout.bisector_corner
     for cell, coeffs in raw:
         if target in cell:
             corner = cell.index(target)
@@ -138,4 +169,4 @@ def bisector_value(basis: PatchBasis, raw: list[tuple[tuple[Point, ...], list[ac
             i = du if corner in (1, 2) else 0
             j = dv if corner in (2, 3) else 0
             return coeffs[i * (dv + 1) + j]
-    raise ValueError("no ring cell has the bisector point (1, 1) as a corner")
+    raise ValueError(f"no ring cell has the bisector point {target} as a corner")

@@ -25,6 +25,11 @@ angles -pi/n and pi/n, the open sector into the open wedge between them
 (the Jacobian has one sign), so the n rotated segments are disjoint and each
 is injective (Thm 1's proof), i.e. the characteristic map is regular and
 injective.
+
+The segment's domain is Omega, or 2^k Omega (``regular_ring``) when stated rows
+next to the extraordinary element keep Omega's refined nets from refining by
+the regular mask: the map there is lambda^-k times the map on Omega
+(umlauf2000 §2-3), with the same cones.
 """
 
 from __future__ import annotations
@@ -37,9 +42,10 @@ from fractions import Fraction
 from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
-from rigsub.analysis.characteristic import subdominant_eigenvector
+from rigsub.analysis.characteristic import beyond_neighbourhood, subdominant_eigenvector
 from rigsub.exact.eigen import Eigenvalue
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
 from rigsub.subdivision.differences import (
     CONE_DIRECTIONS,
@@ -54,7 +60,7 @@ from rigsub.subdivision.differences import (
 )
 from rigsub.subdivision.lattice import UNIT, Charts, LatticeKind
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, children
+from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, children, scaled_ring
 
 SEGMENT_CELLS: dict[LatticeKind, tuple[tuple[Point, ...], ...]] = {
     LatticeKind.TRIANGLE: LOOP_RING,
@@ -250,14 +256,17 @@ def _cell_norm(kind: LatticeKind, cell: Sequence[Point]) -> int:
     return x + y if kind is LatticeKind.TRIANGLE else max(x, y)
 
 
-def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets) -> None:
-    """Check that the model behind the cone test describes the scheme (Undecided naming the first violation, which
-    more precision cannot change, otherwise).
+def regular_refinement(
+    matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets, cells: Sequence[Sequence[Point]]
+) -> None:
+    """Check that the model behind the cone test describes the scheme over the ring ``cells`` (Omega or 2^k Omega;
+    Undecided naming the first violation, which more precision cannot change, otherwise).
 
     The test computes the differences of refined nets in chart 0 by the
-    regular mask. That is the scheme's refinement of the labelled points when
-    the net points of the segment lie in the neighbourhood and, at every
-    level, each net point refines by the regular mask read through the charts.
+    regular mask. That is the scheme's refinement of the labelled points when,
+    at every level below the ring's own, each net point refines by the regular
+    mask read through the charts (the ring's own net points are entries of the
+    eigenvector, beyond the neighbourhood by rigsub.subdivision.extension).
     Cells at least ``far_norm`` from the centre (and their descendants) do so
     by construction; for the others (each point once: S is the same at every
     level), inside the neighbourhood each net point's
@@ -270,13 +279,7 @@ def regular_refinement(matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, 
     rules = matrix.rules
     charts = matrix.charts
     kind = rules.lattice
-    cells: list[tuple[Point, ...]] = list(SEGMENT_CELLS[kind])
     limit = rules.radius * UNIT
-    for cell in cells:
-        for e in CONE_DIRECTIONS:
-            for p in _net_points(cell, e, nets):
-                if charts.norm(charts.canonical(0, *p)) > limit:
-                    raise Undecided(f"the net of cell {cell} leaves the neighbourhood", escalate=False)
     stated_reach = max((Fraction(charts.norm(label)) for label, _ in rules.stated), default=Fraction(0))
     far = far_norm(kind, analysis, nets, stated_reach)
     level = [child for cell in cells for child in children(cell)]
@@ -306,12 +309,30 @@ def _unfaithful(charts: Charts, p: Point) -> str:
     return f"the refined net point {charts.canonical(0, *p)} is not refined by the regular stencils in chart 0"
 
 
-def cone_bases(kind: LatticeKind, nets: SegmentNets) -> dict[Index, tuple[Point, ...]]:
-    """For each cone direction e, the base points q of the ∇_e-differences of the segment net X."""
+def regular_ring(
+    matrix: SubdivisionMatrix, analysis: DifferenceAnalysis, nets: SegmentNets
+) -> tuple[int | None, Undecided | None]:
+    """(the smallest k <= MAX_RING_SCALE whose ring 2^k Omega passes ``regular_refinement``, why Omega does not),
+    or (None, why Omega does not). The map on 2^k Omega is lambda^-k times the map on Omega (x(u/2) = lambda x(u),
+    umlauf2000 §2-3), its derivatives along e (2 lambda)^-k times: the same cones, so umlauf2003 Thm 1's
+    conditions hold for one exactly when they hold for the other."""
+    first = None
+    for scale in range(MAX_RING_SCALE + 1):
+        try:
+            regular_refinement(matrix, analysis, nets, scaled_ring(SEGMENT_CELLS[matrix.rules.lattice], scale))
+        except Undecided as problem:
+            first = first or problem
+            continue
+        return scale, first
+    return None, first
+
+
+def cone_bases(cells: Sequence[Sequence[Point]], nets: SegmentNets) -> dict[Index, tuple[Point, ...]]:
+    """For each cone direction e, the base points q of the ∇_e-differences of the segment net X over ``cells``."""
     out: dict[Index, tuple[Point, ...]] = {}
     for e in CONE_DIRECTIONS:
         bases: set[Point] = set()
-        for cell in SEGMENT_CELLS[kind]:
+        for cell in cells:
             bases |= net_of(cell, nets[e])
         out[e] = tuple(sorted(bases, key=lambda p: (p[1], p[0])))
     return out
@@ -406,22 +427,29 @@ def prove_cones(
     base = matrix
     if matrix.rules.tuning:
         base = build_subdivision_matrix(dataclasses.replace(matrix.rules, tuning=()))
-    try:
-        regular_refinement(base, analysis, nets)
-    except Undecided as problem:
+    scale, problem = regular_ring(base, analysis, nets)
+    if scale is None:
+        assert problem is not None
         reason = f"the segment net is not refined regularly: {problem.reason}"
+        if MAX_RING_SCALE:
+            reason += f" (and on every ring 2^k Omega, k <= {MAX_RING_SCALE})"
         return ConeProof(Truth.UNKNOWN, "net", reason, nets=nets, schemes=schemes)
+    cells = scaled_ring(SEGMENT_CELLS[kind], scale)
     try:
         vector, index = subdominant_eigenvector(matrix, spectra, lam)
     except Undecided as undecided:
         return ConeProof(Truth.UNKNOWN, "eigenvector", undecided.reason, escalate=True, nets=nets, schemes=schemes)
-    bases_of = cone_bases(kind, nets)
+    bases_of = cone_bases(cells, nets)
     anchor = bisector_anchor(analysis.offset)
     points = {anchor}
     for e, bases in bases_of.items():
         for q in bases:
             points |= {q, (q[0] + e[0] * UNIT, q[1] + e[1] * UNIT)}
-    control = spectra.symmetry.control_net(vector, points)
+    try:
+        beyond = beyond_neighbourhood(matrix, vector, lam.ball, points)
+    except Undecided as undecided:
+        return ConeProof(Truth.UNKNOWN, "net", undecided.reason, nets=nets, schemes=schemes)
+    control = spectra.symmetry.control_net(vector, points, beyond)
     pivot = control[anchor]
     if pivot.contains(0):
         reason = "the bisector control point is not provably nonzero"
@@ -439,17 +467,18 @@ def prove_cones(
     search = _Search(nets, analysis)
     trees = tuple(
         search.prove(cell, {e: {q: differences[e][q] for q in net_of(cell, nets[e])} for e in CONE_DIRECTIONS}, depth)
-        for cell in SEGMENT_CELLS[kind]
+        for cell in cells
     )
+    on_ring = f" on the ring {2**scale} Omega" if scale else ""
     proof = ConeProof(
-        Truth.TRUE, "", whole[2], False, anchor, factor, cones, tuple(vector), index, nets, trees, schemes
+        Truth.TRUE, "", whole[2] + on_ring, False, anchor, factor, cones, tuple(vector), index, nets, trees, schemes
     )
     if search.failure is None:
         if whole[0] is Truth.TRUE:
             return proof
         reason = (
-            f"cone test with refined nets ({search.leaves} cells, depth <= {search.deepest}; on the unrefined net "
-            f"X: {whole[2]})"
+            f"cone test with refined nets{on_ring} ({search.leaves} cells, depth <= {search.deepest}; on the "
+            f"unrefined net X: {whole[2]})"
         )
         return dataclasses.replace(proof, reason=reason)
     truth, condition, reason = search.failure

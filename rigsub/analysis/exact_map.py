@@ -19,8 +19,10 @@ from rigsub.analysis.characteristic import Patch
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
 from rigsub.exact.eigen import Eigenvalue
+from rigsub.subdivision.extension import extension
+from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
-from rigsub.subdivision.patches import PatchBasis, Point
+from rigsub.subdivision.patches import PatchBasis, Point, template_points
 
 
 @dataclass(frozen=True)
@@ -58,9 +60,17 @@ def exact_jacobian_zero(
     if vector is None:
         return None
     exact_vector = vector
+    charts = matrix.charts
+    labels = [
+        charts.canonical(0, *p)
+        for cell in basis.layout.ring_cells
+        for p in template_points(basis.layout.template, cell)
+    ]
+    outside = {(label[1], label[2]) for label in labels if label != CENTER and not matrix.contains(label)}
+    beyond = extension(matrix, outside).exact(dict(zip(matrix.sector_labels, exact_vector, strict=True)), value)
 
     def control(point: Point) -> Exact:
-        return symmetry.exact_control(exact_vector, point)
+        return symmetry.exact_control(exact_vector, point, beyond)
 
     for k, cell in enumerate(basis.layout.ring_cells):
         coeffs = [simplify(sum((control(p) * w for p, w in row), fmpq(0))) for row in basis.bezier_weights(cell)]

@@ -12,7 +12,7 @@ from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.model import Definition, Patches, RowEntry, StatedRow, Tuning
 from rigsub.kernel.vocabulary import Centre, Lattice, Template
 from rigsub.subdivision.lattice import CENTER
-from rigsub.subdivision.patches import PatchLayout
+from rigsub.subdivision.patches import PatchLayout, ring_scale
 from rigsub.subdivision.rules import Row, Rules
 
 
@@ -44,7 +44,8 @@ def _row_entries(row: Row, n: int) -> tuple[RowEntry, ...]:
 
 def scheme_definition(rules: Rules, layout: PatchLayout | None) -> Definition:
     """The exact rule set at one valence: what the checker rebuilds S from (operator, regular stencils, stated
-    rows, and the tuning applied on top)."""
+    rows, and the tuning applied on top), with the pieces' layout over the ring 2^k Omega of the smallest k whose
+    refined templates have regular rows (rigsub.subdivision.patches.ring_scale; Omega when there is none)."""
     n = rules.valence
     stated = tuple(
         StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(dict(row), n)) for p, row in rules.stated
@@ -53,7 +54,9 @@ def scheme_definition(rules: Rules, layout: PatchLayout | None) -> Definition:
     patches = None
     if layout is not None:
         degree = (layout.degree,) if isinstance(layout.degree, int) else tuple(layout.degree)
-        patches = Patches(Template(layout.template.value), degree, tuple(layout.ring_cells), 6)
+        scale = ring_scale(rules, layout)
+        ring = layout.at_scale(scale).ring_cells if scale is not None else layout.ring_cells
+        patches = Patches(Template(layout.template.value), degree, tuple(ring), 6)
     return Definition(
         name=rules.name,
         lattice=Lattice(rules.lattice.value),

@@ -26,8 +26,12 @@ from rigsub.check.lattice import CENTRE, Grid, U
 from rigsub.check.neighbourhood import Neighbourhood, exact
 from rigsub.check.operators import operator_for
 from rigsub.check.report import CheckFailure
+from rigsub.check.ring import FARTHEST
+from rigsub.check.ring import name as ring_name
+from rigsub.check.ring import ring as ring_at
 from rigsub.kernel.codec import Tree
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.model import Cones, Definition, DifferenceScheme, MaskEntry, Net
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import ConeCondition
@@ -269,15 +273,16 @@ class Nets:
 
 
 def verify_regular_refinement(space: Neighbourhood, a: Mask, offset: int, nets: Nets, ring: tuple[Cell, ...]) -> None:
-    """Net points of the segment lie in the neighbourhood; at every level, every net point of a cell nearer the
-    centre than ``far_bound`` has the regular stencil read in chart 0 (the checker's own rows, stated rows
-    included; S is the same at every level, so each point is compared once); farther cells and their descendants
-    have it by the bound's argument."""
+    """At every level below the ring's own, every net point of a cell nearer the centre than ``far_bound`` has the
+    regular stencil read in chart 0 (the checker's own rows, stated rows included; S is the same at every level, so
+    each point is compared once); farther cells and their descendants have it by the bound's argument. The ring's
+    own net points are entries of the eigenvector (beyond the neighbourhood: rigsub.check.ring.Outward), within
+    ``FARTHEST`` of the centre."""
     grid = space.grid
     for cell in ring:
         for p in nets.points(cell):
-            if grid.norm(grid.canon(0, *p)) > space.radius:
-                raise CheckFailure("cones.nets: a cone net point lies outside the neighbourhood")
+            if grid.norm(grid.canon(0, *p)) > FARTHEST:
+                raise CheckFailure("cones.nets: a cone net point lies farther from the centre than any ring reaches")
     reach = max((Fraction(grid.norm(label)) for label in space.stated), default=Fraction(0))
     far = far_bound(grid.triangular, a, offset, nets, reach)
     level = [child for cell in ring for child in split(cell)]
@@ -293,6 +298,21 @@ def verify_regular_refinement(space: Neighbourhood, a: Mask, offset: int, nets: 
                         f"cones.nets: the refined net point {label} is not refined by the regular stencils"
                     )
         level = [child for cell in near for child in split(cell)]
+
+
+def regular_ring(space: Neighbourhood, a: Mask, offset: int, nets: Nets) -> tuple[int | None, str | None]:
+    """(the smallest k <= MAX_RING_SCALE whose ring 2^k Omega passes ``verify_regular_refinement``, why Omega does
+    not), or (None, why Omega does not). On 2^k Omega the map is lambda^-k times the map on Omega (x(u/2) =
+    lambda x(u)), its derivatives (2 lambda)^-k times those on Omega: the same cones (umlauf2003 Thm 1)."""
+    first = None
+    for scale in range(MAX_RING_SCALE + 1):
+        try:
+            verify_regular_refinement(space, a, offset, nets, ring_at(space.lattice, scale))
+        except CheckFailure as problem:
+            first = first or str(problem)
+            continue
+        return scale, first
+    return None, first
 
 
 def _plane_norm(triangular: bool, x: Fraction | int, y: Fraction | int) -> Fraction:
@@ -471,7 +491,7 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     if proved and condition is not None:
         raise CheckFailure(f"cones.condition is {condition.value!r}, but a proved cone test has no failing condition")
     definition = space.definition
-    ring = RING[definition.lattice.value]
+    omega = RING[definition.lattice.value]
     a, offset = regular_mask(definition)
     divided: dict[Point, Mask | None] = {}
     usable = True
@@ -492,12 +512,8 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
             return ConeResult(truth, note, _condition_problem(condition, (ConeCondition.DIFFERENCE_SCHEMES,), why))
         if not data.nets:
             raise CheckFailure("cones.nets is not recorded, but both difference schemes are convex and convergent")
-        nets = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, ring)
-        try:
-            verify_regular_refinement(space, a, offset, nets, ring)
-            regular = True
-        except CheckFailure:
-            regular = False
+        nets = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, omega)
+        regular = regular_ring(space, a, offset, nets)[0] is not None
         expected: tuple[ConeCondition, ...] = (ConeCondition.EIGENVECTOR, ConeCondition.NORMALISATION)
         if not regular:
             expected = (ConeCondition.NET, *expected)
@@ -511,8 +527,24 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     if not usable:
         raise CheckFailure("cones.differences are recorded, but a difference scheme is not convex and convergent")
     masks = {e: m for e, m in divided.items() if m is not None}
-    nets = Nets(data.nets, masks, offset, ring)
-    verify_regular_refinement(space, a, offset, nets, ring)
+    nets = Nets(data.nets, masks, offset, omega)
+    scale, problem = regular_ring(space, a, offset, nets)
+    if scale is None:
+        raise CheckFailure(f"{problem} (and on every ring 2^k Omega, k <= {MAX_RING_SCALE})")
+    ring = ring_at(definition.lattice.value, scale)
+    if len(data.trees) != len(ring):
+        lattice = definition.lattice.value
+        matching = [k for k in range(MAX_RING_SCALE + 1) if len(ring_at(lattice, k)) == len(data.trees)]
+        over = f" (those of the ring {ring_name(matching[0])})" if matching else ""
+        if matching and matching[0] < scale:
+            try:
+                verify_regular_refinement(space, a, offset, nets, ring_at(lattice, matching[0]))
+            except CheckFailure as failure:
+                over = f" (those of the ring {ring_name(matching[0])}, where {failure})"
+        raise CheckFailure(
+            f"{len(data.trees)} cone trees recorded (cones.trees){over}, but the smallest ring whose refined nets "
+            f"have regular rows is {ring_name(scale)}, of {len(ring)} cells"
+        )
     anchor = (U + offset, U + offset)
     if data.anchor != anchor:
         raise CheckFailure("cones.anchor: the cone normalisation is not at the bisector point")
@@ -550,8 +582,6 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
         inside(diffs.cone[1], _largest(args), f"{where}.cone[1] (the largest argument of B{e})")
     if seen != set(AXES):
         raise CheckFailure("cones.differences must record the differences of both axis directions")
-    if len(data.trees) != len(ring):
-        raise CheckFailure(f"{len(data.trees)} cone trees recorded (cones.trees), the segment has {len(ring)} cells")
     failures: list[Values] = []
     for k, (cell, tree) in enumerate(zip(ring, data.trees, strict=True)):
         start = {e: acb_mat([[values[e][q]] for q in nets.bases(cell, e)]) for e in AXES}

@@ -16,6 +16,7 @@ from rigsub.check.neighbourhood import Neighbourhood, exact
 from rigsub.check.numbers import ZERO, Num
 from rigsub.check.pieces import chart_derivatives, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure
+from rigsub.check.ring import Outward
 from rigsub.kernel.model import ExactZero
 
 
@@ -27,8 +28,10 @@ def verify_exact_zero(
     labels: list[tuple[int, int]],
     order: list[tuple[int, int]],
     cells: list[Cell],
+    outward: Outward,
 ) -> str:
-    """Verify the recorded exact zero (``labels``: the eigenvector's recorded labels, ``order``: sector 0's points)."""
+    """Verify the recorded exact zero (``labels``: the eigenvector's recorded labels, ``order``: sector 0's points;
+    on a ring 2^k Omega, entries beyond the neighbourhood from the eigen-equation by ``outward``, exactly)."""
     where = "characteristic_map.exact_zero"
     n = space.n
     value = exact(zero.eigenvalue, n, f"{where}.eigenvalue")
@@ -56,14 +59,17 @@ def verify_exact_zero(
     if not in_cell(cell, *point):
         raise CheckFailure(f"{where}.point {list(zero.point)} does not lie in patch {zero.patch}")
     grid = space.grid
-    position = {p: i for i, p in enumerate(order)}
+    entries = dict(zip(order, vector, strict=True))
+    basis = regular_pieces(space.definition).basis(cell)
+    at = {offset: grid.canon(0, cell[0][0] + offset[0], cell[0][1] + offset[1]) for offset in basis}
+    outward.exact(entries, value, {(label[1], label[2]) for label in at.values() if label != CENTRE})
     s, t = local_coordinates(cell, point)
     xu = xv = ZERO
-    for (dx, dy), phi in regular_pieces(space.definition).basis(cell).items():
-        label = grid.canon(0, cell[0][0] + dx, cell[0][1] + dy)
+    for offset, phi in basis.items():
+        label = at[offset]
         if label == CENTRE:
             continue
-        entry = vector[position[(label[1], label[2])]] * Num.zeta(n, label[0])
+        entry = entries[(label[1], label[2])] * Num.zeta(n, label[0])
         du, dv = chart_derivatives(cell, phi)
         xu = xu + entry * Num.rational(poly_eval(du, s, t) if du else 0)
         xv = xv + entry * Num.rational(poly_eval(dv, s, t) if dv else 0)

@@ -33,17 +33,19 @@ from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
-from rigsub.check.geometry import RING, Cell, local_coordinates, split
+from rigsub.check.geometry import Cell, local_coordinates
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
+from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
+from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
 from rigsub.kernel.errors import SchemaError, Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_TUNED_VALENCE
+from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_RING_SCALE, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
 from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
@@ -128,6 +130,8 @@ class _Checker:
         check_structure(self.space, rows)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
+        self.outward = Outward(self.space)
+        self.scale = 0
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
@@ -428,7 +432,7 @@ class _Checker:
                 block1 = self.exact_block(self.blocks.subdominant_block)
                 labels = list(vector_data.labels)
                 self.verified.append(
-                    verify_exact_zero(char.exact_zero, self.space, block1, lam, labels, self.order, cells)
+                    verify_exact_zero(char.exact_zero, self.space, block1, lam, labels, self.order, cells, self.outward)
                 )
                 zero = True
         cone_truth = None
@@ -477,27 +481,60 @@ class _Checker:
         vector = verified_eigenvector(self.blocks.ball(1), lam.ball, mine[labels[data.index]], start)
         for i, (p, v) in enumerate(zip(labels, data.entries, strict=True)):
             inside(v, vector[mine[p]], f"eigenvector.entries[{i}] (at {list(p)})")
-        self.vector = vector
-        self.position = mine
+        self.entries = {p: vector[mine[p]] for p in self.order}
+        self.lam = lam.ball
         self.verified.append("the eigenvector enclosure verified (Krawczyk), the recorded one holds it")
 
     def _control(self, x: int, y: int) -> acb:
-        """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry."""
+        """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry; beyond
+        the neighbourhood the entry of the whole net's eigenvector (rigsub.check.ring.Outward)."""
         label = self.space.grid.canon(0, x, y)
         if label == CENTRE:
             return acb(0)
         s, px, py = label
-        if (px, py) not in self.position:
-            raise CheckFailure(f"the control point {label} lies outside the neighbourhood")
-        return self.vector[self.position[(px, py)]] * _zeta(self.n, s)
+        if (px, py) not in self.entries:
+            self.outward.balls(self.entries, self.lam, {(px, py)})
+        return self.entries[(px, py)] * _zeta(self.n, s)
+
+    def _template(self, cell: Cell) -> list[tuple[int, int]]:
+        """The chart-0 control points of the checker's own piece over ``cell``."""
+        pieces = regular_pieces(self.c.scheme.definition)
+        return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
     def _ring_cells(self) -> list[Cell]:
-        patches = self.c.scheme.definition.patches
+        """The recorded ring, which must be 2^k Omega for the smallest k whose refined templates avoid every stated
+        row (derived here; rigsub.check.ring): only there are the regular pieces the characteristic map."""
+        definition = self.c.scheme.definition
+        patches = definition.patches
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
         cells = list(patches.ring_cells)
-        if cells != list(RING[self.c.scheme.definition.lattice.value]):
-            raise CheckFailure("scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega")
+        recorded = scale_of(cells, definition.lattice.value)
+        if recorded is None:
+            raise CheckFailure(
+                "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
+                f"2^k Omega (k <= {MAX_RING_SCALE})"
+            )
+        scale, _ = smallest_scale(self.space, self._template)
+        if recorded != scale:
+            spoiler = stated_template_point(self.space, self._template, ring(definition.lattice.value, recorded))
+            if spoiler is not None:
+                smallest = (
+                    f"the smallest ring that avoids them is {ring_name(scale)}"
+                    if scale is not None
+                    else (f"no ring 2^k Omega with k <= {MAX_RING_SCALE} avoids them")
+                )
+                raise CheckFailure(
+                    f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
+                    f"refined once, {spoiler}, has a stated row: the Bézier pieces of the regular part are not the "
+                    f"characteristic map there ({smallest})"
+                )
+            assert scale is not None
+            raise CheckFailure(
+                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but the smallest ring whose refined "
+                f"control points have regular rows is {ring_name(scale)}"
+            )
+        self.scale = scale
         return cells
 
     def _segment(self, char: Any, cells: list[Cell]) -> MapClaims:
@@ -505,7 +542,6 @@ class _Checker:
         patches = self.c.scheme.definition.patches
         assert patches is not None
         pieces = regular_pieces(self.c.scheme.definition)
-        self._regular_ring(pieces, cells)
         raw = []
         for cell in cells:
             poly: dict[tuple[int, int], Any] = {}
@@ -513,7 +549,7 @@ class _Checker:
                 value = self._control(cell[0][0] + dx, cell[0][1] + dy)
                 poly = poly_add(poly, {k: value * w for k, w in phi.items()})
             raw.append(poly)
-        anchor = _at_point(cells, raw, (U, U))
+        anchor = _at_point(cells, raw, (2**self.scale * U, 2**self.scale * U))
         if anchor.contains(0):
             raise Undecided("the map at the bisector point is not provably nonzero")
         factor = anchor.conjugate()
@@ -536,24 +572,6 @@ class _Checker:
                 inside(theirs, own, f"{where}.bezier[{i}]")
         self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
         return claims
-
-    def _regular_ring(self, pieces: Any, cells: list[Cell]) -> None:
-        """The pieces over the ring are the limit surface only if, one level down, every control point of every
-        sub-cell's template has the regular row: the refined eigenvector is lambda times itself (S v = lambda v), and
-        the two-scale relation of the regular pieces gives the same sub-cell pieces exactly when those rows are
-        regular. Those points are beyond every stated row (the centre's included), and deeper levels, whose norms
-        double, are beyond them too."""
-        grid = self.space.grid
-        reach = max((grid.norm(label) for label in self.space.stated), default=0)
-        for cell in cells:
-            for child in split(cell):
-                for dx, dy in pieces.basis(child):
-                    point = grid.canon(0, child[0][0] + dx, child[0][1] + dy)
-                    if point == CENTRE or grid.norm(point) <= reach:
-                        raise CheckFailure(
-                            f"a control point of the ring refined once, {point}, has a stated row: the Bézier pieces "
-                            "of the regular part are not the characteristic map there"
-                        )
 
     def _compare_outcome(self, outcome: MapOutcome) -> None:
         claim = self.c.claim

@@ -15,6 +15,8 @@ MAX_TUNED_VALENCE = 1000
 """Largest valence of a tuned definition (tuning is recomputed from exact characteristic polynomials in Q(zeta_n))."""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
+MAX_RING_SCALE = 2
+"""Largest k of the ring 2^k Omega over which the characteristic map is proved (3 * 4^k cells per segment)."""
 MAX_ORDER = 4 * MAX_VALENCE
 """Largest order N of a cyclotomic field Q(zeta_N) holding a weight; it must also be at most ORDER_PER_VALENCE * n
 (or MIN_ORDER_BOUND) for a definition at valence n."""

@@ -9,6 +9,11 @@ regular refinement maps the template of a cell to the templates of its four
 children (matrices A_i), and de Casteljau maps the Bézier coefficients of the
 cell to those of the children (D_i), so M_child A_i = D_i M_cell; with
 affine invariance (rows of M sum to 1) this linear system has one solution.
+
+The pieces over a ring are the characteristic map only where every refinement of their templates uses regular
+rows. Stated rows next to the extraordinary element break that on Omega; the ring 2^k Omega (``scaled_ring``,
+``ring_scale``) lies farther out and is an equally good domain: x(u/2) = lambda x(u) (umlauf2000 §2-3), so the map
+on 2^k Omega is lambda^-k times the map on Omega.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from flint import fmpq, fmpq_mat
 
 from rigsub.exact.bernstein import TensorBezier, TriBezier, tri_indices
 from rigsub.kernel.errors import SchemeError
+from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.subdivision.lattice import UNIT, Charts, Label
 from rigsub.subdivision.matrix import build_subdivision_matrix, regular_version
 from rigsub.subdivision.rules import Rules
@@ -41,15 +47,28 @@ class Template(enum.Enum):
 
 @dataclass(frozen=True)
 class PatchLayout:
-    """The polynomial structure of a scheme's regular part, and the cells of one segment of the ring (Omega)."""
+    """The polynomial structure of a scheme's regular part, and the cells of one segment of the ring: Omega, or
+    2^scale Omega (``at_scale``)."""
 
     template: Template
     degree: int | tuple[int, int]
     ring_cells: tuple[tuple[Point, ...], ...]
+    scale: int = 0
 
     @property
     def triangular(self) -> bool:
         return self.template is Template.BOX_222
+
+    def at_scale(self, scale: int) -> PatchLayout:
+        """The same pieces over the ring 2^scale Omega (this layout's ring being Omega)."""
+        if self.scale:
+            raise ValueError("at_scale scales the ring Omega, not an already scaled ring")
+        return dataclasses.replace(self, ring_cells=scaled_ring(self.ring_cells, scale), scale=scale)
+
+    @property
+    def bisector_corner(self) -> Point:
+        """The ring's corner (2^scale, 2^scale) on the bisector, where the segment is normalised (umlauf2000 §3)."""
+        return (2**self.scale * U, 2**self.scale * U)
 
 
 U = UNIT
@@ -159,10 +178,24 @@ class PatchBasis:
         return [[(p, w) for p, w in zip(points, row, strict=True) if w != 0] for row in self.matrix(cell)]
 
 
+def scaled_ring(cells: Sequence[Sequence[Point]], scale: int) -> tuple[tuple[Point, ...], ...]:
+    """The cells of 2^scale Omega from the cells of Omega: each split ``scale`` times in split4 order, coordinates
+    doubled at each split, so the result is unit cells of the same lattice covering the ring scaled by 2^scale."""
+    if not 0 <= scale <= MAX_RING_SCALE:
+        raise ValueError(f"ring scale {scale} is not in 0..{MAX_RING_SCALE}")
+    out = [tuple(cell) for cell in cells]
+    for _ in range(scale):
+        out = [child for cell in out for child in children(cell)]
+    return tuple(out)
+
+
 def ring_is_regular(rules: Rules, layout: PatchLayout) -> bool:
-    """Whether, one level down, every control point of every sub-cell of the ring lies beyond the scheme's stated
-    rows (and the centre): then the refined eigenvector (lambda times itself) is also the regularly refined one
-    there, and the pieces over the ring are the characteristic map (umlauf2000 §2's regular part)."""
+    """Whether, one level down, every control point of every sub-cell of the layout's ring lies beyond the scheme's
+    stated rows (and the centre): then the refined eigenvector (lambda times itself) is also the regularly refined
+    one there, and the pieces over the ring are the characteristic map (umlauf2000 §2's regular part).
+
+    Deeper levels need no check: a template's nearest point has the norm of the cell's anchor minus one step
+    (half a step on the dual grid), and refining at least doubles the anchors' norms."""
     charts = Charts(rules.lattice, rules.valence)
     reach = max((charts.norm(label) for label, _ in rules.stated), default=0)
     for cell in layout.ring_cells:
@@ -172,6 +205,15 @@ def ring_is_regular(rules: Rules, layout: PatchLayout) -> bool:
                 if label[0] < 0 or charts.norm(label) <= reach:
                     return False
     return True
+
+
+def ring_scale(rules: Rules, layout: PatchLayout) -> int | None:
+    """The smallest k <= MAX_RING_SCALE whose ring 2^k Omega (``layout.ring_cells`` being Omega) refines by regular
+    rows only (``ring_is_regular``), or None. k = 0 unless a stated row lies next to the extraordinary element."""
+    for scale in range(MAX_RING_SCALE + 1):
+        if ring_is_regular(rules, layout.at_scale(scale)):
+            return scale
+    return None
 
 
 def derive_patch_basis(rules: Rules, layout: PatchLayout) -> PatchBasis:

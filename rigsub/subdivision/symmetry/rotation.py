@@ -10,7 +10,7 @@ eigenvector v^ of block 1 gives the control net x_(k,p) = omega^k v^_p of the ch
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 from flint import acb, fmpq
 
@@ -75,17 +75,24 @@ class RotationSymmetry:
     def label_of(self, point: Point) -> Label:
         return self.matrix.charts.canonical(0, point[0], point[1])
 
-    def exact_control(self, vector: Sequence[Exact], point: Point) -> Exact:
-        """The control point at a chart-0 point from an exact eigenvector of block 1: zeta_n^s v^_p, exactly."""
+    def exact_control(
+        self, vector: Sequence[Exact], point: Point, beyond: Mapping[Point, Exact] | None = None
+    ) -> Exact:
+        """The control point at a chart-0 point from an exact eigenvector of block 1: zeta_n^s v^_p, exactly
+        (``beyond``: its entries at sector-0 points outside the neighbourhood, rigsub.subdivision.extension)."""
         label = self.label_of(point)
         if label == CENTER:
             return fmpq(0)
         s, x, y = label
-        entry = vector[self.matrix.sector_labels.index((x, y))]
+        position = (x, y)
+        entry = beyond[position] if beyond and position in beyond else vector[self.matrix.sector_labels.index(position)]
         return simplify(entry * CyclotomicField.of(self.n).zeta(s)) if s else entry
 
-    def control_net(self, vector: Sequence[acb], points: Iterable[Point]) -> dict[Point, acb]:
-        """omega^s times the block-1 entry of the label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre."""
+    def control_net(
+        self, vector: Sequence[acb], points: Iterable[Point], beyond: Mapping[Point, acb] | None = None
+    ) -> dict[Point, acb]:
+        """omega^s times the block-1 entry of the label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre.
+        ``beyond`` holds the entries at sector-0 points outside the neighbourhood (rigsub.subdivision.extension)."""
         position = {p: i for i, p in enumerate(self.matrix.sector_labels)}
         omega = acb(fmpq(2, self.n)).exp_pi_i()
         out: dict[Point, acb] = {}
@@ -95,5 +102,6 @@ class RotationSymmetry:
                 out[point] = acb(0)
             else:
                 s, x, y = label
-                out[point] = vector[position[(x, y)]] * omega**s
+                entry = vector[position[(x, y)]] if (x, y) in position or not beyond else beyond[(x, y)]
+                out[point] = entry * omega**s
         return out
