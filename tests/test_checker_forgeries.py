@@ -18,6 +18,7 @@ from rigsub.check.eigen import Root
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.neighbourhood import Neighbourhood
 from rigsub.check.numbers import Num
+from rigsub.check.ring import Outward
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.tuning import apply_tuning
 from rigsub.kernel.codec import Reader, write
@@ -310,7 +311,7 @@ def test_the_forged_exact_zero_is_genuine_but_for_its_eigenvalue(near_lambda: Da
     other = Root(value.ball(), 1, value)
     labels = [tuple(p) for p in near_lambda["eigenvector"]["labels"]]
     cells = [tuple(tuple(p) for p in cell) for cell in near_lambda["scheme"]["definition"]["patches"]["ring_cells"]]
-    note = verify_exact_zero(zero, space, block1, other, labels, order, cells)  # type: ignore[arg-type]
+    note = verify_exact_zero(zero, space, block1, other, labels, order, cells, Outward(space))  # type: ignore[arg-type]
     assert "vanishes exactly" in note
 
 

@@ -13,6 +13,7 @@ from rigsub import certify
 from rigsub.analysis.cones import Cone, cone_conditions
 from rigsub.api import check
 from rigsub.kernel.balls import precision
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
 from rigsub.schemes import get_scheme
 from rigsub.schemes.base import Scheme
@@ -129,7 +130,7 @@ class _Interpolating(Scheme):
 class _CentreWeightedMidpoint(Scheme):
     """The midpoint scheme with the row of the point (0, 6, 0) next to the centre moved by 1/8 towards the centre:
     convex difference schemes and a spectrum that certifies, but (0, 6, 0) no longer refines by the regular mask,
-    so the cone test's model does not describe the scheme."""
+    so the cone test's model does not describe the scheme over Omega; over 2 Omega it does."""
 
     name = "centre-weighted-midpoint-test"
 
@@ -143,22 +144,48 @@ class _CentreWeightedMidpoint(Scheme):
 
 
 @pytest.mark.parametrize("n", [4, 5, 7])
-def test_irregularly_refined_net_is_never_certified_by_cones(n: int) -> None:
-    r = certify(_CentreWeightedMidpoint(), n, method="cones")
-    assert r.verdict == "inconclusive"
-    assert r.proofs.cones.condition == "net"  # type: ignore[union-attr]
-    assert "the refined net point (0, 6, 0) is not refined by the regular stencils" in r.reason
+def test_an_irregularly_refined_net_moves_the_cone_test_to_2_omega(n: int) -> None:
+    from rigsub.analysis.cones import SEGMENT_CELLS, regular_refinement, segment_nets
+    from rigsub.subdivision.differences import difference_schemes
+
+    scheme = _CentreWeightedMidpoint()
+    matrix = build_subdivision_matrix(scheme.rules(n))
+    analysis = difference_schemes(matrix.rules)
+    nets = segment_nets(analysis, matrix.rules.lattice)
+    with pytest.raises(Undecided, match=r"the refined net point \(0, 6, 0\) is not refined by the regular stencils"):
+        regular_refinement(matrix, analysis, nets, SEGMENT_CELLS[matrix.rules.lattice])
+    r = certify(scheme, n, method="cones")
+    assert r.verdict == "certified", r.reason
+    assert r.proofs is not None and r.proofs.cones is not None
+    assert len(r.proofs.cones.trees) == 12 and "on the ring 2 Omega" in r.proofs.cones.reason
+    assert check(r.certificate).ok
+
+
+def test_without_a_ring_whose_net_refines_regularly_the_cone_test_is_inconclusive(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import rigsub.analysis.cones
+
+    monkeypatch.setattr(rigsub.analysis.cones, "MAX_RING_SCALE", 0)  # a producer that tries Omega only
+    for n in (4, 5, 7):
+        r = certify(_CentreWeightedMidpoint(), n, method="cones")
+        assert r.verdict == "inconclusive"
+        assert r.proofs.cones.condition == "net"  # type: ignore[union-attr]
+        assert "the refined net point (0, 6, 0) is not refined by the regular stencils" in r.reason
+        report = check(r.certificate)  # the checker finds the ring 2 Omega itself: the recorded condition is false
+        assert not report.ok and "cones.condition is 'net'" in report.reasons[0]
 
 
 def test_checker_rejects_a_cone_proof_whose_net_is_not_refined_regularly(monkeypatch: pytest.MonkeyPatch) -> None:
     import rigsub.analysis.cones
 
-    monkeypatch.setattr(rigsub.analysis.cones, "regular_refinement", lambda *_: None)  # a producer that skips it
+    monkeypatch.setattr(rigsub.analysis.cones, "regular_ring", lambda *_: (0, None))  # a producer that skips it
     forged = certify(_CentreWeightedMidpoint(), 5, method="cones")
     assert forged.verdict == "certified"
     report = check(forged.certificate)
     assert not report.ok
     assert "the refined net point (0, 6, 0) is not refined by the regular stencils" in report.reasons[0]
+    assert "the smallest ring whose refined nets have regular rows is 2 Omega" in report.reasons[0]
 
 
 @pytest.mark.parametrize("n", [4, 5, 7])

@@ -26,6 +26,7 @@ from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import build_subdivision_matrix
 from rigsub.sweep.report import c1_maps, latest
 from rigsub.sweep.store import Store
+from tests.conftest import in_interval
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 
@@ -302,24 +303,101 @@ def test_a_cosine_ngon_rule_certifies_and_checks() -> None:
     assert mu[(0, 3, 3)] == fmpq(2, 7)  # (1 + 2 l)/n at j = 0
 
 
+CC_COSINE_EDGE = readme_block("scheme-file: cc-cosine-edge.toml")
+
+
+def cosine_edge_lambda(n: int) -> mpmath.mpf:
+    """lambda of cc-cosine-edge in closed form. Block 1 maps the first ring (edge points p, face points d) to itself:
+    the edge row gives 3/8 at p (the first harmonic 3 cos/(4n), doubled by cos(4 pi j/3) at n = 3: 1/2) and
+    (1 + omega^-1)/16 at d; Catmull-Clark's face rule (1 + omega)/4 and 1/4. Its larger eigenvalue is lambda."""
+    e = mpmath.mpf(1) / 2 if n == 3 else mpmath.mpf(3) / 8
+    c = mpmath.cos(2 * mpmath.pi / n)
+    trace, det = e + mpmath.mpf(1) / 4, e / 4 - (2 + 2 * c) / 64
+    return (trace + mpmath.sqrt(trace**2 - 4 * det)) / 2
+
+
+def test_the_readme_cosine_edge_rule_certifies_on_2_omega_and_checks() -> None:
+    """issue 11's 'a Catmull-Clark-type file with j-dependent weights certifies': its edge rule next to the
+    extraordinary vertex is stated, so the map is proved on 2 Omega (12 cells per segment), and checked."""
+    scheme = load_scheme(CC_COSINE_EDGE)
+    for n in range(3, 9):
+        result = rigsub.certify(scheme, n)
+        assert result.verdict == "certified", (n, result.reason)
+        certificate = result.certificate
+        assert certificate is not None
+        assert len(certificate["scheme"]["definition"]["patches"]["ring_cells"]) == 12
+        assert in_interval(cosine_edge_lambda(n), certificate["spectrum"]["lambda"]), n
+        assert api_check(certificate).ok
+    assert cosine_edge_lambda(4) == mpmath.mpf(1) / 2 and abs(cosine_edge_lambda(8) - (3 + mpmath.sqrt(2)) / 8) < 1e-50
+    every = rigsub.certify(scheme, 5, method="all")
+    assert every.verdict == "certified" and set(every.injectivity_methods) == {"cor-4.3", "winding", "cones"}
+    assert all(check.verdict == "certified" for check in every.injectivity_methods.values())
+    assert api_check(every.certificate).ok
+    # at n = 4 the stated row is Catmull-Clark's own edge rule: S is Catmull-Clark's
+    mine, theirs = (
+        build_subdivision_matrix(scheme.rules(4)),
+        build_subdivision_matrix(get_scheme("catmull-clark").rules(4)),
+    )
+    assert mine.labels == theirs.labels and all(mine.row(label) == theirs.row(label) for label in mine.labels)
+
+
 CC_EDGE_RULE = (
     export_scheme("catmull-clark", {}, "cc-edge-rule")
     + '\n[extraordinary.edge]\ncenter = "3/8"\nedge = "1/(2*n) + cos(2*pi*j/n)/4"\ndiagonal = "1/(8*n)"\n'
 )
 
 
-def test_a_j_dependent_edge_rule_of_a_primal_quad_scheme_is_never_certified() -> None:
-    """Negative control: its Bézier pieces and cone nets reach the stated row, so neither map method applies."""
+def test_a_j_dependent_edge_rule_whose_lambda_is_n_over_8() -> None:
+    """Block 1 maps the first ring to itself by [[n/8, 0], [(1 + omega)/4, 1/4]] (the edge row's first harmonic is
+    cos(2 pi j/n)/4, its diagonals are constant): lambda = n/8 exactly, certified on 2 Omega while n/8 < 1 and
+    refuted from n = 8 on (a second eigenvalue of modulus 1)."""
     scheme = load_scheme(CC_EDGE_RULE)
     row = scheme.rules(5).stated_rows()[(0, 6, 0)]
     assert row[CENTER] == fmpq(3, 8) and row[(1, 6, 0)] == row[(4, 6, 0)]
-    for n in (4, 5, 6):
+    for n in (3, 5, 7):
         result = rigsub.certify(scheme, n)
-        assert result.checks["spectrum"].verdict == "certified"
-        assert result.verdict == "inconclusive"
-        assert "not refined by the regular stencils" in result.reason
-        bezier = rigsub.certify(scheme, n, method="bezier")
-        assert bezier.verdict == "inconclusive" and "stated row reaches the ring" in bezier.reason
+        assert result.verdict == "certified", (n, result.reason)
+        assert result.spectrum.lambda_eigenvalue is not None
+        assert result.spectrum.lambda_eigenvalue.exact().exact == fmpq(n, 8)
+        assert api_check(result.certificate).ok
+    refuted = rigsub.certify(scheme, 8)
+    assert refuted.verdict == "refuted" and "lambda_0 = 1 is not dominant" in refuted.reason
+    assert api_check(refuted.certificate).ok
+
+
+CC_FOLDED_FACE = (
+    export_scheme("catmull-clark", {}, "cc-folded-face")
+    + '\n[extraordinary.edge]\ncenter = "3/8"\nedge = "1/(2*n) + 7*cos(2*pi*j/n)/(5*n) + cos(4*pi*j/n)/(4*n)"\n'
+    + 'diagonal = { default = "0", "j=0" = "1/16", "j=-1" = "1/16" }\n'
+    + '\n[extraordinary.face]\ncenter = "1/4"\nedge = "1/(2*n) - (cos(2*pi*j/n) + cos(2*pi*(j-1)/n))/(2*n)"\n'
+    + 'diagonal = "1/(4*n)"\n'
+)
+"""Negative control: the face rule's first harmonic is -(1 + omega)/4, Catmull-Clark's negated, and the edge rule's
+7/10 makes lambda dominant: the eigenvector puts the face points of the first ring on the far side of the centre,
+and the map folds (on every ring, 2 Omega included)."""
+
+
+@pytest.mark.parametrize("n", [4, 5, 6])
+def test_a_j_dependent_rule_that_folds_the_map_is_refuted_on_2_omega(n: int) -> None:
+    result = rigsub.certify(load_scheme(CC_FOLDED_FACE), n)
+    assert result.checks["spectrum"].verdict == "certified"
+    assert result.verdict == "refuted", result.reason
+    assert "the Jacobian changes sign" in result.reason
+    assert result.proofs is not None and result.proofs.regularity is not None
+    assert len(result.proofs.regularity.witnesses) == 2
+    assert len(result.certificate["scheme"]["definition"]["patches"]["ring_cells"]) == 12  # type: ignore[index]
+    report = api_check(result.certificate)
+    assert report.ok and "refuted: the Jacobian is provably positive and negative at two points" in report.verified
+
+
+@pytest.mark.slow
+def test_the_folding_rule_is_never_certified_by_any_method() -> None:
+    scheme = load_scheme(CC_FOLDED_FACE)
+    for n in range(3, 9):
+        result = rigsub.certify(scheme, n, method="all")
+        assert result.verdict == "refuted", (n, result.reason)
+        assert result.injectivity_methods["cones"].verdict != "certified"
+        assert api_check(result.certificate).ok
 
 
 def test_a_generic_row_states_its_mirror_image() -> None:

@@ -1,5 +1,6 @@
 """Stated rows next to the extraordinary vertex: the Bézier pieces of the regular part are the characteristic map
-only where the refined ring's control points have regular rows; otherwise neither producer nor checker uses them."""
+only where the refined ring's control points have regular rows, so the ring moves out to 2^k Omega; a producer that
+keeps Omega anyway is rejected by the checker, and where no ring avoids the stated rows neither uses the pieces."""
 
 from __future__ import annotations
 
@@ -8,6 +9,8 @@ import dataclasses
 import pytest
 from flint import fmpq
 
+import rigsub.analysis.certify
+import rigsub.certificate.definition
 from rigsub import certify
 from rigsub.check import check_certificate
 from rigsub.schemes import get_scheme
@@ -33,27 +36,39 @@ class _EdgeRuleLoop(Scheme):
 
 
 @pytest.mark.parametrize("n", [4, 5, 7])
-def test_bezier_methods_refuse_a_ring_whose_refined_net_uses_a_stated_row(n: int) -> None:
+def test_an_edge_rule_moves_the_bezier_ring_to_2_omega(n: int) -> None:
     r = certify(_EdgeRuleLoop(), n, method="bezier")
+    assert r.verdict == "certified", r.reason
+    assert r.proofs is not None and r.proofs.cmap is not None
+    assert len(r.proofs.cmap.patches) == 12
+    assert min(p[0] + p[1] for patch in r.proofs.cmap.patches for p in patch.cell) == 2 * UNIT
+    assert check_certificate(r.certificate).ok  # type: ignore[arg-type]
+
+
+def test_checker_rejects_a_bezier_proof_over_omega_with_a_stated_row(monkeypatch: pytest.MonkeyPatch) -> None:
+    for module in (rigsub.analysis.certify, rigsub.certificate.definition):
+        monkeypatch.setattr(module, "ring_scale", lambda *_: 0)  # a producer that keeps Omega
+    forged = certify(_EdgeRuleLoop(), 5, method="bezier")
+    assert forged.verdict == "certified"
+    report = check_certificate(forged.certificate)  # type: ignore[arg-type]
+    assert not report.ok
+    assert (
+        "scheme.definition.patches.ring_cells is Omega: a control point of the ring refined once" in report.reasons[0]
+    )
+    assert "is not beyond the stated rows" in report.reasons[0]
+    assert "the smallest ring that avoids them is 2 Omega" in report.reasons[0]
+
+
+def test_without_a_ring_that_avoids_the_stated_rows_the_bezier_methods_are_refused(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    for module in (rigsub.analysis.certify, rigsub.certificate.definition):
+        monkeypatch.setattr(module, "ring_scale", lambda *_: None)  # as if no ring 2^k Omega avoided the row
+    r = certify(_EdgeRuleLoop(), 5, method="bezier")
     assert r.verdict == "inconclusive"
     assert "stated row reaches the ring's control points" in r.reason
     assert r.proofs is None or r.proofs.cmap is None
-
-
-def test_checker_rejects_a_bezier_proof_over_a_ring_with_a_stated_row(monkeypatch: pytest.MonkeyPatch) -> None:
-    import rigsub.analysis.certify
-
-    monkeypatch.setattr(rigsub.analysis.certify, "ring_is_regular", lambda *_: True)  # a producer that skips it
-    forged = certify(_EdgeRuleLoop(), 5, method="bezier")
-    assert forged.verdict == "certified"
-    report = check_certificate(forged.certificate)
-    assert not report.ok
-    assert "a control point of the ring refined once" in report.reasons[0]
-    assert "has a stated row" in report.reasons[0]
-
-
-def test_default_method_falls_back_to_the_cone_test() -> None:
     r = certify(_EdgeRuleLoop(), 5)
     assert r.proofs is not None and r.proofs.cmap is None
     assert r.verdict != "certified" or r.checks["injectivity"].method == "cone-test"
-    assert check_certificate(r.certificate).ok
+    assert check_certificate(r.certificate).ok  # type: ignore[arg-type]

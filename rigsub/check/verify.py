@@ -526,8 +526,8 @@ class _Checker:
                 )
                 raise CheckFailure(
                     f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
-                    f"refined once, {spoiler}, has a stated row: the Bézier pieces of the regular part are not the "
-                    f"characteristic map there ({smallest})"
+                    f"refined once, {spoiler}, is not beyond the stated rows (its refinement may use one): the Bézier "
+                    f"pieces of the regular part are not the characteristic map there ({smallest})"
                 )
             assert scale is not None
             raise CheckFailure(
