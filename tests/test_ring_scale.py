@@ -121,8 +121,14 @@ def test_the_outward_eigenvector_is_the_eigenvector_of_a_larger_matrix(
     from rigsub.analysis.characteristic import beyond_neighbourhood
 
     n = 5
-    result = rigsub.certify(_Stated(base, (point,), shift), n, method="bezier")
-    assert result.proofs is not None and result.proofs.cmap is not None
+    result = rigsub.certify(_Stated(base, (point,), shift), n, method="all")
+    assert result.verdict == "certified", result.reason
+    assert all(check.verdict == "certified" for check in result.injectivity_methods.values())
+    assert result.proofs is not None and result.proofs.cmap is not None and result.proofs.cones is not None
+    assert len(result.proofs.cmap.patches) == 12  # any stated row within reach moves the Bézier ring
+    # the cone test compares the rows themselves: Doo-Sabin's stated row is its regular row, so Omega serves
+    assert len(result.proofs.cones.trees) == (12 if shift else 3)
+    assert check_certificate(result.certificate).ok  # type: ignore[arg-type]
     cmap, matrix = result.proofs.cmap, result.proofs.matrix
     big = build_subdivision_matrix(dataclasses.replace(matrix.rules, radius=Fraction(6)))
     position = {p: i for i, p in enumerate(big.sector_labels)}

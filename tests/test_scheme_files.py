@@ -377,7 +377,7 @@ CC_FOLDED_FACE = (
 and the map folds (on every ring, 2 Omega included)."""
 
 
-@pytest.mark.parametrize("n", [4, 5, 6])
+@pytest.mark.parametrize("n", range(3, 9))
 def test_a_j_dependent_rule_that_folds_the_map_is_refuted_on_2_omega(n: int) -> None:
     result = rigsub.certify(load_scheme(CC_FOLDED_FACE), n)
     assert result.checks["spectrum"].verdict == "certified"
@@ -392,12 +392,11 @@ def test_a_j_dependent_rule_that_folds_the_map_is_refuted_on_2_omega(n: int) -> 
 
 @pytest.mark.slow
 def test_the_folding_rule_is_never_certified_by_any_method() -> None:
-    scheme = load_scheme(CC_FOLDED_FACE)
-    for n in range(3, 9):
-        result = rigsub.certify(scheme, n, method="all")
-        assert result.verdict == "refuted", (n, result.reason)
-        assert result.injectivity_methods["cones"].verdict != "certified"
-        assert api_check(result.certificate).ok
+    """With every method (about a minute: the cone test refines all 12 cells of 2 Omega to depth 6, failing)."""
+    result = rigsub.certify(load_scheme(CC_FOLDED_FACE), 5, method="all")
+    assert result.verdict == "refuted", result.reason
+    assert result.injectivity_methods["cones"].verdict == "inconclusive"
+    assert api_check(result.certificate).ok
 
 
 def test_a_generic_row_states_its_mirror_image() -> None:
