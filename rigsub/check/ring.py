@@ -26,7 +26,9 @@ from rigsub.kernel.limits import MAX_RADIUS, MAX_RING_SCALE
 
 Position = tuple[int, int]
 FARTHEST = (2 ** (MAX_RING_SCALE + 1) + MAX_RADIUS) * U
-"""No control point of a ring 2^k Omega (k <= MAX_RING_SCALE) or of its cone nets lies farther from the centre."""
+"""The checker refuses control points farther from the centre (a size bound for hostile input): the templates and
+cone nets of 2^k Omega, k <= MAX_RING_SCALE, reach norm 2^(k+1) + 1 (9 lattice steps for k = 2 in every shipped
+scheme), less than 2^(k+1) plus the largest neighbourhood radius."""
 
 
 def ring(lattice: str, scale: int) -> tuple[Cell, ...]:
@@ -46,6 +48,7 @@ def scale_of(cells: list[Cell], lattice: str) -> int | None:
 
 
 def name(scale: int) -> str:
+    """The ring's name in messages: 'Omega', '2 Omega', '4 Omega'."""
     return "Omega" if scale == 0 else f"{2**scale} Omega"
 
 
