@@ -12,20 +12,15 @@ offset m: the tuned stencils couple all sectors.
 
 from __future__ import annotations
 
-import dataclasses
-
 from flint import acb, acb_poly, fmpq
 
-from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, simplify
+from rigsub.exact.cyclotomic import Cyclo, Exact
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.errors import SchemeError
 from rigsub.subdivision.fourier import fourier_block
 from rigsub.subdivision.matrix import SubdivisionMatrix
+from rigsub.subdivision.replacement import rebuilt
 from rigsub.subdivision.rules import EigenvalueReplacement, Rules
-
-
-def _conjugate(x: Exact) -> Exact:
-    return x.conjugate() if isinstance(x, Cyclo) else x
 
 
 def tuning_polynomial(chi: FieldPoly, replacement: EigenvalueReplacement) -> FieldPoly:
@@ -51,27 +46,7 @@ def tune(matrix: SubdivisionMatrix, replacement: EigenvalueReplacement) -> Subdi
     if j == 0 or 2 * j == n:
         raise SchemeError("eigenvalue replacement is supported in blocks j with j != 0, n/2")
     block = fourier_block(matrix, j)
-    change = block.evaluate_poly(tuning_polynomial(block.charpoly(), replacement))
-    field = CyclotomicField.of(n)
-    sector = matrix.sector_labels
-    rows = [dict(r) for r in matrix.sector_rows]
-    for p in range(block.size):
-        for q in set(change.rows[p]) | set(block.rows[p]):
-            delta = simplify(change.entry(p, q) - block.entry(p, q))
-            if exact_is_zero(delta):
-                continue
-            for m in range(n):
-                term = delta * field.zeta(-j * m)
-                coupling = simplify((term + _conjugate(term)) * fmpq(1, n))
-                if exact_is_zero(coupling):
-                    continue
-                key = (m, *sector[q])
-                total = simplify(rows[p].get(key, fmpq(0)) + coupling)
-                if exact_is_zero(total):
-                    rows[p].pop(key, None)
-                else:
-                    rows[p][key] = total
-    return dataclasses.replace(matrix, sector_rows=tuple(rows), shared=frozenset(), regular=None)
+    return rebuilt(matrix, {j: block.evaluate_poly(tuning_polynomial(block.charpoly(), replacement))})
 
 
 def introduced_eigenvalues(rules: Rules) -> list[acb] | None:
