@@ -27,13 +27,15 @@ def integer(value: object, name: str) -> int:
 
 
 def checked_valence(scheme: Scheme, n: object, name: str = "valence") -> int:
-    """The valence ``n`` of ``scheme``: an integer in ``scheme.minimum_valence..MAX_VALENCE``."""
+    """The valence ``n`` of ``scheme``: an integer in ``scheme.minimum_valence..MAX_VALENCE`` (and one of
+    ``scheme.valences`` when the scheme holds rules at some valences only)."""
     value = integer(n, name)
     low = scheme.minimum_valence
     if not low <= value <= MAX_VALENCE:
         raise RigsubError(
             f"{name} {value} is not allowed for '{scheme.name}' (accepted: integers {low}..{MAX_VALENCE})"
         )
+    scheme.check_valence(value)
     return value
 
 

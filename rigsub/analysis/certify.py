@@ -16,10 +16,13 @@ from typing import Any
 
 from flint import acb
 
+from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
 from rigsub.analysis.cones import ConeProof, prove_cones
 from rigsub.analysis.exact_map import ExactZero, exact_jacobian_zero
+from rigsub.analysis.kept import keeps_eigenvector
 from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
+from rigsub.analysis.shape import ShapeFacts, shape_facts
 from rigsub.analysis.spectrum import (
     CERTIFIED,
     INCONCLUSIVE,
@@ -29,6 +32,7 @@ from rigsub.analysis.spectrum import (
     inconclusive_spectrum,
 )
 from rigsub.analysis.winding import WindingProof, prove_winding
+from rigsub.exact.eigen import Eigenvalue
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.kernel.errors import RigsubError, Undecided
 from rigsub.kernel.truth import Truth
@@ -37,6 +41,7 @@ from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_is_regular
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
@@ -72,6 +77,9 @@ class Proofs:
     winding: WindingProof | None = None
     exact_zero: ExactZero | None = None
     cones: ConeProof | None = None
+    kept: bool = False
+    """The map was proved on the kept rules (``rules.keeps``): lambda's eigenvector is exactly theirs."""
+    shape: ShapeFacts | None = None
 
 
 @dataclass(frozen=True)
@@ -200,11 +208,14 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
         lam = spectrum.lambda_eigenvalue
         assert lam is not None
-        blocked = _map_not_defined(matrix, lam.ball)
+        shape = _shape(spectrum, spectra)
+        proofs = Proofs(matrix, spectrum, spectra, kept=False, shape=shape)
+        kept, on, on_spectra = _map_rules(matrix, spectra, lam)
+        blocked = _map_not_defined(on, lam.ball)
         wants_bezier = method in ("auto", "all", "bezier", "winding")
         if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
-        if wants_bezier and scheme.patch_layout is not None and not ring_is_regular(matrix.rules, scheme.patch_layout):
+        if wants_bezier and scheme.patch_layout is not None and not ring_is_regular(on.rules, scheme.patch_layout):
             if method in ("bezier", "winding") and blocked is None:
                 blocked = (
                     "a stated row reaches the ring's control points one level down: the Bézier pieces of the regular "
@@ -218,9 +229,9 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             return _with(final, escalate=False)
         basis = cmap = regular = derivative = winding = zero = None
         if wants_bezier and scheme.patch_layout is not None:
-            basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
+            basis = derive_patch_basis(on.rules, scheme.patch_layout)
             try:
-                cmap = characteristic_map(matrix, spectra, lam, basis)
+                cmap = characteristic_map(on, on_spectra, lam, basis)
             except Undecided as undecided:
                 checks["regularity"] = Check(INCONCLUSIVE, "-", undecided.reason)
                 return _result(scheme, n, INCONCLUSIVE, undecided.reason, spectrum, bits, depth, proofs, checks, {})
@@ -228,12 +239,38 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             derivative = prove_positive_v_derivative(cmap, depth) if method in ("auto", "all", "bezier") else None
             winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None
             if regular is not None and regular.truth is Truth.UNKNOWN:
-                zero = exact_jacobian_zero(matrix, spectra, lam, basis)
+                zero = exact_jacobian_zero(on, on_spectra, lam, basis)
         cones = None
         if method in ("all", "cones") or (method == "auto" and not _bezier_decides(regular, derivative, winding)):
-            cones = prove_cones(matrix, spectra, lam, difference_schemes(matrix.rules), depth)
-    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero, cones)
+            cones = prove_cones(on, on_spectra, lam, difference_schemes(on.rules), depth)
+    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero, cones, kept, shape)
     return _combine(scheme, proofs, bits, depth, checks)
+
+
+def _shape(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts | None:
+    """The shape facts of the certified spectrum, or None where they stay undecided at this precision (they are
+    claims of their own: a certificate without them claims none)."""
+    try:
+        return shape_facts(spectrum, spectra)
+    except Undecided:
+        return None
+
+
+def _map_rules(
+    matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue
+) -> tuple[bool, SubdivisionMatrix, BlockSpectra]:
+    """Whether the map is proved on the kept rules, and the rules (matrix, blocks) it is proved on: the kept rules
+    when tuned rules provably keep lambda's eigenvector (rigsub.analysis.kept), else the scheme's own (the map is
+    then proved from scratch, where their ring allows)."""
+    kept = matrix.rules.keeps
+    if kept is None:
+        return False, matrix, spectra
+    base = build_subdivision_matrix(kept)
+    symmetry = RotationSymmetry(base)
+    j = symmetry.subdominant_block
+    if not keeps_eigenvector(spectra.exact_block(j), symmetry.exact_block(j), lam):
+        return False, matrix, spectra
+    return True, base, BlockSpectra(symmetry, {}, {})
 
 
 def _bezier_decides(

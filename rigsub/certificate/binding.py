@@ -67,7 +67,7 @@ def bind_to_file(certificate: Certificate, scheme: FileScheme) -> Binding:
 
 def difference(recorded: Definition, built: Definition) -> str:
     """What differs between two definitions, in a few words (the first difference found)."""
-    for what in ("name", "operator", "lattice", "centre", "radius", "regular", "tuning", "patches"):
+    for what in ("name", "operator", "lattice", "centre", "radius", "regular", "tuning", "patches", "keeps"):
         if getattr(recorded, what) != getattr(built, what):
             return f"the {what} differs"
     rows = {row.point: row for row in recorded.extraordinary}

@@ -44,7 +44,7 @@ def _row_entries(row: Row, n: int) -> tuple[RowEntry, ...]:
 
 def scheme_definition(rules: Rules, layout: PatchLayout | None) -> Definition:
     """The exact rule set at one valence: what the checker rebuilds S from (operator, regular stencils, stated
-    rows, and the tuning applied on top)."""
+    rows, the tuning applied on top, and the rules whose eigenvectors they keep)."""
     n = rules.valence
     stated = tuple(
         StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(dict(row), n)) for p, row in rules.stated
@@ -68,6 +68,7 @@ def scheme_definition(rules: Rules, layout: PatchLayout | None) -> Definition:
             for t in rules.tuning
         ),
         patches=patches,
+        keeps=None if rules.keeps is None else scheme_definition(rules.keeps, layout),
     )
 
 

@@ -11,6 +11,7 @@ from flint import acb, arb, fmpq
 
 from rigsub.analysis.certify import CertifyResult, Check
 from rigsub.analysis.cones import ConeProof
+from rigsub.analysis.shape import ShapeFacts
 from rigsub.certificate.definition import exact_value, scheme_definition
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.kernel.balls import precision
@@ -34,11 +35,13 @@ from rigsub.kernel.model import (
     Eigenvector,
     ExactZero,
     MaskEntry,
+    MuMultiplicity,
     Net,
     NetShape,
     Refutation,
     Regularity,
     SchemeRecord,
+    Shape,
     SignWitness,
     Spectrum,
     Versions,
@@ -81,6 +84,7 @@ def build_certificate(result: CertifyResult, layout: PatchLayout | None) -> Cert
             eigenvector=_eigenvector(result),
             characteristic_map=_characteristic_map(result),
             cones=None if proofs.cones is None else _cones(proofs.cones),
+            shape=None if proofs.shape is None else _shape(proofs.shape),
         )
 
 
@@ -147,7 +151,21 @@ def _eigenvector(result: CertifyResult) -> Eigenvector | None:
     else:
         return None
     labels = tuple((x, y) for x, y in proofs.matrix.sector_labels)
-    return Eigenvector(1, index, labels, tuple(entries))
+    return Eigenvector(1, index, labels, tuple(entries), proofs.kept)
+
+
+def _shape(facts: ShapeFacts) -> Shape:
+    """The shape claims (umlauf2005 §5-6) of the certified spectrum."""
+    return Shape(
+        constraint_6_1=facts.constraint_6_1,
+        mu_multiplicities=tuple(MuMultiplicity(b, m) for b, m in sorted(facts.multiplicities.items())),
+        mu_others=facts.others,
+        constraint_6_2=facts.constraint_6_2,
+        c2_necessary=facts.c2_necessary,
+        shapes=facts.shapes,
+        polar_artifact=facts.polar,
+        shrink_ratio=facts.shrink_ratio,
+    )
 
 
 def _bezier(poly: TriBezier | TensorBezier) -> tuple[acb, ...]:

@@ -34,12 +34,14 @@ from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
 from rigsub.check.geometry import RING, Cell, local_coordinates, split
+from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.rotation import RotationBlocks
+from rigsub.check.shape import verify_shape
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
 from rigsub.kernel.errors import SchemaError, Undecided
@@ -128,6 +130,14 @@ class _Checker:
         check_structure(self.space, rows)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
+        self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
+        if definition.keeps is not None:
+            kept = check_kept_definition(definition)
+            space = Neighbourhood(kept)
+            kept_rows = space.rows()
+            check_structure(space, kept_rows)
+            self.kept = (space, RotationBlocks(kept_rows, n, space.sector_order()))
+        self.map_space = self.space
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
@@ -162,6 +172,8 @@ class _Checker:
                 or claim.checks.spectrum.verdict is not CheckVerdict.INCONCLUSIVE
             ):
                 raise CheckFailure(f"a {claim.verdict.value} certificate without spectral data")
+            if c.shape is not None:
+                raise CheckFailure("shape is recorded, but the certificate records no spectrum")
             self._no_map_sections("the certificate records no spectrum")
             self._undecided_checks()
             return self.verified
@@ -172,11 +184,16 @@ class _Checker:
         roots = self._spectrum(spectrum)
         self.roots = roots
         facts = self._facts(roots, spectrum)
+        if facts is None and c.shape is not None:
+            raise CheckFailure("shape is recorded, but the spectrum is undecided")
         if facts is None:
             self._no_map_sections("the spectrum is undecided")
             self._undecided_checks()
             return self.verified
         self._compare_spectrum(spectrum, facts)
+        shape_note = verify_shape(c.shape, facts, roots, self.n)
+        if shape_note is not None:
+            self.verified.append(shape_note)
         if facts.verdict is Verdict.REFUTED:
             if claim.verdict is not Verdict.REFUTED:
                 raise CheckFailure(f"the spectrum is refuted, but claim.verdict is '{claim.verdict.value}'")
@@ -410,6 +427,7 @@ class _Checker:
             raise CheckFailure("characteristic_map is recorded without the eigenvector it is made of")
         if vector_data is not None:
             self._map_is_defined(lam)
+            self._map_rules(vector_data.kept, lam)
             self._eigenvector(vector_data, lam)
         jacobian = derivative = winding = None
         zero = False
@@ -428,12 +446,12 @@ class _Checker:
                 block1 = self.exact_block(self.blocks.subdominant_block)
                 labels = list(vector_data.labels)
                 self.verified.append(
-                    verify_exact_zero(char.exact_zero, self.space, block1, lam, labels, self.order, cells)
+                    verify_exact_zero(char.exact_zero, self.map_space, block1, lam, labels, self.order, cells)
                 )
                 zero = True
         cone_truth = None
         if cones is not None:
-            result = verify_cones(cones, self.space, self._control, c.depth)
+            result = verify_cones(cones, self.map_space, self._control, c.depth)
             if result.condition_problem is not None:
                 raise CheckFailure(result.condition_problem)
             cone_truth = result.truth
@@ -459,6 +477,26 @@ class _Checker:
                         f"scheme.definition.tuning[{i}]: lambda may be an eigenvalue put into block 1 by tuning, so "
                         "its map is not the regular-part map the certificate records"
                     )
+
+    def _map_rules(self, kept: bool, lam: Root) -> None:
+        """The rows the map is checked on: the kept rules' when the eigenvector is recorded as kept and the checker
+        proves it exactly (check.kept), else the definition's own."""
+        if not kept:
+            self.map_space = self.space
+            return
+        if self.kept is None:
+            raise CheckFailure("eigenvector.kept is true, but the definition keeps no rules (scheme.definition.keeps)")
+        space, blocks = self.kept
+        j = self.blocks.subdominant_block
+        if not keeps_eigenvector(self.exact_block(j), blocks.exact(j), lam):
+            raise CheckFailure(
+                "eigenvector.kept is true, but lambda's eigenvector is not that of scheme.definition.keeps: block 1 "
+                "of the two rule sets differs on it"
+            )
+        self.map_space = space
+        self.verified.append(
+            "lambda's eigenvector is exactly that of the kept rules (block 1 agrees on it, exactly): the map is theirs"
+        )
 
     def _eigenvector(self, data: Any, lam: Root) -> None:
         if data.block != 1:
@@ -543,8 +581,8 @@ class _Checker:
         the two-scale relation of the regular pieces gives the same sub-cell pieces exactly when those rows are
         regular. Those points are beyond every stated row (the centre's included), and deeper levels, whose norms
         double, are beyond them too."""
-        grid = self.space.grid
-        reach = max((grid.norm(label) for label in self.space.stated), default=0)
+        grid = self.map_space.grid
+        reach = max((grid.norm(label) for label in self.map_space.stated), default=0)
         for cell in cells:
             for child in split(cell):
                 for dx, dy in pieces.basis(child):

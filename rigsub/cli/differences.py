@@ -29,7 +29,9 @@ def add_parser(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     scheme = scheme_from_args(args)
-    analysis = difference_schemes(scheme.rules(max(scheme.minimum_valence, 3)))
+    analysis = difference_schemes(
+        scheme.rules(scheme.valences[0] if scheme.valences else max(scheme.minimum_valence, 3))
+    )
     rows: list[dict[str, Any]] = []
     for e, difference in analysis.schemes.items():
         stencils: dict[str, str] = {}

@@ -180,6 +180,22 @@ class ExactMatrix:
             rows[i][i] = rows[i].get(i, fmpq(0)) - shift
         return ExactMatrix(self.size, rows)
 
+    def __add__(self, other: ExactMatrix) -> ExactMatrix:
+        rows = [dict(r) for r in self.rows]
+        for i, row in enumerate(other.rows):
+            for k, v in row.items():
+                rows[i][k] = rows[i].get(k, fmpq(0)) + v
+        return ExactMatrix(self.size, rows)
+
+    def __neg__(self) -> ExactMatrix:
+        return ExactMatrix(self.size, [{k: -v for k, v in row.items()} for row in self.rows])
+
+    def __sub__(self, other: ExactMatrix) -> ExactMatrix:
+        return self + (-other)
+
+    def is_zero(self) -> bool:
+        return not any(self.rows)
+
     def __matmul__(self, other: ExactMatrix) -> ExactMatrix:
         out: list[dict[int, Exact]] = []
         for row in self.rows:

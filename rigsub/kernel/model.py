@@ -33,6 +33,8 @@ from rigsub.kernel.vocabulary import (
     Curvature,
     Lattice,
     Method,
+    PolarArtifact,
+    Shapes,
     SpectralCondition,
     Subdominance,
     Symmetry,
@@ -101,7 +103,8 @@ class Definition:
     """The exact rule set at one valence: what the checker rebuilds S from.
 
     ``operator`` names a refinement operator (rigsub.check.operators) with its ``regular`` stencils;
-    ``extraordinary`` states the rows of the new points whose rules are not the regular ones.
+    ``extraordinary`` states the rows of the new points whose rules are not the regular ones; ``keeps`` names the
+    rules a tuned definition keeps the eigenvectors of.
     """
 
     name: str
@@ -114,6 +117,10 @@ class Definition:
     extraordinary: tuple[StatedRow, ...]
     tuning: Annotated[tuple[Tuning, ...], MaxItems(64)]
     patches: Patches | None
+    keeps: Definition | None
+    """Rules (same operator, stencils, radius, valence, pieces) whose dominant and subdominant eigenvectors these
+    rules claim to keep (umlauf2005 Procedure 6.4): when the checker proves it (eigenvector.kept), the
+    characteristic map is proved on them. A kept definition keeps nothing itself."""
 
     def sha256(self) -> str:
         """The SHA-256 of the definition's canonical JSON."""
@@ -224,12 +231,15 @@ class Spectrum:
 
 @dataclass(frozen=True)
 class Eigenvector:
-    """The subdominant eigenvector of block ``block``, with entry ``index`` fixed to 1, over sector 0's points."""
+    """The subdominant eigenvector of block ``block``, with entry ``index`` fixed to 1, over sector 0's points;
+    ``kept``: it is exactly the eigenvector of lambda of the rules ``scheme.definition.keeps`` (their block 1 equals
+    this one on lambda's eigenspace), so the characteristic map is theirs and is proved on their rows."""
 
     block: Count
     index: Count
     labels: tuple[Point, ...]
     entries: tuple[acb, ...]
+    kept: bool
 
 
 @dataclass(frozen=True)
@@ -374,6 +384,34 @@ class Cones:
     trees: tuple[Tree, ...]
 
 
+# -- the shape --------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class MuMultiplicity:
+    """The algebraic multiplicity of the eigenvalue mu itself (the positive real subsubdominant one) in block
+    ``block`` of 0..n/2."""
+
+    block: Count
+    multiplicity: Annotated[int, Range(1, None)]
+
+
+@dataclass(frozen=True)
+class Shape:
+    """umlauf2005 §5-6 from the certified spectrum (rigsub.kernel.shapes): Constraint 6.1 (mu = lambda^2, exactly),
+    the blocks of mu, Constraint 6.2, the necessary condition for C2 (Thm 5.3, Remark 5.4), the shapes of Thm 5.6,
+    and lambda against the regular 1/2 (polar artifacts; ``shrink_ratio`` encloses 2 lambda)."""
+
+    constraint_6_1: bool
+    mu_multiplicities: Annotated[tuple[MuMultiplicity, ...], MaxItems(MAX_VALENCE // 2 + 1)]
+    mu_others: Annotated[tuple[Count, ...], MaxItems(MAX_VALENCE // 2 + 1)]
+    constraint_6_2: bool
+    c2_necessary: bool
+    shapes: Shapes
+    polar_artifact: PolarArtifact
+    shrink_ratio: arb
+
+
 # -- the certificate --------------------------------------------------------------------------------------------
 
 
@@ -394,6 +432,7 @@ class Certificate:
     eigenvector: Eigenvector | None
     characteristic_map: CharacteristicMap | None
     cones: Cones | None
+    shape: Shape | None
 
     def to_json(self) -> dict[str, Any]:
         return typing.cast(dict[str, Any], write(self))
@@ -463,6 +502,7 @@ __all__ = [
     "ExactValue",
     "ExactZero",
     "MaskEntry",
+    "MuMultiplicity",
     "Net",
     "NetShape",
     "Patches",
@@ -470,6 +510,7 @@ __all__ = [
     "Regularity",
     "RowEntry",
     "SchemeRecord",
+    "Shape",
     "SignWitness",
     "Spectrum",
     "StatedRow",

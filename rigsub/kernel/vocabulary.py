@@ -58,6 +58,35 @@ class Curvature(enum.StrEnum):
     UNDECIDED = "undecided"
 
 
+class Shapes(enum.StrEnum):
+    """What shapes a scheme can produce at the extraordinary point for data that excite mu (umlauf2005 Thm 5.6)."""
+
+    CONVEX_AND_SADDLE = "convex-and-saddle"
+    """mu is the triple eigenvalue of blocks 0, 2 and n-2 (Constraint 6.2): convex points and saddles."""
+    CONVEX_ONLY = "convex-only"
+    """mu is an eigenvalue of block 0 only: every such point is convex, no saddles (Thm 5.6.2)."""
+    NOT_CONVEX = "not-convex"
+    """mu is not an eigenvalue of block 0: no such point is convex (Thm 5.6.1)."""
+    UNGUARANTEED = "unguaranteed"
+    """mu is an eigenvalue of block 0 and of other blocks, not the triple of blocks 0, 2, n-2: neither is
+    guaranteed."""
+    NOT_APPLICABLE = "not-applicable"
+    """Thm 5.6 does not apply: no nonzero subsubdominant eigenvalue, or one of modulus mu that is not mu itself
+    (Assumption 5.1)."""
+
+
+class PolarArtifact(enum.StrEnum):
+    """lambda against the regular lattice's subdominant eigenvalue 1/2 (umlauf2005 §5): how the facets next to the
+    extraordinary vertex shrink against the regular ones."""
+
+    NONE = "none"
+    """lambda = 1/2: the same rate, no polar artifact."""
+    SLOWER = "slower"
+    """lambda > 1/2: the facets shrink slower near the vertex (the polar artifact of Loop and Catmull-Clark)."""
+    FASTER = "faster"
+    """lambda < 1/2: they shrink faster."""
+
+
 class SpectralCondition(enum.StrEnum):
     """Reif's spectral conditions (umlauf2000 Thm 3.1 and Lemma 3.2), each certified or refuted separately."""
 

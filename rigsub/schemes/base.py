@@ -37,6 +37,8 @@ class Scheme(abc.ABC):
     summary: str = ""
     parameters: tuple[Parameter, ...] = ()
     minimum_valence: int = 3
+    valences: tuple[int, ...] | None = None
+    """The only valences the rules hold at (a tuned scheme file's), or None: every valence >= minimum_valence."""
     patch_layout: PatchLayout | None = None
     """The polynomial pieces of the regular part, for schemes that generalise box splines."""
 
@@ -70,10 +72,16 @@ class Scheme(abc.ABC):
             raise RigsubError(
                 f"valence {n} is not allowed for '{self.name}' (valences are integers >= {self.minimum_valence})"
             )
+        if self.valences is not None and n not in self.valences:
+            raise RigsubError(f"'{self.name}' holds rules at valence {_listed(self.valences)} only, not at {n}")
 
     @abc.abstractmethod
     def rules(self, n: int) -> Rules:
         """The exact rule set at valence n."""
+
+
+def _listed(valences: tuple[int, ...]) -> str:
+    return ", ".join(map(str, valences))
 
 
 MAX_PARAMETER_DIGITS = 4000

@@ -21,7 +21,7 @@ from __future__ import annotations
 import hashlib
 import re
 import tomllib
-from collections.abc import Callable, Collection, Mapping
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import lru_cache
@@ -48,6 +48,8 @@ MAX_ROWS = 64
 """Stated rows in [[extraordinary.rows]]."""
 MAX_CASES = 64
 """Cases ("n=K", "j=K") of one value."""
+MAX_VALENCE = 100_000
+"""The largest valence a file may restrict itself to (rigsub.options.MAX_VALENCE)."""
 MAX_RADIUS = Fraction(6)
 """The largest neighbourhood radius (lattice units): S has about 2 radius^2 n rows."""
 CHECKED_VALENCES = range(3, 9)
@@ -107,6 +109,8 @@ TOP_KEYS = (
     "parameters",
     "regular",
     "extraordinary",
+    "valence",
+    "keeps",
 )
 
 
@@ -249,6 +253,32 @@ def _show(x: Exact) -> str:
 
 
 @dataclass(frozen=True)
+class KeptRules:
+    """[keeps]: the rules (same lattice, refinement, regular stencils, radius and parameters) whose dominant and
+    subdominant eigenvectors the file's rules keep -- the rules a tuning started from (umlauf2005 Procedure 6.4)."""
+
+    name: str
+    named: tuple[tuple[str, tuple[tuple[str, Value], ...]], ...]
+    rows: tuple[tuple[Label, tuple[tuple[str, Value], ...]], ...]
+    rules: tuple[RowRule, ...] = field(compare=False)
+
+    def data(self) -> dict[str, Any]:
+        return {"name": self.name, **_extraordinary_data(self.named, self.rows)}
+
+
+def _extraordinary_data(
+    named: tuple[tuple[str, tuple[tuple[str, Value], ...]], ...],
+    rows: tuple[tuple[Label, tuple[tuple[str, Value], ...]], ...],
+) -> dict[str, Any]:
+    data: dict[str, Any] = {name: {k: v.data() for k, v in weights} for name, weights in named}
+    if rows:
+        data["rows"] = [
+            {"point": point_text(point), "weights": {k: v.data() for k, v in weights}} for point, weights in rows
+        ]
+    return data
+
+
+@dataclass(frozen=True)
 class SchemeSpec:
     """A scheme file read and checked: its keys' values, exact and parsed (valence-independent checks done)."""
 
@@ -264,6 +294,9 @@ class SchemeSpec:
     named: tuple[tuple[str, tuple[tuple[str, Value], ...]], ...]
     rows: tuple[tuple[Label, tuple[tuple[str, Value], ...]], ...]
     rules: tuple[RowRule, ...] = field(compare=False)
+    valence: int | None = None
+    """The only valence the rules hold at (a tuned file's), or None."""
+    keeps: KeptRules | None = None
 
     @property
     def op(self) -> Operator:
@@ -277,6 +310,8 @@ class SchemeSpec:
             data["description"] = self.description
         data["lattice"] = op.lattice.value
         data["refinement"] = op.refinement
+        if self.valence is not None:
+            data["valence"] = self.valence
         if self.radius_given:
             data["radius"] = str(self.radius)
         if self.patches != "auto":
@@ -285,14 +320,11 @@ class SchemeSpec:
             data["parameters"] = {name: value.data() for name, value in self.parameters}
         if self.regular:
             data["regular"] = {name: {k: v.data() for k, v in weights} for name, weights in self.regular}
-        extraordinary: dict[str, Any] = {name: {k: v.data() for k, v in weights} for name, weights in self.named}
-        if self.rows:
-            extraordinary["rows"] = [
-                {"point": point_text(point), "weights": {k: v.data() for k, v in weights}}
-                for point, weights in self.rows
-            ]
+        extraordinary = _extraordinary_data(self.named, self.rows)
         if extraordinary:
             data["extraordinary"] = extraordinary
+        if self.keeps is not None:
+            data["keeps"] = self.keeps.data()
         return data
 
     def text(self) -> str:
@@ -410,6 +442,8 @@ class _Reader:
         regular = self.regular(data.get("regular", {}), op, names)
         named, rows = self.extraordinary(data.get("extraordinary", {}), op, names, radius)
         rules = self.row_rules(named, rows)
+        valence = self.valence(data.get("valence"))
+        keeps = self.keeps(data["keeps"], op, names, radius) if "keeps" in data else None
         spec = SchemeSpec(
             self.origin,
             name,
@@ -423,9 +457,31 @@ class _Reader:
             named,
             rows,
             rules,
+            valence,
+            keeps,
         )
-        self.required_rules(spec)
+        self.required_rules(spec.op, spec.rules, "extraordinary")
+        if keeps is not None:
+            self.required_rules(spec.op, keeps.rules, "keeps")
         return spec
+
+    def valence(self, raw: object) -> int | None:
+        if raw is None:
+            return None
+        text = str(raw) if isinstance(raw, int) and not isinstance(raw, bool) else self.string(raw, "valence")
+        if not text.strip().isdigit() or not 3 <= int(text) <= MAX_VALENCE:
+            raise self.fail(f"valence: '{text[:40]}' is not a valence (accepted: an integer 3..{MAX_VALENCE})")
+        return int(text)
+
+    def keeps(self, raw: object, op: Operator, names: list[str], radius: Fraction) -> KeptRules:
+        table = dict(self.table(raw, "keeps", ("name", *NAMED_RULES[op.name], "rows")))
+        if "name" not in table:
+            raise self.fail("keeps: 'name' is missing (the name of the rules whose eigenvectors these keep)")
+        name = self.string(table.pop("name"), "keeps.name")
+        if not NAME.fullmatch(name):
+            raise self.fail(f"keeps.name: '{name[:40]}' is not a scheme name")
+        named, rows = self.extraordinary(table, op, names, radius, "keeps")
+        return KeptRules(name, named, rows, self.row_rules(named, rows, "keeps"))
 
     def operator(self, data: dict[str, Any]) -> Operator:
         lattice = self.string(data["lattice"], "lattice")
@@ -503,37 +559,35 @@ class _Reader:
         return tuple(out)
 
     def extraordinary(
-        self, raw: object, op: Operator, names: list[str], radius: Fraction
+        self, raw: object, op: Operator, names: list[str], radius: Fraction, section: str = "extraordinary"
     ) -> tuple[
         tuple[tuple[str, tuple[tuple[str, Value], ...]], ...], tuple[tuple[Label, tuple[tuple[str, Value], ...]], ...]
     ]:
         rules = NAMED_RULES[op.name]
-        table = self.table(raw, "extraordinary", (*rules, "rows"))
+        table = self.table(raw, section, (*rules, "rows"))
         named = []
         for rule, keys in rules.items():
             if rule not in table:
                 continue
-            weights = self.table(table[rule], f"extraordinary.{rule}", keys)
+            weights = self.table(table[rule], f"{section}.{rule}", keys)
             if not weights:
-                raise self.fail(f"extraordinary.{rule}: the table is empty (its weights: {', '.join(keys)})")
+                raise self.fail(f"{section}.{rule}: the table is empty (its weights: {', '.join(keys)})")
             values = []
             for key in keys:
                 if key in weights:
                     per_neighbour = rule != "vertex" and key != "center"
-                    value = self.value(weights[key], f"extraordinary.{rule}.{key}", names, per_neighbour)
+                    value = self.value(weights[key], f"{section}.{rule}.{key}", names, per_neighbour)
                     values.append((key, value))
             named.append((rule, tuple(values)))
         rows_raw = table.get("rows", [])
         if not isinstance(rows_raw, list):
-            raise self.fail(
-                f"extraordinary.rows: expected an array of tables ([[extraordinary.rows]]), got {_kind(rows_raw)}"
-            )
+            raise self.fail(f"{section}.rows: expected an array of tables ([[{section}.rows]]), got {_kind(rows_raw)}")
         if len(rows_raw) > MAX_ROWS:
-            raise self.fail(f"extraordinary.rows: {len(rows_raw)} rows (at most {MAX_ROWS} are accepted)")
+            raise self.fail(f"{section}.rows: {len(rows_raw)} rows (at most {MAX_ROWS} are accepted)")
         points = self.neighbourhood(op, radius)
         rows = []
         for index, item in enumerate(rows_raw):
-            key = f"extraordinary.rows[{index}]"
+            key = f"{section}.rows[{index}]"
             entry = self.table(item, key, ("point", "weights"))
             if "point" not in entry or "weights" not in entry:
                 raise self.fail(f"{key}: needs 'point' and 'weights'")
@@ -607,11 +661,12 @@ class _Reader:
         self,
         named: tuple[tuple[str, tuple[tuple[str, Value], ...]], ...],
         rows: tuple[tuple[Label, tuple[tuple[str, Value], ...]], ...],
+        section: str = "extraordinary",
     ) -> tuple[RowRule, ...]:
         out: list[RowRule] = []
         for rule, weights in named:
             terms = tuple(Term(value.key, WEIGHT_POINTS[key], None, value) for key, value in weights)
-            out.append(RowRule(f"extraordinary.{rule}", RULE_POINTS[rule], terms))
+            out.append(RowRule(f"{section}.{rule}", RULE_POINTS[rule], terms))
         for index, (point, weights) in enumerate(rows):
             terms_list = []
             for text, value in weights:
@@ -620,7 +675,7 @@ class _Reader:
                     continue
                 sector, x, y = self.coordinates(text, value.key)
                 terms_list.append(Term(value.key, (x, y), sector, value))
-            out.append(RowRule(f"extraordinary.rows[{index}]", point, tuple(terms_list)))
+            out.append(RowRule(f"{section}.rows[{index}]", point, tuple(terms_list)))
         seen: dict[Label, str] = {}
         for stated_rule in out:
             if stated_rule.point in seen:
@@ -631,18 +686,17 @@ class _Reader:
             seen[stated_rule.point] = stated_rule.key
         return tuple(out)
 
-    def required_rules(self, spec: SchemeSpec) -> None:
-        op = spec.op
+    def required_rules(self, op: Operator, rules: tuple[RowRule, ...], section: str) -> None:
         rule = REQUIRED_RULE.get(op.refinement)
         if rule is None:
             return
         point = RULE_POINTS[rule]
-        if not any(r.point == point for r in spec.rules):
+        if not any(r.point == point for r in rules):
             words = "the extraordinary vertex" if rule == "vertex" else "the n-gon's new points"
             keys = ", ".join(NAMED_RULES[op.name][rule])
             raise self.fail(
-                f"extraordinary.{rule} is missing: {op.name} has no regular rule for {words} at valences other than "
-                f"{op.regular_valence} (its weights: {keys})"
+                f"{section}.{rule} is missing: {op.name} has no regular rule for {words} at valences other than "
+                f"{op.regular_valence} (its weights: {keys}; or a row at its point in {section}.rows)"
             )
 
 
@@ -708,11 +762,19 @@ class FileScheme(Scheme):
         except ExpressionError as err:
             raise RigsubError(str(err)) from None
         self.definitions: tuple[tuple[str, Value], ...] = tuple((name, values[name]) for name in order)
+        self.valences = None if spec.valence is None else (spec.valence,)
         self.regular = self._regular()
         self.patch_layout = self._patches()
         self._check_shipped_name()
-        for n in CHECKED_VALENCES:
-            build_subdivision_matrix(self.rules(n))
+        for n in self.checked_valences():
+            rules = self.rules(n)
+            build_subdivision_matrix(rules)
+            if rules.keeps is not None:
+                build_subdivision_matrix(rules.keeps)
+
+    def checked_valences(self) -> Sequence[int]:
+        """The valences at which loading builds and checks the exact matrices: CHECKED_VALENCES, or the file's."""
+        return CHECKED_VALENCES if self.valences is None else self.valences
 
     # -- identity ---------------------------------------------------------------------------------------------
 
@@ -848,12 +910,13 @@ class FileScheme(Scheme):
                 f"name: '{self.name}' is a shipped scheme, which does not take these parameters ({err}); "
                 "rename the scheme"
             ) from None
-        for n in CHECKED_VALENCES:
+        for n in self.checked_valences():
             ours, theirs = self.rules(n), shipped.rules(n)
             if (
                 ours != theirs
                 or ours.stated_rows() != theirs.stated_rows()
                 or self.patch_layout != shipped.patch_layout
+                or ours.keeps is not None
             ):
                 raise self._fail(
                     f"name: '{self.name}' is a shipped scheme, and these rules are not its rules at n = {n}; rename "
@@ -863,13 +926,28 @@ class FileScheme(Scheme):
     # -- rules ------------------------------------------------------------------------------------------------
 
     def rules(self, n: int) -> Rules:
-        """The exact rules at valence n, every stated row checked (sums, symmetry) with a message naming its key."""
+        """The exact rules at valence n, every stated row checked (sums, symmetry) with a message naming its key; with
+        [keeps], the kept rules alongside (their rows checked the same way)."""
+        self.check_valence(n)
         op = self.spec.op
         parameters = self.parameter_values(n)
-        charts = Charts(op.lattice, n)
+        rows = self._stated_rows(self.spec.rules, n, parameters)
+        keeps = None
+        if self.spec.keeps is not None:
+            kept = self._stated_rows(self.spec.keeps.rules, n, parameters)
+            keeps = Rules(
+                self.spec.keeps.name, op.name, op.lattice, op.center, n, self.spec.radius, self.regular, stated(kept)
+            )
+        return Rules(
+            self.label(), op.name, op.lattice, op.center, n, self.spec.radius, self.regular, stated(rows), keeps=keeps
+        )
+
+    def _stated_rows(self, rules: tuple[RowRule, ...], n: int, parameters: Mapping[str, Exact]) -> dict[Label, Row]:
+        """The stated rows at valence n (mirror images added), each checked: sums, rotation and reflection."""
+        charts = Charts(self.spec.op.lattice, n)
         rows: dict[Label, Row] = {}
         origins: dict[Label, tuple[str, dict[Label, str]]] = {}
-        for rule in self.spec.rules:
+        for rule in rules:
             try:
                 row, origin = rule.row(n, parameters)
             except ExpressionError as err:
@@ -903,7 +981,7 @@ class FileScheme(Scheme):
             else:
                 rows[image] = mirrored
                 origins[image] = (f"the mirror image of {key}", {})
-        return Rules(self.label(), op.name, op.lattice, op.center, n, self.spec.radius, self.regular, stated(rows))
+        return rows
 
 
 def _mirror(charts: Charts, point: Label) -> Callable[[Label], Label]:

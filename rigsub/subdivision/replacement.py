@@ -124,22 +124,11 @@ def keep_eigenvectors(block: ExactMatrix, targets: Sequence[tuple[FieldPoly, Exa
         residues.append((FieldPoly([value]), power(f, multiplicity(chi, f))))
     r = crt(residues)
     kept = block @ identity_minus(e.matrix)
-    return add(kept, block.evaluate_poly(r) @ e.matrix)
+    return kept + block.evaluate_poly(r) @ e.matrix
 
 
 def identity_minus(m: ExactMatrix) -> ExactMatrix:
-    rows = [{k: -v for k, v in row.items()} for row in m.rows]
-    for i in range(m.size):
-        rows[i][i] = rows[i].get(i, fmpq(0)) + 1
-    return ExactMatrix(m.size, rows)
-
-
-def add(a: ExactMatrix, b: ExactMatrix) -> ExactMatrix:
-    rows = [dict(r) for r in a.rows]
-    for i, row in enumerate(b.rows):
-        for k, v in row.items():
-            rows[i][k] = rows[i].get(k, fmpq(0)) + v
-    return ExactMatrix(a.size, rows)
+    return (-m).shifted(fmpq(-1))
 
 
 def apply(m: ExactMatrix, v: Sequence[Exact]) -> Vector:
@@ -215,9 +204,9 @@ def _independent(vectors: Sequence[Vector]) -> list[int]:
             if not exact_is_zero(w[pivot]):
                 t = simplify(w[pivot] * inverse(b[pivot]))
                 w = [simplify(x - t * y) for x, y in zip(w, b, strict=True)]
-        pivot = next((k for k, x in enumerate(w) if not exact_is_zero(x)), None)
-        if pivot is not None:
-            basis.append((pivot, w))
+        lead = next((k for k, x in enumerate(w) if not exact_is_zero(x)), None)
+        if lead is not None:
+            basis.append((lead, w))
             chosen.append(index)
     return chosen
 
@@ -274,7 +263,7 @@ def replace_on_subspace(
                 row[r] = v
         kcg.append(row)
     new_part = ExactMatrix(block.size, kcg) @ e.matrix
-    return add(block @ identity_minus(e.matrix), new_part)
+    return block @ identity_minus(e.matrix) + new_part
 
 
 def _dot(a: Sequence[Exact], b: Sequence[Exact]) -> Exact:

@@ -1,5 +1,6 @@
 """What a scheme is at one valence: a refinement operator with its regular stencils, the stated rows of S at the
-new points near the extraordinary element, and optional tuning (data, not code paths).
+new points near the extraordinary element, optional tuning, and the rules whose eigenvectors tuned rows keep (data,
+not code paths).
 
 The same data is the certificate's definition (rigsub.kernel.model.Definition): the checker rebuilds S from it.
 """
@@ -67,6 +68,10 @@ class Rules:
     regular: Stencils
     stated: tuple[tuple[Label, tuple[tuple[Label, Exact], ...]], ...] = field(default=(), compare=False)
     tuning: tuple[EigenvalueReplacement, ...] = field(default=(), compare=False)
+    keeps: Rules | None = field(default=None, compare=False)
+    """Rules at the same valence with the same operator, stencils and radius whose dominant and subdominant
+    eigenvectors these claim to keep (umlauf2005 Procedure 6.4): where that is proved, the characteristic map is
+    theirs (rigsub.analysis.kept)."""
 
     def regular_table(self) -> dict[str, dict[str, fmpq]]:
         return {name: dict(weights) for name, weights in self.regular}

@@ -1,0 +1,234 @@
+"""Shape at one valence (umlauf2005 §5-6), from the certified spectrum: Constraints 6.1 and 6.2, the necessary
+condition for C2 (Thm 5.3, Remark 5.4), the shapes of Thm 5.6 and the polar-artifact measure.
+
+Every fact is decided exactly or with balls, never by floats: which eigenvalues attain mu = |lambda_3| (balls, and
+exact modulus equality where they overlap), whether each is mu itself (provably real and positive), mu against
+lambda^2 (exactly when the balls overlap: Constraint 6.1), Jordan blocks at mu (the spectrum's exact ranks), and
+lambda against 1/2, the subdominant eigenvalue of every binary refinement on the regular lattice (its
+characteristic map is linear): lambda > 1/2 means the facets next to the vertex shrink by lambda per step, slower
+than the regular ones by the factor 2 lambda -- the polar artifact (umlauf2005 §5, Fig. 7). The combination of
+these facts into claims is rigsub.kernel.shapes (shared with the checker).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from flint import arb, fmpq
+
+from rigsub.analysis.blocks import BlockSpectra
+from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
+from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, SpectrumResult, analyse_matrix, inconclusive_spectrum
+from rigsub.exact.algebraic import AlgebraicNumber
+from rigsub.exact.cyclotomic import exact_is_zero
+from rigsub.exact.eigen import Eigenvalue
+from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, precision
+from rigsub.kernel.errors import Undecided
+from rigsub.kernel.shapes import ShapeClaims, quadratic_blocks, shape_claims
+from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import PolarArtifact, Shapes
+from rigsub.schemes.base import Scheme
+from rigsub.subdivision.matrix import build_subdivision_matrix
+
+HALF = AlgebraicNumber.of_exact(fmpq(1, 2))
+
+
+@dataclass(frozen=True)
+class ShapeResult:
+    """The shape claims of one scheme at one valence, with the spectrum they come from (``shape`` is None when the
+    spectrum is not certified)."""
+
+    spectrum: SpectrumResult
+    shape: ShapeFacts | None
+
+    @property
+    def verdict(self) -> str:
+        return self.spectrum.verdict
+
+    @property
+    def reason(self) -> str:
+        return self.spectrum.reason
+
+    def to_json(self) -> dict[str, Any]:
+        s = self.spectrum
+        data: dict[str, Any] = {
+            "scheme": s.scheme,
+            "params": dict(s.params),
+            "valence": s.valence,
+            "verdict": s.verdict,
+            "reason": s.reason,
+        }
+        if self.shape is not None:
+            with precision(s.precision):
+                data.update(self.shape.to_json(s))
+        return data
+
+
+@dataclass(frozen=True)
+class ShapeFacts:
+    """The proved facts and the claims (rigsub.kernel.shapes) of a certified spectrum."""
+
+    valence: int
+    multiplicities: dict[int, int]
+    """Analysed block (0..n/2) -> algebraic multiplicity of the eigenvalue mu itself (blocks with none omitted)."""
+    others: tuple[int, ...]
+    """Analysed blocks holding an eigenvalue of modulus mu other than mu."""
+    constraint_6_1: bool
+    claims: ShapeClaims
+    polar: PolarArtifact
+    shrink_ratio: arb
+    """2 lambda: how much slower the facets next to the vertex shrink than the regular ones, per step."""
+
+    @property
+    def constraint_6_2(self) -> bool:
+        return self.claims.constraint_6_2
+
+    @property
+    def c2_necessary(self) -> bool:
+        return self.claims.c2_necessary
+
+    @property
+    def shapes(self) -> Shapes:
+        return self.claims.shapes
+
+    def mu_blocks_text(self) -> str:
+        """'0, 2, 3' with multiplicities beyond 1 as '2x2': the blocks 0..n-1 where mu is an eigenvalue."""
+        n = self.valence
+        parts = []
+        for j in range(n):
+            b = j if 2 * j <= n else n - j
+            m = self.multiplicities.get(b, 0)
+            if m:
+                parts.append(f"{j}" if m == 1 else f"{j}x{m}")
+        return ", ".join(parts) or "-"
+
+    def to_json(self, spectrum: SpectrumResult) -> dict[str, Any]:
+        wanted = quadratic_blocks(self.valence)
+        return {
+            "lambda": None if spectrum.lambda_ball is None else ball_to_json(spectrum.lambda_ball),
+            "mu": None if spectrum.mu_ball is None else ball_to_json(spectrum.mu_ball),
+            "mu_multiplicities": {str(b): m for b, m in sorted(self.multiplicities.items())},
+            "quadratic_multiplicities": {str(b): m for b, m in sorted(wanted.items())},
+            "mu_others": list(self.others),
+            "mu_defective": spectrum.mu_defective,
+            "constraint_6_1": self.constraint_6_1,
+            "constraint_6_2": self.constraint_6_2,
+            "constraint_6_2_reason": self.claims.why_6_2,
+            "c2_necessary": self.c2_necessary,
+            "c2_necessary_reason": self.claims.why_c2,
+            "shapes": self.shapes.value,
+            "shapes_reason": self.claims.why_shapes,
+            "polar_artifact": self.polar.value,
+            "shrink_ratio": ball_to_json(self.shrink_ratio),
+        }
+
+
+def shape_facts(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts | None:
+    """The shape facts of a certified spectrum (None otherwise or when its Jordan structure at mu is undecided);
+    raises Undecided where the working precision does not separate what exact arithmetic cannot decide."""
+    if spectrum.verdict != CERTIFIED or spectrum.mu_defective is None or spectrum.lambda_eigenvalue is None:
+        return None
+    n = spectrum.valence
+    lam = spectrum.lambda_eigenvalue
+    lam_exact = lam.exact()
+    attaining = _attaining(spectra, lam)
+    multiplicities: dict[int, int] = {}
+    others: set[int] = set()
+    for j, ev in attaining:
+        if _is_positive_real(ev):
+            multiplicities[j] = multiplicities.get(j, 0) + ev.multiplicity
+        else:
+            others.add(j)
+    square = False
+    if attaining:
+        top = attaining[0][1]
+        lam_sq = lam.ball.real * lam.ball.real
+        modulus = abs(top.ball)
+        if modulus.overlaps(lam_sq):
+            equal = modulus_equals(top.exact(), lam_exact.squared())
+            if equal is None:
+                raise Undecided("mu is not separated from lambda^2")
+            square = equal
+    claims = shape_claims(n, multiplicities, others, square, bool(spectrum.mu_defective))
+    half = arb(1) / 2
+    lam_ball = lam.ball.real
+    if lam_ball > half:
+        polar = PolarArtifact.SLOWER
+    elif lam_ball < half:
+        polar = PolarArtifact.FASTER
+    elif lam_exact.equals(HALF):
+        polar = PolarArtifact.NONE
+    else:
+        raise Undecided("lambda is not separated from 1/2")
+    return ShapeFacts(n, multiplicities, tuple(sorted(others)), square, claims, polar, 2 * lam_ball)
+
+
+def _attaining(spectra: BlockSpectra, lam: Eigenvalue) -> list[tuple[int, Eigenvalue]]:
+    """The nonzero eigenvalues other than 1 and lambda of largest modulus (exact ties), largest ball first."""
+    members = [
+        (j, ev)
+        for j, evs in spectra.spectra.items()
+        for ev in evs
+        if ev is not lam and not _is_exactly(ev, 1, j) and not _is_zero(ev)
+    ]
+    if not members:
+        return []
+    members.sort(key=lambda m: -abs(m[1].ball).mid())
+    top = members[0][1]
+    out = [members[0]]
+    for j, ev in members[1:]:
+        if abs(ev.ball) < abs(top.ball):
+            continue
+        if moduli_equal(ev, top) is not True:
+            raise Undecided("the moduli of the subsubdominant candidates are not separated")
+        out.append((j, ev))
+    return out
+
+
+def _is_exactly(ev: Eigenvalue, value: int, j: int) -> bool:
+    return j == 0 and ev.ball.contains(value) and ev.exact().equals(AlgebraicNumber.of_exact(fmpq(value)))
+
+
+def _is_zero(ev: Eigenvalue) -> bool:
+    if not ev.ball.contains(0):
+        return False
+    value = ev.exact().exact
+    return value is not None and exact_is_zero(value)
+
+
+def _is_positive_real(ev: Eigenvalue) -> bool:
+    """Whether an eigenvalue of modulus mu is mu itself: provably real and positive (Undecided when not decided)."""
+    real = provably_real(ev.exact())
+    if real is Truth.UNKNOWN:
+        raise Undecided("realness of an eigenvalue of modulus mu is not decided")
+    if real is Truth.FALSE:
+        return False
+    if ev.ball.real > 0:
+        return True
+    if ev.ball.real < 0:
+        return False
+    raise Undecided("the sign of an eigenvalue of modulus mu is not decided")
+
+
+def analyse_shape(scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_prec: int | None = None) -> ShapeResult:
+    """The certified spectrum of ``scheme`` at valence ``n`` and its shape facts, the precision doubled where
+    undecided (up to ``max_prec``, default max(4 prec, 1024))."""
+    scheme.check_valence(n)
+    matrix = build_subdivision_matrix(scheme.rules(n))
+    limit = min(max_prec if max_prec is not None else max(4 * prec, 1024), MAX_PRECISION)
+    bits, last = prec, ""
+    while True:
+        with precision(bits):
+            try:
+                spectrum, spectra = analyse_matrix(scheme, matrix, bits)
+                return ShapeResult(spectrum, shape_facts(spectrum, spectra))
+            except Undecided as err:
+                last = str(err)
+        if bits * 2 > limit:
+            break
+        bits *= 2
+    reason = f"undecided at {bits} bits: {last}; try a larger --prec"
+    spectrum = inconclusive_spectrum(scheme, matrix, bits, reason)
+    assert spectrum.verdict == INCONCLUSIVE
+    return ShapeResult(spectrum, None)
