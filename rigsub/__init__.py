@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 from rigsub.version import __version__
 
 if TYPE_CHECKING:
-    from rigsub.api import certify, check, spectrum
+    from rigsub.api import certify, check, shape, spectrum, tune
     from rigsub.kernel.errors import RigsubError
     from rigsub.schemes import Scheme, load_scheme
 
@@ -21,12 +21,14 @@ _LAZY = {
     "certify": "rigsub.api",
     "check": "rigsub.api",
     "spectrum": "rigsub.api",
+    "shape": "rigsub.api",
+    "tune": "rigsub.api",
     "RigsubError": "rigsub.kernel.errors",
     "Scheme": "rigsub.schemes",
     "load_scheme": "rigsub.schemes",
 }
 
-__all__ = ["RigsubError", "Scheme", "__version__", "certify", "check", "load_scheme", "spectrum"]
+__all__ = ["RigsubError", "Scheme", "__version__", "certify", "check", "load_scheme", "shape", "spectrum", "tune"]
 
 
 def __getattr__(name: str) -> Any:

@@ -1,4 +1,4 @@
-"""The library entry points: ``spectrum``, ``certify`` and ``check``.
+"""The library entry points: ``spectrum``, ``shape``, ``tune``, ``certify`` and ``check``.
 
 Bad input (an unknown scheme or parameter, a valence, precision, depth or method out of range, an unreadable
 certificate file) raises ``rigsub.RigsubError`` with a one-line message saying what is wrong and what is accepted,
@@ -8,12 +8,15 @@ before any work starts; the checks are those of the command line (``rigsub.optio
 from __future__ import annotations
 
 import keyword
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
+from rigsub.analysis.shape import ShapeResult, analyse_shape
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
+from rigsub.analysis.tune import TuneResult, parse_setting, tune_scheme
 from rigsub.certificate import bind_to_scheme, build_certificate
 from rigsub.certificate.binding import bind_to_file
 from rigsub.check.report import CheckReport
@@ -79,6 +82,60 @@ def spectrum(
     chosen = resolve_scheme(scheme, params)
     bits, top = checked_precision(prec, max_prec)
     return analyse_spectrum(chosen, checked_valence(chosen, n), prec=bits, max_prec=top)
+
+
+def shape(
+    scheme: str | Path | Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    **params: object,
+) -> ShapeResult:
+    """The shape claims of umlauf2005 §5-6 for ``scheme`` at valence ``n``, from its certified spectrum: Constraint
+    6.1 (mu = lambda^2, exactly), Constraint 6.2 (mu in blocks 0, 2, n-2 only, simple), the necessary condition for
+    C2 (Thm 5.3, Remark 5.4), the shapes Thm 5.6 allows, and the polar-artifact ratio 2 lambda (lambda against the
+    regular 1/2). ``result.shape`` is None when the spectrum is not certified (``result.reason`` says why).
+
+    >>> r = shape("loop", 6)
+    >>> f = r.shape
+    >>> f.constraint_6_1, f.constraint_6_2, f.shapes.value, f.polar.value
+    (True, True, 'convex-and-saddle', 'none')
+    >>> shape("catmull-clark", 5).shape.mu_blocks_text()      # mu from blocks 2 and n-2 only: no convex points
+    '2, 3'
+    """
+    chosen = resolve_scheme(scheme, params)
+    bits, top = checked_precision(prec, max_prec)
+    return analyse_shape(chosen, checked_valence(chosen, n), prec=bits, max_prec=top)
+
+
+def tune(
+    scheme: str | Path | Scheme,
+    n: int,
+    *,
+    goal: str | None = None,
+    settings: Sequence[str] = (),
+    name: str | None = None,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    **params: object,
+) -> TuneResult:
+    """Tune ``scheme`` at valence ``n`` by umlauf2005 Procedure 6.4, for a ``goal`` ('flat': mu < lambda^2;
+    'bounded': Constraint 6.1; 'shape': Constraints 6.1 and 6.2) or by explicit ``settings`` ('BLOCK:OLD=NEW', OLD an
+    exact eigenvalue or ~DECIMAL, NEW an exact expression or lambda^2). lambda and its eigenvector are kept (proved
+    exactly); ``result.text`` is the tuned rules as a scheme file with exact weights, ``result.scheme`` that file
+    loaded, ``result.shape`` its shape claims. RigsubError with the reason when the tuning cannot be done.
+
+    >>> r = tune("loop", 5, goal="shape")
+    >>> r.blocks[0].replaced, r.shape.shape.constraint_6_2
+    (('0.172746 -> lambda^2',), True)
+    >>> certify(r.scheme, 5).verdict
+    'certified'
+    """
+    chosen = resolve_scheme(scheme, params)
+    bits, top = checked_precision(prec, max_prec)
+    parsed = [parse_setting(s) for s in settings]
+    return tune_scheme(chosen, checked_valence(chosen, n), goal, parsed, name, prec=bits, max_prec=top)
 
 
 def certify(

@@ -5,7 +5,9 @@ the definition, tuned where it says so, with exact invariance, affine and symmet
 spectrum of every Fourier block, matched one to one with the recorded eigenvalues (each recorded ball must
 contain the checker's enclosure, multiplicities equal, recorded exact values equal exactly); the spectral verdict
 and its refutation witnesses, lambda, mu, their blocks, the curvature class, p* and the Jordan flag derived by
-the checker and compared; the eigenvector enclosed again (Krawczyk); the characteristic map recomputed from the
+the checker and compared; the shape claims (umlauf2005 §5-6, check.shape) re-derived and compared; for tuned rules
+that keep another definition's eigenvectors, that proved exactly (check.kept) and the map then checked on the kept
+rules' rows; the eigenvector enclosed again (Krawczyk); the characteristic map recomputed from the
 checker's own pieces and compared with the recorded Bézier data; every recorded proof about the map re-derived
 whatever its truth (sign trees, witnesses, winding pieces, the cone test); the verdict and the per-check claims
 derived by the shared rule (rigsub.kernel.outcome) and compared.

@@ -15,7 +15,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from rigsub.cli import certify, check, differences, plot, report, schemes, spectrum, sweep
+from rigsub.cli import certify, check, differences, plot, report, schemes, shape, spectrum, sweep, tune
 from rigsub.cli.common import (
     EXIT_INTERRUPTED,
     EXIT_PIPE_CLOSED,
@@ -30,7 +30,7 @@ from rigsub.kernel.errors import RigsubError
 from rigsub.ui.text import degrade_standard_streams
 from rigsub.version import __version__, versions
 
-COMMANDS = (spectrum, certify, check, sweep, report, plot, differences, schemes)
+COMMANDS = (spectrum, shape, tune, certify, check, sweep, report, plot, differences, schemes)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -217,6 +217,17 @@ def writable(folder: Path, what: str) -> None:
         raise RigsubError(f"{what}: cannot write into the directory '{folder}' ({err.strerror})") from None
 
 
+def output_file(text: str) -> Path:
+    """The file --out names: not a directory, in an existing directory that takes files (checked before any work)."""
+    path = Path(text)
+    if path.is_dir():
+        raise RigsubError(f"--out '{text}' is a directory; give a file name")
+    if not path.parent.is_dir():
+        raise RigsubError(f"--out '{text}': the directory '{path.parent}' does not exist")
+    writable(path.parent, f"--out '{text}'")
+    return path
+
+
 IMAGE_FORMATS = (".png", ".pdf", ".svg")
 
 

@@ -7,8 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from rigsub.cli.common import EXIT_OK, parse_params, writable
-from rigsub.kernel.errors import RigsubError
+from rigsub.cli.common import EXIT_OK, output_file, parse_params
 from rigsub.schemes import OPERATORS, SCHEMES, export_scheme, load_scheme, scheme_names
 from rigsub.schemes.file import NAMED_RULES, PATCHES
 from rigsub.ui.tables import console, plain_table
@@ -91,7 +90,12 @@ def _show(args: argparse.Namespace) -> int:
         ("radius", str(spec.radius)),
         ("patches", scheme.patch_layout.template.value if scheme.patch_layout else "none (the cone test only)"),
         ("parameters", "; ".join(f"{p.name} = {p.default}" for p in scheme.parameters) or "-"),
+        ("valence", "every valence" if spec.valence is None else f"{spec.valence} only"),
         ("stated rows", ", ".join(rule.key for rule in spec.rules) or "-"),
+        (
+            "keeps",
+            "-" if spec.keeps is None else f"the eigenvectors of '{spec.keeps.name}' (its rows in [keeps])",
+        ),
         ("store key", scheme.store_name),
     ]
     console().print(plain_table(f"Scheme file {spec.origin}: every load-time check passed", ("key", "value"), rows))
@@ -103,12 +107,7 @@ def _export(args: argparse.Namespace) -> int:
     if args.out is None:
         sys.stdout.write(text)
         return EXIT_OK
-    path = Path(args.out)
-    if path.is_dir():
-        raise RigsubError(f"--out '{args.out}' is a directory; give a file name")
-    if not path.parent.is_dir():
-        raise RigsubError(f"--out '{args.out}': the directory '{path.parent}' does not exist")
-    writable(path.parent, f"--out '{args.out}'")
+    path = output_file(args.out)
     path.write_text(text, encoding="utf-8")
     print(f"wrote {path}")
     return EXIT_OK

@@ -74,6 +74,7 @@ def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Se
 
 
 SPECTRUM_COLUMNS = ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict")
+SHAPE_COLUMNS = ("n", "λ", "μ", "6.1", "μ in blocks", "6.2", "C2", "shapes", "2λ", "verdict")
 CERTIFY_COLUMNS = ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict")
 
 
