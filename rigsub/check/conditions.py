@@ -20,8 +20,17 @@ from dataclasses import dataclass
 
 from flint import acb, arb
 
-from rigsub.check.algebra import Matrix, rank, shifted
-from rigsub.check.eigen import Root, equal, is_root, modulus_is, modulus_is_square, negated, provably_real
+from rigsub.check.algebra import Matrix, matrix_poly, rank, shifted
+from rigsub.check.eigen import (
+    Root,
+    equal,
+    exact_value,
+    is_root,
+    modulus_is,
+    modulus_is_square,
+    negated,
+    provably_real,
+)
 from rigsub.check.numbers import ONE, ZERO
 from rigsub.check.rotation import RotationBlocks
 from rigsub.kernel.errors import Undecided
@@ -235,16 +244,20 @@ def _curvature(
 
 
 def _defective(attaining: list[Located], exact_block: Callable[[int], Matrix]) -> bool | None:
-    """Whether an eigenvalue of modulus mu has a Jordan block: simple ones have none; a multiple one with an exact
-    value is tested by exact ranks (geometric multiplicity = size - rank(B - x)); None when undecided."""
+    """Whether an eigenvalue of modulus mu has a Jordan block: simple ones have none; a multiple one in the field is
+    tested by exact ranks (geometric multiplicity = size - rank(B - x)); one of higher degree, a simple root of an exact
+    square-free p, has none when rank p(B) = rank p(B)^2 (no root of p is defective); None when undecided."""
     undecided = False
     for j, r in attaining:
         if r.multiplicity == 1:
             continue
-        if r.value is None:
-            undecided = True
-            continue
         block = exact_block(j)
-        if len(block) - rank(shifted(block, r.value)) < r.multiplicity:
-            return True
+        value = exact_value(r)
+        if value is not None:
+            if len(block) - rank(shifted(block, value)) < r.multiplicity:
+                return True
+            continue
+        image = matrix_poly(block, r.poly())
+        if rank(image) != rank(matrix_poly(image, [ZERO, ZERO, ONE])):
+            undecided = True
     return None if undecided else False

@@ -299,6 +299,14 @@ def _is_square_of(root: Root, target: Root) -> bool:
         return False
     if root.ball.contains(square_ball):
         return True
+    try:  # target^2 is a root of f: the one whose isolating ball alone meets the square's
+        near = [b for b in isolated(ball_poly(f)) if b.overlaps(square_ball)]
+    except ValueError:
+        raise Undecided("the roots of an eigenvalue's polynomial are not isolated") from None
+    if len(near) == 1 and root.ball.contains(near[0]):
+        return True
+    if len(near) == 1 and not root.ball.overlaps(near[0]):
+        return False
     raise Undecided("a square is not separated from an eigenvalue's ball")
 
 

@@ -14,7 +14,7 @@ from flint import arb, fmpq
 from rigsub.check.conditions import SpectralFacts
 from rigsub.check.eigen import Root, is_root, modulus_is_square, provably_real
 from rigsub.check.enclosures import inside
-from rigsub.check.numbers import ONE, Num
+from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.report import CheckFailure
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.model import Shape
@@ -66,11 +66,25 @@ def verify_shape(recorded: Shape | None, facts: SpectralFacts, roots: dict[int, 
     for key, value in derived.items():
         if stated[key] != value:
             raise CheckFailure(f"shape.{key} records {_text(stated[key])}, the checker derives {_text(value)}")
-    inside(recorded.shrink_ratio, 2 * lam.ball.real, "shape.shrink_ratio")
+    _ratio(recorded.shrink_ratio, lam)
     return (
         f"shape re-derived: Constraint 6.1 {_yes(square)}, 6.2 {_yes(claims.constraint_6_2)}, C2-necessary "
         f"{_yes(claims.c2_necessary)}, shapes {claims.shapes.value}, polar artifact {derived['polar_artifact']}"
     )
+
+
+def _ratio(recorded: arb, lam: Root) -> None:
+    """The recorded ratio holds the checker's 2 lambda; a recorded exact point (radius 0) claims 2 lambda exactly,
+    checked exactly (lambda a root of z - point/2)."""
+    try:
+        inside(recorded, 2 * lam.ball.real, "shape.shrink_ratio")
+    except Undecided:
+        if not recorded.rad().is_zero():
+            raise
+        man, exp = recorded.mid().man_exp()
+        half = Num.rational(fmpq(int(man)) * fmpq(2) ** int(exp) / 2)
+        if not is_root(lam, [ZERO - half, ONE]):
+            raise CheckFailure("shape.shrink_ratio records an exact value that is not 2 lambda") from None
 
 
 def _positive_real(r: Root, block: list[Root]) -> bool:
