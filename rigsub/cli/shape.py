@@ -19,11 +19,7 @@ from rigsub.cli.common import (
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import SHAPE_COLUMNS, TableRows, console, results_table, short
 
-NOTES = (
-    "6.1: mu = lambda^2 (exactly); 6.2: mu simple in blocks 0, 2, n-2 only (twice in block 2 at n = 4; impossible at "
-    "n = 3); C2: the necessary condition of Thm 5.3 / Remark 5.4; shapes: umlauf2005 Thm 5.6 for data exciting mu; "
-    "2λ: facets next to the vertex shrink by λ per step against the regular 1/2 (> 1: polar artifact)",
-)
+NOTES = ("6.1: μ = λ²; 6.2: μ simple in blocks 0, 2, n-2 only; C2: Thm 5.3; 2λ > 1: polar artifacts",)
 
 
 def add_parser(sub: Any) -> None:

@@ -82,7 +82,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _spectrum(values: tuple[tuple[Any, int], ...]) -> str:
-    return ", ".join(short(v.real, 5) + (f" x{m}" if m > 1 else "") for v, m in values)
+    """A block's eigenvalues, largest modulus first, with multiplicities."""
+    ordered = sorted(values, key=lambda item: -abs(item[0]).mid())
+    return ", ".join(short(v.real if v.imag.contains(0) else v, 5) + (f" x{m}" if m > 1 else "") for v, m in ordered)
 
 
 def show(result: TuneResult) -> None:
