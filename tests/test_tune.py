@@ -263,3 +263,50 @@ def test_every_goal_for_valences_3_to_12_is_reached_and_certified(name: str, goa
         assert result.verdict == "certified", (n, result.reason)
         assert result.certificate is not None and result.certificate["eigenvector"]["kept"] is True
         assert api_check(result.certificate).ok, n
+
+
+# -- the scheme-file keys valence and [keeps] -----------------------------------------------------------------------
+
+BASE_FILE = """name = "t"
+lattice = "triangle"
+refinement = "primal"
+TOP
+[regular]
+vertex = { center = "5/8", edge = "1/16" }
+edge = { endpoint = "3/8", wing = "1/8" }
+[extraordinary.vertex]
+center = "1/2"
+edge = "1/(2*n)"
+"""
+
+
+@pytest.mark.parametrize(
+    "extra, fragment",
+    [
+        ("valence = 2\n", "valence: '2' is not a valence (accepted: an integer 3..100000)"),
+        ("valence = 5.0\n", "valence: 5.0 is a TOML float"),
+        ('valence = "five"\n', "valence: 'five' is not a valence"),
+        ('[keeps]\n[keeps.vertex]\ncenter = "1/2"\n', "keeps: 'name' is missing"),
+        ('[keeps]\nname = "b"\nface = {}\n', "keeps: unknown key 'face'"),
+        ('[keeps]\nname = "b"\n', "keeps.vertex is missing"),
+        ('[keeps]\nname = "b"\n[keeps.vertex]\ncenter = "1/2"\nedge = "1/n"\n', "keeps.vertex: the weights sum to"),
+        ('[keeps]\nname = "b"\n[[keeps.rows]]\npoint = "9, 9"\nweights = { center = "1" }\n', "keeps.rows[0].point"),
+    ],
+)
+def test_malformed_valence_and_keeps_are_one_line_errors(extra: str, fragment: str) -> None:
+    text = BASE_FILE.replace("TOP", extra) if extra.startswith("valence") else BASE_FILE.replace("TOP", "") + extra
+    with pytest.raises(RigsubError) as err:
+        rigsub.load_scheme(text)
+    assert fragment in str(err.value) and "\n" not in str(err.value), str(err.value)
+
+
+def test_valence_and_keeps_round_trip_in_canonical_form() -> None:
+    keeps = '[keeps]\nname = "loopish"\n[keeps.vertex]\ncenter = "5/8"\nedge = "3/(8*n)"\n'
+    text = BASE_FILE.replace("TOP", "valence = 5") + keeps
+    scheme = rigsub.load_scheme(text)
+    assert scheme.valences == (5,) and rigsub.load_scheme(scheme.source).source == scheme.source
+    rules = scheme.rules(5)
+    assert rules.keeps is not None and rules.keeps.name == "loopish"
+    assert rules.keeps.stated_rows()[(-1, 0, 0)][(-1, 0, 0)] == fmpq(5, 8)
+    with pytest.raises(RigsubError, match="holds rules at valence 5 only, not at 4"):
+        scheme.rules(4)
