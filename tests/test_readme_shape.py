@@ -3,6 +3,7 @@ commands, and the table of Loop's tuned stencils at n = 5 (goal shape) regenerat
 
 from __future__ import annotations
 
+import doctest
 import re
 from pathlib import Path
 
@@ -70,3 +71,14 @@ def test_the_table_of_tuned_stencils_is_the_tuned_files() -> None:
     match = re.search(r"<!-- loop-5-shape-stencils -->\n(.*?\n)\n", text, re.S)
     assert match is not None
     assert match.group(1) == loop_5_shape_table()
+
+
+def test_the_library_example_runs_as_written() -> None:
+    """The README's 'As a library' block, as a doctest."""
+    text = README.read_text(encoding="utf-8")
+    match = re.search(r"As a library:\n\n```python\n(.*?)```", text, re.S)
+    assert match is not None
+    test = doctest.DocTestParser().get_doctest(match.group(1), {}, "README", "README.md", 0)
+    runner = doctest.DocTestRunner()
+    runner.run(test)
+    assert runner.failures == 0 and runner.tries >= 8
