@@ -11,6 +11,7 @@ z^2 - (t^2 - 2d) z + d^2.
 from __future__ import annotations
 
 import json
+import random
 from pathlib import Path
 
 import mpmath
@@ -310,3 +311,18 @@ def test_valence_and_keeps_round_trip_in_canonical_form() -> None:
     assert rules.keeps.stated_rows()[(-1, 0, 0)][(-1, 0, 0)] == fmpq(5, 8)
     with pytest.raises(RigsubError, match="holds rules at valence 5 only, not at 4"):
         scheme.rules(4)
+
+
+def test_the_simplest_rational_between_two_bounds_against_brute_force() -> None:
+    """simplest_between gives a rational of least denominator in [a, b] (a search over denominators)."""
+    rng = random.Random(13)
+    for _ in range(300):
+        a, b = sorted(fmpq(rng.randint(1, 10**6), rng.randint(1, 10**6)) for _ in range(2))
+        if a == b:
+            continue
+        found = simplest_between(a, b)
+        assert a <= found <= b
+        q = 1
+        while not any(a <= fmpq(p, q) <= b for p in range(int(a * q), int(b * q) + 2)):
+            q += 1
+        assert found.q == q, (a, b, found)

@@ -151,7 +151,7 @@ class TuneResult:
                 ],
                 "stencils": [
                     {
-                        "point": _point_name(s.point),
+                        "point": point_text(s.point),
                         "before": s.before,
                         "after": s.after,
                         "negative": s.negative,
@@ -161,10 +161,6 @@ class TuneResult:
                 ],
                 "shape": self.shape.to_json(),
             }
-
-
-def _point_name(label: Label) -> str:
-    return point_text(label)
 
 
 # ---------------------------------------------------------------------------------------------------- planning
@@ -262,17 +258,7 @@ class _Planner:
         if key not in self._parities:
             e = projector(self.spectra.exact_block(group.block), [group.factor]).matrix
             columns = [[e.entry(i, k) for i in range(e.size)] for k in range(e.size)]
-            signs = set()
-            for c in columns:
-                r = reflection.reflect(c)
-                if any(not exact_is_zero(x) for x in c):
-                    signs.add(
-                        1
-                        if r == c
-                        else -1
-                        if all(exact_is_zero(simplify(x + y)) for x, y in zip(r, c, strict=True))
-                        else 0
-                    )
+            signs = {_sign(c, reflection.reflect(c)) for c in columns if any(not exact_is_zero(x) for x in c)}
             self._parities[key] = signs.pop() if len(signs) == 1 else 0
         return self._parities[key]
 
@@ -527,6 +513,13 @@ def _groups(j: int, evs: list[Eigenvalue], lam: Eigenvalue) -> list[_Group]:
             group.locked = "the dominant eigenvalue 1"
         out.append(group)
     return out
+
+
+def _sign(v: list[Exact], image: list[Exact]) -> int:
+    """1 if the reflection fixes v, -1 if it negates it, else 0."""
+    if image == v:
+        return 1
+    return -1 if all(exact_is_zero(simplify(x + y)) for x, y in zip(image, v, strict=True)) else 0
 
 
 def _is_one(r: Eigenvalue) -> bool:
