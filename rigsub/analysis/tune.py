@@ -45,6 +45,7 @@ from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.kernel.errors import RigsubError, SchemeError, Undecided
+from rigsub.kernel.limits import MAX_TUNED_VALENCE
 from rigsub.kernel.shapes import quadratic_blocks
 from rigsub.schemes.base import Scheme
 from rigsub.schemes.expressions import ExpressionError, parse_expression
@@ -596,6 +597,8 @@ def tune_scheme(
     if goal is not None and goal not in GOALS:
         raise RigsubError(f"unknown goal '{goal}' (accepted: {', '.join(GOALS)})")
     scheme.check_valence(n)
+    if n > MAX_TUNED_VALENCE:
+        raise RigsubError(f"valence {n}: tuned rules are certified and checked up to valence {MAX_TUNED_VALENCE}")
     base_rules = scheme.rules(n)
     if base_rules.tuning or base_rules.keeps is not None:
         raise RigsubError(f"'{scheme.name}' is tuned already: tune the rules it keeps instead")

@@ -120,7 +120,7 @@ class _Checker:
         if definition.valence != certificate.valence:
             raise CheckFailure("valence: the certificate's valence differs from its scheme definition's")
         self.n = n = certificate.valence
-        if definition.tuning and n > MAX_TUNED_VALENCE:
+        if (definition.tuning or definition.keeps is not None) and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
         field_order(certificate, n)
         self.space = Neighbourhood(definition)

@@ -12,7 +12,8 @@ MAX_PRECISION = 2048
 MAX_CHECK_PRECISION = 8192
 """The checker escalates its own precision up to max(4 * recorded, 1024) bits, never beyond this."""
 MAX_TUNED_VALENCE = 1000
-"""Largest valence of a tuned definition (tuning is recomputed from exact characteristic polynomials in Q(zeta_n))."""
+"""Largest valence of a tuned definition (tuning, and kept eigenvectors, are checked with exact characteristic
+polynomials in Q(zeta_n)); rigsub tune tunes up to it."""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
 MAX_ORDER = 4 * MAX_VALENCE
