@@ -306,9 +306,11 @@ class LinearRoot:
 
     def exact(self, order: int, power: int, ball: acb) -> AlgebraicNumber:
         """The root at omega = zeta_order^power as an element of Q(zeta_order), with its enclosure ``ball``."""
-        value = simplify(
-            CyclotomicField.of(order).from_exponents({(power * e) % order: c for e, c in self.terms.items()})
-        )
+        exponents: dict[int, fmpq] = {}
+        for e, c in self.terms.items():  # omega^e and omega^e' coincide when power (e - e') = 0 mod order
+            k = (power * e) % order
+            exponents[k] = exponents.get(k, fmpq(0)) + c
+        value = simplify(CyclotomicField.of(order).from_exponents(exponents))
         return AlgebraicNumber(FieldPoly([-value, fmpq(1)]), ball, value)
 
 
