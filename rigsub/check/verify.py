@@ -5,7 +5,9 @@ the definition, tuned where it says so, with exact invariance, affine and symmet
 spectrum of every Fourier block, matched one to one with the recorded eigenvalues (each recorded ball must
 contain the checker's enclosure, multiplicities equal, recorded exact values equal exactly); the spectral verdict
 and its refutation witnesses, lambda, mu, their blocks, the curvature class, p* and the Jordan flag derived by
-the checker and compared; the eigenvector enclosed again (Krawczyk); the characteristic map recomputed from the
+the checker and compared; the shape claims (umlauf2005 §5-6, check.shape) re-derived and compared; for tuned rules
+that keep another definition's eigenvectors, that proved exactly (check.kept) and the map then checked on the kept
+rules' rows; the eigenvector enclosed again (Krawczyk); the characteristic map recomputed from the
 checker's own pieces and compared with the recorded Bézier data; every recorded proof about the map re-derived
 whatever its truth (sign trees, witnesses, winding pieces, the cone test); the verdict and the per-check claims
 derived by the shared rule (rigsub.kernel.outcome) and compared.
@@ -35,6 +37,7 @@ from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
 from rigsub.check.geometry import Cell, local_coordinates
+from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
@@ -43,6 +46,7 @@ from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
 from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
+from rigsub.check.shape import verify_shape
 from rigsub.check.symbol import SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
@@ -123,7 +127,7 @@ class _Checker:
         if definition.valence != certificate.valence:
             raise CheckFailure("valence: the certificate's valence differs from its scheme definition's")
         self.n = n = certificate.valence
-        if definition.tuning and n > MAX_TUNED_VALENCE:
+        if (definition.tuning or definition.keeps is not None) and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
         self.space = Neighbourhood(definition)
         check_layout(definition)
@@ -134,6 +138,14 @@ class _Checker:
         check_structure(self.space, rows)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
+        self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
+        if definition.keeps is not None:
+            kept = check_kept_definition(definition)
+            space = Neighbourhood(kept)
+            kept_rows = space.rows()
+            check_structure(space, kept_rows)
+            self.kept = (space, RotationBlocks(kept_rows, n, space.sector_order()))
+        self.map_space = self.space
         self.outward = Outward(self.space)
         self.scale = 0
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
@@ -170,6 +182,8 @@ class _Checker:
                 or claim.checks.spectrum.verdict is not CheckVerdict.INCONCLUSIVE
             ):
                 raise CheckFailure(f"a {claim.verdict.value} certificate without spectral data")
+            if c.shape is not None:
+                raise CheckFailure("shape is recorded, but the certificate records no spectrum")
             self._no_map_sections("the certificate records no spectrum")
             self._undecided_checks()
             return self.verified
@@ -180,11 +194,16 @@ class _Checker:
         roots = self._spectrum(spectrum)
         self.roots = roots
         facts = self._facts(roots, spectrum)
+        if facts is None and c.shape is not None:
+            raise CheckFailure("shape is recorded, but the spectrum is undecided")
         if facts is None:
             self._no_map_sections("the spectrum is undecided")
             self._undecided_checks()
             return self.verified
         self._compare_spectrum(spectrum, facts)
+        shape_note = verify_shape(c.shape, facts, roots, self.n)
+        if shape_note is not None:
+            self.verified.append(shape_note)
         if facts.verdict is Verdict.REFUTED:
             if claim.verdict is not Verdict.REFUTED:
                 raise CheckFailure(f"the spectrum is refuted, but claim.verdict is '{claim.verdict.value}'")
@@ -424,6 +443,7 @@ class _Checker:
             raise CheckFailure("characteristic_map is recorded without the eigenvector it is made of")
         if vector_data is not None:
             self._map_is_defined(lam)
+            self._map_rules(vector_data.kept, lam)
             self._eigenvector(vector_data, lam)
         jacobian = derivative = winding = None
         zero = False
@@ -442,12 +462,14 @@ class _Checker:
                 block1 = self.exact_block(self.blocks.subdominant_block)
                 labels = list(vector_data.labels)
                 self.verified.append(
-                    verify_exact_zero(char.exact_zero, self.space, block1, lam, labels, self.order, cells, self.outward)
+                    verify_exact_zero(
+                        char.exact_zero, self.map_space, block1, lam, labels, self.order, cells, self.outward
+                    )
                 )
                 zero = True
         cone_truth = None
         if cones is not None:
-            result = verify_cones(cones, self.space, self._control, c.depth)
+            result = verify_cones(cones, self.map_space, self._control, c.depth)
             if result.condition_problem is not None:
                 raise CheckFailure(result.condition_problem)
             cone_truth = result.truth
@@ -474,6 +496,28 @@ class _Checker:
                         "its map is not the regular-part map the certificate records"
                     )
 
+    def _map_rules(self, kept: bool, lam: Root) -> None:
+        """The rows the map is checked on: the kept rules' when the eigenvector is recorded as kept and the checker
+        proves it exactly (check.kept), else the definition's own."""
+        if not kept:
+            self.map_space = self.space
+            self.outward = Outward(self.space)
+            return
+        if self.kept is None:
+            raise CheckFailure("eigenvector.kept is true, but the definition keeps no rules (scheme.definition.keeps)")
+        space, blocks = self.kept
+        j = self.blocks.subdominant_block
+        if not keeps_eigenvector(self.exact_block(j), blocks.exact(j), lam):
+            raise CheckFailure(
+                "eigenvector.kept is true, but lambda's eigenvector is not that of scheme.definition.keeps: block 1 "
+                "of the two rule sets differs on it"
+            )
+        self.map_space = space
+        self.outward = Outward(space)
+        self.verified.append(
+            "lambda's eigenvector is exactly that of the kept rules (block 1 agrees on it, exactly): the map is theirs"
+        )
+
     def _eigenvector(self, data: Any, lam: Root) -> None:
         if data.block != 1:
             raise CheckFailure(f"eigenvector.block is {data.block}, but lambda and its eigenvector are in block 1")
@@ -498,7 +542,7 @@ class _Checker:
     def _control(self, x: int, y: int) -> acb:
         """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry; beyond
         the neighbourhood the entry of the whole net's eigenvector (rigsub.check.ring.Outward)."""
-        label = self.space.grid.canon(0, x, y)
+        label = self.map_space.grid.canon(0, x, y)
         if label == CENTRE:
             return acb(0)
         s, px, py = label
@@ -525,9 +569,9 @@ class _Checker:
                 "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
                 f"2^k Omega (k <= {MAX_RING_SCALE})"
             )
-        scale, _ = smallest_scale(self.space, self._template)
+        scale, _ = smallest_scale(self.map_space, self._template)
         if recorded != scale:
-            spoiler = stated_template_point(self.space, self._template, ring(definition.lattice.value, recorded))
+            spoiler = stated_template_point(self.map_space, self._template, ring(definition.lattice.value, recorded))
             if spoiler is not None:
                 smallest = (
                     f"the smallest ring that avoids them is {ring_name(scale)}"
