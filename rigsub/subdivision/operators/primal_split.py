@@ -95,4 +95,3 @@ class PrimalSplitOperator:
 
     def extraordinary(self) -> list[Label]:
         return [CENTER]
-
