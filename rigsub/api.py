@@ -1,4 +1,8 @@
-"""The library entry points: ``spectrum``, ``certify`` and ``check``.
+"""The library entry points: ``spectrum``, ``certify`` and ``check``, and the intermediate objects of a proof.
+
+``subdivision_matrix``, ``fourier_blocks``, ``block_spectra`` and ``characteristic_map`` return what the proof is
+built from: the exact subdivision matrix, its exact Fourier blocks over Q(zeta_n), certified enclosures of every
+block's eigenvalues as python-flint balls, and the Bézier pieces of the normalised characteristic map.
 
 Bad input (an unknown scheme or parameter, a valence, precision, depth or method out of range, an unreadable
 certificate file) raises ``rigsub.RigsubError`` with a one-line message saying what is wrong and what is accepted,
@@ -12,16 +16,36 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
-from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
+from rigsub.analysis.blocks import block_spectra as _block_spectra
+from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence, map_not_defined
+from rigsub.analysis.characteristic import CharacteristicMap
+from rigsub.analysis.characteristic import characteristic_map as _characteristic_map
+from rigsub.analysis.spectrum import ListedEigenvalue, SpectrumResult, analyse_matrix, analyse_spectrum
 from rigsub.certificate import bind_to_scheme, build_certificate
 from rigsub.check.report import CheckReport
 from rigsub.check.verify import check_certificate
-from rigsub.kernel.balls import DEFAULT_PRECISION
-from rigsub.kernel.errors import RigsubError, SchemaError
+from rigsub.exact.linalg import ExactMatrix
+from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
+from rigsub.kernel.errors import RigsubError, SchemaError, Undecided
 from rigsub.kernel.model import read_certificate
+from rigsub.kernel.vocabulary import Verdict
 from rigsub.options import checked_depth, checked_method, checked_precision, checked_valence
 from rigsub.schemes import Scheme, get_scheme
+from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
+from rigsub.subdivision.patches import derive_patch_basis, ring_is_regular
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
+
+__all__ = [
+    "block_spectra",
+    "certify",
+    "characteristic_map",
+    "check",
+    "check_and_bind",
+    "fourier_blocks",
+    "resolve_scheme",
+    "spectrum",
+    "subdivision_matrix",
+]
 
 
 def resolve_scheme(scheme: str | Scheme, params: dict[str, object]) -> Scheme:
@@ -49,7 +73,9 @@ def spectrum(
     >>> from flint import fmpq
     >>> r = spectrum("loop", 5)
     >>> r.verdict, r.lambda_blocks, r.curvature
-    ('certified', (1, 4), 'bounded')
+    (<Verdict.CERTIFIED: 'certified'>, (1, 4), 'bounded')
+    >>> r.verdict == "certified"          # a StrEnum: equal to its string
+    True
     >>> from flint import arb
     >>> from rigsub.kernel.balls import precision
     >>> with precision(256):
@@ -89,7 +115,7 @@ def certify(
 
     >>> r = certify("catmull-clark", 5)
     >>> r.verdict, r.checks["injectivity"].method
-    ('certified', 'bezier-x_v + zorin-index')
+    (<Verdict.CERTIFIED: 'certified'>, 'bezier-x_v + zorin-index')
     >>> check(r.certificate).ok
     True
     """
@@ -126,3 +152,186 @@ def check_and_bind(certificate: dict[str, Any] | str) -> CheckReport:
     if binding.bound is False:
         return replace(report, ok=False, bound=False, binding=binding.note, reasons=(f"binding: {binding.note}",))
     return replace(report, bound=binding.bound, binding=binding.note)
+
+
+def subdivision_matrix(scheme: str | Scheme, n: int, **params: object) -> SubdivisionMatrix:
+    """The exact subdivision matrix S of ``scheme`` at valence ``n`` (umlauf2000 §2; reif-schroeder2001 (2)).
+
+    Entries are exact: python-flint ``fmpq`` rationals, or elements of Q(zeta_n) (``rigsub.exact.cyclotomic.Cyclo``)
+    where the scheme's weights are irrational (Loop's centre weight, Doo–Sabin's n-gon rule). S is checked exactly
+    before it is returned: every row sums to 1 and S commutes with the rotation and the reflection of the sectors
+    (a failure raises RigsubError naming the property). ``labels`` lists the points (the centre ``(-1, 0, 0)``
+    first, then ``(sector, x, y)`` sector after sector, chart coordinates in units of 1/6), ``row(label)`` gives one
+    row as {column label: weight}, ``rows`` all rows by index, ``entry(row, column)`` one weight.
+
+    Loop's regular valence: the centre keeps 5/8 of itself and takes 1/16 from each of its six neighbours.
+
+    >>> S = subdivision_matrix("loop", 6)
+    >>> S.size, S.entry((-1, 0, 0), (-1, 0, 0)), S.entry((-1, 0, 0), (0, 6, 0))
+    (37, 5/8, 1/16)
+    >>> all(sum(row.values()) == 1 for row in S.rows)
+    True
+
+    At n = 5 the centre weight is Loop's alpha = 3/8 + (3/8 + cos(2 pi/5)/4)^2, an element of Q(zeta_5):
+
+    >>> from flint import arb, fmpq
+    >>> alpha = subdivision_matrix("loop", 5).entry((-1, 0, 0), (-1, 0, 0))
+    >>> with precision(256):
+    ...     closed_form = arb(3) / 8 + (arb(3) / 8 + arb.cos_pi_fmpq(fmpq(2, 5)) / 4) ** 2
+    ...     bool(alpha.ball().real.contains(closed_form)), alpha.is_real()      # is_real: decided exactly
+    (True, True)
+    """
+    chosen = resolve_scheme(scheme, params)
+    return build_subdivision_matrix(chosen.rules(checked_valence(chosen, n)))
+
+
+def fourier_blocks(scheme: str | Scheme, n: int, **params: object) -> dict[int, ExactMatrix]:
+    """The exact Fourier blocks S^_j of the subdivision matrix, j = 0..n/2, over Q(zeta_n) (umlauf2000 §3).
+
+    S^_j[p, q] = sum_k S[(0,p), (k,q)] zeta_n^(jk) acts on the mode-j vectors x_(k,p) = zeta_n^(jk) y_p; block 0
+    carries the centre as its first row and column. S is real, so S^_(n-j) is the complex conjugate of S^_j and the
+    spectrum of S is that of the returned blocks, blocks 1..(n-1)/2 counted twice. Each block is an
+    ``rigsub.exact.linalg.ExactMatrix`` (``entry(i, j)``, ``dense()``, ``charpoly()``, exactly).
+
+    Loop at n = 5: block 1's characteristic polynomial vanishes at lambda = 3/8 + cos(2 pi/5)/4 (umlauf2000 §5):
+
+    >>> from flint import acb, fmpq
+    >>> blocks = fourier_blocks("loop", 5)
+    >>> sorted(blocks), [blocks[j].size for j in sorted(blocks)]
+    ([0, 1, 2], [7, 6, 6])
+    >>> with precision(256):
+    ...     lam = acb(3) / 8 + acb.cos_pi(acb(fmpq(2, 5))) / 4
+    ...     bool(blocks[1].charpoly().ball_eval(lam).contains(0)), bool(blocks[2].charpoly().ball_eval(lam).contains(0))
+    (True, False)
+    """
+    symmetry = RotationSymmetry(subdivision_matrix(scheme, n, **params))
+    return {j: symmetry.exact_block(j) for j in symmetry.blocks()}
+
+
+def block_spectra(
+    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+) -> dict[int, tuple[ListedEigenvalue, ...]]:
+    """Every eigenvalue of every Fourier block j = 0..n/2, as a python-flint ``acb`` ball with its exact algebraic
+    multiplicity in the block (``ListedEigenvalue(block, value, multiplicity)``).
+
+    Each ball contains exactly one eigenvalue, the balls of a block are disjoint and the multiplicities are exact
+    (rigsub.exact.eigen.certified_spectrum: exact characteristic polynomials, square-free factors, validated
+    isolation; or the exact factorisation of the sector symbol). The precision starts at ``prec`` bits and is
+    doubled up to ``max_prec`` (default max(4 prec, 1024)) while the isolation is not decided; past that,
+    RigsubError.
+
+    Loop at n = 5: block 0 holds 1, block 1 the subdominant lambda = 3/8 + cos(2 pi/5)/4 (umlauf2000 §5), here
+    checked against the closed form evaluated with Arb at 256 bits:
+
+    >>> from flint import acb, fmpq
+    >>> spectra = block_spectra("loop", 5)
+    >>> [(e.multiplicity, bool(e.value.contains(1))) for e in spectra[0] if e.value.overlaps(acb(1))]
+    [(1, True)]
+    >>> with precision(256):
+    ...     lam = acb(3) / 8 + acb.cos_pi(acb(fmpq(2, 5))) / 4
+    >>> [e.multiplicity for e in spectra[1] if e.value.contains(lam)]
+    [1]
+    >>> sum(e.multiplicity for e in spectra[1]) == fourier_blocks("loop", 5)[1].size
+    True
+    """
+    matrix = subdivision_matrix(scheme, n, **params)
+    bits, top = _precision_range(prec, max_prec)
+    symmetry = RotationSymmetry(matrix)
+    reason = ""
+    while True:
+        with precision(bits):
+            try:
+                spectra = _block_spectra(symmetry)
+                return {
+                    j: tuple(ListedEigenvalue(j, ev.ball, ev.multiplicity) for ev in spectra.spectra[j])
+                    for j in symmetry.blocks()
+                }
+            except Undecided as err:
+                reason = err.reason
+        if bits * 2 > top:
+            raise RigsubError(f"the eigenvalues are not isolated at {bits} bits: {reason} (try a larger max_prec)")
+        bits *= 2
+
+
+def characteristic_map(
+    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+) -> CharacteristicMap:
+    """The normalised segment of the characteristic map (umlauf2000 §3): a proved enclosure of the subdominant
+    eigenvector and the Bézier pieces of the segment over sector 0, with python-flint ``acb`` coefficients.
+
+    The map is the planar ring [Re x, Im x] of the control net x_(k,p) = zeta_n^k v_p of the eigenvector v of
+    lambda in block 1, normalised by a complex factor that makes its value at the bisector point (1, 1) real and
+    positive (so the segment is symmetric about the 1-axis). ``patches`` holds one piece per ring cell
+    (``cell``: its corners in chart units of 1/6; ``bezier``: a ``TriBezier`` of degree 4 for Loop, a
+    ``TensorBezier`` of degree (3, 3) for Catmull–Clark, (2, 2) for Doo–Sabin); ``control`` the normalised control
+    points; ``eigenvalue`` lambda. Every coefficient ball contains the true coefficient.
+
+    RigsubError when the scheme has no polynomial pieces (the midpoint scheme: its map is certified by the cone test
+    from the control net), when the spectral conditions are not certified (then there is no characteristic map),
+    when a stated row or a tuning makes the regular-part pieces differ from the map, or when the enclosure stays
+    undecided up to ``max_prec``.
+
+    Loop at n = 5, against closed forms evaluated with Arb at 256 bits. The map's values at the corners of the
+    ring cells are corner coefficients of the pieces. The characteristic map satisfies x(u/2) = lambda x(u)
+    (umlauf2000 §3: subdivision maps ring m to ring m + 1), so x(1, 0) = lambda x(2, 0) with lambda = 3/8 +
+    cos(2 pi/5)/4; the rotation of sectors gives x(0, 1) = zeta_5 x(1, 0); and the normalised segment is symmetric
+    about the 1-axis, so x(1, 0) has argument -pi/5:
+
+    >>> from flint import acb, arb, fmpq
+    >>> cmap = characteristic_map("loop", 5)
+    >>> x = {p.cell[k]: value for p in cmap.patches for k, value in enumerate(p.bezier.corner_values())}
+    >>> with precision(256):
+    ...     lam = arb(3) / 8 + arb.cos_pi_fmpq(fmpq(2, 5)) / 4
+    ...     zeta, angle = acb(fmpq(2, 5)).exp_pi_i(), -arb.pi() / 5
+    ...     edge = (x[(6, 0)] / x[(12, 0)], x[(0, 6)] / x[(6, 0)], x[(6, 0)].arg())
+    >>> bool(cmap.eigenvalue.contains(lam)), bool(edge[0].contains(lam)), bool(edge[1].contains(zeta))
+    (True, True, True)
+    >>> bool(edge[2].contains(angle)), float(edge[2].rad()) < 1e-30
+    (True, True)
+    >>> characteristic_map("midpoint", 5)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    rigsub.kernel.errors.RigsubError: 'midpoint' has no polynomial pieces: its characteristic map has no Bézier form...
+    """
+    chosen = resolve_scheme(scheme, params)
+    matrix = subdivision_matrix(chosen, n)
+    bits, top = _precision_range(prec, max_prec)
+    layout = chosen.patch_layout
+    if layout is None:
+        raise RigsubError(
+            f"'{chosen.name}' has no polynomial pieces: its characteristic map has no Bézier form (certify it with "
+            "the cone test, method='cones')"
+        )
+    if not ring_is_regular(matrix.rules, layout):
+        raise RigsubError(
+            f"a stated row of '{chosen.name}' reaches the ring's control points one level down: the Bézier pieces of "
+            "the regular part are not its characteristic map"
+        )
+    basis = derive_patch_basis(matrix.rules, layout)
+    reason = ""
+    while True:
+        with precision(bits):
+            try:
+                found, spectra = analyse_matrix(chosen, matrix, bits)
+                lam = found.lambda_eigenvalue
+                if found.verdict != Verdict.CERTIFIED or lam is None:
+                    raise RigsubError(
+                        f"the spectral conditions are not certified ({found.reason}): no characteristic map"
+                    )
+                blocked = map_not_defined(matrix, lam.ball)
+                if blocked is not None:
+                    raise RigsubError(blocked)
+                return _characteristic_map(matrix, spectra, lam, basis)
+            except Undecided as err:
+                reason = err.reason
+        if bits * 2 > top:
+            raise RigsubError(
+                f"the characteristic map is not enclosed at {bits} bits: {reason} (try a larger max_prec)"
+            )
+        bits *= 2
+
+
+def _precision_range(prec: int, max_prec: int | None) -> tuple[int, int]:
+    """The starting and the largest precision, validated; the largest defaults to max(4 prec, 1024) as in certify."""
+    bits, top = checked_precision(prec, max_prec)
+    return bits, min(max(4 * bits, 1024), MAX_PRECISION) if top is None else top

@@ -32,6 +32,7 @@ from rigsub.analysis.winding import WindingProof, prove_winding
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.kernel.errors import RigsubError, Undecided
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import Verdict
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
@@ -81,7 +82,8 @@ class CertifyResult:
     scheme: str
     params: tuple[tuple[str, str], ...]
     valence: int
-    verdict: str
+    verdict: Verdict
+    """certified, refuted or inconclusive (a StrEnum: equal to the plain strings)."""
     reason: str
     checks: dict[str, Check]
     injectivity_methods: dict[str, Check]
@@ -164,7 +166,7 @@ def _with(result: CertifyResult, **changes: Any) -> CertifyResult:
 def _result(
     scheme: Scheme,
     n: int,
-    verdict: str,
+    verdict: Verdict,
     reason: str,
     spectrum: SpectrumResult,
     bits: int,
@@ -200,7 +202,7 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
         lam = spectrum.lambda_eigenvalue
         assert lam is not None
-        blocked = _map_not_defined(matrix, lam.ball)
+        blocked = map_not_defined(matrix, lam.ball)
         wants_bezier = method in ("auto", "all", "bezier", "winding")
         if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
@@ -252,7 +254,7 @@ def _bezier_decides(
     return Truth.TRUE in proved and injective
 
 
-def _map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
+def map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
     """Why the regular-part map of lambda's eigenvector is not this scheme's characteristic map, if it is not."""
     if not matrix.rules.tuning:
         return None
@@ -272,7 +274,7 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
     spectrum = proofs.spectrum
     regular, derivative, winding, cones = proofs.regularity, proofs.derivative, proofs.winding, proofs.cones
 
-    def result(verdict: str, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
+    def result(verdict: Verdict, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
         made = _result(scheme, n, verdict, reason, spectrum, bits, depth, proofs, checks, methods)
         return made if escalate else _with(made, escalate=False)
 

@@ -28,16 +28,16 @@ from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
-from rigsub.kernel.vocabulary import SpectralCondition
+from rigsub.kernel.vocabulary import SpectralCondition, Verdict
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 
 ONE = AlgebraicNumber.of_exact(fmpq(1))
 
-CERTIFIED = "certified"
-REFUTED = "refuted"
-INCONCLUSIVE = "inconclusive"
+CERTIFIED = Verdict.CERTIFIED
+REFUTED = Verdict.REFUTED
+INCONCLUSIVE = Verdict.INCONCLUSIVE
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,8 @@ class SpectrumResult:
     scheme: str
     params: tuple[tuple[str, str], ...]
     valence: int
-    verdict: str
+    verdict: Verdict
+    """certified, refuted or inconclusive (a StrEnum: equal to the plain strings)."""
     reason: str
     conditions: tuple[Condition, ...]
     lambda_ball: arb | None
@@ -305,7 +306,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         eigenvalues=listing,
     )
 
-    def finish(verdict: str, reason: str, **extra: Any) -> SpectrumResult:
+    def finish(verdict: Verdict, reason: str, **extra: Any) -> SpectrumResult:
         fields = dict(
             lambda_ball=None,
             lambda_blocks=(),

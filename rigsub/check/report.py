@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from rigsub.kernel.vocabulary import Verdict
+
 
 class CheckFailure(Exception):
     """A claim that is provably false, or that the recorded data does not prove; the message names the field."""
@@ -20,7 +22,7 @@ class CheckReport:
     or belong to a user-defined scheme (None), and the note that says so."""
 
     ok: bool
-    verdict: str | None
+    verdict: Verdict | None
     scheme: str | None
     valence: int | None
     reasons: tuple[str, ...]

@@ -66,7 +66,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         verified, bits = _escalating(certificate)
         return CheckReport(
             True,
-            certificate.claim.verdict.value,
+            certificate.claim.verdict,
             certificate.scheme.name,
             certificate.valence,
             (),
@@ -84,7 +84,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         reason = f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
     return CheckReport(
         False,
-        None if certificate is None else certificate.claim.verdict.value,
+        None if certificate is None else certificate.claim.verdict,
         None if certificate is None else certificate.scheme.name,
         None if certificate is None else certificate.valence,
         (reason,),
