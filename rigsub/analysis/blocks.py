@@ -45,3 +45,6 @@ def block_spectra(symmetry: RotationSymmetry) -> BlockSpectra:
             spectra[j] = certified_spectrum(symmetry.exact_block(j))
             routes[j] = "exact"
     return BlockSpectra(symmetry, spectra, routes)
+
+
+__all__ = ["BlockSpectra", "block_spectra"]

@@ -357,3 +357,15 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
     pending = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
     escalate = (cones is None or cones.escalate) if regular is None and derivative is None else True
     return result(INCONCLUSIVE, "; ".join(pending), methods, escalate=escalate)
+
+
+__all__ = [
+    "DEFAULT_DEPTH",
+    "METHODS",
+    "NOT_APPLICABLE",
+    "CertifyResult",
+    "Check",
+    "Proofs",
+    "certify_valence",
+    "map_not_defined",
+]

@@ -139,3 +139,14 @@ def bisector_value(basis: PatchBasis, raw: list[tuple[tuple[Point, ...], list[ac
             j = dv if corner in (2, 3) else 0
             return coeffs[i * (dv + 1) + j]
     raise ValueError("no ring cell has the bisector point (1, 1) as a corner")
+
+
+__all__ = [
+    "Bezier",
+    "CharacteristicMap",
+    "Patch",
+    "bisector_value",
+    "characteristic_map",
+    "chart_direction",
+    "subdominant_eigenvector",
+]

@@ -460,3 +460,22 @@ def prove_cones(
         reason=f"{reason} (on a cell refined {depth} times)",
         escalate=truth is Truth.UNKNOWN,
     )
+
+
+__all__ = [
+    "SEGMENT_CELLS",
+    "Cone",
+    "ConeProof",
+    "SegmentNets",
+    "Tree",
+    "Values",
+    "bisector_anchor",
+    "cone_bases",
+    "cone_conditions",
+    "degrees",
+    "far_norm",
+    "prove_cones",
+    "refine_values",
+    "regular_refinement",
+    "segment_nets",
+]

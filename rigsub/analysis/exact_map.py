@@ -78,3 +78,6 @@ def exact_jacobian_zero(
             if exact_is_zero(simplify(c)):
                 return ExactZero(k, cell[corner], value, tuple(vector), index)
     return None
+
+
+__all__ = ["ExactZero", "exact_jacobian_zero"]

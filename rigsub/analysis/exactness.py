@@ -98,3 +98,15 @@ def moduli_equal(a: Eigenvalue, b: Eigenvalue) -> bool | None:
                 return value.exact is not None and exact_is_zero(value.exact)
             return modulus_equals(value, target)
     return None
+
+
+__all__ = [
+    "absolute",
+    "conjugate",
+    "moduli_equal",
+    "modulus_equals",
+    "negated",
+    "provably_real",
+    "real_value_sign",
+    "squared_modulus",
+]

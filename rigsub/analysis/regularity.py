@@ -136,3 +136,6 @@ def prove_positive_v_derivative(cm: CharacteristicMap, depth: int) -> Derivative
     if any(p.truth is Truth.UNKNOWN for pair in proofs for p in pair):
         return DerivativeProof(Truth.UNKNOWN, tuple(proofs), f"sign of x_v undecided at depth {depth}")
     return DerivativeProof(Truth.TRUE, tuple(proofs), "x_v > 0 componentwise on the normalised segment (Cor. 4.3)")
+
+
+__all__ = ["DerivativeProof", "RegularityProof", "jacobian", "prove_positive_v_derivative", "prove_regular"]

@@ -103,3 +103,6 @@ def prove_sign(poly: Bezier, sign: int, depth: int, cell: tuple[tuple[int, int],
 
     truth, tree, witness, pending = visit(poly, ())
     return SignProof(truth, tree, witness, pending, leaves)
+
+
+__all__ = ["Bezier", "Point", "SignProof", "Tree", "Witness", "prove_sign", "subcell"]

@@ -536,3 +536,19 @@ def _lambda_real(lam: Eigenvalue, others_in_block: list[Eigenvalue]) -> Truth:
     if all(abs(o.ball - centre) > radius for o in others_in_block):
         return Truth.TRUE
     return provably_real(value)
+
+
+__all__ = [
+    "CERTIFIED",
+    "INCONCLUSIVE",
+    "ONE",
+    "REFUTED",
+    "Condition",
+    "ListedEigenvalue",
+    "SpectrumResult",
+    "analyse_matrix",
+    "analyse_spectrum",
+    "describe",
+    "inconclusive_spectrum",
+    "show",
+]

@@ -132,3 +132,6 @@ def prove_winding(cm: CharacteristicMap, depth: int) -> WindingProof:
                     f"the outer boundary winds {k} times around 0, not once: not injective",
                 )
     return WindingProof(Truth.UNKNOWN, winding, tuple(pieces), "winding number not pinned to an integer")
+
+
+__all__ = ["BoundaryEdge", "WindingProof", "edge_curve", "outer_edges", "prove_winding"]

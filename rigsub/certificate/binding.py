@@ -39,3 +39,6 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     if definition.sha256() != scheme.sha256:
         return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at valence {n}")
+
+
+__all__ = ["Binding", "bind_to_scheme"]

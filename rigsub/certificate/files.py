@@ -41,3 +41,6 @@ def write_certificate(certificate: Certificate, directory: Path) -> Path:
     temporary.write_text(dumps(certificate.to_json()), encoding="utf-8")
     temporary.replace(path)
     return path
+
+
+__all__ = ["MAX_FILENAME", "certificate_filename", "write_certificate"]

@@ -247,3 +247,6 @@ def _cones(cones: ConeProof) -> Cones:
         differences=differences,
         trees=tuple(_tree(t) for t in cones.trees),
     )
+
+
+__all__ = ["build_certificate"]

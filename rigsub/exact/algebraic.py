@@ -212,3 +212,6 @@ class AlgebraicNumber:
 
     def __repr__(self) -> str:
         return f"AlgebraicNumber({self.poly}, {self.ball})"
+
+
+__all__ = ["GUARD_BITS", "AlgebraicNumber", "isolate_ball_roots", "isolate_roots"]

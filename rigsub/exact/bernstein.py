@@ -298,3 +298,6 @@ class BezierCurve:
     def derivative(self) -> BezierCurve:
         d = self.degree
         return BezierCurve(d - 1, [(b - a) * d for a, b in pairwise(self.coeffs)])
+
+
+__all__ = ["HALF", "Bary", "BezierCurve", "Scalar", "TensorBezier", "TriBezier", "tri_indices"]

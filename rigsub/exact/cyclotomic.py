@@ -396,3 +396,20 @@ def _descend_coprime(x: Cyclo, p: int) -> Cyclo | None:
     if any(y != values[1] for y in values[2:]):
         return None
     return values[0] - values[1]
+
+
+__all__ = [
+    "FIELDS_KEPT",
+    "Cyclo",
+    "CyclotomicField",
+    "Exact",
+    "descend",
+    "embed",
+    "exact_ball",
+    "exact_is_real",
+    "exact_is_zero",
+    "field_order",
+    "in_field",
+    "real_sign",
+    "simplify",
+]

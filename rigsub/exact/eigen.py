@@ -186,3 +186,6 @@ def eigenvector_enclosure(block: ExactMatrix, value: acb, index: int) -> list[ac
             vector[c] = solution[k, 0]
         return vector
     return None
+
+
+__all__ = ["Eigenvalue", "certified_spectrum", "eigenvector_enclosure", "has_jordan_block", "merge_equal"]

@@ -256,3 +256,6 @@ def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:
                 p = p - polys[i].scale(coeff)
         polys.append(p)
     return polys[n]
+
+
+__all__ = ["ExactMatrix"]

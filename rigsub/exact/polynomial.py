@@ -229,3 +229,6 @@ class FieldPoly:
 
     def __repr__(self) -> str:
         return f"FieldPoly({self})"
+
+
+__all__ = ["FieldPoly"]

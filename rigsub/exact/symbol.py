@@ -282,3 +282,6 @@ class _ExactRoot:
         raise Undecided(
             f"symbol root not isolated by its exact polynomial ({len(candidates)} candidate roots); raise the precision"
         )
+
+
+__all__ = ["Laurent", "LaurentMatrix", "SymbolFactor", "SymbolSpectrum", "berkowitz", "cyclotomic_orders"]

@@ -104,3 +104,18 @@ def _scientific(digits: int, exponent: int) -> str:
 def complex_to_json(z: acb, digits: int | None = None) -> dict[str, dict[str, str]]:
     """A complex ball as a pair of real balls ``{"re": ..., "im": ...}``."""
     return {"re": ball_to_json(z.real, digits), "im": ball_to_json(z.imag, digits)}
+
+
+__all__ = [
+    "DEFAULT_PRECISION",
+    "FLINT_TYPES",
+    "MAX_PRECISION",
+    "Rational",
+    "ball_to_json",
+    "complex_to_json",
+    "decimal_digits",
+    "exact_decimal",
+    "precision",
+    "rational",
+    "working_precision",
+]

@@ -252,3 +252,6 @@ def write(value: Any) -> Any:
     if isinstance(value, acb):
         return complex_ball(value)
     raise TypeError(f"no JSON form for {type(value).__name__}")
+
+
+__all__ = ["MaxItems", "Range", "Reader", "T", "Tree", "json_name", "write"]

@@ -140,3 +140,17 @@ class ExactValue:
         if not isinstance(coeffs, list) or len(coeffs) > order:
             raise SchemaError(f"{where}.coeffs must be a list of at most {order} rationals")
         return ExactValue(order, tuple(read_rational(c, f"{where}.coeffs[{i}]") for i, c in enumerate(coeffs)))
+
+
+__all__ = [
+    "ExactValue",
+    "complex_ball",
+    "dyadic",
+    "rational",
+    "read_complex_ball",
+    "read_dyadic",
+    "read_integer_text",
+    "read_rational",
+    "read_real_ball",
+    "real_ball",
+]

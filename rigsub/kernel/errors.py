@@ -22,3 +22,6 @@ class Undecided(Exception):
 class SchemaError(ValueError):
     """A certificate that is not well-formed (missing or unknown field, wrong type or version, size out of range);
     the message names the field's path."""
+
+
+__all__ = ["RigsubError", "SchemaError", "SchemeError", "Undecided"]

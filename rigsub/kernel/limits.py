@@ -36,3 +36,24 @@ MAX_FILE_BYTES = 256 * 2**20
 def max_order(valence: int) -> int:
     """The largest cyclotomic order a weight of a definition at this valence may have."""
     return min(MAX_ORDER, max(ORDER_PER_VALENCE * valence, MIN_ORDER_BOUND))
+
+
+__all__ = [
+    "MAX_CHECK_PRECISION",
+    "MAX_DEPTH",
+    "MAX_DIGITS",
+    "MAX_DYADIC_EXPONENT",
+    "MAX_FILE_BYTES",
+    "MAX_ITEMS",
+    "MAX_ORDER",
+    "MAX_PRECISION",
+    "MAX_RADIUS",
+    "MAX_TEXT",
+    "MAX_TREE_NODES",
+    "MAX_TUNED_VALENCE",
+    "MAX_VALENCE",
+    "MIN_ORDER_BOUND",
+    "MIN_PRECISION",
+    "ORDER_PER_VALENCE",
+    "max_order",
+]

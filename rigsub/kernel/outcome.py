@@ -111,3 +111,6 @@ def combine(
 
 def _contradiction(routes: dict[InjectivityRoute, CheckVerdict], why: str) -> MapOutcome:
     return MapOutcome(Verdict.INCONCLUSIVE, UNDECIDED, UNDECIDED, routes, None, why)
+
+
+__all__ = ["UNDECIDED", "MapOutcome", "combine"]

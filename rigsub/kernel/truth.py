@@ -73,3 +73,6 @@ def all_of(values: list[Truth]) -> Truth:
         if result is Truth.FALSE:
             return result
     return result
+
+
+__all__ = ["Truth", "all_of"]

@@ -131,3 +131,20 @@ class ConeCondition(enum.StrEnum):
 
 SPECTRUM_CHECKS = ("spectrum", "regularity", "injectivity")
 """The parts of a C1 proof, in the order the certificate lists them."""
+
+
+__all__ = [
+    "SPECTRUM_CHECKS",
+    "Centre",
+    "CheckVerdict",
+    "ConeCondition",
+    "Curvature",
+    "InjectivityRoute",
+    "Lattice",
+    "Method",
+    "SpectralCondition",
+    "Subdominance",
+    "Symmetry",
+    "Template",
+    "Verdict",
+]

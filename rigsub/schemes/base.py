@@ -124,3 +124,6 @@ def _too_many(accepted: str) -> str:
 def _shorten(text: str) -> str:
     """The text as a message quotes it: at most 40 characters."""
     return text if len(text) <= 40 else f"{text[:20]}...{text[-12:]}"
+
+
+__all__ = ["MAX_PARAMETER_DIGITS", "Parameter", "Scheme", "exact_parameter", "parse_rational"]

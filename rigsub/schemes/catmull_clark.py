@@ -47,3 +47,6 @@ class CatmullClark(Scheme):
             REGULAR,
             stated({CENTER: centre}),
         )
+
+
+__all__ = ["REGULAR", "CatmullClark"]

@@ -48,3 +48,6 @@ class DooSabin(Scheme):
         weights = doo_sabin_weights(n, LAMBDA if lam is None else lam, MU if mu is None else mu)
         rows = stated({(0, H, H): ngon_row(weights)})
         return Rules(self.label(), "dual-quad", LatticeKind.QUAD, CenterKind.FACE, n, Fraction(5, 2), REGULAR, rows)
+
+
+__all__ = ["LAMBDA", "MU", "REGULAR", "DooSabin", "H", "doo_sabin_weights"]

@@ -664,3 +664,32 @@ def parse_parameters(texts: Mapping[str, str], key: str = "parameters") -> Param
     parsed = {name: parse_expression(text, f"{key}.{name}", texts.keys()) for name, text in texts.items()}
     order = dependency_order({name: expression.names() for name, expression in parsed.items()}, key)
     return Parameters(tuple((name, parsed[name]) for name in order))
+
+
+__all__ = [
+    "FUNCTIONS",
+    "MAX_DECIMAL_EXPONENT",
+    "MAX_DEPTH",
+    "MAX_DIGITS",
+    "MAX_EXPONENT",
+    "MAX_FIELD_ORDER",
+    "MAX_LENGTH",
+    "MAX_POWER_BITS",
+    "RESERVED",
+    "Angle",
+    "Call",
+    "Expression",
+    "ExpressionError",
+    "Name",
+    "Node",
+    "Number",
+    "Operation",
+    "Parameters",
+    "Power",
+    "Product",
+    "Sum",
+    "Unary",
+    "dependency_order",
+    "parse_expression",
+    "parse_parameters",
+]

@@ -66,3 +66,6 @@ class LoopWarren(Scheme):
     def rules(self, n: int) -> Rules:
         beta = fmpq(3, 16) if n == 3 else fmpq(3, 8 * n)
         return loop_rules(self.label(), n, 1 - n * beta)
+
+
+__all__ = ["QUARTIC_BOX_SPLINE", "REGULAR", "Loop", "LoopWarren", "loop_alpha", "loop_rules"]

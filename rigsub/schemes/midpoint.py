@@ -17,3 +17,6 @@ class Midpoint(Scheme):
 
     def rules(self, n: int) -> Rules:
         return Rules(self.label(), "midpoint-triangle", LatticeKind.TRIANGLE, CenterKind.VERTEX, n, Fraction(3), ())
+
+
+__all__ = ["Midpoint"]

@@ -83,3 +83,6 @@ class Tuned(Scheme):
         return dataclasses.replace(
             base, name=self.label(), tuning=base.tuning + tuple(c.at(base) for c in self.changes)
         )
+
+
+__all__ = ["ReplaceEigenvalue", "SwapRoots", "Tuned"]

@@ -378,3 +378,33 @@ def net_of(cell: Sequence[Point], nets: dict[ShapeKey, frozenset[Point]]) -> fro
     """The base points of the differences that determine the derivative over ``cell`` (chart units)."""
     key, (x0, y0) = shape_key(cell)
     return frozenset((x0 + dx, y0 + dy) for dx, dy in nets[key])
+
+
+__all__ = [
+    "CONE_DIRECTIONS",
+    "GRID_DIRECTIONS",
+    "MAX_POWER",
+    "MAX_SWEEPS",
+    "Contraction",
+    "DifferenceAnalysis",
+    "DifferenceScheme",
+    "Index",
+    "Mask",
+    "Point",
+    "ShapeKey",
+    "analyse_direction",
+    "coset_sums",
+    "derivative_nets",
+    "difference_schemes",
+    "direction_name",
+    "divide",
+    "lattice_offset",
+    "net_of",
+    "power_mask",
+    "power_norm",
+    "regular_coordinates",
+    "regular_mask",
+    "scaled",
+    "shape_key",
+    "times_factor",
+]

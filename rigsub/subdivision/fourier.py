@@ -161,3 +161,6 @@ def _embed(x: Exact, big: CyclotomicField) -> Exact:
         return x
     ratio = big.order // x.field.order
     return simplify(big.from_exponents({ratio * e: c for e, c in enumerate(x.poly.coeffs())}))
+
+
+__all__ = ["dihedral_real_block", "fourier_block", "sector_symbol", "symbol_spectrum"]

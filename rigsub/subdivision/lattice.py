@@ -160,3 +160,6 @@ def in_units(value: Fraction | int) -> int:
     if scaled.denominator != 1:
         raise ValueError("length not representable in units of 1/UNIT")
     return int(scaled)
+
+
+__all__ = ["CENTER", "UNIT", "CenterKind", "Charts", "Label", "LatticeKind", "in_units"]

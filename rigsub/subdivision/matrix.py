@@ -286,3 +286,15 @@ def _show(x: Exact) -> str:
     if isinstance(x, Cyclo):
         return f"{x.ball().real.mid()} (irrational)"
     return str(x)
+
+
+__all__ = [
+    "REFERENCE_VALENCE",
+    "RelativeLabel",
+    "SectorRows",
+    "SubdivisionMatrix",
+    "build_subdivision_matrix",
+    "check_structure",
+    "regular_version",
+    "sector_rows",
+]

@@ -138,3 +138,6 @@ def neighbourhood_mesh(kind: LatticeKind, center: CenterKind, valence: int, radi
     if center is CenterKind.VERTEX and mesh.valence(CENTER) != valence:
         raise AssertionError("centre valence mismatch")
     return mesh
+
+
+__all__ = ["Face", "Mesh", "neighbourhood_mesh"]

@@ -285,3 +285,21 @@ def _solve(layout: PatchLayout, shapes: list[tuple[Point, ...]], relations: list
         raise SchemeError(f"the Bézier conversion is not determined by the regular stencils (rank {rank} < {unknowns})")
     solution = [reduced[i, unknowns] for i in range(unknowns)]
     return {s: tuple(tuple(solution[var(s, r, c)] for c in range(nt)) for r in range(nb)) for s in shapes}
+
+
+__all__ = [
+    "HEX_NEIGHBOURS",
+    "LOOP_RING",
+    "QUAD_RING",
+    "PatchBasis",
+    "PatchLayout",
+    "Point",
+    "Template",
+    "U",
+    "canonical_shape",
+    "children",
+    "derive_patch_basis",
+    "ring_is_regular",
+    "shape",
+    "template_points",
+]

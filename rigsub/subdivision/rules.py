@@ -94,3 +94,6 @@ def vertex_row(n: int, center: Exact, edge: Exact, diagonal: Exact | None = None
 def ngon_row(weights: tuple[Exact, ...]) -> Row:
     """The row of the central n-gon's new point next to its corner 0: weights[m] at corner m (counter-clockwise)."""
     return {(m, H, H): w for m, w in enumerate(weights) if w != 0}
+
+
+__all__ = ["EigenvalueReplacement", "H", "Row", "Rules", "Stencils", "ngon_row", "stated", "stencils", "vertex_row"]

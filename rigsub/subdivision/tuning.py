@@ -102,3 +102,6 @@ def introduced_eigenvalues(rules: Rules) -> list[acb] | None:
 
 def _ball(x: Exact) -> acb:
     return x.ball() if isinstance(x, Cyclo) else acb(x)
+
+
+__all__ = ["introduced_eigenvalues", "tune", "tuning_polynomial"]

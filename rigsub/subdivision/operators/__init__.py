@@ -94,3 +94,6 @@ def operator_for(name: str) -> Operator:
     if found is None:
         raise SchemeError(f"unknown refinement operator '{name}' (known: {', '.join(sorted(OPERATORS))})")
     return found
+
+
+__all__ = ["OPERATORS", "Operator", "Stencil", "Table", "add", "checked_table", "operator_for"]

@@ -65,3 +65,6 @@ class DualQuad:
 
 
 OPERATOR = DualQuad()
+
+
+__all__ = ["OPERATOR", "DualQuad", "H"]

@@ -100,3 +100,6 @@ def _composed(levels: list[dict[Label, Stencil]]) -> dict[Label, Stencil]:
 
 
 OPERATOR = MidpointTriangle()
+
+
+__all__ = ["KEEP_AND_MIDPOINTS", "OPERATOR", "MidpointTriangle"]

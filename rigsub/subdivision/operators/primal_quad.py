@@ -35,3 +35,6 @@ class PrimalQuad:
 
 
 OPERATOR = PrimalQuad()
+
+
+__all__ = ["OPERATOR", "PrimalQuad"]

@@ -77,3 +77,6 @@ def primal_split(table: Table, mesh: Mesh, limit: int, with_faces: bool) -> tupl
         return None, stencils
     kept = [f for f in faces if all(v in stencils for v in f)]
     return Mesh(ch, kept), stencils
+
+
+__all__ = ["primal_split"]

@@ -30,3 +30,6 @@ class PrimalTriangle:
 
 
 OPERATOR = PrimalTriangle()
+
+
+__all__ = ["OPERATOR", "PrimalTriangle"]

@@ -57,3 +57,6 @@ class Symmetry(Protocol):
     def label_of(self, point: Point) -> Label:
         """The canonical label of a chart-0 point."""
         ...
+
+
+__all__ = ["Point", "Symmetry"]

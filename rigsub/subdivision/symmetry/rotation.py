@@ -92,3 +92,6 @@ class RotationSymmetry:
                 s, x, y = label
                 out[point] = vector[position[(x, y)]] * omega**s
         return out
+
+
+__all__ = ["Point", "RotationSymmetry"]
