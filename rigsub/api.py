@@ -83,7 +83,7 @@ def spectrum(
     >>> bool(r.lambda_ball.contains(closed_form)), float(r.lambda_ball.rad()) < 1e-30
     (True, True)
     >>> spectrum("loop", 5, alpha="2").verdict        # alpha outside umlauf2000 (5.1)
-    'refuted'
+    <Verdict.REFUTED: 'refuted'>
     >>> spectrum("doo-sabin", 5, lambda_="1/3", mu="1/9").reason[:16]     # lambda_ for the keyword lambda
     '1 > lambda = 1/3'
     >>> spectrum("midpoint", 3).reason[:39]

@@ -20,9 +20,11 @@ class BlockSpectra:
 
     @property
     def matrix(self) -> SubdivisionMatrix:
+        """The subdivision matrix whose blocks these are."""
         return self.symmetry.matrix
 
     def exact_block(self, j: int) -> ExactMatrix:
+        """Block j exactly (over Q(zeta_n) for the rotation group), built once by the symmetry."""
         return self.symmetry.exact_block(j)
 
 

@@ -56,6 +56,7 @@ class Check:
     reason: str
 
     def to_json(self) -> dict[str, str]:
+        """{verdict, method, reason} as strings."""
         return {"verdict": self.verdict, "method": self.method, "reason": self.reason}
 
 
@@ -97,6 +98,9 @@ class CertifyResult:
     """Whether more precision or depth could change an inconclusive verdict."""
 
     def to_json(self) -> dict[str, Any]:
+        """The result as the JSON object of ``rigsub certify --json``: scheme, params, valence, verdict, reason, checks
+        (each {verdict, method, reason}; injectivity with every method's verdict), the certificate file, precision
+        and depth."""
         checks: dict[str, dict[str, Any]] = {name: dict(check.to_json()) for name, check in self.checks.items()}
         checks["injectivity"]["methods"] = {k: v.to_json() for k, v in self.injectivity_methods.items()}
         return {

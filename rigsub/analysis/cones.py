@@ -100,6 +100,8 @@ class ConeProof:
 
 
 def degrees(angle: arb) -> str:
+    """An angle (radians, a ball) as degrees with two decimals, for messages only (the midpoint in floating point
+    decides nothing)."""
     return f"{float((angle * 180 / arb.pi()).mid()):.2f}°"
 
 

@@ -13,6 +13,8 @@ from rigsub.kernel.truth import Truth
 
 
 def conjugate(x: Exact) -> Exact:
+    """The complex conjugate of an exact number: rationals are their own conjugates, elements of Q(zeta_N) are
+    conjugated exactly."""
     return x.conjugate() if isinstance(x, Cyclo) else x
 
 
@@ -22,6 +24,7 @@ def squared_modulus(x: Exact) -> Exact:
 
 
 def negated(x: AlgebraicNumber) -> AlgebraicNumber:
+    """-x exactly: the exact value negated, or the root of p(-z) (made monic) isolated by the negated ball."""
     if x.exact is not None:
         return AlgebraicNumber.of_exact(simplify(-x.exact))
     flipped = FieldPoly([c if k % 2 == 0 else -c for k, c in enumerate(x.poly.coeffs)]).monic()

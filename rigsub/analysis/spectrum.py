@@ -97,6 +97,9 @@ class SpectrumResult:
         return self.lambda_ball - self.mu_ball
 
     def to_json(self, full: bool = False) -> dict[str, Any]:
+        """The result as the JSON object of ``rigsub spectrum --json`` (keys listed in the README); every real ball as
+        {"mid", "rad"} with the true value in [mid - rad, mid + rad], decimals rounded outward at the result's
+        precision; ``full`` adds every eigenvalue with its block and multiplicity."""
         with precision(self.precision):
             data: dict[str, Any] = {
                 "scheme": self.scheme,
@@ -190,6 +193,8 @@ def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tupl
 
 
 def inconclusive_spectrum(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, reason: str) -> SpectrumResult:
+    """The inconclusive result for a valence whose spectrum was not decided at ``bits`` (no enclosures, curvature
+    undecided), with the reason."""
     return SpectrumResult(
         scheme.name,
         tuple(scheme.canonical_params().items()),

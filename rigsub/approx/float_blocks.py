@@ -40,6 +40,8 @@ class FloatSectors:
                 self.centre_row[k] += _float(w)
 
     def block(self, j: int) -> np.ndarray:
+        """Block j in float64 (numpy), the centre as first row and column of block 0: a hint for starting guesses and
+        baselines only, never a decision."""
         n = self.matrix.valence
         phases = np.array([cmath.exp(2j * cmath.pi * j * k / n) for k in range(n)])
         block = np.tensordot(phases, self.by_sector, axes=1)

@@ -17,6 +17,7 @@ Poly = list[Num]
 
 
 def trim(p: Poly) -> Poly:
+    """p without exactly vanishing leading coefficients (coefficients low degree first)."""
     p = list(p)
     while p and p[-1].is_zero():
         p.pop()
@@ -24,16 +25,19 @@ def trim(p: Poly) -> Poly:
 
 
 def add(a: Poly, b: Poly) -> Poly:
+    """a + b, coefficient by coefficient, exactly."""
     size = max(len(a), len(b))
     return trim([(a[i] if i < len(a) else ZERO) + (b[i] if i < len(b) else ZERO) for i in range(size)])
 
 
 def sub(a: Poly, b: Poly) -> Poly:
+    """a - b, coefficient by coefficient, exactly."""
     size = max(len(a), len(b))
     return trim([(a[i] if i < len(a) else ZERO) - (b[i] if i < len(b) else ZERO) for i in range(size)])
 
 
 def mul(a: Poly, b: Poly) -> Poly:
+    """a b exactly (schoolbook product, exact zeros skipped)."""
     if not a or not b:
         return []
     out = [ZERO] * (len(a) + len(b) - 1)
@@ -46,10 +50,12 @@ def mul(a: Poly, b: Poly) -> Poly:
 
 
 def scale(p: Poly, c: Num) -> Poly:
+    """c p exactly."""
     return trim([x * c for x in p])
 
 
 def monic(p: Poly) -> Poly:
+    """p divided by its leading coefficient, exactly (the zero polynomial stays zero)."""
     p = trim(p)
     return scale(p, p[-1].inverse()) if p else p
 
@@ -79,10 +85,12 @@ def gcd_poly(a: Poly, b: Poly) -> Poly:
 
 
 def derivative(p: Poly) -> Poly:
+    """The derivative p' exactly."""
     return trim([c * Num.rational(k) for k, c in enumerate(p)][1:])
 
 
 def evaluate(p: Poly, x: Num) -> Num:
+    """p(x) exactly (Horner's rule in the field)."""
     total = ZERO
     for c in reversed(p):
         total = total * x + c

@@ -143,16 +143,21 @@ class MapClaims:
 
     # -- the polynomials the proofs are about --------------------------------------------------------------------------
     def components(self, k: int) -> tuple[Any, Any]:
+        """(X, Y) = (Re x, Im x) of piece k as real polynomials in the cell's local coordinates."""
         poly = self.maps[k]
         return ({key: v.real for key, v in poly.items()}, {key: v.imag for key, v in poly.items()})
 
     def jacobian(self, k: int) -> Any:
+        """The Jacobian X_u Y_v - X_v Y_u of piece k along the chart directions e_1, e_2 (umlauf2000 Cor. 4.3's
+        regularity condition), as an exact polynomial of balls."""
         x, y = self.components(k)
         xu, xv = chart_derivatives(self.cells[k], x)
         yu, yv = chart_derivatives(self.cells[k], y)
         return poly_add(poly_mul(xu, yv), poly_mul(xv, yu), -1)
 
     def v_derivatives(self, k: int) -> tuple[Any, Any]:
+        """(X_v, Y_v): the derivative of piece k along the chart direction e_2 (umlauf2000 Cor. 4.3 needs both positive
+        on the normalised segment)."""
         x, y = self.components(k)
         return chart_derivatives(self.cells[k], x)[1], chart_derivatives(self.cells[k], y)[1]
 

@@ -204,6 +204,8 @@ class Nets:
         return out
 
     def bases(self, cell: Cell, e: Point) -> list[Point]:
+        """The base points q of the recorded ∇_e derivative net of ``cell`` (each net member is the difference x(q + e)
+        - x(q)); CheckFailure when no net is recorded for the cell's shape."""
         key, (x0, y0) = key_of(cell)
         if key not in self.shapes[e]:
             raise CheckFailure(f"no ∇{e} net is recorded for the cell shape {list(key)}")
@@ -247,6 +249,8 @@ class Nets:
         return self._children[cell]
 
     def points(self, cell: Cell) -> set[Point]:
+        """Every control point the derivative nets of ``cell`` read (both ends of every net difference, along both
+        axes)."""
         out = set()
         for e in AXES:
             for q in self.bases(cell, e):

@@ -48,6 +48,8 @@ class Root:
     _poly: Poly | None = field(default=None, repr=False)
 
     def poly(self) -> Poly:
+        """An exact polynomial of which this eigenvalue is a simple root: z - value when the value is exact, else the
+        square-free factor (built once)."""
         if self._poly is None:
             if self.value is not None:
                 self._poly = [ZERO - self.value, ONE]

@@ -19,9 +19,11 @@ class Grid:
         self.n = valence
 
     def previous_chart(self, x: int, y: int) -> tuple[int, int]:
+        """The coordinates in chart s - 1 of the point (x, y) of chart s."""
         return (-y, x + y) if self.triangular else (-y, x)
 
     def next_chart(self, x: int, y: int) -> tuple[int, int]:
+        """The coordinates in chart s + 1 of the point (x, y) of chart s."""
         return (x + y, -x) if self.triangular else (y, -x)
 
     def canon(self, s: int, x: int, y: int) -> Label:
@@ -64,13 +66,18 @@ class Grid:
         return x, y
 
     def norm(self, label: Label) -> int:
+        """The chart norm of a label: x + y on the triangular lattice, max(x, y) on the square lattice (0 at the
+        centre); the neighbourhood of radius r holds the labels of norm <= r."""
         if label == CENTRE:
             return 0
         _, x, y = label
         return x + y if self.triangular else max(x, y)
 
     def rotate_by(self, label: Label, steps: int) -> Label:
+        """The label rotated by ``steps`` sectors (the centre is fixed)."""
         return label if label == CENTRE else ((label[0] + steps) % self.n, label[1], label[2])
 
     def reflect(self, label: Label) -> Label:
+        """The label's image under the reflection of the sector charts that maps sector s to sector -s - 1 (swapping x
+        and y); the centre is fixed."""
         return label if label == CENTRE else self.canon(-label[0] - 1, label[2], label[1])

@@ -76,6 +76,8 @@ class Neighbourhood:
         return out
 
     def contains(self, label: Label) -> bool:
+        """Whether ``label`` (in canonical form) is a point of the neighbourhood: on the lattice of the operator, of
+        norm <= radius, or the centre of a primal scheme."""
         if label == CENTRE:
             return self.centre_kind == "vertex"
         return self.grid.canon(*label) == label and self.grid.norm(label) <= self.radius and self._on_lattice(label)
@@ -127,9 +129,11 @@ class Neighbourhood:
         return {label: self.row(label) for label in self.labels}
 
     def rotated(self, row: Row, steps: int) -> Row:
+        """A row rotated by ``steps`` sectors (the row of the rotated point, since S commutes with the rotation)."""
         return {self.grid.rotate_by(k, steps): w for k, w in row.items()}
 
     def sector_order(self) -> list[tuple[int, int]]:
+        """The chart coordinates of the sector-0 points, sorted by (x, y): the checker's own order of block rows."""
         return sorted((x, y) for (s, x, y) in self.labels if (s, x, y) != CENTRE)
 
 

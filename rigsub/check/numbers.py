@@ -35,6 +35,7 @@ class Num:
 
     @staticmethod
     def rational(q: fmpq | int) -> Num:
+        """The rational q as an element of Q (order 1)."""
         return Num(1, fmpq_poly([q]))
 
     @staticmethod
@@ -102,6 +103,7 @@ class Num:
         return Num(self.order, s / g)
 
     def is_zero(self) -> bool:
+        """Whether the number is exactly zero (its reduced polynomial is zero)."""
         return bool(self.poly.is_zero())
 
     def conjugate(self) -> Num:
@@ -114,6 +116,7 @@ class Num:
         return Num(self.order, fmpq_poly(dense))
 
     def is_real(self) -> bool:
+        """Whether the number is exactly real (equal to its complex conjugate in Q(zeta_N))."""
         return self == self.conjugate()
 
     def as_rational(self) -> fmpq | None:

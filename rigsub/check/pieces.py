@@ -62,6 +62,7 @@ Cell = tuple[tuple[int, int], ...]
 
 
 def poly_add(a: Poly, b: Poly, scale: Any = 1) -> Poly:
+    """a + scale b for polynomials in two variables ({(i, j): coefficient of s^i t^j})."""
     out = dict(a)
     for k, v in b.items():
         out[k] = out[k] + v * scale if k in out else v * scale
@@ -69,6 +70,7 @@ def poly_add(a: Poly, b: Poly, scale: Any = 1) -> Poly:
 
 
 def poly_mul(a: Poly, b: Poly) -> Poly:
+    """The product of two polynomials {(i, j): coefficient of s^i t^j}."""
     out: Poly = {}
     for (i, j), x in a.items():
         for (k, m), y in b.items():
@@ -78,10 +80,12 @@ def poly_mul(a: Poly, b: Poly) -> Poly:
 
 
 def poly_ds(a: Poly) -> Poly:
+    """The derivative along s of a polynomial {(i, j): coefficient of s^i t^j}."""
     return {(i - 1, j): c * i for (i, j), c in a.items() if i}
 
 
 def poly_dt(a: Poly) -> Poly:
+    """The derivative along t of a polynomial {(i, j): coefficient of s^i t^j}."""
     return {(i, j - 1): c * j for (i, j), c in a.items() if j}
 
 

@@ -33,6 +33,8 @@ class CheckReport:
     binding: str | None = None
 
     def to_json(self) -> dict[str, Any]:
+        """The report as the JSON object of ``rigsub check --json``: ok, verdict, scheme, valence, reasons, verified,
+        precision, bound, binding and seconds."""
         return {
             "ok": self.ok,
             "verdict": self.verdict,

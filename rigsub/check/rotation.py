@@ -62,9 +62,11 @@ class RotationBlocks:
         return tuple(sorted({j % self.n, (self.n - j) % self.n}))
 
     def offset(self, j: int) -> int:
+        """1 when block j carries the centre as its first row and column (j = 0 of a primal scheme), else 0."""
         return 1 if self.has_centre and j % self.n == 0 else 0
 
     def size(self, j: int) -> int:
+        """The order of block j: the sector-0 points, plus the centre in block 0 of a primal scheme."""
         return len(self.order) + self.offset(j)
 
     def pattern(self, j: int) -> list[set[int]]:

@@ -34,6 +34,8 @@ COMMANDS = (spectrum, certify, check, sweep, report, plot, differences, schemes)
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``rigsub`` argument parser: the global ``--version`` and one subcommand per module of rigsub.cli (each adds
+    its own parser)."""
     parser = Parser(
         prog="rigsub",
         description=(

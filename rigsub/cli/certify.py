@@ -38,6 +38,7 @@ def add_method_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``certify`` (the C1 proof per valence, one certificate each) to the subcommands."""
     p = sub.add_parser(
         "certify",
         help="prove (or refute) C1 at a range of valences and write certificates",
@@ -74,6 +75,8 @@ def cells(r: CertifyResult) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Certify every valence of the range, write a certificate for each that has proofs, print the table (or one JSON
+    object per valence); the exit code says the worst verdict (0 certified, 1 refuted, 3 inconclusive)."""
     scheme, valences, bits, top = certify_options(args)
     out = None if args.no_certificates else output_directory(args.out)
     rows = TableRows()

@@ -16,6 +16,7 @@ from rigsub.ui.tables import CheckRow, check_table, console, printable
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``check`` (the independent checker on certificate files, directories or a sweep store) to the subcommands."""
     p = sub.add_parser(
         "check",
         help="re-verify certificates with the independent checker",
@@ -41,6 +42,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Check every certificate (in parallel), bind each to rigsub's shipped rules, print the table (or one JSON object
+    per certificate); exit 0 when every certificate checks, 1 otherwise."""
     if bool(args.paths) == bool(args.store):
         raise RigsubError("check takes certificate files or directories, or --store FILE (one of the two)")
     items = store_items(args.store) if args.store else file_items(args.paths)

@@ -87,6 +87,7 @@ def parse_params(items: Sequence[str] | None) -> dict[str, str]:
 
 
 def scheme_from_args(args: argparse.Namespace) -> Scheme:
+    """The scheme named by the arguments with its ``--param`` values (exact rationals), or RigsubError."""
     return get_scheme(args.scheme, parse_params(args.param))
 
 
@@ -110,6 +111,7 @@ def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, i
 
 
 def exit_code(verdicts: Sequence[str]) -> int:
+    """The exit code of a run from its verdicts: 1 when one is refuted, else 3 when one is inconclusive, else 0."""
     if "refuted" in verdicts:
         return EXIT_REFUTED
     if "inconclusive" in verdicts:
@@ -193,6 +195,7 @@ def add_scheme_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_progress_argument(p: argparse.ArgumentParser) -> None:
+    """Add ``--progress auto|always|never`` (progress on stderr) to a subcommand."""
     p.add_argument(
         "--progress",
         choices=MODES,

@@ -14,6 +14,7 @@ from rigsub.ui.tables import console, plain_table
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``differences`` (the ∇-difference schemes of a scheme's regular stencils) to the subcommands."""
     p = sub.add_parser(
         "differences",
         help="the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)",
@@ -30,6 +31,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Derive the ∇_e-difference scheme of each lattice direction (umlauf2005 Thm 2.3–2.5) and print its exact stencils,
+    convexity and convergence; exit 0 when every direction is usable by the cone test, 3 otherwise."""
     scheme = get_scheme(args.scheme, parse_params(args.param))
     analysis = difference_schemes(scheme.rules(max(scheme.minimum_valence, 3)))
     rows: list[dict[str, Any]] = []

@@ -13,6 +13,7 @@ from rigsub.schemes import SCHEMES, scheme_names
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``plot`` (the characteristic map's control net and rings as an image) to the subcommands."""
     p = sub.add_parser(
         "plot",
         help="draw the characteristic map (control net and a few rings) as a PNG",
@@ -29,6 +30,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Certify one valence and draw its normalised characteristic map (needs matplotlib); the exit code is the
+    verdict's."""
     scheme = scheme_from_args(args)
     valences = valences_from_args(args, scheme)
     if len(valences) != 1:

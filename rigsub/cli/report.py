@@ -15,6 +15,8 @@ from rigsub.ui.tables import console, report_tables
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``report`` (summary of a sweep store, comparison with a previous one, markdown and plots) to the subcommands.
+    """
     p = sub.add_parser(
         "report",
         help="summarise a store, compare it with a previous one, write markdown and plots",
@@ -34,6 +36,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Summarise a store (read-only), compare it with ``--against``, write report.md, report.json and plots with
+    ``--out``; exit 1 when a verdict got worse."""
     out = output_directory(args.out) if args.out else None
     if out is not None and importlib.util.find_spec("matplotlib") is None:
         print(

@@ -11,11 +11,13 @@ from rigsub.ui.tables import console, plain_table
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``schemes`` (the shipped schemes and their parameters) to the subcommands."""
     p = sub.add_parser("schemes", help="list the shipped schemes and their parameters")
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Print the shipped schemes with their parameters, defaults and descriptions."""
     rows = []
     for name in scheme_names():
         cls = SCHEMES[name]

@@ -21,6 +21,7 @@ from rigsub.ui.tables import SPECTRUM_COLUMNS, TableRows, console, results_table
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``spectrum`` (Reif's spectral conditions, mu, the curvature class and p* per valence) to the subcommands."""
     p = sub.add_parser(
         "spectrum",
         help="certify Reif's spectral conditions, mu and the curvature class for a range of valences",
@@ -45,6 +46,8 @@ def cells(r: SpectrumResult) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Analyse the spectrum of every valence of the range and print the table (or one JSON object per valence); the exit
+    code says the worst verdict."""
     if args.full and not args.json:
         raise RigsubError("--full lists the eigenvalues in the JSON output: use it with --json")
     scheme = scheme_from_args(args)

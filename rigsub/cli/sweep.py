@@ -17,6 +17,7 @@ from rigsub.ui.progress import Reporter
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``sweep`` (certify a valence range in parallel into a resumable store) to the subcommands."""
     p = sub.add_parser(
         "sweep",
         help="certify a valence range in parallel into a resumable store",
@@ -41,6 +42,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Certify every valence the store does not hold yet, in parallel, storing each result as it finishes; print one
+    summary line; the exit code says the worst verdict (an error counts as refuted)."""
     scheme, valences, bits, top = certify_options(args)
     if args.scheduler and args.executor != "dask":
         raise RigsubError("--scheduler names a Dask scheduler: use it with --executor dask")

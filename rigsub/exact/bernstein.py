@@ -57,9 +57,11 @@ class TriBezier:
         self.coeffs = tuple(coeffs)
 
     def coefficient(self, idx: tuple[int, int, int]) -> Scalar:
+        """The Bernstein coefficient of the barycentric index (i, j, k), i + j + k = degree."""
         return self.coeffs[_tri_position(self.degree)[idx]]
 
     def map(self, fn: Callable[[Scalar], Scalar]) -> TriBezier:
+        """The patch with ``fn`` applied to every coefficient (e.g. the real part of complex coefficients)."""
         return TriBezier(self.degree, [fn(c) for c in self.coeffs])
 
     def __add__(self, other: TriBezier) -> TriBezier:
@@ -142,12 +144,14 @@ class TriBezier:
         )
 
     def evaluate(self, point: Bary) -> Scalar:
+        """The value at a point given in barycentric coordinates, by de Casteljau's algorithm."""
         table = dict(zip(tri_indices(self.degree), self.coeffs, strict=True))
         for _ in range(self.degree):
             table = self._casteljau_step(table, point)
         return table[(0, 0, 0)]
 
     def corner_values(self) -> tuple[Scalar, Scalar, Scalar]:
+        """The values at the triangle's corners (barycentric (1,0,0), (0,1,0), (0,0,1)): the corner coefficients."""
         d = self.degree
         return self.coefficient((d, 0, 0)), self.coefficient((0, d, 0)), self.coefficient((0, 0, d))
 
@@ -176,12 +180,15 @@ class TensorBezier:
 
     @property
     def degree(self) -> tuple[int, int]:
+        """(du, dv): the degrees in u and v."""
         return self.du, self.dv
 
     def flat(self) -> list[Scalar]:
+        """The coefficients row by row (u index outer, v index inner)."""
         return [c for row in self.coeffs for c in row]
 
     def map(self, fn: Callable[[Scalar], Scalar]) -> TensorBezier:
+        """The patch with ``fn`` applied to every coefficient."""
         return TensorBezier(self.du, self.dv, [[fn(c) for c in row] for row in self.coeffs])
 
     def __add__(self, other: TensorBezier) -> TensorBezier:
@@ -209,6 +216,7 @@ class TensorBezier:
         return TensorBezier(du, dv, out)
 
     def derivative_u(self) -> TensorBezier:
+        """The derivative d/du as a tensor Bézier patch of degree (du - 1, dv) (zero of degree (0, dv) when du = 0)."""
         if self.du == 0:
             return TensorBezier(0, self.dv, [[_zero_like(c) for c in self.coeffs[0]]])
         rows = [
@@ -217,9 +225,11 @@ class TensorBezier:
         return TensorBezier(self.du - 1, self.dv, rows)
 
     def derivative_v(self) -> TensorBezier:
+        """The derivative d/dv as a tensor Bézier patch of degree (du, dv - 1)."""
         return self.transpose().derivative_u().transpose()
 
     def transpose(self) -> TensorBezier:
+        """The patch with u and v exchanged."""
         return TensorBezier(self.dv, self.du, [list(col) for col in zip(*self.coeffs, strict=True)])
 
     def split_u(self, t: fmpq = HALF) -> tuple[TensorBezier, TensorBezier]:
@@ -232,6 +242,7 @@ class TensorBezier:
         return TensorBezier(self.du, self.dv, left), TensorBezier(self.du, self.dv, right)
 
     def split_v(self, t: fmpq = HALF) -> tuple[TensorBezier, TensorBezier]:
+        """The two halves [v <= t] and [v >= t] by de Casteljau subdivision in v, exactly for fmpq coefficients."""
         lo, hi = self.transpose().split_u(t)
         return lo.transpose(), hi.transpose()
 
@@ -243,10 +254,12 @@ class TensorBezier:
         return ll, rl, rh, lh
 
     def evaluate(self, u: Scalar, v: Scalar) -> Scalar:
+        """The value at (u, v) by de Casteljau's algorithm in each direction."""
         values = [BezierCurve(self.dv, row).evaluate(v) for row in self.coeffs]
         return BezierCurve(self.du, values).evaluate(u)
 
     def corner_values(self) -> tuple[Scalar, Scalar, Scalar, Scalar]:
+        """The values at the corners (0, 0), (1, 0), (1, 1), (0, 1): the corner coefficients."""
         c = self.coeffs
         return c[0][0], c[-1][0], c[-1][-1], c[0][-1]
 
@@ -273,9 +286,11 @@ class BezierCurve:
         self.coeffs = tuple(coeffs)
 
     def map(self, fn: Callable[[Scalar], Scalar]) -> BezierCurve:
+        """The curve with ``fn`` applied to every coefficient (e.g. the real part of complex coefficients)."""
         return BezierCurve(self.degree, [fn(c) for c in self.coeffs])
 
     def reversed(self) -> BezierCurve:
+        """The same curve traversed backwards (t -> 1 - t)."""
         return BezierCurve(self.degree, list(reversed(self.coeffs)))
 
     def split(self, t: fmpq = HALF) -> tuple[BezierCurve, BezierCurve]:
@@ -290,12 +305,15 @@ class BezierCurve:
         return BezierCurve(self.degree, left), BezierCurve(self.degree, list(reversed(right)))
 
     def evaluate(self, t: Scalar) -> Scalar:
+        """The value at t by de Casteljau's algorithm, in the coefficients' arithmetic (exact for fmpq, enclosing for
+        balls)."""
         row = list(self.coeffs)
         while len(row) > 1:
             row = [a * (1 - t) + b * t for a, b in pairwise(row)]
         return row[0]
 
     def derivative(self) -> BezierCurve:
+        """The derivative d/dt as a Bézier curve of degree d - 1 (coefficients d (b_(i+1) - b_i))."""
         d = self.degree
         return BezierCurve(d - 1, [(b - a) * d for a, b in pairwise(self.coeffs)])
 

@@ -69,6 +69,7 @@ class CyclotomicField:
         return cached
 
     def element(self, poly: fmpq_poly) -> Cyclo:
+        """The element p(zeta_N) of this field, p reduced modulo the N-th cyclotomic polynomial."""
         return Cyclo(self, self.reduce(poly))
 
     def zeta(self, exponent: int = 1) -> Cyclo:
@@ -205,6 +206,7 @@ class Cyclo:
     __hash__ = None  # type: ignore[assignment]
 
     def is_zero(self) -> bool:
+        """Whether the element is exactly zero (its reduced polynomial in zeta_N vanishes)."""
         return bool(self.poly.is_zero())
 
     def rational(self) -> fmpq | None:
@@ -225,6 +227,7 @@ class Cyclo:
         return Cyclo(self.field, self.field.reduce(fmpq_poly(dense)))
 
     def is_real(self) -> bool:
+        """Whether the element is exactly real: equal to its complex conjugate in Q(zeta_N)."""
         return self == self.conjugate()
 
     def ball(self) -> acb:

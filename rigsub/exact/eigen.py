@@ -50,6 +50,7 @@ class Eigenvalue:
         return None if self._exact is None else self._exact.exact
 
     def with_multiplicity(self, multiplicity: int) -> Eigenvalue:
+        """The same eigenvalue (ball and exact definition) with another multiplicity, e.g. summed over merged blocks."""
         return Eigenvalue(self.ball, multiplicity, self.exact())
 
     def __repr__(self) -> str:

@@ -44,18 +44,23 @@ class ExactMatrix:
 
     @staticmethod
     def from_dense(entries: Sequence[Sequence[Exact]]) -> ExactMatrix:
+        """The matrix of a dense list of rows (exact zeros are dropped)."""
         return ExactMatrix(len(entries), [dict(enumerate(row)) for row in entries])
 
     def entry(self, i: int, j: int) -> Exact:
+        """The entry (i, j), exactly (0 where nothing is stored)."""
         return self.rows[i].get(j, fmpq(0))
 
     def dense(self) -> list[list[Exact]]:
+        """The matrix as a dense list of rows of exact entries."""
         return [[self.entry(i, j) for j in range(self.size)] for i in range(self.size)]
 
     def is_rational(self) -> bool:
+        """Whether every entry is rational (no element of Q(zeta_N) that is not in Q is stored)."""
         return all(not isinstance(v, Cyclo) for row in self.rows for v in row.values())
 
     def submatrix(self, indices: Sequence[int]) -> ExactMatrix:
+        """The principal submatrix on ``indices`` (rows and columns, in that order)."""
         position = {old: new for new, old in enumerate(indices)}
         rows = []
         for old in indices:

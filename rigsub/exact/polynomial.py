@@ -37,6 +37,7 @@ class FieldPoly:
 
     @staticmethod
     def from_roots(roots: Sequence[Exact]) -> FieldPoly:
+        """The monic polynomial prod (z - r) over the given exact roots."""
         result = FieldPoly([fmpq(1)])
         for r in roots:
             result = result * FieldPoly([-r, fmpq(1)])
@@ -44,18 +45,22 @@ class FieldPoly:
 
     @property
     def degree(self) -> int:
+        """The degree (-1 for the zero polynomial)."""
         return len(self.coeffs) - 1
 
     def is_zero(self) -> bool:
+        """Whether this is the zero polynomial (no coefficients are stored)."""
         return not self.coeffs
 
     def field(self) -> CyclotomicField | None:
+        """The cyclotomic field of the coefficients, or None when every coefficient is rational."""
         for c in self.coeffs:
             if isinstance(c, Cyclo):
                 return c.field
         return None
 
     def is_rational(self) -> bool:
+        """Whether every coefficient is rational."""
         return all(not isinstance(c, Cyclo) for c in self.coeffs)
 
     def rational_poly(self) -> fmpq_poly:
@@ -65,6 +70,7 @@ class FieldPoly:
         return fmpq_poly(cast(list[fmpq], list(self.coeffs)))
 
     def leading(self) -> Exact:
+        """The leading coefficient (exact, nonzero for a nonzero polynomial)."""
         return self.coeffs[-1]
 
     def __add__(self, other: FieldPoly) -> FieldPoly:
@@ -94,9 +100,11 @@ class FieldPoly:
         return FieldPoly(out)
 
     def scale(self, factor: Exact) -> FieldPoly:
+        """factor times the polynomial, exactly."""
         return FieldPoly([c * factor for c in self.coeffs])
 
     def monic(self) -> FieldPoly:
+        """The polynomial divided by its leading coefficient, exactly (the zero polynomial stays zero)."""
         if self.is_zero():
             return self
         return self.scale(_inverse(self.leading()))
@@ -147,9 +155,11 @@ class FieldPoly:
         return s0.scale(_inverse(r0.leading())) % modulus
 
     def derivative(self) -> FieldPoly:
+        """The derivative, exactly."""
         return FieldPoly([c * k for k, c in enumerate(self.coeffs)][1:])
 
     def evaluate(self, x: Exact) -> Exact:
+        """The value at an exact point, exactly (Horner's rule, simplified)."""
         result: Exact = fmpq(0)
         for c in reversed(self.coeffs):
             result = result * x + c
@@ -198,6 +208,8 @@ class FieldPoly:
         return acb_poly([exact_ball(c) for c in self.coeffs])
 
     def ball_eval(self, z: acb) -> acb:
+        """An enclosure of the value at a complex ball: the coefficients enclosed at the working precision and evaluated
+        in ball arithmetic."""
         return self.ball_poly()(z)
 
     def __eq__(self, other: object) -> bool:

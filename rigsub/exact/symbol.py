@@ -71,6 +71,8 @@ class LaurentMatrix:
 
     @staticmethod
     def build(size: int, entries: dict[tuple[int, int], Laurent]) -> LaurentMatrix:
+        """The Laurent matrix of {(row, column): {exponent: coefficient}} in canonical form (zero terms and entries
+        dropped, sorted)."""
         clean = []
         for key in sorted(entries):
             terms = tuple(sorted((e, fmpq(c)) for e, c in entries[key].items() if c != 0))
@@ -79,9 +81,11 @@ class LaurentMatrix:
         return LaurentMatrix(size, tuple(clean))
 
     def as_dict(self) -> dict[tuple[int, int], Laurent]:
+        """The entries as {(row, column): {exponent: coefficient}}."""
         return {key: dict(terms) for key, terms in self.entries}
 
     def min_exponent(self) -> int:
+        """The smallest exponent of omega in any entry (0 for the zero matrix)."""
         return min((e for _, terms in self.entries for e, _ in terms), default=0)
 
     def exact_at(self, field: CyclotomicField, power: int) -> ExactMatrix:
@@ -92,6 +96,8 @@ class LaurentMatrix:
         return ExactMatrix(self.size, rows)  # type: ignore[arg-type]
 
     def components(self) -> list[list[int]]:
+        """The strongly connected components of the entries' nonzero pattern, in an order that makes B(omega) block
+        upper triangular for every omega."""
         pattern = ExactMatrix(self.size, [{} for _ in range(self.size)])
         for (i, j), _ in self.entries:
             pattern.rows[i][j] = fmpq(1)
@@ -129,6 +135,7 @@ class SymbolFactor:
 
     @property
     def degree(self) -> int:
+        """The degree of the factor in y."""
         return len(self.coefficients) - 1
 
 
@@ -214,6 +221,8 @@ class SymbolSpectrum:
         return cached
 
     def is_exceptional(self, order: int, power: int) -> bool:
+        """Whether omega = zeta_order^power has an exceptional order (a cyclotomic factor of a discriminant or resultant
+        of the factors), where roots may collide and the block needs the generic exact route."""
         from math import gcd
 
         return (order // gcd(order, power)) in self.exceptional_orders

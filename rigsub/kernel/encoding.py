@@ -74,6 +74,8 @@ def complex_ball(z: acb) -> dict[str, dict[str, str]]:
 
 
 def read_complex_ball(data: Any, where: str) -> acb:
+    """A complex ball {"re": ball, "im": ball} read losslessly from a certificate; SchemaError naming ``where``
+    otherwise."""
     if not isinstance(data, dict) or set(data) != {"re", "im"}:
         raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {str(data)[:60]}")
     return acb(read_real_ball(data["re"], f"{where}.re"), read_real_ball(data["im"], f"{where}.im"))
@@ -113,6 +115,7 @@ class ExactValue:
 
     @staticmethod
     def of_rational(q: fmpq) -> ExactValue:
+        """The rational q as an exact value (order 1, one coefficient)."""
         return ExactValue(1, (q,))
 
     def rational_value(self) -> fmpq | None:
@@ -122,6 +125,8 @@ class ExactValue:
         return self.coeffs[0] if self.coeffs else fmpq(0)
 
     def to_json(self) -> str | dict[str, Any]:
+        """The certificate form: a rational as its string ("3/8"), anything else as {"order": N, "coeffs": [rational
+        strings, low degree first]}."""
         q = self.rational_value()
         if q is not None:
             return rational(q)

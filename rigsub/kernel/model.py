@@ -396,6 +396,7 @@ class Certificate:
     cones: Cones | None
 
     def to_json(self) -> dict[str, Any]:
+        """The certificate as the JSON value the schema describes (every ball lossless as "M*2^E")."""
         return typing.cast(dict[str, Any], write(self))
 
 

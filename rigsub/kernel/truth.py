@@ -54,14 +54,17 @@ class Truth(enum.Enum):
 
     @property
     def is_true(self) -> bool:
+        """Whether the predicate is proved."""
         return self is Truth.TRUE
 
     @property
     def is_false(self) -> bool:
+        """Whether the predicate is disproved."""
         return self is Truth.FALSE
 
     @property
     def decided(self) -> bool:
+        """Whether the predicate is proved or disproved (not UNKNOWN)."""
         return self is not Truth.UNKNOWN
 
 

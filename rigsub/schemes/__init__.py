@@ -15,6 +15,7 @@ SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, 
 
 
 def scheme_names() -> list[str]:
+    """The names of the shipped schemes, sorted (what ``get_scheme`` and the command line accept)."""
     return sorted(SCHEMES)
 
 

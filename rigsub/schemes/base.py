@@ -54,6 +54,7 @@ class Scheme(abc.ABC):
         """Reject parameter values that define no scheme (subclasses may override)."""
 
     def param(self, key: str) -> fmpq | None:
+        """The exact value of parameter ``key`` (after defaults), or None when the scheme has no such parameter."""
         return self.params.get(key)
 
     def canonical_params(self) -> dict[str, str]:
@@ -61,11 +62,14 @@ class Scheme(abc.ABC):
         return {k: str(self.params[k]) for k in sorted(self.params)}
 
     def label(self) -> str:
+        """The scheme's name with its parameters in canonical form, e.g. ``loop(alpha=1/2)``; the bare name when it has
+        none."""
         if not self.params:
             return self.name
         return self.name + "(" + ", ".join(f"{k}={v}" for k, v in self.canonical_params().items()) + ")"
 
     def check_valence(self, n: int) -> None:
+        """RigsubError (one line) when ``n`` is below the scheme's minimum valence."""
         if n < self.minimum_valence:
             raise RigsubError(
                 f"valence {n} is not allowed for '{self.name}' (valences are integers >= {self.minimum_valence})"

@@ -24,9 +24,12 @@ class ReplaceEigenvalue:
     new: fmpq
 
     def at(self, rules: Rules) -> EigenvalueReplacement:
+        """The replacement at one valence: in block ``block``, the root ``old`` of z - old becomes ``new`` (umlauf2005
+        Procedure 6.4)."""
         return EigenvalueReplacement(self.block, (-self.old, fmpq(1)), (self.new,))
 
     def describe(self) -> str:
+        """A short text naming the tuning, e.g. ``block1:1/2->3/5`` (part of the scheme's parameters)."""
         return f"block{self.block}:{self.old}->{self.new}"
 
 
@@ -39,6 +42,9 @@ class SwapRoots:
     point: tuple[int, int]
 
     def at(self, rules: Rules) -> EigenvalueReplacement:
+        """The replacement at one valence: the exact quadratic of the 2 x 2 diagonal block holding ``point`` in block
+        ``block`` of the untuned matrix, each root x mapped to trace - x (the other root); SchemeError when that
+        diagonal block is not 2 x 2."""
         from rigsub.subdivision.lattice import UNIT
 
         matrix = build_subdivision_matrix(dataclasses.replace(rules, tuning=()))
@@ -54,6 +60,7 @@ class SwapRoots:
         return EigenvalueReplacement(self.block, quadratic.coeffs, (trace, fmpq(-1)))
 
     def describe(self) -> str:
+        """A short text naming the tuning, e.g. ``block1:swap(1, 0)`` (part of the scheme's parameters)."""
         return f"block{self.block}:swap{self.point}"
 
 

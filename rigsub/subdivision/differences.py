@@ -89,6 +89,7 @@ def times_factor(mask: Mask, e: Index) -> Mask:
 
 
 def scaled(mask: Mask, factor: int) -> Mask:
+    """The mask with every weight multiplied by ``factor`` (exactly)."""
     return {k: w * factor for k, w in mask.items()}
 
 
@@ -136,6 +137,8 @@ class Contraction:
 
     @property
     def contractive(self) -> bool:
+        """Whether a power of the difference scheme is proved contractive: its exact infinity norm is < 1 (Dyn's
+        convergence criterion)."""
         return self.norm is not None and self.norm < 1
 
 
@@ -165,6 +168,8 @@ class DifferenceScheme:
         return self.mask is not None and self.convex and self.convergent() is not None
 
     def reason(self) -> str:
+        """One line saying whether the ∇_e-differences obey a scalar, convex, convergent scheme (umlauf2005 Assumption
+        4.7), and if not, which of the three fails; with the proved contraction norms when they do."""
         name = direction_name(self.direction)
         if self.mask is None:
             return f"the {name}-differences have no scalar scheme (1 + z^-e does not divide the symbol)"
@@ -195,6 +200,7 @@ class DifferenceScheme:
 
 
 def direction_name(e: Index) -> str:
+    """The name of the difference operator along e, e.g. ``∇(1,0)``."""
     return f"∇({e[0]},{e[1]})"
 
 

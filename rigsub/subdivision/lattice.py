@@ -25,11 +25,14 @@ CENTER: Label = (-1, 0, 0)
 
 
 class LatticeKind(enum.Enum):
+    """The lattice of the sector charts: triangles or squares."""
     TRIANGLE = "triangle"
     QUAD = "quad"
 
 
 class CenterKind(enum.Enum):
+    """The extraordinary element: a vertex (primal schemes: Loop, Catmull–Clark, midpoint) or a face (dual schemes:
+    Doo–Sabin)."""
     VERTEX = "vertex"
     FACE = "face"
 

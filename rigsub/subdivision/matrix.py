@@ -117,14 +117,17 @@ class SubdivisionMatrix:
 
     @property
     def valence(self) -> int:
+        """The valence n of the extraordinary element."""
         return self.rules.valence
 
     @property
     def has_center(self) -> bool:
+        """Whether the neighbourhood holds the extraordinary vertex (primal schemes); dual schemes have none."""
         return self.centre_row is not None
 
     @property
     def size(self) -> int:
+        """The order of S: n times the sector-0 points, plus the centre when there is one."""
         return len(self.sector_labels) * self.valence + (1 if self.has_center else 0)
 
     @cached_property
@@ -162,6 +165,7 @@ class SubdivisionMatrix:
         return tuple({index[k]: w for k, w in self.row(label).items()} for label in self.labels)
 
     def entry(self, row: Label, col: Label) -> Exact:
+        """S[row, col] exactly (0 where the row's stencil does not reach ``col``)."""
         return self.row(row).get(col, fmpq(0))
 
 

@@ -32,6 +32,7 @@ class Mesh:
                 self._position[(index, face[i])] = i
 
     def vertices(self) -> set[Label]:
+        """Every vertex of the mesh (labels of the points of some face)."""
         return set(self._vertex_face)
 
     def face_containing(self, u: Label, v: Label) -> int | None:
@@ -75,6 +76,7 @@ class Mesh:
         return edge_neighbours, diagonals
 
     def valence(self, vertex: Label) -> int | None:
+        """The number of faces around an interior vertex, or None on the boundary."""
         star = self.star(vertex)
         return None if star is None else len(star)
 

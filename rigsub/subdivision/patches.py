@@ -48,6 +48,8 @@ class PatchLayout:
 
     @property
     def triangular(self) -> bool:
+        """Whether the pieces are triangular Bézier patches (box splines on the triangular lattice) rather than tensor-
+        product ones."""
         return self.template is Template.BOX_222
 
 
@@ -148,6 +150,9 @@ class PatchBasis:
     conversions: dict[tuple[Point, ...], tuple[tuple[fmpq, ...], ...]]
 
     def matrix(self, cell: Sequence[Point]) -> tuple[tuple[fmpq, ...], ...]:
+        """The exact conversion M for ``cell``: row k gives Bézier coefficient k as a combination of the cell's template
+        points (derived from the regular stencils by subdivision; umlauf2000 §6 uses the Bézier form of Loop's
+        pieces)."""
         key, shift = canonical_shape(cell)
         rows = self.conversions[key]
         return tuple(rows[k] for k in _row_map(self.layout, shift))

@@ -69,9 +69,11 @@ class Rules:
     tuning: tuple[EigenvalueReplacement, ...] = field(default=(), compare=False)
 
     def regular_table(self) -> dict[str, dict[str, fmpq]]:
+        """The regular stencils as {stencil name: {weight name: exact weight}}."""
         return {name: dict(weights) for name, weights in self.regular}
 
     def stated_rows(self) -> dict[Label, Row]:
+        """The scheme's stated rows as {new point: {old point: exact weight}}."""
         return {label: dict(row) for label, row in self.stated}
 
 

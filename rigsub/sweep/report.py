@@ -59,6 +59,8 @@ class Summary:
     slowest: tuple[int, float]
 
     def row(self) -> list[str]:
+        """The summary as one row of the report's table: label, valences per verdict (as ranges), the spectral gap
+        range, time per valence."""
         gap = "-"
         if self.smallest_gap is not None and self.largest_gap is not None:
             (n0, g0), (n1, g1) = self.smallest_gap, self.largest_gap
@@ -72,6 +74,8 @@ class Summary:
 
 
 def summarise(rows: dict[tuple[str, str, int], Row]) -> list[Summary]:
+    """One summary per scheme and parameters: valences per verdict, the smallest and largest spectral gap lambda - mu
+    (from the enclosures' midpoints, for reporting only), the median and largest time per valence."""
     groups: dict[str, list[Row]] = {}
     for row in rows.values():
         groups.setdefault(row.label(), []).append(row)
@@ -119,6 +123,9 @@ def _worse(before: str, after: str) -> bool:
 
 
 def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str, int], Row]) -> list[Change]:
+    """Every valence whose verdict or enclosure (lambda, mu, p*) differs between two stores' rows (by key), or that is
+    in only one of them, with whether it got worse (a lost certificate or refutation, a new error, a missing
+    valence)."""
     changes = []
     for key in sorted(set(now) | set(previous)):
         new, old = now.get(key), previous.get(key)
@@ -176,6 +183,8 @@ def _show(value: Value, digits: int) -> str:
 
 
 def markdown(summaries: list[Summary], changes: list[Change] | None, plots: list[str], source: str) -> str:
+    """The report as markdown: the summary table, the changes against the previous store (when compared) and the plots.
+    """
     lines = [f"# rigsub report: {source}", "", "## Summary", ""]
     header = ["scheme", *VERDICTS, "gap λ-μ (smallest .. largest)", "time per valence (median)"]
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]

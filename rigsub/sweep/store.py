@@ -76,14 +76,18 @@ class Row:
 
     @property
     def key(self) -> tuple[str, str, int, str]:
+        """(scheme, parameters, valence, rigsub version): what identifies a row (a store holds one row per key)."""
         return (self.scheme, self.params, self.valence, self.version)
 
     def label(self) -> str:
+        """The scheme with its parameters, e.g. ``loop(alpha=1/2)``."""
         params = json.loads(self.params)
         inner = ", ".join(f"{k}={v}" for k, v in params.items())
         return f"{self.scheme}({inner})" if inner else self.scheme
 
     def ball(self, name: str) -> dict[str, str] | None:
+        """The stored enclosure of ``lambda``, ``mu`` or ``p_star`` as a JSON ball {"mid", "rad"}, or None (not
+        computed, or p* = inf)."""
         value = {"lambda": self.lambda_, "mu": self.mu, "p_star": self.p_star}[name]
         if value is None:
             return None
@@ -165,9 +169,12 @@ class Store:
             raise RigsubError(f"'{self.path}' is a store of {version}, this rigsub reads {STORE_VERSION}")
 
     def transaction(self) -> _Transaction:
+        """A context manager for one SQLite transaction: BEGIN IMMEDIATE (the writer holds the lock throughout), COMMIT
+        on success, ROLLBACK on an exception."""
         return _Transaction(self.db)
 
     def close(self) -> None:
+        """Close the database connection."""
         self.db.close()
 
     def __enter__(self) -> Store:
@@ -219,9 +226,11 @@ class Store:
             yield Row(*(text if k == position else v for k, v in enumerate(values)))  # type: ignore[arg-type]
 
     def count(self) -> int:
+        """The number of rows stored."""
         return int(self.db.execute("SELECT COUNT(*) FROM results").fetchone()[0])
 
     def integrity(self) -> str:
+        """SQLite's integrity check (``ok`` for a sound database)."""
         return str(self.db.execute("PRAGMA integrity_check").fetchone()[0])
 
 

@@ -34,6 +34,7 @@ class Task:
     method: str
 
     def label(self) -> str:
+        """A short name of the task for progress and error messages, e.g. ``loop n=7``."""
         return f"{self.scheme} n={self.valence}"
 
 

@@ -69,6 +69,7 @@ class Reporter:
             self._bar.stop()
 
     def counts_text(self) -> str:
+        """The counts per verdict so far, e.g. ``certified 12 refuted 1``."""
         return " ".join(f"{k} {v}" for k, v in sorted(self.counts.items()))
 
     def finished(self, item: object, verdict: str) -> None:

@@ -53,6 +53,8 @@ class TableRows:
     notes: list[str] = field(default_factory=list)
 
     def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
+        """Add one valence's row: its cells (with characters the stream lacks replaced), the verdict coloured, and a
+        note under the table with the reason when it is not certified."""
         style = STYLE[verdict]
         self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
         self.verdicts.append(verdict)
@@ -92,6 +94,8 @@ class CheckRow:
 
 
 def binding_mark(bound: bool | None, binding: str | None) -> str:
+    """The binding column of the check table: rigsub's rules, a user-defined scheme's rules as recorded, rules that
+    differ, or - (not bound)."""
     if bound is True:
         return "rigsub's rules"
     if bound is None and binding:
@@ -102,6 +106,8 @@ def binding_mark(bound: bool | None, binding: str | None) -> str:
 
 
 def check_table(rows: Sequence[CheckRow], title: str, caption: str) -> Table:
+    """The table of ``rigsub check``: one row per certificate with its scheme, valence, claimed verdict, check result,
+    binding and reason."""
     table = Table(title=title)
     for column in ("certificate", "scheme", "n", "claimed", "check", "binding", "reason"):
         table.add_column(column)
@@ -157,4 +163,5 @@ def plain_table(title: str, columns: Sequence[str], rows: Sequence[Sequence[str]
 
 
 def directory_note(directory: Path | None) -> list[str]:
+    """The note naming the directory certificates were written to (none when nothing was written)."""
     return [f"certificates: {directory}/"] if directory is not None else []

@@ -39,6 +39,8 @@ class Operator(Protocol):
 
 
 class OperatorType(Protocol):
+    """What an operator module's ``OPERATOR`` is: a class that, given the regular stencils and the grid of one valence,
+    makes the Operator (its name, lattice, centre and regular valence as class attributes)."""
     name: str
     lattice: str
     centre: str

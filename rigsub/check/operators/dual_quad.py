@@ -31,9 +31,13 @@ class DualQuad:
         self.weights = (face["corner"], face["adjacent"], face["opposite"], face["adjacent"])
 
     def extraordinary(self) -> list[Label]:
+        """The corner point next to the central n-gon: its rule reads the n-gon, so a scheme must state it."""
         return [(0, H, H)]
 
     def row(self, label: Label) -> Row:
+        """The row of a new corner point (Doo–Sabin type): the corner, adjacent and opposite weights on the old face's
+        corners, read from the lattice; the central n-gon's corners only at the regular valence (elsewhere
+        SchemaError: they need stated rows)."""
         g = self.grid
         s, x, y = label
         sx = 1 if ((x - H) // U) % 2 == 0 else -1

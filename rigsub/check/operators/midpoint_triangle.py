@@ -33,9 +33,13 @@ class MidpointTriangle:
         self.refine = keep_and_midpoints(grid)
 
     def extraordinary(self) -> list[Label]:
+        """None: the midpoint operator is defined at every valence (umlauf2003 §2)."""
         return []
 
     def row(self, label: Label) -> Row:
+        """The row of a new point: refine (keep the vertices, add the edge midpoints), then take face midpoints twice
+        (umlauf2003 §2, order 2), composed as the average of the centroids of the refined triangles around the point;
+        exactly."""
         g = self.grid
         if label == CENTRE:
             triangles = [(CENTRE, (k, U, 0), ((k + 1) % g.n, U, 0)) for k in range(g.n)]

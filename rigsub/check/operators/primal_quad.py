@@ -34,9 +34,13 @@ class PrimalQuad:
         self.vertex, self.edge, self.face = rules["vertex"], rules["edge"], rules["face"]
 
     def extraordinary(self) -> list[Label]:
+        """The centre: its rule reads the n edge and n diagonal neighbours, so a scheme states it at valences other than
+        4."""
         return [CENTRE]
 
     def row(self, label: Label) -> Row:
+        """The row of a new vertex, edge or face point of quadrisection (Catmull–Clark type) by the regular stencils,
+        read from the lattice around the point; the centre's row from the vertex stencil at valence n."""
         g = self.grid
         row: Row = {}
         if label == CENTRE:

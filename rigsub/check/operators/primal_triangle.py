@@ -32,9 +32,12 @@ class PrimalTriangle:
         self.edge = rules["edge"]
 
     def extraordinary(self) -> list[Label]:
+        """The centre: its rule reads the n neighbours, so a scheme states it at valences other than 6."""
         return [CENTRE]
 
     def row(self, label: Label) -> Row:
+        """The row of a new vertex or edge point of triangle quadrisection (Loop type) by the regular stencils, read
+        from the lattice around the point; the centre's row from the vertex stencil at valence n."""
         g = self.grid
         row: Row = {}
         if label == CENTRE:

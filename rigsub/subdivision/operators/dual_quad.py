@@ -25,6 +25,8 @@ class DualQuad:
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool
     ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        """One Doo–Sabin type step: a new point per corner of every face, the corner, adjacent and opposite weights on
+        the old face's corners (the central n-gon's corners by the scheme's stated rule at other valences)."""
         face_rule = checked_table(table, self.layout, self.name)["face"]
         weights = (face_rule["corner"], face_rule["adjacent"], face_rule["opposite"], face_rule["adjacent"])
         ch = mesh.charts
@@ -61,6 +63,7 @@ class DualQuad:
         return Mesh(ch, kept), stencils
 
     def extraordinary(self) -> list[Label]:
+        """The corner point next to the central n-gon: its rule reads the n-gon, so a scheme must state it."""
         return [(0, H, H)]
 
 

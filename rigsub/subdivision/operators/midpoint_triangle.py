@@ -32,6 +32,8 @@ class MidpointTriangle:
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool
     ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        """One step of the midpoint scheme of order 2 (umlauf2003 §2): refine (keep the vertices, add the edge
+        midpoints), then take the net of face midpoints twice; the stencils are the composition of the three steps."""
         checked_table(table, self.layout, self.name)
         levels: list[dict[Label, Stencil]] = []
         current: Mesh | None = mesh
@@ -47,6 +49,7 @@ class MidpointTriangle:
         return current, _composed(levels)
 
     def extraordinary(self) -> list[Label]:
+        """None: the midpoint scheme is defined at every valence by its construction."""
         return []
 
 

@@ -28,9 +28,13 @@ class PrimalQuad:
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool
     ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        """One quadrisection step of a quad mesh (Catmull–Clark type): vertex, edge and face points by the regular
+        stencils."""
         return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
 
     def extraordinary(self) -> list[Label]:
+        """The centre: its rule reads its n edge and diagonal neighbours, so a scheme states it at valences other than
+        4."""
         return [CENTER]
 
 

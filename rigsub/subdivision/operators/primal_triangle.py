@@ -23,9 +23,11 @@ class PrimalTriangle:
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool
     ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        """One quadrisection step of a triangle mesh (Loop type): vertex and edge points by the regular stencils."""
         return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
 
     def extraordinary(self) -> list[Label]:
+        """The centre: its rule reads its n neighbours, so a scheme states it at valences other than 6."""
         return [CENTER]
 
 

@@ -39,12 +39,16 @@ class RotationSymmetry:
         self._symbol: tuple[LaurentMatrix | None] | None = None
 
     def blocks(self) -> Sequence[int]:
+        """The Fourier blocks 0..n/2, whose spectra (blocks 1..(n-1)/2 counted twice) make up the spectrum of S."""
         return range(self.n // 2 + 1)
 
     def copies(self, j: int) -> int:
+        """How often block j's eigenvalues occur in S: once for j = 0 and j = n/2, else twice (blocks j and n - j are
+        conjugate)."""
         return 1 if j == 0 or 2 * j == self.n else 2
 
     def orbit(self, j: int) -> tuple[int, ...]:
+        """Block j and its conjugate block n - j (one block when they coincide)."""
         return tuple(sorted({j % self.n, (self.n - j) % self.n}))
 
     def representative(self, j: int) -> int:
@@ -53,6 +57,7 @@ class RotationSymmetry:
         return j if 2 * j <= self.n else self.n - j
 
     def exact_block(self, j: int) -> ExactMatrix:
+        """The Fourier block S^_j over Q(zeta_n) exactly (umlauf2000 §3), built once and kept."""
         block = self._exact.get(j)
         if block is None:
             block = fourier_block(self.matrix, j)
@@ -68,6 +73,7 @@ class RotationSymmetry:
         return None if symbol is None else symbol_spectrum(symbol)
 
     def label_of(self, point: Point) -> Label:
+        """The canonical label of a point given in chart-0 coordinates."""
         return self.matrix.charts.canonical(0, point[0], point[1])
 
     def exact_control(self, vector: Sequence[Exact], point: Point) -> Exact:
