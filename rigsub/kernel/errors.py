@@ -2,7 +2,23 @@
 
 
 class RigsubError(Exception):
-    """A problem with the input, stated in one line: what is wrong and what is accepted."""
+    """A problem with the input, stated in one line: what is wrong and what is accepted.
+
+    The one exception type of rigsub's public API (exported as ``rigsub.RigsubError``): an unknown scheme or
+    parameter, a parameter that is not an exact rational, a valence, precision, depth or method out of range, an
+    unreadable certificate file, a scheme definition that violates an exact structural requirement (the subclass
+    SchemeError), or an object that does not exist for the input (no characteristic map without certified spectral
+    conditions). It is raised before any work where the input can be checked up front. The command line prints its
+    message as ``rigsub: error: ...`` and exits with 2. A refuted or inconclusive verdict is a result, never this
+    exception; a certificate that fails the check is a CheckReport with ok False.
+
+    >>> import rigsub
+    >>> try:
+    ...     rigsub.spectrum("loop", 2)
+    ... except rigsub.RigsubError as err:
+    ...     print(err)
+    valence 2 is not allowed for 'loop' (accepted: integers 3..100000)
+    """
 
 
 class SchemeError(RigsubError):
