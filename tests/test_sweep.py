@@ -71,7 +71,10 @@ def test_store_keeps_one_row_per_key_and_rejects_other_files(tmp_path: Path) -> 
 
 
 def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path: Path) -> None:
-    interrupted, reference = tmp_path / "interrupted.db", tmp_path / "reference.db"
+    """kill -9 mid-sweep, then the same command: every row stored before the kill is kept as it was (not recomputed:
+    same worker, time and certificate), the rest is computed once, and the verdicts are those of an uninterrupted
+    sweep (exit 0: Loop is certified at every valence, umlauf2000 §6)."""
+    interrupted = tmp_path / "interrupted.db"
     argv = ["sweep", "loop", "--valence", "3..160", "--workers", "2", "--progress", "never"]
     process = subprocess.Popen([*PYTHON, *argv, "--store", str(interrupted)], start_new_session=True)
     deadline = time.time() + 120
@@ -92,11 +95,14 @@ def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path: Path) -> None
     with Store(interrupted, create=False) as store:
         partial = store.count()
         assert store.integrity() == "ok"
+        before = {row.key: row for row in store.rows()}
     assert 10 <= partial < 158
     assert main([*argv, "--store", str(interrupted)]) == 0
-    assert main([*argv, "--store", str(reference)]) == 0
-    assert verdicts(interrupted) == verdicts(reference)
-    assert len(verdicts(interrupted)) == 158 and rows_per_key(interrupted) == 1
+    with Store(interrupted, create=False) as store:
+        after = {row.key: row for row in store.rows()}
+    assert all(after[key] == row for key, row in before.items())
+    assert sorted(row.valence for row in after.values()) == list(range(3, 161))
+    assert {row.verdict for row in after.values()} == {"certified"} and rows_per_key(interrupted) == 1
 
 
 def test_two_concurrent_sweeps_share_a_store(tmp_path: Path) -> None:
