@@ -20,6 +20,7 @@ nav:
   - Home: index.md
   - Guides:
       - Usage: guides/usage.md
+      - Verify your own scheme: guides/own-scheme.md
       - The library: guides/library.md
       - How the spectrum is certified: guides/spectrum.md
       - How the map is certified: guides/map.md

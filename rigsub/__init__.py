@@ -10,6 +10,7 @@ nothing of the producer.
   pieces of the characteristic map).
 * ``Verdict``: the verdict of a result (``certified``, ``refuted``, ``inconclusive``; a StrEnum, so
   ``r.verdict == "certified"`` holds); ``SpectrumResult``, ``CertifyResult`` and ``CheckReport``: the result types.
+* ``Scheme`` and ``load_scheme``: a scheme object, and a scheme read from a scheme file (TOML).
 * ``RigsubError``: the one exception type the API raises for bad input (a one-line message: what is wrong, what
   is accepted), also when a requested object does not exist (no characteristic map without certified spectral
   conditions) or stays undecided up to the largest precision.
@@ -37,6 +38,7 @@ if TYPE_CHECKING:
     from rigsub.check.report import CheckReport
     from rigsub.kernel.errors import RigsubError
     from rigsub.kernel.vocabulary import Verdict
+    from rigsub.schemes import Scheme, load_scheme
 
 _LAZY = {
     "block_spectra": "rigsub.api",
@@ -51,12 +53,15 @@ _LAZY = {
     "CheckReport": "rigsub.check.report",
     "RigsubError": "rigsub.kernel.errors",
     "Verdict": "rigsub.kernel.vocabulary",
+    "Scheme": "rigsub.schemes",
+    "load_scheme": "rigsub.schemes",
 }
 
 __all__ = [
     "CertifyResult",
     "CheckReport",
     "RigsubError",
+    "Scheme",
     "SpectrumResult",
     "Verdict",
     "__version__",
@@ -65,6 +70,7 @@ __all__ = [
     "characteristic_map",
     "check",
     "fourier_blocks",
+    "load_scheme",
     "spectrum",
     "subdivision_matrix",
 ]

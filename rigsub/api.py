@@ -22,6 +22,7 @@ from rigsub.analysis.characteristic import CharacteristicMap
 from rigsub.analysis.characteristic import characteristic_map as _characteristic_map
 from rigsub.analysis.spectrum import ListedEigenvalue, SpectrumResult, analyse_matrix, analyse_spectrum
 from rigsub.certificate import bind_to_scheme, build_certificate
+from rigsub.certificate.binding import bind_to_file
 from rigsub.check.report import CheckReport
 from rigsub.check.verify import check_certificate
 from rigsub.exact.linalg import ExactMatrix
@@ -30,7 +31,7 @@ from rigsub.kernel.errors import RigsubError, SchemaError, Undecided
 from rigsub.kernel.model import read_certificate
 from rigsub.kernel.vocabulary import Verdict
 from rigsub.options import checked_depth, checked_method, checked_precision, checked_valence
-from rigsub.schemes import Scheme, get_scheme
+from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.patches import derive_patch_basis, ring_is_regular
 from rigsub.subdivision.symmetry.rotation import RotationSymmetry
@@ -48,21 +49,29 @@ __all__ = [
 ]
 
 
-def resolve_scheme(scheme: str | Scheme, params: dict[str, object]) -> Scheme:
-    """A Scheme from a name and parameters, or the Scheme itself (then no parameters may be given).
+def resolve_scheme(scheme: str | Path | Scheme, params: dict[str, object]) -> Scheme:
+    """A Scheme from a shipped name or a scheme file (a path, or the file's text) and parameters, or the Scheme
+    itself (a FileScheme takes parameters, which override its file's; other Scheme objects take none).
 
     A parameter named by a Python keyword may be passed with a trailing underscore (``lambda_="1/3"``).
     """
+    named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
+    if isinstance(scheme, FileScheme):
+        return scheme.with_params({**scheme.overrides_text(), **named}) if named else scheme
     if isinstance(scheme, Scheme):
         if params:
             raise RigsubError("parameters are part of a Scheme object: pass them to get_scheme instead")
         return scheme
-    named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
-    return get_scheme(scheme, named)
+    return scheme_by_name_or_file(scheme, named)
 
 
 def spectrum(
-    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+    scheme: str | Path | Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    **params: object,
 ) -> SpectrumResult:
     """Certify or refute the spectral conditions of Reif's theorem for ``scheme`` at valence ``n``.
 
@@ -99,7 +108,7 @@ def spectrum(
 
 
 def certify(
-    scheme: str | Scheme,
+    scheme: str | Path | Scheme,
     n: int,
     *,
     prec: int = DEFAULT_PRECISION,
@@ -129,24 +138,29 @@ def certify(
     return replace(result, certificate=build_certificate(result, chosen.patch_layout).to_json())
 
 
-def check(certificate: dict[str, Any] | str | Path) -> CheckReport:
+def check(certificate: dict[str, Any] | str | Path, *, scheme: FileScheme | str | Path | None = None) -> CheckReport:
     """Re-verify a certificate (a dict, a JSON text or a file path) with the independent checker, then bind it: are
-    its rules those of the shipped scheme it names? (``bound``/``binding``; ok is False when they differ.)"""
+    its rules those of the shipped scheme it names? (``bound``/``binding``; ok is False when they differ.) With
+    ``scheme`` (a scheme file, its path or text) the certificate is bound to that file instead: ok only when its
+    rules are the file's, with the certificate's parameters, at its valence."""
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
         try:
             certificate = Path(certificate).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             raise RigsubError(f"cannot read the certificate '{certificate}': {err}") from None
-    return check_and_bind(certificate)
+    chosen = scheme if isinstance(scheme, FileScheme) or scheme is None else load_scheme(scheme)
+    return check_and_bind(certificate, chosen)
 
 
-def check_and_bind(certificate: dict[str, Any] | str) -> CheckReport:
-    """The checker's report on a certificate (parsed or JSON text) and its binding to rigsub's shipped rules."""
+def check_and_bind(certificate: dict[str, Any] | str, scheme: FileScheme | None = None) -> CheckReport:
+    """The checker's report on a certificate (parsed or JSON text) and its binding to rigsub's shipped rules, or to
+    the scheme file ``scheme`` when given."""
     report = check_certificate(certificate)
     if not report.ok:
         return report
     try:
-        binding = bind_to_scheme(read_certificate(certificate))
+        parsed = read_certificate(certificate)
+        binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
     except SchemaError as err:
         return replace(report, ok=False, bound=False, binding=f"not bound: {err}")
     if binding.bound is False:
@@ -154,7 +168,7 @@ def check_and_bind(certificate: dict[str, Any] | str) -> CheckReport:
     return replace(report, bound=binding.bound, binding=binding.note)
 
 
-def subdivision_matrix(scheme: str | Scheme, n: int, **params: object) -> SubdivisionMatrix:
+def subdivision_matrix(scheme: str | Path | Scheme, n: int, **params: object) -> SubdivisionMatrix:
     """The exact subdivision matrix S of ``scheme`` at valence ``n`` (umlauf2000 §2; reif-schroeder2001 (2)).
 
     Entries are exact: python-flint ``fmpq`` rationals, or elements of Q(zeta_n) (``rigsub.exact.cyclotomic.Cyclo``)
@@ -185,7 +199,7 @@ def subdivision_matrix(scheme: str | Scheme, n: int, **params: object) -> Subdiv
     return build_subdivision_matrix(chosen.rules(checked_valence(chosen, n)))
 
 
-def fourier_blocks(scheme: str | Scheme, n: int, **params: object) -> dict[int, ExactMatrix]:
+def fourier_blocks(scheme: str | Path | Scheme, n: int, **params: object) -> dict[int, ExactMatrix]:
     """The exact Fourier blocks S^_j of the subdivision matrix, j = 0..n/2, over Q(zeta_n) (umlauf2000 §3).
 
     S^_j[p, q] = sum_k S[(0,p), (k,q)] zeta_n^(jk) acts on the mode-j vectors x_(k,p) = zeta_n^(jk) y_p; block 0
@@ -209,7 +223,12 @@ def fourier_blocks(scheme: str | Scheme, n: int, **params: object) -> dict[int, 
 
 
 def block_spectra(
-    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+    scheme: str | Path | Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    **params: object,
 ) -> dict[int, tuple[ListedEigenvalue, ...]]:
     """Every eigenvalue of every Fourier block j = 0..n/2, as a python-flint ``acb`` ball with its exact algebraic
     multiplicity in the block (``ListedEigenvalue(block, value, multiplicity)``).
@@ -254,7 +273,12 @@ def block_spectra(
 
 
 def characteristic_map(
-    scheme: str | Scheme, n: int, *, prec: int = DEFAULT_PRECISION, max_prec: int | None = None, **params: object
+    scheme: str | Path | Scheme,
+    n: int,
+    *,
+    prec: int = DEFAULT_PRECISION,
+    max_prec: int | None = None,
+    **params: object,
 ) -> CharacteristicMap:
     """The normalised segment of the characteristic map (umlauf2000 §3): a proved enclosure of the subdominant
     eigenvector and the Bézier pieces of the segment over sector 0, with python-flint ``acb`` coefficients.

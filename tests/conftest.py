@@ -10,6 +10,7 @@ import pytest
 
 from rigsub.check.pieces import RegularPieces
 from rigsub.kernel.balls import precision
+from rigsub.kernel.model import Definition
 
 mpmath.mp.dps = 60
 
@@ -28,10 +29,18 @@ def contains_exact(ball: Any, exact: Any) -> bool:
         return bool(ball.contains(exact))
 
 
+def json_number(text: str) -> mpmath.mpf:
+    """A number of a JSON ball: the dyadic 'M*2^E' of certificates (exactly), or a decimal."""
+    if "*2^" in text:
+        man, exp = text.split("*2^")
+        return mpmath.ldexp(mpmath.mpf(int(man)), int(exp))
+    return mpmath.mpf(text)
+
+
 def in_interval(value: mpmath.mpf, ball: dict[str, str]) -> bool:
     """Is ``value`` (known to 1e-50) in [mid - rad, mid + rad] of a JSON ball, judged by mpmath at 60 digits."""
-    mid = mpmath.mpf(ball["mid"])
-    rad = mpmath.mpf(ball["rad"])
+    mid = json_number(ball["mid"])
+    rad = json_number(ball["rad"])
     return bool(abs(value - mid) <= rad + REFERENCE_ERROR)
 
 
@@ -73,12 +82,13 @@ def _mp_precision() -> None:
 Cell = tuple[tuple[int, int], ...]
 
 
-def ring_cells(definition: dict[str, Any]) -> list[Cell]:
+def ring_cells(definition: Definition) -> list[Cell]:
     """The ring cells recorded in a scheme definition."""
-    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition["patches"]["ring_cells"]]
+    assert definition.patches is not None
+    return [tuple((int(x), int(y)) for x, y in cell) for cell in definition.patches.ring_cells]
 
 
-def derive_all(definition: dict[str, Any]) -> RegularPieces:
+def derive_all(definition: Definition) -> RegularPieces:
     """A fresh (uncached) derivation of the checker's pieces over every ring cell."""
     pieces = RegularPieces(definition)
     for cell in ring_cells(definition):

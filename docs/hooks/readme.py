@@ -3,7 +3,7 @@
 A line ``<!-- readme: HEADING -->`` is replaced by the README section under ``## HEADING`` (without the heading
 itself, up to the next ``## `` heading); ``<!-- readme: intro -->`` by the text before the first section;
 ``<!-- include: FILE -->`` by a whole file of the repository (its first ``# `` title dropped). A section or file
-that does not exist fails the build.
+that does not exist fails the build. Links into ``docs/`` (the README's images) are made relative to the page.
 """
 
 from __future__ import annotations
@@ -41,11 +41,13 @@ def whole_file(name: str) -> str:
     return "\n".join(lines).strip()
 
 
-def on_page_markdown(markdown: str, **_: Any) -> str:
+def on_page_markdown(markdown: str, page: Any, **_: Any) -> str:
     """Replace each directive of a page by the text it names."""
+    up = "../" * page.file.src_uri.count("/")
 
     def expand(match: re.Match[str]) -> str:
         kind, name = match.group(1), match.group(2).strip()
-        return readme_section(name) if kind == "readme" else whole_file(name)
+        text = readme_section(name) if kind == "readme" else whole_file(name)
+        return text.replace("](docs/", f"]({up}")
 
     return DIRECTIVE.sub(expand, markdown)

@@ -41,7 +41,7 @@ from itertools import permutations
 from math import comb, factorial
 from typing import Any
 
-from flint import acb, acb_mat, arb, fmpq, fmpq_mat
+from flint import acb, acb_mat, arb, ctx, fmpq, fmpq_mat
 
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.neighbourhood import exact
@@ -52,6 +52,13 @@ from rigsub.kernel.codec import write
 from rigsub.kernel.model import Definition, dumps
 
 H = U // 2
+LAYOUTS: dict[str, tuple[str, tuple[int, ...]]] = {
+    "primal-triangle": ("box-222", (4,)),
+    "primal-quad": ("bicubic", (3, 3)),
+    "dual-quad": ("biquadratic-dual", (2, 2)),
+}
+"""The pieces each operator's regular rules generate (the template and degree a definition must record): quartic
+three-direction box splines, bicubic B-splines, biquadratic B-splines on the dual grid."""
 _PIECES: dict[str, RegularPieces] = {}
 _PIECES_LIMIT = 32
 
@@ -161,8 +168,10 @@ def _apply(inverse: tuple[tuple[fmpq, ...], ...], values: list[Any]) -> list[Any
 
 
 @lru_cache(maxsize=512)
-def _monomial_to_bernstein(degree: int, corners: tuple[tuple[Fraction, Fraction], ...]) -> acb_mat:
-    """The exact matrix taking monomial coefficients (i + j <= degree) to Bernstein coefficients on a triangle."""
+def _monomial_to_bernstein(degree: int, corners: tuple[tuple[Fraction, Fraction], ...], prec: int) -> acb_mat:
+    """The exact matrix taking monomial coefficients (i + j <= degree) to Bernstein coefficients on a triangle, in
+    balls at the working precision ``prec`` (part of the cache key: its entries are not all dyadic, so a matrix
+    rounded at one precision must not serve another)."""
     monomials = [(i, j) for i in range(degree + 1) for j in range(degree + 1 - i)]
     inverse = _tri_collocation_inverse(degree)
     points = []
@@ -192,7 +201,7 @@ def triangle_bernstein(poly: Poly, degree: int, corners: list[tuple[Fraction, Fr
     monomials = [(i, j) for i in range(degree + 1) for j in range(degree + 1 - i)]
     if any(key not in monomials for key in poly):
         raise CheckFailure("polynomial degree exceeds the Bernstein degree")
-    matrix = _monomial_to_bernstein(degree, tuple(corners))
+    matrix = _monomial_to_bernstein(degree, tuple(corners), int(ctx.prec))
     column = acb_mat([[acb(poly.get(m, 0))] for m in monomials])
     product = matrix * column
     real = all(isinstance(v, arb) for v in poly.values())
@@ -200,8 +209,9 @@ def triangle_bernstein(poly: Poly, degree: int, corners: list[tuple[Fraction, Fr
 
 
 @lru_cache(maxsize=512)
-def _line_monomial_to_bernstein(degree: int, lo: Fraction, hi: Fraction) -> acb_mat:
-    """x^i (i <= degree) -> Bernstein coefficients of degree ``degree`` on [lo, hi], exactly."""
+def _line_monomial_to_bernstein(degree: int, lo: Fraction, hi: Fraction, prec: int) -> acb_mat:
+    """x^i (i <= degree) -> Bernstein coefficients of degree ``degree`` on [lo, hi]: exact rationals, in balls at the
+    working precision ``prec`` (part of the cache key, as for ``_monomial_to_bernstein``)."""
     inverse = _line_collocation_inverse(degree)
     nodes = [lo + (hi - lo) * Fraction(r, degree) for r in range(degree + 1)]
     rows = []
@@ -228,10 +238,11 @@ def square_bernstein(
     if any(i > du or j > dv for i, j in poly):
         raise CheckFailure("polynomial degree exceeds the Bernstein degree")
     coefficients = acb_mat([[acb(poly.get((i, j), 0)) for j in range(dv + 1)] for i in range(du + 1)])
+    prec = int(ctx.prec)
     product = (
-        _line_monomial_to_bernstein(du, lo[0], hi[0])
+        _line_monomial_to_bernstein(du, lo[0], hi[0], prec)
         * coefficients
-        * _line_monomial_to_bernstein(dv, lo[1], hi[1]).transpose()
+        * _line_monomial_to_bernstein(dv, lo[1], hi[1], prec).transpose()
     )
     real = all(isinstance(v, arb) for v in poly.values())
     return [product[i, j].real if real else product[i, j] for i in range(du + 1) for j in range(dv + 1)]
@@ -295,6 +306,25 @@ def line_bernstein(values_at: Any, degree: int, t0: Fraction, t1: Fraction) -> l
     return _apply(_line_collocation_inverse(degree), values)
 
 
+def check_layout(definition: Definition) -> None:
+    """The recorded patch layout is the one the operator's regular rules generate (none for an operator without
+    polynomial pieces): another template or degree would be a false description of the pieces."""
+    layout = definition.patches
+    expected = LAYOUTS.get(definition.operator)
+    if expected is None:
+        if layout is not None:
+            raise CheckFailure(
+                f"scheme.definition.patches: a {definition.operator} scheme has no polynomial pieces to lay out"
+            )
+        return
+    template, degree = expected
+    if layout is not None and (layout.template.value, layout.degree) != (template, degree):
+        raise CheckFailure(
+            f"scheme.definition.patches: a {definition.operator} scheme has the layout {template} of degree "
+            f"{list(degree)}, not {layout.template.value} of degree {list(layout.degree)}"
+        )
+
+
 def regular_pieces(definition: Definition) -> RegularPieces:
     """The (cached) pieces of a definition's regular part: they depend only on its operator, regular stencils and
     patch layout."""
@@ -331,15 +361,10 @@ class RegularPieces:
 
     def __init__(self, definition: Definition) -> None:
         kind = operator_for(definition.operator)
-        layout = definition.patches
-        if kind.name in ("primal-triangle", "primal-quad"):
-            self.dual = False
-        elif kind.name == "dual-quad":
-            self.dual = True
-            if layout is not None and (layout.template.value, list(layout.degree)) != ("biquadratic-dual", [2, 2]):
-                raise CheckFailure("a dual-quad scheme has the layout biquadratic-dual of degree [2, 2]")
-        else:
+        check_layout(definition)
+        if kind.name not in LAYOUTS:
             raise CheckFailure(f"polynomial pieces are checked for primal and dual-quad schemes, not {kind.name}")
+        self.dual = kind.name == "dual-quad"
         self.grid: Grid = Grid(kind.lattice, kind.regular_valence)
         regular = {
             name: {
@@ -639,6 +664,7 @@ __all__ = [
     "RegularPieces",
     "Row",
     "chart_derivatives",
+    "check_layout",
     "line_bernstein",
     "line_split_matrices",
     "poly_add",

@@ -97,9 +97,9 @@ def binding_mark(bound: bool | None, binding: str | None) -> str:
     """The binding column of the check table: rigsub's rules, a user-defined scheme's rules as recorded, rules that
     differ, or - (not bound)."""
     if bound is True:
-        return "rigsub's rules"
+        return "the scheme file's rules" if binding and "scheme file" in binding else "rigsub's rules"
     if bound is None and binding:
-        return "[yellow]user-defined: rules as recorded[/yellow]"
+        return "[yellow]user-defined: the rules proved are those recorded[/yellow]"
     if bound is False:
         return "[red]rules differ[/red]"
     return "-"
