@@ -86,7 +86,12 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
     """In the coordinator, when it stops early (Ctrl-C, SIGTERM, a failure): cancel what has not started and end the
     running workers now, instead of waiting for results that would not be stored."""
     processes = list((getattr(pool, "_processes", None) or {}).values())  # shutdown forgets them
+    manager = getattr(pool, "_executor_manager_thread", None)  # and its management thread
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():
             process.kill()
+    if manager is not None:
+        # let the management thread see the dead workers and close its wake-up pipe before the interpreter exits:
+        # else Python 3.11's exit hook may write to that pipe while the thread closes it (OSError: Bad file descriptor)
+        manager.join(timeout=10)
