@@ -37,6 +37,7 @@ from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.kernel.errors import RigsubError, Undecided
 from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import Verdict
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
@@ -61,6 +62,7 @@ class Check:
     reason: str
 
     def to_json(self) -> dict[str, str]:
+        """{verdict, method, reason} as strings."""
         return {"verdict": self.verdict, "method": self.method, "reason": self.reason}
 
 
@@ -90,7 +92,8 @@ class CertifyResult:
     scheme: str
     params: tuple[tuple[str, str], ...]
     valence: int
-    verdict: str
+    verdict: Verdict
+    """certified, refuted or inconclusive (a StrEnum: equal to the plain strings)."""
     reason: str
     checks: dict[str, Check]
     injectivity_methods: dict[str, Check]
@@ -104,6 +107,9 @@ class CertifyResult:
     """Whether more precision or depth could change an inconclusive verdict."""
 
     def to_json(self) -> dict[str, Any]:
+        """The result as the JSON object of ``rigsub certify --json``: scheme, params, valence, verdict, reason, checks
+        (each {verdict, method, reason}; injectivity with every method's verdict), the certificate file, precision
+        and depth."""
         checks: dict[str, dict[str, Any]] = {name: dict(check.to_json()) for name, check in self.checks.items()}
         checks["injectivity"]["methods"] = {k: v.to_json() for k, v in self.injectivity_methods.items()}
         return {
@@ -173,7 +179,7 @@ def _with(result: CertifyResult, **changes: Any) -> CertifyResult:
 def _result(
     scheme: Scheme,
     n: int,
-    verdict: str,
+    verdict: Verdict,
     reason: str,
     spectrum: SpectrumResult,
     bits: int,
@@ -212,7 +218,7 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         shape = _shape(spectrum, spectra)
         proofs = Proofs(matrix, spectrum, spectra, kept=False, shape=shape)
         kept, on, on_spectra = _map_rules(matrix, spectra, lam)
-        blocked = _map_not_defined(on, lam.ball)
+        blocked = map_not_defined(on, lam.ball)
         wants_bezier = method in ("auto", "all", "bezier", "winding")
         if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
@@ -295,7 +301,7 @@ def _bezier_decides(
     return Truth.TRUE in proved and injective
 
 
-def _map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
+def map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
     """Why the regular-part map of lambda's eigenvector is not this scheme's characteristic map, if it is not."""
     if not matrix.rules.tuning:
         return None
@@ -315,7 +321,7 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
     spectrum = proofs.spectrum
     regular, derivative, winding, cones = proofs.regularity, proofs.derivative, proofs.winding, proofs.cones
 
-    def result(verdict: str, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
+    def result(verdict: Verdict, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
         made = _result(scheme, n, verdict, reason, spectrum, bits, depth, proofs, checks, methods)
         return made if escalate else _with(made, escalate=False)
 
@@ -398,3 +404,15 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
     pending = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
     escalate = (cones is None or cones.escalate) if regular is None and derivative is None else True
     return result(INCONCLUSIVE, "; ".join(pending), methods, escalate=escalate)
+
+
+__all__ = [
+    "DEFAULT_DEPTH",
+    "METHODS",
+    "NOT_APPLICABLE",
+    "CertifyResult",
+    "Check",
+    "Proofs",
+    "certify_valence",
+    "map_not_defined",
+]

@@ -106,6 +106,8 @@ class ConeProof:
 
 
 def degrees(angle: arb) -> str:
+    """An angle (radians, a ball) as degrees with two decimals, for messages only (the midpoint in floating point
+    decides nothing)."""
     return f"{float((angle * 180 / arb.pi()).mid()):.2f}°"
 
 
@@ -489,3 +491,22 @@ def prove_cones(
         reason=f"{reason} (on a cell refined {depth} times)",
         escalate=truth is Truth.UNKNOWN,
     )
+
+
+__all__ = [
+    "SEGMENT_CELLS",
+    "Cone",
+    "ConeProof",
+    "SegmentNets",
+    "Tree",
+    "Values",
+    "bisector_anchor",
+    "cone_bases",
+    "cone_conditions",
+    "degrees",
+    "far_norm",
+    "prove_cones",
+    "refine_values",
+    "regular_refinement",
+    "segment_nets",
+]

@@ -28,16 +28,16 @@ from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
-from rigsub.kernel.vocabulary import SpectralCondition
+from rigsub.kernel.vocabulary import SpectralCondition, Verdict
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.symmetry.rotation import RotationSymmetry, representative_block
 
 ONE = AlgebraicNumber.of_exact(fmpq(1))
 
-CERTIFIED = "certified"
-REFUTED = "refuted"
-INCONCLUSIVE = "inconclusive"
+CERTIFIED = Verdict.CERTIFIED
+REFUTED = Verdict.REFUTED
+INCONCLUSIVE = Verdict.INCONCLUSIVE
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,8 @@ class SpectrumResult:
     scheme: str
     params: tuple[tuple[str, str], ...]
     valence: int
-    verdict: str
+    verdict: Verdict
+    """certified, refuted or inconclusive (a StrEnum: equal to the plain strings)."""
     reason: str
     conditions: tuple[Condition, ...]
     lambda_ball: arb | None
@@ -110,6 +111,9 @@ class SpectrumResult:
         return self.lambda_ball - self.mu_ball
 
     def to_json(self, full: bool = False) -> dict[str, Any]:
+        """The result as the JSON object of ``rigsub spectrum --json`` (keys listed in the README); every real ball as
+        {"mid", "rad"} with the true value in [mid - rad, mid + rad], decimals rounded outward at the result's
+        precision; ``full`` adds every eigenvalue with its block and multiplicity."""
         with precision(self.precision):
             data: dict[str, Any] = {
                 "scheme": self.scheme,
@@ -207,6 +211,8 @@ def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tupl
 
 
 def inconclusive_spectrum(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, reason: str) -> SpectrumResult:
+    """The inconclusive result for a valence whose spectrum was not decided at ``bits`` (no enclosures, curvature
+    undecided), with the reason."""
     return SpectrumResult(
         scheme.name,
         tuple(scheme.canonical_params().items()),
@@ -316,7 +322,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         block_eigenvalues=_block_eigenvalues(spectra),
     )
 
-    def finish(verdict: str, reason: str, **extra: Any) -> SpectrumResult:
+    def finish(verdict: Verdict, reason: str, **extra: Any) -> SpectrumResult:
         fields = dict(
             lambda_ball=None,
             lambda_blocks=(),
@@ -563,3 +569,19 @@ def _lambda_real(lam: Eigenvalue, others_in_block: list[Eigenvalue]) -> Truth:
     if all(abs(o.ball - centre) > radius for o in others_in_block):
         return Truth.TRUE
     return provably_real(value)
+
+
+__all__ = [
+    "CERTIFIED",
+    "INCONCLUSIVE",
+    "ONE",
+    "REFUTED",
+    "Condition",
+    "ListedEigenvalue",
+    "SpectrumResult",
+    "analyse_matrix",
+    "analyse_spectrum",
+    "describe",
+    "inconclusive_spectrum",
+    "show",
+]

@@ -79,3 +79,6 @@ def difference(recorded: Definition, built: Definition) -> str:
     if rows:
         return f"the certificate states the row of {next(iter(rows))}, the file does not"
     return "their canonical forms differ"
+
+
+__all__ = ["Binding", "bind_to_file", "bind_to_scheme", "difference"]

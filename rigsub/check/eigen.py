@@ -105,6 +105,8 @@ class Root:
         return self.laurent is not None and self.laurent == other.laurent and self.at == other.at
 
     def poly(self) -> Poly:
+        """An exact polynomial of which this eigenvalue is a simple root: z - value when the value is exact, else the
+        square-free factor (built once)."""
         if self._poly is None:
             value = self.value
             if value is not None:

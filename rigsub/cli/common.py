@@ -186,6 +186,7 @@ def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, i
 
 
 def exit_code(verdicts: Sequence[str]) -> int:
+    """The exit code of a run from its verdicts: 1 when one is refuted, else 3 when one is inconclusive, else 0."""
     if "refuted" in verdicts:
         return EXIT_REFUTED
     if "inconclusive" in verdicts:
@@ -296,6 +297,7 @@ def add_scheme_arguments(p: argparse.ArgumentParser, param_help: str | None = No
 
 
 def add_progress_argument(p: argparse.ArgumentParser) -> None:
+    """Add ``--progress auto|always|never`` (progress on stderr) to a subcommand."""
     p.add_argument(
         "--progress",
         choices=MODES,

@@ -14,6 +14,8 @@ from rigsub.ui.tables import console, plain_table
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``schemes`` (the shipped schemes and operators; ``show`` a scheme file; ``export`` a shipped scheme as a
+    file) to the subcommands."""
     p = sub.add_parser(
         "schemes",
         help="list the shipped schemes and operators; show a scheme file; export a shipped scheme as a file",
@@ -39,6 +41,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Export a shipped scheme as a scheme file, show a scheme file (after every load-time check), list the
+    operators with their stencil keys, or list the shipped schemes with their parameters and descriptions."""
     if args.action == "export":
         return _export(args)
     if args.action == "show":

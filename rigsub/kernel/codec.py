@@ -354,3 +354,6 @@ def _writer_for(cls: type) -> WriteFn:
     if cls is acb:
         return complex_ball
     raise TypeError(f"no JSON form for {cls.__name__}")
+
+
+__all__ = ["MaxItems", "Range", "Reader", "T", "Tree", "json_name", "write"]

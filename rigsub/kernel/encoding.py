@@ -93,7 +93,9 @@ def complex_ball(z: acb) -> dict[str, dict[str, str]]:
 
 
 def read_complex_ball(data: Any, where: str) -> acb:
-    if not isinstance(data, dict) or len(data) != 2 or "re" not in data or "im" not in data:
+    """A complex ball {"re": ball, "im": ball} read losslessly from a certificate; SchemaError naming ``where``
+    otherwise."""
+    if not isinstance(data, dict) or set(data) != {"re", "im"}:
         raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {brief(data, 60)}")
     return acb(read_real_ball(data["re"], f"{where}.re"), read_real_ball(data["im"], f"{where}.im"))
 
@@ -133,6 +135,7 @@ class ExactValue:
 
     @staticmethod
     def of_rational(q: fmpq) -> ExactValue:
+        """The rational q as an exact value (order 1, one coefficient)."""
         return ExactValue(1, (q,))
 
     def rational_value(self) -> fmpq | None:
@@ -142,6 +145,8 @@ class ExactValue:
         return self.coeffs[0] if self.coeffs else fmpq(0)
 
     def to_json(self) -> str | dict[str, Any]:
+        """The certificate form: a rational as its string ("3/8"), anything else as {"order": N, "coeffs": [rational
+        strings, low degree first]}."""
         q = self.rational_value()
         if q is not None:
             return rational(q)
@@ -160,3 +165,17 @@ class ExactValue:
         if not isinstance(coeffs, list) or len(coeffs) > order:
             raise SchemaError(f"{where}.coeffs must be a list of at most {order} rationals")
         return ExactValue(order, tuple(read_rational(c, f"{where}.coeffs[{i}]") for i, c in enumerate(coeffs)))
+
+
+__all__ = [
+    "ExactValue",
+    "complex_ball",
+    "dyadic",
+    "rational",
+    "read_complex_ball",
+    "read_dyadic",
+    "read_integer_text",
+    "read_rational",
+    "read_real_ball",
+    "real_ball",
+]

@@ -119,6 +119,8 @@ class Symmetry(enum.StrEnum):
 
 
 class Lattice(enum.StrEnum):
+    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark, Doo–Sabin)."""
+
     TRIANGLE = "triangle"
     QUAD = "quad"
 
@@ -160,3 +162,20 @@ class ConeCondition(enum.StrEnum):
 
 SPECTRUM_CHECKS = ("spectrum", "regularity", "injectivity")
 """The parts of a C1 proof, in the order the certificate lists them."""
+
+
+__all__ = [
+    "SPECTRUM_CHECKS",
+    "Centre",
+    "CheckVerdict",
+    "ConeCondition",
+    "Curvature",
+    "InjectivityRoute",
+    "Lattice",
+    "Method",
+    "SpectralCondition",
+    "Subdominance",
+    "Symmetry",
+    "Template",
+    "Verdict",
+]

@@ -41,3 +41,6 @@ def export_scheme(name: str, params: Mapping[str, str] | None = None, new_name: 
     spec = read_spec(tomli_w.dumps(data), f"the export of '{name}'")
     FileScheme(spec)
     return spec.text()
+
+
+__all__ = ["export_scheme", "shipped_file"]

@@ -300,6 +300,7 @@ class SchemeSpec:
 
     @property
     def op(self) -> Operator:
+        """The refinement operator the file names (its ``refinement``), from the producer's registry."""
         return OPERATORS[self.operator]
 
     def data(self) -> dict[str, Any]:
@@ -1114,3 +1115,33 @@ def scheme_from_source(text: str, params: Mapping[str, str], origin: str = "<sch
     """A file scheme rebuilt from its text (a worker process's way: sweep tasks carry the canonical text), cached
     per process."""
     return _cached(text, tuple(sorted(params.items())), origin)
+
+
+__all__ = [
+    "CHECKED_VALENCES",
+    "MAX_CASES",
+    "MAX_FILE_BYTES",
+    "MAX_RADIUS",
+    "MAX_ROWS",
+    "NAME",
+    "NAMED_RULES",
+    "PATCHES",
+    "REQUIRED_RULE",
+    "RULE_POINTS",
+    "TOP_KEYS",
+    "WEIGHT_POINTS",
+    "FileScheme",
+    "H",
+    "RowRule",
+    "SchemeSpec",
+    "Term",
+    "Value",
+    "describe",
+    "load_scheme",
+    "looks_like_text",
+    "parse_toml",
+    "point_text",
+    "read_spec",
+    "read_text",
+    "scheme_from_source",
+]

@@ -144,14 +144,17 @@ class SubdivisionMatrix:
 
     @property
     def valence(self) -> int:
+        """The valence n of the extraordinary element."""
         return self.rules.valence
 
     @property
     def has_center(self) -> bool:
+        """Whether the neighbourhood holds the extraordinary vertex (primal schemes); dual schemes have none."""
         return self.centre_row is not None
 
     @property
     def size(self) -> int:
+        """The order of S: n times the sector-0 points, plus the centre when there is one."""
         return len(self.sector_labels) * self.valence + (1 if self.has_center else 0)
 
     @cached_property
@@ -189,6 +192,7 @@ class SubdivisionMatrix:
         return tuple({index[k]: w for k, w in self.row(label).items()} for label in self.labels)
 
     def entry(self, row: Label, col: Label) -> Exact:
+        """S[row, col] exactly (0 where the row's stencil does not reach ``col``)."""
         return self.row(row).get(col, fmpq(0))
 
 
@@ -318,3 +322,15 @@ def _show(x: Exact) -> str:
     if isinstance(x, Cyclo):
         return f"{x.ball().real.mid()} (irrational)"
     return str(x)
+
+
+__all__ = [
+    "REFERENCE_VALENCE",
+    "RelativeLabel",
+    "SectorRows",
+    "SubdivisionMatrix",
+    "build_subdivision_matrix",
+    "check_structure",
+    "regular_version",
+    "sector_rows",
+]

@@ -57,6 +57,8 @@ class PatchLayout:
 
     @property
     def triangular(self) -> bool:
+        """Whether the pieces are triangular Bézier patches (box splines on the triangular lattice) rather than tensor-
+        product ones."""
         return self.template is Template.BOX_222
 
     def at_scale(self, scale: int) -> PatchLayout:
@@ -168,6 +170,9 @@ class PatchBasis:
     conversions: dict[tuple[Point, ...], tuple[tuple[fmpq, ...], ...]]
 
     def matrix(self, cell: Sequence[Point]) -> tuple[tuple[fmpq, ...], ...]:
+        """The exact conversion M for ``cell``: row k gives Bézier coefficient k as a combination of the cell's template
+        points (derived from the regular stencils by subdivision; umlauf2000 §6 uses the Bézier form of Loop's
+        pieces)."""
         key, shift = canonical_shape(cell)
         rows = self.conversions[key]
         return tuple(rows[k] for k in _row_map(self.layout, shift))
@@ -328,3 +333,21 @@ def _solve(layout: PatchLayout, shapes: list[tuple[Point, ...]], relations: list
         raise SchemeError(f"the Bézier conversion is not determined by the regular stencils (rank {rank} < {unknowns})")
     solution = [reduced[i, unknowns] for i in range(unknowns)]
     return {s: tuple(tuple(solution[var(s, r, c)] for c in range(nt)) for r in range(nb)) for s in shapes}
+
+
+__all__ = [
+    "HEX_NEIGHBOURS",
+    "LOOP_RING",
+    "QUAD_RING",
+    "PatchBasis",
+    "PatchLayout",
+    "Point",
+    "Template",
+    "U",
+    "canonical_shape",
+    "children",
+    "derive_patch_basis",
+    "ring_is_regular",
+    "shape",
+    "template_points",
+]

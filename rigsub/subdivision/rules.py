@@ -74,9 +74,11 @@ class Rules:
     theirs (rigsub.analysis.kept)."""
 
     def regular_table(self) -> dict[str, dict[str, fmpq]]:
+        """The regular stencils as {stencil name: {weight name: exact weight}}."""
         return {name: dict(weights) for name, weights in self.regular}
 
     def stated_rows(self) -> dict[Label, Row]:
+        """The scheme's stated rows as {new point: {old point: exact weight}}."""
         return {label: dict(row) for label, row in self.stated}
 
 
@@ -99,3 +101,6 @@ def vertex_row(n: int, center: Exact, edge: Exact, diagonal: Exact | None = None
 def ngon_row(weights: tuple[Exact, ...]) -> Row:
     """The row of the central n-gon's new point next to its corner 0: weights[m] at corner m (counter-clockwise)."""
     return {(m, H, H): w for m, w in enumerate(weights) if w != 0}
+
+
+__all__ = ["EigenvalueReplacement", "H", "Row", "Rules", "Stencils", "ngon_row", "stated", "stencils", "vertex_row"]

@@ -80,6 +80,7 @@ class SchemeFileSource:
     origin: str
 
     def scheme(self) -> FileScheme:
+        """The scheme file rebuilt from its text (with every load-time check), as in the process that read it."""
         return scheme_from_source(self.text, {}, self.origin)
 
 

@@ -61,6 +61,8 @@ class Summary:
     slowest: tuple[int, float]
 
     def row(self) -> list[str]:
+        """The summary as one row of the report's table: label, valences per verdict (as ranges), the spectral gap
+        range, time per valence."""
         gap = "-"
         if self.smallest_gap is not None and self.largest_gap is not None:
             (n0, g0), (n1, g1) = self.smallest_gap, self.largest_gap
@@ -74,6 +76,8 @@ class Summary:
 
 
 def summarise(rows: dict[tuple[str, str, int], Row]) -> list[Summary]:
+    """One summary per scheme and parameters: valences per verdict, the smallest and largest spectral gap lambda - mu
+    (from the enclosures' midpoints, for reporting only), the median and largest time per valence."""
     groups: dict[str, list[Row]] = {}
     for row in rows.values():
         groups.setdefault(row.label(), []).append(row)
@@ -121,6 +125,9 @@ def _worse(before: str, after: str) -> bool:
 
 
 def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str, int], Row]) -> list[Change]:
+    """Every valence whose verdict or enclosure (lambda, mu, p*) differs between two stores' rows (by key), or that is
+    in only one of them, with whether it got worse (a lost certificate or refutation, a new error, a missing
+    valence)."""
     changes = []
     for key in sorted(set(now) | set(previous)):
         new, old = now.get(key), previous.get(key)
@@ -191,14 +198,17 @@ class C1Map:
 
     @property
     def label(self) -> str:
+        """The scheme with its fixed parameters, e.g. ``my-loop(b=1/4)``."""
         inner = ", ".join(f"{k}={v}" for k, v in self.fixed.items())
         return f"{self.scheme}({inner})" if inner else self.scheme
 
     def verdict(self, n: int, value: Fraction) -> str:
+        """The stored verdict at valence n and parameter value ``value``, or ``missing``."""
         row = self.cells.get((n, value))
         return "missing" if row is None else row.verdict
 
     def certified(self, n: int) -> list[Fraction]:
+        """The parameter values at which valence n is certified, in increasing order."""
         return [v for v in self.values if self.verdict(n, v) == "certified"]
 
     def band(self, n: int) -> str:
@@ -334,6 +344,8 @@ def markdown(
     source: str,
     maps: list[C1Map] | None = None,
 ) -> str:
+    """The report as markdown: the summary table, the changes against the previous store (when compared), the C1
+    maps of parameter sweeps and the plots."""
     lines = [f"# rigsub report: {source}", "", "## Summary", ""]
     header = ["scheme", *VERDICTS, "gap λ-μ (smallest .. largest)", "time per valence (median)"]
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]

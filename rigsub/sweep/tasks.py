@@ -44,6 +44,7 @@ class Task:
         return get_scheme(self.scheme, dict(self.params))
 
     def label(self) -> str:
+        """A short name of the task for progress and error messages, e.g. ``loop n=7``."""
         return f"{self.scheme} n={self.valence}"
 
 

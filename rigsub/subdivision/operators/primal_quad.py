@@ -33,3 +33,6 @@ class PrimalQuad(PrimalSplitOperator):
 
 
 OPERATOR = PrimalQuad()
+
+
+__all__ = ["OPERATOR", "PrimalQuad"]

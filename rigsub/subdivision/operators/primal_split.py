@@ -91,7 +91,13 @@ class PrimalSplitOperator:
     def refine(
         self, table: Table, mesh: Mesh, limit: int, with_faces: bool
     ) -> tuple[Mesh | None, dict[Label, Stencil]]:
+        """One primal split (quadrisection) of the mesh: every new point by the regular stencils."""
         return primal_split(checked_table(table, self.layout, self.name), mesh, limit, with_faces)
 
     def extraordinary(self) -> list[Label]:
+        """The centre: its rule reads all its neighbours, so a scheme states it at valences other than the regular
+        one."""
         return [CENTER]
+
+
+__all__ = ["PrimalSplitOperator", "primal_split"]

@@ -27,3 +27,6 @@ class PrimalTriangle(PrimalSplitOperator):
 
 
 OPERATOR = PrimalTriangle()
+
+
+__all__ = ["OPERATOR", "PrimalTriangle"]
