@@ -157,7 +157,7 @@ def tune(
     >>> r.blocks[0].replaced, r.shape.shape.constraint_6_2
     (('0.172746 -> lambda^2',), True)
     >>> certify(r.scheme, 5).verdict
-    'certified'
+    <Verdict.CERTIFIED: 'certified'>
     """
     chosen = resolve_scheme(scheme, params)
     bits, top = checked_precision(prec, max_prec)

@@ -482,17 +482,20 @@ weights = { "center" = "1/12", "1, 0" = { "j=0" = "1/2", "j=1" = "1/12", "j=-1" 
 
 def ring_rule_forgery(monkeypatch: pytest.MonkeyPatch, tmp_path: Any) -> Data:
     """The certificate an unguarded producer writes for RING_RULE at n = 5: its spectrum and eigenvector are those of
-    the stated rules, but the ring is refined by the stated rule, not the box spline's, so its Bézier data are the
-    regular pieces of the eigenvector's net, not this scheme's characteristic map. (rigsub's producer says so and
-    stops at the cone test; the forger lifts that guard.)"""
+    the stated rules, but Omega is refined by the stated rule, not the box spline's, so its Bézier data on Omega are
+    the regular pieces of the eigenvector's net, not this scheme's characteristic map. (rigsub's producer moves the
+    ring out to 4 Omega; the forger keeps Omega.)"""
     import rigsub.analysis.certify as producer
+    import rigsub.certificate.definition as writer
     from rigsub import certify, load_scheme
 
     path = tmp_path / "ring-loop.toml"
     path.write_text(RING_RULE)
     scheme = load_scheme(str(path))
-    assert certify(scheme, 5).certificate["characteristic_map"] is None  # type: ignore[index]
-    monkeypatch.setattr(producer, "ring_is_regular", lambda *_: True)
+    honest = certify(scheme, 5).certificate
+    assert honest is not None and len(honest["scheme"]["definition"]["patches"]["ring_cells"]) > 3  # not Omega
+    monkeypatch.setattr(producer, "ring_scale", lambda *_: 0)
+    monkeypatch.setattr(writer, "ring_scale", lambda *_: 0)
     result = certify(scheme, 5)
     assert result.verdict == "certified" and result.certificate is not None
     data = result.certificate
@@ -505,6 +508,6 @@ def test_stated_rows_away_from_the_extraordinary_element_void_the_regular_map(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Any
 ) -> None:
     data = ring_rule_forgery(monkeypatch, tmp_path)
-    rejected(data, "has a stated row", "not the characteristic map")
+    rejected(data, "is not beyond the stated rows", "not the characteristic map")
     data["scheme"]["name"] = "loop"  # named after a shipped scheme, its rules are not that scheme's
-    rejected(data, "has a stated row")
+    rejected(data, "is not beyond the stated rows")

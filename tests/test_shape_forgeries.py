@@ -114,10 +114,11 @@ def test_kept_claimed_without_kept_rules_is_rejected() -> None:
 
 
 def test_a_tuned_map_claimed_as_its_own_is_rejected() -> None:
-    """kept false: the map is then checked on the tuned rows, whose stated rows reach the ring."""
+    """kept false: the map is then checked on the tuned rows, whose stated rows reach the recorded ring (the kept
+    rules' Omega)."""
     data = tuned()
     data["eigenvector"]["kept"] = False
-    rejected(data, "has a stated row")
+    rejected(data, "is not beyond the stated rows", "not the characteristic map")
 
 
 def test_kept_rules_whose_eigenvector_differs_are_rejected() -> None:

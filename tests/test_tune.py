@@ -162,19 +162,19 @@ def test_a_tuned_file_certifies_with_the_base_map_and_the_checker_agrees(name: s
 
 def test_a_file_whose_kept_rules_differ_on_lambdas_eigenvector_is_certified_from_scratch_or_not_at_all() -> None:
     """[keeps] naming rules with another edge rule: block 1 differs on lambda's eigenvector, so the map is not the
-    kept rules'; proved from scratch it is blocked by the stated rows next to the vertex (inconclusive), never
-    certified by a map that is not its own."""
+    kept rules'; it is proved from scratch on the tuned rules' own ring (4 Omega: their stated rows reach Omega and
+    2 Omega), never certified by a map that is not its own, and the checker agrees."""
     text = rigsub.tune("loop", 5, goal="shape").text
     text += (
         '\n[keeps.edge]\ncenter = "7/16"\nedge = { default = "0", "j=0" = "7/16", "j=1" = "1/16", "j=-1" = "1/16" }\n'
     )
     scheme = rigsub.load_scheme(text)
     result = rigsub.certify(scheme, 5)
-    assert result.verdict == "inconclusive" and "not refined by the regular stencils" in result.reason
+    assert result.verdict == "certified" and "4 Omega" in result.checks["injectivity"].reason
     assert result.certificate is not None
-    vector = result.certificate["eigenvector"]
-    assert vector is None or vector["kept"] is False
-    assert api_check(result.certificate).ok
+    assert result.certificate["eigenvector"]["kept"] is False
+    report = api_check(result.certificate)
+    assert report.ok and not any("kept rules" in v for v in report.verified)
 
 
 # -- refusals -------------------------------------------------------------------------------------------------------
