@@ -307,22 +307,29 @@ def _largest_modulus(block: list[_Member]) -> list[_Member]:
     return [block[k] for k in sorted(top)]
 
 
-def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> SpectrumResult:
-    """The spectral verdict, condition by condition in the order of the module docstring; a refutation carries
-    every eigenvalue that shows its condition fails (the checker derives the same, rigsub.check.conditions)."""
-    n = matrix.valence
-    conditions: list[Condition] = []
-    members = _members(spectra)
-    base = dict(
-        scheme=scheme.name,
-        params=tuple(scheme.canonical_params().items()),
-        valence=n,
-        matrix_size=matrix.size,
-        precision=bits,
-        block_eigenvalues=_block_eigenvalues(spectra),
-    )
+class _Decision:
+    """The spectral conditions decided so far at one valence, and the results they end in."""
 
-    def finish(verdict: Verdict, reason: str, **extra: Any) -> SpectrumResult:
+    def __init__(self, scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> None:
+        self.conditions: list[Condition] = []
+        self.spectra = spectra
+        self.symmetry = spectra.symmetry
+        self.pair = self.symmetry.orbit(self.symmetry.subdominant_block)
+        self.base = dict(
+            scheme=scheme.name,
+            params=tuple(scheme.canonical_params().items()),
+            valence=matrix.valence,
+            matrix_size=matrix.size,
+            precision=bits,
+            block_eigenvalues=_block_eigenvalues(spectra),
+        )
+
+    def holds(self, condition: str, detail: str) -> None:
+        """Record a condition proved true."""
+        self.conditions.append(Condition(condition, Truth.TRUE, detail))
+
+    def finish(self, verdict: Verdict, reason: str, **extra: Any) -> SpectrumResult:
+        """The result with the conditions decided so far; fields not given are undecided."""
         fields = dict(
             lambda_ball=None,
             lambda_blocks=(),
@@ -335,25 +342,44 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             refutation=None,
         )
         fields.update(extra)
-        return SpectrumResult(verdict=verdict, reason=reason, conditions=tuple(conditions), **base, **fields)  # type: ignore[arg-type]
+        return SpectrumResult(verdict=verdict, reason=reason, conditions=tuple(self.conditions), **self.base, **fields)  # type: ignore[arg-type]
 
     def refute(
-        condition: SpectralCondition, detail: str, reason: str, shown: list[_Member], **extra: Any
+        self, condition: SpectralCondition, detail: str, reason: str, shown: list[_Member], **extra: Any
     ) -> SpectrumResult:
-        conditions.append(Condition(condition.value, Truth.FALSE, detail))
+        """A refutation of ``condition``, with the eigenvalues that show it fails as its witnesses."""
+        self.conditions.append(Condition(condition.value, Truth.FALSE, detail))
         witnesses = tuple((m.block, m.ev) for m in shown)
-        return finish(REFUTED, reason, refutation=(condition, witnesses), **extra)
+        return self.finish(REFUTED, reason, refutation=(condition, witnesses), **extra)
 
-    # -- dominant eigenvalue 1 (exists exactly: rows of S sum to 1) --------------
-    symmetry = spectra.symmetry
-    pair = symmetry.orbit(symmetry.subdominant_block)
+
+def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bits: int) -> SpectrumResult:
+    """The spectral verdict, condition by condition in the order of the module docstring; a refutation carries
+    every eigenvalue that shows its condition fails (the checker derives the same, rigsub.check.conditions)."""
+    decision = _Decision(scheme, matrix, spectra, bits)
+    others = _dominant_one(decision, _members(spectra))
+    if isinstance(others, SpectrumResult):
+        return others
+    lam = _subdominant_candidate(decision, others)
+    if isinstance(lam, SpectrumResult):
+        return lam
+    rest = [m for m in others if m is not lam]
+    gap = _strictly_subdominant(decision, lam, rest)
+    if gap is not None:
+        return gap
+    return _curvature(decision, lam, rest)
+
+
+def _dominant_one(decision: _Decision, members: list[_Member]) -> list[_Member] | SpectrumResult:
+    """Condition ``dominant`` (1 exists exactly: rows of S sum to 1): the other eigenvalues, or the refutation."""
+    symmetry = decision.symmetry
     units = [m for m in members if m.block == symmetry.unit_block and _is_one(m.ev)]
     if len(units) != 1:
         raise Undecided("the eigenvalue 1 of block 0 was not identified")
     unit = units[0]
     if unit.ev.multiplicity > 1:
         detail = f"1 has multiplicity {unit.ev.multiplicity} in block 0"
-        return refute(SpectralCondition.DOMINANT, detail, f"lambda_0 = 1 is not simple: {detail}", [unit])
+        return decision.refute(SpectralCondition.DOMINANT, detail, f"lambda_0 = 1 is not simple: {detail}", [unit])
     others = [m for m in members if m is not unit]
     one = arb(1)
     outside = [
@@ -365,10 +391,15 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         m, relation = outside[0]
         detail = f"block {m.block} has eigenvalue {describe(m.ev)} with |z| {'=' if relation == 'equal' else '>'} 1"
         reason = f"lambda_0 = 1 is not dominant: {detail}"
-        return refute(SpectralCondition.DOMINANT, detail, reason, [m for m, _ in outside])
-    conditions.append(Condition("dominant", Truth.TRUE, "1 is simple and every other eigenvalue has |z| < 1"))
+        return decision.refute(SpectralCondition.DOMINANT, detail, reason, [m for m, _ in outside])
+    decision.holds("dominant", "1 is simple and every other eigenvalue has |z| < 1")
+    return others
 
-    # -- the subdominant candidate: the eigenvalue of largest modulus of block 1 ------
+
+def _subdominant_candidate(decision: _Decision, others: list[_Member]) -> _Member | SpectrumResult:
+    """Conditions ``real``, ``positive`` and ``double`` for the eigenvalue of largest modulus of block 1: that
+    eigenvalue (lambda), or the refutation."""
+    symmetry, pair = decision.symmetry, decision.pair
     block1 = [m for m in others if m.block == symmetry.subdominant_block]
     leaders = _largest_modulus(block1)
     if len(leaders) > 1:
@@ -381,16 +412,15 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         if Truth.UNKNOWN in realness:
             raise Undecided("realness of block 1's leading eigenvalues not decided")
         condition = SpectralCondition.REAL if Truth.FALSE in realness else SpectralCondition.DOUBLE
-        return refute(condition, detail, f"no unique subdominant eigenvalue lambda: {detail}", leaders)
+        return decision.refute(condition, detail, f"no unique subdominant eigenvalue lambda: {detail}", leaders)
     lam = leaders[0]
     lam_ev = lam.ev
     lam_exact = lam_ev.exact()
     real = _lambda_real(lam_ev, [m.ev for m in block1 if m is not lam])
     if real is Truth.FALSE:
         detail = f"the largest eigenvalue of block 1 is {show(lam_ev.ball)}"
-        return refute(
-            SpectralCondition.REAL, detail, f"the subdominant candidate of block 1 is not real: {detail}", [lam]
-        )
+        reason = f"the subdominant candidate of block 1 is not real: {detail}"
+        return decision.refute(SpectralCondition.REAL, detail, reason, [lam])
     if real is Truth.UNKNOWN:
         raise Undecided("realness of the block-1 eigenvalue not decided")
     how = (
@@ -398,36 +428,36 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         if lam_exact.exact is not None
         else "a simple root of block 1's real characteristic polynomial, isolated in a disc symmetric about R"
     )
-    conditions.append(Condition("real", Truth.TRUE, how))
+    decision.holds("real", how)
     if not lam_ev.ball.real > 0:
         if lam_ev.ball.real < 0 or (lam_exact.exact is not None and _exact_zero(lam_exact)):
             detail = f"lambda = {show(lam_ev.ball)}"
             reason = f"the subdominant candidate lambda = {show(lam_ev.ball)} is not positive"
-            return refute(SpectralCondition.POSITIVE, detail, reason, [lam])
+            return decision.refute(SpectralCondition.POSITIVE, detail, reason, [lam])
         raise Undecided("sign of lambda not decided")
-    conditions.append(Condition("positive", Truth.TRUE, f"lambda = {show(lam_ev.ball)} > 0"))
-    lam_ball = lam_ev.ball.real
+    decision.holds("positive", f"lambda = {show(lam_ev.ball)} > 0")
     if lam_ev.multiplicity > 1:
-        weak = has_jordan_block(spectra.exact_block(symmetry.subdominant_block), lam_exact, lam_ev.multiplicity)
+        weak = has_jordan_block(
+            decision.spectra.exact_block(symmetry.subdominant_block), lam_exact, lam_ev.multiplicity
+        )
         kind = "with a Jordan block (weakly subdominant)" if weak else "non-defective"
         detail = f"lambda has algebraic multiplicity {lam_ev.multiplicity} in block 1, {kind}"
-        return refute(
-            SpectralCondition.DOUBLE,
-            detail,
-            f"lambda is not double: {detail}",
-            [lam],
-            lambda_ball=lam_ball,
-            lambda_blocks=pair,
+        reason = f"lambda is not double: {detail}"
+        return decision.refute(
+            SpectralCondition.DOUBLE, detail, reason, [lam], lambda_ball=lam_ev.ball.real, lambda_blocks=pair
         )
-    conditions.append(
-        Condition(
-            "double",
-            Truth.TRUE,
-            f"lambda is simple in blocks {', '.join(map(str, pair))}: double, geometric multiplicity 2",
-        )
+    decision.holds(
+        "double", f"lambda is simple in blocks {', '.join(map(str, pair))}: double, geometric multiplicity 2"
     )
+    return lam
 
-    rest = [m for m in others if m is not lam]
+
+def _strictly_subdominant(decision: _Decision, lam: _Member, rest: list[_Member]) -> SpectrumResult | None:
+    """Conditions ``blocks`` and ``gap``: every other eigenvalue has modulus < lambda (umlauf2000 Lemma 3.2); None
+    when they hold, else the refutation."""
+    lam_ev, pair = lam.ev, decision.pair
+    lam_ball = lam_ev.ball.real
+    lam_exact = lam_ev.exact()
     above: list[_Member] = []
     same: list[_Member] = []
     tied: list[_Member] = []
@@ -439,6 +469,7 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             above.append(m)
         elif relation == "equal":
             (same if m.ev.exact().equals(lam_exact) else tied).append(m)
+    found = {"lambda_ball": lam_ball, "lambda_blocks": pair}
     if above:
         m = above[0]
         excess = m.modulus - lam_ball
@@ -447,14 +478,14 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             f"{show(excess, 3)} (umlauf2000 Lemma 3.2)"
         )
         reason = f"the subdominant eigenvalue does not come from blocks {', '.join(map(str, pair))}: {detail}"
-        return refute(SpectralCondition.BLOCKS, detail, reason, [lam, *above], lambda_ball=lam_ball, lambda_blocks=pair)
+        return decision.refute(SpectralCondition.BLOCKS, detail, reason, [lam, *above], **found)
     if same:
         total = 2 + sum(x.copies * x.ev.multiplicity for x in same)
         detail = (
             f"block {same[0].block} also has the eigenvalue {describe(same[0].ev)}: multiplicity {total} in S, not 2"
         )
         reason = f"lambda = {describe(lam_ev)} is not double: {detail}"
-        return refute(SpectralCondition.DOUBLE, detail, reason, [lam, *same], lambda_ball=lam_ball, lambda_blocks=pair)
+        return decision.refute(SpectralCondition.DOUBLE, detail, reason, [lam, *same], **found)
     if tied:
         m = tied[0]
         detail = (
@@ -462,11 +493,17 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
             "(|lambda_3| = lambda)"
         )
         reason = f"lambda is not strictly subdominant: {detail}"
-        return refute(SpectralCondition.GAP, detail, reason, [lam, *tied], lambda_ball=lam_ball, lambda_blocks=pair)
-    conditions.append(Condition("blocks", Truth.TRUE, "no other block has an eigenvalue of modulus >= lambda"))
-    conditions.append(Condition("gap", Truth.TRUE, "every other eigenvalue has modulus < lambda"))
+        return decision.refute(SpectralCondition.GAP, detail, reason, [lam, *tied], **found)
+    decision.holds("blocks", "no other block has an eigenvalue of modulus >= lambda")
+    decision.holds("gap", "every other eigenvalue has modulus < lambda")
+    return None
 
-    # -- mu = |lambda_3| and the curvature class -----------------------------------------
+
+def _curvature(decision: _Decision, lam: _Member, rest: list[_Member]) -> SpectrumResult:
+    """mu = |lambda_3| against lambda^2, equality decided exactly (umlauf2005 Thm 5.2; reif-schroeder2001 Thm 1-2),
+    and the certified result."""
+    lam_ev = lam.ev
+    lam_ball = lam_ev.ball.real
     nonzero = [m for m in rest if not (m.ev.ball.contains(0) and _exactly_zero_ev(m.ev))]
     mu_blocks: tuple[int, ...] = ()
     defective: bool | None = False
@@ -484,15 +521,15 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         mu_ball = top.modulus
         for m in attaining:
             mu_ball = mu_ball.intersection(m.modulus)
-        mu_blocks = tuple(sorted({b for m in attaining for b in symmetry.orbit(m.block)}))
+        mu_blocks = tuple(sorted({b for m in attaining for b in decision.symmetry.orbit(m.block)}))
         lam_sq_ball = lam_ball * lam_ball
         if top.modulus < lam_sq_ball:
             relation = "less"
         elif top.modulus > lam_sq_ball:
             relation = "greater"
         else:
-            relation = _compare_modulus(top.ev, lam_sq_ball, lam_exact.squared(), top.modulus)
-        defective = _any_defective(spectra, attaining)
+            relation = _compare_modulus(top.ev, lam_sq_ball, lam_ev.exact().squared(), top.modulus)
+        defective = _any_defective(decision.spectra, attaining)
     if relation == "less":
         curvature = "flat"
     elif relation == "greater":
@@ -507,12 +544,13 @@ def _decide(scheme: Scheme, matrix: SubdivisionMatrix, spectra: BlockSpectra, bi
         p_star = None
     else:
         p_star = "inf"
+    pair = decision.pair
     reason = (
         f"1 > lambda = {describe(lam_ev)} (blocks {', '.join(map(str, pair))}) > mu = {show(mu_ball)}"
         + (f" (blocks {', '.join(map(str, mu_blocks))})" if mu_blocks else "")
         + f"; curvature {curvature}"
     )
-    return finish(
+    return decision.finish(
         CERTIFIED,
         reason,
         lambda_ball=lam_ball,
