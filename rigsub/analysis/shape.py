@@ -44,13 +44,17 @@ class ShapeResult:
 
     @property
     def verdict(self) -> str:
+        """The spectrum's verdict (certified, refuted or inconclusive); only a certified spectrum has shape facts."""
         return self.spectrum.verdict
 
     @property
     def reason(self) -> str:
+        """The spectrum's one-line reason for its verdict."""
         return self.spectrum.reason
 
     def to_json(self) -> dict[str, Any]:
+        """The JSON object of ``rigsub shape --json`` for one valence: scheme, params, valence, verdict, reason, and
+        the shape facts when there are (balls as {"mid", "rad"} at the spectrum's precision, rounded outward)."""
         s = self.spectrum
         data: dict[str, Any] = {
             "scheme": s.scheme,
@@ -82,14 +86,20 @@ class ShapeFacts:
 
     @property
     def constraint_6_2(self) -> bool:
+        """umlauf2005 Constraint 6.2: mu has exactly the multiplicities of the quadratic blocks 0, 2, n-2, no other
+        eigenvalue has modulus mu, no Jordan block (rigsub.kernel.shapes; never true at n = 3)."""
         return self.claims.constraint_6_2
 
     @property
     def c2_necessary(self) -> bool:
+        """The necessary condition for C2 (umlauf2005 Thm 5.3, Remark 5.4): mu = lambda^2, an eigenvalue of blocks
+        0, 2, n-2 only, at most with their multiplicities, without a Jordan block, and no other eigenvalue of modulus mu
+        (rigsub.kernel.shapes)."""
         return self.claims.c2_necessary
 
     @property
     def shapes(self) -> Shapes:
+        """The shapes umlauf2005 Thm 5.6 allows at the extraordinary point for data that excite mu."""
         return self.claims.shapes
 
     def mu_blocks_text(self) -> str:
@@ -104,6 +114,9 @@ class ShapeFacts:
         return ", ".join(parts) or "-"
 
     def to_json(self, spectrum: SpectrumResult) -> dict[str, Any]:
+        """The shape keys of ``rigsub shape --json``: lambda and mu of ``spectrum`` (the spectrum these facts come
+        from), mu's multiplicities per block against the quadratic blocks', the constraints and claims with their
+        reasons, the polar artifact and 2 lambda; balls as {"mid", "rad"} at the current precision."""
         wanted = quadratic_blocks(self.valence)
         return {
             "lambda": None if spectrum.lambda_ball is None else ball_to_json(spectrum.lambda_ball),

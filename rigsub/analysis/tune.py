@@ -134,6 +134,9 @@ class TuneResult:
     precision: int = DEFAULT_PRECISION
 
     def to_json(self) -> dict[str, Any]:
+        """The JSON object of ``rigsub tune --json`` without the file: the base, valence, goal and settings, the
+        tuned scheme's name, each changed block's eigenvalues before and after (complex balls), each changed stencil,
+        and the tuned rules' shape (ShapeResult.to_json); balls as {"mid", "rad"} at the result's precision."""
         with precision(self.precision):
             return {
                 "scheme": self.base,

@@ -85,6 +85,8 @@ class Root:
 
     @property
     def value(self) -> Num | None:
+        """The exact eigenvalue when it lies in the field (sum c_e zeta_n^(j e) of its Laurent terms, built once on
+        demand), else None."""
         if self._value is None and self.laurent is not None:
             n, j = self.at
             total = ZERO
@@ -117,6 +119,7 @@ class Root:
         return self._poly
 
     def with_multiplicity(self, multiplicity: int) -> Root:
+        """The same eigenvalue (ball and exact handles) with another algebraic multiplicity."""
         return Root(self.ball, multiplicity, self._value, self.make_poly, self._poly, self.laurent, self.at)
 
     def __repr__(self) -> str:
@@ -143,6 +146,8 @@ class SymbolView:
     hints: tuple[fmpq, ...] = ()
 
     def diagonal(self, i: int) -> Root:
+        """The eigenvalue of the 1 x 1 diagonal block {i}: the entry B_ii(omega) at omega = zeta_n^j, exactly (a
+        Laurent polynomial in omega), multiplicity 1."""
         return Root.of_laurent(self.symbol.get((i, i), ()), self.n, self.j)
 
     def ball_part(self, part: list[int]) -> acb_mat:

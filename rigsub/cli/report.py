@@ -15,7 +15,8 @@ from rigsub.ui.tables import console, report_tables
 
 
 def add_parser(sub: Any) -> None:
-    """Add ``report`` (summary of a sweep store, comparison with a previous one, markdown and plots) to the subcommands."""
+    """Add ``report`` (summary of a sweep store, comparison with a previous one, markdown and plots) to the
+    subcommands."""
     p = sub.add_parser(
         "report",
         help="summarise a store, compare it with a previous one, write markdown and plots",

@@ -23,6 +23,8 @@ NOTES = ("6.1: μ = λ²; 6.2: μ simple in blocks 0, 2, n-2 only; C2: Thm 5.3; 
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``shape`` (umlauf2005 §5-6: Constraints 6.1 and 6.2, the C2 condition, Thm 5.6's shapes, polar
+    artifacts per valence) to the subcommands."""
     p = sub.add_parser(
         "shape",
         help="shape constraints of umlauf2005 §5-6 (6.1, 6.2, C2, Thm 5.6, polar artifacts) for a range of valences",
@@ -40,6 +42,7 @@ def add_parser(sub: Any) -> None:
 
 
 def mark(value: bool) -> str:
+    """A table cell for a proved fact: a tick when it holds, a cross when it fails."""
     return "✓" if value else "✗"
 
 
@@ -61,6 +64,8 @@ def cells(r: ShapeResult) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Analyse the shape of every valence of the range and print the table (or one JSON object per valence); the exit
+    code says the worst verdict of the spectra (0 certified, 1 refuted, 3 inconclusive)."""
     scheme = scheme_from_args(args)
     valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)

@@ -23,6 +23,8 @@ from rigsub.ui.tables import console, plain_table, short
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``tune`` (umlauf2005 Procedure 6.4 at one valence, for a goal or explicit replacements) to the
+    subcommands."""
     p = sub.add_parser(
         "tune",
         help="replace eigenvalues (umlauf2005 Procedure 6.4) for a goal or explicitly; write the tuned scheme file",
@@ -63,6 +65,8 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Tune one valence, write the tuned scheme file when --out names one, print the tables (or one JSON object
+    with the file's text); exit code 0 -- a tuning that cannot be done is a RigsubError (exit code 2)."""
     scheme = scheme_from_args(args)
     valences = valences_from_args(args, scheme)
     if len(valences) != 1:

@@ -151,6 +151,7 @@ class ExactMatrix:
         return self + (-other)
 
     def is_zero(self) -> bool:
+        """Whether every entry is exactly zero (only exact nonzeros are stored)."""
         return not any(self.rows)
 
     def __matmul__(self, other: ExactMatrix) -> ExactMatrix:

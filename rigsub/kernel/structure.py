@@ -62,6 +62,9 @@ def strongly_connected_components(pattern: Sequence[Iterable[int]]) -> list[list
 
 
 class Ring(Protocol):
+    """What berkowitz needs of its entries: addition, subtraction and multiplication closed in one commutative ring
+    (no division)."""
+
     def __add__(self: R, other: R, /) -> R: ...
     def __sub__(self: R, other: R, /) -> R: ...
     def __mul__(self: R, other: R, /) -> R: ...

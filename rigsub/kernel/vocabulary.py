@@ -119,7 +119,8 @@ class Symmetry(enum.StrEnum):
 
 
 class Lattice(enum.StrEnum):
-    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark, Doo–Sabin)."""
+    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark,
+    Doo–Sabin)."""
 
     TRIANGLE = "triangle"
     QUAD = "quad"

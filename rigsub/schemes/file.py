@@ -263,6 +263,7 @@ class KeptRules:
     rules: tuple[RowRule, ...] = field(compare=False)
 
     def data(self) -> dict[str, Any]:
+        """The canonical TOML table [keeps]: the kept rules' name, named stencils and rows (what reading gives back)."""
         return {"name": self.name, **_extraordinary_data(self.named, self.rows)}
 
 

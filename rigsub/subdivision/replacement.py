@@ -42,10 +42,12 @@ Z = FieldPoly([fmpq(0), fmpq(1)])
 
 
 def inverse(x: Exact) -> Exact:
+    """1 / x for a nonzero exact number (rational or element of Q(zeta_n)), exactly."""
     return simplify(x.inverse()) if isinstance(x, Cyclo) else fmpq(1) / x
 
 
 def conjugate(x: Exact) -> Exact:
+    """The complex conjugate of an exact number, exactly (a rational is its own)."""
     return x.conjugate() if isinstance(x, Cyclo) else x
 
 
@@ -80,6 +82,7 @@ class Projector:
 
     @property
     def dimension(self) -> int:
+        """dim W = deg T: the sum of the algebraic multiplicities of the replaced roots."""
         return self.target.degree
 
 
@@ -98,6 +101,7 @@ def projector(block: ExactMatrix, factors: Sequence[FieldPoly]) -> Projector:
 
 
 def power(p: FieldPoly, k: int) -> FieldPoly:
+    """p^k for k >= 0, exactly (1 for k = 0)."""
     out = FieldPoly([fmpq(1)])
     for _ in range(k):
         out = out * p
@@ -128,10 +132,12 @@ def keep_eigenvectors(block: ExactMatrix, targets: Sequence[tuple[FieldPoly, Exa
 
 
 def identity_minus(m: ExactMatrix) -> ExactMatrix:
+    """I - M, exactly."""
     return (-m).shifted(fmpq(-1))
 
 
 def apply(m: ExactMatrix, v: Sequence[Exact]) -> Vector:
+    """The product M v, exactly."""
     return [simplify(sum((w * v[k] for k, w in row.items()), fmpq(0))) for row in m.rows]
 
 
@@ -154,6 +160,7 @@ class BlockReflection:
         self.unit = field.zeta(1)
 
     def reflect(self, v: Sequence[Exact]) -> Vector:
+        """R v, exactly: (R v)_p = omega^(j s_p) v_(q_p) (the class docstring)."""
         return [simplify(phase * v[q]) for q, phase in self.image]
 
     def fixed_candidates(self, v: Sequence[Exact]) -> list[Vector]:
@@ -183,6 +190,7 @@ def companion(poly: FieldPoly) -> list[list[Exact]]:
 
 
 def block_diagonal(parts: Sequence[list[list[Exact]]]) -> list[list[Exact]]:
+    """The dense block-diagonal matrix with the square ``parts`` on its diagonal, in order (exact zeros elsewhere)."""
     d = sum(len(p) for p in parts)
     out: list[list[Exact]] = [[fmpq(0)] * d for _ in range(d)]
     at = 0
