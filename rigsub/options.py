@@ -3,15 +3,21 @@
 from __future__ import annotations
 
 import operator
+from typing import TYPE_CHECKING
 
-from rigsub.analysis.certify import METHODS
 from rigsub.kernel.balls import MAX_PRECISION
 from rigsub.kernel.errors import RigsubError
-from rigsub.schemes.base import Scheme
+
+if TYPE_CHECKING:
+    from rigsub.schemes.base import Scheme
 
 MAX_VALENCE = 100_000
 """The largest valence accepted: the exact matrix and its blocks grow with n (n = 100000 takes minutes)."""
 MIN_PRECISION = 32
+METHODS = ("auto", "all", "bezier", "winding", "cones")
+"""auto: the Bézier methods where the scheme has polynomial pieces, the cone test where it has none or where they
+leave the map undecided; all: every method (cross-validation); or one method alone."""
+DEFAULT_DEPTH = 6
 MAX_DEPTH = 16
 """Subdivision depth of a Bézier patch or a difference net: 4^16 pieces is already far beyond any proof's need."""
 

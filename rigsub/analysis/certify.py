@@ -38,6 +38,7 @@ from rigsub.kernel.errors import RigsubError, Undecided
 from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import Verdict
+from rigsub.options import DEFAULT_DEPTH, METHODS
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
@@ -47,10 +48,6 @@ from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
-METHODS = ("auto", "all", "bezier", "winding", "cones")
-"""auto: the Bézier methods where the scheme has polynomial pieces, the cone test where it has none or where they
-leave the map undecided; all: every method (cross-validation); or one method alone."""
-DEFAULT_DEPTH = 6
 
 
 @dataclass(frozen=True)

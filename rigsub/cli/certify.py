@@ -10,6 +10,7 @@ from typing import Any
 
 from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
 from rigsub.certificate import build_certificate, write_certificate
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, MARK, TableRows, console, directory_note, results_table, short
@@ -41,7 +42,7 @@ def add_parser(sub: Any) -> None:
     """Add ``certify`` (the C1 proof per valence, one certificate each) to the subcommands."""
     p = sub.add_parser(
         "certify",
-        help="prove (or refute) C1 at a range of valences and write certificates",
+        help=SUMMARIES["certify"],
         description=(
             "The whole proof per valence: certified spectrum; the normalised characteristic map from a proved "
             "eigenvector enclosure; regularity (Jacobian's Bézier coefficients, subdivided where needed); "

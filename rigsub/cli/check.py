@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.check.report import CheckReport
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, add_progress_argument
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.file import load_scheme, read_text
@@ -21,7 +22,7 @@ def add_parser(sub: Any) -> None:
     """Add ``check`` (the independent checker on certificate files, directories or a sweep store) to the subcommands."""
     p = sub.add_parser(
         "check",
-        help="re-verify certificates with the independent checker",
+        help=SUMMARIES["check"],
         description=(
             "Re-derives every claim of each certificate from its exact scheme definition: rebuilds S, computes "
             "every eigenvalue of every block itself (the recorded ones must contain its enclosures), derives "

@@ -1,4 +1,4 @@
-"""What every command shares: exit codes, the parsing of valences, parameters and precision, output paths."""
+"""What every command shares: the verdicts' exit code, parsing of valences, parameters and precision, output paths."""
 
 from __future__ import annotations
 
@@ -8,38 +8,16 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
+from rigsub.cli.parsing import EXIT_CODES as EXIT_CODES  # the exit codes, re-exported for every command
+from rigsub.cli.parsing import EXIT_INCONCLUSIVE as EXIT_INCONCLUSIVE
+from rigsub.cli.parsing import EXIT_OK as EXIT_OK
+from rigsub.cli.parsing import EXIT_REFUTED as EXIT_REFUTED
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
 from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file, scheme_names
 from rigsub.schemes.base import parse_rational
 from rigsub.ui.progress import MODES
-
-EXIT_OK = 0
-EXIT_REFUTED = 1
-EXIT_USAGE = 2
-EXIT_INCONCLUSIVE = 3
-EXIT_PIPE_CLOSED = 141
-EXIT_INTERRUPTED = 130
-EXIT_TERMINATED = 143
-
-EXIT_CODES = "Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive."
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised in the main thread and handled like Ctrl-C: work stops, what was stored stays."""
-
-
-class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors and exit code 2."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(
-            EXIT_USAGE,
-            f"rigsub: error: {message} (see 'rigsub {self.prog.split()[-1]} --help')\n"
-            if " " in self.prog
-            else f"rigsub: error: {message} (see 'rigsub --help')\n",
-        )
 
 
 def parse_valences(text: str) -> list[int]:

@@ -7,6 +7,7 @@ import json
 import math
 from typing import Any
 
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_INCONCLUSIVE, EXIT_OK, add_scheme_choice, scheme_from_args
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.ui.tables import console, plain_table
@@ -16,7 +17,7 @@ def add_parser(sub: Any) -> None:
     """Add ``differences`` (the ∇-difference schemes of a scheme's regular stencils) to the subcommands."""
     p = sub.add_parser(
         "differences",
-        help="the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)",
+        help=SUMMARIES["differences"],
         description=(
             "For each lattice direction e: whether the ∇_e-differences obey a scalar scheme (1 + z^-e divides "
             "the symbol), its stencils (exact), whether the divided scheme uses convex combinations only and "

@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from rigsub.analysis.certify import certify_valence
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     add_scheme_choice,
     exit_code,
@@ -23,7 +24,7 @@ def add_parser(sub: Any) -> None:
     """Add ``plot`` (the characteristic map's control net and rings as an image) to the subcommands."""
     p = sub.add_parser(
         "plot",
-        help="draw the characteristic map (control net and a few rings) as a PNG",
+        help=SUMMARIES["plot"],
         description="Draws the control net of the normalised segment with its rotations and a few rings of the "
         "characteristic map (umlauf2000 Fig. 3.1). Needs matplotlib (pip install 'rigsub[plot]').",
     )

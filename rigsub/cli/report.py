@@ -8,6 +8,7 @@ import json
 import sys
 from typing import Any
 
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, output_directory
 from rigsub.sweep.report import write_report
 from rigsub.sweep.store import Store
@@ -18,7 +19,7 @@ def add_parser(sub: Any) -> None:
     """Add ``report`` (summary of a sweep store, comparison with a previous one, markdown and plots) to the subcommands."""
     p = sub.add_parser(
         "report",
-        help="summarise a store, compare it with a previous one, write markdown and plots",
+        help=SUMMARIES["report"],
         description=(
             "Per scheme: the valences certified / refuted / inconclusive / failed, the smallest and largest "
             "spectral gap lambda - mu, the time per valence; with --against, every valence whose verdict or "

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, output_file, parse_params
 from rigsub.schemes import OPERATORS, SCHEMES, export_scheme, load_scheme, scheme_names
 from rigsub.schemes.file import NAMED_RULES, PATCHES
@@ -18,7 +19,7 @@ def add_parser(sub: Any) -> None:
     file) to the subcommands."""
     p = sub.add_parser(
         "schemes",
-        help="list the shipped schemes and operators; show a scheme file; export a shipped scheme as a file",
+        help=SUMMARIES["schemes"],
         description=(
             "Without an action: the shipped schemes and their parameters (--operators: the refinement operators "
             "with the keys of their regular stencils and extraordinary rules). 'show FILE' reads a scheme file with "

@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 from rigsub.analysis.shape import ShapeResult, analyse_shape
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     EXIT_CODES,
     add_scheme_arguments,
@@ -25,7 +26,7 @@ NOTES = ("6.1: μ = λ²; 6.2: μ simple in blocks 0, 2, n-2 only; C2: Thm 5.3; 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "shape",
-        help="shape constraints of umlauf2005 §5-6 (6.1, 6.2, C2, Thm 5.6, polar artifacts) for a range of valences",
+        help=SUMMARIES["shape"],
         description=(
             "From the certified spectrum, decided exactly or with balls: Constraint 6.1 (mu = lambda^2), Constraint "
             "6.2 (mu a simple eigenvalue of blocks 0, 2 and n-2 and of no other block), the necessary condition for "

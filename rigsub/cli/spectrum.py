@@ -7,6 +7,7 @@ import json
 from typing import Any
 
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     EXIT_CODES,
     add_scheme_arguments,
@@ -24,7 +25,7 @@ def add_parser(sub: Any) -> None:
     """Add ``spectrum`` (Reif's spectral conditions, mu, the curvature class and p* per valence) to the subcommands."""
     p = sub.add_parser(
         "spectrum",
-        help="certify Reif's spectral conditions, mu and the curvature class for a range of valences",
+        help=SUMMARIES["spectrum"],
         description=(
             "Exact subdivision matrix, its Fourier blocks, and certified enclosures of every eigenvalue. "
             "Certifies 1 = lambda_0 > lambda = lambda_1 = lambda_2 > |lambda_3| with lambda real, double, "

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.cli.certify import add_method_arguments
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     MAX_GRID,
     add_scheme_arguments,
@@ -29,7 +30,7 @@ def add_parser(sub: Any) -> None:
     """Add ``sweep`` (certify a valence range in parallel into a resumable store) to the subcommands."""
     p = sub.add_parser(
         "sweep",
-        help="certify a valence range in parallel into a resumable store",
+        help=SUMMARIES["sweep"],
         description=(
             "Runs certify for every valence of the range that the store does not hold yet (for this scheme, "
             "parameters and rigsub version), in parallel worker processes or on a Dask cluster, and stores each "

@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 from rigsub.analysis.tune import GOALS, TuneResult, parse_setting, tune_scheme
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     EXIT_OK,
     add_scheme_choice,
@@ -25,7 +26,7 @@ from rigsub.ui.tables import console, plain_table, short
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "tune",
-        help="replace eigenvalues (umlauf2005 Procedure 6.4) for a goal or explicitly; write the tuned scheme file",
+        help=SUMMARIES["tune"],
         description=(
             "Diagonalise the relevant parts of the Fourier blocks exactly, replace eigenvalues, rebuild the blocks and "
             "the stencils exactly (umlauf2005 Procedure 6.4), keeping 1, lambda and their eigenvectors. Goals: flat "

@@ -1,6 +1,8 @@
 """Errors: a user's bad input (one line: what is wrong, what is accepted), undecided comparisons, bad certificates."""
 
+import difflib
 import reprlib
+from collections.abc import Iterable
 
 
 class RigsubError(Exception):
@@ -62,4 +64,18 @@ def brief(value: object, limit: int = 40) -> str:
     return _BRIEF.repr(value)[:limit]
 
 
-__all__ = ["RigsubError", "SchemaError", "SchemeError", "Undecided", "brief"]
+def did_you_mean(word: str, accepted: Iterable[str]) -> str:
+    """': did you mean 'X'?' for the accepted name closest to a misspelt one (difflib's ratio >= 0.6, case ignored),
+    or '' when none is close: the hint a one-line error puts after the unknown name.
+
+    >>> did_you_mean("lop", ["loop", "midpoint"])
+    ": did you mean 'loop'?"
+    >>> did_you_mean("nosuch", ["loop", "midpoint"])
+    ''
+    """
+    names = {name.lower(): name for name in accepted}
+    close = difflib.get_close_matches(word.lower(), list(names), n=1)
+    return f": did you mean '{names[close[0]]}'?" if close else ""
+
+
+__all__ = ["RigsubError", "SchemaError", "SchemeError", "Undecided", "brief", "did_you_mean"]

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from rigsub.exact.cyclotomic import CyclotomicField, Exact
-from rigsub.kernel.errors import RigsubError
+from rigsub.kernel.errors import RigsubError, did_you_mean
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.catmull_clark import CatmullClark
 from rigsub.schemes.doo_sabin import DooSabin
@@ -34,11 +34,13 @@ def scheme_names() -> list[str]:
 
 
 def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
-    """The scheme called ``name`` with exact parameters (strings like '3/8', ints, Fractions or fmpq)."""
-    cls = SCHEMES.get(name)
+    """The scheme called ``name`` (case ignored) with exact parameters (strings like '3/8', ints, Fractions or fmpq);
+    an unknown name is a RigsubError naming the closest shipped one."""
+    cls = SCHEMES.get(name.lower())
     if cls is None:
         raise RigsubError(
-            f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())}, or a scheme file: a path ending in .toml)"
+            f"unknown scheme '{name}'{did_you_mean(name, SCHEMES)} (accepted: {', '.join(scheme_names())}, or a "
+            "scheme file: a path ending in .toml)"
         )
     exact = {key: exact_parameter(value, f"parameter '{key}'") for key, value in (params or {}).items()}
     return cls(exact)
@@ -46,7 +48,7 @@ def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
 
 def is_scheme_file(text: str) -> bool:
     """Whether a scheme argument names a scheme file (or is one's text) rather than a shipped scheme."""
-    return text not in SCHEMES and (looks_like_text(text) or text.endswith(".toml") or Path(text).is_file())
+    return text.lower() not in SCHEMES and (looks_like_text(text) or text.endswith(".toml") or Path(text).is_file())
 
 
 def scheme_by_name_or_file(text: str | Path, params: Mapping[str, object] | None = None) -> Scheme:

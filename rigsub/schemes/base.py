@@ -12,7 +12,7 @@ from fractions import Fraction
 from flint import fmpq, fmpz
 
 from rigsub.kernel.balls import rational
-from rigsub.kernel.errors import RigsubError
+from rigsub.kernel.errors import RigsubError, did_you_mean
 from rigsub.subdivision.patches import PatchLayout
 from rigsub.subdivision.rules import Rules
 
@@ -48,7 +48,8 @@ class Scheme(abc.ABC):
         for key in params:
             if key not in known:
                 accepted = ", ".join(sorted(known)) if known else "none"
-                raise RigsubError(f"scheme '{self.name}' has no parameter '{key}' (accepted: {accepted})")
+                hint = did_you_mean(key, known)
+                raise RigsubError(f"scheme '{self.name}' has no parameter '{key}'{hint} (accepted: {accepted})")
         self.params: dict[str, fmpq] = params
         self.validate_params()
 

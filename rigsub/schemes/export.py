@@ -9,31 +9,37 @@ from __future__ import annotations
 from collections.abc import Mapping
 from importlib import resources
 
-from rigsub.kernel.errors import RigsubError
+from rigsub.kernel.errors import RigsubError, did_you_mean
 from rigsub.schemes.file import FileScheme, parse_toml, read_spec
 
 
 def shipped_file(name: str) -> str:
-    """The text of the scheme file of the shipped scheme ``name``."""
+    """The text of the scheme file of the shipped scheme ``name`` (case ignored)."""
     from rigsub.schemes import scheme_names
 
-    if name not in scheme_names():
-        raise RigsubError(f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())})")
-    return resources.files("rigsub.schemes").joinpath("files", f"{name}.toml").read_text(encoding="utf-8")
+    if name.lower() not in scheme_names():
+        raise RigsubError(
+            f"unknown scheme '{name}'{did_you_mean(name, scheme_names())} (accepted: {', '.join(scheme_names())})"
+        )
+    return resources.files("rigsub.schemes").joinpath("files", f"{name.lower()}.toml").read_text(encoding="utf-8")
 
 
 def export_scheme(name: str, params: Mapping[str, str] | None = None, new_name: str | None = None) -> str:
-    """A scheme file for the shipped scheme ``name``: its own file when nothing changes; with ``params`` those
-    parameters' defaults replaced (and the name ``new_name``, by default 'my-NAME': a file named like a shipped
-    scheme must have its rules), in canonical form. The text is checked by reading it back."""
+    """A scheme file for the shipped scheme ``name`` (case ignored): its own file when nothing changes; with
+    ``params`` those parameters' defaults replaced (and the name ``new_name``, by default 'my-NAME': a file named like
+    a shipped scheme must have its rules), in canonical form. The text is checked by reading it back."""
     text = shipped_file(name)
+    name = name.lower()
     if not params and new_name is None:
         return text
     data = parse_toml(text, name)
     known = list(data.get("parameters", {}))
     for key, value in (params or {}).items():
         if key not in known:
-            raise RigsubError(f"scheme '{name}' has no parameter '{key}' (accepted: {', '.join(known) or 'none'})")
+            hint = did_you_mean(key, known)
+            raise RigsubError(
+                f"scheme '{name}' has no parameter '{key}'{hint} (accepted: {', '.join(known) or 'none'})"
+            )
         data["parameters"][key] = value
     data["name"] = new_name if new_name is not None else (f"my-{name}" if params else name)
     import tomli_w

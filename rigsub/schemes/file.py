@@ -32,7 +32,7 @@ import tomli_w
 from flint import fmpq
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
-from rigsub.kernel.errors import RigsubError, SchemeError
+from rigsub.kernel.errors import RigsubError, SchemeError, did_you_mean
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.expressions import RESERVED, Expression, ExpressionError, dependency_order, parse_expression
 from rigsub.subdivision.differences import regular_convergence
@@ -755,7 +755,8 @@ class FileScheme(Scheme):
         for key, raw in (params or {}).items():
             if key not in known:
                 accepted = ", ".join(known) if known else "none"
-                raise RigsubError(f"scheme '{self.name}' has no parameter '{key}' (accepted: {accepted})")
+                hint = did_you_mean(key, known)
+                raise RigsubError(f"scheme '{self.name}' has no parameter '{key}'{hint} (accepted: {accepted})")
             self.overrides[key] = _override(key, raw, known)
         values = {name: self.overrides.get(name, value) for name, value in spec.parameters}
         try:

@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from rich import box
-from rich.console import Console, Group
+from rich.console import Group
 from rich.table import Table
 
+from rigsub.ui.output import console as console  # the commands' console, re-exported beside the tables
 from rigsub.ui.text import for_stream
 
 STYLE = {"certified": "green", "refuted": "red", "inconclusive": "yellow"}
@@ -21,11 +21,6 @@ MARK = {
     "inconclusive": "[yellow]?[/yellow]",
     "not-applicable": "n/a",
 }
-
-
-def console() -> Console:
-    """A terminal's own width; piped into a file or a log, wide enough that no table cell is cut."""
-    return Console() if sys.stdout.isatty() else Console(width=240)
 
 
 def printable(text: str) -> str:
