@@ -64,7 +64,6 @@ def build_parser(commands: Collection[str] | None = None) -> argparse.ArgumentPa
             "refuted (with a witness) or inconclusive (with the reason)."
         ),
         epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action=_Version)
     add_global_options(parser)

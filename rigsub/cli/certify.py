@@ -8,12 +8,13 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
+from rigsub.analysis.certify import CertifyResult, certify_valence
 from rigsub.certificate import build_certificate, write_certificate
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
+from rigsub.options import DEFAULT_DEPTH, METHODS
 from rigsub.ui.progress import Reporter
-from rigsub.ui.tables import CERTIFY_COLUMNS, MARK, TableRows, console, directory_note, results_table, short
+from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, MARK, TableRows, directory_note, short, show_results
 
 METHOD_HELP = (
     "'auto' (default: the Bézier methods where the scheme has polynomial pieces, the cone test where it has none or "
@@ -51,7 +52,7 @@ def add_parser(sub: Any) -> None:
             "the control net (umlauf2003 Thm 1), the only method for schemes without polynomial pieces (midpoint). "
             "Precision and depth escalate automatically. One certificate file per valence."
         ),
-        epilog=EXIT_CODES,
+        epilog="\n".join((EXIT_CODES, "", "The table's columns and marks:", *CERTIFY_LEGEND)),
     )
     add_scheme_arguments(p)
     add_method_arguments(p)
@@ -61,6 +62,15 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--no-certificates", action="store_true", help="do not write certificate files")
     p.add_argument("--json", action="store_true", help="one JSON object per valence per line")
     p.set_defaults(handler=run)
+
+
+def details(r: CertifyResult) -> list[str]:
+    """Every check of one valence with its verdict, method and reason (what --verbose prints under the table)."""
+    lines = [f"{name}: {check.verdict} ({check.method}): {check.reason}" for name, check in r.checks.items()]
+    lines += [
+        f"injectivity by {name}: {m.verdict} ({m.method}): {m.reason}" for name, m in r.injectivity_methods.items()
+    ]
+    return lines
 
 
 def cells(r: CertifyResult) -> tuple[str, ...]:
@@ -82,18 +92,18 @@ def run(args: argparse.Namespace) -> int:
     out = None if args.no_certificates else output_directory(args.out)
     rows = TableRows()
     written: Path | None = None
-    with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
+    with Reporter(valences, f"certify {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = certify_valence(scheme, n, prec=bits, max_prec=top, depth=args.depth, method=args.method)
             if out is not None and result.proofs is not None:
                 path = write_certificate(build_certificate(result, scheme.patch_layout), out)
                 result = replace(result, certificate_path=str(path))
                 written = path.parent
-            rows.add(n, result.verdict, result.reason, cells(result))
-            reporter.finished(f"n={n}", result.verdict)
+            rows.add(n, result.verdict, result.reason, cells(result), details(result))
+            reporter.finished(f"n={n}", result.verdict, size=n)
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
         title = f"C1 certificates for {scheme.label()}"
-        console().print(results_table(rows, title, CERTIFY_COLUMNS, directory_note(written)))
+        show_results(rows, title, CERTIFY_COLUMNS, directory_note(written), CERTIFY_LEGEND)
     return exit_code(rows.verdicts)

@@ -9,11 +9,11 @@ from typing import Any
 
 from rigsub.check.report import CheckReport
 from rigsub.cli.commands import SUMMARIES
-from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, add_progress_argument
+from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, add_progress_argument, workers_option
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.file import load_scheme, read_text
 from rigsub.sweep.checking import SchemeFileSource, check_items, file_items, store_items
-from rigsub.sweep.engine import workers_from
+from rigsub.ui.output import quiet, verbose
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CheckRow, check_table, console, printable
 
@@ -31,7 +31,10 @@ def add_parser(sub: Any) -> None:
             "and cone. It never trusts a recorded verdict. Then it binds each certificate to rigsub's shipped "
             "rules: a user-defined scheme's rules are those recorded."
         ),
-        epilog="Exit codes: 0 every file checks, 1 some file fails (the reason is printed), 2 usage error.",
+        epilog=(
+            "Exit codes: 0 every file checks, 1 some file fails (the reason is printed), 2 usage error. The last "
+            "line says how many checked: 'checked 98 certificates: 98 ok'."
+        ),
     )
     p.add_argument("paths", nargs="*", metavar="FILE_OR_DIR", help="certificate files or directories of them")
     p.add_argument("--store", metavar="FILE", help="re-verify every certificate in a sweep store instead")
@@ -60,38 +63,47 @@ def run(args: argparse.Namespace) -> int:
         scheme = load_scheme(Path(args.scheme_file))  # a bad file is a usage error before any work
         source = SchemeFileSource(read_text(Path(args.scheme_file)), scheme.spec.origin)
     items = store_items(args.store) if args.store else file_items(args.paths)
-    workers = workers_from(args.workers)
-    with Reporter(len(items), "check", args.progress) as reporter:
+    workers = workers_option(args.workers)
+    in_store = all(item.row is not None for item in items)
+    sizes = {item.name: item.row.valence if item.row is not None and in_store else 1 for item in items}
+    with Reporter(list(sizes.values()), "check", args.progress, unit="certificates") as reporter:
 
         def finished(name: str, report: CheckReport) -> None:
-            reporter.finished(printable(name), "ok" if report.ok else "failed")
+            reporter.finished(printable(name), "ok" if report.ok else "failed", size=sizes[name])
             if args.json:
                 print(json.dumps({"file": name, **report.to_json()}), flush=True)
 
         reports = check_items(items, workers, finished, source)
     failed = sum(not r.ok for r in reports.values())
-    if not args.json:
-        rows = []
+    summary = f"checked {len(items)} certificates: {len(items) - failed} ok" + (f", {failed} failed" if failed else "")
+    if args.json:
+        return EXIT_OK if failed == 0 else EXIT_REFUTED
+    if quiet():
         for item in items:
-            report = reports[item.name]
-            if args.store and report.ok and not args.all:
-                continue
-            reason = "; ".join(report.reasons) if report.reasons else f"{len(report.verified)} claims re-derived"
-            rows.append(
-                CheckRow(
-                    item.name,
-                    report.scheme,
-                    report.valence,
-                    report.verdict,
-                    report.ok,
-                    report.bound,
-                    report.binding,
-                    reason,
-                )
-            )
+            if not reports[item.name].ok:
+                print(f"FAILED {printable(item.name)}: {printable('; '.join(reports[item.name].reasons))}")
+        print(summary)
+        return EXIT_OK if failed == 0 else EXIT_REFUTED
+    every = args.all or verbose() or not args.store
+    rows = [_row(item.name, reports[item.name]) for item in items if every or not reports[item.name].ok]
+    if rows:
         caption = f"{len(items) - failed} of {len(items)} certificates check" + (
-            "" if not args.store or args.all else " (only failures listed; --all lists every one)"
+            "" if every else " (only failures listed; --all lists every one)"
         )
         title = "Independent check of certificates" + (f" in {args.store}" if args.store else "")
         console().print(check_table(rows, title, caption))
+    print(summary)
     return EXIT_OK if failed == 0 else EXIT_REFUTED
+
+
+def _row(name: str, report: CheckReport) -> CheckRow:
+    """One certificate's row: its reasons when it fails; the claims re-derived (each, with --verbose) when it checks."""
+    if report.reasons:
+        reason = "; ".join(report.reasons)
+    elif verbose():
+        reason = "re-derived: " + "; ".join(report.verified)
+    else:
+        reason = f"{len(report.verified)} claims re-derived"
+    return CheckRow(
+        name, report.scheme, report.valence, report.verdict, report.ok, report.bound, report.binding, reason
+    )

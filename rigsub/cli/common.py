@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -170,6 +171,22 @@ def exit_code(verdicts: Sequence[str]) -> int:
     if "inconclusive" in verdicts:
         return EXIT_INCONCLUSIVE
     return EXIT_OK
+
+
+def workers_option(text: str) -> int:
+    """--workers N|auto as a count; more workers than this machine's cores get a warning on stderr (they share the
+    cores: no faster, more memory)."""
+    from rigsub.sweep.engine import workers_from
+
+    workers = workers_from(text)
+    cores = os.cpu_count() or 1
+    if workers > cores:
+        print(
+            f"rigsub: warning: --workers {workers} is more than the {cores} cores here: the extra workers share "
+            "cores (no faster, more memory)",
+            file=sys.stderr,
+        )
+    return workers
 
 
 def output_directory(text: str, option: str = "--out") -> Path:

@@ -6,8 +6,9 @@ import argparse
 import json
 import re
 import sys
+import textwrap
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from rigsub.kernel.errors import RigsubError, did_you_mean
 from rigsub.ui.output import COLORS, Level
@@ -34,8 +35,24 @@ class UsageError(RigsubError):
 _INVALID_CHOICE = re.compile(r"invalid choice: '([^']*)' \(choose from (.*)\)")
 
 
+class LinesFormatter(argparse.RawDescriptionHelpFormatter):
+    """Help whose description and epilog keep their line breaks (a legend, a list of exit codes), each line wrapped
+    to the terminal's width."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        return "\n".join(
+            textwrap.fill(line, width, initial_indent=indent, subsequent_indent=indent) if line.strip() else ""
+            for line in text.splitlines()
+        )
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse whose errors are UsageError (one line, exit code 2, JSON under --json), with the closest choice."""
+    """argparse whose errors are UsageError (one line, exit code 2, JSON under --json), with the closest choice, and
+    whose help keeps the line breaks of descriptions and epilogs."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", LinesFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         wrong = _INVALID_CHOICE.search(message)

@@ -18,7 +18,7 @@ from rigsub.cli.common import (
     valences_from_args,
 )
 from rigsub.ui.progress import Reporter
-from rigsub.ui.tables import SHAPE_COLUMNS, TableRows, console, results_table, short
+from rigsub.ui.tables import SHAPE_COLUMNS, TableRows, short, show_results
 
 NOTES = ("6.1: μ = λ²; 6.2: μ simple in blocks 0, 2, n-2 only; C2: Thm 5.3; 2λ > 1: polar artifacts",)
 
@@ -66,14 +66,14 @@ def run(args: argparse.Namespace) -> int:
     valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
     rows = TableRows()
-    with Reporter(len(valences), f"shape {scheme.label()}", args.progress) as reporter:
+    with Reporter(valences, f"shape {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = analyse_shape(scheme, n, prec=bits, max_prec=top)
             rows.add(n, result.verdict, result.reason, cells(result))
-            reporter.finished(f"n={n}", result.verdict)
+            reporter.finished(f"n={n}", result.verdict, size=n)
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
         title = f"Shape of {scheme.label()} (umlauf2005 §5-6)"
-        console().print(results_table(rows, title, SHAPE_COLUMNS, NOTES))
+        show_results(rows, title, SHAPE_COLUMNS, NOTES)
     return exit_code(rows.verdicts)

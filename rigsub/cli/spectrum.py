@@ -18,7 +18,7 @@ from rigsub.cli.common import (
 )
 from rigsub.kernel.errors import RigsubError
 from rigsub.ui.progress import Reporter
-from rigsub.ui.tables import SPECTRUM_COLUMNS, TableRows, console, results_table, short
+from rigsub.ui.tables import SPECTRUM_COLUMNS, TableRows, short, show_results
 
 
 def add_parser(sub: Any) -> None:
@@ -55,14 +55,14 @@ def run(args: argparse.Namespace) -> int:
     valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
     rows = TableRows()
-    with Reporter(len(valences), f"spectrum {scheme.label()}", args.progress) as reporter:
+    with Reporter(valences, f"spectrum {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
             rows.add(n, result.verdict, result.reason, cells(result))
-            reporter.finished(f"n={n}", result.verdict)
+            reporter.finished(f"n={n}", result.verdict, size=n)
             if args.json:
                 print(json.dumps(result.to_json(full=args.full)), flush=True)
     if not args.json:
         title = f"Spectrum of {scheme.label()} (Reif's conditions)"
-        console().print(results_table(rows, title, SPECTRUM_COLUMNS))
+        show_results(rows, title, SPECTRUM_COLUMNS)
     return exit_code(rows.verdicts)

@@ -16,11 +16,12 @@ from rigsub.cli.common import (
     precision_from_args,
     schemes_from_args,
     valences_from_args,
+    workers_option,
     writable,
 )
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import checked_depth
-from rigsub.sweep.engine import pending, sweep, workers_from
+from rigsub.sweep.engine import pending, sweep
 from rigsub.sweep.store import Store, canonical_params
 from rigsub.sweep.tasks import Task, task_for
 from rigsub.ui.progress import Reporter
@@ -71,15 +72,15 @@ def run(args: argparse.Namespace) -> int:
             f"(at most {MAX_GRID} in one sweep)"
         )
     _store_directory(args.store)
-    workers = workers_from(args.workers)
+    workers = workers_option(args.workers)
     tasks = [task_for(s, n, bits, top, args.depth, args.method) for s in schemes for n in valences]
     title = scheme.name if len(schemes) > 1 else scheme.label()
     with Store(args.store) as store:
-        todo = len(pending(store, tasks))
+        todo = [task.valence for task in pending(store, tasks)]
         with Reporter(todo, f"sweep {title}", args.progress) as reporter:
 
-            def finished(task: Task, verdict: str) -> None:
-                reporter.finished(f"n={task.valence}", verdict)
+            def finished(task: Task, verdict: str, seconds: float) -> None:
+                reporter.finished(f"n={task.valence}", verdict, size=task.valence, seconds=seconds)
 
             try:
                 summary = sweep(

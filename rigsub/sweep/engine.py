@@ -291,10 +291,11 @@ def sweep(
     workers: int,
     executor: str = "local",
     scheduler: str | None = None,
-    on_result: Callable[[Task, str], None] | None = None,
+    on_result: Callable[[Task, str, float], None] | None = None,
     run: Runner = run_task,
 ) -> SweepSummary:
-    """Run every task whose result is not stored yet and store each result as it finishes."""
+    """Run every task whose result is not stored yet and store each result as it finishes; ``on_result`` gets each
+    task, its verdict and the seconds it took."""
     start = time.perf_counter()
     all_tasks = list(tasks)
     todo = pending(store, all_tasks)
@@ -305,7 +306,7 @@ def sweep(
             summary.stored += 1
             summary.counts[outcome["verdict"]] += 1
         if on_result is not None:
-            on_result(task, outcome["verdict"])
+            on_result(task, outcome["verdict"], float(outcome.get("seconds", 0.0)))
 
     if executor == "local":
         run_local(todo, workers, sink, run)

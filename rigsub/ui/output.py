@@ -56,7 +56,7 @@ def coloured(stream: TextIO) -> bool:
     or empty (https://no-color.org)."""
     if SETTINGS.color != "auto":
         return SETTINGS.color == "always"
-    return _is_terminal(stream) and not os.environ.get("NO_COLOR")
+    return is_terminal(stream) and not os.environ.get("NO_COLOR")
 
 
 def console(stderr: bool = False) -> Console:
@@ -65,14 +65,15 @@ def console(stderr: bool = False) -> Console:
     from rich.console import Console  # here: ``rigsub --help`` needs no rich
 
     stream = sys.stderr if stderr else sys.stdout
-    terminal = _is_terminal(stream)
+    terminal = is_terminal(stream)
     width = None if terminal else 240
     if not coloured(stream):
         return Console(stderr=stderr, width=width, color_system=None, force_terminal=False if not terminal else None)
     return Console(stderr=stderr, width=width, force_terminal=True, color_system="auto" if terminal else "standard")
 
 
-def _is_terminal(stream: TextIO) -> bool:
+def is_terminal(stream: TextIO) -> bool:
+    """Whether ``stream`` is a terminal (False for a replaced or closed stream)."""
     try:
         return stream.isatty()
     except (AttributeError, ValueError):  # replaced or closed

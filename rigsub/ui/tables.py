@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -11,7 +12,7 @@ from rich import box
 from rich.console import Group
 from rich.table import Table
 
-from rigsub.ui.output import console as console  # the commands' console, re-exported beside the tables
+from rigsub.ui.output import console, quiet, verbose
 from rigsub.ui.text import for_stream
 
 STYLE = {"certified": "green", "refuted": "red", "inconclusive": "yellow"}
@@ -47,14 +48,17 @@ class TableRows:
     verdicts: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
-    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
+    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...], details: Sequence[str] = ()) -> None:
         """Add one valence's row: its cells (with characters the stream lacks replaced), the verdict coloured, and a
-        note under the table with the reason when it is not certified."""
+        note under the table with the reason when it is not certified (with --verbose: always, and the ``details``
+        of every check)."""
         style = STYLE[verdict]
         self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
         self.verdicts.append(verdict)
-        if verdict != "certified":
+        if verdict != "certified" or verbose():
             self.notes.append(f"n={valence}: {reason}")
+        if verbose():
+            self.notes.extend(f"    {detail}" for detail in details)
 
 
 def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = ()) -> Table:
@@ -70,9 +74,38 @@ def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Se
     return table
 
 
+def verdict_line(title: str, verdicts: Sequence[str]) -> str:
+    """The one line of ``--quiet``: 'C1 certificates for loop: 98 valences, certified 97, inconclusive 1'."""
+    counts = Counter(verdicts)
+    shown = ", ".join(f"{v} {counts[v]}" for v in ("certified", "refuted", "inconclusive") if counts[v])
+    return f"{title}: {len(verdicts)} valence{'s' if len(verdicts) != 1 else ''}, {shown}"
+
+
+def show_results(
+    rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = (), legend: Sequence[str] = ()
+) -> None:
+    """Print a results table on stdout with the ``legend`` of its columns and marks below it (as wide as the
+    terminal, not the table), or with --quiet its verdict line only."""
+    if quiet():
+        print(for_stream(verdict_line(title, rows.verdicts)))
+        return
+    out = console()
+    out.print(results_table(rows, title, columns, notes))
+    for line in legend:
+        out.print(for_stream(line), style="dim", highlight=False, markup=False)
+
+
 SPECTRUM_COLUMNS = ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict")
 SHAPE_COLUMNS = ("n", "λ", "μ", "6.1", "μ in blocks", "6.2", "C2", "shapes", "2λ", "verdict")
 CERTIFY_COLUMNS = ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict")
+CERTIFY_LEGEND = (
+    "λ, μ: the subdominant eigenvalue and |λ₃| (midpoints; enclosures in --json) · spec: Reif's spectral conditions "
+    "(umlauf2000 Thm 3.1) · reg: the map is regular (Jacobian of one sign)",
+    "4.3: injective by umlauf2000 Cor. 4.3 (x_v > 0) · wind: injective by Zorin's index (winding number) · cone: "
+    "regular and injective by the cone test on the ∇-differences (umlauf2003 Thm 1)",
+    "✓ proved · ✗ disproved (with a witness) · ? undecided · n/a does not apply · - not tried",
+)
+"""What the columns and marks of the certify table mean: under the table and in ``rigsub certify --help``."""
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,8 @@ ASCII = {
     "→": "->",
     "×": "x",
     "é": "e",
+    "·": ";",
+    "₃": "3",
 }
 """What a character becomes on a stream whose encoding lacks it (anything else becomes '?')."""
 
