@@ -1,3 +1,4 @@
+# PYTHON_ARGCOMPLETE_OK
 """Commands: parsing, readable tables, progress, JSON lines and exit codes. No mathematics here.
 
 One module per command (``add_parser`` and ``run``); adding a command is adding a module and naming it in

@@ -247,9 +247,21 @@ SCHEME_HELP = (
 )
 
 
+def complete_scheme(prefix: str, **kwargs: object) -> list[str]:
+    """Shell completion of a scheme argument: the shipped names (case ignored) and the scheme files (*.toml) that
+    start with ``prefix``."""
+    names = [name for name in scheme_names() if name.startswith(prefix.lower())]
+    try:
+        from argcomplete.completers import FilesCompleter
+    except ImportError:
+        return names
+    return names + list(FilesCompleter(allowednames=("toml",))(prefix))
+
+
 def add_scheme_choice(p: argparse.ArgumentParser, param_help: str | None = None) -> None:
     """The scheme (a name or a path, or --scheme-file) and its --param overrides."""
-    p.add_argument("scheme", nargs="?", help=SCHEME_HELP)
+    scheme = p.add_argument("scheme", nargs="?", help=SCHEME_HELP)
+    scheme.completer = complete_scheme  # type: ignore[attr-defined]  # argcomplete reads it
     p.add_argument("--scheme-file", metavar="FILE", help="a scheme file (TOML), in place of the scheme name")
     p.add_argument(
         "--param",

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from rigsub.cli.commands import SUMMARIES
-from rigsub.cli.common import EXIT_OK, output_file, parse_params
+from rigsub.cli.common import EXIT_OK, complete_scheme, output_file, parse_params
+from rigsub.options import MAX_VALENCE
 from rigsub.schemes import OPERATORS, SCHEMES, export_scheme, load_scheme, scheme_names
 from rigsub.schemes.file import NAMED_RULES, PATCHES
 from rigsub.ui.tables import console, plain_table
@@ -27,12 +29,19 @@ def add_parser(sub: Any) -> None:
         ),
     )
     p.add_argument("--operators", action="store_true", help="list the refinement operators and their stencil keys")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="the shipped schemes as one JSON list: name, summary, parameters (name, meaning, default), valences "
+        "(minimum, maximum, only), patches, source",
+    )
     actions = p.add_subparsers(dest="action", metavar="ACTION")
     show = actions.add_parser("show", help="read a scheme file (every load-time check) and summarise it")
     show.add_argument("file", metavar="FILE", help="the scheme file (TOML)")
     show.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="parameter override")
     export = actions.add_parser("export", help="write a shipped scheme as a scheme file")
-    export.add_argument("name", metavar="NAME", help=f"a shipped scheme ({', '.join(scheme_names())})")
+    name = export.add_argument("name", metavar="NAME", help=f"a shipped scheme ({', '.join(scheme_names())})")
+    name.completer = complete_scheme  # argcomplete reads it
     export.add_argument(
         "--param", "-p", action="append", metavar="NAME=VALUE", help="replace a parameter's default (renames it)"
     )
@@ -50,6 +59,9 @@ def run(args: argparse.Namespace) -> int:
         return _show(args)
     if args.operators:
         return _operators()
+    if args.json:
+        print(json.dumps([describe(name) for name in scheme_names()], indent=2))
+        return EXIT_OK
     rows = []
     for name in scheme_names():
         cls = SCHEMES[name]
@@ -58,6 +70,21 @@ def run(args: argparse.Namespace) -> int:
     console().print(plain_table("Shipped schemes", ("name", "parameters", "description"), rows))
     print("Scheme files: 'rigsub schemes export NAME' writes one; README, 'Verify your own scheme'.")
     return EXIT_OK
+
+
+def describe(name: str) -> dict[str, Any]:
+    """A shipped scheme as the JSON object of ``rigsub schemes --json``: its name and summary, its parameters with
+    their meanings and (valence-dependent) defaults, the valences it accepts, its polynomial pieces and its source
+    (the Python module, and the shipped scheme file that ``rigsub schemes export NAME`` writes)."""
+    cls = SCHEMES[name]
+    return {
+        "name": name,
+        "summary": cls.summary,
+        "parameters": [{"name": p.name, "meaning": p.meaning, "default": p.default} for p in cls.parameters],
+        "valences": {"minimum": cls.minimum_valence, "maximum": MAX_VALENCE, "only": cls.valences},
+        "patches": cls.patch_layout.template.value if cls.patch_layout is not None else None,
+        "source": {"kind": "shipped", "module": cls.__module__, "file": f"rigsub/schemes/files/{name}.toml"},
+    }
 
 
 def _operators() -> int:
