@@ -12,6 +12,7 @@ Cor. 4.3 (x_v > 0, which also gives regularity) and/or by Zorin's index test
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from fractions import Fraction
 from typing import Any
 
 from flint import acb
@@ -19,7 +20,7 @@ from flint import acb
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
 from rigsub.analysis.cones import ConeProof, prove_cones
-from rigsub.analysis.exact_map import ExactZero, exact_jacobian_zero
+from rigsub.analysis.exact_map import ExactZero, exact_derivative_zero, exact_jacobian_zero
 from rigsub.analysis.kept import keeps_eigenvector
 from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
 from rigsub.analysis.shape import ShapeFacts, shape_facts
@@ -43,7 +44,7 @@ from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_scale
+from rigsub.subdivision.patches import PatchBasis, Point, derive_patch_basis, ring_scale
 from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
@@ -246,6 +247,8 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
                 return _result(scheme, n, INCONCLUSIVE, undecided.reason, spectrum, bits, depth, proofs, checks, {})
             regular = prove_regular(cmap, depth) if method in ("auto", "all", "winding") else None
             derivative = prove_positive_v_derivative(cmap, depth) if method in ("auto", "all", "bezier") else None
+            if derivative is not None and derivative.truth is Truth.UNKNOWN:
+                derivative = _structural(derivative, exact_derivative_zero(on, on_spectra, lam, basis))
             winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None
             if regular is not None and regular.truth is Truth.UNKNOWN:
                 zero = exact_jacobian_zero(on, on_spectra, lam, basis)
@@ -399,8 +402,35 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
         )
         return result(CERTIFIED, reason, methods)
     pending = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
-    escalate = (cones is None or cones.escalate) if regular is None and derivative is None else True
-    return result(INCONCLUSIVE, "; ".join(pending), methods, escalate=escalate)
+    return result(INCONCLUSIVE, "; ".join(pending), methods, escalate=_may_decide(proofs))
+
+
+def _may_decide(proofs: Proofs) -> bool:
+    """Whether more precision or depth may decide an inconclusive map: some method ran and stayed undecided where
+    it is not structurally stuck (an exact zero of x_v for Cor. 4.3, a cone test that cannot apply), or none ran."""
+    regular, derivative, winding, cones = proofs.regularity, proofs.derivative, proofs.winding, proofs.cones
+    if regular is None and derivative is None and winding is None and cones is None:
+        return True
+    return (
+        (regular is not None and regular.truth is Truth.UNKNOWN)
+        or (derivative is not None and derivative.truth is Truth.UNKNOWN and derivative.escalate)
+        or (winding is not None and winding.truth is Truth.UNKNOWN)
+        or (cones is not None and cones.truth is Truth.UNKNOWN and cones.escalate)
+    )
+
+
+def _structural(derivative: DerivativeProof, zero: tuple[int, Point, str] | None) -> DerivativeProof:
+    """An undecided Cor. 4.3 proof, marked as one that no precision or depth decides where a component of x_v is
+    exactly 0 at a corner (``exact_derivative_zero``); unchanged otherwise."""
+    if zero is None:
+        return derivative
+    patch, point, name = zero
+    where = f"({Fraction(point[0], UNIT)}, {Fraction(point[1], UNIT)})"
+    reason = (
+        f"Cor. 4.3 cannot apply: {name} = 0 exactly at {where} (patch {patch}) and it needs x_v > 0; more precision "
+        "or depth cannot help (--method winding or cones may)"
+    )
+    return replace(derivative, reason=reason, escalate=False)
 
 
 __all__ = [

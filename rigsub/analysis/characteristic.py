@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from flint import acb, arb, fmpq
 
@@ -151,9 +152,10 @@ def characteristic_map(
     return CharacteristicMap(n, lam.ball.real, tuple(vector), used, factor, normalised, tuple(patches))
 
 
-def bisector_value(basis: PatchBasis, raw: list[tuple[tuple[Point, ...], list[acb]]]) -> acb:
+def bisector_value(basis: PatchBasis, raw: Sequence[tuple[tuple[Point, ...], Sequence[Any]]]) -> Any:
     """The value of the (unnormalised) map at the ring's bisector corner (2^k, 2^k): a corner coefficient of the
-    first ring cell that has it (the point (1, 1) of Omega: k = 0)."""
+    first ring cell that has it (the point (1, 1) of Omega: k = 0); an acb ball, or an exact value for exact
+    coefficients."""
     target = basis.layout.bisector_corner
     for cell, coeffs in raw:
         if target in cell:

@@ -112,6 +112,8 @@ class DerivativeProof:
     truth: Truth
     proofs: tuple[tuple[SignProof, SignProof], ...]
     reason: str
+    escalate: bool = True
+    """Whether more precision or depth may decide an undecided sign (not where x_v has an exact zero)."""
 
 
 def prove_positive_v_derivative(cm: CharacteristicMap, depth: int) -> DerivativeProof:
