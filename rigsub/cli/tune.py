@@ -20,6 +20,7 @@ from rigsub.cli.common import (
 from rigsub.kernel.balls import DEFAULT_PRECISION, precision
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.file import point_text
+from rigsub.ui.output import quiet
 from rigsub.ui.tables import console, plain_table, short
 
 
@@ -77,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({**result.to_json(), "file": None if path is None else str(path), "text": result.text}))
         return EXIT_OK
-    show(result)
+    if not quiet():
+        show(result)
     print(f"wrote {path}" if path is not None else "give --out FILE to write the tuned rules as a scheme file")
     return EXIT_OK
 
