@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import os
 import pty
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -18,7 +19,7 @@ from rigsub.cli import main
 from rigsub.cli.common import complete_scheme
 from rigsub.schemes import SCHEMES, scheme_names
 from rigsub.ui.progress import CostModel, Reporter
-from rigsub.ui.tables import CERTIFY_COLUMNS
+from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, verdict_line
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
@@ -358,3 +359,31 @@ def test_help_and_schemes_load_no_proof_machinery(argv: list[str]) -> None:
     assert not [m for m in loaded if m.startswith(heavy)], loaded
     assert ("flint" in loaded) == (argv != ["--help"])  # --help needs no FLINT; the schemes are exact data
     assert "rigsub.cli" in loaded  # negative control: the probe sees what was loaded
+
+
+# -- the README says what the commands print ---------------------------------------------------------------------------
+
+README = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
+
+
+def test_the_readme_shows_the_legend_and_lines_as_printed(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    for line in CERTIFY_LEGEND:
+        assert f"\n{line}\n" in README, line
+    assert f"`{verdict_line('C1 certificates for loop', ['certified'] * 98)}`" in README
+    _, _, err = run(capsys, "spectrum", "lop", "-n", "5", "--json")
+    shown = re.search(r"`(\{\"error\": \"unknown scheme 'lop'.*?)\(\.\.\.\)\", \"exit_code\": 2\}`", README)
+    assert shown is not None and err.startswith(shown.group(1))
+    example = re.search(r"`(sweep loop: 120/598 valences, .*?)`", README)
+    assert example is not None
+    now = [0.0]
+    monkeypatch.setattr(rigsub.ui.progress, "INTERVAL", 10.0)
+    monkeypatch.setattr(rigsub.ui.progress, "is_terminal", lambda stream: False)
+    reporter = Reporter([10] * 598, "sweep loop", clock=lambda: now[0])
+    for _ in range(80):
+        now[0] += 0.5  # exact in binary: a line at 10, 20, 30 and 40 s
+        reporter.finished("n=10", "certified", size=10)
+    lines = capsys.readouterr().err.splitlines()
+    assert lines[-1] == "sweep loop: 80/598 valences, 40 s elapsed, ~4 min 19 s left (certified 80)" and len(lines) == 4
+    assert re.fullmatch(re.sub(r"\d+", r"\\d+", re.escape(example.group(1))), lines[-1]), example.group(1)

@@ -469,7 +469,7 @@ def test_two_files_with_one_name_have_two_store_keys(capsys: pytest.CaptureFixtu
     keys = sqlite3.connect(store).execute("SELECT DISTINCT scheme FROM results").fetchall()
     assert sorted(k for (k,) in keys) == sorted([load_scheme(first).store_name, load_scheme(second).store_name])
     code, out, _ = run(capsys, "check", "--store", str(store), "--progress", "never")
-    assert code == 0 and "4 of 4 certificates check" in out
+    assert code == 0 and out.splitlines()[-1] == "checked 4 certificates: 4 ok"
 
 
 @pytest.mark.slow
