@@ -331,6 +331,8 @@ def test_precision_advice_where_precision_can_help(capsys: pytest.CaptureFixture
     assert code == 3 and "try a larger --max-prec or --depth" in json.loads(out)["reason"]
     code, out, _ = run(capsys, *base)
     assert code == 0 and json.loads(out)["verdict"] == "certified"
+    code, out, _ = run(capsys, "spectrum", *base[1:4], "-p", alpha, "--json", "--prec", "32", "--max-prec", "32")
+    assert code == 3 and json.loads(out)["reason"].endswith("; try a larger --max-prec")  # --prec alone is capped
 
 
 def test_the_limits_are_in_the_help() -> None:

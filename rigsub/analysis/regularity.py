@@ -86,7 +86,7 @@ def prove_regular(cm: CharacteristicMap, depth: int) -> RegularityProof:
             Truth.UNKNOWN,
             sign,
             tuple(proofs),
-            f"Jacobian sign undecided on patch {k} at depth {depth} (it may vanish); try a larger --depth or --prec",
+            f"Jacobian sign undecided on patch {k} at depth {depth} (it may vanish)",
         )
     leaves = sum(p.leaves for p in proofs)
     return RegularityProof(

@@ -228,7 +228,7 @@ def analyse_shape(scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_pre
         if bits * 2 > limit:
             break
         bits *= 2
-    reason = f"undecided at {bits} bits: {last}; try a larger --prec"
+    reason = f"undecided at {bits} bits: {last}; try a larger --max-prec"
     spectrum = inconclusive_spectrum(scheme, matrix, bits, reason)
     assert spectrum.verdict == INCONCLUSIVE
     return ShapeResult(spectrum, None)

@@ -136,7 +136,7 @@ class Reporter:
         self.counts[verdict] += 1
         if self._bar is not None and self._task is not None:
             remaining = self.seconds_left()
-            shown = "" if remaining is None else f"~{_clock(remaining)} left"
+            shown = f"~{_clock(remaining)} left" if remaining else ""
             self._bar.update(self._task, advance=1, eta=shown, counts=self.counts_text())
         elif self._each:
             left = self.seconds_left()
