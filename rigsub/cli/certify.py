@@ -60,7 +60,9 @@ def add_parser(sub: Any) -> None:
         "--out", default="certificates", metavar="DIR", help="directory for certificates (default ./certificates)"
     )
     p.add_argument("--no-certificates", action="store_true", help="do not write certificate files")
-    p.add_argument("--json", action="store_true", help="one JSON object per valence per line")
+    p.add_argument(
+        "--json", action="store_true", help="one JSON object per valence per line (an error: one JSON object on stderr)"
+    )
     p.set_defaults(handler=run)
 
 

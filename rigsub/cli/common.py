@@ -242,8 +242,8 @@ def image_path(text: str) -> Path:
 
 
 SCHEME_HELP = (
-    f"a shipped scheme ({', '.join(scheme_names())}) or the path of a scheme file (TOML; README, 'Verify your own "
-    "scheme')"
+    f"a shipped scheme ({', '.join(scheme_names())}; case ignored) or the path of a scheme file (TOML; README, "
+    "'Verify your own scheme')"
 )
 
 
@@ -309,5 +309,6 @@ def add_progress_argument(p: argparse.ArgumentParser) -> None:
         "--progress",
         choices=MODES,
         default="auto",
-        help="progress on stderr: auto (a bar on a terminal), always (a bar, or one line per item in logs), never",
+        help="progress on stderr: auto (a bar on a terminal, a plain line every 10 s in logs), always (a bar, or one "
+        "line per item in logs), never",
     )
