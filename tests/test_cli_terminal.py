@@ -117,13 +117,12 @@ def test_quiet_and_verbose_exclude_each_other(capsys: pytest.CaptureFixture[str]
 # -- --color ---------------------------------------------------------------------------------------------------------
 
 
-def _on_a_terminal(*argv: str, env: dict[str, str]) -> bytes:
-    """stdout of ``rigsub argv`` when stdout is a terminal (a pseudo-terminal)."""
+def _on_a_terminal(*argv: str, env: dict[str, str], stream: str = "stdout") -> bytes:
+    """stdout (or stderr) of ``rigsub argv`` when it is a terminal (a pseudo-terminal)."""
     leader, follower = pty.openpty()
     environment = {k: v for k, v in os.environ.items() if k != "NO_COLOR"} | env
-    done = subprocess.run(
-        [sys.executable, "-m", "rigsub", *argv], stdout=follower, stderr=subprocess.DEVNULL, env=environment
-    )
+    streams = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL} | {stream: follower}
+    done = subprocess.run([sys.executable, "-m", "rigsub", *argv], **streams, env=environment)  # type: ignore[call-overload]
     os.close(follower)
     chunks = []
     while True:
@@ -147,6 +146,13 @@ def test_color_never_emits_no_escape_even_on_a_terminal() -> None:
     piped = shell(*argv)
     assert piped.returncode == 0 and "\x1b[" not in piped.stdout and "certified" in piped.stdout
     assert "\x1b[" in shell(*argv, "--color", "always").stdout
+
+
+def test_color_never_turns_the_live_bar_into_plain_lines() -> None:
+    argv = ("spectrum", "loop", "-n", "3..5", "--progress", "always")
+    assert b"\x1b[" in _on_a_terminal(*argv, env={"TERM": "xterm"}, stream="stderr")  # the bar moves the cursor
+    plain = _on_a_terminal(*argv, "--color", "never", env={"TERM": "xterm"}, stream="stderr")
+    assert b"\x1b" not in plain and plain.count(b"[3/3] spectrum loop n=5: certified") == 1
 
 
 # -- completion --------------------------------------------------------------------------------------------------------

@@ -51,6 +51,12 @@ def verbose() -> bool:
     return SETTINGS.level is Level.VERBOSE
 
 
+def escapes_allowed() -> bool:
+    """Whether any ANSI escape may be written (not with ``--color never``: then a terminal gets plain progress lines
+    instead of a live bar, which moves the cursor)."""
+    return SETTINGS.color != "never"
+
+
 def coloured(stream: TextIO) -> bool:
     """Whether output on ``stream`` is coloured: always, never, or (auto) when it is a terminal and NO_COLOR is unset
     or empty (https://no-color.org)."""

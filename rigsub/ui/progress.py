@@ -10,7 +10,7 @@ from collections.abc import Callable, Sequence
 from types import TracebackType
 from typing import TYPE_CHECKING, Any
 
-from rigsub.ui.output import console, is_terminal, quiet
+from rigsub.ui.output import console, escapes_allowed, is_terminal, quiet
 
 if TYPE_CHECKING:
     from rich.progress import Progress, TaskID
@@ -55,9 +55,9 @@ class Reporter:
     """Counts finished items by verdict and shows done/total, elapsed time, the time left and the counts.
 
     ``sizes`` are the expected-cost sizes of the items (their valences; an int: that many items of one size).
-    ``mode`` is ``auto`` (more than one item: a bar when stderr is a terminal, else a plain line every
-    ``INTERVAL`` seconds), ``always`` (a bar on a terminal, one line per item otherwise) or ``never``; ``--quiet``
-    silences it. The time left is elapsed × cost(remaining) / cost(done) under the fitted CostModel, so that a
+    ``mode`` is ``auto`` (more than one item: a bar when stderr is a terminal, unless ``--color never``, else a
+    plain line every ``INTERVAL`` seconds), ``always`` (a bar on a terminal, one line per item otherwise) or
+    ``never``; ``--quiet`` silences it. The time left is elapsed × cost(remaining) / cost(done) under the fitted CostModel, so that a
     sweep that does its largest valences first does not overestimate the small ones left.
     """
 
@@ -85,7 +85,7 @@ class Reporter:
         self._printed = False
         shown = mode == "always" or (mode == "auto" and self.total > 1)
         if shown and not quiet():
-            if is_terminal(sys.stderr):
+            if is_terminal(sys.stderr) and escapes_allowed():
                 self._bar = _bar()
             elif mode == "always":
                 self._each = True
