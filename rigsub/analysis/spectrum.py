@@ -200,7 +200,8 @@ def analyse_spectrum(
         if bits * 2 > limit:
             break
         bits *= 2
-    return inconclusive_spectrum(scheme, matrix, bits, f"undecided at {bits} bits: {last_reason}; try a larger --max-prec")
+    reason = f"undecided at {bits} bits: {last_reason}; try a larger --max-prec"
+    return inconclusive_spectrum(scheme, matrix, bits, reason)
 
 
 def analyse_matrix(scheme: Scheme, matrix: SubdivisionMatrix, bits: int) -> tuple[SpectrumResult, BlockSpectra]:

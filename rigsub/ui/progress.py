@@ -57,8 +57,8 @@ class Reporter:
     ``sizes`` are the expected-cost sizes of the items (their valences; an int: that many items of one size).
     ``mode`` is ``auto`` (more than one item: a bar when stderr is a terminal, unless ``--color never``, else a
     plain line every ``INTERVAL`` seconds), ``always`` (a bar on a terminal, one line per item otherwise) or
-    ``never``; ``--quiet`` silences it. The time left is elapsed × cost(remaining) / cost(done) under the fitted CostModel, so that a
-    sweep that does its largest valences first does not overestimate the small ones left.
+    ``never``; ``--quiet`` silences it. The time left is elapsed × cost(remaining) / cost(done) under the fitted
+    CostModel, so that a sweep that does its largest valences first does not overestimate the small ones left.
     """
 
     def __init__(
