@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 from rigsub.analysis.tune import GOALS, TuneResult, parse_setting, tune_scheme
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     EXIT_OK,
     add_scheme_choice,
@@ -19,6 +20,7 @@ from rigsub.cli.common import (
 from rigsub.kernel.balls import DEFAULT_PRECISION, precision
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.file import point_text
+from rigsub.ui.output import quiet
 from rigsub.ui.tables import console, plain_table, short
 
 
@@ -27,7 +29,7 @@ def add_parser(sub: Any) -> None:
     subcommands."""
     p = sub.add_parser(
         "tune",
-        help="replace eigenvalues (umlauf2005 Procedure 6.4) for a goal or explicitly; write the tuned scheme file",
+        help=SUMMARIES["tune"],
         description=(
             "Diagonalise the relevant parts of the Fourier blocks exactly, replace eigenvalues, rebuild the blocks and "
             "the stencils exactly (umlauf2005 Procedure 6.4), keeping 1, lambda and their eigenvectors. Goals: flat "
@@ -80,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({**result.to_json(), "file": None if path is None else str(path), "text": result.text}))
         return EXIT_OK
-    show(result)
+    if not quiet():
+        show(result)
     print(f"wrote {path}" if path is not None else "give --out FILE to write the tuned rules as a scheme file")
     return EXIT_OK
 
