@@ -1,32 +1,42 @@
-"""The nightly report of a store: a summary per scheme, the changes against a previous store, plots.
+"""The nightly report of a store: a summary per scheme, the changes against a previous store, C1 maps, figures.
 
-A verdict gets worse when a valence that was certified or refuted is not any
-more (a certified valence now refuted, or the reverse, means one of the two
-nights is wrong), when a result turns into an error, or when a stored valence
-is missing; those are what a nightly job alerts on.
+Against a previous store every valence whose verdict or enclosure changed is
+listed, in ranges of consecutive valences that changed alike. A verdict gets
+worse when a valence that was certified or refuted is not any more (a certified
+valence now refuted, or the reverse, means one of the two nights is wrong) or
+when a result turns into an error; a valence stored before and missing now is
+counted apart. Both are what a nightly job alerts on.
 """
 
 from __future__ import annotations
 
-import itertools
 import json
 import re
 import statistics
-from dataclasses import dataclass
-from decimal import Decimal, localcontext
+from dataclasses import dataclass, field, replace
+from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
 from rigsub.sweep.store import Row, Store
 from rigsub.sweep.tasks import ERROR
+from rigsub.sweep.values import Ball, Key, Value, gap, stored, warm_ups
+from rigsub.ui.ranges import ranges, ranges_text
 
 VERDICTS = ("certified", "refuted", "inconclusive", ERROR)
 
+KINDS = ("worse", "missing", "better", "enclosure", "new")
+"""How a valence changed: its verdict got worse, it is missing now, its verdict got better (an inconclusive or
+failed valence decided), only its enclosures changed, it is new."""
 
-def latest(store: Store) -> dict[tuple[str, str, int], Row]:
+ALERTS = ("worse", "missing")
+"""The kinds of change a nightly job alerts on (``report`` exits 1)."""
+
+
+def latest(store: Store) -> dict[Key, Row]:
     """The newest row of each (scheme, parameters, valence), whatever the rigsub version that wrote it."""
-    out: dict[tuple[str, str, int], Row] = {}
+    out: dict[Key, Row] = {}
     for row in store.rows():
         key = (row.scheme, row.params, row.valence)
         if key not in out or row.created >= out[key].created:
@@ -34,71 +44,88 @@ def latest(store: Store) -> dict[tuple[str, str, int], Row]:
     return out
 
 
-def _mid(ball: dict[str, str] | None) -> Fraction | None:
-    return None if ball is None else Fraction(ball["mid"])
-
-
-def _ranges(valences: list[int]) -> str:
-    """'3..7, 9, 12..13'."""
-    parts: list[str] = []
-    for n in sorted(valences):
-        if parts and parts[-1].split("..")[-1] == str(n - 1):
-            parts[-1] = f"{parts[-1].split('..')[0]}..{n}"
-        else:
-            parts.append(str(n))
-    return ", ".join(parts) if parts else "-"
-
-
 @dataclass(frozen=True)
 class Summary:
-    """One scheme with its parameters: valences per verdict, the spectral gap lambda - mu, time per valence."""
+    """One scheme with its parameters: valences per verdict, the smallest and largest spectral gap λ − μ (decimal
+    balls, values.gap), the median and largest time per valence without the first task of each worker (whose time
+    includes the worker's start-up; all rows when every row is one)."""
 
     label: str
     valences: dict[str, list[int]]
-    smallest_gap: tuple[int, Fraction] | None
-    largest_gap: tuple[int, Fraction] | None
+    smallest_gap: tuple[int, Ball] | None
+    largest_gap: tuple[int, Ball] | None
     median_seconds: float
     slowest: tuple[int, float]
+    warm_up: list[int]
 
     def row(self) -> list[str]:
         """The summary as one row of the report's table: label, valences per verdict (as ranges), the spectral gap
         range, time per valence."""
-        gap = "-"
+        gap_text = "-"
         if self.smallest_gap is not None and self.largest_gap is not None:
             (n0, g0), (n1, g1) = self.smallest_gap, self.largest_gap
-            gap = f"{float(g0):.4g} (n={n0}) .. {float(g1):.4g} (n={n1})"
+            gap_text = f"{float(Decimal(g0['mid'])):.4g} (n={n0}) .. {float(Decimal(g1['mid'])):.4g} (n={n1})"
         return [
             self.label,
-            *(_ranges(self.valences.get(v, [])) for v in VERDICTS),
-            gap,
+            *(ranges_text(self.valences.get(v, [])) for v in VERDICTS),
+            gap_text,
             f"{self.median_seconds:.3f} s (max {self.slowest[1]:.2f} s at n={self.slowest[0]})",
         ]
 
+    def to_json(self) -> dict[str, Any]:
+        """The summary as JSON: valences per verdict as [first, last] runs, gaps as decimal balls."""
 
-def summarise(rows: dict[tuple[str, str, int], Row]) -> list[Summary]:
-    """One summary per scheme and parameters: valences per verdict, the smallest and largest spectral gap lambda - mu
-    (from the enclosures' midpoints, for reporting only), the median and largest time per valence."""
-    groups: dict[str, list[Row]] = {}
+        def extreme(value: tuple[int, Ball] | None) -> dict[str, Any] | None:
+            return None if value is None else {"valence": value[0], "gap": value[1]}
+
+        return {
+            "scheme": self.label,
+            "counts": {v: len(self.valences.get(v, [])) for v in VERDICTS},
+            "valences": {v: [list(r) for r in ranges(self.valences.get(v, []))] for v in VERDICTS},
+            "smallest_gap": extreme(self.smallest_gap),
+            "largest_gap": extreme(self.largest_gap),
+            "seconds": {
+                "median": self.median_seconds,
+                "slowest": {"valence": self.slowest[0], "seconds": self.slowest[1]},
+                "first_tasks_excluded": self.warm_up,
+            },
+        }
+
+
+def groups(rows: dict[Key, Row]) -> dict[str, list[Row]]:
+    """The rows per scheme label, each in increasing valence, labels sorted."""
+    out: dict[str, list[Row]] = {}
     for row in rows.values():
-        groups.setdefault(row.label(), []).append(row)
+        out.setdefault(row.label(), []).append(row)
+    return {label: sorted(members, key=lambda r: r.valence) for label, members in sorted(out.items())}
+
+
+def summarise(rows: dict[Key, Row]) -> list[Summary]:
+    """One summary per scheme and parameters: valences per verdict, the smallest and largest spectral gap λ − μ
+    (compared by the enclosures' midpoints, reported as exact decimal balls), the median and largest time per valence
+    without the workers' first tasks."""
+    first = warm_ups(rows)
     out = []
-    for label, members in sorted(groups.items()):
+    for label, members in groups(rows).items():
         valences: dict[str, list[int]] = {}
         gaps = []
         for row in members:
             valences.setdefault(row.verdict, []).append(row.valence)
-            lam, mu = _mid(row.ball("lambda")), _mid(row.ball("mu"))
-            if lam is not None and mu is not None:
-                gaps.append((row.valence, lam - mu))
-        slowest = max(members, key=lambda r: r.seconds)
+            g = gap(row)
+            if g is not None:
+                gaps.append((row.valence, g))
+        warm = [r for r in members if (r.scheme, r.params, r.valence) in first]
+        timed = [r for r in members if r not in warm] or members
+        slowest = max(timed, key=lambda r: r.seconds)
         out.append(
             Summary(
                 label,
                 valences,
-                min(gaps, key=lambda g: g[1]) if gaps else None,
-                max(gaps, key=lambda g: g[1]) if gaps else None,
-                statistics.median(r.seconds for r in members),
+                min(gaps, key=lambda g: Fraction(g[1]["mid"])) if gaps else None,
+                max(gaps, key=lambda g: Fraction(g[1]["mid"])) if gaps else None,
+                statistics.median(r.seconds for r in timed),
                 (slowest.valence, slowest.seconds),
+                [r.valence for r in warm] if timed is not members else [],
             )
         )
     return out
@@ -106,61 +133,95 @@ def summarise(rows: dict[tuple[str, str, int], Row]) -> list[Summary]:
 
 @dataclass(frozen=True)
 class Change:
-    """A valence whose verdict or enclosure differs from the previous store's."""
+    """Consecutive valences of one scheme that changed alike: from verdict ``before`` to ``after`` (``new`` before a
+    valence first stored, ``missing`` after one no longer stored), with the same detail, of one of KINDS."""
 
     label: str
-    valence: int
+    valences: tuple[int, ...]
     before: str
     after: str
     detail: str
-    worse: bool
+    kind: str
+
+    @property
+    def alert(self) -> bool:
+        """A verdict got worse or a stored valence is missing."""
+        return self.kind in ALERTS
+
+    @property
+    def span(self) -> str:
+        """The valences as a range, e.g. '3..100'."""
+        return ranges_text(list(self.valences))
+
+    def to_json(self) -> dict[str, Any]:
+        """The change as JSON (valences as [first, last] runs)."""
+        return {
+            "scheme": self.label,
+            "valences": [list(r) for r in ranges(list(self.valences))],
+            "before": self.before,
+            "after": self.after,
+            "kind": self.kind,
+            "detail": self.detail,
+        }
 
 
-def _worse(before: str, after: str) -> bool:
-    """Lost certificates, lost refutations (a refuted valence certified or undecided now means one of the two
-    nights is wrong or a negative control stopped working), new errors and missing valences."""
+def kind_of(before: str, after: str) -> str:
+    """The kind of a verdict change (KINDS): lost certificates and refutations (a refuted valence certified or
+    undecided now means one of the two nights is wrong or a negative control stopped working) and new errors are
+    worse; a valence no longer stored is missing; an undecided or failed valence decided is better."""
+    if before == "new":
+        return "new"
+    if after == "missing":
+        return "missing"
     if before == after:
-        return False
-    return before in ("certified", "refuted") or after in (ERROR, "missing")
+        return "enclosure"
+    if before in ("certified", "refuted") or after == ERROR:
+        return "worse"
+    return "better"
 
 
-def compare(now: dict[tuple[str, str, int], Row], previous: dict[tuple[str, str, int], Row]) -> list[Change]:
-    """Every valence whose verdict or enclosure (lambda, mu, p*) differs between two stores' rows (by key), or that is
-    in only one of them, with whether it got worse (a lost certificate or refutation, a new error, a missing
-    valence)."""
-    changes = []
-    for key in sorted(set(now) | set(previous)):
+def compare(now: dict[Key, Row], previous: dict[Key, Row]) -> list[Change]:
+    """Every valence whose verdict or enclosure (λ, μ, p*) differs between two stores' rows (by key), or that is in
+    only one of them, with the kind of its change; consecutive valences of a scheme that changed alike (same verdicts
+    and detail) make one Change."""
+    single = []
+    for key in sorted(set(now) | set(previous), key=lambda k: (k[0], k[1], k[2])):
         new, old = now.get(key), previous.get(key)
         label = (new or old).label()  # type: ignore[union-attr]
         if new is None:
             assert old is not None
-            changes.append(Change(label, key[2], old.verdict, "missing", "not in this store", True))
+            single.append(Change(label, (key[2],), old.verdict, "missing", "not in this store", "missing"))
             continue
         if old is None:
-            changes.append(Change(label, key[2], "new", new.verdict, "not in the previous store", False))
+            single.append(Change(label, (key[2],), "new", new.verdict, "not in the previous store", "new"))
             continue
         details = []
         for name, title in (("lambda", "λ"), ("mu", "μ"), ("p_star", "p*")):
-            before, after = _value(old, name), _value(new, name)
+            before, after = stored(old, name), stored(new, name)
             if before != after:
                 details.append(f"{title} {' -> '.join(_show_pair(before, after))}")
         if new.verdict != old.verdict or details:
             if new.verdict != old.verdict:
                 details.insert(0, new.reason)
-            changes.append(
-                Change(label, key[2], old.verdict, new.verdict, "; ".join(details), _worse(old.verdict, new.verdict))
+            single.append(
+                Change(
+                    label, (key[2],), old.verdict, new.verdict, "; ".join(details), kind_of(old.verdict, new.verdict)
+                )
             )
-    return changes
-
-
-Value = dict[str, str] | str | None
-"""A stored enclosure: a ball {"mid", "rad"}, "inf" (p* of flat curvature) or None (not computed)."""
-
-
-def _value(row: Row, name: str) -> Value:
-    text = {"lambda": row.lambda_, "mu": row.mu, "p_star": row.p_star}[name]
-    data = None if text is None else json.loads(text)
-    return data if isinstance(data, dict | str) else None
+    merged: list[Change] = []
+    for change in single:
+        last = merged[-1] if merged else None
+        alike = last is not None and (last.label, last.before, last.after, last.detail) == (
+            change.label,
+            change.before,
+            change.after,
+            change.detail,
+        )
+        if last is not None and alike and last.valences[-1] == change.valences[0] - 1:
+            merged[-1] = replace(last, valences=last.valences + change.valences)
+        else:
+            merged.append(change)
+    return merged
 
 
 def _show_pair(before: Value, after: Value) -> tuple[str, str]:
@@ -177,17 +238,13 @@ def _show(value: Value, digits: int) -> str:
         return "-"
     if isinstance(value, str):
         return "∞" if value == "inf" else value
-    exact = Fraction(value["mid"])
-    with localcontext() as context:
-        context.prec = 60
-        mid = Decimal(exact.numerator) / Decimal(exact.denominator)
-    return f"{mid:.{digits}g}±{float(Fraction(value['rad'])):.2e}"
+    return f"{Decimal(value['mid']):.{digits}g}±{float(Decimal(value['rad'])):.2e}"
 
 
 @dataclass(frozen=True)
 class C1Map:
-    """The verdicts of a sweep over valence x one parameter: ``cells[(n, value)]`` is the stored row's verdict
-    (``values`` sorted, exact; the scheme's other parameters are the same in every row)."""
+    """The verdicts of a sweep over valence x one parameter: ``cells[(n, value)]`` is the stored row (``values``
+    sorted, exact; the scheme's other parameters are the same in every row)."""
 
     scheme: str
     fixed: dict[str, str]
@@ -224,8 +281,19 @@ class C1Map:
             f"values{shape})"
         )
 
+    def to_json(self) -> dict[str, Any]:
+        """The map as JSON: exact parameter values, one verdict per value for every valence."""
+        return {
+            "scheme": self.scheme,
+            "fixed": self.fixed,
+            "parameter": self.parameter,
+            "values": [str(v) for v in self.values],
+            "valences": list(self.valences),
+            "verdicts": {str(n): [self.verdict(n, v) for v in self.values] for n in self.valences},
+        }
 
-def c1_maps(rows: dict[tuple[str, str, int], Row]) -> list[C1Map]:
+
+def c1_maps(rows: dict[Key, Row]) -> list[C1Map]:
     """The C1 maps of a store: for each scheme whose rows vary exactly one parameter over at least two exact
     rational values (the others fixed), the grid of verdicts over valence x that parameter."""
     by_scheme: dict[str, list[Row]] = {}
@@ -258,217 +326,128 @@ def c1_maps(rows: dict[tuple[str, str, int], Row]) -> list[C1Map]:
     return maps
 
 
-COLOURS = {
-    "certified": "#2e7d32",
-    "refuted": "#c62828",
-    "inconclusive": "#f9a825",
-    ERROR: "#616161",
-    "missing": "#ffffff",
-}
-
-
-def plot_c1_map(c1: C1Map, path: Path) -> str:
-    """The C1 map as a PNG: the verdict of every (parameter, valence) cell, and lambda, mu against the parameter
-    (one curve per valence; the balls' midpoints, their radii far below the line width)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import BoundaryNorm, ListedColormap
-    from matplotlib.patches import Patch
-
-    kinds = list(COLOURS)
-    xs = [float(v) for v in c1.values]
-    edges = [
-        xs[0] - (xs[1] - xs[0]) / 2,
-        *((a + b) / 2 for a, b in itertools.pairwise(xs)),
-        xs[-1] + (xs[-1] - xs[-2]) / 2,
+def valence_rows(rows: dict[Key, Row]) -> list[dict[str, Any]]:
+    """Every newest row as JSON: scheme, valence, verdict, reason, the enclosures of λ, μ, λ − μ and p* (decimal
+    balls exactly as stored, p* "inf" for bounded curvature, null where not computed), the time and whether it was
+    the first task of its worker."""
+    first = warm_ups(rows)
+    return [
+        {
+            "scheme": label,
+            "valence": r.valence,
+            "verdict": r.verdict,
+            "reason": r.reason,
+            "lambda": stored(r, "lambda"),
+            "mu": stored(r, "mu"),
+            "gap": gap(r),
+            "p_star": stored(r, "p_star"),
+            "curvature": r.curvature,
+            "seconds": r.seconds,
+            "first_task": (r.scheme, r.params, r.valence) in first,
+        }
+        for label, members in groups(rows).items()
+        for r in members
     ]
-    ns = list(c1.valences)
-    rows_edges = [n - 0.5 for n in ns] + [ns[-1] + 0.5]
-    grid = [[kinds.index(c1.verdict(n, v)) for v in c1.values] for n in ns]
-    figure, (heat, lam, mu) = plt.subplots(1, 3, figsize=(16, 5), gridspec_kw={"width_ratios": [1.3, 1, 1]})
-    colours = ListedColormap([COLOURS[k] for k in kinds])
-    heat.pcolormesh(
-        edges,
-        rows_edges,
-        grid,
-        cmap=colours,
-        norm=BoundaryNorm(range(len(kinds) + 1), len(kinds)),
-        edgecolors="#dddddd",
-        linewidth=0.3,
-    )
-    heat.set_xlabel(c1.parameter)
-    heat.set_ylabel("valence n")
-    heat.set_title(f"C1 map of {c1.label}")
-    present = [k for k in kinds if any(c1.verdict(n, v) == k for n in ns for v in c1.values)]
-    heat.legend(
-        handles=[Patch(facecolor=COLOURS[k], edgecolor="#999999", label=k) for k in present],
-        loc="upper left",
-        bbox_to_anchor=(0, -0.12),
-        ncol=len(present),
-        fontsize="small",
-        frameon=False,
-    )
-    cmap = plt.get_cmap("viridis")
-    for axes, name, title in ((lam, "lambda", "λ(n, {p})"), (mu, "mu", "μ(n, {p})")):
-        for i, n in enumerate(ns):
-            mids = [(float(v), _mid(c1.cells[(n, v)].ball(name))) for v in c1.values if (n, v) in c1.cells]
-            points = [(x, float(y)) for x, y in mids if y is not None]
-            if points:
-                axes.plot(
-                    [x for x, _ in points],
-                    [y for _, y in points],
-                    ".-",
-                    markersize=3,
-                    linewidth=0.8,
-                    color=cmap(i / max(1, len(ns) - 1)),
-                    label=f"n={n}",
-                )
-        axes.set_xlabel(c1.parameter)
-        axes.set_title(title.format(p=c1.parameter))
-    if len(ns) <= 12:
-        mu.legend(fontsize="x-small", ncol=2)
-    else:
-        bar = figure.colorbar(plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(ns[0], ns[-1])), ax=mu)
-        bar.set_label("valence n")
-    figure.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(figure)
-    return str(path)
 
 
-def markdown(
-    summaries: list[Summary],
-    changes: list[Change] | None,
-    plots: list[str],
-    source: str,
-    maps: list[C1Map] | None = None,
-) -> str:
-    """The report as markdown: the summary table, the changes against the previous store (when compared), the C1
-    maps of parameter sweeps and the plots."""
-    lines = [f"# rigsub report: {source}", "", "## Summary", ""]
+@dataclass(frozen=True)
+class Report:
+    """A store's report: summaries, the changes against a previous store (None when not compared), its C1 maps, its
+    rows, and the figures written (paths, empty until written)."""
+
+    source: str
+    against: str | None
+    rows: dict[Key, Row]
+    summaries: list[Summary]
+    changes: list[Change] | None
+    maps: list[C1Map]
+    figures: list[str] = field(default_factory=list)
+
+    def counts(self) -> dict[str, int]:
+        """The number of valences per kind of change (KINDS)."""
+        out = dict.fromkeys(KINDS, 0)
+        for c in self.changes or []:
+            out[c.kind] += len(c.valences)
+        return out
+
+    def alerts(self) -> list[Change]:
+        """The changes a nightly job alerts on: worse verdicts and missing valences."""
+        return [c for c in self.changes or [] if c.alert]
+
+    def changes_heading(self) -> str:
+        """'5 valences changed: 1 worse, 2 missing, 2 new' (the kinds that occur, in KINDS order)."""
+        counts = self.counts()
+        total = sum(counts.values())
+        parts = [f"{counts[k]} {k}" for k in KINDS if counts[k]] or ["none"]
+        return f"{total} valence{'s' if total != 1 else ''} changed: {', '.join(parts)}"
+
+    def to_json(self) -> dict[str, Any]:
+        """The whole report as one JSON object (report.json, ``report --json``): exact values as decimal balls."""
+
+        def listed(kind: str) -> list[dict[str, Any]]:
+            return [{"scheme": c.label, "valence": n} for c in self.changes or [] if c.kind == kind for n in c.valences]
+
+        return {
+            "store": self.source,
+            "against": self.against,
+            "summaries": [s.to_json() for s in self.summaries],
+            "changes": None
+            if self.changes is None
+            else {"counts": self.counts(), "groups": [c.to_json() for c in self.changes]},
+            "worse": listed("worse"),
+            "missing": listed("missing"),
+            "c1_maps": [c1.to_json() for c1 in self.maps],
+            "valences": valence_rows(self.rows),
+            "figures": [Path(p).name for p in self.figures],
+        }
+
+
+def build_report(store: Store, previous: Store | None) -> Report:
+    """The report of a store's newest rows, compared with a previous store's when given."""
+    now = latest(store)
+    changes = compare(now, latest(previous)) if previous is not None else None
+    against = None if previous is None else str(previous.path)
+    return Report(str(store.path), against, now, summarise(now), changes, c1_maps(now))
+
+
+def markdown(report: Report) -> str:
+    """The report as markdown: the summary table, the changes against the previous store (when compared), in
+    ranges, the C1 maps of parameter sweeps and the figures."""
+    lines = [f"# rigsub report: {report.source}", "", "## Summary", ""]
     header = ["scheme", *VERDICTS, "gap λ-μ (smallest .. largest)", "time per valence (median)"]
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(s.row()) + " |" for s in summaries]
-    if changes is not None:
-        worse = [c for c in changes if c.worse]
-        lines += ["", f"## Changes against the previous store ({len(changes)}, {len(worse)} worse)", ""]
-        if changes:
-            lines += ["| scheme | n | before | after | worse | detail |", "|---|---:|---|---|---|---|"]
+    lines += ["| " + " | ".join(s.row()) + " |" for s in report.summaries]
+    excluded = [s for s in report.summaries if s.warm_up]
+    if excluded:
+        lines += ["", "Times leave out the first task of each worker (its time includes the worker's start-up): "]
+        lines[-1] += "; ".join(f"{s.label} n = {ranges_text(s.warm_up)}" for s in excluded) + "."
+    if report.changes is not None:
+        lines += ["", f"## Changes against {report.against}", "", report.changes_heading() + ".", ""]
+        if report.changes:
+            lines += ["| scheme | n | before | after | kind | detail |", "|---|---:|---|---|---|---|"]
             lines += [
-                f"| {c.label} | {c.valence} | {c.before} | {c.after} | {'**yes**' if c.worse else ''} | {c.detail} |"
-                for c in changes
+                f"| {c.label} | {c.span} | {c.before} | {c.after} | {f'**{c.kind}**' if c.alert else c.kind} "
+                f"| {c.detail} |"
+                for c in report.changes
             ]
-        else:
-            lines.append("No verdict or enclosure changed.")
-    for c1 in maps or []:
+    for c1 in report.maps:
         lines += ["", f"## C1 map of {c1.label} over {c1.parameter} x valence", ""]
         lines += [f"{len(c1.values)} values of {c1.parameter} from {c1.values[0]} to {c1.values[-1]}.", ""]
         lines += ["| n | certified |", "|---:|---|"]
         lines += [f"| {n} | {c1.band(n)} |" for n in c1.valences]
-    if plots:
-        lines += ["", "## Plots", ""] + [f"![{Path(p).stem}]({Path(p).name})" for p in plots]
+    embedded: dict[str, str] = {}
+    for path in map(Path, report.figures):  # one picture per figure: the first format asked that is not PDF
+        if path.stem not in embedded or (embedded[path.stem].endswith(".pdf") and path.suffix != ".pdf"):
+            embedded[path.stem] = path.name
+    if embedded:
+        lines += ["", "## Figures", ""]
+        lines += [
+            f"[{stem} (PDF)]({name})" if name.endswith(".pdf") else f"![{stem}]({name})"
+            for stem, name in embedded.items()
+        ]
     return "\n".join(lines) + "\n"
 
 
-def plot(rows: dict[tuple[str, str, int], Row], out: Path) -> list[str]:
-    """PNG plots of lambda(n), mu(n), p*(n) (error bars: the enclosures) and time per valence; [] without
-    matplotlib (the extra rigsub[plot])."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        return []
-    groups: dict[str, list[Row]] = {}
-    for row in rows.values():
-        groups.setdefault(row.label(), []).append(row)
-    written = []
-    for name, title in (("lambda", "λ(n)"), ("mu", "μ(n)"), ("p_star", "p*(n)"), ("seconds", "time per valence (s)")):
-        figure, axes = plt.subplots(figsize=(7, 4))
-        for label, members in sorted(groups.items()):
-            members.sort(key=lambda r: r.valence)
-            if name == "seconds":
-                axes.plot([r.valence for r in members], [r.seconds for r in members], ".", label=label)
-                continue
-            points = [(r.valence, r.ball(name)) for r in members if r.ball(name) is not None]
-            if points:
-                xs = [n for n, _ in points]
-                ys = [float(Fraction(b["mid"])) for _, b in points]  # type: ignore[index]
-                errors = [float(Fraction(b["rad"])) for _, b in points]  # type: ignore[index]
-                axes.errorbar(xs, ys, yerr=errors, fmt=".", label=label)
-        axes.set_xlabel("valence n")
-        axes.set_title(title)
-        if len(groups) <= 12:
-            axes.legend(fontsize="small")
-        path = out / f"{name}.png"
-        figure.savefig(path, dpi=110, bbox_inches="tight")
-        plt.close(figure)
-        written.append(str(path))
-    return written
-
-
-def write_report(
-    store: Store, previous: Store | None, out: Path | None
-) -> tuple[str, list[Summary], list[Change] | None]:
-    """The markdown report (written with its plots into ``out`` when given), the summaries and the changes."""
-    now = latest(store)
-    summaries = summarise(now)
-    maps = c1_maps(now)
-    changes = compare(now, latest(previous)) if previous is not None else None
-    plots: list[str] = []
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        plots = plot(now, out)
-        if plots:  # matplotlib is there
-            plots += [plot_c1_map(c1, out / f"c1-map-{_slug(c1.label)}.png") for c1 in maps]
-    text = markdown(summaries, changes, plots, str(store.path), maps)
-    if out is not None:
-        (out / "report.md").write_text(text, encoding="utf-8")  # whatever the locale's encoding
-        data = {**_as_json(summaries, changes), "c1_maps": [_map_json(c1) for c1 in maps]}
-        (out / "report.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
-    return text, summaries, changes
-
-
-def _as_json(summaries: list[Summary], changes: list[Change] | None) -> dict[str, Any]:
-    return {
-        "summaries": [
-            {
-                "scheme": s.label,
-                "valences": s.valences,
-                "smallest_gap": None if s.smallest_gap is None else [s.smallest_gap[0], str(s.smallest_gap[1])],
-                "largest_gap": None if s.largest_gap is None else [s.largest_gap[0], str(s.largest_gap[1])],
-                "median_seconds": s.median_seconds,
-            }
-            for s in summaries
-        ],
-        "changes": None
-        if changes is None
-        else [
-            {
-                "scheme": c.label,
-                "valence": c.valence,
-                "before": c.before,
-                "after": c.after,
-                "worse": c.worse,
-                "detail": c.detail,
-            }
-            for c in changes
-        ],
-    }
-
-
-def _slug(label: str) -> str:
+def slug(label: str) -> str:
+    """A label as a file name part: runs of other characters than [0-9A-Za-z.+-] become '_' (at most 80)."""
     return re.sub(r"[^0-9A-Za-z.+-]+", "_", label)[:80]
-
-
-def _map_json(c1: C1Map) -> dict[str, Any]:
-    return {
-        "scheme": c1.scheme,
-        "fixed": c1.fixed,
-        "parameter": c1.parameter,
-        "values": [str(v) for v in c1.values],
-        "valences": list(c1.valences),
-        "verdicts": {str(n): [c1.verdict(n, v) for v in c1.values] for n in c1.valences},
-    }

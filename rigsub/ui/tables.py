@@ -127,28 +127,23 @@ def check_table(rows: Sequence[CheckRow], title: str, caption: str) -> Table:
     return table
 
 
-def report_tables(summaries: Sequence[Any], changes: Sequence[Any] | None) -> Group:
-    """The store summary (one row per scheme) and, against a previous store, the changes."""
+def report_tables(report: Any) -> Group:
+    """A report (rigsub.sweep.report.Report) for the terminal: the summary per scheme and, against a previous store,
+    the changes in ranges with their kind (alerts in red)."""
     table = Table(title="Summary per scheme", box=box.SIMPLE_HEAD)
     for column in ("scheme", "certified", "refuted", "inconclusive", "error", "gap λ-μ", "time per valence"):
         table.add_column(for_stream(column))
-    for summary in summaries:
+    for summary in report.summaries:
         table.add_row(*map(for_stream, summary.row()))
     parts: list[Any] = [table]
+    changes = report.changes
     if changes is not None:
-        diff = Table(title=f"Changes against the previous store ({sum(c.worse for c in changes)} worse)")
-        for column in ("scheme", "n", "before", "after", "detail"):
+        diff = Table(title=for_stream(f"Changes against the previous store ({report.changes_heading()})"))
+        for column in ("scheme", "n", "before", "after", "kind", "detail"):
             diff.add_column(column)
         for c in changes:
-            style = "red" if c.worse else ""
-            after = for_stream(c.after)
-            diff.add_row(
-                c.label,
-                str(c.valence),
-                for_stream(c.before),
-                f"[{style}]{after}[/{style}]" if style else after,
-                for_stream(c.detail),
-            )
+            kind = f"[red]{c.kind}[/red]" if c.alert else c.kind
+            diff.add_row(c.label, c.span, for_stream(c.before), for_stream(c.after), kind, for_stream(c.detail))
         parts.append(diff if changes else "no verdict or enclosure changed")
     return Group(*parts)
 

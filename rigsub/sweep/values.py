@@ -1,0 +1,73 @@
+"""The stored enclosures of a row (λ, μ, p*) as decimal balls, the spectral gap λ − μ as an exact decimal ball, and
+which rows were the first task of their worker (their time includes the worker's start-up)."""
+
+from __future__ import annotations
+
+import json
+from decimal import Decimal, Inexact, localcontext
+
+from rigsub.sweep.store import Row
+
+Ball = dict[str, str]
+"""A decimal ball {"mid", "rad"}: the value lies in [mid − rad, mid + rad] (kernel.balls.ball_to_json)."""
+
+Value = Ball | str | None
+"""A stored enclosure: a ball, "inf" (p* of bounded curvature) or None (not computed)."""
+
+Key = tuple[str, str, int]
+"""(scheme, parameters, valence): a row of the newest results."""
+
+
+def stored(row: Row, name: str) -> Value:
+    """The stored ``lambda``, ``mu`` or ``p_star`` of a row, as written by the sweep (decimal strings, exact)."""
+    text = {"lambda": row.lambda_, "mu": row.mu, "p_star": row.p_star}[name]
+    data = None if text is None else json.loads(text)
+    return data if isinstance(data, dict | str) else None
+
+
+def gap(row: Row) -> Ball | None:
+    """An enclosure of λ − μ from the stored balls: midpoint mid(λ) − mid(μ), radius rad(λ) + rad(μ), both computed
+    exactly in decimal (an inexact step raises), so it contains every difference of the two enclosed values
+    (umlauf2000 Thm 3.1 asks λ > μ). None where either is not computed."""
+    lam, mu = stored(row, "lambda"), stored(row, "mu")
+    if not isinstance(lam, dict) or not isinstance(mu, dict):
+        return None
+    digits = sum(len(s) for b in (lam, mu) for s in b.values())
+    with localcontext() as context:
+        context.prec = 2 * digits + 10
+        context.traps[Inexact] = True
+        mid = Decimal(lam["mid"]) - Decimal(mu["mid"])
+        rad = Decimal(lam["rad"]) + Decimal(mu["rad"])
+        return {"mid": _text(mid), "rad": _text(rad)}
+
+
+def _text(value: Decimal) -> str:
+    """A decimal in Python's shortest exact spelling ('0.125', '2.2e-39'), normalised in the caller's context (whose
+    precision must hold every digit)."""
+    if value == 0:
+        return "0"
+    text = str(value.normalize()).lower()
+    return text.replace("e+", "e")
+
+
+def warm_ups(rows: dict[Key, Row]) -> set[Key]:
+    """The rows that were the first task of their worker process: its earliest result, ties broken by the largest
+    valence (the sweep starts the largest valences first, sweep.engine.pending), so their time includes the worker's
+    start-up (imports, caches). Rows of tasks whose worker died (worker '-') are none."""
+    first: dict[str, tuple[str, int, Key]] = {}
+    for key, row in rows.items():
+        if row.worker == "-":
+            continue
+        rank = (row.created, -row.valence, key)
+        if row.worker not in first or rank < first[row.worker]:
+            first[row.worker] = rank
+    return {key for _, _, key in first.values()}
+
+
+def as_float(value: Value) -> tuple[float | None, float, bool]:
+    """(midpoint, radius, infinite) of a stored value, as floats for drawing only."""
+    if value is None:
+        return None, 0.0, False
+    if isinstance(value, str):
+        return None, 0.0, value == "inf"
+    return float(Decimal(value["mid"])), float(Decimal(value["rad"])), False
