@@ -300,16 +300,16 @@ def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixt
     _execute(after, "UPDATE results SET verdict = 'inconclusive', reason = 'undecided' WHERE valence = 5")
     capsys.readouterr()
     assert main(["report", str(after), "--against", str(before), "--json"]) == 1
-    assert json.loads(capsys.readouterr().out)["worse"] == [5]
+    assert json.loads(capsys.readouterr().out)["worse"] == [{"scheme": "loop", "valence": 5}]
     assert main(["report", str(after), "--against", str(before), "--out", str(tmp_path / "r")]) == 1
     text = (tmp_path / "r" / "report.md").read_text()
-    assert "| loop | 5 | certified | inconclusive | **yes** |" in text
+    assert "| loop | 5 | certified | inconclusive | **worse** |" in text
     assert "| loop | 3..4, 6..8 | - | 5 | - |" in text
     # a refuted valence that is certified the next night contradicts one of them: also worse
     _execute(before, "UPDATE results SET verdict = 'refuted' WHERE valence = 6")
     capsys.readouterr()
     assert main(["report", str(after), "--against", str(before), "--json"]) == 1
-    assert json.loads(capsys.readouterr().out)["worse"] == [5, 6]
+    assert [w["valence"] for w in json.loads(capsys.readouterr().out)["worse"]] == [5, 6]
 
 
 def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

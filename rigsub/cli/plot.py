@@ -20,12 +20,15 @@ from rigsub.schemes import SCHEMES, scheme_names
 
 
 def add_parser(sub: Any) -> None:
-    """Add ``plot`` (the characteristic map's control net and rings as an image) to the subcommands."""
+    """Add ``plot`` (the characteristic map's control net and rings as a PNG, SVG or PDF image) to the subcommands."""
     p = sub.add_parser(
         "plot",
-        help="draw the characteristic map (control net and a few rings) as a PNG",
-        description="Draws the control net of the normalised segment with its rotations and a few rings of the "
-        "characteristic map (umlauf2000 Fig. 3.1). Needs matplotlib (pip install 'rigsub[plot]').",
+        help="draw the characteristic map (control net and a few rings) as PNG, SVG or PDF",
+        description="Certifies one valence, then draws, left, the control net of the normalised segment 0 (red) "
+        "with its n - 1 rotations (grey) and, right, --rings rings of the characteristic map, ring m scaled by "
+        "lambda^m, segment 0 orange (umlauf2000 Fig. 3.1). The title names the scheme, n, the verdict and lambda. "
+        "The format follows the suffix of --out (.png; .svg and .pdf are vector). Needs matplotlib "
+        "(pip install 'rigsub[plot]').",
     )
     add_scheme_choice(p)
     p.add_argument("--valence", "-n", required=True, metavar="N", help="one valence")

@@ -185,9 +185,9 @@ def compare(now: dict[Key, Row], previous: dict[Key, Row]) -> list[Change]:
     only one of them, with the kind of its change; consecutive valences of a scheme that changed alike (same verdicts
     and detail) make one Change."""
     single = []
-    for key in sorted(set(now) | set(previous), key=lambda k: (k[0], k[1], k[2])):
+    keys = {key: (now.get(key) or previous[key]).label() for key in set(now) | set(previous)}
+    for key, label in sorted(keys.items(), key=lambda item: (item[1], item[0][2])):
         new, old = now.get(key), previous.get(key)
-        label = (new or old).label()  # type: ignore[union-attr]
         if new is None:
             assert old is not None
             single.append(Change(label, (key[2],), old.verdict, "missing", "not in this store", "missing"))

@@ -7,9 +7,9 @@ from pathlib import Path
 
 from rigsub.analysis.characteristic import CharacteristicMap
 from rigsub.exact.bernstein import TensorBezier, TriBezier
-from rigsub.kernel.errors import RigsubError
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.patches import PatchLayout
+from rigsub.ui.style import figures, save
 
 SAMPLES = 12
 
@@ -56,41 +56,41 @@ def _net_edges(cmap: CharacteristicMap, layout: PatchLayout) -> list[tuple[compl
 def plot_characteristic_map(
     cmap: CharacteristicMap, layout: PatchLayout, path: Path, title: str, rings: int = 4
 ) -> Path:
-    """Write a PNG of the control net of segment 0 (rotated to all segments) and ``rings`` rings of the map."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise RigsubError("plotting needs matplotlib: pip install 'rigsub[plot]'") from None
+    """Write an image (format by the suffix of ``path``: .png, .svg or .pdf) of the control net of segment 0 (red)
+    with its n − 1 rotations (grey), and ``rings`` rings of the map: ring m is the normalised segment's image scaled
+    by λ^m (umlauf2000 Fig. 3.1), segment 0 orange, its rotations blue."""
     n = cmap.valence
     lam = float(cmap.eigenvalue.mid())
     rotations = [cmath.exp(2j * cmath.pi * k / n) for k in range(n)]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6))
-    for a, b in _net_edges(cmap, layout):
-        for w in rotations:
-            left.plot([(a * w).real, (b * w).real], [(a * w).imag, (b * w).imag], color="0.55", lw=0.6)
-    for z in cmap.control.values():
-        c = _to_complex(z)
-        left.plot([c.real], [c.imag], "o", color="tab:red", ms=2.5)
-    left.set_title("control net of the normalised segment (red) and its rotations")
-    curves = _cell_curves(cmap)
-    for m in range(rings):
-        scale = lam**m
-        for k, w in enumerate(rotations):
-            for curve in curves:
-                xs = [(z * w * scale).real for z in curve]
-                ys = [(z * w * scale).imag for z in curve]
-                right.plot(xs, ys, color="tab:blue" if k else "tab:orange", lw=0.5)
-    right.set_title(f"{rings} rings of the characteristic map (segment 0 in orange)")
-    for axis in (left, right):
-        axis.set_aspect("equal")
-        axis.axhline(0, color="0.85", lw=0.5)
-        axis.axvline(0, color="0.85", lw=0.5)
-    fig.suptitle(title)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
+    with figures() as plt:
+        fig, (left, right) = plt.subplots(1, 2, figsize=(11, 5.6), layout="constrained")
+        for a, b in _net_edges(cmap, layout):
+            for k, w in enumerate(rotations):
+                colour, width, layer = ("tab:red", 0.9, 3) if k == 0 else ("0.6", 0.6, 2)
+                left.plot(
+                    [(a * w).real, (b * w).real], [(a * w).imag, (b * w).imag], color=colour, lw=width, zorder=layer
+                )
+        for z in cmap.control.values():
+            c = _to_complex(z)
+            left.plot([c.real], [c.imag], "o", color="tab:red", ms=2.5, zorder=4)
+        left.set_title(f"control net of segment 0 (red) and its {n - 1} rotations (grey)")
+        curves = _cell_curves(cmap)
+        for m in range(rings):
+            scale = lam**m
+            for k, w in enumerate(rotations):
+                for curve in curves:
+                    xs = [(z * w * scale).real for z in curve]
+                    ys = [(z * w * scale).imag for z in curve]
+                    right.plot(xs, ys, color="tab:blue" if k else "tab:orange", lw=0.5)
+        right.set_title(f"{rings} rings of the map, ring m scaled by λᵐ (segment 0 orange)")
+        for axis in (left, right):
+            axis.set_aspect("equal")
+            axis.grid(False)
+            axis.axhline(0, color="0.85", lw=0.5)
+            axis.axvline(0, color="0.85", lw=0.5)
+            axis.set_xlabel("x₁ (dimensionless)")
+            axis.set_ylabel("x₂ (dimensionless)")
+        fig.suptitle(f"{title}, λ = {lam:.6f}")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        (written,) = save(fig, path.parent / path.stem, [path.suffix.lower().lstrip(".")])
+    return written

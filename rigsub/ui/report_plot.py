@@ -61,10 +61,11 @@ QUANTITIES = {
 
 def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats: Sequence[str]) -> list[Path]:
     """Draw ``quantity`` against the valence: one colour per curve, one marker per verdict (VERDICT_MARKERS), error
-    bars where an enclosure is wider than the line (else the largest radius is stated on the figure), p* = ∞ as a
-    triangle on a dashed line at the top labelled ∞, the first task of each worker hollow and grey (its time includes
-    the worker's start-up). Every marker group carries an SVG id ``quantity:label:kind`` (kind a verdict, ``inf`` or
-    ``warm-up``). Returns the files written, one per format."""
+    bars where an enclosure is wider than the line (else the largest radius is stated under the axes), p* = ∞ as a
+    triangle on a dashed line at the top labelled ∞ (hollow when not certified), the first task of each worker as a
+    hollow circle off the line (its time includes the worker's start-up). A line joins consecutive valences only.
+    Every marker group carries an SVG id ``quantity:label:kind`` (kind a verdict, ``inf``, ``inf:VERDICT`` or
+    ``warm-up``; error bars ``enclosure``). Returns the files written, one per format."""
     with figures() as plt:
         from matplotlib.lines import Line2D
         from matplotlib.ticker import MaxNLocator
@@ -107,7 +108,8 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
                     ecolor=colour,
                     elinewidth=0.8,
                 )
-                bars.set_gid(f"{quantity.stem}:{curve.label}:enclosure")
+                (collection,) = bars.lines[2]  # the vertical bars
+                collection.set_gid(f"{quantity.stem}:{curve.label}:enclosure")
         if has_infinite:
             axes.axhline(top, color="#9e9e9e", linestyle="--", linewidth=0.7)
             axes.set_ylim(low - 0.08 * span, top + 0.08 * span)
@@ -140,7 +142,7 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
             handles = []
         handles += [
             Line2D([], [], linestyle="none", label=_legend_text(kind), **_marker(kind, "#424242"))
-            for kind in (*VERDICT_MARKERS, "inf", "warm-up")
+            for kind in (*VERDICT_MARKERS, "inf", *(f"inf:{v}" for v in VERDICT_MARKERS), "warm-up")
             if kind in present
         ]
         axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
@@ -164,14 +166,18 @@ def _kinds(points: Sequence[Point]) -> list[tuple[str, list[Point]]]:
     """The points grouped by how they are marked: ``inf``, ``warm-up``, else their verdict."""
     groups: dict[str, list[Point]] = {}
     for p in points:
-        kind = "inf" if p.infinite else "warm-up" if p.warm_up else p.verdict
+        kind = p.verdict
+        if p.infinite:
+            kind = "inf" if p.verdict == "certified" else f"inf:{p.verdict}"
+        elif p.warm_up:
+            kind = "warm-up"
         groups.setdefault(kind, []).append(p)
     return sorted(groups.items())
 
 
 def _marker(kind: str, colour: str) -> dict[str, Any]:
-    if kind == "inf":
-        return {"marker": "^", "color": colour, "markersize": 6}
+    if kind.startswith("inf"):
+        return {"marker": "^", "color": colour, "markersize": 6, "fillstyle": "full" if kind == "inf" else "none"}
     if kind == "warm-up":
         return {"marker": "o", "fillstyle": "none", "color": colour, "markeredgewidth": 1.0, "markersize": 7}
     style = VERDICT_MARKERS.get(kind, VERDICT_MARKERS["error"])
@@ -179,6 +185,8 @@ def _marker(kind: str, colour: str) -> dict[str, Any]:
 
 
 def _legend_text(kind: str) -> str:
+    if kind.startswith("inf:"):
+        return f"p* = ∞, {kind[4:]}"
     return {
         "inf": "p* = ∞ (bounded curvature)",
         "warm-up": "first task of a worker (start-up included)",
