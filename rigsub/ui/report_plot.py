@@ -63,7 +63,8 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
     """Draw ``quantity`` against the valence: one colour per curve, one marker per verdict (VERDICT_MARKERS), error
     bars where an enclosure is wider than the line (else the largest radius is stated under the axes), p* = ∞ as a
     triangle on a dashed line at the top labelled ∞ (hollow when not certified), the first task of each worker as a
-    hollow circle off the line (its time includes the worker's start-up). A line joins consecutive valences only.
+    hollow circle off the line (its time includes the worker's start-up). A line joins consecutive valences only;
+    each curve's markers are a little smaller than the one's before, so that equal values of two schemes both show.
     Every marker group carries an SVG id ``quantity:label:kind`` (kind a verdict, ``inf``, ``inf:VERDICT`` or
     ``warm-up``; error bars ``enclosure``). Returns the files written, one per format."""
     with figures() as plt:
@@ -92,7 +93,7 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
                 present.add(kind)
                 xs = [p.valence for p in members]
                 ys = [top if p.infinite else p.mid for p in members]
-                style = _marker(kind, colour)
+                style = {**_marker(kind, colour), "markersize": max(3.0, 6.5 - 1.5 * index)}  # overlaps stay seen
                 (artist,) = axes.plot(xs, ys, linestyle="none", **style)
                 artist.set_gid(f"{quantity.stem}:{curve.label}:{kind}")
             for p in line:
@@ -253,7 +254,7 @@ def plot_c1_map(grid: Grid, stem: Path, formats: Sequence[str]) -> list[Path]:
                 for verdict in VERDICT_MARKERS:
                     marked = [(x, y) for x, y, v in drawn if v == verdict]
                     if marked:
-                        style = {**_marker(verdict, colour), "markersize": 2.5 if verdict == "certified" else 4}
+                        style = {**_marker(verdict, colour), "markersize": 2.5 if verdict == "certified" else 3.5}
                         (artist,) = axes.plot([x for x, _ in marked], [y for _, y in marked], linestyle="none", **style)
                         artist.set_gid(f"{name}:n={n}:{verdict}")
             axes.set_xlabel(f"parameter {grid.parameter}")
