@@ -298,3 +298,23 @@ def test_without_matplotlib_the_report_has_no_figures_but_its_files(
     assert main(["report", str(before), "--out", str(tmp_path)]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.json", "report.md"]
     assert "no figures" in capsys.readouterr().err
+
+
+def test_the_c1_map_draws_the_verdicts_of_the_parameter_sweep(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    store, out = tmp_path / "grid.db", tmp_path / "out"
+    argv = ["sweep", "loop", "-n", "3..4", "--param", "alpha=0..1:5", "--store", str(store), "--workers", "1"]
+    assert main([*argv, "--progress", "never"]) == 1  # refuted cells
+    code, data = report_json(capsys, str(store), "--out", str(out), "--format", "svg")
+    (c1,) = data["c1_maps"]
+    assert c1["parameter"] == "alpha" and c1["values"] == ["0", "1/4", "1/2", "3/4", "1"]
+    root = svg(out / "c1-map-loop.svg")
+    assert {"C1 map of loop", "parameter alpha", "valence n", "certified", "refuted"} <= set(texts(root))
+    for n in (3, 4):
+        refuted = c1["verdicts"][str(n)].count("refuted")
+        certified = c1["verdicts"][str(n)].count("certified")
+        assert 0 < refuted < 5 and refuted + certified == 5, c1["verdicts"]
+        assert len(markers(root, f"λ:n={n}:refuted")) == refuted
+        assert len(markers(root, f"λ:n={n}:certified")) == certified
+    assert data["figures"] == [f"{stem}.svg" for stem in ("lambda", "mu", "gap", "p_star", "seconds", "c1-map-loop")]

@@ -198,7 +198,7 @@ def compare(now: dict[Key, Row], previous: dict[Key, Row]) -> list[Change]:
         details = []
         for name, title in (("lambda", "λ"), ("mu", "μ"), ("p_star", "p*")):
             before, after = stored(old, name), stored(new, name)
-            if before != after:
+            if before != after and (after is not None or new.verdict == old.verdict):  # else the verdict says it
                 details.append(f"{title} {' -> '.join(_show_pair(before, after))}")
         if new.verdict != old.verdict or details:
             if new.verdict != old.verdict:

@@ -136,7 +136,7 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
                 if any(p.mid is None and not p.infinite for p in c.points)
             ]
             if absent:
-                note += "\nnot computed (the verdict was reached without it): " + "; ".join(absent)
+                note += "\nno value (decided without it, or failed): " + "; ".join(absent)
             axes.annotate(note, (0.0, -0.14), xycoords="axes fraction", fontsize=7, color="#616161", va="top")
         handles = [Line2D([], [], color=colours[i % len(colours)], label=c.label) for i, c in enumerate(curves)]
         if len(handles) > 12:
