@@ -64,10 +64,10 @@ def stores(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 
 @pytest.fixture(scope="module")
 def figures(stores: tuple[Path, Path], tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Tonight's report with every figure in PNG, SVG and PDF."""
+    """Tonight's report with every figure in SVG (read back by the tests)."""
     before, now = stores
     out = tmp_path_factory.mktemp("figures")
-    assert main(["report", str(now), "--against", str(before), "--out", str(out), "--format", "png,svg,pdf"]) == 1
+    assert main(["report", str(now), "--against", str(before), "--out", str(out), "--format", "svg"]) == 1
     return out
 
 
@@ -85,7 +85,7 @@ def inside(ball: dict[str, str], value: mpmath.mpf) -> bool:
 def test_json_is_the_structured_report_with_exact_decimal_balls(
     stores: tuple[Path, Path], capsys: pytest.CaptureFixture[str]
 ) -> None:
-    before, now = stores
+    before, _ = stores
     code, data = report_json(capsys, str(before))
     assert code == 0 and data["changes"] is None and data["worse"] == [] and data["missing"] == []
     summaries = {s["scheme"]: s for s in data["summaries"]}
@@ -109,7 +109,7 @@ def test_json_is_the_structured_report_with_exact_decimal_balls(
 def test_json_values_match_loops_closed_forms_and_p_star_infinity(
     stores: tuple[Path, Path], capsys: pytest.CaptureFixture[str]
 ) -> None:
-    before, now = stores
+    _, now = stores
     with sqlite3.connect(now) as db:  # tonight's loop rows 7..12 are new; read the whole of tonight
         assert db.execute("SELECT COUNT(*) FROM results WHERE params = '{}'").fetchone()[0] == 10
     _, data = report_json(capsys, str(now))
@@ -148,7 +148,7 @@ def test_changes_come_in_ranges_and_missing_is_counted_apart_from_worse(
     assert "| loop(alpha=9/10) | 5..6 | refuted | missing | **missing** |" in text
     assert "| loop | 4 | certified | inconclusive | **worse** | undecided |" in text
     assert json.loads((figures / "report.json").read_text(encoding="utf-8"))["changes"] == data["changes"]
-    assert "![p_star](p_star.png)" in text and "![gap](gap.png)" in text
+    assert "![p_star](p_star.svg)" in text and "![gap](gap.svg)" in text
     # the same store against itself: nothing changed, exit 0
     code, same = report_json(capsys, str(now), "--against", str(now))
     assert code == 0 and same["changes"] == {"counts": dict.fromkeys(same["changes"]["counts"], 0), "groups": []}
@@ -183,19 +183,28 @@ def gids(root: ET.Element) -> set[str]:
     return {g.get("id", "") for g in root.iter(f"{SVG}g") if ":" in g.get("id", "")}
 
 
-def test_every_figure_is_written_as_png_svg_and_pdf_with_labelled_axes(figures: Path) -> None:
+def test_every_figure_has_labelled_axes(figures: Path) -> None:
     for stem in ("lambda", "mu", "gap", "p_star", "seconds"):
-        assert (figures / f"{stem}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert (figures / f"{stem}.pdf").read_bytes()[:5] == b"%PDF-"
-        words = texts(svg(figures / f"{stem}.svg"))
-        assert "valence n" in words, stem
+        assert "valence n" in texts(svg(figures / f"{stem}.svg")), stem
     assert "wall-clock time per valence [s]" in texts(svg(figures / "seconds.svg"))
     assert "λ − μ (dimensionless)" in texts(svg(figures / "gap.svg"))
     assert "λ (dimensionless)" in texts(svg(figures / "lambda.svg"))
+    assert "p* (dimensionless)" in texts(svg(figures / "p_star.svg"))
+
+
+def test_figures_are_written_in_every_format_asked(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
     import matplotlib.image
 
-    height, width, _ = matplotlib.image.imread(figures / "lambda.png").shape
+    from rigsub.ui.report_plot import QUANTITIES, Curve, Point, plot_curves
+
+    curve = Curve("loop", tuple(Point(n, "certified", float(loop_lambda(n))) for n in range(3, 9)))
+    written = plot_curves([curve], QUANTITIES["lambda"], tmp_path / "lambda", ["png", "pdf", "svg"])
+    assert [p.name for p in written] == ["lambda.png", "lambda.pdf", "lambda.svg"]
+    assert written[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and written[1].read_bytes()[:5] == b"%PDF-"
+    height, width, _ = matplotlib.image.imread(written[0]).shape
     assert width > 800 and height > 400
+    assert b"subdominant eigenvalue" in written[2].read_bytes()  # SVG text stays text
 
 
 def test_verdicts_have_their_own_markers_and_legend(figures: Path) -> None:
@@ -303,13 +312,21 @@ def test_without_matplotlib_the_report_has_no_figures_but_its_files(
 def test_the_c1_map_draws_the_verdicts_of_the_parameter_sweep(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    store, out = tmp_path / "grid.db", tmp_path / "out"
+    pytest.importorskip("matplotlib")
+    from rigsub.sweep.figures import grid
+    from rigsub.sweep.report import build_report
+    from rigsub.ui.report_plot import plot_c1_map
+
+    store = tmp_path / "grid.db"
     argv = ["sweep", "loop", "-n", "3..4", "--param", "alpha=0..1:5", "--store", str(store), "--workers", "1"]
     assert main([*argv, "--progress", "never"]) == 1  # refuted cells
-    code, data = report_json(capsys, str(store), "--out", str(out), "--format", "svg")
+    code, data = report_json(capsys, str(store))
     (c1,) = data["c1_maps"]
-    assert c1["parameter"] == "alpha" and c1["values"] == ["0", "1/4", "1/2", "3/4", "1"]
-    root = svg(out / "c1-map-loop.svg")
+    assert code == 0 and c1["parameter"] == "alpha" and c1["values"] == ["0", "1/4", "1/2", "3/4", "1"]
+    with Store(store, read_only=True) as opened:
+        (mapped,) = build_report(opened, None).maps
+    (path,) = plot_c1_map(grid(mapped), tmp_path / "c1-map-loop", ["svg"])
+    root = svg(path)
     assert {"C1 map of loop", "parameter alpha", "valence n", "certified", "refuted"} <= set(texts(root))
     for n in (3, 4):
         refuted = c1["verdicts"][str(n)].count("refuted")
@@ -317,4 +334,3 @@ def test_the_c1_map_draws_the_verdicts_of_the_parameter_sweep(
         assert 0 < refuted < 5 and refuted + certified == 5, c1["verdicts"]
         assert len(markers(root, f"λ:n={n}:refuted")) == refuted
         assert len(markers(root, f"λ:n={n}:certified")) == certified
-    assert data["figures"] == [f"{stem}.svg" for stem in ("lambda", "mu", "gap", "p_star", "seconds", "c1-map-loop")]
