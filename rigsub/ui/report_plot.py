@@ -114,7 +114,7 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
         if has_infinite:
             axes.axhline(top, color="#9e9e9e", linestyle="--", linewidth=0.7)
             axes.set_ylim(low - 0.08 * span, top + 0.08 * span)
-            ticks = [t for t in axes.get_yticks() if low - 0.08 * span <= t < top - 0.05 * span]
+            ticks = [t for t in axes.get_yticks() if finite and low - 0.08 * span <= t < top - 0.05 * span]
             axes.set_yticks([*ticks, top], [*(f"{t:g}" for t in ticks), "∞"])
         if quantity.log:
             axes.set_yscale("log")
