@@ -440,11 +440,9 @@ def markdown(report: Report) -> str:
         if path.stem not in embedded or (embedded[path.stem].endswith(".pdf") and path.suffix != ".pdf"):
             embedded[path.stem] = path.name
     if embedded:
-        lines += ["", "## Figures", ""]
-        lines += [
-            f"[{stem} (PDF)]({name})" if name.endswith(".pdf") else f"![{stem}]({name})"
-            for stem, name in embedded.items()
-        ]
+        lines += ["", "## Figures"]
+        for stem, name in embedded.items():
+            lines += ["", f"[{stem} (PDF)]({name})" if name.endswith(".pdf") else f"![{stem}]({name})"]
     return "\n".join(lines) + "\n"
 
 
