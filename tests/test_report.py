@@ -124,6 +124,37 @@ def test_json_values_match_loops_closed_forms_and_p_star_infinity(
     assert inside(rows[3]["p_star"], p_star(loop_lambda(3), mpmath.mpf(1) / 8))
 
 
+def test_report_balls_are_short_and_contain_the_stored_ones(
+    stores: tuple[Path, Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    from fractions import Fraction
+
+    _, now = stores
+    _, data = report_json(capsys, str(now))
+    shown = {(r["scheme"], r["valence"]): r for r in data["valences"]}
+    with Store(now, read_only=True) as store:
+        for row in store.rows():
+            for name, text in (("lambda", row.lambda_), ("mu", row.mu), ("p_star", row.p_star)):
+                kept, ball = None if text is None else json.loads(text), shown[(row.label(), row.valence)][name]
+                if not isinstance(kept, dict):
+                    assert ball == kept
+                    continue
+                assert len(Decimal(ball["mid"]).as_tuple().digits) <= 40 and len(ball["rad"]) <= 8
+                low, high = Fraction(kept["mid"]) - Fraction(kept["rad"]), Fraction(kept["mid"]) + Fraction(kept["rad"])
+                assert Fraction(ball["mid"]) - Fraction(ball["rad"]) <= low and high <= Fraction(
+                    ball["mid"]
+                ) + Fraction(ball["rad"])
+
+
+def test_a_long_midpoint_is_rounded_outward() -> None:
+    from rigsub.sweep.values import readable
+
+    long = {"mid": "3." + "9" * 93 + "33247784", "rad": "1.82758343e-307"}  # p* = 4, at a high precision
+    assert readable(long) == {"mid": "4", "rad": "6.7e-94"}  # 4 − mid = (1 − 0.33247784)·10^-93, rounded up
+    assert readable({"mid": "0.125", "rad": "0"}) == {"mid": "0.125", "rad": "0"}  # short enough: as stored
+    assert readable("inf") == "inf" and readable(None) is None
+
+
 def test_changes_come_in_ranges_and_missing_is_counted_apart_from_worse(
     stores: tuple[Path, Path], capsys: pytest.CaptureFixture[str], figures: Path
 ) -> None:

@@ -21,7 +21,7 @@ from typing import Any
 
 from rigsub.sweep.store import Row, Store
 from rigsub.sweep.tasks import ERROR
-from rigsub.sweep.values import Ball, Key, Value, gap, stored, warm_ups
+from rigsub.sweep.values import Ball, Key, Value, gap, readable, stored, warm_ups
 from rigsub.ui.ranges import ranges, ranges_text
 
 VERDICTS = ("certified", "refuted", "inconclusive", ERROR)
@@ -76,7 +76,7 @@ class Summary:
         """The summary as JSON: valences per verdict as [first, last] runs, gaps as decimal balls."""
 
         def extreme(value: tuple[int, Ball] | None) -> dict[str, Any] | None:
-            return None if value is None else {"valence": value[0], "gap": value[1]}
+            return None if value is None else {"valence": value[0], "gap": readable(value[1])}
 
         return {
             "scheme": self.label,
@@ -328,8 +328,9 @@ def c1_maps(rows: dict[Key, Row]) -> list[C1Map]:
 
 def valence_rows(rows: dict[Key, Row]) -> list[dict[str, Any]]:
     """Every newest row as JSON: scheme, valence, verdict, reason, the enclosures of λ, μ, λ − μ and p* (decimal
-    balls exactly as stored, p* "inf" for bounded curvature, null where not computed), the time and whether it was
-    the first task of its worker."""
+    balls, rounded outward to READABLE_DIGITS significant digits where the store holds more: each contains the
+    stored ball; p* "inf" for bounded curvature, null where not computed), the time and whether it was the first
+    task of its worker."""
     first = warm_ups(rows)
     return [
         {
@@ -337,10 +338,10 @@ def valence_rows(rows: dict[Key, Row]) -> list[dict[str, Any]]:
             "valence": r.valence,
             "verdict": r.verdict,
             "reason": r.reason,
-            "lambda": stored(r, "lambda"),
-            "mu": stored(r, "mu"),
-            "gap": gap(r),
-            "p_star": stored(r, "p_star"),
+            "lambda": readable(stored(r, "lambda")),
+            "mu": readable(stored(r, "mu")),
+            "gap": readable(gap(r)),
+            "p_star": readable(stored(r, "p_star")),
             "curvature": r.curvature,
             "seconds": r.seconds,
             "first_task": (r.scheme, r.params, r.valence) in first,

@@ -1,10 +1,11 @@
-"""The stored enclosures of a row (λ, μ, p*) as decimal balls, the spectral gap λ − μ as an exact decimal ball, and
-which rows were the first task of their worker (their time includes the worker's start-up)."""
+"""The stored enclosures of a row (λ, μ, p*) as decimal balls, the spectral gap λ − μ as an exact decimal ball, balls
+rounded outward to a readable length, and which rows were the first task of their worker (their time includes the
+worker's start-up)."""
 
 from __future__ import annotations
 
 import json
-from decimal import Decimal, Inexact, localcontext
+from decimal import ROUND_CEILING, ROUND_HALF_EVEN, Decimal, Inexact, localcontext
 
 from rigsub.sweep.store import Row
 
@@ -39,6 +40,35 @@ def gap(row: Row) -> Ball | None:
         mid = Decimal(lam["mid"]) - Decimal(mu["mid"])
         rad = Decimal(lam["rad"]) + Decimal(mu["rad"])
         return {"mid": _text(mid), "rad": _text(rad)}
+
+
+READABLE_DIGITS = 40
+"""Significant digits of a midpoint in the report (the store keeps every digit)."""
+
+
+def readable(value: Value, digits: int = READABLE_DIGITS) -> Value:
+    """A ball with its midpoint rounded to ``digits`` significant digits and its radius widened by the rounding
+    error, then rounded up to two significant digits: the new ball contains the old one (|x − m'| ≤ |x − m| +
+    |m − m'|), so it still encloses the value. "inf" and None are returned as they are."""
+    if not isinstance(value, dict):
+        return value
+    mid, rad = Decimal(value["mid"]), Decimal(value["rad"])
+    if len(mid.as_tuple().digits) <= digits:
+        return value
+    with localcontext() as context:
+        context.prec = digits
+        context.rounding = ROUND_HALF_EVEN
+        short = +mid
+    with localcontext() as context:
+        context.prec = 2 * len(value["mid"]) + len(value["rad"]) + 10
+        context.traps[Inexact] = True
+        wide = rad + abs(mid - short)
+        with localcontext() as upward:
+            upward.prec = 2
+            upward.rounding = ROUND_CEILING
+            upward.traps[Inexact] = False
+            wide = +wide
+        return {"mid": _text(short), "rad": _text(wide)}
 
 
 def _text(value: Decimal) -> str:
