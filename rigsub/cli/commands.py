@@ -9,8 +9,8 @@ SUMMARIES: dict[str, str] = {
     "certify": "prove (or refute) C1 at a range of valences and write certificates",
     "check": "re-verify certificates with the independent checker",
     "sweep": "certify a valence range in parallel into a resumable store",
-    "report": "summarise a store, compare it with a previous one, write markdown and plots",
-    "plot": "draw the characteristic map (control net and a few rings) as a PNG",
+    "report": "summarise a store, compare it with a previous one, write markdown, JSON and figures",
+    "plot": "draw the characteristic map (control net and a few rings) as PNG, SVG or PDF",
     "differences": "the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)",
     "schemes": "list the shipped schemes and operators; show a scheme file; export a shipped scheme as a file",
 }
