@@ -28,11 +28,11 @@ from rigsub.analysis.tune import TuneResult, parse_setting, tune_scheme
 from rigsub.certificate import bind_to_scheme, build_certificate
 from rigsub.certificate.binding import bind_to_file
 from rigsub.check.report import CheckReport
-from rigsub.check.verify import check_certificate
+from rigsub.check.verify import check_and_read
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.kernel.errors import RigsubError, SchemaError, Undecided
-from rigsub.kernel.model import read_certificate
+from rigsub.kernel.model import Certificate
 from rigsub.kernel.vocabulary import Verdict
 from rigsub.options import checked_depth, checked_method, checked_precision, checked_valence
 from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file
@@ -213,17 +213,25 @@ def check(certificate: dict[str, Any] | str | Path, *, scheme: FileScheme | str 
 def check_and_bind(certificate: dict[str, Any] | str, scheme: FileScheme | None = None) -> CheckReport:
     """The checker's report on a certificate (parsed or JSON text) and its binding to rigsub's shipped rules, or to
     the scheme file ``scheme`` when given."""
-    report = check_certificate(certificate)
-    if not report.ok:
-        return report
+    return check_bind_and_read(certificate, scheme)[0]
+
+
+def check_bind_and_read(
+    certificate: dict[str, Any] | str, scheme: FileScheme | None = None
+) -> tuple[CheckReport, Certificate | None]:
+    """``check_and_bind``'s report and the certificate as the checker read it (None when unreadable): the
+    certificate is parsed once, by the checker, and the binding reads the checker's parse."""
+    report, parsed = check_and_read(certificate)
+    if not report.ok or parsed is None:
+        return report, parsed
     try:
-        parsed = read_certificate(certificate)
         binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
     except SchemaError as err:
-        return replace(report, ok=False, bound=False, binding=f"not bound: {err}")
+        return replace(report, ok=False, bound=False, binding=f"not bound: {err}"), parsed
     if binding.bound is False:
-        return replace(report, ok=False, bound=False, binding=binding.note, reasons=(f"binding: {binding.note}",))
-    return replace(report, bound=binding.bound, binding=binding.note)
+        failed = replace(report, ok=False, bound=False, binding=binding.note, reasons=(f"binding: {binding.note}",))
+        return failed, parsed
+    return replace(report, bound=binding.bound, binding=binding.note), parsed
 
 
 def subdivision_matrix(scheme: str | Path | Scheme, n: int, **params: object) -> SubdivisionMatrix:

@@ -322,3 +322,17 @@ def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     assert main(["report", str(tmp_path / "missing.db")]) == 2
     assert "no store" in capsys.readouterr().err
     assert main(["check"]) == 2
+
+
+@pytest.mark.parametrize(("scheme", "n"), [("loop", 5), ("catmull-clark", 6), ("doo-sabin", 5), ("midpoint", 3)])
+def test_task_columns_are_those_its_stored_certificate_says(scheme: str, n: int) -> None:
+    """The worker takes a row's columns from the certificate object it wrote; they must be what a reader of the
+    stored text recomputes (the checked store binds every row to them)."""
+    from rigsub.kernel.model import read_certificate
+    from rigsub.sweep.columns import BOUND, certificate_columns
+
+    outcome = run_task(Task(scheme, (), n, 128, None, 6, "auto"))
+    assert outcome["certificate"] is not None, outcome["reason"]
+    recomputed = certificate_columns(read_certificate(zlib.decompress(outcome["certificate"]).decode()))
+    assert {k: outcome[k] for k in BOUND} == recomputed
+    assert recomputed["lambda_"] is not None and json.loads(recomputed["lambda_"])

@@ -63,6 +63,12 @@ GUARD_BITS = 64
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     """Verify a certificate (its JSON text or the parsed JSON). Bad input is a failed check with the reason, never
     an exception; a defect of the checker itself is reported as such, not as a bad certificate."""
+    return check_and_read(source)[0]
+
+
+def check_and_read(source: str | bytes | dict[str, Any]) -> tuple[CheckReport, Certificate | None]:
+    """The report of ``check_certificate`` and the certificate as the checker read it (None when it is unreadable),
+    so that a caller binding the certificate to a scheme does not parse it a second time."""
     start = time.perf_counter()
     certificate: Certificate | None = None
     try:
@@ -70,7 +76,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         certificate = read_certificate(source, reader)
         field_order(reader.orders, certificate.valence)
         verified, bits = _escalating(certificate)
-        return CheckReport(
+        report = CheckReport(
             True,
             certificate.claim.verdict,
             certificate.scheme.name,
@@ -80,6 +86,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
             tuple(verified),
             bits,
         )
+        return report, certificate
     except SchemaError as err:
         reason = f"malformed certificate: {err}"
     except CheckFailure as err:
@@ -88,7 +95,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         reason = f"check failed: the certificate exhausts the checker's resources ({type(err).__name__})"
     except Exception as err:  # a defect of the checker, never a verdict about the certificate
         reason = f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
-    return CheckReport(
+    failed = CheckReport(
         False,
         None if certificate is None else certificate.claim.verdict,
         None if certificate is None else certificate.scheme.name,
@@ -96,6 +103,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         (reason,),
         time.perf_counter() - start,
     )
+    return failed, certificate
 
 
 def _escalating(certificate: Certificate) -> tuple[list[str], int]:

@@ -11,11 +11,11 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from rigsub.api import check_and_bind
+from rigsub.api import check_bind_and_read
 from rigsub.check.files import Unreadable, certificate_paths, read_bounded
 from rigsub.check.report import CheckReport
-from rigsub.kernel.errors import RigsubError, SchemaError
-from rigsub.kernel.model import read_certificate
+from rigsub.kernel.errors import RigsubError
+from rigsub.kernel.model import Certificate
 from rigsub.schemes.file import FileScheme, scheme_from_source
 from rigsub.sweep.columns import BOUND, certificate_columns
 from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
@@ -88,19 +88,16 @@ def _check_one(item: Item, source: SchemeFileSource | None = None) -> tuple[str,
     """The unit of parallel work (runs in a worker process)."""
     assert item.text is not None
     text = item.text if isinstance(item.text, str) else item.text.decode("utf-8", "replace")
-    report = check_and_bind(text, None if source is None else source.scheme())
-    if item.row is not None and report.ok:
-        report = bind_row(report, item.row, item.text)
+    report, certificate = check_bind_and_read(text, None if source is None else source.scheme())
+    if item.row is not None and report.ok and certificate is not None:
+        report = bind_row(report, item.row, certificate)
     return item.name, report
 
 
-def bind_row(report: CheckReport, row: Row, text: bytes | str) -> CheckReport:
-    """A verified certificate must say what its store row says: scheme, parameters, valence, and every bound column
-    (verdict, reason, lambda, mu, p*, curvature, precision, depth), recomputed from the certificate."""
-    try:
-        certificate = read_certificate(text)
-    except SchemaError as err:
-        return replace(report, ok=False, reasons=(f"the row's certificate is unreadable: {err}",))
+def bind_row(report: CheckReport, row: Row, certificate: Certificate) -> CheckReport:
+    """A verified certificate (as the checker read it) must say what its store row says: scheme, parameters,
+    valence, and every bound column (verdict, reason, lambda, mu, p*, curvature, precision, depth), recomputed from
+    the certificate."""
     stored = (scheme_name(row.scheme), json.loads(row.params), row.valence)
     claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
     if stored != claimed:

@@ -7,15 +7,20 @@ import json
 from typing import Any
 
 from rigsub.kernel.balls import ball_to_json, decimal_digits
+from rigsub.kernel.encoding import read_real_ball, real_ball
 from rigsub.kernel.model import Certificate
 
 BOUND = ("verdict", "reason", "lambda_", "mu", "p_star", "curvature", "precision", "depth")
 """The Row fields that must agree with the row's certificate."""
 
 
-def certificate_columns(certificate: Certificate) -> dict[str, Any]:
+def certificate_columns(certificate: Certificate, written: bool = False) -> dict[str, Any]:
     """The bound columns of a store row, from its certificate (balls as decimal JSON at the certificate's
-    precision; exact and repeatable, so a recomputation gives the same text)."""
+    precision; exact and repeatable, so a recomputation gives the same text).
+
+    ``written``: the certificate is the producer's object, not one read from its text; each ball is then taken as
+    a reader of the text gets it back (its radius rounded up to Arb's radius precision), so the columns are those
+    a check of the stored text recomputes, without parsing the whole certificate again."""
     spectrum = certificate.spectrum
     digits = decimal_digits(certificate.precision)
 
@@ -24,6 +29,8 @@ def certificate_columns(certificate: Certificate) -> dict[str, Any]:
             return None
         if isinstance(x, str):
             return json.dumps(x)
+        if written:
+            x = read_real_ball(real_ball(x), "a store column")
         return json.dumps(ball_to_json(x, digits))
 
     return {

@@ -13,7 +13,7 @@ from typing import Any
 
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
-from rigsub.kernel.model import dumps, read_certificate
+from rigsub.kernel.model import dumps
 from rigsub.schemes import FileScheme, Scheme, get_scheme
 from rigsub.schemes.file import scheme_from_source
 from rigsub.sweep.columns import certificate_columns
@@ -77,8 +77,9 @@ def run_task(task: Task) -> dict[str, Any]:
         }
         blob = None
         if result.proofs is not None:
-            text = dumps(build_certificate(result, scheme.patch_layout).to_json())
-            columns = certificate_columns(read_certificate(text))
+            certificate = build_certificate(result, scheme.patch_layout)
+            text = dumps(certificate.to_json())
+            columns = certificate_columns(certificate, written=True)
             blob = zlib.compress(text.encode())  # here, in the worker: the coordinator only stores it
         return {
             **columns,
