@@ -194,18 +194,29 @@ def _read_exact(reader: Reader, data: Any, where: str) -> ExactValue:
 def _compile_object(cls: type) -> ReadFn:
     fields: list[tuple[str, str, ReadFn]] = []
     keys: set[str] = set()
+    # a plain frozen dataclass (no __post_init__, no slots) is filled in directly: the reader supplies every field,
+    # so this is what its __init__ would do, without one object.__setattr__ call per field
+    direct = not hasattr(cls, "__post_init__") and not hasattr(cls, "__slots__")
+    new = object.__new__
 
     def read_object(reader: Reader, data: Any, where: str) -> Any:
         if not isinstance(data, dict):
             raise SchemaError(f"{where or 'the certificate'} must be an object, got {_kind(data)}")
-        for key in data:
-            if key not in keys:
-                raise SchemaError(f"unexpected field {_path(where, brief(key, 200))} (this schema has no such field)")
+        if not keys.issuperset(data):
+            for key in data:
+                if key not in keys:
+                    where_key = _path(where, brief(key, 200))
+                    raise SchemaError(f"unexpected field {where_key} (this schema has no such field)")
+        prefix = f"{where}." if where else ""
         values = {}
         for name, key, fn in fields:
             if key not in data:
                 raise SchemaError(f"missing field {_path(where, key)}")
-            values[name] = fn(reader, data[key], _path(where, key))
+            values[name] = fn(reader, data[key], prefix + key)
+        if direct:
+            obj = new(cls)
+            obj.__dict__.update(values)
+            return obj
         return cls(**values)
 
     _READERS[cls] = read_object

@@ -9,6 +9,7 @@ Every reader bounds the sizes it accepts (rigsub.kernel.limits) before convertin
 from __future__ import annotations
 
 import re
+import typing
 from dataclasses import dataclass
 from typing import Any
 
@@ -36,6 +37,10 @@ def dyadic(x: arf | arb) -> str:
     return f"{int(man)}*2^{int(exp)}"
 
 
+_ZERO = "0*2^0"
+"""dyadic(0): the midpoint of a zero ball and the radius of every exact one."""
+
+
 _DYADICS: dict[str, arf] = {}
 _DYADICS_LIMIT = 4096
 """Recently read dyadic texts (certificates repeat 0, 1/16, ... in every block); bounded."""
@@ -44,15 +49,18 @@ _DYADICS_LIMIT = 4096
 _DYADIC = re.compile(r"(-?[0-9]+)\*2\^(-?[0-9]+)")
 
 
-def read_dyadic(text: Any, where: str) -> arf:
-    """The exact binary number M*2^E (each part a decimal integer of at most MAX_DIGITS digits)."""
+def read_dyadic(text: Any, where: str, suffix: str = "") -> arf:
+    """The exact binary number M*2^E (each part a decimal integer of at most MAX_DIGITS digits); an error names
+    ``where + suffix`` (joined only when there is an error)."""
+    if type(text) is str:
+        known = _DYADICS.get(text)
+        if known is not None:
+            return known
+    where = f"{where}{suffix}"
     if not isinstance(text, str):
         raise SchemaError(f"{where}: expected a dyadic number 'M*2^E', got {brief(text)}")
     if len(text) > 2 * MAX_DIGITS + 8:
         raise SchemaError(f"{where}: an integer of more than {MAX_DIGITS} digits")
-    known = _DYADICS.get(text)
-    if known is not None:
-        return known
     match = _DYADIC.fullmatch(text)
     if match is None:
         raise SchemaError(f"{where}: malformed dyadic number {text[:40]!r} (expected 'M*2^E')")
@@ -71,19 +79,24 @@ def read_dyadic(text: Any, where: str) -> arf:
 
 def real_ball(x: arb) -> dict[str, str]:
     """A real ball, losslessly."""
+    if x.is_exact():  # most recorded balls: exact eigenvalues, zero imaginary parts
+        if x.is_zero():
+            return {"mid": _ZERO, "rad": _ZERO}
+        if x.is_finite():
+            return {"mid": dyadic(x), "rad": _ZERO}
     if not x.is_finite():
         raise ValueError("cannot record a non-finite ball")
     return {"mid": dyadic(x.mid()), "rad": dyadic(x.rad())}
 
 
-def read_real_ball(data: Any, where: str) -> arb:
+def read_real_ball(data: Any, where: str, suffix: str = "") -> arb:
     """The ball [mid - rad, mid + rad]: the midpoint exactly as written, the radius rounded up to Arb's radius
-    precision (never rounded at the working precision)."""
+    precision (never rounded at the working precision); an error names ``where + suffix``."""
     if not isinstance(data, dict) or len(data) != 2 or "mid" not in data or "rad" not in data:
-        raise SchemaError(f"{where}: expected a ball {{'mid', 'rad'}}, got {brief(data, 60)}")
-    mid, rad = read_dyadic(data["mid"], f"{where}.mid"), read_dyadic(data["rad"], f"{where}.rad")
+        raise SchemaError(f"{where}{suffix}: expected a ball {{'mid', 'rad'}}, got {brief(data, 60)}")
+    mid, rad = read_dyadic(data["mid"], where, f"{suffix}.mid"), read_dyadic(data["rad"], where, f"{suffix}.rad")
     if rad < 0:
-        raise SchemaError(f"{where}: negative ball radius")
+        raise SchemaError(f"{where}{suffix}: negative ball radius")
     return arb(mid, rad)
 
 
@@ -92,12 +105,31 @@ def complex_ball(z: acb) -> dict[str, dict[str, str]]:
     return {"re": real_ball(z.real), "im": real_ball(z.imag)}
 
 
+_COMPLEX: dict[tuple[str, str, str, str], acb] = {}
+_COMPLEX_LIMIT = 4096
+"""Recently read complex balls by their four dyadic texts (every block repeats 0, 1/16, ...); bounded."""
+
+
 def read_complex_ball(data: Any, where: str) -> acb:
     """A complex ball {"re": ball, "im": ball} read losslessly from a certificate; SchemaError naming ``where``
     otherwise."""
-    if not isinstance(data, dict) or set(data) != {"re", "im"}:
+    if not isinstance(data, dict) or len(data) != 2 or "re" not in data or "im" not in data:
         raise SchemaError(f"{where}: expected a complex ball {{'re', 'im'}}, got {brief(data, 60)}")
-    return acb(read_real_ball(data["re"], f"{where}.re"), read_real_ball(data["im"], f"{where}.im"))
+    re, im = data["re"], data["im"]
+    key = None
+    if type(re) is dict and type(im) is dict and len(re) == 2 and len(im) == 2:
+        parts = (re.get("mid"), re.get("rad"), im.get("mid"), im.get("rad"))
+        if all(type(p) is str for p in parts):
+            key = typing.cast(tuple[str, str, str, str], parts)
+            known = _COMPLEX.get(key)
+            if known is not None:
+                return known
+    value = acb(read_real_ball(re, where, ".re"), read_real_ball(im, where, ".im"))
+    if key is not None:  # only a ball read in full is remembered
+        if len(_COMPLEX) >= _COMPLEX_LIMIT:
+            _COMPLEX.clear()
+        _COMPLEX[key] = value
+    return value
 
 
 def rational(q: fmpq) -> str:
@@ -106,8 +138,17 @@ def rational(q: fmpq) -> str:
     return str(numerator) if denominator == 1 else f"{numerator}/{denominator}"
 
 
+_RATIONALS: dict[str, fmpq] = {}
+_RATIONALS_LIMIT = 4096
+"""Recently read rational texts; bounded."""
+
+
 def read_rational(text: Any, where: str) -> fmpq:
     """An exact rational 'p/q' or 'p' (q > 0, at most MAX_DIGITS digits each)."""
+    if type(text) is str:
+        known = _RATIONALS.get(text)
+        if known is not None:
+            return known
     if not isinstance(text, str):
         raise SchemaError(f"{where}: expected an exact rational 'p/q', got {brief(text)}")
     if len(text) > 2 * MAX_DIGITS + 2:
@@ -119,7 +160,11 @@ def read_rational(text: Any, where: str) -> fmpq:
     denominator = read_integer_text(match.group(2), where) if match.group(2) is not None else fmpz(1)
     if denominator == 0:
         raise SchemaError(f"{where}: zero denominator")
-    return fmpq(numerator, denominator)
+    value = fmpq(numerator, denominator)
+    if len(_RATIONALS) >= _RATIONALS_LIMIT:
+        _RATIONALS.clear()
+    _RATIONALS[text] = value
+    return value
 
 
 @dataclass(frozen=True)
