@@ -5,6 +5,7 @@ from __future__ import annotations
 import cmath
 
 import numpy as np
+from flint import fmpq
 
 from rigsub.exact.cyclotomic import Exact, exact_ball
 from rigsub.kernel.balls import precision
@@ -13,6 +14,8 @@ from rigsub.subdivision.matrix import SubdivisionMatrix
 
 
 def _float(x: Exact) -> float:
+    if isinstance(x, fmpq):
+        return float(x)
     with precision(64):
         return float(exact_ball(x).real.mid())
 
@@ -56,8 +59,26 @@ class FloatSectors:
 
 
 def float_block(matrix: SubdivisionMatrix, j: int) -> np.ndarray:
-    """Block j as a complex128 array (block 0 carries the centre first, like the exact blocks)."""
-    return FloatSectors(matrix).block(j)
+    """Block j as a complex128 array (block 0 carries the centre first, like the exact blocks), from the entries of
+    the sector rows alone: O(entries) work, not the O(n) sector array of FloatSectors."""
+    n = matrix.valence
+    m = len(matrix.sector_labels)
+    position = {p: i for i, p in enumerate(matrix.sector_labels)}
+    centre = j % n == 0 and matrix.has_center
+    shift = 1 if centre else 0
+    block = np.zeros((m + shift, m + shift), dtype=complex)
+    for i, row in enumerate(matrix.sector_rows):
+        for label, w in row.items():
+            if label == CENTER:
+                if centre:
+                    block[i + 1, 0] = _float(w)
+            else:
+                phase = cmath.exp(2j * cmath.pi * (j * label[0] % n) / n)
+                block[i + shift, shift + position[(label[1], label[2])]] += _float(w) * phase
+    if centre and matrix.centre_row is not None:
+        for label, w in matrix.centre_row.items():
+            block[0, 0 if label == CENTER else 1 + position[(label[1], label[2])]] += _float(w)
+    return block
 
 
 def float_blocks(matrix: SubdivisionMatrix) -> list[np.ndarray]:

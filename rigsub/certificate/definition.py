@@ -20,7 +20,7 @@ def exact_value(x: Exact) -> ExactValue:
     """A rational or an element of Q(zeta_N) in the certificate's exchange form."""
     if isinstance(x, Cyclo):
         return ExactValue(x.field.order, tuple(fmpq(c) for c in x.poly.coeffs()))
-    return ExactValue.of_rational(fmpq(x))
+    return ExactValue(1, (x if type(x) is fmpq else fmpq(x),))
 
 
 def _row_entries(row: Row, n: int) -> tuple[RowEntry, ...]:

@@ -214,7 +214,7 @@ def _compile_object(cls: type) -> ReadFn:
                 raise SchemaError(f"missing field {_path(where, key)}")
             values[name] = fn(reader, data[key], prefix + key)
         if direct:
-            obj = new(cls)
+            obj: Any = new(cls)
             obj.__dict__.update(values)
             return obj
         return cls(**values)
@@ -347,7 +347,9 @@ def _writer_for(cls: type) -> WriteFn:
         return lambda value: value.to_json()
     if dataclasses.is_dataclass(cls):
         names = [(_key(f), f.name) for f in dataclasses.fields(cls)]
-        return lambda value: {key: write(getattr(value, name)) for key, name in names}
+        if hasattr(cls, "__slots__"):
+            return lambda value: {key: write(getattr(value, name)) for key, name in names}
+        return lambda value: {key: write(value.__dict__[name]) for key, name in names}
     if issubclass(cls, enum.Enum):
         return lambda value: value.value
     if cls in (bool, int, str, type(None)):

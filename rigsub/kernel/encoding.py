@@ -192,10 +192,13 @@ class ExactValue:
     def to_json(self) -> str | dict[str, Any]:
         """The certificate form: a rational as its string ("3/8"), anything else as {"order": N, "coeffs": [rational
         strings, low degree first]}."""
+        coeffs = self.coeffs
+        if len(coeffs) == 1:
+            return rational(coeffs[0])
         q = self.rational_value()
         if q is not None:
             return rational(q)
-        return {"order": self.order, "coeffs": [rational(c) for c in self.coeffs]}
+        return {"order": self.order, "coeffs": [rational(c) if c else "0" for c in coeffs]}
 
     @staticmethod
     def read(data: Any, where: str) -> ExactValue:
