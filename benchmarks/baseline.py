@@ -82,9 +82,10 @@ class FloatProgram:
         return count
 
     def seconds(self, batched: bool = False) -> float:
-        start = time.perf_counter()
+        """The CPU time of one run (``run_batched`` with ``batched``), in seconds."""
+        start = time.process_time()
         if batched:
             self.run_batched()
         else:
             self.run()
-        return time.perf_counter() - start
+        return time.process_time() - start

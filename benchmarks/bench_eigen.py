@@ -1,9 +1,12 @@
 """Benchmark of the spectral stage against the float64 baseline (benchmarks/baseline.py) in the same run.
 
-1. Per block: rigsub's certified block spectra (all blocks j = 0..n/2 of one valence) against
-   ``numpy.linalg.eig`` on the same blocks, for n = 5, 50, 500.
-2. End to end: ``rigsub spectrum loop --valence 3..200`` (in this process, caches warm after a first run; and
-   once in a fresh process) against the float program over the same valences, repeats interleaved.
+1. End to end: ``rigsub spectrum loop --valence 3..200`` (in this process, caches warm after a first run; and
+   once in a fresh process, imports included) against the float program over the same valences, repeats
+   interleaved. Issue 14's target: at most 3x the float program (moonshot 2x).
+2. Per block: rigsub's certified block spectra (all blocks j = 0..n/2 of one valence) against
+   ``numpy.linalg.eig`` on the same blocks, for n = 5, 50, 500. Target: at most 4x at n = 5, 2x at n >= 50.
+
+Times are CPU seconds (benchmarks/timing.py); tables give the median (min–max) and the ratio of the medians.
 
     python benchmarks/bench_eigen.py [--repeats 5] [--range 3..200]
 """
@@ -12,13 +15,10 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import subprocess
-import sys
-import time
 
 import numpy as np
 from baseline import FloatProgram
-from timing import command_time, machine, samples, spread
+from timing import command_time, fresh_process_time, machine, samples, spread
 
 from rigsub.analysis.blocks import block_spectra
 from rigsub.approx.float_blocks import float_blocks
@@ -31,8 +31,8 @@ from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 
 def eigen_rows(repeats: int) -> list[str]:
     rows = [
-        "| scheme | n | blocks | certified / block | numpy / block | ratio |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| ratio to numpy | scheme | n | blocks | certified / block | numpy / block |",
+        "|---:|---|---:|---:|---:|---:|",
     ]
     for name in ("loop", "catmull-clark", "doo-sabin", "midpoint"):
         for n in (5, 50, 500):
@@ -51,12 +51,12 @@ def eigen_rows(repeats: int) -> list[str]:
             t_cert, t_np = [], []
             for _ in range(repeats):
                 t_cert += samples(certified, 1)
-                t_np += samples(floating, 1)
+                t_np += samples(floating, 3)  # more samples of the short float call
             k = len(blocks)
             ratio = statistics.median(t_cert) / statistics.median(t_np)
             rows.append(
-                f"| {name} | {n} | {k} | {spread(t_cert, 1e6 / k, 'µs', 0)} | {spread(t_np, 1e6 / k, 'µs', 0)} | "
-                f"{ratio:.1f} |"
+                f"| **{ratio:.1f}** | {name} | {n} | {k} | {spread(t_cert, 1e6 / k, 'µs', 0)} | "
+                f"{spread(t_np, 1e6 / k, 'µs', 0)} |"
             )
     return rows
 
@@ -70,18 +70,17 @@ def end_to_end(span: str, repeats: int) -> list[str]:
         t_rigsub.append(command_time(argv))
         t_float.append(program.seconds())
         t_batched.append(program.seconds(batched=True))
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "rigsub", *argv], check=True, capture_output=True)
-    cold = time.perf_counter() - start
-    ratio = statistics.median(t_rigsub) / statistics.median(t_float)
+    cold_cpu, cold_wall = fresh_process_time(argv)
+    base = statistics.median(t_float)
     return [
-        f"| `rigsub spectrum loop --valence {span}` | time | ratio to float64 |",
-        "|---|---:|---:|",
-        f"| rigsub, warm (in process) | {spread(t_rigsub)} | **{ratio:.2f}** |",
-        f"| rigsub, fresh process (imports, factorisation) | {cold:.2f} s | {cold / statistics.median(t_float):.2f} |",
-        f"| float64 program (baseline.py), one eig per block | {spread(t_float)} | 1 |",
-        f"| float64 program, one stacked eig per valence | {spread(t_batched)} | "
-        f"{statistics.median(t_batched) / statistics.median(t_float):.2f} |",
+        f"| ratio to float64 | `rigsub spectrum loop --valence {span}` | CPU time |",
+        "|---:|---|---:|",
+        f"| **{statistics.median(t_rigsub) / base:.2f}** | rigsub, warm (in process) | {spread(t_rigsub)} |",
+        f"| {cold_cpu / base:.2f} | rigsub, fresh process (imports, factorisation; wall {cold_wall:.2f} s) | "
+        f"{cold_cpu:.2f} s |",
+        f"| 1 | float64 program (baseline.py), one eig per block | {spread(t_float)} |",
+        f"| {statistics.median(t_batched) / base:.2f} | float64 program, one stacked eig per valence | "
+        f"{spread(t_batched)} |",
     ]
 
 

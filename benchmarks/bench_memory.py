@@ -5,7 +5,7 @@ valence alone (caches bounded, nothing kept per valence).
 
 Each run is a fresh Python process (``rigsub COMMAND SCHEME --valence RANGE --no-certificates``, output
 discarded) whose peak resident set size is read from ``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss``;
-prints a markdown table with the ratio range / largest valence.
+prints a markdown table with the ratio range / largest valence (issue 14's target: at most 1.5).
 """
 
 from __future__ import annotations
@@ -15,6 +15,8 @@ import resource
 import subprocess
 import sys
 import time
+
+from timing import machine
 
 PROBE = """
 import contextlib, io, resource, sys
@@ -44,9 +46,10 @@ def main_benchmark() -> None:
     parser.add_argument("--pairs", default="3..300:300,3..600:600", help="RANGE:VALENCE pairs to compare")
     args = parser.parse_args()
     extra = ["--no-certificates"] if args.command == "certify" else []
+    print(f"machine: {machine()}\n")
     print(f"## peak memory of `rigsub {args.command} {args.scheme} --valence RANGE {' '.join(extra)}`\n")
-    print("| range | peak RSS | time | largest valence alone | peak RSS | time | ratio |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("| range / largest valence | range | peak RSS | wall time | largest valence alone | peak RSS | wall time |")
+    print("|---:|---|---:|---:|---:|---:|---:|")
     resource.getrusage(resource.RUSAGE_CHILDREN)
     for pair in args.pairs.split(","):
         span, _, single = pair.partition(":")
@@ -54,8 +57,8 @@ def main_benchmark() -> None:
         range_mb, range_s = peak_rss([*base, span])
         single_mb, single_s = peak_rss([*base, single])
         print(
-            f"| {span} | {range_mb:.0f} MB | {range_s:.1f} s | {single} | {single_mb:.0f} MB | {single_s:.1f} s "
-            f"| {range_mb / single_mb:.2f} |"
+            f"| **{range_mb / single_mb:.2f}** | {span} | {range_mb:.0f} MB | {range_s:.1f} s | {single} | "
+            f"{single_mb:.0f} MB | {single_s:.1f} s |"
         )
 
 

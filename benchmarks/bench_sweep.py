@@ -4,8 +4,10 @@ and a power-law fit.
 
     python benchmarks/bench_sweep.py [--range 3..1000] [--scheme loop] [--no-dask]
 
-Each run starts from an empty store in a temporary directory (the command a nightly job runs) and prints
-markdown tables. Speed-ups are only meaningful on an otherwise idle machine: the header prints the load average.
+Issue 14's target: with 2 workers at most 5x the float64 baseline over the same valences (one core). Each run
+starts from an empty store in a temporary directory (the command a nightly job runs) and prints markdown tables.
+Sweeps are timed by the wall clock (their workers are other processes), the baseline by its CPU time; speed-ups
+are only meaningful on an otherwise idle machine: the header prints the load average.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import tempfile
 from pathlib import Path
 
 from baseline import FloatProgram
-from timing import command_time, machine
+from timing import command_time, fit_line, machine
 
 from rigsub.cli import parse_valences
 from rigsub.sweep.store import Store
@@ -25,20 +27,7 @@ from rigsub.sweep.store import Store
 
 def timed_sweep(scheme: str, span: str, store: Path, *extra: str) -> float:
     argv = ["sweep", scheme, "--valence", span, "--store", str(store), "--progress", "never", *extra]
-    return command_time(argv, accepted=(0, 1, 3))
-
-
-def fit_line(xs: list[float], ys: list[float]) -> tuple[float, float, float]:
-    """Least squares y = a + b x; returns (a, b, R^2)."""
-    n = len(xs)
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxx = sum((x - mx) ** 2 for x in xs)
-    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True))
-    b = sxy / sxx
-    a = my - b * mx
-    residual = sum((y - a - b * x) ** 2 for x, y in zip(xs, ys, strict=True))
-    total = sum((y - my) ** 2 for y in ys)
-    return a, b, 1 - residual / total if total else 1.0
+    return command_time(argv, accepted=(0, 1, 3), wall=True)
 
 
 def dask_sweep(scheme: str, span: str, store: Path, workers: int) -> float | None:
@@ -74,14 +63,14 @@ def main_benchmark() -> None:
         counts[row.verdict] = counts.get(row.verdict, 0) + 1
     verdicts = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
     print(f"## `rigsub sweep {args.scheme} --valence {args.range}` ({len(rows)} valences: {verdicts})\n")
-    print("| run | total | ratio to the float64 baseline (one core) | speed-up over 1 worker |")
-    print("|---|---:|---:|---:|")
-    print(f"| float64 baseline (benchmarks/baseline.py, spectra only) | {baseline:.1f} s | 1 | |")
-    print(f"| 1 worker | {t_one:.1f} s | {t_one / baseline:.2f} | 1 |")
-    print(f"| {cores} workers (local processes) | {t_all:.1f} s | **{t_all / baseline:.2f}** | {t_one / t_all:.2f} |")
+    print("| ratio to the float64 baseline (one core) | run | wall time | speed-up over 1 worker |")
+    print("|---:|---|---:|---:|")
+    print(f"| 1 | float64 baseline (benchmarks/baseline.py, spectra only; CPU time) | {baseline:.1f} s | |")
+    print(f"| {t_one / baseline:.2f} | 1 worker | {t_one:.1f} s | 1 |")
+    print(f"| **{t_all / baseline:.2f}** | {cores} workers (local processes) | {t_all:.1f} s | {t_one / t_all:.2f} |")
     if t_dask is not None:
         ratio, speed_up = t_dask / baseline, t_one / t_dask
-        print(f"| {cores} Dask workers (LocalCluster) | {t_dask:.1f} s | {ratio:.2f} | {speed_up:.2f} |")
+        print(f"| {ratio:.2f} | {cores} Dask workers (LocalCluster) | {t_dask:.1f} s | {speed_up:.2f} |")
     print()
     xs = [float(r.valence) for r in rows]
     ys = [r.seconds for r in rows]
