@@ -41,7 +41,7 @@ from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
-from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
+from rigsub.check.pieces import RegularPieces, check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
 from rigsub.check.ring import name as ring_name
@@ -158,6 +158,7 @@ class _Checker:
         self.scale = 0
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
+        self._pieces: RegularPieces | None = None
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
         self.structure_note += "rotation and reflection symmetric"
 
@@ -558,9 +559,15 @@ class _Checker:
             self.outward.balls(self.entries, self.lam, {(px, py)})
         return self.entries[(px, py)] * _zeta(self.n, s)
 
+    def _regular_pieces(self) -> RegularPieces:
+        """The regular pieces of the certificate's definition (looked up once per check)."""
+        if self._pieces is None:
+            self._pieces = regular_pieces(self.c.scheme.definition)
+        return self._pieces
+
     def _template(self, cell: Cell) -> list[tuple[int, int]]:
         """The chart-0 control points of the checker's own piece over ``cell``."""
-        pieces = regular_pieces(self.c.scheme.definition)
+        pieces = self._regular_pieces()
         return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
     def _ring_cells(self) -> list[Cell]:
@@ -603,7 +610,7 @@ class _Checker:
         """The normalised segment from the checker's own pieces and eigenvector, compared with the recorded one."""
         patches = self.c.scheme.definition.patches
         assert patches is not None
-        pieces = regular_pieces(self.c.scheme.definition)
+        pieces = self._regular_pieces()
         raw = []
         for cell in cells:
             poly: dict[tuple[int, int], Any] = {}
