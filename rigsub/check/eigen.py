@@ -141,6 +141,7 @@ class SymbolView:
     n: int
     j: int
     hints: tuple[fmpq, ...] = ()
+    """Distinct rationals."""
 
     def diagonal(self, i: int) -> Root:
         return Root.of_laurent(self.symbol.get((i, i), ()), self.n, self.j)
@@ -150,8 +151,8 @@ class SymbolView:
         return acb_mat([[laurent_ball(self.symbol.get((a, b), ()), self.n, self.j) for b in part] for a in part])
 
     def shared_roots(self, part: list[int]) -> list[fmpq]:
-        """The distinct hints that are eigenvalues of the diagonal block on ``part`` for every omega."""
-        return [x for x in dict.fromkeys(self.hints) if self.shared.everywhere(part, x)]
+        """The hints (distinct) that are eigenvalues of the diagonal block on ``part`` for every omega."""
+        return [x for x in self.hints if self.shared.everywhere(part, x)]
 
 
 def _deflated_roots(sub: acb_mat, shared: list[fmpq], make: Callable[[], Poly]) -> list[Root] | None:

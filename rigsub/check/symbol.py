@@ -42,11 +42,11 @@ class SharedEigenvalues:
 
     def __init__(self, symbol: Symbol) -> None:
         self.symbol = symbol
-        self._known: dict[tuple[tuple[int, ...], fmpq], bool] = {}
+        self._known: dict[tuple[tuple[int, ...], int, int], bool] = {}
 
     def everywhere(self, part: list[int], x: fmpq) -> bool:
         """Whether x is an eigenvalue of the diagonal block on ``part`` of B(omega) for every omega, exactly."""
-        key = (tuple(part), x)
+        key = (tuple(part), int(x.p), int(x.q))  # python-flint hashes an fmpq through fractions.Fraction (slow)
         known = self._known.get(key)
         if known is None:
             known = self._vanishes(part, x)

@@ -660,16 +660,16 @@ class _Checker:
 
 
 def _rational_hints(recorded: tuple[Any, ...]) -> tuple[fmpq, ...]:
-    """The rationals a block's recorded eigenvalues name (exact values, or real points of radius 0): candidates the
-    checker proves or ignores, never assumes."""
-    hints = []
+    """The distinct rationals a block's recorded eigenvalues name (exact values, or real points of radius 0), in
+    their order: candidates the checker proves or ignores, never assumes."""
+    hints: dict[tuple[int, int], fmpq] = {}  # keyed by numerator and denominator: python-flint hashes fmpq slowly
     for item in recorded:
         q = None if item.exact is None else item.exact.rational_value()
         if q is None and item.value.imag.is_zero() and item.value.real.rad().is_zero():
             q = _dyadic(item.value.real)
         if q is not None:
-            hints.append(q)
-    return tuple(hints)
+            hints.setdefault((int(q.p), int(q.q)), q)
+    return tuple(hints.values())
 
 
 def _dyadic(x: arb) -> fmpq:
