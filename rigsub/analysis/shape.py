@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from flint import arb, fmpq
+from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
@@ -190,9 +190,14 @@ def _is_exactly(ev: Eigenvalue, value: int, j: int) -> bool:
     return j == 0 and ev.ball.contains(value) and ev.exact().equals(AlgebraicNumber.of_exact(fmpq(value)))
 
 
+_ZERO = acb(0)
+
+
 def _is_zero(ev: Eigenvalue) -> bool:
-    if not ev.ball.contains(0):
+    if not ev.ball.contains(_ZERO):
         return False
+    if ev.ball.is_zero():  # the enclosure is the single point 0
+        return True
     value = ev.exact().exact
     return value is not None and exact_is_zero(value)
 

@@ -90,12 +90,16 @@ def stated(rows: Mapping[Label, Mapping[Label, Exact]]) -> tuple[tuple[Label, tu
 def vertex_row(n: int, center: Exact, edge: Exact, diagonal: Exact | None = None) -> Row:
     """The centre's row of a vertex rule: ``center`` at the centre, ``edge`` at every edge neighbour and
     ``diagonal`` at every face-diagonal neighbour (quadrilateral nets)."""
-    row: Row = {CENTER: center}
+    row: Row = {CENTER: center} if center != 0 else {}
+    with_edge = edge != 0  # each weight tested once, not once per sector
+    with_diagonal = diagonal is not None and diagonal != 0
     for k in range(n):
-        row[(k, UNIT, 0)] = edge
-        if diagonal is not None:
+        if with_edge:
+            row[(k, UNIT, 0)] = edge
+        if with_diagonal:
+            assert diagonal is not None
             row[(k, UNIT, UNIT)] = diagonal
-    return {label: w for label, w in row.items() if w != 0}
+    return row
 
 
 def ngon_row(weights: tuple[Exact, ...]) -> Row:
