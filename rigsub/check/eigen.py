@@ -16,7 +16,7 @@ of which it is a root, with a ball that isolates it among that polynomial's root
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from flint import acb, acb_mat, acb_poly, arb, ctx, fmpq
 
@@ -32,11 +32,11 @@ from rigsub.check.algebra import (
     trim,
 )
 from rigsub.check.numbers import ONE, ZERO, Num
-from rigsub.check.symbol import Laurent, SharedEigenvalues, Symbol, laurent_ball
+from rigsub.check.symbol import Laurent, LaurentValue, SharedEigenvalues, Symbol
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.structure import strongly_connected_components
 
-_CONSTANTS: dict[Laurent, Num] = {}
+_CONSTANTS: dict[tuple[tuple[int, int, int], ...], Num] = {}
 """Rational Laurent roots met before (the same in every block and valence); bounded."""
 
 
@@ -67,16 +67,19 @@ class Root:
         self.at = at
 
     @staticmethod
-    def of_laurent(terms: Laurent, n: int, j: int, multiplicity: int = 1) -> Root:
-        """The eigenvalue sum c_e zeta_n^(j e): a rational (constant terms) at once, else built on demand."""
+    def of_laurent(terms: Laurent, n: int, j: int, multiplicity: int = 1, prepared: LaurentValue | None = None) -> Root:
+        """The eigenvalue sum c_e zeta_n^(j e): a rational (constant terms) at once, else built on demand;
+        ``prepared`` is ``terms`` prepared for evaluation (LaurentValue)."""
         if all(e == 0 for e, _ in terms):
-            value = _CONSTANTS.get(terms)
+            key = tuple((e, int(c.p), int(c.q)) for e, c in terms)  # python-flint hashes an fmpq slowly
+            value = _CONSTANTS.get(key)
             if value is None:
                 if len(_CONSTANTS) >= 256:
                     _CONSTANTS.clear()
-                value = _CONSTANTS[terms] = Num.rational(sum((c for _, c in terms), fmpq(0)))
+                value = _CONSTANTS[key] = Num.rational(sum((c for _, c in terms), fmpq(0)))
             return Root(value.ball(), multiplicity, value, laurent=terms, at=(n, j))
-        return Root(laurent_ball(terms, n, j), multiplicity, laurent=terms, at=(n, j))
+        ball = (prepared if prepared is not None else LaurentValue(terms)).ball(n, j)
+        return Root(ball, multiplicity, laurent=terms, at=(n, j))
 
     @property
     def in_field(self) -> bool:
@@ -142,13 +145,21 @@ class SymbolView:
     j: int
     hints: tuple[fmpq, ...] = ()
     """Distinct rationals."""
+    values: dict[tuple[int, int], LaurentValue] = field(default_factory=dict)
+    """The symbol's entries prepared for evaluation, filled on demand (one dictionary shared by every block)."""
+
+    def _value(self, a: int, b: int) -> LaurentValue:
+        value = self.values.get((a, b))
+        if value is None:
+            value = self.values[(a, b)] = LaurentValue(self.symbol.get((a, b), ()))
+        return value
 
     def diagonal(self, i: int) -> Root:
-        return Root.of_laurent(self.symbol.get((i, i), ()), self.n, self.j)
+        return Root.of_laurent(self.symbol.get((i, i), ()), self.n, self.j, prepared=self._value(i, i))
 
     def ball_part(self, part: list[int]) -> acb_mat:
         """The diagonal block on ``part`` in balls at the working precision."""
-        return acb_mat([[laurent_ball(self.symbol.get((a, b), ()), self.n, self.j) for b in part] for a in part])
+        return acb_mat([[self._value(a, b).ball(self.n, self.j) for b in part] for a in part])
 
     def shared_roots(self, part: list[int]) -> list[fmpq]:
         """The hints (distinct) that are eigenvalues of the diagonal block on ``part`` for every omega."""

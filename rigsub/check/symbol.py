@@ -22,19 +22,31 @@ Symbol = dict[tuple[int, int], Laurent]
 """B(omega) entry by entry (row, column) -> Laurent polynomial."""
 
 
-def laurent_ball(terms: Laurent, n: int, j: int) -> acb:
-    """sum c_e zeta_n^(j e) enclosed at the working precision; with symmetric coefficients by cosines, real."""
-    coefficients = dict(terms)
-    if all(coefficients.get(-e) == c for e, c in terms):
-        total = arb(coefficients.get(0, fmpq(0)))
-        for e, c in terms:
-            if e > 0:
-                total += 2 * c * arb.cos_pi_fmpq(fmpq(2 * j * e, n))
-        return acb(total)
-    value = acb(0)
-    for e, c in terms:
-        value += c * acb(fmpq(2 * j * e, n)).exp_pi_i()
-    return value
+class LaurentValue:
+    """One Laurent polynomial sum c_e omega^e prepared for evaluation at many roots of unity: whether its
+    coefficients are symmetric (c_-e = c_e, then the value is real: c_0 + sum_{e > 0} 2 c_e cos(2 pi j e / n)) is
+    decided once, exactly, not once per block."""
+
+    __slots__ = ("constant", "doubled", "symmetric", "terms")
+
+    def __init__(self, terms: Laurent) -> None:
+        self.terms = terms
+        coefficients = dict(terms)
+        self.symmetric = all(coefficients.get(-e) == c for e, c in terms)
+        self.constant = coefficients.get(0, fmpq(0))
+        self.doubled = tuple((e, 2 * c) for e, c in terms if e > 0)
+
+    def ball(self, n: int, j: int) -> acb:
+        """sum c_e zeta_n^(j e) enclosed at the working precision; with symmetric coefficients by cosines, real."""
+        if self.symmetric:
+            total = arb(self.constant)
+            for e, c2 in self.doubled:
+                total += c2 * arb.cos_pi_fmpq(fmpq(2 * j * e, n))
+            return acb(total)
+        value = acb(0)
+        for e, c in self.terms:
+            value += c * acb(fmpq(2 * j * e, n)).exp_pi_i()
+        return value
 
 
 class SharedEigenvalues:

@@ -47,7 +47,7 @@ from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_te
 from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.shape import verify_shape
-from rigsub.check.symbol import SharedEigenvalues
+from rigsub.check.symbol import LaurentValue, SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
 from rigsub.kernel.codec import Reader
@@ -265,11 +265,12 @@ class _Checker:
         roots: dict[int, list[Root]] = {}
         symbol = self.blocks.symbol()
         shared = None if symbol is None else SharedEigenvalues(symbol)
+        values: dict[tuple[int, int], LaurentValue] = {}
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
             view = None
             if j and symbol is not None and shared is not None:
-                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues))
+                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues), values)
             ball_block = partial(self.blocks.ball, j)
             mine = block_roots(parts, ball_block, self._exact_part(j), self.blocks.size(j), view)
             self._match(mine, spectrum.blocks[j].eigenvalues, j)
