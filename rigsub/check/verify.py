@@ -41,13 +41,13 @@ from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
-from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
+from rigsub.check.pieces import RegularPieces, check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
 from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.shape import verify_shape
-from rigsub.check.symbol import SharedEigenvalues
+from rigsub.check.symbol import LaurentValue, SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
 from rigsub.kernel.codec import Reader
@@ -63,6 +63,12 @@ GUARD_BITS = 64
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     """Verify a certificate (its JSON text or the parsed JSON). Bad input is a failed check with the reason, never
     an exception; a defect of the checker itself is reported as such, not as a bad certificate."""
+    return check_and_read(source)[0]
+
+
+def check_and_read(source: str | bytes | dict[str, Any]) -> tuple[CheckReport, Certificate | None]:
+    """The report of ``check_certificate`` and the certificate as the checker read it (None when it is unreadable),
+    so that a caller binding the certificate to a scheme does not parse it a second time."""
     start = time.perf_counter()
     certificate: Certificate | None = None
     try:
@@ -70,7 +76,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         certificate = read_certificate(source, reader)
         field_order(reader.orders, certificate.valence)
         verified, bits = _escalating(certificate)
-        return CheckReport(
+        report = CheckReport(
             True,
             certificate.claim.verdict,
             certificate.scheme.name,
@@ -80,6 +86,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
             tuple(verified),
             bits,
         )
+        return report, certificate
     except SchemaError as err:
         reason = f"malformed certificate: {err}"
     except CheckFailure as err:
@@ -88,7 +95,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         reason = f"check failed: the certificate exhausts the checker's resources ({type(err).__name__})"
     except Exception as err:  # a defect of the checker, never a verdict about the certificate
         reason = f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
-    return CheckReport(
+    failed = CheckReport(
         False,
         None if certificate is None else certificate.claim.verdict,
         None if certificate is None else certificate.scheme.name,
@@ -96,6 +103,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         (reason,),
         time.perf_counter() - start,
     )
+    return failed, certificate
 
 
 def _escalating(certificate: Certificate) -> tuple[list[str], int]:
@@ -150,6 +158,7 @@ class _Checker:
         self.scale = 0
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
+        self._pieces: RegularPieces | None = None
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
         self.structure_note += "rotation and reflection symmetric"
 
@@ -256,11 +265,12 @@ class _Checker:
         roots: dict[int, list[Root]] = {}
         symbol = self.blocks.symbol()
         shared = None if symbol is None else SharedEigenvalues(symbol)
+        values: dict[tuple[int, int], LaurentValue] = {}
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
             view = None
             if j and symbol is not None and shared is not None:
-                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues))
+                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues), values)
             ball_block = partial(self.blocks.ball, j)
             mine = block_roots(parts, ball_block, self._exact_part(j), self.blocks.size(j), view)
             self._match(mine, spectrum.blocks[j].eigenvalues, j)
@@ -550,9 +560,15 @@ class _Checker:
             self.outward.balls(self.entries, self.lam, {(px, py)})
         return self.entries[(px, py)] * _zeta(self.n, s)
 
+    def _regular_pieces(self) -> RegularPieces:
+        """The regular pieces of the certificate's definition (looked up once per check)."""
+        if self._pieces is None:
+            self._pieces = regular_pieces(self.c.scheme.definition)
+        return self._pieces
+
     def _template(self, cell: Cell) -> list[tuple[int, int]]:
         """The chart-0 control points of the checker's own piece over ``cell``."""
-        pieces = regular_pieces(self.c.scheme.definition)
+        pieces = self._regular_pieces()
         return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
     def _ring_cells(self) -> list[Cell]:
@@ -595,7 +611,7 @@ class _Checker:
         """The normalised segment from the checker's own pieces and eigenvector, compared with the recorded one."""
         patches = self.c.scheme.definition.patches
         assert patches is not None
-        pieces = regular_pieces(self.c.scheme.definition)
+        pieces = self._regular_pieces()
         raw = []
         for cell in cells:
             poly: dict[tuple[int, int], Any] = {}
@@ -645,16 +661,16 @@ class _Checker:
 
 
 def _rational_hints(recorded: tuple[Any, ...]) -> tuple[fmpq, ...]:
-    """The rationals a block's recorded eigenvalues name (exact values, or real points of radius 0): candidates the
-    checker proves or ignores, never assumes."""
-    hints = []
+    """The distinct rationals a block's recorded eigenvalues name (exact values, or real points of radius 0), in
+    their order: candidates the checker proves or ignores, never assumes."""
+    hints: dict[tuple[int, int], fmpq] = {}  # keyed by numerator and denominator: python-flint hashes fmpq slowly
     for item in recorded:
         q = None if item.exact is None else item.exact.rational_value()
         if q is None and item.value.imag.is_zero() and item.value.real.rad().is_zero():
             q = _dyadic(item.value.real)
         if q is not None:
-            hints.append(q)
-    return tuple(hints)
+            hints.setdefault((int(q.p), int(q.q)), q)
+    return tuple(hints.values())
 
 
 def _dyadic(x: arb) -> fmpq:
