@@ -454,7 +454,7 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         if len(source) > MAX_FILE_BYTES:
             raise SchemaError(f"a certificate larger than {MAX_FILE_BYTES} bytes")
         try:
-            data = json.loads(source, parse_constant=_no_constant)
+            data = json.loads(source, parse_constant=_no_constant, object_pairs_hook=_unique_keys)
         except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise SchemaError(f"not JSON: {err}") from None
         except ValueError as err:  # an integer beyond Python's digit limit for conversions
@@ -478,6 +478,19 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
     except ValueError:
         raise SchemaError(f"created must be an ISO 8601 date and time, got {certificate.created[:40]!r}") from None
     return certificate
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """A JSON object whose keys are all distinct: a repeated key would let one text state two values (readers differ
+    on which one counts), so it is refused."""
+    data: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in data:
+            raise SchemaError(
+                f"not JSON that this checker reads: the key {brief(key, 40)!r} appears twice in one object"
+            )
+        data[key] = value
+    return data
 
 
 def _no_constant(name: str) -> None:
