@@ -18,7 +18,7 @@ from rigsub.check.files import Unreadable, read_bounded
 from rigsub.check.neighbourhood import Neighbourhood
 from rigsub.kernel.encoding import read_rational
 from rigsub.kernel.errors import SchemaError
-from rigsub.kernel.limits import MAX_FILE_BYTES, MAX_ITEMS, MAX_TREE_NODES, max_order
+from rigsub.kernel.limits import MAX_FILE_BYTES, MAX_ITEMS, MAX_PROOF_STEPS, max_order
 from tests.forging import Data, accepted, genuine, rehash, rejected
 
 
@@ -98,8 +98,8 @@ def bounded_fields(monkeypatch: pytest.MonkeyPatch, bound: int) -> None:
         (lambda d: d["eigenvector"].update(labels=[0] * (MAX_ITEMS + 1)), "eigenvector.labels holds more than"),
         (lambda d: d["cones"].update(nets=[{}] * 5), "cones.nets holds 5 entries, at most 4"),
         (
-            lambda d: d["characteristic_map"]["regularity"].update(trees=["+"] * (MAX_TREE_NODES + 1)),
-            f"trees hold more than {MAX_TREE_NODES} nodes",
+            lambda d: d["characteristic_map"]["regularity"].update(trees=["+"] * (MAX_PROOF_STEPS + 1)),
+            f"hold more than {MAX_PROOF_STEPS} proof steps",
         ),
         (lambda d: d["characteristic_map"]["regularity"].update(trees=[deep(17)]), "a tree deeper than 16 levels"),
         (lambda d: d["characteristic_map"]["regularity"].update(trees=[deep(3000)]), "regularity.trees[0]"),

@@ -29,7 +29,7 @@ from rigsub.kernel.encoding import (
     real_ball,
 )
 from rigsub.kernel.errors import SchemaError, brief
-from rigsub.kernel.limits import MAX_DEPTH, MAX_ITEMS, MAX_TEXT, MAX_TREE_NODES
+from rigsub.kernel.limits import MAX_DEPTH, MAX_ITEMS, MAX_PROOF_STEPS, MAX_TEXT
 
 
 @dataclass(frozen=True)
@@ -47,11 +47,20 @@ class MaxItems:
     count: int
 
 
+@dataclass(frozen=True)
+class ProofSteps:
+    """Entries of a recorded proof that the checker re-proves, each counting ``weight`` steps against the
+    certificate's MAX_PROOF_STEPS: the entries of a list, or, for a list of trees, every node of every tree."""
+
+    weight: int
+
+
 class Tree(tuple[Any, ...]):
     """A recorded subdivision tree: a leaf is '+', '-' or '?'; a node is a list of its subtrees (4 for a split cell,
     fewer where a search that found a sign change stopped).
 
-    Held as nested tuples of strings; at most MAX_DEPTH deep, at most MAX_TREE_NODES nodes per certificate.
+    Held as nested tuples of strings; at most MAX_DEPTH deep; its nodes are proof steps (at most MAX_PROOF_STEPS per
+    certificate, with the other steps).
     """
 
     LEAVES = ("+", "-", "?")
@@ -80,13 +89,14 @@ _READERS: dict[Any, ReadFn] = {}
 
 
 class Reader:
-    """Reads JSON data into model objects; counts tree nodes across one certificate.
+    """Reads JSON data into model objects; counts proof steps (tree nodes, winding pieces) across one certificate.
 
     Each layout type is compiled once into a reading function (dispatch on the type hints happens at compile
     time, not per value)."""
 
     def __init__(self) -> None:
-        self.tree_nodes = 0
+        self.proof_steps = 0
+        self._node_weight = 1
         self.orders: dict[int, str] = {}
         """The order N of every Q(zeta_N) an exact value was read in, with the path of its first value."""
 
@@ -94,10 +104,17 @@ class Reader:
         """An instance of the dataclass ``cls`` from ``data`` (a SchemaError naming the field on any mismatch)."""
         return typing.cast(T, _reader_for(cls)(self, data, where))
 
+    def count_steps(self, count: int, where: str) -> None:
+        """Count ``count`` proof steps read at ``where`` against the certificate's budget."""
+        self.proof_steps += count
+        if self.proof_steps > MAX_PROOF_STEPS:
+            raise SchemaError(
+                f"{where}: the certificate's proofs (tree nodes and winding pieces) hold more than {MAX_PROOF_STEPS} "
+                "proof steps"
+            )
+
     def _tree(self, data: Any, where: str, depth: int) -> Any:
-        self.tree_nodes += 1
-        if self.tree_nodes > MAX_TREE_NODES:
-            raise SchemaError(f"{where}: the certificate's trees hold more than {MAX_TREE_NODES} nodes")
+        self.count_steps(self._node_weight, where)
         if isinstance(data, str):
             if data not in Tree.LEAVES:
                 raise SchemaError(f"{where}: a tree leaf is '+', '-' or '?', got {data[:10]!r}")
@@ -125,11 +142,22 @@ def _compile(tp: Any) -> ReadFn:
         base, *extras = typing.get_args(tp)
         inner = _reader_for(base)
 
+        steps = next((extra for extra in extras if isinstance(extra, ProofSteps)), None)
+        of_trees = typing.get_origin(base) is tuple and typing.get_args(base)[0] is Tree
+
         def annotated(reader: Reader, data: Any, where: str) -> Any:
             for extra in extras:  # a list's length before its contents
                 if isinstance(extra, MaxItems) and isinstance(data, (list, dict)):
                     _bound(extra, data, where)
-            value = inner(reader, data, where)
+            if steps is not None and not of_trees and isinstance(data, list):
+                reader.count_steps(steps.weight * len(data), where)
+            saved = reader._node_weight
+            if steps is not None and of_trees:
+                reader._node_weight = steps.weight
+            try:
+                value = inner(reader, data, where)
+            finally:
+                reader._node_weight = saved
             for extra in extras:
                 _bound(extra, value, where)
             return value
@@ -356,4 +384,4 @@ def _writer_for(cls: type) -> WriteFn:
     raise TypeError(f"no JSON form for {cls.__name__}")
 
 
-__all__ = ["MaxItems", "Range", "Reader", "T", "Tree", "json_name", "write"]
+__all__ = ["MaxItems", "ProofSteps", "Range", "Reader", "T", "Tree", "json_name", "write"]

@@ -30,8 +30,14 @@ MAX_TEXT = 10_000
 """Longest free text (a reason, a name, a version)."""
 MAX_ITEMS = 1_000_000
 """Longest list of any kind."""
-MAX_TREE_NODES = 500_000
-"""Most nodes of all sign and cone trees of one certificate together."""
+MAX_PROOF_STEPS = 200_000
+"""Most recorded proof steps of one certificate together, each re-proved by the checker at every precision it tries,
+weighted by its cost: a node of a sign tree (a de Casteljau step) counts 1, a winding piece WINDING_PIECE_STEPS, a
+node of a cone tree (a leaf refines the derivative nets) CONE_NODE_STEPS. Genuine certificates use a few thousand
+(Loop n = 3, whose Cor. 4.3 stays undecided along an edge: about 1500 nodes at depth 6, doubling with each level,
+so up to depth 13)."""
+WINDING_PIECE_STEPS = 4
+CONE_NODE_STEPS = 16
 MAX_FILE_BYTES = 256 * 2**20
 """Largest certificate file read (bytes)."""
 
@@ -42,6 +48,7 @@ def max_order(valence: int) -> int:
 
 
 __all__ = [
+    "CONE_NODE_STEPS",
     "MAX_CHECK_PRECISION",
     "MAX_DEPTH",
     "MAX_DIGITS",
@@ -50,13 +57,14 @@ __all__ = [
     "MAX_ITEMS",
     "MAX_ORDER",
     "MAX_PRECISION",
+    "MAX_PROOF_STEPS",
     "MAX_RADIUS",
     "MAX_TEXT",
-    "MAX_TREE_NODES",
     "MAX_TUNED_VALENCE",
     "MAX_VALENCE",
     "MIN_ORDER_BOUND",
     "MIN_PRECISION",
     "ORDER_PER_VALENCE",
+    "WINDING_PIECE_STEPS",
     "max_order",
 ]

@@ -21,10 +21,18 @@ from typing import Annotated, Any, Literal
 
 from flint import acb, arb, fmpq
 
-from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, json_name, write
+from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, json_name, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
-from rigsub.kernel.limits import MAX_DEPTH, MAX_FILE_BYTES, MAX_PRECISION, MAX_VALENCE, MIN_PRECISION
+from rigsub.kernel.limits import (
+    CONE_NODE_STEPS,
+    MAX_DEPTH,
+    MAX_FILE_BYTES,
+    MAX_PRECISION,
+    MAX_VALENCE,
+    MIN_PRECISION,
+    WINDING_PIECE_STEPS,
+)
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
     Centre,
@@ -292,7 +300,7 @@ class WindingPiece:
 class Winding:
     truth: Truth
     winding: arb | None
-    pieces: tuple[WindingPiece, ...]
+    pieces: Annotated[tuple[WindingPiece, ...], ProofSteps(WINDING_PIECE_STEPS)]
 
 
 @dataclass(frozen=True)
@@ -381,7 +389,7 @@ class Cones:
     normalisation: acb | None
     nets: Annotated[tuple[Net, ...], MaxItems(4)]
     differences: Annotated[tuple[Differences, ...], MaxItems(4)]
-    trees: tuple[Tree, ...]
+    trees: Annotated[tuple[Tree, ...], ProofSteps(CONE_NODE_STEPS)]
 
 
 # -- the shape --------------------------------------------------------------------------------------------------
