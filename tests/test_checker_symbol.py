@@ -55,7 +55,7 @@ def test_shared_rational_eigenvalues_match_the_exact_blocks() -> None:
     block's exact characteristic polynomial (the checker's own Num arithmetic, no symbol) at several n and j; a
     rational that is not one at some (n, j) is never proved."""
     name = "catmull-clark"  # the shipped scheme whose blocks j != 0 have diagonal blocks larger than 1 x 1
-    checkers = {n: _Checker(read_certificate(genuine(name, n))) for n in (5, 6, 9)}
+    checkers = {n: _Checker(read_certificate(genuine(name, n)), n) for n in (5, 6, 9)}  # rational weights: Q(zeta_n)
     symbol = checkers[5].blocks.symbol()
     assert symbol is not None
     shared = SharedEigenvalues(symbol)

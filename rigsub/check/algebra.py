@@ -10,7 +10,9 @@ from math import gcd
 
 from flint import acb_poly, fmpq_poly
 
-from rigsub.check.numbers import ONE, ZERO, Num
+from rigsub.check.numbers import ONE, ZERO, Num, field_degree
+from rigsub.kernel.errors import Undecided
+from rigsub.kernel.limits import MAX_EXACT_WORK
 from rigsub.kernel.structure import berkowitz
 
 Matrix = list[list[Num]]
@@ -140,17 +142,38 @@ def common_field(entries: Matrix) -> int:
     return order
 
 
+def exact_work(size: int, order: int, power: int = 4) -> int:
+    """The exact work of a characteristic or matrix polynomial (power 4) or a rank (power 3) of a size x size matrix
+    in Q(zeta_order), in the units of MAX_EXACT_WORK: size^power products of degree phi(order)."""
+    return size**power * max(field_degree(order), 1)
+
+
+def _affordable(entries: Matrix, power: int, what: str) -> int:
+    """The field of ``entries``; Undecided when the exact step would cost more than MAX_EXACT_WORK."""
+    order = common_field(entries)
+    work = exact_work(len(entries), order, power)
+    if work > MAX_EXACT_WORK:
+        raise Undecided(
+            f"an exact {what} of a {len(entries)} x {len(entries)} block in Q(zeta_{order}) is beyond the checker's "
+            f"bound on exact work ({work:.1e} > {MAX_EXACT_WORK:.0e})"
+        )
+    return order
+
+
 def charpoly(entries: Matrix) -> Poly:
-    """det(z I - A) low degree first, by Berkowitz's division-free algorithm, in one field Q(zeta_N)."""
+    """det(z I - A) low degree first, by Berkowitz's division-free algorithm, in one field Q(zeta_N); Undecided beyond
+    the bound on exact work."""
     if not entries:
         return [ONE]
-    order = common_field(entries)
+    order = _affordable(entries, 4, "characteristic polynomial")
     a = [[Num(order, x.lifted(order)) for x in line] for line in entries]
     return trim(list(reversed(berkowitz(a, Num(order, fmpq_poly([])), Num(order, fmpq_poly([1]))))))
 
 
 def rank(entries: Matrix) -> int:
-    """The exact rank, by Gaussian elimination in Q(zeta_N)."""
+    """The exact rank, by Gaussian elimination in Q(zeta_N); Undecided beyond the bound on exact work."""
+    if entries:
+        _affordable(entries, 3, "rank")
     rows = [list(r) for r in entries]
     count = 0
     width = len(rows[0]) if rows else 0
@@ -182,7 +205,9 @@ def _dot(a: list[Num], b: list[Num]) -> Num:
 
 
 def matrix_poly(entries: Matrix, p: Poly) -> Matrix:
-    """p(A) exactly (Horner)."""
+    """p(A) exactly (Horner); Undecided beyond the bound on exact work."""
+    if entries and len(p) > 1:
+        _affordable(entries, 4, "matrix polynomial")
     size = len(entries)
     result = [[ZERO] * size for _ in range(size)]
     for c in reversed(p):

@@ -22,6 +22,11 @@ def _modulus(order: int) -> fmpq_poly:
     return modulus
 
 
+def field_degree(order: int) -> int:
+    """[Q(zeta_order) : Q] = phi(order)."""
+    return int(_modulus(order).degree())
+
+
 class Num:
     """p(zeta_N) with p reduced modulo the N-th cyclotomic polynomial (rationals: N = 1), immutable."""
 

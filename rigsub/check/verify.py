@@ -27,7 +27,7 @@ from typing import Any
 
 from flint import acb, acb_poly, arb, ctx, fmpq
 
-from rigsub.check.algebra import Matrix
+from rigsub.check.algebra import Matrix, exact_work
 from rigsub.check.charmap import MapClaims
 from rigsub.check.conditions import Located, SpectralFacts, derive
 from rigsub.check.cones import verify_cones
@@ -52,7 +52,7 @@ from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_RING_SCALE, MAX_TUNED_VALENCE
+from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_EXACT_WORK, MAX_RING_SCALE, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
 from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
@@ -68,8 +68,8 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     try:
         reader = Reader()
         certificate = read_certificate(source, reader)
-        field_order(reader.orders, certificate.valence)
-        verified, bits = _escalating(certificate)
+        field = field_order(reader.orders, certificate.valence)
+        verified, bits = _escalating(certificate, field)
         return CheckReport(
             True,
             certificate.claim.verdict,
@@ -98,9 +98,9 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     )
 
 
-def _escalating(certificate: Certificate) -> tuple[list[str], int]:
-    """Run the check, doubling the precision while something is not decided."""
-    checker = _Checker(certificate)
+def _escalating(certificate: Certificate, field: int) -> tuple[list[str], int]:
+    """Run the check (its numbers in Q(zeta_field)), doubling the precision while something is not decided."""
+    checker = _Checker(certificate, field)
     bits = certificate.precision + GUARD_BITS
     cap = min(MAX_CHECK_PRECISION, max(4 * certificate.precision, 1024))
     while True:
@@ -119,7 +119,7 @@ def _escalating(certificate: Certificate) -> tuple[list[str], int]:
 class _Checker:
     """The exact part of a check (computed once) and the ball part (computed at each precision)."""
 
-    def __init__(self, certificate: Certificate) -> None:
+    def __init__(self, certificate: Certificate, field: int) -> None:
         self.c = certificate
         definition = certificate.scheme.definition
         if definition.sha256() != certificate.scheme.sha256:
@@ -132,6 +132,7 @@ class _Checker:
         self.space = Neighbourhood(definition)
         check_layout(definition)
         self.order = self.space.sector_order()
+        _affordable_definition(definition, len(self.order), field)
         rows = self.space.rows()
         if definition.tuning:
             rows = apply_tuning(rows, n, self.order, definition.tuning)
@@ -642,6 +643,20 @@ class _Checker:
             raise CheckFailure(
                 f"claim.routes is {_routes(claim.routes)}, but the re-derived injectivity routes are {_routes(derived)}"
             )
+
+
+def _affordable_definition(definition: Any, size: int, field: int) -> None:
+    """Tuning and kept rules need exact polynomials of size x size blocks in Q(zeta_field) (a characteristic and a
+    matrix polynomial per tuning item, and for the kept eigenvector): their exact work is validated against
+    MAX_EXACT_WORK before any is computed (SchemaError)."""
+    polynomials = 2 * len(definition.tuning) + (2 if definition.keeps is not None else 0)
+    work = polynomials * exact_work(size, field)
+    if work > MAX_EXACT_WORK:
+        raise SchemaError(
+            f"scheme.definition: its tuning and kept rules need {polynomials} exact characteristic or matrix "
+            f"polynomials of {size} x {size} blocks in Q(zeta_{field}) (exact work {work:.1e}); the checker computes "
+            f"at most {MAX_EXACT_WORK:.0e}"
+        )
 
 
 def _rational_hints(recorded: tuple[Any, ...]) -> tuple[fmpq, ...]:

@@ -14,6 +14,12 @@ MAX_CHECK_PRECISION = 8192
 MAX_TUNED_VALENCE = 1000
 """Largest valence of a tuned definition (tuning, and kept eigenvectors, are checked with exact characteristic
 polynomials in Q(zeta_n)); rigsub tune tunes up to it."""
+MAX_EXACT_WORK = 10**9
+"""Largest exact work of one check in Q(zeta_N), counted as size^4 phi(N) per characteristic or matrix polynomial of
+a size x size block (Berkowitz: about size^4 products of degree phi(N)) and size^3 phi(N) per rank: the polynomials
+that tuning and kept eigenvectors need are validated against it from the definition before any is computed; any other
+exact step beyond it is 'not decided'. (Loop's block at radius 8 and n = 1000, 36 x 36 in a field of degree 400,
+costs 6.7e8.)"""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
 MAX_RING_SCALE = 2
@@ -53,6 +59,7 @@ __all__ = [
     "MAX_DEPTH",
     "MAX_DIGITS",
     "MAX_DYADIC_EXPONENT",
+    "MAX_EXACT_WORK",
     "MAX_FILE_BYTES",
     "MAX_ITEMS",
     "MAX_ORDER",
