@@ -165,17 +165,22 @@ def test_non_biquadratic_face_rules_are_rejected(ds5: Data, weights: tuple[str, 
                 pieces.basis(cell)
 
 
-def test_centroid_face_rule_gives_bilinear_pieces(ds5: Data) -> None:
-    """Every new point at its face's centroid: the limit interpolates the centroids linearly (lower degree)."""
+def test_centroid_face_rule_gives_bilinear_pieces_that_are_not_c1(ds5: Data) -> None:
+    """Every new point at its face's centroid: the limit interpolates the centroids bilinearly (lower degree), the
+    producer's pieces agree, and they are only C0, so the checker never hands them out as a C1 regular part."""
     definition = with_face(ds5, ["1/4"] * 4)
-    pieces = derive_all(definition)
+    pieces = RegularPieces(definition)
     linear = [{(0, 0): fmpq(1, 2), (1, 0): fmpq(-1, 2)}, {(0, 0): fmpq(1, 2)}, {(1, 0): fmpq(1, 2)}]
     expected = tensor(linear, linear)
+    square = ((0, 0), (U, 0), (U, U), (0, U))
+    pieces._verify_refinement(square)
+    fitted = pieces._fitted(square)
+    assert fitted == expected
     for cell in ring_cells(definition):
-        basis = pieces.basis(cell)
-        assert basis == expected
         theirs = producer_bezier((fmpq(1, 4),) * 4, 5, cell)
-        assert {p: exact_bernstein(phi) for p, phi in basis.items()} == theirs
+        assert {p: exact_bernstein(phi) for p, phi in fitted.items()} == theirs
+        with pytest.raises(CheckFailure, match="pieces are not C1"):
+            pieces.basis(cell)
 
 
 def test_a_face_rule_without_a_unique_limit_is_rejected(ds5: Data) -> None:

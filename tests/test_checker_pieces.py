@@ -102,16 +102,22 @@ def test_a_non_box_spline_scheme_certificate_is_rejected(loop5: Data) -> None:
     rejected(rehash(data))
 
 
-def test_lower_degree_box_splines_are_accepted(loop5: Data, cc5: Data) -> None:
-    """Linear (triangles) and bilinear (squares) interpolation: polynomial of lower degree, so genuine pieces."""
+def test_lower_degree_box_splines_are_limit_pieces_but_not_c1(loop5: Data, cc5: Data) -> None:
+    """Linear (triangles) and bilinear (squares) interpolation: polynomials of lower degree satisfying the refinement
+    relation (the limit surface), but only C0 across the edges, so never handed out as the pieces of a C1 regular
+    part (Reif's criterion presumes one; tests/test_redteam_regular_c1.py)."""
     linear = {"vertex": {"center": "1", "edge": "0"}, "edge": {"endpoint": "1/2", "wing": "0"}}
     bilinear = {"vertex": {"center": "1", "edge": "0", "diagonal": "0"}, "edge": {"endpoint": "1/2", "wing": "0"}}
     for data, replaced in ((loop5, linear), (cc5, bilinear)):
         definition = with_regular(data, **replaced)
-        pieces = derive_all(definition)
+        pieces = RegularPieces(definition)
         for cell in ring_cells(definition):
-            degrees = {sum(k) for poly in pieces.basis(cell).values() for k in poly}
+            shape = tuple((x - cell[0][0], y - cell[0][1]) for x, y in cell)
+            pieces._verify_refinement(shape)
+            degrees = {sum(k) for poly in pieces._fitted(shape).values() for k in poly}
             assert max(degrees) <= 2
+            with pytest.raises(CheckFailure, match="pieces are not C1"):
+                pieces.basis(cell)
 
 
 def test_a_wrong_fit_is_caught_by_the_refinement_relation(loop5: Data, cc5: Data) -> None:

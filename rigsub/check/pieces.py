@@ -31,6 +31,13 @@ value at each cell's first corner, so by induction over the levels they agree
 with the limit surface at a dense set of dyadic points of every cell: they are
 the limit surface, provided the regular scheme converges so that the limit
 mask gives limit points (the premise of the whole box-spline analysis).
+
+Reif's criterion (umlauf2000 Thm 3.1) also presumes the surface is C1 away
+from the extraordinary vertex, which the refinement relation does not give
+(linear and bilinear rules satisfy it with C0 pieces). So the pieces are
+handed out only after their joins are verified exactly: across every edge of
+every cell shape, the two cells' pieces agree in value and in both chart
+derivatives along the edge, for every control point.
 """
 
 from __future__ import annotations
@@ -43,6 +50,7 @@ from typing import Any
 
 from flint import acb, acb_mat, arb, ctx, fmpq, fmpq_mat
 
+from rigsub.check.geometry import local_coordinates
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.neighbourhood import exact
 from rigsub.check.numbers import Num
@@ -396,6 +404,7 @@ class RegularPieces:
         self._cache: dict[Cell, dict[tuple[int, int], Poly]] = {}
         self._verified: set[Cell] = set()
         self._rejected: dict[Cell, str] = {}
+        self._joined: set[Cell] = set()
 
     def _limit_mask(
         self, coarse: list[Label], fine: list[Label], offsets: list[tuple[int, int]]
@@ -450,7 +459,8 @@ class RegularPieces:
 
         Guaranteed: the refinement relation holds exactly for the cell's shape
         and every shape it refines into (see ``_verify_refinement``), so the
-        basis polynomials are the limit surface's pieces over the cell.
+        basis polynomials are the limit surface's pieces over the cell; and
+        they join C1 with the pieces across every edge (``_verify_joins``).
         """
         shape = _shape(cell)
         if len(shape) == 4 and shape != ((0, 0), (U, 0), (U, U), (0, U)):
@@ -461,7 +471,43 @@ class RegularPieces:
             raise CheckFailure("the cells of a dual square layout are unit squares")
         if shape not in self._verified:
             self._verify_refinement(shape)
+        if shape not in self._joined:
+            self._verify_joins(shape)
         return self._fitted(shape)
+
+    def _verify_joins(self, shape: Cell) -> None:
+        """Exactly: the regular part is C1 across every edge of a cell of this shape. For each edge, the neighbour
+        across it (the triangle a, b, a + b - c; the square translated through the edge) has its own verified pieces;
+        for every control point the two pieces agree in value and in the derivatives along e1 and e2 at seven points
+        of the edge, hence along the whole edge (each is a polynomial of degree at most 6 there)."""
+        cell = tuple((U + x, U + y) for x, y in shape)
+        mine = self._placed(cell)
+        for i in range(len(cell)):
+            a, b = cell[i], cell[(i + 1) % len(cell)]
+            rest = [p for p in cell if p not in (a, b)]
+            if len(cell) == 3:
+                other: Cell = (a, b, (a[0] + b[0] - rest[0][0], a[1] + b[1] - rest[0][1]))
+            else:
+                dx = (a[0] + b[0] - rest[0][0] - rest[1][0]) // 2
+                dy = (a[1] + b[1] - rest[0][1] - rest[1][1]) // 2
+                other = tuple((x + dx, y + dy) for x, y in cell)
+            if _shape(other) not in self._verified:
+                self._verify_refinement(_shape(other))
+            theirs = self._placed(other)
+            points = [(a[0] + (b[0] - a[0]) * Fraction(k, 6), a[1] + (b[1] - a[1]) * Fraction(k, 6)) for k in range(7)]
+            for control in sorted(set(mine) | set(theirs)):
+                if _jets(cell, mine.get(control, {}), points) != _jets(other, theirs.get(control, {}), points):
+                    raise CheckFailure(
+                        f"the regular stencils' pieces are not C1: across the edge {list(a)}-{list(b)} of cell shape "
+                        f"{list(shape)} the basis function of control point {list(control)} changes its value or "
+                        "tangent (Reif's criterion needs a C1 regular part)"
+                    )
+        self._joined.add(shape)
+
+    def _placed(self, cell: Cell) -> dict[tuple[int, int], Poly]:
+        """The fitted pieces over ``cell``, keyed by the control point's chart position."""
+        x0, y0 = cell[0]
+        return {(x0 + dx, y0 + dy): phi for (dx, dy), phi in self._fitted(_shape(cell)).items()}
 
     def _fitted(self, shape: Cell) -> dict[tuple[int, int], Poly]:
         """The fit through exact limits at (i/4, j/4) (dual: the knots (i/2, j/2)); not yet known to be the limit."""
@@ -604,6 +650,16 @@ class RegularPieces:
             if _nonzero(refined.get(p, {})) != _nonzero(restricted.get(p, {})):
                 return f"the refined pieces differ from the restricted piece at control point {p}, child {list(child)}"
         return ""
+
+
+def _jets(cell: Cell, poly: Poly, points: list[tuple[Fraction, Fraction]]) -> list[tuple[fmpq, fmpq, fmpq]]:
+    """Value and derivatives along e1, e2 of a piece (in the cell's local coordinates) at chart points, exactly."""
+    du, dv = chart_derivatives(cell, poly)
+    out = []
+    for point in points:
+        s, t = local_coordinates(cell, point)
+        out.append(tuple(fmpq(0) if not p else fmpq(poly_eval(p, s, t)) for p in (poly, du, dv)))
+    return out  # type: ignore[return-value]
 
 
 def _shape(cell: Cell) -> Cell:
