@@ -29,8 +29,10 @@ from rigsub.kernel.limits import (
     MAX_DEPTH,
     MAX_FILE_BYTES,
     MAX_PRECISION,
+    MAX_PROOF_STEPS,
     MAX_VALENCE,
     MIN_PRECISION,
+    STEP_PRECISION,
     WINDING_PIECE_STEPS,
 )
 from rigsub.kernel.truth import Truth
@@ -480,7 +482,15 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {brief(version, 20)}")
     if version != SCHEMA_VERSION:
         raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
-    certificate = (reader or Reader()).read(Certificate, data)
+    reader = reader or Reader()
+    certificate = reader.read(Certificate, data)
+    factor = 1 + certificate.precision // STEP_PRECISION
+    if reader.proof_steps * factor > MAX_PROOF_STEPS:
+        raise SchemaError(
+            f"the certificate's proofs (tree nodes and winding pieces) hold {reader.proof_steps} proof steps, each "
+            f"re-proved at {certificate.precision} bits ({factor} times the cost at {STEP_PRECISION} bits): more than "
+            f"{MAX_PROOF_STEPS} proof steps"
+        )
     try:
         datetime.datetime.fromisoformat(certificate.created)
     except ValueError:
