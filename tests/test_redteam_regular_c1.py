@@ -8,7 +8,8 @@ checker accepted the certificates once the eigenvector's recorded balls were wid
 limit mask satisfy the refinement relation (they are the limit surface), so the gap was the join: nothing proved
 that neighbouring pieces meet with one tangent plane. The rule: the checker's pieces are accepted only when, for
 every cell shape handed out and every edge of it, the pieces of the two cells sharing the edge agree exactly in
-value and in both chart derivatives along the edge, for every control point (the regular part is C1)."""
+value and in both chart derivatives along the edge, for every control point (the regular part is C1). The producer
+likewise certifies by the Bézier methods only when Dyn's criterion proves the regular part C1."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from typing import Any
 import pytest
 
 import rigsub
+import rigsub.analysis.certify
 from rigsub.check import check_certificate
 from rigsub.schemes.file import scheme_from_source
 from tests.forging import Data, accepted, genuine, rejected
@@ -66,16 +68,25 @@ def widened(data: Data) -> Data:
 
 
 @pytest.mark.parametrize("text", [LINEAR, BILINEAR], ids=["linear", "bilinear"])
-def test_a_scheme_whose_regular_part_is_only_c0_is_never_certified(text: str) -> None:
-    result = rigsub.certify(scheme_from_source(text, {}), 3, method="bezier")
+@pytest.mark.parametrize("method", ["auto", "bezier", "all"])
+def test_the_producer_never_certifies_a_scheme_whose_regular_part_is_only_c0(text: str, method: str) -> None:
+    result = rigsub.certify(scheme_from_source(text, {}), 3, method=method)
+    assert result.verdict == "inconclusive"
     assert result.certificate is not None
-    data: Any = result.certificate
-    if data["claim"]["verdict"] == "certified":
-        report = rejected(widened(data), "not C1")
-    else:
-        report = check_certificate(data)
-        assert report.verdict != "certified"
+    report = check_certificate(result.certificate)  # type: ignore[arg-type]
+    assert report.verdict != "certified"
     assert "checker error" not in " ".join(report.reasons)
+
+
+@pytest.mark.parametrize("text", [LINEAR, BILINEAR], ids=["linear", "bilinear"])
+def test_the_checker_rejects_their_certificate_from_a_producer_without_the_test(
+    text: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(rigsub.analysis.certify, "regular_part_c1", lambda rules: True)
+    result = rigsub.certify(scheme_from_source(text, {}), 3, method="bezier")
+    data: Any = result.certificate
+    assert result.verdict == "certified" and data["claim"]["verdict"] == "certified"  # the false claim
+    rejected(widened(data), "the regular stencils' pieces are not C1")
 
 
 @pytest.mark.parametrize("name", ["loop", "loop-warren", "catmull-clark", "doo-sabin"])

@@ -39,7 +39,7 @@ from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import Verdict
 from rigsub.schemes.base import Scheme
-from rigsub.subdivision.differences import difference_schemes
+from rigsub.subdivision.differences import difference_schemes, regular_part_c1
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
 from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_scale
@@ -226,6 +226,14 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
         scale = None if layout is None else ring_scale(on.rules, layout)
         if layout is not None and scale is not None and matrix.rules.keeps is not None and not kept:
             scale = None if ring_scale(matrix.rules.keeps, layout) != scale else scale  # the certificate's ring
+        if wants_bezier and layout is not None and scale is not None and not regular_part_c1(on.rules):
+            if method in ("bezier", "winding") and blocked is None:
+                blocked = (
+                    "the regular part is not proved C1 (no two independent ∇-difference schemes whose divided schemes "
+                    "converge, Dyn's criterion; umlauf2005 Thm 2.3-2.4): Reif's criterion, which presumes it, does not "
+                    "apply"
+                )
+            wants_bezier = False
         if wants_bezier and layout is not None and scale is None:
             if method in ("bezier", "winding") and blocked is None:
                 blocked = (

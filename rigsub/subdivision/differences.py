@@ -358,6 +358,17 @@ def regular_convergence(rules: Rules, max_power: int = MAX_POWER) -> Convergence
     return Convergence(tuple(found))
 
 
+def regular_part_c1(rules: Rules) -> bool:
+    """Whether the regular stencils are proved to generate C1 limits (a sufficient test, exact): the ∇_e-differences
+    along two independent lattice directions obey scalar schemes b_e whose divided schemes 2 b_e converge (each by
+    two independent contractive difference schemes), so the divided differences converge to the two directional
+    derivatives, uniformly and continuously (Dyn 1992; umlauf2005 Thm 2.3-2.4). Reif's criterion (umlauf2000 Thm 3.1)
+    presumes a C1 regular part; linear and bilinear rules, whose divided schemes are piecewise constant, fail."""
+    analysis = difference_schemes(rules)
+    good = [e for e, scheme in analysis.schemes.items() if scheme.mask is not None and scheme.convergent() is not None]
+    return any(a * d - b * c != 0 for i, (a, b) in enumerate(good) for c, d in good[i + 1 :])
+
+
 # -- which differences of the control net determine the derivatives over a cell ------------------------------------
 
 ShapeKey = tuple[Point, ...]
