@@ -14,6 +14,12 @@ MAX_CHECK_PRECISION = 8192
 MAX_TUNED_VALENCE = 1000
 """Largest valence of a tuned definition (tuning, and kept eigenvectors, are checked with exact characteristic
 polynomials in Q(zeta_n)); rigsub tune tunes up to it."""
+MAX_EXACT_WORK = 10**9
+"""Largest exact work of one check in Q(zeta_N), counted as size^4 phi(N) per characteristic or matrix polynomial of
+a size x size block (Berkowitz: about size^4 products of degree phi(N)) and size^3 phi(N) per rank: the polynomials
+that tuning and kept eigenvectors need are validated against it from the definition before any is computed; any other
+exact step beyond it is 'not decided'. (Loop's block at radius 8 and n = 1000, 36 x 36 in a field of degree 400,
+costs 6.7e8.)"""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
 MAX_RING_SCALE = 2
@@ -30,8 +36,16 @@ MAX_TEXT = 10_000
 """Longest free text (a reason, a name, a version)."""
 MAX_ITEMS = 1_000_000
 """Longest list of any kind."""
-MAX_TREE_NODES = 500_000
-"""Most nodes of all sign and cone trees of one certificate together."""
+MAX_PROOF_STEPS = 500_000
+"""Most recorded proof steps of one certificate together, each re-proved by the checker at every precision it tries,
+weighted by its cost: a node of a sign tree (a de Casteljau step) counts 1, a winding piece WINDING_PIECE_STEPS, a
+node of a cone tree (a leaf refines the derivative nets) CONE_NODE_STEPS, all times 1 + precision // STEP_PRECISION
+(a step costs more at a higher recorded precision). Genuine certificates use far fewer: Loop n = 3, whose Cor. 4.3
+stays undecided along an edge, about 1500 nodes at depth 6 (doubling with each level); an undecided cone test at
+depth 6 on three cells 16383 nodes."""
+WINDING_PIECE_STEPS = 2
+CONE_NODE_STEPS = 4
+STEP_PRECISION = 512
 MAX_FILE_BYTES = 256 * 2**20
 """Largest certificate file read (bytes)."""
 
@@ -42,21 +56,25 @@ def max_order(valence: int) -> int:
 
 
 __all__ = [
+    "CONE_NODE_STEPS",
     "MAX_CHECK_PRECISION",
     "MAX_DEPTH",
     "MAX_DIGITS",
     "MAX_DYADIC_EXPONENT",
+    "MAX_EXACT_WORK",
     "MAX_FILE_BYTES",
     "MAX_ITEMS",
     "MAX_ORDER",
     "MAX_PRECISION",
+    "MAX_PROOF_STEPS",
     "MAX_RADIUS",
     "MAX_TEXT",
-    "MAX_TREE_NODES",
     "MAX_TUNED_VALENCE",
     "MAX_VALENCE",
     "MIN_ORDER_BOUND",
     "MIN_PRECISION",
     "ORDER_PER_VALENCE",
+    "STEP_PRECISION",
+    "WINDING_PIECE_STEPS",
     "max_order",
 ]

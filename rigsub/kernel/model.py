@@ -21,10 +21,20 @@ from typing import Annotated, Any, Literal
 
 from flint import acb, arb, fmpq
 
-from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, json_name, write
+from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, json_name, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
-from rigsub.kernel.limits import MAX_DEPTH, MAX_FILE_BYTES, MAX_PRECISION, MAX_VALENCE, MIN_PRECISION
+from rigsub.kernel.limits import (
+    CONE_NODE_STEPS,
+    MAX_DEPTH,
+    MAX_FILE_BYTES,
+    MAX_PRECISION,
+    MAX_PROOF_STEPS,
+    MAX_VALENCE,
+    MIN_PRECISION,
+    STEP_PRECISION,
+    WINDING_PIECE_STEPS,
+)
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
     Centre,
@@ -292,7 +302,7 @@ class WindingPiece:
 class Winding:
     truth: Truth
     winding: arb | None
-    pieces: tuple[WindingPiece, ...]
+    pieces: Annotated[tuple[WindingPiece, ...], ProofSteps(WINDING_PIECE_STEPS)]
 
 
 @dataclass(frozen=True)
@@ -381,7 +391,7 @@ class Cones:
     normalisation: acb | None
     nets: Annotated[tuple[Net, ...], MaxItems(4)]
     differences: Annotated[tuple[Differences, ...], MaxItems(4)]
-    trees: tuple[Tree, ...]
+    trees: Annotated[tuple[Tree, ...], ProofSteps(CONE_NODE_STEPS)]
 
 
 # -- the shape --------------------------------------------------------------------------------------------------
@@ -454,7 +464,7 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         if len(source) > MAX_FILE_BYTES:
             raise SchemaError(f"a certificate larger than {MAX_FILE_BYTES} bytes")
         try:
-            data = json.loads(source, parse_constant=_no_constant)
+            data = json.loads(source, parse_constant=_no_constant, object_pairs_hook=_unique_keys)
         except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise SchemaError(f"not JSON: {err}") from None
         except ValueError as err:  # an integer beyond Python's digit limit for conversions
@@ -472,12 +482,33 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         raise SchemaError(f"schema_version must be the integer {SCHEMA_VERSION}, got {brief(version, 20)}")
     if version != SCHEMA_VERSION:
         raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
-    certificate = (reader or Reader()).read(Certificate, data)
+    reader = reader or Reader()
+    certificate = reader.read(Certificate, data)
+    factor = 1 + certificate.precision // STEP_PRECISION
+    if reader.proof_steps * factor > MAX_PROOF_STEPS:
+        raise SchemaError(
+            f"the certificate's proofs (tree nodes and winding pieces) hold {reader.proof_steps} proof steps, each "
+            f"re-proved at {certificate.precision} bits ({factor} times the cost at {STEP_PRECISION} bits): more than "
+            f"{MAX_PROOF_STEPS} proof steps"
+        )
     try:
         datetime.datetime.fromisoformat(certificate.created)
     except ValueError:
         raise SchemaError(f"created must be an ISO 8601 date and time, got {certificate.created[:40]!r}") from None
     return certificate
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """A JSON object whose keys are all distinct: a repeated key would let one text state two values (readers differ
+    on which one counts), so it is refused."""
+    data: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in data:
+            raise SchemaError(
+                f"not JSON that this checker reads: the key {brief(key, 40)!r} appears twice in one object"
+            )
+        data[key] = value
+    return data
 
 
 def _no_constant(name: str) -> None:
