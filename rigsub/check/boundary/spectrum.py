@@ -126,16 +126,20 @@ def _isolate(poly: acb_poly) -> list[acb]:
 
 @dataclass(frozen=True)
 class Pair:
-    """The dominant pair as the checker derives it. ``kind``: 'distinct' (lambda_a > lambda_c), 'equal' (one
-    value, two eigenvectors), 'jordan' (one value, a Jordan block of size 2). ``problem``: why the spectrum fails
-    BGZ's conditions (None when the pair is dominant, positive real and split over the two parts); ``witness``: the
-    eigenvalue that shows it, with its part."""
+    """The spectral decision as the checker derives it: ``verdict`` ('certified', 'refuted', 'inconclusive'),
+    ``condition`` (a BoundaryCondition value, None when certified), the dominant pair ``a``, ``c`` and ``kind``
+    ('distinct' or 'equal') when certified, the eigenvalues that show a failure (``shown``, with whether each has
+    a Jordan block in its part: None where not examined), and ``others`` (every eigenvalue but 1, a, c)."""
 
-    a: Eigenvalue | None
-    c: Eigenvalue | None
-    kind: str | None
-    problem: str | None
-    witness: Eigenvalue | None = None
+    verdict: str
+    condition: str | None
+    reason: str
+    a: Eigenvalue | None = None
+    c: Eigenvalue | None = None
+    kind: str | None = None
+    shown: tuple[Eigenvalue, ...] = ()
+    defective: tuple[bool | None, ...] = ()
+    others: tuple[Eigenvalue, ...] = ()
 
 
 def eigenvalue_count(roots: list[Root]) -> int:
@@ -152,67 +156,93 @@ class BoundarySpectrum:
     def all(self) -> list[Eigenvalue]:
         return [Eigenvalue(p, r) for p in (SYMMETRIC, ANTISYMMETRIC) for r in self.roots[p]]
 
-    def copies(self, value: Eigenvalue) -> list[Eigenvalue]:
-        """The eigenvalues of either part exactly equal to ``value`` (itself included)."""
-        return [e for e in self.all() if e is value or equal(e.root, value.root)]
-
-    def geometric(self, value: Eigenvalue) -> int:
-        """The dimension of the eigenspace of an exactly known eigenvalue in its part (exact rank)."""
+    def jordan(self, value: Eigenvalue) -> bool:
+        """Whether an eigenvalue of multiplicity >= 2 in its part has a Jordan block there: its eigenspace (exact
+        rank of the part minus lambda) is smaller than its multiplicity. Undecided outside the field."""
         exact = value.root.value
         if exact is None:
-            if value.multiplicity == 1:
-                return 1
             raise Undecided("the eigenspace of a multiple eigenvalue outside the field is not computed exactly")
         matrix = self.matrices[value.part]
-        return len(matrix) - rank(shifted(matrix, exact))
+        return len(matrix) - rank(shifted(matrix, exact)) < value.multiplicity
 
     def pair(self) -> Pair:
-        """The dominant pair decided exactly (see the module docstring)."""
+        """The dominant pair decided exactly (module docstring): classes of exactly equal modulus, from the top."""
         values = self.all()
         unit = Root(ONE.ball(), 1, ONE)
         ones = [e for e in values if equal(e.root, unit)]
-        if not ones or ones[0].part != SYMMETRIC or sum(e.multiplicity for e in ones) != 1:
-            return Pair(
-                None, None, None, "1 is not a simple eigenvalue of the symmetric part", ones[0] if ones else None
-            )
-        one = ones[0]
-        rest = [e for e in values if e is not one]
+        if sum(e.multiplicity for e in ones) != 1 or ones[0].part != SYMMETRIC:
+            return Pair("refuted", "unit", "1 is not a simple eigenvalue of the symmetric part", shown=tuple(ones))
+        rest = [e for e in values if e is not ones[0]]
         for e in rest:
-            if _compare_modulus(e, one.root, values) >= 0:
-                return Pair(None, None, None, "an eigenvalue other than 1 has modulus >= 1", e)
+            if _compare_modulus(e, unit, values) >= 0:
+                return Pair("refuted", "unit", "an eigenvalue other than 1 has modulus >= 1", shown=(e,))
         if not rest:
-            return Pair(None, None, None, "S has no eigenvalue besides 1", None)
+            return Pair("refuted", "pair", "no eigenvalue besides 1")
         top = _largest(rest, values)
-        lam_a = top[0]
-        if len(top) > 1 and not all(equal(e.root, lam_a.root) for e in top):
-            return Pair(None, None, None, "two different eigenvalues share the largest modulus after 1", top[1])
-        if not _positive_real(lam_a, values):
-            return Pair(lam_a, None, None, "lambda_a is not a positive real", lam_a)
-        count = sum(e.multiplicity for e in top)
-        if count > 2:
-            return Pair(lam_a, None, None, "lambda_a has multiplicity above 2: a tie with the dominant pair", lam_a)
-        if count == 2:
-            return self._double(top, values)
-        others = [e for e in rest if e is not lam_a]
-        if not others:
-            return Pair(lam_a, None, None, "S has no eigenvalue for lambda_c", None)
-        second = _largest(others, values)
-        lam_c = second[0]
-        if len(second) > 1 or lam_c.multiplicity > 1:
-            return Pair(lam_a, lam_c, None, "lambda_c ties with another eigenvalue of the same modulus", second[-1])
-        if not _positive_real(lam_c, values):
-            return Pair(lam_a, lam_c, None, "lambda_c is not a positive real", lam_c)
-        if lam_a.part == lam_c.part:
-            return Pair(lam_a, lam_c, "distinct", "lambda_a and lambda_c lie in the same part", lam_c)
-        return Pair(lam_a, lam_c, "distinct", None)
+        remaining = [e for e in rest if all(e is not t for t in top)]
+        classes = [top]
+        if sum(e.multiplicity for e in top) < 2 and remaining:
+            second = _largest(remaining, values)
+            classes.append(second)
+            remaining = [e for e in remaining if all(e is not t for t in second)]
+        for cls in classes:
+            for e in cls:
+                if not _positive_real(e, values):
+                    return Pair("refuted", "positive-real", "a dominant eigenvalue is not a positive real", shown=(e,))
+        others = tuple(remaining)
+        m1 = sum(e.multiplicity for e in top)
+        if m1 >= 3:
+            jordan = self._jordan_flags(top)
+            if any(jordan):
+                return Pair(
+                    "inconclusive",
+                    "jordan",
+                    "a triple dominant eigenvalue with a Jordan block",
+                    shown=tuple(top),
+                    defective=jordan,
+                )
+            return Pair(
+                "refuted", "tie", "the dominant eigenvalue has multiplicity >= 3", shown=tuple(top), defective=jordan
+            )
+        if m1 == 2:
+            if len(top) == 2:
+                a, c = (top[0], top[1]) if top[0].part == ANTISYMMETRIC else (top[1], top[0])
+                return Pair("certified", None, "lambda_a = lambda_c, one in each part", a, c, "equal", others=others)
+            (member,) = top
+            j = self.jordan(member)
+            condition = "jordan" if j else "same-part"
+            return Pair(
+                "refuted",
+                condition,
+                "the double dominant eigenvalue lies in one part",
+                shown=top_tuple(top),
+                defective=(j,),
+            )
+        a = top[0]
+        if len(classes) < 2:
+            return Pair("refuted", "pair", "only one eigenvalue besides 1", shown=(a,))
+        second = classes[1]
+        m2 = sum(e.multiplicity for e in second)
+        if m2 >= 2:
+            jordan = self._jordan_flags(second)
+            if any(jordan):
+                return Pair(
+                    "inconclusive", "jordan", "lambda_c carries a Jordan block", shown=tuple(second), defective=jordan
+                )
+            return Pair(
+                "refuted", "tie", "lambda_c ties with another eigenvalue", shown=tuple(second), defective=jordan
+            )
+        c = second[0]
+        if a.part == c.part:
+            return Pair("refuted", "same-part", "lambda_a and lambda_c lie in one part", shown=(a, c))
+        return Pair("certified", None, "lambda_a > lambda_c > |others|", a, c, "distinct", others=others)
 
-    def _double(self, top: list[Eigenvalue], values: list[Eigenvalue]) -> Pair:
-        if len(top) == 2:  # one copy in each part
-            return Pair(top[0], top[1], "equal", None)
-        (lam,) = top
-        if self.geometric(lam) == 1:
-            return Pair(lam, lam, "jordan", "lambda_a = lambda_c is a Jordan block of size 2", lam)
-        return Pair(lam, lam, "equal", "both eigenvectors of lambda_a = lambda_c lie in one part", lam)
+    def _jordan_flags(self, members: list[Eigenvalue]) -> tuple[bool | None, ...]:
+        return tuple(self.jordan(e) if e.multiplicity >= 2 else False for e in members)
+
+
+def top_tuple(members: list[Eigenvalue]) -> tuple[Eigenvalue, ...]:
+    return tuple(members)
 
 
 def _positive_real(e: Eigenvalue, values: list[Eigenvalue]) -> bool:
