@@ -22,7 +22,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from flint import acb, acb_mat, arb
+from flint import acb, acb_mat
 
 from rigsub.check.boundary.complex import CENTRE, Complex, Label
 from rigsub.check.boundary.reflection import full_vector
