@@ -22,14 +22,24 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from flint import acb, acb_mat
+from flint import acb, acb_mat, arb, arb_mat, ctx, fmpq
 
 from rigsub.check.boundary.complex import CENTRE, Complex, Label
 from rigsub.check.boundary.reflection import full_vector
-from rigsub.check.boundary.rules import Refinement
-from rigsub.check.eigenvector import verified_eigenvector
+from rigsub.check.algebra import Matrix
+from rigsub.check.boundary.rules import Refinement, solve
+from rigsub.check.numbers import ONE, ZERO, Num
+from rigsub.kernel.errors import Undecided
 from rigsub.check.lattice import U
-from rigsub.check.pieces import Poly, RegularPieces, poly_add, square_bernstein, triangle_bernstein
+from rigsub.check.pieces import (
+    Poly,
+    RegularPieces,
+    _line_collocation_inverse,
+    _tri_collocation_inverse,
+    poly_add,
+    square_bernstein,
+    triangle_bernstein,
+)
 from rigsub.check.report import CheckFailure
 from rigsub.kernel.model import Definition, Patches
 from rigsub.kernel.vocabulary import Centre, Lattice, Template
@@ -82,8 +92,9 @@ def _regular_definition(triangular: bool) -> Definition:
 
     def q(text: str) -> ExactValue:
         p, _, d = text.partition("/")
-        return ExactValue(1, (Fraction(int(p), int(d or 1)),))
+        return ExactValue(1, (fmpq(int(p), int(d or 1)),))
 
+    degree: tuple[int, ...]
     if triangular:
         regular = {"vertex": {"center": q("5/8"), "edge": q("1/16")}, "edge": {"endpoint": q("3/8"), "wing": q("1/8")}}
         operator, lattice, valence, template, degree = "primal-triangle", Lattice.TRIANGLE, 6, Template.BOX_222, (4,)
@@ -124,12 +135,50 @@ def enclose(
     normalised: Label,
     hint: dict[Label, acb],
 ) -> list[acb]:
-    """The part eigenvector with entry ``normalised`` = 1, proved by Krawczyk for every eigenvalue in the ball (the
-    recorded ``hint`` only proposes the box); Undecided when the inclusion fails at this precision."""
+    """The real part eigenvector with entry ``normalised`` = 1, proved for every eigenvalue in the (real) ball by
+    Krawczyk's operator: with B = part - lambda I, one row dropped and v[normalised] = 1, K(X) = x~ - C(A x~ - b) +
+    (I - C A)(X - x~) strictly inside X proves a unique solution in X (then v[normalised] != 0 for the true
+    eigenvector, which is that solution); K is applied again to tighten. x~ is a Newton step from the recorded
+    entries (a proposal only). Undecided when the inclusion fails at this precision."""
     if normalised not in part_labels:
         raise CheckFailure(f"the normalised label {list(normalised)} is not a coordinate of its reflection part")
-    start = [hint.get(label, acb(0)) for label in part_labels]
-    return verified_eigenvector(part_ball, eigenvalue, part_labels.index(normalised), start)
+    m = len(part_labels)
+    index = part_labels.index(normalised)
+    lam = eigenvalue.real
+    shifted = arb_mat([[part_ball[i, j].real - (lam if i == j else 0) for j in range(m)] for i in range(m)])
+    others = [c for c in range(m) if c != index]
+    start = [hint.get(part_labels[c], acb(0)).real for c in others]
+    for dropped in [index, *others]:
+        rows = [r for r in range(m) if r != dropped]
+        a = arb_mat([[shifted[r, c] for c in others] for r in rows])
+        b = arb_mat([[-shifted[r, index]] for r in rows])
+        n = m - 1
+        mid = arb_mat([[arb(a[i, j].mid()) for j in range(n)] for i in range(n)])
+        try:
+            inverse = mid.inv()
+        except ZeroDivisionError:
+            continue
+        c = arb_mat([[arb(inverse[i, j].mid()) for j in range(n)] for i in range(n)])
+        x_mid = arb_mat([[arb(v.mid())] for v in start])
+        for _ in range(2):  # Newton steps from the proposal
+            x_mid = x_mid - c * (a * x_mid - b)
+            x_mid = arb_mat([[arb(x_mid[i, 0].mid())] for i in range(n)])
+        residual = c * (a * x_mid - b)
+        contraction = arb_mat(n, n, [arb(int(i == j)) for i in range(n) for j in range(n)]) - c * a
+        radius = max((float(abs(residual[i, 0]).upper()) for i in range(n)), default=0.0) * 4
+        radius = max(radius, 2.0 ** (-int(ctx.prec) + 20))
+        for _ in range(6):
+            box = arb_mat([[x_mid[i, 0] + arb(0, radius)] for i in range(n)])
+            image = x_mid - residual + contraction * (box - x_mid)
+            if all(box[i, 0].contains_interior(image[i, 0]) for i in range(n)):
+                for _ in range(2):
+                    image = x_mid - residual + contraction * (image - x_mid)
+                vector = [acb(1)] * m
+                for i, col in enumerate(others):
+                    vector[col] = acb(image[i, 0])
+                return vector
+            radius *= 16
+    raise Undecided("the eigenvector enclosure does not verify (Krawczyk inclusion fails) at this precision")
 
 
 def extend(
@@ -161,59 +210,188 @@ def extend(
     return values
 
 
-class MapPieces:
-    """The pieces of Phi = (f_a, f_c) over the ring cells, from the checker's eigenvectors and regular pieces."""
+def exact_eigenvector(matrix: Matrix, part_labels: list[Label], value: Num, normalised: Label) -> list[Num]:
+    """The exact eigenvector of an eigenvalue in Q(zeta_N) of one part with entry ``normalised`` = 1: the
+    eigen-equations with that entry fixed and one equation dropped, solved exactly (the first nonsingular choice);
+    every equation is then checked exactly. CheckFailure when no such eigenvector exists (the entry vanishes)."""
+    if normalised not in part_labels:
+        raise CheckFailure(f"the normalised label {list(normalised)} is not a coordinate of its reflection part")
+    m = len(part_labels)
+    index = part_labels.index(normalised)
+    shifted = [[matrix[i][j] - (value if i == j else ZERO) for j in range(m)] for i in range(m)]
+    others = [c for c in range(m) if c != index]
+    for dropped in [index, *others]:
+        rows = [r for r in range(m) if r != dropped]
+        system = [[shifted[r][c] for c in others] + [ZERO - shifted[r][index]] for r in rows]
+        solution = solve(system)
+        if solution is None:
+            continue
+        vector = [ONE] * m
+        for col, v in zip(others, solution, strict=True):
+            vector[col] = v
+        for r in range(m):
+            total = ZERO
+            for c in range(m):
+                if not shifted[r][c].is_zero():
+                    total = total + shifted[r][c] * vector[c]
+            if not total.is_zero():
+                raise CheckFailure("the normalised eigenvector does not solve the dropped eigen-equation exactly")
+        return vector
+    raise CheckFailure(f"the eigenvector cannot be normalised at {list(normalised)} (its entry there is 0)")
 
-    def __init__(self, cx: Complex, f_a: dict[Label, acb], f_c: dict[Label, acb]) -> None:
+
+def extend_exact(
+    cx: Complex,
+    step: Refinement,
+    labels: list[Label],
+    part_labels: list[Label],
+    part_vector: list[Num],
+    symmetric: bool,
+    value: Num,
+) -> dict[Label, Num]:
+    """``extend`` in exact arithmetic (the eigenvalue and the eigenvector in Q(zeta_N)): exact zeros need no proof."""
+    found = dict(zip(part_labels, part_vector, strict=True))
+    values: dict[Label, Num] = {}
+    for label in labels:
+        if label in found:
+            values[label] = found[label]
+        elif cx.reflect(label) == label:
+            values[label] = ZERO
+        else:
+            mirrored = found[cx.reflect(label)]
+            values[label] = mirrored if symmetric else ZERO - mirrored
+    inverse = value.inverse()
+    for label in cx.ring(EXTENDED):
+        if label in values:
+            continue
+        total = ZERO
+        for old, w in step.stencil(label).items():
+            if old not in values:
+                raise CheckFailure(f"extending the eigenvector to {label} needs {old}, not closer to the centre")
+            if not values[old].is_zero():
+                total = total + values[old] * w
+        values[label] = total * inverse
+    return values
+
+
+class MapPieces:
+    """The pieces of Phi = (f_a, f_c) over the ring cells, from the checker's eigenvectors and regular pieces. Each
+    piece is first a combination of R_k's labels with exact rational basis polynomials (the ghost points expanded
+    exactly), so that combinations that vanish identically (a boundary edge's curve from interior points) are exact
+    zeros before any ball is formed."""
+
+    def __init__(
+        self,
+        cx: Complex,
+        f_a: dict[Label, acb],
+        f_c: dict[Label, acb],
+        exact: tuple[dict[Label, Num] | None, dict[Label, Num] | None] = (None, None),
+    ) -> None:
         self.cx = cx
         self.f_a = f_a
         self.f_c = f_c
+        self.exact = exact
         self.pieces = regular_pieces(cx.triangular)
 
-    def value(self, values: dict[Label, acb], sector: int, x: int, y: int) -> acb:
-        """The (mirror-extended) net at the chart-``sector`` point (x, y)."""
+    def weights(self, sector: int, x: int, y: int) -> dict[Label, int]:
+        """The (mirror-extended) net at the chart-``sector`` point (x, y) as integer weights of R_k's labels."""
         cx = self.cx
         label = cx.label(sector, x, y)
         if label is not None:
-            return _get(values, label)
+            return {label: 1}
         x0, y0 = x, y
         for _ in range(sector):
             x0, y0 = cx.down(x0, y0)
         if y0 == -1 and x0 >= 1:
-            return self._ghost(values, x0, identity=True)
+            return self._ghost(x0, identity=True)
         x1, y1 = x, y
         for _ in range(cx.k - 1 - sector):
             x1, y1 = cx.up(x1, y1)
         if x1 == -1 and y1 >= 1:
-            return self._ghost(values, y1, identity=False)
+            return self._ghost(y1, identity=False)
         raise CheckFailure(f"the template point ({x}, {y}) of sector {sector} lies beyond the first ghost row")
 
-    def _ghost(self, values: dict[Label, acb], x: int, identity: bool) -> acb:
+    def _ghost(self, x: int, identity: bool) -> dict[Label, int]:
         """The ghost point one row beyond spoke 0 at chart-0 position (x, -1) (or its mirror beyond spoke k)."""
         cx = self.cx
 
-        def at(px: int, py: int) -> acb:
+        def at(px: int, py: int) -> Label:
             label = cx.label(0, px, py)
             if label is None:
                 raise CheckFailure(f"the mirror of a ghost point, ({px}, {py}), lies outside R_{cx.k}")
-            return _get(values, label if identity else cx.reflect(label))
+            return label if identity else cx.reflect(label)
 
-        if cx.triangular:
-            return at(x - 1, 0) + at(x, 0) - at(x - 1, 1)
-        return 2 * at(x, 0) - at(x, 1)
+        terms = (
+            [(at(x - 1, 0), 1), (at(x, 0), 1), (at(x - 1, 1), -1)] if cx.triangular else [(at(x, 0), 2), (at(x, 1), -1)]
+        )
+        out: dict[Label, int] = {}
+        for label, w in terms:
+            out[label] = out.get(label, 0) + w
+        return out
+
+    def label_basis(self, sector: int, cell: Cell) -> dict[Label, dict[tuple[int, int], Any]]:
+        """Label -> its exact basis polynomial over ``cell`` (ghost points expanded; vanishing ones dropped)."""
+        scaled = tuple((U * x, U * y) for x, y in cell)
+        exact: dict[Label, dict[tuple[int, int], Any]] = {}
+        for (dx, dy), phi in self.pieces.basis(scaled).items():
+            if dx % U or dy % U:
+                raise CheckFailure("a regular piece's control point is not a lattice point")
+            for label, w in self.weights(sector, cell[0][0] + dx // U, cell[0][1] + dy // U).items():
+                exact[label] = poly_add(exact.get(label, {}), phi, w)
+        out = {}
+        for label, basis in exact.items():
+            basis = {key: c for key, c in basis.items() if c != 0}
+            if basis:
+                out[label] = basis
+        return out
 
     def piece(self, sector: int, cell: Cell) -> Poly:
         """f_a + i f_c over ``cell`` of ``sector`` in the cell's local coordinates (a complex polynomial: the
         convention of rigsub.check.charmap.MapClaims)."""
-        scaled = tuple((U * x, U * y) for x, y in cell)
         poly: Poly = {}
-        for (dx, dy), phi in self.pieces.basis(scaled).items():
-            if dx % U or dy % U:
-                raise CheckFailure("a regular piece's control point is not a lattice point")
-            x, y = cell[0][0] + dx // U, cell[0][1] + dy // U
-            value = acb(self.value(self.f_a, sector, x, y).real, self.value(self.f_c, sector, x, y).real)
-            poly = poly_add(poly, {key: value * w for key, w in phi.items()})
+        for label, basis in self.label_basis(sector, cell).items():
+            value = acb(_get(self.f_a, label).real, _get(self.f_c, label).real)
+            if value.is_zero():
+                continue
+            poly = poly_add(poly, {key: value * c for key, c in basis.items()})
         return poly
+
+    def exact_bernstein(self, sector: int, cell: Cell, component: int) -> list[Num] | None:
+        """The exact Bernstein coefficients of one component (when its eigenvector is exact), else None."""
+        values = self.exact[component]
+        if values is None:
+            return None
+        out: list[Num] | None = None
+        for label, basis in self.label_basis(sector, cell).items():
+            value = values[label]
+            if value.is_zero():
+                continue
+            coefficients = exact_bernstein(basis, self.cx.triangular)
+            terms = [value * Num.rational(c) if c != 0 else ZERO for c in coefficients]
+            out = terms if out is None else [a + b for a, b in zip(out, terms, strict=True)]
+        if out is None:
+            return [ZERO] * (15 if self.cx.triangular else 16)
+        return out
+
+
+def exact_bernstein(poly: dict[tuple[int, int], Any], triangular: bool) -> list[fmpq]:
+    """Bernstein coefficients of a rational polynomial on the whole cell, exactly, in ``bernstein``'s order:
+    collocation at the principal lattice and the exact inverse collocation matrix."""
+
+    def at(s: fmpq, t: fmpq) -> fmpq:
+        return sum((fmpq(c) * s**i * t**j for (i, j), c in poly.items()), fmpq(0))
+
+    if triangular:
+        d = 4
+        nodes = [(fmpq(j, d), fmpq(d - i - j, d)) for i in range(d, -1, -1) for j in range(d - i, -1, -1)]
+        values = [at(s, t) for s, t in nodes]
+        inverse = _tri_collocation_inverse(d)
+        return [sum((w * v for w, v in zip(row, values, strict=True)), fmpq(0)) for row in inverse]
+    d = 3
+    grid = [[at(fmpq(i, d), fmpq(j, d)) for j in range(d + 1)] for i in range(d + 1)]
+    line = _line_collocation_inverse(d)
+    rows = [[sum((line[r][m] * grid[m][j] for m in range(d + 1)), fmpq(0)) for j in range(d + 1)] for r in range(d + 1)]
+    return [sum((line[c][m] * rows[r][m] for m in range(d + 1)), fmpq(0)) for r in range(d + 1) for c in range(d + 1)]
 
 
 def bernstein(poly: Poly, triangular: bool) -> list[Any]:
