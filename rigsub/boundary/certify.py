@@ -1,0 +1,192 @@
+"""One entry point per boundary scheme kind: analyse(kind, k, params) -> certified / refuted / inconclusive.
+
+The proof, in the order of biermann-grundel-zorin2015:
+1. exact S on N_2(0, R_k), its checks and its split into reflection parts (``matrix``, ``symmetry``);
+2. certified spectrum and dominant pair (Thm 4.2; ``spectrum``);
+3. exact boundary structure of the dominant eigenvectors (``structure``);
+4. the dominant characteristic map on the ring from proved eigenvector enclosures (``charmap``);
+5. regularity: one strict sign of the Jacobian (Thm 4.2, Thm 4.4 (2); ``injectivity``);
+6. boundary tangents and corner type (Thm 4.3; ``tangents``), which give Thm 4.4 (3);
+7. Thm 4.4 (1) (Phi vanishes only at 0) and (4) (a point outside the image), hence injectivity;
+8. the boundary type found against the rule's claim (smooth boundary, convex or concave corner).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from flint import arb
+
+from rigsub.boundary.charmap import (
+    CharacteristicMap,
+    EigenvectorData,
+    basis_for,
+    build_patches,
+    enclose_eigenvector,
+    extend,
+    parity,
+)
+from rigsub.boundary.complex import Label
+from rigsub.boundary.injectivity import (
+    ImageProof,
+    SignCondition,
+    prove_image_not_plane,
+    prove_nonvanishing,
+    prove_regular,
+)
+from rigsub.boundary.matrix import NEIGHBOURHOOD, build_matrix
+from rigsub.boundary.schemes import BoundaryRules, boundary_rules
+from rigsub.boundary.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, DominantPair, SpectralResult, analyse_spectrum
+from rigsub.boundary.structure import BoundaryFacts, boundary_facts
+from rigsub.boundary.symmetry import split
+from rigsub.boundary.tangents import TangentResult, analyse_tangents
+from rigsub.kernel.balls import precision
+from rigsub.kernel.truth import Truth
+
+EXTENDED_RADIUS = 5
+
+
+@dataclass(frozen=True)
+class BoundaryAnalysis:
+    """The verdict for one rule at one k and every proof object behind it (None where the analysis stopped)."""
+
+    rules: BoundaryRules
+    verdict: str
+    reason: str
+    outcome: str | None
+    matrix_size: int
+    part_sizes: tuple[int, int]
+    spectrum: SpectralResult
+    facts: BoundaryFacts | None = None
+    characteristic_map: CharacteristicMap | None = None
+    regularity: SignCondition | None = None
+    tangents: TangentResult | None = None
+    nonvanishing: SignCondition | None = None
+    image: ImageProof | None = None
+    precision: int = 128
+    depth: int = 6
+    seconds: float = 0.0
+    conditions: dict[str, tuple[str, str]] = field(default_factory=dict)
+
+    @property
+    def pair(self) -> DominantPair | None:
+        return self.spectrum.pair
+
+    @property
+    def claim(self) -> str:
+        return self.rules.claim
+
+
+def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, depth: int = 6,
+            bits: int = 128) -> BoundaryAnalysis:
+    """Certify, refute or leave open that ``kind`` at k faces yields a C1 surface whose boundary is what the rule
+    claims (a C1 boundary, a convex or a concave nondegenerate corner), by BGZ Thm 4.2, 4.3 and 4.4.
+
+    ``certified``: every step proved (exact structure, balls, Bézier sign
+    proofs). ``refuted``: a condition provably fails, with its witness
+    recorded in the proof objects (an eigenvalue, an exact tie, a Jacobian of
+    both signs, a cusp, the claimed corner type contradicted).
+    ``inconclusive``: something was not decided (the reason says what).
+    RigsubError for bad input (one line).
+    """
+    start = time.perf_counter()
+    rules = boundary_rules(kind, k, params)
+    matrix = build_matrix(rules, NEIGHBOURHOOD)
+    parts = split(matrix)
+    spectrum = analyse_spectrum(parts, bits)
+    conditions: dict[str, tuple[str, str]] = {"spectrum": (spectrum.verdict, spectrum.reason)}
+    base = {"rules": rules, "matrix_size": matrix.size, "part_sizes": (parts.sym.size, parts.anti.size),
+            "spectrum": spectrum, "precision": bits, "depth": depth, "conditions": conditions}
+
+    def finish(verdict: str, reason: str, **more: object) -> BoundaryAnalysis:
+        return BoundaryAnalysis(verdict=verdict, reason=reason, seconds=time.perf_counter() - start,
+                                **base, **more)  # type: ignore[arg-type]
+
+    if spectrum.verdict != CERTIFIED or spectrum.pair is None:
+        return finish(spectrum.verdict, f"spectrum: {spectrum.reason}", outcome=None)
+    pair = spectrum.pair
+    facts = boundary_facts(matrix, pair.a, pair.c)
+    if facts.zero == (True, True):
+        conditions["boundary"] = (REFUTED, "both dominant components vanish on the boundary")
+        return finish(REFUTED, "Phi vanishes on the whole boundary (exactly: "
+                      f"{facts.zero_reasons[0]}; {facts.zero_reasons[1]}): Phi^-1(0) != {{0}}, BGZ Thm 4.4 (1)",
+                      outcome=None, facts=facts)
+    with precision(bits):
+        cm = _characteristic_map(rules, parts, pair, facts)
+        if isinstance(cm, str):
+            conditions["map"] = (INCONCLUSIVE, cm)
+            return finish(INCONCLUSIVE, cm, outcome=None, facts=facts)
+        regularity = prove_regular(cm, depth)
+        conditions["regularity"] = (_verdict(regularity.truth), regularity.reason)
+        if regularity.truth is not Truth.TRUE:
+            return finish(_verdict(regularity.truth), f"regularity: {regularity.reason}", outcome=None, facts=facts,
+                          characteristic_map=cm, regularity=regularity)
+        tangents = analyse_tangents(cm, pair, facts, regularity.sign, depth)
+        conditions["boundary"] = (_verdict(tangents.truth), tangents.reason)
+        more = {"facts": facts, "characteristic_map": cm, "regularity": regularity, "tangents": tangents}
+        if tangents.truth is not Truth.TRUE:
+            return finish(_verdict(tangents.truth), f"boundary: {tangents.reason}", outcome=None, **more)
+        nonvanishing, r0_squared = prove_nonvanishing(cm, depth)
+        conditions["preimage of 0"] = (_verdict(nonvanishing.truth), nonvanishing.reason)
+        more["nonvanishing"] = nonvanishing
+        image = None
+        if nonvanishing.truth is Truth.TRUE and r0_squared is not None:
+            direction = _exterior_direction(tangents, regularity.sign, cm.parities)
+            la = pair.a.value.exact().refined().ball.real
+            lc = pair.c.value.exact().refined().ball.real
+            image = prove_image_not_plane(cm, (la, lc), direction, r0_squared)
+            conditions["image not the plane"] = (_verdict(image.truth), image.reason)
+            more["image"] = image
+    outcome = tangents.outcome
+    if outcome != rules.claim:
+        conditions["claim"] = (REFUTED, f"claimed {rules.claim}, found {outcome}")
+        return finish(REFUTED, f"the rule is meant to give a {rules.claim} boundary vertex but gives a {outcome} "
+                      f"one: {tangents.reason}", outcome=outcome, **more)
+    if nonvanishing.truth is not Truth.TRUE:
+        return finish(INCONCLUSIVE, f"preimage of 0: {nonvanishing.reason}", outcome=outcome, **more)
+    assert image is not None
+    if image.truth is not Truth.TRUE:
+        return finish(INCONCLUSIVE, f"image not the whole plane: {image.reason}", outcome=outcome, **more)
+    conditions["claim"] = (CERTIFIED, f"{outcome}, as claimed")
+    return finish(CERTIFIED, f"C1 with a {outcome} boundary vertex: {spectrum.reason}; {regularity.reason}; "
+                  f"{tangents.reason}; injective by BGZ Thm 4.4", outcome=outcome, **more)
+
+
+def _verdict(truth: Truth) -> str:
+    return {Truth.TRUE: CERTIFIED, Truth.FALSE: REFUTED, Truth.UNKNOWN: INCONCLUSIVE}[truth]
+
+
+def _characteristic_map(rules: BoundaryRules, parts, pair: DominantPair,  # type: ignore[no-untyped-def]
+                        facts: BoundaryFacts) -> CharacteristicMap | str:
+    matrix_ext = build_matrix(rules, EXTENDED_RADIUS)
+    cx = matrix_ext.complex
+    data = []
+    for member, zero in zip((pair.a, pair.c), facts.zero, strict=True):
+        enclosure = enclose_eigenvector(parts, member)
+        if isinstance(enclosure, str):
+            return enclosure
+        vector, index = enclosure
+        values: dict[Label, arb] = parts.lift(member.part, vector, arb(0))
+        if zero:
+            for lab in facts.labels:
+                values[lab] = arb(0)
+        eigenvalue = member.value.exact().refined().ball.real
+        values = extend(matrix_ext, values, eigenvalue)
+        data.append(EigenvectorData(member, index, values))
+    patches = build_patches(cx, basis_for(cx.triangular), (data[0].values, data[1].values), matrix_ext)
+    return CharacteristicMap((data[0], data[1]), (parity(pair.a), parity(pair.c)), patches)
+
+
+def _exterior_direction(tangents: TangentResult, jacobian_sign: int, parities: tuple[int, int]) -> tuple[arb, arb]:
+    """A direction pointing away from the image near 0: -(n_1 + n_2) with the inner normals n_1 = sJ rot(u_1),
+    n_2 = -sJ rot(u_2) of the two boundary rays (a proposal; the image test proves whatever it gets)."""
+    if tangents.tangent_ball is not None:
+        u1 = (arb(tangents.tangent_ball[0].mid()), arb(tangents.tangent_ball[1].mid()))
+    else:
+        u1 = (arb(tangents.tangent[0]), arb(tangents.tangent[1]))
+    u2 = (u1[0] * parities[0], u1[1] * parities[1])
+    n1 = (-u1[1] * jacobian_sign, u1[0] * jacobian_sign)
+    n2 = (u2[1] * jacobian_sign, -u2[0] * jacobian_sign)
+    return (-(n1[0] + n2[0]), -(n1[1] + n2[1]))
