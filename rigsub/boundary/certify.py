@@ -36,11 +36,11 @@ from rigsub.boundary.injectivity import (
     prove_nonvanishing,
     prove_regular,
 )
-from rigsub.boundary.matrix import NEIGHBOURHOOD, build_matrix
+from rigsub.boundary.matrix import NEIGHBOURHOOD, BoundaryMatrix, build_matrix
 from rigsub.boundary.schemes import BoundaryRules, boundary_rules
 from rigsub.boundary.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, DominantPair, SpectralResult, analyse_spectrum
 from rigsub.boundary.structure import BoundaryFacts, boundary_facts
-from rigsub.boundary.symmetry import split
+from rigsub.boundary.symmetry import ReflectionSplit, split
 from rigsub.boundary.tangents import TangentResult, analyse_tangents
 from rigsub.kernel.balls import precision
 from rigsub.kernel.truth import Truth
@@ -107,14 +107,15 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
     if spectrum.verdict != CERTIFIED or spectrum.pair is None:
         return finish(spectrum.verdict, f"spectrum: {spectrum.reason}", outcome=None)
     pair = spectrum.pair
-    facts = boundary_facts(matrix, pair.a, pair.c)
+    matrix_ext = build_matrix(rules, EXTENDED_RADIUS)
+    facts = boundary_facts(matrix, matrix_ext, pair.a, pair.c)
     if facts.zero == (True, True):
         conditions["boundary"] = (REFUTED, "both dominant components vanish on the boundary")
         return finish(REFUTED, "Phi vanishes on the whole boundary (exactly: "
                       f"{facts.zero_reasons[0]}; {facts.zero_reasons[1]}): Phi^-1(0) != {{0}}, BGZ Thm 4.4 (1)",
                       outcome=None, facts=facts)
     with precision(bits):
-        cm = _characteristic_map(rules, parts, pair, facts)
+        cm = _characteristic_map(matrix_ext, parts, pair, facts)
         if isinstance(cm, str):
             conditions["map"] = (INCONCLUSIVE, cm)
             return finish(INCONCLUSIVE, cm, outcome=None, facts=facts)
@@ -158,9 +159,9 @@ def _verdict(truth: Truth) -> str:
     return {Truth.TRUE: CERTIFIED, Truth.FALSE: REFUTED, Truth.UNKNOWN: INCONCLUSIVE}[truth]
 
 
-def _characteristic_map(rules: BoundaryRules, parts, pair: DominantPair,  # type: ignore[no-untyped-def]
+def _characteristic_map(matrix_ext: BoundaryMatrix, parts: ReflectionSplit, pair: DominantPair,
                         facts: BoundaryFacts) -> CharacteristicMap | str:
-    matrix_ext = build_matrix(rules, EXTENDED_RADIUS)
+    """Phi from proved eigenvector enclosures, extended to N_5, with the exact boundary zeros (``charmap``)."""
     cx = matrix_ext.complex
     data = []
     for member, zero in zip((pair.a, pair.c), facts.zero, strict=True):

@@ -29,7 +29,6 @@ from rigsub.boundary.spectrum import PartEigenvalue
 from rigsub.boundary.symmetry import SYM, ReflectionSplit
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.cyclotomic import exact_ball
-from rigsub.exact.eigen import eigenvector_enclosure
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import SchemeError
 
@@ -113,27 +112,54 @@ def basis_for(triangular: bool) -> PatchBasis:
     return derive_basis(triangular, seeds)
 
 
-def _hint_index(block_rows: acb_mat, value: acb, size: int) -> list[int]:
-    """Coordinates ordered by the size of an approximate eigenvector (a hint: each choice is then proved)."""
+def _approximate_null_vectors(block: acb_mat, value: acb, size: int) -> tuple[list[float], list[float]]:
+    """Moduli of approximate right and left eigenvectors (inverse iteration at 64 bits; hints only)."""
     with precision(64):
         shift = value + acb(fmpq(1, 1 << 20))
-        system = block_rows - shift * acb_mat(size, size, [acb(int(i == j)) for i in range(size) for j in range(size)])
-        try:
-            x = system.solve(acb_mat([[acb(1)] for _ in range(size)]))
-            sizes = [float(abs(x[i, 0]).mid()) for i in range(size)]
-        except ZeroDivisionError:
-            sizes = [0.0] * size
-    return sorted(range(size), key=lambda i: -sizes[i])
+        system = block - shift * acb_mat(size, size, [acb(int(i == j)) for i in range(size) for j in range(size)])
+        ones = acb_mat([[acb(1)] for _ in range(size)])
+        out = []
+        for matrix in (system, system.transpose()):
+            try:
+                x = matrix.solve(ones)
+                out.append([float(abs(x[i, 0]).mid()) for i in range(size)])
+            except ZeroDivisionError:
+                out.append([1.0] * size)
+    return out[0], out[1]
 
 
 def enclose_eigenvector(split: ReflectionSplit, member: PartEigenvalue) -> tuple[list[arb], int] | str:
-    """The part eigenvector of ``member`` with one coordinate fixed to 1, proved (see eigenvector_enclosure)."""
+    """The part eigenvector of ``member`` with coordinate ``index`` fixed to 1, proved.
+
+    With B = block - lambda I, drop one row r and the column ``index``: when
+    Arb proves the reduced matrix nonsingular for every lambda in the
+    eigenvalue's ball, the true eigenvector has v[index] != 0 (else v would be
+    a nonzero kernel vector of the reduced matrix) and, scaled to v[index] = 1,
+    is the unique solution of the reduced system, enclosed by Arb's solution
+    (the argument of rigsub.exact.eigen.eigenvector_enclosure). Which row and
+    column to use is proposed by approximate right and left eigenvectors.
+    """
     block = split.part(member.part)
     value = member.value.exact().refined().ball
-    order = _hint_index(block.ball_matrix(), value, block.size)
-    for index in order[:6]:
-        vector = eigenvector_enclosure(block, value, index)
-        if vector is not None:
+    balls = block.ball_matrix()
+    m = block.size
+    right, left = _approximate_null_vectors(balls, value, m)
+    columns = sorted(range(m), key=lambda i: -right[i])[:3]
+    rows = sorted(range(m), key=lambda i: -left[i])[:3]
+    shifted = balls - value * acb_mat(m, m, [acb(int(i == j)) for i in range(m) for j in range(m)])
+    for index in columns:
+        others = [c for c in range(m) if c != index]
+        for dropped in rows:
+            kept = [r for r in range(m) if r != dropped]
+            reduced = acb_mat([[shifted[r, c] for c in others] for r in kept])
+            rhs = acb_mat([[-shifted[r, index]] for r in kept])
+            try:
+                solution = reduced.solve(rhs)
+            except ZeroDivisionError:
+                continue
+            vector = [acb(1)] * m
+            for k, c in enumerate(others):
+                vector[c] = solution[k, 0]
             if not all(v.imag.contains(0) for v in vector):
                 return "the eigenvector enclosure of a real eigenvalue is not real (internal error)"
             return [v.real for v in vector], index
@@ -171,8 +197,12 @@ def check_regular_refinement(cx: BoundaryComplex, rules_matrix: BoundaryMatrix, 
     """
     stencils = _level_one_stencils(rules_matrix)
     half_plane = sector == 0
+    checked = _CHECKED.setdefault(id(stencils), set())
     for kid in children(cell):
         for p in template(cx.triangular, kid):
+            if (sector, p) in checked:
+                continue
+            checked.add((sector, p))
             label = cx.canonical(sector, *p)
             if label is None:
                 raise SchemeError(f"template point {p} of sector {sector} lies outside R_k")
@@ -189,6 +219,7 @@ def check_regular_refinement(cx: BoundaryComplex, rules_matrix: BoundaryMatrix, 
 
 
 _STENCIL_CACHE: dict[tuple[str, int, tuple], dict] = {}
+_CHECKED: dict[int, set[tuple[int, Point]]] = {}
 
 
 def _level_one_stencils(matrix: BoundaryMatrix) -> dict:
@@ -201,6 +232,7 @@ def _level_one_stencils(matrix: BoundaryMatrix) -> dict:
         cached, _ = refine(rules, Mesh(cx, cx.faces_within(limit // 2 + 3)), limit)
         if len(_STENCIL_CACHE) > 64:
             _STENCIL_CACHE.clear()
+            _CHECKED.clear()
         _STENCIL_CACHE[key] = cached
     return cached
 

@@ -26,13 +26,43 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import lru_cache
+from math import factorial
 
 from flint import arb, fmpq
 
 from rigsub.analysis.signs import SignProof, Witness, prove_sign, subcell
 from rigsub.boundary.charmap import Bezier, CharacteristicMap, Patch
-from rigsub.exact.bernstein import TriBezier
+from rigsub.exact.bernstein import TriBezier, tri_indices
 from rigsub.kernel.truth import Truth
+
+
+@lru_cache(maxsize=32)
+def _tri_product_table(d1: int, d2: int) -> tuple[tuple[int, int, int, fmpq], ...]:
+    """(i, j, target, weight) with B_i^d1 B_j^d2 = weight B_target^(d1+d2) (the formula of TriBezier.__mul__)."""
+    d = d1 + d2
+    position = {idx: n for n, idx in enumerate(tri_indices(d))}
+
+    def multinomial(n: int, idx: tuple[int, int, int]) -> int:
+        return factorial(n) // (factorial(idx[0]) * factorial(idx[1]) * factorial(idx[2]))
+
+    table = []
+    for i, a in enumerate(tri_indices(d1)):
+        for j, b in enumerate(tri_indices(d2)):
+            g = (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+            table.append((i, j, position[g], fmpq(multinomial(d1, a) * multinomial(d2, b), multinomial(d, g))))
+    return tuple(table)
+
+
+def product(p: Bezier, q: Bezier) -> Bezier:
+    """p * q in Bernstein form (tabulated weights; the same exact formula as the bernstein module's product)."""
+    if isinstance(p, TriBezier) and isinstance(q, TriBezier):
+        out: list = [None] * len(tri_indices(p.degree + q.degree))
+        for i, j, g, w in _tri_product_table(p.degree, q.degree):
+            term = p.coeffs[i] * q.coeffs[j] * w
+            out[g] = term if out[g] is None else out[g] + term
+        return TriBezier(p.degree + q.degree, out)
+    return p * q  # type: ignore[operator]
 
 
 def jacobian(patch: Patch) -> Bezier:
@@ -40,7 +70,7 @@ def jacobian(patch: Patch) -> Bezier:
     fa, fc = patch.components
     ax, ay = patch.partials(fa)
     cx, cy = patch.partials(fc)
-    return ax * cy - ay * cx  # type: ignore[operator]
+    return product(ax, cy) - product(ay, cx)  # type: ignore[operator]
 
 
 @dataclass(frozen=True)
@@ -111,7 +141,7 @@ def prove_regular(cm: CharacteristicMap, depth: int) -> SignCondition:
 
 def squared_norm(patch: Patch) -> Bezier:
     fa, fc = patch.components
-    return fa * fa + fc * fc  # type: ignore[operator]
+    return product(fa, fa) + product(fc, fc)  # type: ignore[operator]
 
 
 def prove_nonvanishing(cm: CharacteristicMap, depth: int) -> tuple[SignCondition, arb | None]:

@@ -51,15 +51,21 @@ def _root_multiplicity(member: PartEigenvalue, block: ExactMatrix) -> int:
     return 2 if number.is_root_of(poly.derivative()) else 1
 
 
-def boundary_facts(matrix: BoundaryMatrix, a: PartEigenvalue, c: PartEigenvalue) -> BoundaryFacts:
-    """Decide exactly which dominant components vanish on the boundary and whether spoke 0's image is straight."""
+def boundary_facts(matrix: BoundaryMatrix, matrix_ext: BoundaryMatrix, a: PartEigenvalue,
+                   c: PartEigenvalue) -> BoundaryFacts:
+    """Decide exactly which dominant components vanish on the boundary and whether spoke 0's image is straight.
+
+    The facts are derived on N_2 (``matrix``); ``matrix_ext`` (the rows used
+    to extend eigenvectors outwards) must keep the boundary and the half line
+    invariant too, so that the extension, and the limit along the whole
+    boundary, inherit them."""
     labels = boundary_labels(matrix)
-    if not matrix.is_invariant(labels):
+    if not (matrix.is_invariant(labels) and matrix_ext.is_invariant(boundary_labels(matrix_ext))):
         reason = "the boundary rows depend on interior points: no exact boundary structure"
         return BoundaryFacts(False, False, (False, False), (reason, reason), False, reason, tuple(labels))
     parts = split(matrix, labels)
     half = boundary_labels(matrix, 0)
-    half_invariant = matrix.is_invariant(half)
+    half_invariant = matrix.is_invariant(half) and matrix_ext.is_invariant(boundary_labels(matrix_ext, 0))
     half_block = matrix.principal(half) if half_invariant else None
     zeros: list[bool] = []
     reasons: list[str] = []
