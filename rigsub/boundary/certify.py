@@ -114,6 +114,7 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
         return finish(REFUTED, "Phi vanishes on the whole boundary (exactly: "
                       f"{facts.zero_reasons[0]}; {facts.zero_reasons[1]}): Phi^-1(0) != {{0}}, BGZ Thm 4.4 (1)",
                       outcome=None, facts=facts)
+    bits = max(bits, spectrum.precision)
     with precision(bits):
         cm = _characteristic_map(matrix_ext, parts, pair, facts)
         if isinstance(cm, str):

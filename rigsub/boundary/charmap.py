@@ -117,11 +117,12 @@ def _approximate_null_vectors(block: acb_mat, value: acb, size: int) -> tuple[li
     with precision(64):
         shift = value + acb(fmpq(1, 1 << 20))
         system = block - shift * acb_mat(size, size, [acb(int(i == j)) for i in range(size) for j in range(size)])
-        ones = acb_mat([[acb(1)] for _ in range(size)])
+        # a generic right-hand side (not the eigenvector 1 of eigenvalue 1, which every row sum reproduces)
+        generic = acb_mat([[acb(fmpq((7919 * i) % 101 + 17, 101))] for i in range(size)])
         out = []
         for matrix in (system, system.transpose()):
             try:
-                x = matrix.solve(ones)
+                x = matrix.solve(generic)
                 out.append([float(abs(x[i, 0]).mid()) for i in range(size)])
             except ZeroDivisionError:
                 out.append([1.0] * size)

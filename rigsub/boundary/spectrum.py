@@ -1,8 +1,8 @@
 """Certified spectrum of a boundary subdivision matrix and its dominant pair (biermann-grundel-zorin2015 §4.1, Thm 4.2).
 
-Both reflection parts are exact matrices; ``certified_spectrum`` gives every
+Both reflection parts are exact matrices; ``part_spectrum`` gives every
 eigenvalue with an isolating ball and its exact algebraic multiplicity
-(rigsub.exact.eigen). Equal eigenvalues of the two parts, ties of moduli and
+(``eigenvalues``). Equal eigenvalues of the two parts, ties of moduli and
 Jordan blocks are decided exactly, never by overlapping balls.
 
 The configurations certified here (BGZ Thm 4.2 with Thm 4.3 (1)): 1 is a
@@ -22,10 +22,11 @@ from typing import Any
 
 from flint import acb, arb, fmpq
 
+from rigsub.boundary.eigenvalues import part_spectrum
 from rigsub.boundary.symmetry import ANTI, PARTS, SYM, ReflectionSplit
 from rigsub.exact.algebraic import AlgebraicNumber
 from rigsub.exact.cyclotomic import Cyclo, exact_is_zero
-from rigsub.exact.eigen import Eigenvalue, certified_spectrum, has_jordan_block
+from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import PrecisionExhausted
@@ -168,7 +169,10 @@ def analyse_spectrum(split: ReflectionSplit, bits: int = 128, max_bits: int = 10
     current = bits
     while True:
         with precision(current):
-            result = _attempt(split, current)
+            try:
+                result = _attempt(split, current)
+            except PrecisionExhausted:
+                result = None
         if result is not None or current >= max_bits:
             break
         current *= 2
@@ -180,7 +184,7 @@ def analyse_spectrum(split: ReflectionSplit, bits: int = 128, max_bits: int = 10
 def _attempt(split: ReflectionSplit, bits: int) -> SpectralResult | None:
     listing: list[PartEigenvalue] = []
     for part in PARTS:
-        for ev in certified_spectrum(split.part(part)):
+        for ev in part_spectrum(split.part(part)):
             listing.append(PartEigenvalue(part, ev, ev.multiplicity))
     listed = tuple(listing)
     ones = [e for e in listing if e.value.field_value() is not None and e.value.field_value() == fmpq(1)]
