@@ -137,9 +137,9 @@ def component_eigenvalues(block: ExactMatrix) -> list[Eigenvalue]:
     out: list[Eigenvalue] = []
     g = rational_part(poly)
     if g.degree() > 0:
-        for factor, multiplicity in g.factor()[1]:
-            for root in AlgebraicNumber.roots_of(FieldPoly(factor.coeffs())):
-                out.append(Eigenvalue(root.ball, int(multiplicity), root))
+        for rational_factor, count in g.factor()[1]:
+            for root in AlgebraicNumber.roots_of(FieldPoly(rational_factor.coeffs())):
+                out.append(Eigenvalue(root.ball, int(count), root))
         poly = poly.divmod(FieldPoly(cast(list[Exact], g.coeffs())))[0].monic()
     if poly.degree <= 0:
         return out
