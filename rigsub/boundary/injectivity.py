@@ -74,6 +74,21 @@ def jacobian(patch: Patch) -> Bezier:
 
 
 @dataclass(frozen=True)
+class NonvanishingProof:
+    """Thm 4.4 (1) on one piece: a tree of sub-pieces; on each leaf one component has a strict sign.
+
+    Leaves are (component, sign) = (0 or 1, +-1): all Bernstein coefficients
+    of that component have that sign, so |Phi| >= its smallest |coefficient|
+    there; None marks an undecided leaf. Internal nodes list the four
+    sub-pieces of ``split4``.
+    """
+
+    truth: Truth
+    tree: object
+    lower: arb | None
+
+
+@dataclass(frozen=True)
 class SignCondition:
     """A strict sign proved on every piece (or refuted by two witnesses of opposite sign)."""
 
@@ -82,6 +97,11 @@ class SignCondition:
     proofs: tuple[SignProof, ...]
     reason: str
     witnesses: tuple[tuple[int, Witness], ...] = ()
+    nonvanishing: tuple[NonvanishingProof, ...] = ()
+
+
+def _split(poly: Bezier) -> tuple[Bezier, ...]:
+    return tuple(poly.split4())
 
 
 def _coefficients(poly: Bezier) -> list:
@@ -139,40 +159,56 @@ def prove_regular(cm: CharacteristicMap, depth: int) -> SignCondition:
     return prove_constant_sign(cm, [jacobian(p) for p in cm.patches], depth, "the Jacobian")
 
 
-def squared_norm(patch: Patch) -> Bezier:
-    fa, fc = patch.components
-    return product(fa, fa) + product(fc, fc)  # type: ignore[operator]
+def _nonvanishing(fa: Bezier, fc: Bezier, depth: int) -> NonvanishingProof:
+    for component, poly in enumerate((fa, fc)):
+        coeffs = _coefficients(poly)
+        for sign in (1, -1):
+            if all(c * sign > 0 for c in coeffs):
+                low = abs(coeffs[0]).lower()
+                for c in coeffs[1:]:
+                    value = abs(c).lower()
+                    if value < low:
+                        low = value
+                return NonvanishingProof(Truth.TRUE, (component, sign), low)
+    if depth == 0:
+        return NonvanishingProof(Truth.UNKNOWN, None, None)
+    children = []
+    lower: arb | None = None
+    for a, c in zip(_split(fa), _split(fc), strict=True):
+        child = _nonvanishing(a, c, depth - 1)
+        children.append(child)
+        if child.truth is not Truth.TRUE:
+            return NonvanishingProof(Truth.UNKNOWN, [ch.tree for ch in children], None)
+        if child.lower is not None and (lower is None or child.lower < lower):
+            lower = child.lower
+    return NonvanishingProof(Truth.TRUE, [child.tree for child in children], lower)
 
 
 def prove_nonvanishing(cm: CharacteristicMap, depth: int) -> tuple[SignCondition, arb | None]:
-    """Thm 4.4 (1): f_a^2 + f_c^2 > 0 on the ring, and a lower bound r0^2 > 0 of it (from the proof's leaves)."""
-    polys = [squared_norm(p) for p in cm.patches]
-    result = prove_constant_sign(cm, polys, depth, "f_a^2 + f_c^2")
-    if result.truth is not Truth.TRUE or result.sign != 1:
-        if result.truth is Truth.TRUE:
-            return SignCondition(Truth.FALSE, -1, result.proofs, "f_a^2 + f_c^2 < 0 is impossible (internal)"), None
-        return result, None
-    lower: arb | None = None
-    for poly, proof in zip(polys, result.proofs, strict=True):
-        for value in _leaf_minima(poly, proof.tree):
-            lower = value if lower is None or value < lower else lower
-    return result, lower
+    """Thm 4.4 (1): on every (sub-)piece f_a or f_c has one strict sign, so f_a^2 + f_c^2 > 0 on the ring; also a
+    lower bound r0 > 0 of |Phi| there (the smallest |coefficient| of the signed component over the leaves).
+
+    Returns the condition (trees in ``nonvanishing``) and r0^2."""
+    proofs = []
+    for k, patch in enumerate(cm.patches):
+        proof = _nonvanishing(*patch.components, depth)
+        proofs.append(proof)
+        if proof.truth is not Truth.TRUE:
+            return SignCondition(Truth.UNKNOWN, 1, (), f"|Phi| > 0 undecided on piece {k} at depth {depth}",
+                                 nonvanishing=tuple(proofs)), None
+    lower = proofs[0].lower
+    for p in proofs[1:]:
+        assert p.lower is not None and lower is not None
+        if p.lower < lower:
+            lower = p.lower
+    assert lower is not None
+    leaves = sum(_count_leaves(p.tree) for p in proofs)
+    return SignCondition(Truth.TRUE, 1, (), f"f_a or f_c has a strict sign on each of {leaves} Bézier cells of the "
+                         f"{len(proofs)} pieces: Phi != 0 on the ring", nonvanishing=tuple(proofs)), lower * lower
 
 
-def _split(poly: Bezier) -> tuple[Bezier, ...]:
-    return tuple(poly.split4())
-
-
-def _leaf_minima(poly: Bezier, tree: object) -> list[arb]:
-    if isinstance(tree, list):
-        return [m for child, sub in zip(_split(poly), tree, strict=True) for m in _leaf_minima(child, sub)]
-    lowest = None
-    for c in _coefficients(poly):
-        low = c.lower()
-        if lowest is None or low < lowest:
-            lowest = low
-    assert lowest is not None
-    return [lowest]
+def _count_leaves(tree: object) -> int:
+    return sum(_count_leaves(t) for t in tree) if isinstance(tree, list) else 1
 
 
 @dataclass(frozen=True)

@@ -97,15 +97,14 @@ def one_ring(matrix: BoundaryMatrix) -> list[Label]:
     return [lab for lab in matrix.labels if matrix.complex.norm(lab) <= 1]
 
 
-def with_tension(matrix: BoundaryMatrix) -> BoundaryMatrix:
-    """S' = T S with T = diag(M, I), M = (1 - s) I + s P on the 1-ring (BGZ (5.2)).
+def spectral_projector(matrix: BoundaryMatrix) -> tuple[list[Label], Dense]:
+    """The 1-ring labels and the exact projector P of the invariant 1-ring block S_11 onto the eigenvectors of 1 and
+    beta along the other eigenvectors (BGZ §5.1: P = x_0 l_0^T + x_beta l^T + x'_beta l'^T).
 
-    P is the exact spectral projector of the invariant 1-ring block S_11 onto
-    the eigenvectors of 1 and beta along the other eigenvectors (BGZ: x_0,
-    x_beta, x'_beta with the left eigenvectors l_0, l, l'), so M S_11 has the
-    eigenvalues 1 and beta unchanged and every other eigenvalue times (1 - s).
-    Raises SchemeError when the 1-ring block is not invariant or 1, beta are
-    not semisimple there (the construction does not apply).
+    P = X (Y^T X)^-1 Y^T with X, Y bases of the right and left kernels of
+    S_11 - 1 and S_11 - beta (exact Gaussian elimination); checked exactly:
+    P^2 = P and P S_11 = S_11 P. Raises SchemeError when the 1-ring block is
+    not invariant or 1, beta are not semisimple there.
     """
     rules = matrix.rules
     ring = one_ring(matrix)
@@ -113,10 +112,9 @@ def with_tension(matrix: BoundaryMatrix) -> BoundaryMatrix:
         raise SchemeError(f"{rules.kind}: the 1-ring block is not invariant; the tension of (5.2) does not apply")
     block = matrix.principal(ring).dense()
     n = len(ring)
-    beta = rules.weights["beta"]
     right: Dense = []
     left: Dense = []
-    for value in (fmpq(1), beta):
+    for value in (fmpq(1), rules.weights["beta"]):
         shifted = [[simplify(block[i][j] - (value if i == j else 0)) for j in range(n)] for i in range(n)]
         right += kernel_basis(shifted, n)
         left += kernel_basis(transpose(shifted), n)
@@ -127,7 +125,19 @@ def with_tension(matrix: BoundaryMatrix) -> BoundaryMatrix:
     projector = matmul(matmul(transpose(right), inverse), left)
     if matmul(projector, projector) != projector or matmul(projector, block) != matmul(block, projector):
         raise SchemeError(f"{rules.kind}: the spectral projector of (5.2) is not exact (internal error)")
-    s = rules.tension
+    return ring, projector
+
+
+def with_tension(matrix: BoundaryMatrix) -> BoundaryMatrix:
+    """S' = T S with T = diag(M, I), M = (1 - s) I + s P on the 1-ring (BGZ (5.2), P = ``spectral_projector``).
+
+    M S_11 keeps the eigenvalues 1 and beta (and their eigenvectors) and
+    multiplies every other eigenvalue of S_11 by 1 - s; the other rows of S
+    are unchanged, so S' is block triangular like S.
+    """
+    ring, projector = spectral_projector(matrix)
+    n = len(ring)
+    s = matrix.rules.tension
     m = [[simplify((1 - s) * (1 if i == j else 0) + s * projector[i][j]) for j in range(n)] for i in range(n)]
     position = {lab: i for i, lab in enumerate(ring)}
     rows = list(matrix.rows)

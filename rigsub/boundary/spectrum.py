@@ -200,6 +200,9 @@ def _attempt(split: ReflectionSplit, bits: int) -> SpectralResult | None:
             return SpectralResult(REFUTED, f"eigenvalue {e.describe()} has modulus > 1 (not convergent)",
                                   listed, None, bits, {"eigenvalue": exact_text(e.value), "part": e.part})
         if not modulus < 1:
+            if same_modulus(e.value.exact(), AlgebraicNumber.of_exact(fmpq(1))) is Truth.TRUE:
+                return SpectralResult(REFUTED, f"eigenvalue {e.describe()} has modulus 1 exactly: 1 is not dominant",
+                                      listed, None, bits, {"eigenvalue": exact_text(e.value), "part": e.part})
             return None
     if not rest:
         return SpectralResult(REFUTED, "no subdominant eigenvalue", listed, None, bits)
