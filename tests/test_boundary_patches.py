@@ -24,7 +24,12 @@ from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, derive_patch_basis
 
 Q = fmpq
 Z = Q(0)
-CUBIC = [[Q(1, 6), Q(2, 3), Q(1, 6), Z], [Z, Q(2, 3), Q(1, 3), Z], [Z, Q(1, 3), Q(2, 3), Z], [Z, Q(1, 6), Q(2, 3), Q(1, 6)]]
+CUBIC = [
+    [Q(1, 6), Q(2, 3), Q(1, 6), Z],
+    [Z, Q(2, 3), Q(1, 3), Z],
+    [Z, Q(1, 3), Q(2, 3), Z],
+    [Z, Q(1, 6), Q(2, 3), Q(1, 6)],
+]
 """Bézier points of the uniform cubic B-spline segment over [1, 2] in terms of c0..c3 (hand-known)."""
 
 
@@ -149,7 +154,7 @@ def position_of(idx: tuple[int, int, int]) -> int:
 @pytest.mark.parametrize("kind", ["loop-boundary", "catmull-clark-boundary"])
 def test_complex_refines_like_the_half_plane_away_from_the_centre(kind: str) -> None:
     # the mesh refinement of R_k (``refine``) and the lattice stencils (``lattice``) are independent codes
-    rules = boundary_rules(kind, 5, {"gamma": "1/5"} if kind.startswith("loop") else {"gamma": "1/5"})
+    rules = boundary_rules(kind, 5, {"gamma": "1/5"})
     cx = BoundaryComplex(rules.lattice, 5)
     stencils, _ = refine(rules, Mesh(cx, cx.faces_within(9)), 12)
     triangular = cx.triangular

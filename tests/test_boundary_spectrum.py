@@ -21,7 +21,7 @@ from rigsub.boundary.spectrum import (
     analyse_spectrum,
 )
 from rigsub.boundary.symmetry import ANTI, SYM, split
-from rigsub.kernel.balls import ball_to_json, precision
+from rigsub.kernel.balls import ball_to_json
 from tests.conftest import in_interval, merge_expected
 
 mp = mpmath.mpf
@@ -31,12 +31,17 @@ def spectrum(kind: str, k: int, params: dict[str, str] | None = None) -> Spectra
     return analyse_spectrum(split(build_matrix(boundary_rules(kind, k, params))))
 
 
+_BALLS: dict[PartEigenvalue, tuple[dict, dict]] = {}
+
+
 def contains(entry: PartEigenvalue, value: Any) -> bool:
-    with precision(256):
-        ball = entry.value.exact().refined().ball
-        return in_interval(mpmath.re(value), ball_to_json(ball.real)) and in_interval(
-            mpmath.im(value), ball_to_json(ball.imag)
-        )
+    """Is the mpmath value (60 digits) in the certified ball?"""
+    key = entry
+    if key not in _BALLS:
+        ball = entry.value.ball
+        _BALLS[key] = (ball_to_json(ball.real, 50), ball_to_json(ball.imag, 50))
+    re, im = _BALLS[key]
+    return in_interval(mpmath.re(value), re) and in_interval(mpmath.im(value), im)
 
 
 def count_at(result: SpectralResult, value: Any) -> int:
@@ -104,8 +109,7 @@ def _cc_check(result: SpectralResult, k: int, known: list[tuple[Any, int]]) -> N
     assert_contains_all(result, [(v, m) for v, m in known if abs(v) > eighth + mp(10) ** -40])
     assert_contains_all(result, [(v, m) for v, m in known if abs(v) <= eighth + mp(10) ** -40], exact_counts=False)
     large = sum(m for v, m in known if abs(v) > eighth + mp(10) ** -40)
-    with precision(256):
-        above = sum(e.multiplicity for e in result.eigenvalues if not abs(e.value.exact().refined().ball) <= eighth)
+    above = sum(e.multiplicity for e in result.eigenvalues if not abs(e.value.ball) <= eighth)
     assert above == large  # the other 3k - 1 eigenvalues (of A22) have modulus <= 1/8 (BGZ §5.2)
     assert sum(e.multiplicity for e in result.eigenvalues) == 6 * k + 3
 
