@@ -62,4 +62,5 @@ def rational(value: object, name: str) -> Fraction:
 
 
 def to_fmpq(x: Fraction) -> fmpq:
+    """The same rational as a FLINT fmpq."""
     return fmpq(x.numerator, x.denominator)

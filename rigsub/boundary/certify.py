@@ -72,10 +72,12 @@ class BoundaryAnalysis:
 
     @property
     def pair(self) -> DominantPair | None:
+        """The certified dominant pair (None unless the spectrum is certified)."""
         return self.spectrum.pair
 
     @property
     def claim(self) -> str:
+        """What the rule is meant to produce: 'smooth', 'convex' or 'concave'."""
         return self.rules.claim
 
 
@@ -115,6 +117,7 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
                       f"{facts.zero_reasons[0]}; {facts.zero_reasons[1]}): Phi^-1(0) != {{0}}, BGZ Thm 4.4 (1)",
                       outcome=None, facts=facts)
     bits = max(bits, spectrum.precision)
+    base["precision"] = bits
     with precision(bits):
         cm = _characteristic_map(matrix_ext, parts, pair, facts)
         if isinstance(cm, str):

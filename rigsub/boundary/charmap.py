@@ -18,19 +18,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from flint import acb, acb_mat, arb, fmpq
+from flint import arb, arb_mat, fmpq
 
 from rigsub.boundary.complex import BoundaryComplex, Label, Point
 from rigsub.boundary.lattice import regular_stencil
 from rigsub.boundary.matrix import BoundaryMatrix
 from rigsub.boundary.patches import Cell, PatchBasis, children, derive_basis, is_boundary_cell, template
 from rigsub.boundary.refine import Mesh, refine
-from rigsub.boundary.spectrum import PartEigenvalue
+from rigsub.boundary.spectrum import PartEigenvalue, provably_real
 from rigsub.boundary.symmetry import SYM, ReflectionSplit
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.cyclotomic import exact_ball
-from rigsub.kernel.balls import precision
+from rigsub.exact.linalg import ExactMatrix
 from rigsub.kernel.errors import SchemeError
+from rigsub.kernel.truth import Truth
 
 Bezier = TriBezier | TensorBezier
 RING = (2, 4)
@@ -77,6 +78,8 @@ class EigenvectorData:
 
 @dataclass(frozen=True)
 class CharacteristicMap:
+    """Phi = (f_a, f_c): the two eigenvector enclosures, their reflection parities and the ring's Bézier pieces."""
+
     components: tuple[EigenvectorData, EigenvectorData]
     parities: tuple[int, int]
     patches: tuple[Patch, ...]
@@ -112,20 +115,26 @@ def basis_for(triangular: bool) -> PatchBasis:
     return derive_basis(triangular, seeds)
 
 
-def _approximate_null_vectors(block: acb_mat, value: acb, size: int) -> tuple[list[float], list[float]]:
-    """Moduli of approximate right and left eigenvectors (inverse iteration at 64 bits; hints only)."""
-    with precision(64):
-        shift = value + acb(fmpq(1, 1 << 20))
-        system = block - shift * acb_mat(size, size, [acb(int(i == j)) for i in range(size) for j in range(size)])
-        # a generic right-hand side (not the eigenvector 1 of eigenvalue 1, which every row sum reproduces)
-        generic = acb_mat([[acb(fmpq((7919 * i) % 101 + 17, 101))] for i in range(size)])
-        out = []
-        for matrix in (system, system.transpose()):
-            try:
-                x = matrix.solve(generic)
-                out.append([float(abs(x[i, 0]).mid()) for i in range(size)])
-            except ZeroDivisionError:
-                out.append([1.0] * size)
+def _real_ball_matrix(block: ExactMatrix) -> arb_mat:
+    """An arb_mat containing the exact real matrix (working precision)."""
+    n = block.size
+    out = arb_mat(n, n)
+    for i, row in enumerate(block.rows):
+        for j, v in row.items():
+            out[i, j] = exact_ball(v).real
+    return out
+
+
+def _approximate_null_vectors(block: arb_mat, value: arb, size: int) -> tuple[list[float], list[float]]:
+    """Moduli of approximate right and left eigenvectors (one approximate inverse-iteration step; hints only)."""
+    shift = value + arb(fmpq(1, 1 << 20))
+    system = block - shift * arb_mat(size, size, [arb(int(i == j)) for i in range(size) for j in range(size)])
+    # a generic right-hand side (not the eigenvector 1 of eigenvalue 1, which every row sum reproduces)
+    generic = arb_mat([[arb(fmpq((7919 * i) % 101 + 17, 101))] for i in range(size)])
+    out = []
+    for matrix in (system, system.transpose()):
+        x = matrix.solve(generic, algorithm="approx")
+        out.append([abs(float(x[i, 0].mid())) if x[i, 0].is_finite() else 0.0 for i in range(size)])
     return out[0], out[1]
 
 
@@ -134,36 +143,38 @@ def enclose_eigenvector(split: ReflectionSplit, member: PartEigenvalue) -> tuple
 
     With B = block - lambda I, drop one row r and the column ``index``: when
     Arb proves the reduced matrix nonsingular for every lambda in the
-    eigenvalue's ball, the true eigenvector has v[index] != 0 (else v would be
-    a nonzero kernel vector of the reduced matrix) and, scaled to v[index] = 1,
-    is the unique solution of the reduced system, enclosed by Arb's solution
-    (the argument of rigsub.exact.eigen.eigenvector_enclosure). Which row and
-    column to use is proposed by approximate right and left eigenvectors.
+    eigenvalue's ball (real balls: the part and lambda are real), the true
+    eigenvector has v[index] != 0 (else v would be a nonzero kernel vector of
+    the reduced matrix) and, scaled to v[index] = 1, is the unique solution of
+    the reduced system, enclosed by Arb's solution (the argument of
+    rigsub.exact.eigen.eigenvector_enclosure). Which row and column to use is
+    proposed by approximate right and left eigenvectors.
     """
     block = split.part(member.part)
-    value = member.value.exact().refined().ball
-    balls = block.ball_matrix()
+    number = member.value.exact().refined()
+    if provably_real(number) is not Truth.TRUE:
+        return f"{member.describe()} is not provably real"
+    value = number.ball.real
+    balls = _real_ball_matrix(block)
     m = block.size
     right, left = _approximate_null_vectors(balls, value, m)
     columns = sorted(range(m), key=lambda i: -right[i])[:3]
     rows = sorted(range(m), key=lambda i: -left[i])[:3]
-    shifted = balls - value * acb_mat(m, m, [acb(int(i == j)) for i in range(m) for j in range(m)])
+    shifted = balls - value * arb_mat(m, m, [arb(int(i == j)) for i in range(m) for j in range(m)])
     for index in columns:
         others = [c for c in range(m) if c != index]
         for dropped in rows:
             kept = [r for r in range(m) if r != dropped]
-            reduced = acb_mat([[shifted[r, c] for c in others] for r in kept])
-            rhs = acb_mat([[-shifted[r, index]] for r in kept])
+            reduced = arb_mat([[shifted[r, c] for c in others] for r in kept])
+            rhs = arb_mat([[-shifted[r, index]] for r in kept])
             try:
                 solution = reduced.solve(rhs)
             except ZeroDivisionError:
                 continue
-            vector = [acb(1)] * m
+            vector = [arb(1)] * m
             for k, c in enumerate(others):
                 vector[c] = solution[k, 0]
-            if not all(v.imag.contains(0) for v in vector):
-                return "the eigenvector enclosure of a real eigenvalue is not real (internal error)"
-            return [v.real for v in vector], index
+            return vector, index
     return f"the eigenvector of {member.describe()} could not be enclosed (reduced systems not provably nonsingular)"
 
 
@@ -230,7 +241,8 @@ def _level_one_stencils(matrix: BoundaryMatrix) -> dict:
     if cached is None:
         cx = matrix.complex
         limit = 2 * RING[1] + 2
-        cached, _ = refine(rules, Mesh(cx, cx.faces_within(limit // 2 + 3)), limit)
+        sectors = range(min(cx.k, max(fundamental_sectors(cx.k)) + 2))
+        cached, _ = refine(rules, Mesh(cx, cx.faces_within(limit // 2 + 3, sectors)), limit)
         if len(_STENCIL_CACHE) > 64:
             _STENCIL_CACHE.clear()
             _CHECKED.clear()

@@ -13,7 +13,7 @@ lattice (determinant 1); outside sectors 0..k-1 there is nothing.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 from rigsub.boundary.schemes import TRIANGLE
 
@@ -35,6 +35,7 @@ class BoundaryComplex:
 
     @property
     def triangular(self) -> bool:
+        """Loop's triangular lattice (else Catmull–Clark's square lattice)."""
         return self.lattice == TRIANGLE
 
     def down(self, x: int, y: int) -> Point:
@@ -117,10 +118,10 @@ class BoundaryComplex:
             return [(r - y, y) for y in range(r)]
         return [(r, y) for y in range(r + 1)] + [(x, r) for x in range(r - 1, 0, -1)]
 
-    def faces_within(self, radius: int) -> list[tuple[Label, ...]]:
-        """The faces (counter-clockwise label tuples) whose corners all have norm <= radius."""
+    def faces_within(self, radius: int, sectors: Iterable[int] | None = None) -> list[tuple[Label, ...]]:
+        """The faces (counter-clockwise label tuples) whose corners all have norm <= radius (of some sectors)."""
         faces: list[tuple[Label, ...]] = []
-        for s in range(self.k):
+        for s in range(self.k) if sectors is None else sectors:
             for a in range(radius):
                 for b in range(radius):
                     cells: list[tuple[Point, ...]]

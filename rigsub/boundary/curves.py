@@ -23,12 +23,16 @@ Tree = str | list["Tree"]
 
 @dataclass(frozen=True)
 class CurveWitness:
+    """A parameter of [0, 1] where the curve provably has the other sign, and the value there."""
+
     parameter: Fraction
     value: arb
 
 
 @dataclass(frozen=True)
 class CurveSignProof:
+    """The outcome of ``prove_curve_sign``: TRUE (sign proved), FALSE (witness), UNKNOWN; with the halving tree."""
+
     truth: Truth
     sign: int
     tree: Tree

@@ -143,27 +143,27 @@ def component_eigenvalues(block: ExactMatrix) -> list[Eigenvalue]:
         poly = poly.divmod(FieldPoly(cast(list[Exact], g.coeffs())))[0].monic()
     if poly.degree <= 0:
         return out
-    factors, bits = _square_free(poly)
-    with precision(bits):
-        for factor, multiplicity in factors:
-            for root in AlgebraicNumber.roots_of(factor):
-                out.append(Eigenvalue(root.ball, multiplicity, root))
+    isolated = _isolated(poly)
+    if isolated is not None:
+        return out + [Eigenvalue(ball, 1, AlgebraicNumber(poly, ball)) for ball in isolated]
+    for factor, multiplicity in poly.squarefree_decomposition():
+        for root in AlgebraicNumber.roots_of(factor):
+            out.append(Eigenvalue(root.ball, multiplicity, root))
     return out
 
 
-def _square_free(poly: FieldPoly) -> tuple[list[tuple[FieldPoly, int]], int]:
-    """([(poly, 1)], bits) when isolation at ``bits`` proves it square-free (precision raised up to 8x), else Yun's
-    decomposition (at the working precision)."""
+def _isolated(poly: FieldPoly) -> list | None:
+    """Disjoint balls, one per root, when a validated isolation (precision raised up to 8x) proves ``poly``
+    square-free; None otherwise (then Yun's decomposition is used)."""
     bits = working_precision()
     while bits <= min(8 * working_precision(), MAX_PRECISION):
         with precision(bits):
             try:
-                isolate_roots(poly)
-                return [(poly, 1)], bits
+                return isolate_roots(poly)
             except PrecisionExhausted:
                 pass
         bits *= 2
-    return poly.squarefree_decomposition(), working_precision()
+    return None
 
 
 def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:

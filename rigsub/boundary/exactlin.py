@@ -12,6 +12,7 @@ Dense = list[list[Exact]]
 
 
 def inverse(x: Exact) -> Exact:
+    """The exact inverse of a nonzero field element."""
     if isinstance(x, Cyclo):
         return simplify(x.inverse())
     return fmpq(1) / x
@@ -54,13 +55,8 @@ def kernel_basis(rows: Sequence[Sequence[Exact]], cols: int) -> Dense:
     return basis
 
 
-def rank(rows: Sequence[Sequence[Exact]]) -> int:
-    if not rows:
-        return 0
-    return len(reduced_echelon(rows)[1])
-
-
 def matmul(a: Sequence[Sequence[Exact]], b: Sequence[Sequence[Exact]]) -> Dense:
+    """The exact product of two dense matrices."""
     cols = len(b[0]) if b else 0
     out: Dense = []
     for row in a:
@@ -76,6 +72,7 @@ def matmul(a: Sequence[Sequence[Exact]], b: Sequence[Sequence[Exact]]) -> Dense:
 
 
 def transpose(a: Sequence[Sequence[Exact]]) -> Dense:
+    """The transpose of a dense matrix."""
     return [list(col) for col in zip(*a, strict=True)] if a else []
 
 

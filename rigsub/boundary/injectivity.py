@@ -272,7 +272,17 @@ def _separate(poly_a: Bezier, poly_c: Bezier, mirror: tuple[int, int] | None, z:
 
 def prove_image_not_plane(cm: CharacteristicMap, scaling: tuple[arb, arb], direction: tuple[arb, arb],
                           r0_squared: arb, depth: int = 3) -> ImageProof:
-    """Thm 4.4 (4) for the point y0 = s * direction (a proposal from the tangents), proved as described above."""
+    r"""Thm 4.4 (4): prove that y0 = s * direction (s chosen between r0 and R0; the direction is only a proposal
+    from the tangents) is not in Phi(R_k).
+
+    Proof: Phi(R_k) = {0} u (union over m in Z of T^m Phi(Omega)) because Phi(t/2) = T Phi(t) and the rings
+    2^-m Omega cover R_k \ {0}; y0 != 0 lies in T^m Phi(Omega) iff T^-m y0 lies in Phi(Omega) (T invertible). Phi(Omega)
+    lies in the annulus r0 <= |y| <= R0 (``prove_nonvanishing`` gives r0; each piece lies in the convex hull of its
+    control points, whose moduli are <= R0, and so does its mirror D Phi). |T^-m y0| increases with m (0 < lambda
+    < 1), so only the m of ``_orbit_range`` can matter; for each of them and every piece and mirror a line with
+    <n, b> < <n, T^-m y0> for all control points b (of the piece or of each of its de Casteljau sub-pieces, which
+    together cover it) separates T^-m y0 from the piece. Returns TRUE with every separating line, or UNKNOWN.
+    """
     if not r0_squared > 0:
         return ImageProof(Truth.UNKNOWN, "no positive lower bound of |Phi| on the ring")
     r0 = r0_squared.sqrt()

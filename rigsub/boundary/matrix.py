@@ -14,7 +14,7 @@ from flint import fmpq
 
 from rigsub.boundary.complex import CENTER, BoundaryComplex, Label
 from rigsub.boundary.exactlin import Dense, kernel_basis, matmul, solve_inverse, transpose
-from rigsub.boundary.refine import Mesh, Stencil, refine
+from rigsub.boundary.refine import Mesh, refine
 from rigsub.boundary.schemes import BoundaryRules
 from rigsub.exact.cyclotomic import Exact, exact_is_zero, simplify
 from rigsub.exact.linalg import ExactMatrix
@@ -37,12 +37,15 @@ class BoundaryMatrix:
 
     @property
     def size(self) -> int:
+        """The number of labels (N + 1 of BGZ §3.1)."""
         return len(self.labels)
 
     def entry(self, row: Label, col: Label) -> Exact:
+        """S[row, col], exactly (0 when absent)."""
         return self.rows[self.index[row]].get(self.index[col], fmpq(0))
 
     def exact(self) -> ExactMatrix:
+        """S as an ExactMatrix (rigsub.exact.linalg)."""
         return ExactMatrix(self.size, list(self.rows))
 
     def principal(self, labels: list[Label]) -> ExactMatrix:
@@ -167,11 +170,6 @@ def check_structure(matrix: BoundaryMatrix) -> None:
         target = matrix.rows[image[i]]
         if len(target) != len(row) or any(target.get(image[j]) != w for j, w in row.items()):
             raise SchemeError(f"{name}: S does not commute with the reflection (row {matrix.labels[i]})")
-
-
-def stencil_of(matrix: BoundaryMatrix, label: Label) -> Stencil:
-    """The row of ``label`` as a stencil over labels."""
-    return {matrix.labels[j]: w for j, w in matrix.rows[matrix.index[label]].items()}
 
 
 def boundary_labels(matrix: BoundaryMatrix, spoke: int | None = None) -> list[Label]:

@@ -116,6 +116,7 @@ class PatchBasis:
 
     @property
     def degree(self) -> int | tuple[int, int]:
+        """4 (quartic triangles) or (3, 3) (bicubic squares)."""
         return 4 if self.triangular else (3, 3)
 
     def matrix(self, cell: Cell) -> tuple[tuple[fmpq, ...], ...]:

@@ -54,9 +54,11 @@ class BoundaryRules:
 
     @property
     def corner(self) -> bool:
+        """A corner rule (alpha = 0 by default, tension allowed)."""
         return self.kind in (LOOP_CORNER, CC_CORNER)
 
     def describe(self) -> str:
+        """One line: kind, k and the parameters given."""
         return f"{self.kind} k={self.k} " + " ".join(f"{n}={v}" for n, v in self.params)
 
 

@@ -49,6 +49,7 @@ class PartEigenvalue:
     multiplicity: int
 
     def describe(self) -> str:
+        """The exact value, the part and the multiplicity."""
         return f"{exact_text(self.value)} ({self.part}, x{self.multiplicity})"
 
 
@@ -68,6 +69,8 @@ class DominantPair:
 
 @dataclass(frozen=True)
 class SpectralResult:
+    """The spectral verdict, every eigenvalue (by part), the dominant pair and the exact witness of a refutation."""
+
     verdict: str
     reason: str
     eigenvalues: tuple[PartEigenvalue, ...]
@@ -81,7 +84,9 @@ def exact_text(ev: Eigenvalue | AlgebraicNumber) -> str:
     number = ev.exact() if isinstance(ev, Eigenvalue) else ev
     if number.exact is not None:
         value = number.exact
-        return f"{value}" if not isinstance(value, Cyclo) else f"{value.ball().real.mid().str(12)} (in Q(zeta))"
+        if isinstance(value, Cyclo):
+            return f"{value.poly} at zeta = exp(2 pi i/{value.field.order}) (= {value.ball().real.mid().str(12)})"
+        return f"{value}"
     return f"root of {number.poly} near {number.ball.real.mid().str(12)}"
 
 
@@ -105,6 +110,7 @@ def provably_real(x: AlgebraicNumber) -> Truth:
 
 
 def negated(x: AlgebraicNumber) -> AlgebraicNumber:
+    """-x as an algebraic number (the polynomial p(-z))."""
     if x.exact is not None:
         return AlgebraicNumber.of_exact(-x.exact)
     flipped = FieldPoly([c if k % 2 == 0 else -c for k, c in enumerate(x.poly.coeffs)]).monic()
@@ -132,6 +138,7 @@ def same_modulus(x: AlgebraicNumber, y: AlgebraicNumber) -> Truth:
 
 
 def positive_real(x: AlgebraicNumber) -> Truth:
+    """x real and > 0 (realness from the exact definition, the sign from the ball or exact zero)."""
     real = provably_real(x)
     if real is not Truth.TRUE:
         return real

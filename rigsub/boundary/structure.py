@@ -82,14 +82,14 @@ def boundary_facts(matrix: BoundaryMatrix, matrix_ext: BoundaryMatrix, a: PartEi
             zeros.append(False)
             reasons.append(f"{exact_text(member.value)} is an eigenvalue of the boundary curve scheme")
     rank_one = False
-    rank_reason = "lambda_a != lambda_c" if a.value is not c.value else ""
+    rank_reason = ""
     if half_block is not None and _root_multiplicity(a, half_block) == 1:
         rank_one = True
         rank_reason = "lambda is a simple eigenvalue of the invariant half-line scheme S_B0B0"
     elif _root_multiplicity(a, matrix.principal(labels)) == 1:
         rank_one = True
         rank_reason = "lambda is a simple eigenvalue of the boundary curve scheme S_BB"
-    elif not rank_reason:
-        rank_reason = "lambda is not simple in the boundary curve schemes"
+    else:
+        rank_reason = "lambda_a is not a simple eigenvalue of the boundary curve schemes"
     return BoundaryFacts(True, half_invariant, (zeros[0], zeros[1]), (reasons[0], reasons[1]), rank_one,
                          rank_reason, tuple(labels))

@@ -41,9 +41,11 @@ class ReflectionSplit:
     anti: ExactMatrix
 
     def part(self, name: str) -> ExactMatrix:
+        """S_sym or S_anti."""
         return self.sym if name == SYM else self.anti
 
     def orbits(self, name: str) -> tuple[tuple[Label, Label], ...]:
+        """The (representative, image) pairs indexing the coordinates of a part."""
         return self.sym_orbits if name == SYM else self.anti_orbits
 
     def lift(self, name: str, coordinates: Sequence[Any], zero: Any) -> dict[Label, Any]:

@@ -17,6 +17,9 @@ I_1, and f itself has that sign there (f(0) = 0).
 * The tangent of I_2 is u_2 = D u_1: a C1 boundary iff u_2 = -u_1 (the tangent
   component is antisymmetric), a nondegenerate corner iff u_1, u_2 are
   independent, otherwise the tangents coincide (a cusp: refuted).
+* Thm 4.3 (3) (a Jordan block as dominant pair) cannot occur for a rule with
+  the reflection symmetry: both chain vectors lie in one part, Phi(rho t) =
+  +-Phi(t), and ``spectrum`` refutes it.
 * Corner type: the sectors run counter-clockwise from spoke 0 to spoke k, so
   for J > 0 the image sweeps counter-clockwise from u_1 to u_2; the corner is
   convex iff sign(J) det(u_1, u_2) > 0, with det(u_1, D u_1) = (parity_c -
@@ -55,6 +58,7 @@ class ComponentStatus:
 
     @property
     def sign(self) -> int:
+        """+1 / -1 for a proved sign, else 0."""
         return {POSITIVE: 1, NEGATIVE: -1}.get(self.status, 0)
 
 
