@@ -5,14 +5,13 @@ from __future__ import annotations
 import mpmath
 import pytest
 
-from rigsub.boundary import analyse
-from rigsub.boundary.complex import CENTER
-from rigsub.boundary.schemes import CONCAVE, CONVEX, SMOOTH
-from rigsub.boundary.spectrum import CERTIFIED, EQUAL, INCONCLUSIVE, REFUTED
-from rigsub.boundary.symmetry import ANTI, SYM
+from rigsub.analysis.boundary.certify import analyse
+from rigsub.analysis.boundary.spectrum import CERTIFIED, EQUAL, INCONCLUSIVE, REFUTED
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import BoundaryType, Part
+from rigsub.subdivision.boundary.complex import CENTER
 
 
 def _mid(x: object) -> mpmath.mpf:
@@ -23,7 +22,7 @@ def _mid(x: object) -> mpmath.mpf:
 def test_prop_5_1_loop_smooth_boundary_certified(k: int) -> None:
     result = analyse("loop-boundary", k)
     assert result.verdict == CERTIFIED, result.reason
-    assert result.outcome == SMOOTH
+    assert result.outcome == BoundaryType.SMOOTH
     for name in ("spectrum", "regularity", "boundary", "preimage of 0", "image not the plane", "claim"):
         assert result.conditions[name][0] == CERTIFIED, name
 
@@ -36,7 +35,7 @@ def test_prop_5_1_eigenvectors_are_bgz_closed_forms(k: int) -> None:
     cm = result.characteristic_map
     assert cm is not None and result.pair is not None and result.pair.kind == EQUAL
     beta, lam1 = cm.components  # a = beta (antisymmetric), c = lambda_1 (symmetric)
-    assert beta.pair_member.part == ANTI and lam1.pair_member.part == SYM
+    assert beta.pair_member.part == Part.ANTISYMMETRIC and lam1.pair_member.part == Part.SYMMETRIC
     theta = mpmath.pi / k
     ring = [(0, 1, 0)] + [(s, 1, 0) for s in range(1, k)] + [(k, 1, 0)]
     with precision(128):
@@ -51,7 +50,7 @@ def test_prop_5_1_eigenvectors_are_bgz_closed_forms(k: int) -> None:
 @pytest.mark.parametrize("k", range(2, 13))
 def test_catmull_clark_boundary_defaults_certified(k: int) -> None:
     result = analyse("catmull-clark-boundary", k)
-    assert result.verdict == CERTIFIED and result.outcome == SMOOTH, result.reason
+    assert result.verdict == CERTIFIED and result.outcome == BoundaryType.SMOOTH, result.reason
 
 
 def test_catmull_clark_k1_is_not_certified() -> None:
@@ -70,7 +69,7 @@ CONCAVE_ANGLES = ["5/4", "3/2", "7/4"]
 @pytest.mark.parametrize("k", [1, 2, 3, 5, 8])
 def test_prop_5_2_convex_corners_certified(kind: str, theta: str, k: int) -> None:
     result = analyse(kind, k, {"theta": theta})
-    assert result.verdict == CERTIFIED and result.outcome == CONVEX, result.reason
+    assert result.verdict == CERTIFIED and result.outcome == BoundaryType.CONVEX, result.reason
 
 
 @pytest.mark.parametrize("kind", ["loop-corner", "catmull-clark-corner"])
@@ -78,14 +77,14 @@ def test_prop_5_2_convex_corners_certified(kind: str, theta: str, k: int) -> Non
 @pytest.mark.parametrize("k", [2, 3, 5, 8])
 def test_prop_5_2_concave_corners_with_tension_certified(kind: str, theta: str, k: int) -> None:
     result = analyse(kind, k, {"theta": theta, "s": "1/2"})
-    assert result.verdict == CERTIFIED and result.outcome == CONCAVE, result.reason
+    assert result.verdict == CERTIFIED and result.outcome == BoundaryType.CONCAVE, result.reason
 
 
 @pytest.mark.parametrize("kind", ["loop-corner", "catmull-clark-corner"])
 def test_no_concave_corner_at_k1(kind: str) -> None:
     # BGZ §5.1: "It is impossible to have stationary subdivision rules ... producing a concave corner for k = 1"
     result = analyse(kind, 1, {"theta": "3/2", "s": "1/2"})
-    assert result.verdict == REFUTED and result.outcome == CONVEX
+    assert result.verdict == REFUTED and result.outcome == BoundaryType.CONVEX
     assert result.tangents is not None and result.tangents.truth is Truth.TRUE
 
 
@@ -107,8 +106,11 @@ def test_one_unmodified_rule_is_never_certified_convex_and_concave(kind: str, k:
 @pytest.mark.parametrize("k", range(1, 7))
 def test_no_smooth_concave_corner_without_tension(kind: str, k: int) -> None:
     # BGZ §5.1 / §5.2: without the tension construction, no rule of this class gives smooth concave corners
-    variations = [{}, {"delta": "1/16"}, {"beta": "5/8"}] if kind == "loop-corner" else [
-        {}, {"delta1": "1/32", "delta2": "1/32"}, {"eta1": "1/8", "eta2": "3/8"}, {"beta": "5/8"}]
+    variations = (
+        [{}, {"delta": "1/16"}, {"beta": "5/8"}]
+        if kind == "loop-corner"
+        else [{}, {"delta1": "1/32", "delta2": "1/32"}, {"eta1": "1/8", "eta2": "3/8"}, {"beta": "5/8"}]
+    )
     for theta in CONCAVE_ANGLES:
         for extra in variations:
             result = analyse(kind, k, {"theta": theta, **extra})
@@ -118,12 +120,12 @@ def test_no_smooth_concave_corner_without_tension(kind: str, k: int) -> None:
 def test_literal_prop_5_2_formula_fails_for_k_above_1() -> None:
     # BGZ Prop. 5.2 prints gamma = 1/2 - cos(theta)/4 with 0 < theta < pi convex: with theta per corner, not per
     # face, beta stops being subdominant once theta > pi/k, so the literal reading is refuted for k >= 2
-    literal = analyse("loop-corner", 3, {"theta": "1/2", "sector_theta": "1/2"})
+    literal = analyse("loop-corner", 3, {"theta": "1/2", "face_angle": "1/2"})
     assert literal.verdict == REFUTED and "exact tie" in literal.reason
     # with enough tension it is a corner of angle 3 pi / 2: concave, though claimed convex
-    tensed = analyse("loop-corner", 3, {"theta": "1/2", "sector_theta": "1/2", "s": "1/2"})
-    assert tensed.verdict == REFUTED and tensed.outcome == CONCAVE
-    assert analyse("loop-corner", 1, {"theta": "1/2", "sector_theta": "1/2"}).verdict == CERTIFIED
+    tensed = analyse("loop-corner", 3, {"theta": "1/2", "face_angle": "1/2", "s": "1/2"})
+    assert tensed.verdict == REFUTED and tensed.outcome == BoundaryType.CONCAVE
+    assert analyse("loop-corner", 1, {"theta": "1/2", "face_angle": "1/2"}).verdict == CERTIFIED
 
 
 def test_negative_control_positive_r_never_certified_beyond_k2() -> None:
@@ -167,7 +169,7 @@ def test_negative_control_jordan_block_and_ties_never_certified() -> None:
 def test_negative_control_cusp_is_refuted() -> None:
     # the tangent component symmetric: both boundary curves leave 0 along the same ray (a cusp, BGZ Thm 4.3)
     result = analyse("loop-boundary", 1, {"alpha": "-1/4", "beta": "1/4"})  # beta - 2 alpha = 3/4 > beta
-    assert result.spectrum.pair is not None and result.spectrum.pair.a.part == SYM
+    assert result.spectrum.pair is not None and result.spectrum.pair.a.part == Part.SYMMETRIC
     assert result.verdict == REFUTED and "cusp" in result.reason
 
 

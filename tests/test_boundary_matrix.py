@@ -8,13 +8,13 @@ import mpmath
 import pytest
 from flint import fmpq
 
-from rigsub.boundary.complex import CENTER, BoundaryComplex
-from rigsub.boundary.matrix import BoundaryMatrix, build_matrix, check_structure, spectral_projector
-from rigsub.boundary.schemes import boundary_rules
-from rigsub.boundary.symmetry import split
-from rigsub.exact.cyclotomic import exact_ball
+from rigsub.exact.cyclotomic import Cyclo, exact_ball
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import RigsubError, SchemeError
+from rigsub.schemes.boundary import boundary_rules
+from rigsub.subdivision.boundary.complex import CENTER, BoundaryComplex
+from rigsub.subdivision.boundary.matrix import BoundaryMatrix, build_matrix, check_structure, spectral_projector
+from rigsub.subdivision.symmetry.reflection import ReflectionSymmetry
 from tests.conftest import contains_exact
 
 KINDS = ["loop-boundary", "loop-corner", "catmull-clark-boundary", "catmull-clark-corner"]
@@ -34,8 +34,8 @@ def test_sizes_match_bgz_figures(kind: str, k: int) -> None:
     # BGZ Fig. 3: 3k + 3 points for Loop (N_2); Fig. 6 / §5.2 block sizes: 6k + 3 for Catmull–Clark
     m = build_matrix(boundary_rules(kind, k))
     assert m.size == (3 * k + 3 if kind.startswith("loop") else 6 * k + 3)
-    parts = split(m)
-    assert parts.sym.size + parts.anti.size == m.size
+    parts = ReflectionSymmetry(m)
+    assert parts.exact_block(0).size + parts.exact_block(1).size == m.size
 
 
 def test_loop_k1_matrix_is_the_hand_derived_one() -> None:
@@ -110,7 +110,7 @@ def test_default_weights_live_in_the_cyclotomic_field() -> None:
         rules = boundary_rules("loop-boundary", k)
         gamma = rules.weights["gamma"]
         assert abs(_value(gamma) - (mpmath.mpf(1) / 2 - mpmath.cos(mpmath.pi / k) / 4)) < mpmath.mpf(10) ** -50
-        assert rules.field.order % (2 * k) == 0
+        assert isinstance(gamma, Cyclo) and gamma.field.order % (2 * k) == 0
     assert boundary_rules("loop-boundary", 3).weights["gamma"] == Q(3, 8)  # the regular value at k = 3
     corner = boundary_rules("catmull-clark-corner", 4, {"theta": "3/2"})
     expected = mpmath.mpf(3) / 8 - mpmath.cos(3 * mpmath.pi / 8) / 4
@@ -153,8 +153,8 @@ def test_a_tampered_matrix_is_rejected() -> None:
 def test_split_is_an_exact_change_of_basis(kind: str, k: int) -> None:
     # det(z - S) = det(z - S_sym) det(z - S_anti), exactly
     m = build_matrix(boundary_rules(kind, k))
-    parts = split(m)
-    assert m.exact().charpoly() == parts.sym.charpoly() * parts.anti.charpoly()
+    parts = ReflectionSymmetry(m)
+    assert m.exact().charpoly() == parts.exact_block(0).charpoly() * parts.exact_block(1).charpoly()
 
 
 def test_reflection_of_labels() -> None:
@@ -205,8 +205,8 @@ def test_bad_input_is_one_line() -> None:
         ("loop-corner", 3, {"theta": "1"}, "theta"),
         ("loop-corner", 3, {"theta": "5/2"}, "theta"),
         ("loop-corner", 3, {"s": "1"}, "tension"),
-        ("loop-boundary", 3, {"theta": "1/2"}, "unknown parameter"),
-        ("catmull-clark-boundary", 3, {"delta": "1/8"}, "unknown parameter"),
+        ("loop-boundary", 3, {"theta": "1/2"}, "has no parameter"),
+        ("catmull-clark-boundary", 3, {"delta": "1/8"}, "has no parameter"),
         ("loop-boundary", 3, {"gamma": "0.3.1"}, "rational"),
     ]:
         with pytest.raises(RigsubError, match=text) as info:

@@ -10,15 +10,15 @@ from __future__ import annotations
 import pytest
 from flint import fmpq
 
-from rigsub.boundary.charmap import basis_for
-from rigsub.boundary.complex import BoundaryComplex
-from rigsub.boundary.lattice import regular_stencil
-from rigsub.boundary.matrix import build_matrix
-from rigsub.boundary.patches import full_template, template
-from rigsub.boundary.refine import Mesh, refine
-from rigsub.boundary.schemes import boundary_rules
+from rigsub.analysis.boundary.charmap import basis_for
 from rigsub.exact.bernstein import tri_indices
 from rigsub.schemes import get_scheme
+from rigsub.schemes.boundary import boundary_rules
+from rigsub.subdivision.boundary.complex import BoundaryComplex
+from rigsub.subdivision.boundary.halfplane import regular_stencil
+from rigsub.subdivision.boundary.matrix import build_matrix
+from rigsub.subdivision.boundary.patches import full_template, template
+from rigsub.subdivision.boundary.refine import Mesh, refine
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, derive_patch_basis
 
@@ -115,8 +115,7 @@ def test_loop_boundary_edge_is_the_cubic_b_spline() -> None:
     boundary_points = [(1, 0), (2, 0), (3, 0), (4, 0)]
     for m in range(5):
         elevated = [
-            (CUBIC[m - 1][c] * m if m >= 1 else Z) / 4 + (CUBIC[m][c] * (4 - m) if m <= 3 else Z) / 4
-            for c in range(4)
+            (CUBIC[m - 1][c] * m if m >= 1 else Z) / 4 + (CUBIC[m][c] * (4 - m) if m <= 3 else Z) / 4 for c in range(4)
         ]
         row = rows[position[(4 - m, m, 0)]]
         got = {p: w for p, w in zip(points, row, strict=True) if w != 0}

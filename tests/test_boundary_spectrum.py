@@ -8,9 +8,7 @@ import mpmath
 import pytest
 from flint import fmpq
 
-from rigsub.boundary.matrix import build_matrix
-from rigsub.boundary.schemes import boundary_rules
-from rigsub.boundary.spectrum import (
+from rigsub.analysis.boundary.spectrum import (
     CERTIFIED,
     DISTINCT,
     EQUAL,
@@ -20,15 +18,18 @@ from rigsub.boundary.spectrum import (
     SpectralResult,
     analyse_spectrum,
 )
-from rigsub.boundary.symmetry import ANTI, SYM, split
 from rigsub.kernel.balls import ball_to_json
+from rigsub.kernel.vocabulary import Part
+from rigsub.schemes.boundary import boundary_rules
+from rigsub.subdivision.boundary.matrix import build_matrix
+from rigsub.subdivision.symmetry.reflection import ReflectionSymmetry
 from tests.conftest import in_interval, merge_expected
 
 mp = mpmath.mpf
 
 
 def spectrum(kind: str, k: int, params: dict[str, str] | None = None) -> SpectralResult:
-    return analyse_spectrum(split(build_matrix(boundary_rules(kind, k, params))))
+    return analyse_spectrum(ReflectionSymmetry(build_matrix(boundary_rules(kind, k, params))))
 
 
 _BALLS: dict[PartEigenvalue, tuple[dict, dict]] = {}
@@ -132,8 +133,15 @@ def test_catmull_clark_defaults_closed_forms_large(k: int) -> None:
 
 @pytest.mark.parametrize("k", [2, 3, 5])
 def test_catmull_clark_generic_parameters_closed_forms(k: int) -> None:
-    params = {"alpha": "1/9", "beta": "4/7", "gamma": "1/3", "delta1": "1/13", "delta2": "1/19", "eta1": "1/5",
-              "eta2": "2/7"}
+    params = {
+        "alpha": "1/9",
+        "beta": "4/7",
+        "gamma": "1/3",
+        "delta1": "1/13",
+        "delta2": "1/19",
+        "eta1": "1/5",
+        "eta2": "2/7",
+    }
     result = spectrum("catmull-clark-boundary", k, params)
     f = mpmath.fraction
     known = [(mp(1), 1), (f(4, 7), 1), (f(4, 7) - 2 * f(1, 9), 1), (f(1, 5), 1), (mp(1) / 8, 2), (mp(1) / 64, k)]
@@ -157,7 +165,9 @@ def test_prop_5_1_dominant_pair_is_an_exact_double_one_half(k: int) -> None:
     assert result.verdict == CERTIFIED and result.pair is not None
     pair = result.pair
     assert pair.kind == EQUAL
-    assert pair.a.part == ANTI and pair.c.part == SYM  # beta from A00 (antisymmetric), lambda_1 (j = 1, symmetric)
+    assert (
+        pair.a.part == Part.ANTISYMMETRIC and pair.c.part == Part.SYMMETRIC
+    )  # beta from A00 (antisymmetric), lambda_1 (j = 1, symmetric)
     assert pair.a.value.field_value() == fmpq(1, 2) and pair.c.value.field_value() == fmpq(1, 2)
     assert pair.bound < 0.5
     expected_next = max(mp(1) / 4, mpmath.cos(2 * mpmath.pi / k) / 4 + mp(1) / 2 - mpmath.cos(mpmath.pi / k) / 4)
@@ -169,7 +179,7 @@ def test_k1_dominant_pair_is_beta_and_beta_minus_2alpha() -> None:
     result = spectrum("loop-boundary", 1)
     assert result.pair is not None and result.pair.kind == DISTINCT
     assert result.pair.a.value.field_value() == fmpq(1, 2) and result.pair.c.value.field_value() == fmpq(1, 4)
-    assert (result.pair.a.part, result.pair.c.part) == (ANTI, SYM)
+    assert (result.pair.a.part, result.pair.c.part) == (Part.ANTISYMMETRIC, Part.SYMMETRIC)
 
 
 @pytest.mark.parametrize("k", [2, 3, 5, 10])
@@ -185,7 +195,7 @@ def test_negative_control_exact_tie_at_lambda_c() -> None:
     # (BGZ §5.1 remarks that gamma = 1/4 "also results in a C1 surface" for k = 2; the sufficient condition fails.)
     result = spectrum("loop-boundary", 2, {"gamma": "1/4"})
     assert result.verdict == REFUTED and "exact tie" in result.reason
-    assert result.witness["tie"] == ["1/4"] and result.witness["parts"] == [SYM]
+    assert result.witness["tie"] == ["1/4"] and result.witness["parts"] == [Part.SYMMETRIC]
     assert result.witness["multiplicities"] == [2]
 
 
@@ -195,8 +205,8 @@ def test_negative_control_beta_jordan_block() -> None:
     result = spectrum("loop-boundary", 4, {"gamma": "1/2"})
     assert result.verdict == INCONCLUSIVE and "Jordan" in result.reason
     [entry] = result.witness["jordan"]
-    assert entry["part"] == ANTI and entry["multiplicity"] == 2 and entry["defective"] is True
-    anti = split(build_matrix(boundary_rules("loop-boundary", 4, {"gamma": "1/2"}))).anti
+    assert entry["part"] == Part.ANTISYMMETRIC and entry["multiplicity"] == 2 and entry["defective"] is True
+    anti = ReflectionSymmetry(build_matrix(boundary_rules("loop-boundary", 4, {"gamma": "1/2"}))).exact_block(1)
     shifted = anti.shifted(fmpq(1, 2))
     assert anti.size - shifted.rank() == 1  # geometric multiplicity 1 < algebraic multiplicity 2
     assert (shifted @ shifted).rank() == shifted.rank() - 1
@@ -205,7 +215,11 @@ def test_negative_control_beta_jordan_block() -> None:
 def test_negative_control_dominant_pair_in_one_part() -> None:
     # alpha = -1/8, gamma = 1/2, k = 3: beta - 2 alpha = 3/4 and lambda_1 = 5/8 are both symmetric
     result = spectrum("loop-boundary", 3, {"alpha": "-1/8", "gamma": "1/2"})
-    assert result.verdict == REFUTED and "symmetric" in result.reason and result.witness["parts"] == [SYM, SYM]
+    assert (
+        result.verdict == REFUTED
+        and "symmetric" in result.reason
+        and result.witness["parts"] == [Part.SYMMETRIC, Part.SYMMETRIC]
+    )
 
 
 def test_negative_controls_convergence_and_realness() -> None:

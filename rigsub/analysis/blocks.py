@@ -3,45 +3,46 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from rigsub.exact.eigen import Eigenvalue, certified_spectrum
 from rigsub.exact.linalg import ExactMatrix
-from rigsub.subdivision.matrix import SubdivisionMatrix
-from rigsub.subdivision.symmetry.rotation import RotationSymmetry
+from rigsub.subdivision.symmetry import Symmetry
 
 
 @dataclass
 class BlockSpectra:
-    """The eigenvalues of the blocks of a symmetry (for the rotation group: blocks 0..n/2), and the route of each."""
+    """The eigenvalues of the blocks of a symmetry (for the rotation group: blocks 0..n/2; for the reflection: the
+    symmetric and antisymmetric parts), and the route of each."""
 
-    symmetry: RotationSymmetry
+    symmetry: Any
+    """The Symmetry (rigsub.subdivision.symmetry); its ``matrix`` is S."""
     spectra: dict[int, list[Eigenvalue]]
     routes: dict[int, str]
 
     @property
-    def matrix(self) -> SubdivisionMatrix:
+    def matrix(self) -> Any:
         return self.symmetry.matrix
 
     def exact_block(self, j: int) -> ExactMatrix:
         return self.symmetry.exact_block(j)
 
 
-def block_spectra(symmetry: RotationSymmetry) -> BlockSpectra:
+def block_spectra(symmetry: Symmetry) -> BlockSpectra:
     """All block spectra at the working precision.
 
     Blocks whose eigenvalues the symmetry's symbol gives at a non-exceptional root of unity specialise its exact
     factorisation; the others (block 0, exceptional orders, irrational sector weights) go through the generic
     exact route (structure, exact characteristic polynomials, square-free factors, validated roots).
     """
-    n = symmetry.n
     family = symmetry.family()
     spectra: dict[int, list[Eigenvalue]] = {}
     routes: dict[int, str] = {}
     for j in symmetry.blocks():
-        if j and family is not None and not family.is_exceptional(n, j):
-            spectra[j] = family.eigenvalues_at(n, j)
+        if j and family is not None and not family.is_exceptional(symmetry.n, j):
+            spectra[j] = family.eigenvalues_at(symmetry.n, j)
             routes[j] = "symbol"
         else:
-            spectra[j] = certified_spectrum(symmetry.exact_block(j))
+            spectra[j] = certified_spectrum(symmetry.exact_block(j), symmetry.split_rational)
             routes[j] = "exact"
     return BlockSpectra(symmetry, spectra, routes)

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from flint import acb, acb_mat, fmpq
+from flint import acb, acb_mat, fmpq, fmpq_poly
 
 from rigsub.exact.algebraic import AlgebraicNumber, isolate_roots
-from rigsub.exact.cyclotomic import Exact, exact_ball, exact_is_zero
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.errors import Undecided
@@ -56,12 +56,14 @@ class Eigenvalue:
         return f"Eigenvalue({self.ball}, x{self.multiplicity})"
 
 
-def _component_eigenvalues(block: ExactMatrix) -> list[Eigenvalue]:
+def _component_eigenvalues(block: ExactMatrix, split_rational: bool) -> list[Eigenvalue]:
     if block.size == 1:
         value = block.entry(0, 0)
         return [Eigenvalue(exact_ball(value), 1, AlgebraicNumber.of_exact(value))]
     out: list[Eigenvalue] = []
-    for factor, multiplicity in _factor_charpoly(block.charpoly()):
+    poly = block.charpoly()
+    factors = _split_rational(poly) if split_rational and not poly.is_rational() else _factor_charpoly(poly)
+    for factor, multiplicity in factors:
         for root in AlgebraicNumber.roots_of(factor):
             out.append(Eigenvalue(root.ball, multiplicity, root))
     return out
@@ -103,6 +105,41 @@ def _factor_charpoly(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
         return factors + poly.squarefree_decomposition()
 
 
+def rational_part(poly: FieldPoly) -> fmpq_poly:
+    """The largest monic rational polynomial dividing p: g = gcd_e p_e for p = sum_e zeta^e p_e(z) in the power basis
+    of Q(zeta_N) (f in Q[z] divides p iff it divides every p_e), so g holds every rational factor of p with its exact
+    multiplicity."""
+    if poly.is_rational():
+        return poly.rational_poly()
+    field = poly.field()
+    assert field is not None
+    parts = [[fmpq(0)] * len(poly.coeffs) for _ in range(field.degree)]
+    for k, c in enumerate(poly.coeffs):
+        if isinstance(c, Cyclo):
+            for e, x in enumerate(c.poly.coeffs()):
+                parts[e][k] = fmpq(x)
+        else:
+            parts[0][k] = fmpq(c)
+    g = fmpq_poly([])
+    for p in parts:
+        g = g.gcd(fmpq_poly(p)) if not g.is_zero() else fmpq_poly(p)
+    return g
+
+
+def _split_rational(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
+    """Square-free factors with multiplicities, every rational factor split off exactly first (``rational_part``,
+    factored over Q by FLINT: exact values and exact multiplicities for rational eigenvalues such as a tie at 1/2);
+    the rest as ``_factor_charpoly`` treats it."""
+    g = rational_part(poly)
+    factors: list[tuple[FieldPoly, int]] = []
+    if g.degree() > 0:
+        factors = [(FieldPoly(f.coeffs()), int(e)) for f, e in g.factor()[1]]
+        poly = poly.divmod(FieldPoly(list(g.coeffs())))[0]
+    if poly.degree <= 0:
+        return factors
+    return factors + _factor_charpoly(poly.monic())
+
+
 def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:
     """Merge exactly equal eigenvalues (adding multiplicities); balls that overlap are compared exactly."""
     merged: list[Eigenvalue] = []
@@ -116,7 +153,7 @@ def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:
     return merged
 
 
-def certified_spectrum(matrix: ExactMatrix) -> list[Eigenvalue]:
+def certified_spectrum(matrix: ExactMatrix, split_rational: bool = False) -> list[Eigenvalue]:
     """Every eigenvalue of an exact matrix, each with an isolating ball and its exact algebraic multiplicity.
 
     Method: exact block-triangular structure (strongly connected components
@@ -125,11 +162,13 @@ def certified_spectrum(matrix: ExactMatrix) -> list[Eigenvalue]:
     of the roots of each square-free factor (Arb), and exact merging of equal
     eigenvalues of different diagonal blocks. Singular blocks, repeated and
     exactly-zero eigenvalues and clusters need no special care: repeated
-    roots are found exactly, never by proximity of balls.
+    roots are found exactly, never by proximity of balls. With ``split_rational`` every rational factor of an
+    irrational characteristic polynomial is split off exactly first (``rational_part``), so rational eigenvalues
+    carry their exact value.
     """
     eigenvalues: list[Eigenvalue] = []
     for component in matrix.block_triangular_components():
-        eigenvalues.extend(_component_eigenvalues(matrix.submatrix(component)))
+        eigenvalues.extend(_component_eigenvalues(matrix.submatrix(component), split_rational))
     merged = merge_equal(eigenvalues)
     if sum(ev.multiplicity for ev in merged) != matrix.size:
         raise Undecided("eigenvalue count does not match the matrix size")

@@ -1,4 +1,4 @@
-"""Exact square matrices over Q(zeta_N): block-triangular structure, characteristic polynomial, rank."""
+"""Exact matrices over Q(zeta_N): block-triangular structure, characteristic polynomial, rank, echelon forms."""
 
 from __future__ import annotations
 
@@ -117,60 +117,52 @@ class ExactMatrix:
         return components
 
     def charpoly(self) -> FieldPoly:
-        """det(z I - M), exactly (FLINT for rational matrices, Hessenberg reduction otherwise)."""
+        """det(z I - M), exactly: FLINT for rational matrices; for M = A0 + c A1 with rational A0, A1 and one
+        cyclotomic number c, interpolation in c of rational characteristic polynomials (``affine_charpoly``);
+        Hessenberg reduction otherwise."""
         if self.size == 0:
             return FieldPoly([fmpq(1)])
         if self.is_rational():
             entries = cast(list[fmpq], [self.entry(i, j) for i in range(self.size) for j in range(self.size)])
             m = fmpq_mat(self.size, self.size, entries)
             return FieldPoly(m.charpoly().coeffs())
+        split = self.affine_split()
+        if split is not None:
+            return affine_charpoly(*split)
         return _hessenberg_charpoly(self.dense())
+
+    def affine_split(self) -> tuple[fmpq_mat, fmpq_mat, Cyclo] | None:
+        """(A0, A1, c) with M = A0 + c A1 exactly, A0 and A1 rational, when every irrational entry is a + b c for
+        one cyclotomic number c (the first irrational entry); None otherwise."""
+        n = self.size
+        c: Cyclo | None = None
+        a0, a1 = fmpq_mat(n, n), fmpq_mat(n, n)
+        for i, row in enumerate(self.rows):
+            for j, v in row.items():
+                if not isinstance(v, Cyclo):
+                    a0[i, j] = v
+                    continue
+                c = v if c is None else c
+                parts = _affine_parts(v, c)
+                if parts is None:
+                    return None
+                a1[i, j], a0[i, j] = parts
+        return None if c is None else (a0, a1, c)
 
     def rank(self) -> int:
         """The exact rank (Gaussian elimination over the field)."""
-        rows = [list(r) for r in self.dense()]
-        rank = 0
-        cols = self.size
-        for col in range(cols):
-            pivot = next((r for r in range(rank, len(rows)) if not exact_is_zero(rows[r][col])), None)
-            if pivot is None:
-                continue
-            rows[rank], rows[pivot] = rows[pivot], rows[rank]
-            inv = _inverse(rows[rank][col])
-            for r in range(len(rows)):
-                if r != rank and not exact_is_zero(rows[r][col]):
-                    t = simplify(rows[r][col] * inv)
-                    rows[r] = [simplify(a - t * b) for a, b in zip(rows[r], rows[rank], strict=True)]
-            rank += 1
-        return rank
+        return len(reduced_echelon(self.dense())[1])
 
     def kernel_vector(self, index: int) -> list[Exact] | None:
         """The kernel vector with component ``index`` equal to 1, exactly, when the kernel is one-dimensional
         and not orthogonal to that coordinate; else None (Gaussian elimination over the field)."""
-        m = self.size
-        rows = [list(r) for r in self.dense()]
-        pivots: list[int] = []
-        rank = 0
-        for col in range(m):
-            pivot = next((r for r in range(rank, m) if not exact_is_zero(rows[r][col])), None)
-            if pivot is None:
-                continue
-            rows[rank], rows[pivot] = rows[pivot], rows[rank]
-            inv = _inverse(rows[rank][col])
-            rows[rank] = [simplify(x * inv) for x in rows[rank]]
-            for r in range(m):
-                if r != rank and not exact_is_zero(rows[r][col]):
-                    t = rows[r][col]
-                    rows[r] = [simplify(a - t * b) for a, b in zip(rows[r], rows[rank], strict=True)]
-            pivots.append(col)
-            rank += 1
-        free = [c for c in range(m) if c not in pivots]
-        if free != [index]:
+        echelon, pivots = reduced_echelon(self.dense())
+        if [c for c in range(self.size) if c not in pivots] != [index]:
             return None
-        vector: list[Exact] = [fmpq(0)] * m
+        vector: list[Exact] = [fmpq(0)] * self.size
         vector[index] = fmpq(1)
         for r, col in enumerate(pivots):
-            vector[col] = simplify(-rows[r][index])
+            vector[col] = simplify(-echelon[r][index])
         return vector
 
     def shifted(self, shift: Exact) -> ExactMatrix:
@@ -220,6 +212,111 @@ class ExactMatrix:
             rows = [[x - row[c] * inverse * y for x, y in zip(row, pivot_row, strict=True)] for row in rows]
             count += 1
         return count
+
+
+Dense = list[list[Exact]]
+
+
+def reduced_echelon(rows: Sequence[Sequence[Exact]]) -> tuple[Dense, list[int]]:
+    """The reduced row echelon form and its pivot columns, exactly (Gauss-Jordan over the field)."""
+    work = [[simplify(x) for x in row] for row in rows]
+    pivots: list[int] = []
+    rank = 0
+    cols = len(work[0]) if work else 0
+    for col in range(cols):
+        pivot = next((r for r in range(rank, len(work)) if not exact_is_zero(work[r][col])), None)
+        if pivot is None:
+            continue
+        work[rank], work[pivot] = work[pivot], work[rank]
+        inv = _inverse(work[rank][col])
+        work[rank] = [simplify(x * inv) for x in work[rank]]
+        for r in range(len(work)):
+            if r != rank and not exact_is_zero(work[r][col]):
+                t = work[r][col]
+                work[r] = [simplify(a - t * b) for a, b in zip(work[r], work[rank], strict=True)]
+        pivots.append(col)
+        rank += 1
+    return work, pivots
+
+
+def kernel_basis(rows: Sequence[Sequence[Exact]], cols: int) -> Dense:
+    """A basis of {v : rows v = 0}, exactly: one vector per free column, that column set to 1."""
+    if not rows:
+        return [[fmpq(int(i == j)) for i in range(cols)] for j in range(cols)]
+    echelon, pivots = reduced_echelon(rows)
+    basis: Dense = []
+    for free in (c for c in range(cols) if c not in pivots):
+        v: list[Exact] = [fmpq(0)] * cols
+        v[free] = fmpq(1)
+        for r, p in enumerate(pivots):
+            v[p] = simplify(-echelon[r][free])
+        basis.append(v)
+    return basis
+
+
+def dense_product(a: Sequence[Sequence[Exact]], b: Sequence[Sequence[Exact]]) -> Dense:
+    """The exact product of two dense matrices."""
+    cols = len(b[0]) if b else 0
+    out: Dense = []
+    for row in a:
+        acc: list[Exact] = [fmpq(0)] * cols
+        for k, x in enumerate(row):
+            if exact_is_zero(x):
+                continue
+            for j, y in enumerate(b[k]):
+                if not exact_is_zero(y):
+                    acc[j] = acc[j] + x * y
+        out.append([simplify(v) for v in acc])
+    return out
+
+
+def transposed(a: Sequence[Sequence[Exact]]) -> Dense:
+    """The transpose of a dense matrix."""
+    return [list(col) for col in zip(*a, strict=True)] if a else []
+
+
+def dense_inverse(a: Sequence[Sequence[Exact]]) -> Dense | None:
+    """The exact inverse of a square dense matrix, or None when it is singular."""
+    n = len(a)
+    augmented = [list(row) + [fmpq(int(i == j)) for j in range(n)] for i, row in enumerate(a)]
+    echelon, pivots = reduced_echelon(augmented)
+    if pivots != list(range(n)):
+        return None
+    return [row[n:] for row in echelon[:n]]
+
+
+def _affine_parts(v: Cyclo, c: Cyclo) -> tuple[fmpq, fmpq] | None:
+    """(b, a) with v = a + b c exactly, or None."""
+    vc, cc = v.poly.coeffs(), c.poly.coeffs()
+    index = next((i for i in range(1, len(cc)) if cc[i] != 0), None)
+    if index is None:
+        return None
+    b = (vc[index] if index < len(vc) else fmpq(0)) / cc[index]
+    rest = simplify(v - c * b)
+    if isinstance(rest, Cyclo):
+        return None
+    return fmpq(b), fmpq(rest)
+
+
+def affine_charpoly(a0: fmpq_mat, a1: fmpq_mat, c: Cyclo) -> FieldPoly:
+    """det(z I - A0 - c A1) exactly: det(z I - A0 - t A1) has degree <= d in t (d = the nonzero rows of A1), so it is
+    the Newton interpolant of the rational characteristic polynomials at t = 0..d, evaluated at t = c (no swell of
+    exact elimination over Q(zeta_N))."""
+    n = a0.nrows()
+    d = sum(1 for i in range(n) if any(a1[i, j] != 0 for j in range(n)))
+    samples = [(a0 + a1 * t).charpoly().coeffs() for t in range(d + 1)]
+    coefficients: list[Exact] = []
+    for k in range(n + 1):
+        table = [fmpq(s[k]) if k < len(s) else fmpq(0) for s in samples]
+        newton = [table[0]]
+        for order in range(1, d + 1):
+            table = [(table[i + 1] - table[i]) / order for i in range(len(table) - 1)]
+            newton.append(table[0])
+        acc: Exact = fmpq(0)
+        for j in range(d, -1, -1):
+            acc = simplify(acc * (c - j) + newton[j])
+        coefficients.append(acc)
+    return FieldPoly(coefficients)
 
 
 def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:

@@ -39,6 +39,12 @@ class Method(enum.StrEnum):
     """umlauf2003 Thm 1 on the ∇-differences of the control net."""
     EXACT_JACOBIAN = "exact-jacobian"
     """An exact zero of the Jacobian: the map is provably not regular."""
+    BGZ_THM_4_4 = "bgz-thm-4.4"
+    """Injectivity at a boundary vertex by biermann-grundel-zorin2015 Thm 4.4: Phi^-1(0) = {0}, a Jacobian of one sign,
+    a boundary image without self-intersections, an image that is not the whole plane."""
+    BGZ_THM_4_3 = "bgz-thm-4.3"
+    """The boundary at a boundary vertex by biermann-grundel-zorin2015 Thm 4.3: its tangents, C1 or a nondegenerate
+    (convex or concave) corner."""
 
 
 class InjectivityRoute(enum.StrEnum):
@@ -47,6 +53,7 @@ class InjectivityRoute(enum.StrEnum):
     COR_4_3 = "cor-4.3"
     WINDING = "winding"
     CONES = "cones"
+    THM_4_4 = "thm-4.4"
 
 
 class Curvature(enum.StrEnum):
@@ -87,6 +94,45 @@ class Symmetry(enum.StrEnum):
 
     ROTATION = "rotation"
     """Rotation of sectors with the reflection (dihedral): Fourier blocks 0..n/2 over Q(zeta_n)."""
+    REFLECTION = "reflection"
+    """The reflection of a boundary vertex's sectors only (biermann-grundel-zorin2015 §3): block 0 the symmetric
+    part, block 1 the antisymmetric part."""
+
+
+class Part(enum.StrEnum):
+    """A part of S under the reflection of a boundary vertex (its blocks 0 and 1)."""
+
+    SYMMETRIC = "symmetric"
+    ANTISYMMETRIC = "antisymmetric"
+
+
+class BoundaryType(enum.StrEnum):
+    """What a boundary vertex of a C1 surface looks like (biermann-grundel-zorin2015 Def. 2.1): a C1 boundary curve,
+    or a nondegenerate corner whose neighbourhood is a quarter (convex) or three quarters (concave) of a disk."""
+
+    SMOOTH = "smooth"
+    CONVEX = "convex"
+    CONCAVE = "concave"
+
+
+class PairKind(enum.StrEnum):
+    """The dominant pair of a boundary vertex (biermann-grundel-zorin2015 Thm 4.2, Thm 4.3): lambda_a > lambda_c
+    (asymmetric scaling) or lambda_a = lambda_c (symmetric scaling), one eigenvector in each reflection part."""
+
+    DISTINCT = "distinct"
+    EQUAL = "equal"
+
+
+class BoundaryDerivative(enum.StrEnum):
+    """The outward derivative of one component of the dominant characteristic map along a boundary ray (Thm 4.3)."""
+
+    ZERO = "zero"
+    """The component vanishes on the whole boundary (exactly: its boundary data are zero)."""
+    POSITIVE = "positive"
+    NEGATIVE = "negative"
+    CHANGES = "changes"
+    """It provably takes both signs (a witness point of the other sign)."""
+    UNDECIDED = "undecided"
 
 
 class Lattice(enum.StrEnum):

@@ -14,6 +14,7 @@ from pathlib import Path
 from rigsub.exact.cyclotomic import CyclotomicField, Exact
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
+from rigsub.schemes.boundary import BOUNDARY_SCHEMES, BoundaryScheme
 from rigsub.schemes.catmull_clark import CatmullClark
 from rigsub.schemes.doo_sabin import DooSabin
 from rigsub.schemes.export import export_scheme, shipped_file
@@ -25,7 +26,9 @@ from rigsub.subdivision.operators import OPERATORS
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, PatchLayout, Template
 from rigsub.subdivision.rules import Row, Rules, ngon_row, stated, stencils, vertex_row
 
-SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint)}
+SCHEMES: dict[str, type[Scheme]] = {
+    cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint, *BOUNDARY_SCHEMES)
+}
 
 
 def scheme_names() -> list[str]:

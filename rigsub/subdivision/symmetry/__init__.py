@@ -1,9 +1,12 @@
 """The symmetries of a subdivision matrix, each telling the spectral and map stages which blocks S splits into.
 
-A symmetry knows its blocks (the exact matrices whose spectra make up S's), how often each block's eigenvalues
-occur in S, which block is expected to hold the subdominant eigenvalue and which blocks hold it with its partner,
-and how an eigenvector of that block becomes the characteristic map's control net. Nothing outside a symmetry
-knows that, for the rotation group, these are blocks 1 and n - 1.
+A symmetry (``Symmetry``) knows its blocks (the exact matrices whose spectra make up S's), how often each block's
+eigenvalues occur in S and which blocks hold an eigenvalue's partners; the shared spectral stage
+(``analysis.blocks``) asks it for nothing else. Two implementations: the rotation group of an interior vertex
+(``rotation``: Fourier blocks over Q(zeta_n)) and the reflection of a boundary vertex (``reflection``: the
+symmetric and antisymmetric parts). A rotation group also knows (``RotationMaps``) which block is expected to hold
+the subdominant eigenvalue and how an eigenvector of that block becomes the characteristic map's control net;
+nothing outside it knows that these are blocks 1 and n - 1.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from flint import acb
 
 from rigsub.exact.cyclotomic import Exact
 from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.symbol import SymbolSpectrum
 from rigsub.kernel.vocabulary import Symmetry as SymmetryKind
 from rigsub.subdivision.lattice import Label
 
@@ -25,10 +29,12 @@ class Symmetry(Protocol):
     """The block structure of one subdivision matrix."""
 
     kind: SymmetryKind
+    n: int
+    """The valence n of an interior vertex, or the number k of faces at a boundary vertex."""
     unit_block: int
     """The block that holds the dominant eigenvalue 1 (its eigenvector, the constant vector, is invariant)."""
-    subdominant_block: int
-    """The block whose eigenvalue of largest modulus must be the subdominant lambda."""
+    split_rational: bool
+    """Whether the spectral stage splits rational eigenvalues off exactly (rigsub.exact.eigen.certified_spectrum)."""
 
     def blocks(self) -> Sequence[int]:
         """The blocks whose spectra, with their copies, make up S's."""
@@ -45,6 +51,17 @@ class Symmetry(Protocol):
     def exact_block(self, j: int) -> ExactMatrix:
         """Block j exactly."""
         ...
+
+    def family(self) -> SymbolSpectrum | None:
+        """The exact factorisation of the blocks' symbol, when the blocks are one family B(omega); else None."""
+        ...
+
+
+class RotationMaps(Symmetry, Protocol):
+    """A symmetry whose one subdominant block's eigenvector makes the characteristic map (the rotation group)."""
+
+    subdominant_block: int
+    """The block whose eigenvalue of largest modulus must be the subdominant lambda."""
 
     def exact_control(self, vector: Sequence[Exact], point: Point) -> Exact:
         """One control point from an exact eigenvector of the subdominant block."""

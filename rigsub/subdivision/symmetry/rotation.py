@@ -37,6 +37,7 @@ class RotationSymmetry:
     kind = SymmetryKind.ROTATION
     unit_block = 0
     subdominant_block = 1
+    split_rational = False
 
     def __init__(self, matrix: SubdivisionMatrix) -> None:
         self.matrix = matrix

@@ -1,6 +1,6 @@
 """Certified spectrum of a boundary subdivision matrix and its dominant pair (biermann-grundel-zorin2015 §4.1, Thm 4.2).
 
-Both reflection parts are exact matrices; ``part_spectrum`` gives every
+Both reflection parts are exact matrices; ``certified_spectrum`` (rational eigenvalues split off exactly) gives every
 eigenvalue with an isolating ball and its exact algebraic multiplicity
 (``eigenvalues``). Equal eigenvalues of the two parts, ties of moduli and
 Jordan blocks are decided exactly, never by overlapping balls.
@@ -22,15 +22,15 @@ from typing import Any
 
 from flint import acb, arb, fmpq
 
-from rigsub.boundary.eigenvalues import part_spectrum
-from rigsub.boundary.symmetry import ANTI, PARTS, SYM, ReflectionSplit
 from rigsub.exact.algebraic import AlgebraicNumber
 from rigsub.exact.cyclotomic import Cyclo, exact_is_zero
-from rigsub.exact.eigen import Eigenvalue, has_jordan_block
+from rigsub.exact.eigen import Eigenvalue, certified_spectrum, has_jordan_block
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import precision
-from rigsub.kernel.errors import PrecisionExhausted
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import Part
+from rigsub.subdivision.symmetry.reflection import PARTS, ReflectionSymmetry, block_of
 
 CERTIFIED = "certified"
 REFUTED = "refuted"
@@ -44,7 +44,7 @@ EQUAL = "equal"
 class PartEigenvalue:
     """An eigenvalue of one reflection part with its exact algebraic multiplicity in that part."""
 
-    part: str
+    part: Part
     value: Eigenvalue
     multiplicity: int
 
@@ -101,7 +101,7 @@ def provably_real(x: AlgebraicNumber) -> Truth:
         return Truth.UNKNOWN
     try:
         centre, radius = x.isolation_disc()
-    except PrecisionExhausted:
+    except Undecided:
         return Truth.UNKNOWN
     inner = radius - abs(centre.imag)
     if inner > 0 and abs(x.ball - acb(centre.real)) < inner:
@@ -149,21 +149,21 @@ def positive_real(x: AlgebraicNumber) -> Truth:
     return Truth.UNKNOWN
 
 
-def _jordan(split: ReflectionSplit, member: PartEigenvalue) -> bool | None:
-    return has_jordan_block(split.part(member.part), member.value.exact(), member.multiplicity)
+def _jordan(split: ReflectionSymmetry, member: PartEigenvalue) -> bool | None:
+    return has_jordan_block(split.exact_block(block_of(member.part)), member.value.exact(), member.multiplicity)
 
 
-def same_part_reason(part: str) -> str:
+def same_part_reason(part: Part) -> str:
     """Why a dominant eigenspace inside one part cannot give an injective characteristic map."""
-    sign = "+" if part == SYM else "-"
+    sign = "+" if part is Part.SYMMETRIC else "-"
     return (
-        f"both components of the dominant characteristic map are {part}metric, so Phi(rho t) = {sign}Phi(t) "
+        f"both components of the dominant characteristic map are {part}, so Phi(rho t) = {sign}Phi(t) "
         "for the reflection rho of R_k: Phi is not injective"
-        + (" (it vanishes on the bisector)" if part == ANTI else "")
+        + (" (it vanishes on the bisector)" if part is Part.ANTISYMMETRIC else "")
     )
 
 
-def analyse_spectrum(split: ReflectionSplit, bits: int = 128, max_bits: int = 1024) -> SpectralResult:
+def analyse_spectrum(split: ReflectionSymmetry, bits: int = 128, max_bits: int = 1024) -> SpectralResult:
     """Certify, refute or leave open the spectral hypotheses of BGZ Thm 4.2 (with Thm 4.3 (1)).
 
     Refutations carry exact witnesses: the exact multiplicity of 1, an
@@ -178,7 +178,7 @@ def analyse_spectrum(split: ReflectionSplit, bits: int = 128, max_bits: int = 10
         with precision(current):
             try:
                 result = _attempt(split, current)
-            except PrecisionExhausted:
+            except Undecided:
                 result = None
         if result is not None or current >= max_bits:
             break
@@ -188,28 +188,46 @@ def analyse_spectrum(split: ReflectionSplit, bits: int = 128, max_bits: int = 10
     return result
 
 
-def _attempt(split: ReflectionSplit, bits: int) -> SpectralResult | None:
+def _attempt(split: ReflectionSymmetry, bits: int) -> SpectralResult | None:
     listing: list[PartEigenvalue] = []
     for part in PARTS:
-        for ev in part_spectrum(split.part(part)):
+        for ev in certified_spectrum(split.exact_block(block_of(part)), split_rational=True):
             listing.append(PartEigenvalue(part, ev, ev.multiplicity))
     listed = tuple(listing)
     ones = [e for e in listing if e.value.field_value() is not None and e.value.field_value() == fmpq(1)]
     count = sum(e.multiplicity for e in ones)
-    if count != 1 or ones[0].part != SYM:
+    if count != 1 or ones[0].part is not Part.SYMMETRIC:
         where = ", ".join(f"{e.part} x{e.multiplicity}" for e in ones) or "none"
-        return SpectralResult(REFUTED, f"1 is not a simple eigenvalue (exact multiplicity {count}: {where})",
-                              listed, None, bits, {"one_multiplicity": count})
+        return SpectralResult(
+            REFUTED,
+            f"1 is not a simple eigenvalue (exact multiplicity {count}: {where})",
+            listed,
+            None,
+            bits,
+            {"one_multiplicity": count},
+        )
     rest = [e for e in listing if e not in ones]
     for e in rest:
         modulus = abs(e.value.ball)
         if modulus > 1:
-            return SpectralResult(REFUTED, f"eigenvalue {e.describe()} has modulus > 1 (not convergent)",
-                                  listed, None, bits, {"eigenvalue": exact_text(e.value), "part": e.part})
+            return SpectralResult(
+                REFUTED,
+                f"eigenvalue {e.describe()} has modulus > 1 (not convergent)",
+                listed,
+                None,
+                bits,
+                {"eigenvalue": exact_text(e.value), "part": e.part},
+            )
         if not modulus < 1:
             if same_modulus(e.value.exact(), AlgebraicNumber.of_exact(fmpq(1))) is Truth.TRUE:
-                return SpectralResult(REFUTED, f"eigenvalue {e.describe()} has modulus 1 exactly: 1 is not dominant",
-                                      listed, None, bits, {"eigenvalue": exact_text(e.value), "part": e.part})
+                return SpectralResult(
+                    REFUTED,
+                    f"eigenvalue {e.describe()} has modulus 1 exactly: 1 is not dominant",
+                    listed,
+                    None,
+                    bits,
+                    {"eigenvalue": exact_text(e.value), "part": e.part},
+                )
             return None
     if not rest:
         return SpectralResult(REFUTED, "no subdominant eigenvalue", listed, None, bits)
@@ -220,8 +238,9 @@ def _attempt(split: ReflectionSplit, bits: int) -> SpectralResult | None:
     return _classify(split, listed, top, second, others, bits)
 
 
-def _top_classes(rest: list[PartEigenvalue]) -> tuple[list[PartEigenvalue], list[PartEigenvalue],
-                                                       list[PartEigenvalue]] | None:
+def _top_classes(
+    rest: list[PartEigenvalue],
+) -> tuple[list[PartEigenvalue], list[PartEigenvalue], list[PartEigenvalue]] | None:
     """The class of largest modulus, the next class (when the first has multiplicity 1) and the rest, each class
     of exactly equal modulus and strictly (provably) above the rest; None when balls do not separate."""
     remaining = sorted(rest, key=lambda e: -float(abs(e.value.ball).mid()))
@@ -247,8 +266,14 @@ def _top_classes(rest: list[PartEigenvalue]) -> tuple[list[PartEigenvalue], list
     return top, second, remaining
 
 
-def _classify(split: ReflectionSplit, listed: tuple[PartEigenvalue, ...], top: list[PartEigenvalue],
-              second: list[PartEigenvalue], others: list[PartEigenvalue], bits: int) -> SpectralResult:
+def _classify(
+    split: ReflectionSymmetry,
+    listed: tuple[PartEigenvalue, ...],
+    top: list[PartEigenvalue],
+    second: list[PartEigenvalue],
+    others: list[PartEigenvalue],
+    bits: int,
+) -> SpectralResult:
     bound = arb(0)
     for e in others:
         bound = bound.union(abs(e.value.ball)) if bound != 0 else abs(e.value.ball)
@@ -257,12 +282,19 @@ def _classify(split: ReflectionSplit, listed: tuple[PartEigenvalue, ...], top: l
             sign = positive_real(e.value.exact())
             if sign is Truth.FALSE:
                 kind = "negative" if provably_real(e.value.exact()) is Truth.TRUE else "not real"
-                return SpectralResult(REFUTED, f"the subdominant eigenvalue {e.describe()} is {kind}: the dominant "
-                                      "pair is not positive real (BGZ Thm 4.2, Thm 4.3 (1))", listed, None, bits,
-                                      {"eigenvalue": exact_text(e.value), "part": e.part})
+                return SpectralResult(
+                    REFUTED,
+                    f"the subdominant eigenvalue {e.describe()} is {kind}: the dominant "
+                    "pair is not positive real (BGZ Thm 4.2, Thm 4.3 (1))",
+                    listed,
+                    None,
+                    bits,
+                    {"eigenvalue": exact_text(e.value), "part": e.part},
+                )
             if sign is Truth.UNKNOWN:
-                return SpectralResult(INCONCLUSIVE, f"realness or sign of {e.describe()} not decided",
-                                      listed, None, bits)
+                return SpectralResult(
+                    INCONCLUSIVE, f"realness or sign of {e.describe()} not decided", listed, None, bits
+                )
     m1 = sum(e.multiplicity for e in top)
     if m1 >= 2:
         return _multiple_top(split, listed, top, m1, bound, bits)
@@ -274,60 +306,129 @@ def _classify(split: ReflectionSplit, listed: tuple[PartEigenvalue, ...], top: l
         return _tie(split, listed, a, second, m2, bits)
     c = second[0]
     if a.part == c.part:
-        return SpectralResult(REFUTED, f"lambda_a = {a.describe()} and lambda_c = {c.describe()}: "
-                              + same_part_reason(a.part), listed, None, bits, {"parts": [a.part, c.part]})
+        return SpectralResult(
+            REFUTED,
+            f"lambda_a = {a.describe()} and lambda_c = {c.describe()}: " + same_part_reason(a.part),
+            listed,
+            None,
+            bits,
+            {"parts": [a.part, c.part]},
+        )
     pair = DominantPair(DISTINCT, a, c, bound)
-    return SpectralResult(CERTIFIED, f"lambda_a = {a.describe()} > lambda_c = {c.describe()} > |others|",
-                          listed, pair, bits)
+    return SpectralResult(
+        CERTIFIED, f"lambda_a = {a.describe()} > lambda_c = {c.describe()} > |others|", listed, pair, bits
+    )
 
 
-def _multiple_top(split: ReflectionSplit, listed: tuple[PartEigenvalue, ...], top: list[PartEigenvalue], m1: int,
-                  bound: arb, bits: int) -> SpectralResult:
+def _multiple_top(
+    split: ReflectionSymmetry,
+    listed: tuple[PartEigenvalue, ...],
+    top: list[PartEigenvalue],
+    m1: int,
+    bound: arb,
+    bits: int,
+) -> SpectralResult:
     text = ", ".join(e.describe() for e in top)
     jordan = [_jordan(split, e) for e in top if e.multiplicity >= 2]
     if m1 >= 3:
         if any(j is None for j in jordan):
-            return SpectralResult(INCONCLUSIVE, f"subdominant eigenvalue of multiplicity {m1} ({text}); Jordan "
-                                  "structure undecided", listed, None, bits)
+            return SpectralResult(
+                INCONCLUSIVE,
+                f"subdominant eigenvalue of multiplicity {m1} ({text}); Jordan structure undecided",
+                listed,
+                None,
+                bits,
+            )
         if any(jordan):
-            return SpectralResult(INCONCLUSIVE, f"subdominant eigenvalue of multiplicity {m1} with a Jordan block "
-                                  f"({text}): outside the configurations of BGZ §5 supported here (BGZ §5.1 excludes "
-                                  "it)", listed, None, bits, _jordan_witness(top, jordan))
-        return SpectralResult(REFUTED, f"exact tie: the subdominant eigenvalue has multiplicity {m1} without Jordan "
-                              f"blocks ({text}); no dominant pair (BGZ §4.1)", listed, None, bits,
-                              {"tie": [exact_text(e.value) for e in top], "parts": [e.part for e in top],
-                               "multiplicities": [e.multiplicity for e in top]})
+            return SpectralResult(
+                INCONCLUSIVE,
+                f"subdominant eigenvalue of multiplicity {m1} with a Jordan block "
+                f"({text}): outside the configurations of BGZ §5 supported here (BGZ §5.1 excludes "
+                "it)",
+                listed,
+                None,
+                bits,
+                _jordan_witness(top, jordan),
+            )
+        return SpectralResult(
+            REFUTED,
+            f"exact tie: the subdominant eigenvalue has multiplicity {m1} without Jordan "
+            f"blocks ({text}); no dominant pair (BGZ §4.1)",
+            listed,
+            None,
+            bits,
+            {
+                "tie": [exact_text(e.value) for e in top],
+                "parts": [e.part for e in top],
+                "multiplicities": [e.multiplicity for e in top],
+            },
+        )
     if len(top) == 2:
-        a, c = (top[0], top[1]) if top[0].part == ANTI else (top[1], top[0])
-        return SpectralResult(CERTIFIED, f"lambda_a = lambda_c = {exact_text(a.value)} exactly (one eigenvector in "
-                              "each part) > |others|", listed, DominantPair(EQUAL, a, c, bound), bits)
+        a, c = (top[0], top[1]) if top[0].part is Part.ANTISYMMETRIC else (top[1], top[0])
+        return SpectralResult(
+            CERTIFIED,
+            f"lambda_a = lambda_c = {exact_text(a.value)} exactly (one eigenvector in each part) > |others|",
+            listed,
+            DominantPair(EQUAL, a, c, bound),
+            bits,
+        )
     member = top[0]
     j = jordan[0]
     if j is None:
         return SpectralResult(INCONCLUSIVE, f"Jordan structure of {member.describe()} undecided", listed, None, bits)
     what = "a Jordan block of size 2" if j else "a two-dimensional eigenspace"
-    return SpectralResult(REFUTED, f"the dominant eigenvalue {member.describe()} has {what} inside one part: "
-                          + same_part_reason(member.part), listed, None, bits,
-                          {"eigenvalue": exact_text(member.value), "part": member.part, "jordan": bool(j)})
+    return SpectralResult(
+        REFUTED,
+        f"the dominant eigenvalue {member.describe()} has {what} inside one part: " + same_part_reason(member.part),
+        listed,
+        None,
+        bits,
+        {"eigenvalue": exact_text(member.value), "part": member.part, "jordan": bool(j)},
+    )
 
 
-def _tie(split: ReflectionSplit, listed: tuple[PartEigenvalue, ...], a: PartEigenvalue,
-         second: list[PartEigenvalue], m2: int, bits: int) -> SpectralResult:
+def _tie(
+    split: ReflectionSymmetry,
+    listed: tuple[PartEigenvalue, ...],
+    a: PartEigenvalue,
+    second: list[PartEigenvalue],
+    m2: int,
+    bits: int,
+) -> SpectralResult:
     text = ", ".join(e.describe() for e in second)
     jordan = [_jordan(split, e) for e in second if e.multiplicity >= 2]
     if any(j is None for j in jordan):
         return SpectralResult(INCONCLUSIVE, f"Jordan structure of lambda_c ({text}) undecided", listed, None, bits)
     if any(jordan):
-        return SpectralResult(INCONCLUSIVE, f"lambda_c ({text}) carries a Jordan block: the pair (lambda_a, Jordan "
-                              "block) is outside the configurations supported here", listed, None, bits,
-                              _jordan_witness(second, jordan))
-    return SpectralResult(REFUTED, f"exact tie: lambda_a = {a.describe()} is followed by {m2} eigenvalues of equal "
-                          f"modulus without Jordan blocks ({text}); no dominant pair (BGZ §4.1)", listed, None, bits,
-                          {"tie": [exact_text(e.value) for e in second], "parts": [e.part for e in second],
-                           "multiplicities": [e.multiplicity for e in second]})
+        return SpectralResult(
+            INCONCLUSIVE,
+            f"lambda_c ({text}) carries a Jordan block: the pair (lambda_a, Jordan "
+            "block) is outside the configurations supported here",
+            listed,
+            None,
+            bits,
+            _jordan_witness(second, jordan),
+        )
+    return SpectralResult(
+        REFUTED,
+        f"exact tie: lambda_a = {a.describe()} is followed by {m2} eigenvalues of equal "
+        f"modulus without Jordan blocks ({text}); no dominant pair (BGZ §4.1)",
+        listed,
+        None,
+        bits,
+        {
+            "tie": [exact_text(e.value) for e in second],
+            "parts": [e.part for e in second],
+            "multiplicities": [e.multiplicity for e in second],
+        },
+    )
 
 
 def _jordan_witness(members: list[PartEigenvalue], jordan: list[bool | None]) -> dict[str, Any]:
     multiple = [e for e in members if e.multiplicity >= 2]
-    return {"jordan": [{"eigenvalue": exact_text(e.value), "part": e.part, "multiplicity": e.multiplicity,
-                        "defective": j} for e, j in zip(multiple, jordan, strict=True)]}
+    return {
+        "jordan": [
+            {"eigenvalue": exact_text(e.value), "part": e.part, "multiplicity": e.multiplicity, "defective": j}
+            for e, j in zip(multiple, jordan, strict=True)
+        ]
+    }

@@ -20,18 +20,19 @@ from dataclasses import dataclass
 
 from flint import arb, arb_mat, fmpq
 
-from rigsub.boundary.complex import BoundaryComplex, Label, Point
-from rigsub.boundary.lattice import regular_stencil
-from rigsub.boundary.matrix import BoundaryMatrix
-from rigsub.boundary.patches import Cell, PatchBasis, children, derive_basis, is_boundary_cell, template
-from rigsub.boundary.refine import Mesh, refine
-from rigsub.boundary.spectrum import PartEigenvalue, provably_real
-from rigsub.boundary.symmetry import SYM, ReflectionSplit
+from rigsub.analysis.boundary.spectrum import PartEigenvalue, provably_real
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.exact.cyclotomic import exact_ball
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.kernel.errors import SchemeError
 from rigsub.kernel.truth import Truth
+from rigsub.subdivision.boundary.complex import BoundaryComplex, Label, Point
+from rigsub.subdivision.boundary.halfplane import regular_stencil
+from rigsub.subdivision.boundary.matrix import BoundaryMatrix
+from rigsub.subdivision.boundary.patches import Cell, PatchBasis, children, derive_basis, is_boundary_cell, template
+from rigsub.subdivision.boundary.refine import Mesh, refine
+from rigsub.subdivision.symmetry.reflection import ReflectionSymmetry, block_of
+from rigsub.subdivision.symmetry.reflection import parity as part_parity
 
 Bezier = TriBezier | TensorBezier
 RING = (2, 4)
@@ -138,7 +139,7 @@ def _approximate_null_vectors(block: arb_mat, value: arb, size: int) -> tuple[li
     return out[0], out[1]
 
 
-def enclose_eigenvector(split: ReflectionSplit, member: PartEigenvalue) -> tuple[list[arb], int] | str:
+def enclose_eigenvector(split: ReflectionSymmetry, member: PartEigenvalue) -> tuple[list[arb], int] | str:
     """The part eigenvector of ``member`` with coordinate ``index`` fixed to 1, proved.
 
     With B = block - lambda I, drop one row r and the column ``index``: when
@@ -150,7 +151,7 @@ def enclose_eigenvector(split: ReflectionSplit, member: PartEigenvalue) -> tuple
     rigsub.exact.eigen.eigenvector_enclosure). Which row and column to use is
     proposed by approximate right and left eigenvectors.
     """
-    block = split.part(member.part)
+    block = split.exact_block(block_of(member.part))
     number = member.value.exact().refined()
     if provably_real(number) is not Truth.TRUE:
         return f"{member.describe()} is not provably real"
@@ -250,8 +251,12 @@ def _level_one_stencils(matrix: BoundaryMatrix) -> dict:
     return cached
 
 
-def build_patches(cx: BoundaryComplex, basis: PatchBasis, components: tuple[dict[Label, arb], dict[Label, arb]],
-                  matrix_ext: BoundaryMatrix) -> tuple[Patch, ...]:
+def build_patches(
+    cx: BoundaryComplex,
+    basis: PatchBasis,
+    components: tuple[dict[Label, arb], dict[Label, arb]],
+    matrix_ext: BoundaryMatrix,
+) -> tuple[Patch, ...]:
     """The Bézier pieces of Phi over the ring cells of the fundamental sectors (after the refinement check)."""
     patches = []
     for sector in fundamental_sectors(cx.k):
@@ -282,11 +287,11 @@ def build_patches(cx: BoundaryComplex, basis: PatchBasis, components: tuple[dict
                 if cx.triangular:
                     polys.append(TriBezier(4, coeffs))
                 else:
-                    polys.append(TensorBezier(3, 3, [coeffs[4 * i: 4 * i + 4] for i in range(4)]))
+                    polys.append(TensorBezier(3, 3, [coeffs[4 * i : 4 * i + 4] for i in range(4)]))
             patches.append(Patch(sector, cell, boundary, (polys[0], polys[1]), tuple(labels)))
     return tuple(patches)
 
 
 def parity(member: PartEigenvalue) -> int:
     """+1 for a symmetric eigenvector, -1 for an antisymmetric one: f(rho t) = parity * f(t)."""
-    return 1 if member.part == SYM else -1
+    return part_parity(member.part)

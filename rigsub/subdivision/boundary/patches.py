@@ -27,9 +27,9 @@ from functools import lru_cache
 
 from flint import fmpq, fmpq_mat
 
-from rigsub.boundary.lattice import HEX, Point, regular_stencil
 from rigsub.exact.bernstein import TensorBezier, TriBezier, tri_indices
 from rigsub.kernel.errors import SchemeError
+from rigsub.subdivision.boundary.halfplane import HEX, Point, regular_stencil
 
 Cell = tuple[Point, ...]
 ShapeKey = tuple[bool, Cell]

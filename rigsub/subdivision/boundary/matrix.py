@@ -12,13 +12,12 @@ from dataclasses import dataclass, field
 
 from flint import fmpq
 
-from rigsub.boundary.complex import CENTER, BoundaryComplex, Label
-from rigsub.boundary.exactlin import Dense, kernel_basis, matmul, solve_inverse, transpose
-from rigsub.boundary.refine import Mesh, refine
-from rigsub.boundary.schemes import BoundaryRules
 from rigsub.exact.cyclotomic import Exact, exact_is_zero, simplify
-from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.linalg import Dense, ExactMatrix, dense_inverse, dense_product, kernel_basis, transposed
 from rigsub.kernel.errors import SchemeError
+from rigsub.subdivision.boundary.complex import CENTER, BoundaryComplex, Label
+from rigsub.subdivision.boundary.refine import Mesh, refine
+from rigsub.subdivision.boundary.rules import BoundaryRules
 
 NEIGHBOURHOOD = 2
 """Q of BGZ §3.1: N_2(0, R_k) is invariant under subdivision for Loop and Catmull–Clark."""
@@ -53,8 +52,13 @@ class BoundaryMatrix:
         position = {lab: i for i, lab in enumerate(labels)}
         rows = []
         for lab in labels:
-            rows.append({position[self.labels[j]]: w for j, w in self.rows[self.index[lab]].items()
-                         if self.labels[j] in position})
+            rows.append(
+                {
+                    position[self.labels[j]]: w
+                    for j, w in self.rows[self.index[lab]].items()
+                    if self.labels[j] in position
+                }
+            )
         return ExactMatrix(len(labels), rows)
 
     def is_invariant(self, labels: list[Label]) -> bool:
@@ -81,11 +85,11 @@ def build_matrix(rules: BoundaryRules, radius: int = NEIGHBOURHOOD) -> BoundaryM
     for lab in labels:
         st = stencils.get(lab)
         if st is None:
-            raise SchemeError(f"{rules.kind}: no complete stencil for the point {lab} (mesh too small)")
+            raise SchemeError(f"{rules.name}: no complete stencil for the point {lab} (mesh too small)")
         row: dict[int, Exact] = {}
         for old, w in st.items():
             if old not in index:
-                raise SchemeError(f"{rules.kind}: N_{radius} is not invariant (the new {lab} depends on {old})")
+                raise SchemeError(f"{rules.name}: N_{radius} is not invariant (the new {lab} depends on {old})")
             row[index[old]] = w
         rows.append(row)
     matrix = BoundaryMatrix(rules, cx, radius, labels, tuple(rows), index)
@@ -112,22 +116,24 @@ def spectral_projector(matrix: BoundaryMatrix) -> tuple[list[Label], Dense]:
     rules = matrix.rules
     ring = one_ring(matrix)
     if not matrix.is_invariant(ring):
-        raise SchemeError(f"{rules.kind}: the 1-ring block is not invariant; the tension of (5.2) does not apply")
+        raise SchemeError(f"{rules.name}: the 1-ring block is not invariant; the tension of (5.2) does not apply")
     block = matrix.principal(ring).dense()
     n = len(ring)
     right: Dense = []
     left: Dense = []
-    for value in (fmpq(1), rules.weights["beta"]):
+    for value in (fmpq(1), rules.weight("beta")):
         shifted = [[simplify(block[i][j] - (value if i == j else 0)) for j in range(n)] for i in range(n)]
         right += kernel_basis(shifted, n)
-        left += kernel_basis(transpose(shifted), n)
-    gram = matmul(left, transpose(right))
-    inverse = solve_inverse(gram) if len(left) == len(right) else None
+        left += kernel_basis(transposed(shifted), n)
+    gram = dense_product(left, transposed(right))
+    inverse = dense_inverse(gram) if len(left) == len(right) else None
     if inverse is None:
-        raise SchemeError(f"{rules.kind}: 1 and beta are not semisimple in the 1-ring block; (5.2) does not apply")
-    projector = matmul(matmul(transpose(right), inverse), left)
-    if matmul(projector, projector) != projector or matmul(projector, block) != matmul(block, projector):
-        raise SchemeError(f"{rules.kind}: the spectral projector of (5.2) is not exact (internal error)")
+        raise SchemeError(f"{rules.name}: 1 and beta are not semisimple in the 1-ring block; (5.2) does not apply")
+    projector = dense_product(dense_product(transposed(right), inverse), left)
+    if dense_product(projector, projector) != projector or dense_product(projector, block) != dense_product(
+        block, projector
+    ):
+        raise SchemeError(f"{rules.name}: the spectral projector of (5.2) is not exact (internal error)")
     return ring, projector
 
 
@@ -157,7 +163,7 @@ def with_tension(matrix: BoundaryMatrix) -> BoundaryMatrix:
 
 def check_structure(matrix: BoundaryMatrix) -> None:
     """Exact checks: every row sums to 1; S commutes with the reflection rho (P S = S P)."""
-    name = matrix.rules.kind
+    name = matrix.rules.name
     for i, row in enumerate(matrix.rows):
         total: Exact = fmpq(0)
         for w in row.values():

@@ -20,11 +20,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rigsub.boundary.complex import Label
-from rigsub.boundary.matrix import BoundaryMatrix, boundary_labels
-from rigsub.boundary.spectrum import PartEigenvalue, exact_text
-from rigsub.boundary.symmetry import split
+from rigsub.analysis.boundary.spectrum import PartEigenvalue, exact_text
 from rigsub.exact.linalg import ExactMatrix
+from rigsub.subdivision.boundary.complex import Label
+from rigsub.subdivision.boundary.matrix import BoundaryMatrix, boundary_labels
+from rigsub.subdivision.symmetry.reflection import ReflectionSymmetry, block_of
 
 
 @dataclass(frozen=True)
@@ -51,8 +51,9 @@ def _root_multiplicity(member: PartEigenvalue, block: ExactMatrix) -> int:
     return 2 if number.is_root_of(poly.derivative()) else 1
 
 
-def boundary_facts(matrix: BoundaryMatrix, matrix_ext: BoundaryMatrix, a: PartEigenvalue,
-                   c: PartEigenvalue) -> BoundaryFacts:
+def boundary_facts(
+    matrix: BoundaryMatrix, matrix_ext: BoundaryMatrix, a: PartEigenvalue, c: PartEigenvalue
+) -> BoundaryFacts:
     """Decide exactly which dominant components vanish on the boundary and whether spoke 0's image is straight.
 
     The facts are derived on N_2 (``matrix``); ``matrix_ext`` (the rows used
@@ -63,18 +64,20 @@ def boundary_facts(matrix: BoundaryMatrix, matrix_ext: BoundaryMatrix, a: PartEi
     if not (matrix.is_invariant(labels) and matrix_ext.is_invariant(boundary_labels(matrix_ext))):
         reason = "the boundary rows depend on interior points: no exact boundary structure"
         return BoundaryFacts(False, False, (False, False), (reason, reason), False, reason, tuple(labels))
-    parts = split(matrix, labels)
+    parts = ReflectionSymmetry(matrix, labels)
     half = boundary_labels(matrix, 0)
     half_invariant = matrix.is_invariant(half) and matrix_ext.is_invariant(boundary_labels(matrix_ext, 0))
     half_block = matrix.principal(half) if half_invariant else None
     zeros: list[bool] = []
     reasons: list[str] = []
     for member in (a, c):
-        part_block = parts.part(member.part)
+        part_block = parts.exact_block(block_of(member.part))
         if _root_multiplicity(member, part_block) == 0:
             zeros.append(True)
-            reasons.append(f"{exact_text(member.value)} is not an eigenvalue of the {member.part} part of the boundary "
-                           "curve scheme S_BB: the boundary data vanish")
+            reasons.append(
+                f"{exact_text(member.value)} is not an eigenvalue of the {member.part} part of the boundary "
+                "curve scheme S_BB: the boundary data vanish"
+            )
         elif half_block is not None and _root_multiplicity(member, half_block) == 0:
             zeros.append(True)
             reasons.append(f"{exact_text(member.value)} is not an eigenvalue of the half-line scheme S_B0B0")
@@ -91,5 +94,6 @@ def boundary_facts(matrix: BoundaryMatrix, matrix_ext: BoundaryMatrix, a: PartEi
         rank_reason = "lambda is a simple eigenvalue of the boundary curve scheme S_BB"
     else:
         rank_reason = "lambda_a is not a simple eigenvalue of the boundary curve schemes"
-    return BoundaryFacts(True, half_invariant, (zeros[0], zeros[1]), (reasons[0], reasons[1]), rank_one,
-                         rank_reason, tuple(labels))
+    return BoundaryFacts(
+        True, half_invariant, (zeros[0], zeros[1]), (reasons[0], reasons[1]), rank_one, rank_reason, tuple(labels)
+    )

@@ -31,8 +31,8 @@ from math import factorial
 
 from flint import arb, fmpq
 
+from rigsub.analysis.boundary.charmap import Bezier, CharacteristicMap, Patch
 from rigsub.analysis.signs import SignProof, Witness, prove_sign, subcell
-from rigsub.boundary.charmap import Bezier, CharacteristicMap, Patch
 from rigsub.exact.bernstein import TriBezier, tri_indices
 from rigsub.kernel.truth import Truth
 
@@ -134,16 +134,24 @@ def prove_constant_sign(cm: CharacteristicMap, polys: list[Bezier], depth: int, 
         proofs.append(proof)
         if proof.truth is Truth.FALSE:
             assert proof.witness is not None
-            return SignCondition(Truth.FALSE, sign, tuple(proofs),
-                                 f"{what} changes sign: {_fmt(origin_witness.value)} at {_pt(origin_witness.point)} "
-                                 f"(sector {cm.patches[origin].sector}) and {_fmt(proof.witness.value)} at "
-                                 f"{_pt(proof.witness.point)} (sector {patch.sector})",
-                                 ((origin, origin_witness), (k, proof.witness)))
+            return SignCondition(
+                Truth.FALSE,
+                sign,
+                tuple(proofs),
+                f"{what} changes sign: {_fmt(origin_witness.value)} at {_pt(origin_witness.point)} "
+                f"(sector {cm.patches[origin].sector}) and {_fmt(proof.witness.value)} at "
+                f"{_pt(proof.witness.point)} (sector {patch.sector})",
+                ((origin, origin_witness), (k, proof.witness)),
+            )
     if any(p.truth is Truth.UNKNOWN for p in proofs):
         return SignCondition(Truth.UNKNOWN, sign, tuple(proofs), f"{what}: sign undecided at depth {depth}")
     leaves = sum(p.leaves for p in proofs)
-    return SignCondition(Truth.TRUE, sign, tuple(proofs),
-                         f"{what} {'>' if sign > 0 else '<'} 0 on all {len(proofs)} pieces ({leaves} Bézier cells)")
+    return SignCondition(
+        Truth.TRUE,
+        sign,
+        tuple(proofs),
+        f"{what} {'>' if sign > 0 else '<'} 0 on all {len(proofs)} pieces ({leaves} Bézier cells)",
+    )
 
 
 def _fmt(x: arb) -> str:
@@ -194,8 +202,9 @@ def prove_nonvanishing(cm: CharacteristicMap, depth: int) -> tuple[SignCondition
         proof = _nonvanishing(*patch.components, depth)
         proofs.append(proof)
         if proof.truth is not Truth.TRUE:
-            return SignCondition(Truth.UNKNOWN, 1, (), f"|Phi| > 0 undecided on piece {k} at depth {depth}",
-                                 nonvanishing=tuple(proofs)), None
+            return SignCondition(
+                Truth.UNKNOWN, 1, (), f"|Phi| > 0 undecided on piece {k} at depth {depth}", nonvanishing=tuple(proofs)
+            ), None
     lower = proofs[0].lower
     for p in proofs[1:]:
         assert p.lower is not None and lower is not None
@@ -203,8 +212,14 @@ def prove_nonvanishing(cm: CharacteristicMap, depth: int) -> tuple[SignCondition
             lower = p.lower
     assert lower is not None
     leaves = sum(_count_leaves(p.tree) for p in proofs)
-    return SignCondition(Truth.TRUE, 1, (), f"f_a or f_c has a strict sign on each of {leaves} Bézier cells of the "
-                         f"{len(proofs)} pieces: Phi != 0 on the ring", nonvanishing=tuple(proofs)), lower * lower
+    return SignCondition(
+        Truth.TRUE,
+        1,
+        (),
+        f"f_a or f_c has a strict sign on each of {leaves} Bézier cells of the "
+        f"{len(proofs)} pieces: Phi != 0 on the ring",
+        nonvanishing=tuple(proofs),
+    ), lower * lower
 
 
 def _count_leaves(tree: object) -> int:
@@ -232,10 +247,24 @@ def _control_points(poly_a: Bezier, poly_c: Bezier, mirror: tuple[int, int] | No
     return [(a * mirror[0], c * mirror[1]) for a, c in zip(ca, cc, strict=True)]
 
 
-_DIRECTIONS = [(fmpq(1), fmpq(0)), (fmpq(1), fmpq(1)), (fmpq(0), fmpq(1)), (fmpq(-1), fmpq(1)),
-               (fmpq(-1), fmpq(0)), (fmpq(-1), fmpq(-1)), (fmpq(0), fmpq(-1)), (fmpq(1), fmpq(-1)),
-               (fmpq(2), fmpq(1)), (fmpq(1), fmpq(2)), (fmpq(-1), fmpq(2)), (fmpq(-2), fmpq(1)),
-               (fmpq(-2), fmpq(-1)), (fmpq(-1), fmpq(-2)), (fmpq(1), fmpq(-2)), (fmpq(2), fmpq(-1))]
+_DIRECTIONS = [
+    (fmpq(1), fmpq(0)),
+    (fmpq(1), fmpq(1)),
+    (fmpq(0), fmpq(1)),
+    (fmpq(-1), fmpq(1)),
+    (fmpq(-1), fmpq(0)),
+    (fmpq(-1), fmpq(-1)),
+    (fmpq(0), fmpq(-1)),
+    (fmpq(1), fmpq(-1)),
+    (fmpq(2), fmpq(1)),
+    (fmpq(1), fmpq(2)),
+    (fmpq(-1), fmpq(2)),
+    (fmpq(-2), fmpq(1)),
+    (fmpq(-2), fmpq(-1)),
+    (fmpq(-1), fmpq(-2)),
+    (fmpq(1), fmpq(-2)),
+    (fmpq(2), fmpq(-1)),
+]
 
 
 def _rational(x: arb) -> fmpq:
@@ -250,8 +279,14 @@ def _separates(normal: tuple[fmpq, fmpq], points: list[tuple[arb, arb]], z: tupl
     return all(b[0] * normal[0] + b[1] * normal[1] < bound for b in points)
 
 
-def _separate(poly_a: Bezier, poly_c: Bezier, mirror: tuple[int, int] | None, z: tuple[arb, arb],
-              depth: int, path: tuple[int, ...] = ()) -> list[tuple[tuple[int, ...], tuple[fmpq, fmpq]]] | None:
+def _separate(
+    poly_a: Bezier,
+    poly_c: Bezier,
+    mirror: tuple[int, int] | None,
+    z: tuple[arb, arb],
+    depth: int,
+    path: tuple[int, ...] = (),
+) -> list[tuple[tuple[int, ...], tuple[fmpq, fmpq]]] | None:
     points = _control_points(poly_a, poly_c, mirror)
     n = len(points)
     centre = (sum((p[0] for p in points), arb(0)) / n, sum((p[1] for p in points), arb(0)) / n)
@@ -270,8 +305,9 @@ def _separate(poly_a: Bezier, poly_c: Bezier, mirror: tuple[int, int] | None, z:
     return out
 
 
-def prove_image_not_plane(cm: CharacteristicMap, scaling: tuple[arb, arb], direction: tuple[arb, arb],
-                          r0_squared: arb, depth: int = 3) -> ImageProof:
+def prove_image_not_plane(
+    cm: CharacteristicMap, scaling: tuple[arb, arb], direction: tuple[arb, arb], r0_squared: arb, depth: int = 3
+) -> ImageProof:
     r"""Thm 4.4 (4): prove that y0 = s * direction (s chosen between r0 and R0; the direction is only a proposal
     from the tangents) is not in Phi(R_k).
 
@@ -302,27 +338,38 @@ def prove_image_not_plane(cm: CharacteristicMap, scaling: tuple[arb, arb], direc
     orbit: list[int] = []
     separations: list = []
     for m in _orbit_range(y0, la, lc, r0, r_big):
-        z = (arb(y0[0]) / la ** m, arb(y0[1]) / lc ** m)
+        z = (arb(y0[0]) / la**m, arb(y0[1]) / lc**m)
         orbit.append(m)
         for k, patch in enumerate(cm.patches):
             for flip, image in ((0, None), (1, mirror)):
                 found = _separate(patch.components[0], patch.components[1], image, z, depth)
                 if found is None:
-                    return ImageProof(Truth.UNKNOWN, f"the orbit point T^{-m} y0 is not separated from piece {k} "
-                                      f"(mirror {flip}) at depth {depth}", y0, tuple(orbit), (r0, r_big))
+                    return ImageProof(
+                        Truth.UNKNOWN,
+                        f"the orbit point T^{-m} y0 is not separated from piece {k} (mirror {flip}) at depth {depth}",
+                        y0,
+                        tuple(orbit),
+                        (r0, r_big),
+                    )
                 separations.extend((m, k, flip, path, normal) for path, normal in found)
-    return ImageProof(Truth.TRUE, f"y0 = ({y0[0]}, {y0[1]}) is not in the image: its orbit points T^-m y0, m in "
-                      f"{orbit[0] if orbit else '-'}..{orbit[-1] if orbit else '-'}, are separated from every piece "
-                      "(all others lie outside the annulus holding Phi(Omega))", y0, tuple(orbit), (r0, r_big),
-                      separations)
+    return ImageProof(
+        Truth.TRUE,
+        f"y0 = ({y0[0]}, {y0[1]}) is not in the image: its orbit points T^-m y0, m in "
+        f"{orbit[0] if orbit else '-'}..{orbit[-1] if orbit else '-'}, are separated from every piece "
+        "(all others lie outside the annulus holding Phi(Omega))",
+        y0,
+        tuple(orbit),
+        (r0, r_big),
+        separations,
+    )
 
 
 def _orbit_range(y0: tuple[fmpq, fmpq], la: arb, lc: arb, r0: arb, r_big: arb) -> list[int]:
     """Every integer m for which |T^-m y0| may lie in [r0, R0] (|T^-m y0| grows with m)."""
 
     def size(m: int) -> arb:
-        a = arb(y0[0]) / la ** m
-        c = arb(y0[1]) / lc ** m
+        a = arb(y0[0]) / la**m
+        c = arb(y0[1]) / lc**m
         return (a * a + c * c).sqrt()
 
     lo = 0

@@ -1,4 +1,4 @@
-"""The regular rules on the plane and on the half plane y >= 0 in chart coordinates: an independent implementation.
+"""The regular rules on the plane and on the half plane y >= 0 in chart coordinates (a second implementation).
 
 Points are integer chart coordinates (x, y) (x E_0 + y E_1); a new point
 (nx, ny) of the refined lattice (doubled coordinates) gets its stencil over the

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from rigsub.boundary.schemes import TRIANGLE
+from rigsub.subdivision.lattice import LatticeKind
 
 Label = tuple[int, int, int]
 CENTER: Label = (-1, 0, 0)
@@ -23,11 +23,11 @@ Point = tuple[int, int]
 
 
 class BoundaryComplex:
-    """Chart arithmetic of R_k for one lattice kind ('triangle' or 'quad') and k >= 1 faces at the centre."""
+    """Chart arithmetic of R_k for one lattice kind and k >= 1 faces at the centre."""
 
     __slots__ = ("k", "lattice")
 
-    def __init__(self, lattice: str, k: int) -> None:
+    def __init__(self, lattice: LatticeKind, k: int) -> None:
         if k < 1:
             raise ValueError("k must be at least 1")
         self.lattice = lattice
@@ -36,7 +36,7 @@ class BoundaryComplex:
     @property
     def triangular(self) -> bool:
         """Loop's triangular lattice (else Catmull–Clark's square lattice)."""
-        return self.lattice == TRIANGLE
+        return self.lattice is LatticeKind.TRIANGLE
 
     def down(self, x: int, y: int) -> Point:
         """Chart s coordinates -> chart s-1 coordinates of the same lattice point."""

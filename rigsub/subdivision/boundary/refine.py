@@ -26,9 +26,9 @@ from collections.abc import Sequence
 
 from flint import fmpq
 
-from rigsub.boundary.complex import CENTER, BoundaryComplex, Label
-from rigsub.boundary.schemes import BoundaryRules
 from rigsub.exact.cyclotomic import Exact, exact_is_zero, simplify
+from rigsub.subdivision.boundary.complex import CENTER, BoundaryComplex, Label
+from rigsub.subdivision.boundary.rules import BoundaryRules
 
 Stencil = dict[Label, Exact]
 Face = tuple[Label, ...]
@@ -74,7 +74,6 @@ def _edge(u: Label, v: Label) -> tuple[Label, Label]:
 def refine(rules: BoundaryRules, mesh: Mesh, limit: int) -> tuple[dict[Label, Stencil], Mesh]:
     """Apply one subdivision step; the stencils of the new points of norm <= ``limit`` and the refined mesh."""
     cx = mesh.complex
-    w = rules.weights
     triangular = cx.triangular
     stencils: dict[Label, Stencil] = {}
     vertex_point: dict[Label, Label] = {}
@@ -110,11 +109,11 @@ def refine(rules: BoundaryRules, mesh: Mesh, limit: int) -> tuple[dict[Label, St
                 if not central:
                     weight: Exact = fmpq(1, 4)
                 elif corner == CENTER:
-                    weight = w["eps2"]
+                    weight = rules.weight("eps2")
                 elif _adjacent_in(face, corner, CENTER):
-                    weight = w["eta2"]
+                    weight = rules.weight("eta2")
                 else:
-                    weight = w["eta1"]
+                    weight = rules.weight("eta1")
                 _add(st, corner, weight)
             stencils[centre] = st
         for i in range(4):
@@ -137,15 +136,14 @@ def _boundary_neighbours(cx: BoundaryComplex, v: Label) -> tuple[Label, Label]:
 
 def _vertex_stencil(rules: BoundaryRules, mesh: Mesh, v: Label) -> Stencil | None:
     cx = mesh.complex
-    w = rules.weights
     st: Stencil = {}
     if v == CENTER:
         q0, qk = (0, 1, 0), (cx.k, 1, 0)
         if q0 not in mesh.vertex_faces or qk not in mesh.vertex_faces:
             return None
-        _add(st, CENTER, 1 - 2 * w["alpha"])
-        _add(st, q0, w["alpha"])
-        _add(st, qk, w["alpha"])
+        _add(st, CENTER, 1 - 2 * rules.weight("alpha"))
+        _add(st, q0, rules.weight("alpha"))
+        _add(st, qk, rules.weight("alpha"))
         return st
     if cx.on_boundary(v):
         neighbours = _boundary_neighbours(cx, v)
@@ -181,14 +179,13 @@ def _vertex_stencil(rules: BoundaryRules, mesh: Mesh, v: Label) -> Stencil | Non
 
 def _edge_stencil(rules: BoundaryRules, mesh: Mesh, u: Label, v: Label, faces: list[int]) -> Stencil | None:
     cx = mesh.complex
-    w = rules.weights
     st: Stencil = {}
     central = CENTER in (u, v)
     other = v if u == CENTER else u
     if mesh.boundary_edge(u, v):
         if central:
-            _add(st, CENTER, 1 - w["beta"])
-            _add(st, other, w["beta"])
+            _add(st, CENTER, 1 - rules.weight("beta"))
+            _add(st, other, rules.weight("beta"))
         else:
             _add(st, u, fmpq(1, 2))
             _add(st, v, fmpq(1, 2))
@@ -198,10 +195,10 @@ def _edge_stencil(rules: BoundaryRules, mesh: Mesh, u: Label, v: Label, faces: l
     wings = [c for index in faces for c in mesh.faces[index] if c not in (u, v)]
     if cx.triangular:
         if central:
-            _add(st, CENTER, 1 - 2 * w["delta"] - w["gamma"])
-            _add(st, other, w["gamma"])
+            _add(st, CENTER, 1 - 2 * rules.weight("delta") - rules.weight("gamma"))
+            _add(st, other, rules.weight("gamma"))
             for c in wings:
-                _add(st, c, w["delta"])
+                _add(st, c, rules.weight("delta"))
         else:
             for c in (u, v):
                 _add(st, c, fmpq(3, 8))
@@ -209,14 +206,14 @@ def _edge_stencil(rules: BoundaryRules, mesh: Mesh, u: Label, v: Label, faces: l
                 _add(st, c, fmpq(1, 8))
         return st
     if central:
-        _add(st, CENTER, w["eps1"])
-        _add(st, other, w["gamma"])
+        _add(st, CENTER, rules.weight("eps1"))
+        _add(st, other, rules.weight("gamma"))
         for index in faces:
             face = mesh.faces[index]
             for c in face:
                 if c in (u, v):
                     continue
-                _add(st, c, w["delta1"] if _adjacent_in(face, c, CENTER) else w["delta2"])
+                _add(st, c, rules.weight("delta1") if _adjacent_in(face, c, CENTER) else rules.weight("delta2"))
         return st
     for c in (u, v):
         _add(st, c, fmpq(3, 8))

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 from flint import arb
 
-from rigsub.boundary.charmap import (
+from rigsub.analysis.boundary.charmap import (
     CharacteristicMap,
     EigenvectorData,
     basis_for,
@@ -28,22 +28,30 @@ from rigsub.boundary.charmap import (
     extend,
     parity,
 )
-from rigsub.boundary.complex import Label
-from rigsub.boundary.injectivity import (
+from rigsub.analysis.boundary.injectivity import (
     ImageProof,
     SignCondition,
     prove_image_not_plane,
     prove_nonvanishing,
     prove_regular,
 )
-from rigsub.boundary.matrix import NEIGHBOURHOOD, BoundaryMatrix, build_matrix
-from rigsub.boundary.schemes import BoundaryRules, boundary_rules
-from rigsub.boundary.spectrum import CERTIFIED, INCONCLUSIVE, REFUTED, DominantPair, SpectralResult, analyse_spectrum
-from rigsub.boundary.structure import BoundaryFacts, boundary_facts
-from rigsub.boundary.symmetry import ReflectionSplit, split
-from rigsub.boundary.tangents import TangentResult, analyse_tangents
+from rigsub.analysis.boundary.spectrum import (
+    CERTIFIED,
+    INCONCLUSIVE,
+    REFUTED,
+    DominantPair,
+    SpectralResult,
+    analyse_spectrum,
+)
+from rigsub.analysis.boundary.structure import BoundaryFacts, boundary_facts
+from rigsub.analysis.boundary.tangents import TangentResult, analyse_tangents
 from rigsub.kernel.balls import precision
 from rigsub.kernel.truth import Truth
+from rigsub.schemes.boundary import boundary_rules
+from rigsub.subdivision.boundary.complex import Label
+from rigsub.subdivision.boundary.matrix import NEIGHBOURHOOD, BoundaryMatrix, build_matrix
+from rigsub.subdivision.boundary.rules import BoundaryRules
+from rigsub.subdivision.symmetry.reflection import ReflectionSymmetry, block_of
 
 EXTENDED_RADIUS = 5
 
@@ -81,8 +89,9 @@ class BoundaryAnalysis:
         return self.rules.claim
 
 
-def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, depth: int = 6,
-            bits: int = 128) -> BoundaryAnalysis:
+def analyse(
+    kind: str, k: int, params: Mapping[str, object] | None = None, *, depth: int = 6, bits: int = 128
+) -> BoundaryAnalysis:
     """Certify, refute or leave open that ``kind`` at k faces yields a C1 surface whose boundary is what the rule
     claims (a C1 boundary, a convex or a concave nondegenerate corner), by BGZ Thm 4.2, 4.3 and 4.4.
 
@@ -96,15 +105,21 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
     start = time.perf_counter()
     rules = boundary_rules(kind, k, params)
     matrix = build_matrix(rules, NEIGHBOURHOOD)
-    parts = split(matrix)
+    parts = ReflectionSymmetry(matrix)
     spectrum = analyse_spectrum(parts, bits)
     conditions: dict[str, tuple[str, str]] = {"spectrum": (spectrum.verdict, spectrum.reason)}
-    base = {"rules": rules, "matrix_size": matrix.size, "part_sizes": (parts.sym.size, parts.anti.size),
-            "spectrum": spectrum, "precision": bits, "depth": depth, "conditions": conditions}
+    base = {
+        "rules": rules,
+        "matrix_size": matrix.size,
+        "part_sizes": (parts.exact_block(0).size, parts.exact_block(1).size),
+        "spectrum": spectrum,
+        "precision": bits,
+        "depth": depth,
+        "conditions": conditions,
+    }
 
     def finish(verdict: str, reason: str, **more: object) -> BoundaryAnalysis:
-        return BoundaryAnalysis(verdict=verdict, reason=reason, seconds=time.perf_counter() - start,
-                                **base, **more)  # type: ignore[arg-type]
+        return BoundaryAnalysis(verdict=verdict, reason=reason, seconds=time.perf_counter() - start, **base, **more)  # type: ignore[arg-type]
 
     if spectrum.verdict != CERTIFIED or spectrum.pair is None:
         return finish(spectrum.verdict, f"spectrum: {spectrum.reason}", outcome=None)
@@ -113,9 +128,13 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
     facts = boundary_facts(matrix, matrix_ext, pair.a, pair.c)
     if facts.zero == (True, True):
         conditions["boundary"] = (REFUTED, "both dominant components vanish on the boundary")
-        return finish(REFUTED, "Phi vanishes on the whole boundary (exactly: "
-                      f"{facts.zero_reasons[0]}; {facts.zero_reasons[1]}): Phi^-1(0) != {{0}}, BGZ Thm 4.4 (1)",
-                      outcome=None, facts=facts)
+        return finish(
+            REFUTED,
+            "Phi vanishes on the whole boundary (exactly: "
+            f"{facts.zero_reasons[0]}; {facts.zero_reasons[1]}): Phi^-1(0) != {{0}}, BGZ Thm 4.4 (1)",
+            outcome=None,
+            facts=facts,
+        )
     bits = max(bits, spectrum.precision)
     base["precision"] = bits
     with precision(bits):
@@ -126,8 +145,14 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
         regularity = prove_regular(cm, depth)
         conditions["regularity"] = (_verdict(regularity.truth), regularity.reason)
         if regularity.truth is not Truth.TRUE:
-            return finish(_verdict(regularity.truth), f"regularity: {regularity.reason}", outcome=None, facts=facts,
-                          characteristic_map=cm, regularity=regularity)
+            return finish(
+                _verdict(regularity.truth),
+                f"regularity: {regularity.reason}",
+                outcome=None,
+                facts=facts,
+                characteristic_map=cm,
+                regularity=regularity,
+            )
         tangents = analyse_tangents(cm, pair, facts, regularity.sign, depth)
         conditions["boundary"] = (_verdict(tangents.truth), tangents.reason)
         more = {"facts": facts, "characteristic_map": cm, "regularity": regularity, "tangents": tangents}
@@ -147,24 +172,34 @@ def analyse(kind: str, k: int, params: Mapping[str, object] | None = None, *, de
     outcome = tangents.outcome
     if outcome != rules.claim:
         conditions["claim"] = (REFUTED, f"claimed {rules.claim}, found {outcome}")
-        return finish(REFUTED, f"the rule is meant to give a {rules.claim} boundary vertex but gives a {outcome} "
-                      f"one: {tangents.reason}", outcome=outcome, **more)
+        return finish(
+            REFUTED,
+            f"the rule is meant to give a {rules.claim} boundary vertex but gives a {outcome} one: {tangents.reason}",
+            outcome=outcome,
+            **more,
+        )
     if nonvanishing.truth is not Truth.TRUE:
         return finish(INCONCLUSIVE, f"preimage of 0: {nonvanishing.reason}", outcome=outcome, **more)
     assert image is not None
     if image.truth is not Truth.TRUE:
         return finish(INCONCLUSIVE, f"image not the whole plane: {image.reason}", outcome=outcome, **more)
     conditions["claim"] = (CERTIFIED, f"{outcome}, as claimed")
-    return finish(CERTIFIED, f"C1 with a {outcome} boundary vertex: {spectrum.reason}; {regularity.reason}; "
-                  f"{tangents.reason}; injective by BGZ Thm 4.4", outcome=outcome, **more)
+    return finish(
+        CERTIFIED,
+        f"C1 with a {outcome} boundary vertex: {spectrum.reason}; {regularity.reason}; "
+        f"{tangents.reason}; injective by BGZ Thm 4.4",
+        outcome=outcome,
+        **more,
+    )
 
 
 def _verdict(truth: Truth) -> str:
     return {Truth.TRUE: CERTIFIED, Truth.FALSE: REFUTED, Truth.UNKNOWN: INCONCLUSIVE}[truth]
 
 
-def _characteristic_map(matrix_ext: BoundaryMatrix, parts: ReflectionSplit, pair: DominantPair,
-                        facts: BoundaryFacts) -> CharacteristicMap | str:
+def _characteristic_map(
+    matrix_ext: BoundaryMatrix, parts: ReflectionSymmetry, pair: DominantPair, facts: BoundaryFacts
+) -> CharacteristicMap | str:
     """Phi from proved eigenvector enclosures, extended to N_5, with the exact boundary zeros (``charmap``)."""
     cx = matrix_ext.complex
     data = []
@@ -173,7 +208,7 @@ def _characteristic_map(matrix_ext: BoundaryMatrix, parts: ReflectionSplit, pair
         if isinstance(enclosure, str):
             return enclosure
         vector, index = enclosure
-        values: dict[Label, arb] = parts.lift(member.part, vector, arb(0))
+        values: dict[Label, arb] = parts.lift(block_of(member.part), vector, arb(0))
         if zero:
             for lab in facts.labels:
                 values[lab] = arb(0)

@@ -32,13 +32,13 @@ from dataclasses import dataclass, field
 
 from flint import arb
 
-from rigsub.boundary.charmap import CharacteristicMap, Patch
-from rigsub.boundary.curves import CurveSignProof, prove_curve_sign, reference_sign
-from rigsub.boundary.schemes import CONCAVE, CONVEX, SMOOTH
-from rigsub.boundary.spectrum import DISTINCT, DominantPair
-from rigsub.boundary.structure import BoundaryFacts
+from rigsub.analysis.boundary.charmap import CharacteristicMap, Patch
+from rigsub.analysis.boundary.curves import CurveSignProof, prove_curve_sign, reference_sign
+from rigsub.analysis.boundary.spectrum import DISTINCT, DominantPair
+from rigsub.analysis.boundary.structure import BoundaryFacts
 from rigsub.exact.bernstein import BezierCurve, TensorBezier, TriBezier
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import BoundaryType
 
 ZERO = "zero"
 POSITIVE = "positive"
@@ -99,8 +99,9 @@ def boundary_edges(cm: CharacteristicMap) -> list[tuple[Patch, list[BezierCurve]
     return sorted(out, key=lambda item: min(x for x, _ in item[0].cell))
 
 
-def component_status(edges: list[tuple[Patch, list[BezierCurve]]], component: int, zero: bool, zero_reason: str,
-                     depth: int) -> ComponentStatus:
+def component_status(
+    edges: list[tuple[Patch, list[BezierCurve]]], component: int, zero: bool, zero_reason: str, depth: int
+) -> ComponentStatus:
     """The status of d f along I_1 for one component (exact zero, one proved sign, a proved change, undecided)."""
     derivatives = [curves[component].derivative() for _, curves in edges]
     if zero:
@@ -117,16 +118,19 @@ def component_status(edges: list[tuple[Patch, list[BezierCurve]]], component: in
     proofs = tuple(prove_curve_sign(d, sign, depth) for d in derivatives)
     for k, proof in enumerate(proofs):
         if proof.truth is Truth.FALSE:
-            return ComponentStatus(CHANGES, f"the outward derivative changes sign on spoke 0 (edge {k})", proofs,
-                                   ((k, proof.witness),))
+            return ComponentStatus(
+                CHANGES, f"the outward derivative changes sign on spoke 0 (edge {k})", proofs, ((k, proof.witness),)
+            )
     if all(p.truth is Truth.TRUE for p in proofs):
-        return ComponentStatus(POSITIVE if sign > 0 else NEGATIVE, "one strict sign on the ring's boundary edges",
-                               proofs)
+        return ComponentStatus(
+            POSITIVE if sign > 0 else NEGATIVE, "one strict sign on the ring's boundary edges", proofs
+        )
     return ComponentStatus(UNKNOWN, f"boundary derivative sign undecided at depth {depth}", proofs)
 
 
-def analyse_tangents(cm: CharacteristicMap, pair: DominantPair, facts: BoundaryFacts, jacobian_sign: int,
-                     depth: int) -> TangentResult:
+def analyse_tangents(
+    cm: CharacteristicMap, pair: DominantPair, facts: BoundaryFacts, jacobian_sign: int, depth: int
+) -> TangentResult:
     """Classify the boundary at the vertex (BGZ Thm 4.3): C1 boundary, convex or concave corner, or refute."""
     edges = boundary_edges(cm)
     statuses = (
@@ -136,47 +140,85 @@ def analyse_tangents(cm: CharacteristicMap, pair: DominantPair, facts: BoundaryF
     pa, pc = cm.parities
     sa, sc = statuses
     if sa.status == ZERO and sc.status == ZERO:
-        return TangentResult(Truth.FALSE, None, "Phi vanishes on the whole boundary (both boundary data are exactly "
-                             "zero): Phi^-1(0) is not {0}, BGZ Thm 4.4 (1) fails", statuses)
+        return TangentResult(
+            Truth.FALSE,
+            None,
+            "Phi vanishes on the whole boundary (both boundary data are exactly "
+            "zero): Phi^-1(0) is not {0}, BGZ Thm 4.4 (1) fails",
+            statuses,
+        )
     if pair.kind == DISTINCT or ZERO in (sa.status, sc.status):
         lead = 0 if (pair.kind == DISTINCT and sa.status != ZERO) or sc.status == ZERO else 1
         status = statuses[lead]
         name = "f_a" if lead == 0 else "f_c"
         if status.status == CHANGES:
-            return TangentResult(Truth.FALSE, None, f"d {name} changes sign on the boundary: no limit tangent "
-                                 "(BGZ Thm 4.3 (2))", statuses)
+            return TangentResult(
+                Truth.FALSE,
+                None,
+                f"d {name} changes sign on the boundary: no limit tangent (BGZ Thm 4.3 (2))",
+                statuses,
+            )
         if status.status != POSITIVE and status.status != NEGATIVE:
             return TangentResult(Truth.UNKNOWN, None, f"{name} on the boundary: {status.reason}", statuses)
         tangent = (status.sign, 0) if lead == 0 else (0, status.sign)
         parity = (pa, pc)[lead]
         if parity == 1:
-            return TangentResult(Truth.FALSE, None, f"the boundary tangent is along the symmetric component {name}, "
-                                 "so both boundary curves leave 0 in the same direction (a cusp): neither a C1 "
-                                 "boundary nor a nondegenerate corner (BGZ Thm 4.3)", statuses, tangent)
-        return TangentResult(Truth.TRUE, SMOOTH, f"C1 boundary: both boundary tangents are along the antisymmetric "
-                             f"component {name}, in opposite directions (BGZ Thm 4.3)", statuses, tangent,
-                             separation=f"{name} is strictly monotone on each boundary ray, with opposite signs")
+            return TangentResult(
+                Truth.FALSE,
+                None,
+                f"the boundary tangent is along the symmetric component {name}, "
+                "so both boundary curves leave 0 in the same direction (a cusp): neither a C1 "
+                "boundary nor a nondegenerate corner (BGZ Thm 4.3)",
+                statuses,
+                tangent,
+            )
+        return TangentResult(
+            Truth.TRUE,
+            BoundaryType.SMOOTH,
+            f"C1 boundary: both boundary tangents are along the antisymmetric "
+            f"component {name}, in opposite directions (BGZ Thm 4.3)",
+            statuses,
+            tangent,
+            separation=f"{name} is strictly monotone on each boundary ray, with opposite signs",
+        )
     if not facts.rank_one:
-        return TangentResult(Truth.UNKNOWN, None, "lambda_a = lambda_c and neither component vanishes on the "
-                             f"boundary, but the boundary image is not proved straight ({facts.rank_one_reason})",
-                             statuses)
+        return TangentResult(
+            Truth.UNKNOWN,
+            None,
+            "lambda_a = lambda_c and neither component vanishes on the "
+            f"boundary, but the boundary image is not proved straight ({facts.rank_one_reason})",
+            statuses,
+        )
     for name, status in (("f_a", sa), ("f_c", sc)):
         if status.status == CHANGES:
-            return TangentResult(Truth.FALSE, None, "the boundary image of spoke 0 is a straight ray "
-                                 f"({facts.rank_one_reason}) along which d {name} changes sign: it folds back, Phi is "
-                                 "not injective on the boundary (BGZ Thm 4.4 (3))", statuses)
+            return TangentResult(
+                Truth.FALSE,
+                None,
+                "the boundary image of spoke 0 is a straight ray "
+                f"({facts.rank_one_reason}) along which d {name} changes sign: it folds back, Phi is "
+                "not injective on the boundary (BGZ Thm 4.4 (3))",
+                statuses,
+            )
         if status.status not in (POSITIVE, NEGATIVE):
             return TangentResult(Truth.UNKNOWN, None, f"{name} on the boundary: {status.reason}", statuses)
     tangent = (sa.sign, sc.sign)
     determinant = (pc - pa) * sa.sign * sc.sign
-    outcome = CONVEX if jacobian_sign * determinant > 0 else CONCAVE
+    outcome = BoundaryType.CONVEX if jacobian_sign * determinant > 0 else BoundaryType.CONCAVE
     first_patch, curves = edges[0]
     ball = (curves[0].derivative().coeffs[0], curves[1].derivative().coeffs[0])
-    return TangentResult(Truth.TRUE, outcome, f"nondegenerate {outcome} corner: the boundary images are straight rays "
-                         f"along u_1 = {_signs(tangent)} and D u_1 (det(u_1, u_2) has sign {determinant:+d}, the "
-                         f"Jacobian {jacobian_sign:+d}; BGZ Thm 4.3 (4))", statuses, tangent, ball,
-                         separation="the two boundary rays are distinct open rays from 0 (rank one structure, "
-                         "strictly monotone coordinates)", extra={"first_edge": first_patch.cell})
+    return TangentResult(
+        Truth.TRUE,
+        outcome,
+        f"nondegenerate {outcome} corner: the boundary images are straight rays "
+        f"along u_1 = {_signs(tangent)} and D u_1 (det(u_1, u_2) has sign {determinant:+d}, the "
+        f"Jacobian {jacobian_sign:+d}; BGZ Thm 4.3 (4))",
+        statuses,
+        tangent,
+        ball,
+        separation="the two boundary rays are distinct open rays from 0 (rank one structure, "
+        "strictly monotone coordinates)",
+        extra={"first_edge": first_patch.cell},
+    )
 
 
 def _signs(t: tuple[int, int]) -> str:
