@@ -16,10 +16,13 @@ from typing import Any
 
 from flint import acb
 
+from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
 from rigsub.analysis.cones import ConeProof, prove_cones
 from rigsub.analysis.exact_map import ExactZero, exact_jacobian_zero
+from rigsub.analysis.kept import keeps_eigenvector
 from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
+from rigsub.analysis.shape import ShapeFacts, shape_facts
 from rigsub.analysis.spectrum import (
     CERTIFIED,
     INCONCLUSIVE,
@@ -29,14 +32,18 @@ from rigsub.analysis.spectrum import (
     inconclusive_spectrum,
 )
 from rigsub.analysis.winding import WindingProof, prove_winding
+from rigsub.exact.eigen import Eigenvalue
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
 from rigsub.kernel.errors import RigsubError, Undecided
+from rigsub.kernel.limits import MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
+from rigsub.kernel.vocabulary import Verdict
 from rigsub.schemes.base import Scheme
 from rigsub.subdivision.differences import difference_schemes
 from rigsub.subdivision.lattice import UNIT
 from rigsub.subdivision.matrix import SubdivisionMatrix, build_subdivision_matrix
-from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_is_regular
+from rigsub.subdivision.patches import PatchBasis, derive_patch_basis, ring_scale
+from rigsub.subdivision.symmetry.rotation import RotationSymmetry
 from rigsub.subdivision.tuning import introduced_eigenvalues
 
 NOT_APPLICABLE = "not-applicable"
@@ -55,6 +62,7 @@ class Check:
     reason: str
 
     def to_json(self) -> dict[str, str]:
+        """{verdict, method, reason} as strings."""
         return {"verdict": self.verdict, "method": self.method, "reason": self.reason}
 
 
@@ -72,6 +80,9 @@ class Proofs:
     winding: WindingProof | None = None
     exact_zero: ExactZero | None = None
     cones: ConeProof | None = None
+    kept: bool = False
+    """The map was proved on the kept rules (``rules.keeps``): lambda's eigenvector is exactly theirs."""
+    shape: ShapeFacts | None = None
 
 
 @dataclass(frozen=True)
@@ -81,7 +92,8 @@ class CertifyResult:
     scheme: str
     params: tuple[tuple[str, str], ...]
     valence: int
-    verdict: str
+    verdict: Verdict
+    """certified, refuted or inconclusive (a StrEnum: equal to the plain strings)."""
     reason: str
     checks: dict[str, Check]
     injectivity_methods: dict[str, Check]
@@ -95,6 +107,9 @@ class CertifyResult:
     """Whether more precision or depth could change an inconclusive verdict."""
 
     def to_json(self) -> dict[str, Any]:
+        """The result as the JSON object of ``rigsub certify --json``: scheme, params, valence, verdict, reason, checks
+        (each {verdict, method, reason}; injectivity with every method's verdict), the certificate file, precision
+        and depth."""
         checks: dict[str, dict[str, Any]] = {name: dict(check.to_json()) for name, check in self.checks.items()}
         checks["injectivity"]["methods"] = {k: v.to_json() for k, v in self.injectivity_methods.items()}
         return {
@@ -164,7 +179,7 @@ def _with(result: CertifyResult, **changes: Any) -> CertifyResult:
 def _result(
     scheme: Scheme,
     n: int,
-    verdict: str,
+    verdict: Verdict,
     reason: str,
     spectrum: SpectrumResult,
     bits: int,
@@ -200,15 +215,23 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
         lam = spectrum.lambda_eigenvalue
         assert lam is not None
-        blocked = _map_not_defined(matrix, lam.ball)
+        shape = _shape(spectrum, spectra)
+        proofs = Proofs(matrix, spectrum, spectra, kept=False, shape=shape)
+        kept, on, on_spectra = _map_rules(matrix, spectra, lam)
+        blocked = map_not_defined(on, lam.ball)
         wants_bezier = method in ("auto", "all", "bezier", "winding")
         if blocked is None and wants_bezier and scheme.patch_layout is None and method not in ("auto", "all"):
             blocked = f"'{scheme.name}' has no polynomial pieces: the Bézier methods do not apply (try --method cones)"
-        if wants_bezier and scheme.patch_layout is not None and not ring_is_regular(matrix.rules, scheme.patch_layout):
+        layout = scheme.patch_layout
+        scale = None if layout is None else ring_scale(on.rules, layout)
+        if layout is not None and scale is not None and matrix.rules.keeps is not None and not kept:
+            scale = None if ring_scale(matrix.rules.keeps, layout) != scale else scale  # the certificate's ring
+        if wants_bezier and layout is not None and scale is None:
             if method in ("bezier", "winding") and blocked is None:
                 blocked = (
-                    "a stated row reaches the ring's control points one level down: the Bézier pieces of the regular "
-                    "part are not the characteristic map (try --method cones)"
+                    f"a stated row reaches the ring's control points one level down on every ring 2^k Omega, k <= "
+                    f"{MAX_RING_SCALE}: the Bézier pieces of the regular part are not the characteristic map (try "
+                    "--method cones)"
                 )
             wants_bezier = False
         if blocked is not None:
@@ -217,10 +240,10 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             final = _result(scheme, n, INCONCLUSIVE, blocked, spectrum, bits, depth, proofs, checks, {})
             return _with(final, escalate=False)
         basis = cmap = regular = derivative = winding = zero = None
-        if wants_bezier and scheme.patch_layout is not None:
-            basis = derive_patch_basis(matrix.rules, scheme.patch_layout)
+        if wants_bezier and layout is not None and scale is not None:
+            basis = derive_patch_basis(on.rules, layout.at_scale(scale))
             try:
-                cmap = characteristic_map(matrix, spectra, lam, basis)
+                cmap = characteristic_map(on, on_spectra, lam, basis)
             except Undecided as undecided:
                 checks["regularity"] = Check(INCONCLUSIVE, "-", undecided.reason)
                 return _result(scheme, n, INCONCLUSIVE, undecided.reason, spectrum, bits, depth, proofs, checks, {})
@@ -228,12 +251,38 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             derivative = prove_positive_v_derivative(cmap, depth) if method in ("auto", "all", "bezier") else None
             winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None
             if regular is not None and regular.truth is Truth.UNKNOWN:
-                zero = exact_jacobian_zero(matrix, spectra, lam, basis)
+                zero = exact_jacobian_zero(on, on_spectra, lam, basis)
         cones = None
         if method in ("all", "cones") or (method == "auto" and not _bezier_decides(regular, derivative, winding)):
-            cones = prove_cones(matrix, spectra, lam, difference_schemes(matrix.rules), depth)
-    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero, cones)
+            cones = prove_cones(on, on_spectra, lam, difference_schemes(on.rules), depth)
+    proofs = Proofs(matrix, spectrum, spectra, basis, cmap, regular, derivative, winding, zero, cones, kept, shape)
     return _combine(scheme, proofs, bits, depth, checks)
+
+
+def _shape(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts | None:
+    """The shape facts of the certified spectrum, or None where they stay undecided at this precision (they are
+    claims of their own: a certificate without them claims none)."""
+    try:
+        return shape_facts(spectrum, spectra)
+    except Undecided:
+        return None
+
+
+def _map_rules(
+    matrix: SubdivisionMatrix, spectra: BlockSpectra, lam: Eigenvalue
+) -> tuple[bool, SubdivisionMatrix, BlockSpectra]:
+    """Whether the map is proved on the kept rules, and the rules (matrix, blocks) it is proved on: the kept rules
+    when tuned rules provably keep lambda's eigenvector (rigsub.analysis.kept), else the scheme's own (the map is
+    then proved from scratch, where their ring allows)."""
+    kept = matrix.rules.keeps
+    if kept is None:
+        return False, matrix, spectra
+    base = build_subdivision_matrix(kept)
+    symmetry = RotationSymmetry(base)
+    j = symmetry.subdominant_block
+    if not keeps_eigenvector(spectra.exact_block(j), symmetry.exact_block(j), lam):
+        return False, matrix, spectra
+    return True, base, BlockSpectra(symmetry, {}, {})
 
 
 def _bezier_decides(
@@ -252,7 +301,7 @@ def _bezier_decides(
     return Truth.TRUE in proved and injective
 
 
-def _map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
+def map_not_defined(matrix: SubdivisionMatrix, lam: acb) -> str | None:
     """Why the regular-part map of lambda's eigenvector is not this scheme's characteristic map, if it is not."""
     if not matrix.rules.tuning:
         return None
@@ -272,7 +321,7 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
     spectrum = proofs.spectrum
     regular, derivative, winding, cones = proofs.regularity, proofs.derivative, proofs.winding, proofs.cones
 
-    def result(verdict: str, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
+    def result(verdict: Verdict, reason: str, methods: dict[str, Check], escalate: bool = True) -> CertifyResult:
         made = _result(scheme, n, verdict, reason, spectrum, bits, depth, proofs, checks, methods)
         return made if escalate else _with(made, escalate=False)
 
@@ -355,3 +404,15 @@ def _combine(scheme: Scheme, proofs: Proofs, bits: int, depth: int, checks: dict
     pending = [f"{k}: {c.reason}" for k, c in checks.items() if c.verdict == INCONCLUSIVE]
     escalate = (cones is None or cones.escalate) if regular is None and derivative is None else True
     return result(INCONCLUSIVE, "; ".join(pending), methods, escalate=escalate)
+
+
+__all__ = [
+    "DEFAULT_DEPTH",
+    "METHODS",
+    "NOT_APPLICABLE",
+    "CertifyResult",
+    "Check",
+    "Proofs",
+    "certify_valence",
+    "map_not_defined",
+]

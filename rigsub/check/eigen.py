@@ -34,6 +34,7 @@ from rigsub.check.algebra import (
 from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.symbol import Laurent, SharedEigenvalues, Symbol, laurent_ball
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.structure import strongly_connected_components
 
 _CONSTANTS: dict[Laurent, Num] = {}
 """Rational Laurent roots met before (the same in every block and valence); bounded."""
@@ -104,6 +105,8 @@ class Root:
         return self.laurent is not None and self.laurent == other.laurent and self.at == other.at
 
     def poly(self) -> Poly:
+        """An exact polynomial of which this eigenvalue is a simple root: z - value when the value is exact, else the
+        square-free factor (built once)."""
         if self._poly is None:
             value = self.value
             if value is not None:
@@ -122,51 +125,8 @@ class Root:
 
 def components(pattern: list[set[int]]) -> list[list[int]]:
     """Strongly connected components of a dependency pattern (row i depends on column j), in an order that makes
-    the matrix block upper triangular (Tarjan, iterative)."""
-    index: dict[int, int] = {}
-    low: dict[int, int] = {}
-    on_stack: set[int] = set()
-    stack: list[int] = []
-    out: list[list[int]] = []
-    counter = 0
-    for root in range(len(pattern)):
-        if root in index:
-            continue
-        work = [(root, iter(sorted(pattern[root])))]
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, successors = work[-1]
-            advanced = False
-            for succ in successors:
-                if succ not in index:
-                    index[succ] = low[succ] = counter
-                    counter += 1
-                    stack.append(succ)
-                    on_stack.add(succ)
-                    work.append((succ, iter(sorted(pattern[succ]))))
-                    advanced = True
-                    break
-                if succ in on_stack:
-                    low[node] = min(low[node], index[succ])
-            if advanced:
-                continue
-            work.pop()
-            if work:
-                low[work[-1][0]] = min(low[work[-1][0]], low[node])
-            if low[node] == index[node]:
-                component = []
-                while True:
-                    w = stack.pop()
-                    on_stack.discard(w)
-                    component.append(w)
-                    if w == node:
-                        break
-                out.append(sorted(component))
-    out.reverse()
-    return out
+    the matrix block upper triangular (rigsub.kernel.structure)."""
+    return strongly_connected_components(pattern)
 
 
 @dataclass
@@ -431,6 +391,14 @@ def _is_square_of(root: Root, target: Root) -> bool:
         return False
     if root.ball.contains(square_ball):
         return True
+    try:  # target^2 is a root of f: the one whose isolating ball alone meets the square's
+        near = [b for b in isolated(ball_poly(f)) if b.overlaps(square_ball)]
+    except ValueError:
+        raise Undecided("the roots of an eigenvalue's polynomial are not isolated") from None
+    if len(near) == 1 and root.ball.contains(near[0]):
+        return True
+    if len(near) == 1 and not root.ball.overlaps(near[0]):
+        return False
     raise Undecided("a square is not separated from an eigenvalue's ball")
 
 

@@ -5,7 +5,9 @@ the definition, tuned where it says so, with exact invariance, affine and symmet
 spectrum of every Fourier block, matched one to one with the recorded eigenvalues (each recorded ball must
 contain the checker's enclosure, multiplicities equal, recorded exact values equal exactly); the spectral verdict
 and its refutation witnesses, lambda, mu, their blocks, the curvature class, p* and the Jordan flag derived by
-the checker and compared; the eigenvector enclosed again (Krawczyk); the characteristic map recomputed from the
+the checker and compared; the shape claims (umlauf2005 §5-6, check.shape) re-derived and compared; for tuned rules
+that keep another definition's eigenvectors, that proved exactly (check.kept) and the map then checked on the kept
+rules' rows; the eigenvector enclosed again (Krawczyk); the characteristic map recomputed from the
 checker's own pieces and compared with the recorded Bézier data; every recorded proof about the map re-derived
 whatever its truth (sign trees, witnesses, winding pieces, the cone test); the verdict and the per-check claims
 derived by the shared rule (rigsub.kernel.outcome) and compared.
@@ -34,19 +36,23 @@ from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
-from rigsub.check.geometry import RING, Cell, local_coordinates, split
+from rigsub.check.geometry import Cell, local_coordinates
+from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
 from rigsub.check.report import CheckFailure, CheckReport
+from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
+from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
+from rigsub.check.shape import verify_shape
 from rigsub.check.symbol import SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_TUNED_VALENCE
+from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_RING_SCALE, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
 from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
@@ -66,7 +72,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         verified, bits = _escalating(certificate)
         return CheckReport(
             True,
-            certificate.claim.verdict.value,
+            certificate.claim.verdict,
             certificate.scheme.name,
             certificate.valence,
             (),
@@ -84,7 +90,7 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         reason = f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
     return CheckReport(
         False,
-        None if certificate is None else certificate.claim.verdict.value,
+        None if certificate is None else certificate.claim.verdict,
         None if certificate is None else certificate.scheme.name,
         None if certificate is None else certificate.valence,
         (reason,),
@@ -121,7 +127,7 @@ class _Checker:
         if definition.valence != certificate.valence:
             raise CheckFailure("valence: the certificate's valence differs from its scheme definition's")
         self.n = n = certificate.valence
-        if definition.tuning and n > MAX_TUNED_VALENCE:
+        if (definition.tuning or definition.keeps is not None) and n > MAX_TUNED_VALENCE:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
         self.space = Neighbourhood(definition)
         check_layout(definition)
@@ -132,6 +138,16 @@ class _Checker:
         check_structure(self.space, rows)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
+        self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
+        if definition.keeps is not None:
+            kept = check_kept_definition(definition)
+            space = Neighbourhood(kept)
+            kept_rows = space.rows()
+            check_structure(space, kept_rows)
+            self.kept = (space, RotationBlocks(kept_rows, n, space.sector_order()))
+        self.map_space = self.space
+        self.outward = Outward(self.space)
+        self.scale = 0
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
@@ -166,6 +182,8 @@ class _Checker:
                 or claim.checks.spectrum.verdict is not CheckVerdict.INCONCLUSIVE
             ):
                 raise CheckFailure(f"a {claim.verdict.value} certificate without spectral data")
+            if c.shape is not None:
+                raise CheckFailure("shape is recorded, but the certificate records no spectrum")
             self._no_map_sections("the certificate records no spectrum")
             self._undecided_checks()
             return self.verified
@@ -176,11 +194,16 @@ class _Checker:
         roots = self._spectrum(spectrum)
         self.roots = roots
         facts = self._facts(roots, spectrum)
+        if facts is None and c.shape is not None:
+            raise CheckFailure("shape is recorded, but the spectrum is undecided")
         if facts is None:
             self._no_map_sections("the spectrum is undecided")
             self._undecided_checks()
             return self.verified
         self._compare_spectrum(spectrum, facts)
+        shape_note = verify_shape(c.shape, facts, roots, self.n)
+        if shape_note is not None:
+            self.verified.append(shape_note)
         if facts.verdict is Verdict.REFUTED:
             if claim.verdict is not Verdict.REFUTED:
                 raise CheckFailure(f"the spectrum is refuted, but claim.verdict is '{claim.verdict.value}'")
@@ -420,6 +443,7 @@ class _Checker:
             raise CheckFailure("characteristic_map is recorded without the eigenvector it is made of")
         if vector_data is not None:
             self._map_is_defined(lam)
+            self._map_rules(vector_data.kept, lam)
             self._eigenvector(vector_data, lam)
         jacobian = derivative = winding = None
         zero = False
@@ -438,12 +462,14 @@ class _Checker:
                 block1 = self.exact_block(self.blocks.subdominant_block)
                 labels = list(vector_data.labels)
                 self.verified.append(
-                    verify_exact_zero(char.exact_zero, self.space, block1, lam, labels, self.order, cells)
+                    verify_exact_zero(
+                        char.exact_zero, self.map_space, block1, lam, labels, self.order, cells, self.outward
+                    )
                 )
                 zero = True
         cone_truth = None
         if cones is not None:
-            result = verify_cones(cones, self.space, self._control, c.depth)
+            result = verify_cones(cones, self.map_space, self._control, c.depth)
             if result.condition_problem is not None:
                 raise CheckFailure(result.condition_problem)
             cone_truth = result.truth
@@ -470,6 +496,28 @@ class _Checker:
                         "its map is not the regular-part map the certificate records"
                     )
 
+    def _map_rules(self, kept: bool, lam: Root) -> None:
+        """The rows the map is checked on: the kept rules' when the eigenvector is recorded as kept and the checker
+        proves it exactly (check.kept), else the definition's own."""
+        if not kept:
+            self.map_space = self.space
+            self.outward = Outward(self.space)
+            return
+        if self.kept is None:
+            raise CheckFailure("eigenvector.kept is true, but the definition keeps no rules (scheme.definition.keeps)")
+        space, blocks = self.kept
+        j = self.blocks.subdominant_block
+        if not keeps_eigenvector(self.exact_block(j), blocks.exact(j), lam):
+            raise CheckFailure(
+                "eigenvector.kept is true, but lambda's eigenvector is not that of scheme.definition.keeps: block 1 "
+                "of the two rule sets differs on it"
+            )
+        self.map_space = space
+        self.outward = Outward(space)
+        self.verified.append(
+            "lambda's eigenvector is exactly that of the kept rules (block 1 agrees on it, exactly): the map is theirs"
+        )
+
     def _eigenvector(self, data: Any, lam: Root) -> None:
         if data.block != 1:
             raise CheckFailure(f"eigenvector.block is {data.block}, but lambda and its eigenvector are in block 1")
@@ -487,27 +535,60 @@ class _Checker:
         vector = verified_eigenvector(self.blocks.ball(1), lam.ball, mine[labels[data.index]], start)
         for i, (p, v) in enumerate(zip(labels, data.entries, strict=True)):
             inside(v, vector[mine[p]], f"eigenvector.entries[{i}] (at {list(p)})")
-        self.vector = vector
-        self.position = mine
+        self.entries = {p: vector[mine[p]] for p in self.order}
+        self.lam = lam.ball
         self.verified.append("the eigenvector enclosure verified (Krawczyk), the recorded one holds it")
 
     def _control(self, x: int, y: int) -> acb:
-        """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry."""
-        label = self.space.grid.canon(0, x, y)
+        """The characteristic map's control point at chart-0 point (x, y): omega^s times the block-1 entry; beyond
+        the neighbourhood the entry of the whole net's eigenvector (rigsub.check.ring.Outward)."""
+        label = self.map_space.grid.canon(0, x, y)
         if label == CENTRE:
             return acb(0)
         s, px, py = label
-        if (px, py) not in self.position:
-            raise CheckFailure(f"the control point {label} lies outside the neighbourhood")
-        return self.vector[self.position[(px, py)]] * _zeta(self.n, s)
+        if (px, py) not in self.entries:
+            self.outward.balls(self.entries, self.lam, {(px, py)})
+        return self.entries[(px, py)] * _zeta(self.n, s)
+
+    def _template(self, cell: Cell) -> list[tuple[int, int]]:
+        """The chart-0 control points of the checker's own piece over ``cell``."""
+        pieces = regular_pieces(self.c.scheme.definition)
+        return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
     def _ring_cells(self) -> list[Cell]:
-        patches = self.c.scheme.definition.patches
+        """The recorded ring, which must be 2^k Omega for the smallest k whose refined templates avoid every stated
+        row (derived here; rigsub.check.ring): only there are the regular pieces the characteristic map."""
+        definition = self.c.scheme.definition
+        patches = definition.patches
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
         cells = list(patches.ring_cells)
-        if cells != list(RING[self.c.scheme.definition.lattice.value]):
-            raise CheckFailure("scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega")
+        recorded = scale_of(cells, definition.lattice.value)
+        if recorded is None:
+            raise CheckFailure(
+                "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
+                f"2^k Omega (k <= {MAX_RING_SCALE})"
+            )
+        scale, _ = smallest_scale(self.map_space, self._template)
+        if recorded != scale:
+            spoiler = stated_template_point(self.map_space, self._template, ring(definition.lattice.value, recorded))
+            if spoiler is not None:
+                smallest = (
+                    f"the smallest ring that avoids them is {ring_name(scale)}"
+                    if scale is not None
+                    else (f"no ring 2^k Omega with k <= {MAX_RING_SCALE} avoids them")
+                )
+                raise CheckFailure(
+                    f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
+                    f"refined once, {spoiler}, is not beyond the stated rows (its refinement may use one): the Bézier "
+                    f"pieces of the regular part are not the characteristic map there ({smallest})"
+                )
+            assert scale is not None
+            raise CheckFailure(
+                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but the smallest ring whose refined "
+                f"control points have regular rows is {ring_name(scale)}"
+            )
+        self.scale = scale
         return cells
 
     def _segment(self, char: Any, cells: list[Cell]) -> MapClaims:
@@ -515,7 +596,6 @@ class _Checker:
         patches = self.c.scheme.definition.patches
         assert patches is not None
         pieces = regular_pieces(self.c.scheme.definition)
-        self._regular_ring(pieces, cells)
         raw = []
         for cell in cells:
             poly: dict[tuple[int, int], Any] = {}
@@ -523,7 +603,7 @@ class _Checker:
                 value = self._control(cell[0][0] + dx, cell[0][1] + dy)
                 poly = poly_add(poly, {k: value * w for k, w in phi.items()})
             raw.append(poly)
-        anchor = _at_point(cells, raw, (U, U))
+        anchor = _at_point(cells, raw, (2**self.scale * U, 2**self.scale * U))
         if anchor.contains(0):
             raise Undecided("the map at the bisector point is not provably nonzero")
         factor = anchor.conjugate()
@@ -546,24 +626,6 @@ class _Checker:
                 inside(theirs, own, f"{where}.bezier[{i}]")
         self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
         return claims
-
-    def _regular_ring(self, pieces: Any, cells: list[Cell]) -> None:
-        """The pieces over the ring are the limit surface only if, one level down, every control point of every
-        sub-cell's template has the regular row: the refined eigenvector is lambda times itself (S v = lambda v), and
-        the two-scale relation of the regular pieces gives the same sub-cell pieces exactly when those rows are
-        regular. Those points are beyond every stated row (the centre's included), and deeper levels, whose norms
-        double, are beyond them too."""
-        grid = self.space.grid
-        reach = max((grid.norm(label) for label in self.space.stated), default=0)
-        for cell in cells:
-            for child in split(cell):
-                for dx, dy in pieces.basis(child):
-                    point = grid.canon(0, child[0][0] + dx, child[0][1] + dy)
-                    if point == CENTRE or grid.norm(point) <= reach:
-                        raise CheckFailure(
-                            f"a control point of the ring refined once, {point}, has a stated row: the Bézier pieces "
-                            "of the regular part are not the characteristic map there"
-                        )
 
     def _compare_outcome(self, outcome: MapOutcome) -> None:
         claim = self.c.claim

@@ -186,6 +186,7 @@ def certify_options(args: argparse.Namespace) -> tuple[Scheme, list[int], int, i
 
 
 def exit_code(verdicts: Sequence[str]) -> int:
+    """The exit code of a run from its verdicts: 1 when one is refuted, else 3 when one is inconclusive, else 0."""
     if "refuted" in verdicts:
         return EXIT_REFUTED
     if "inconclusive" in verdicts:
@@ -215,6 +216,17 @@ def writable(folder: Path, what: str) -> None:
             pass
     except OSError as err:
         raise RigsubError(f"{what}: cannot write into the directory '{folder}' ({err.strerror})") from None
+
+
+def output_file(text: str) -> Path:
+    """The file --out names: not a directory, in an existing directory that takes files (checked before any work)."""
+    path = Path(text)
+    if path.is_dir():
+        raise RigsubError(f"--out '{text}' is a directory; give a file name")
+    if not path.parent.is_dir():
+        raise RigsubError(f"--out '{text}': the directory '{path.parent}' does not exist")
+    writable(path.parent, f"--out '{text}'")
+    return path
 
 
 IMAGE_FORMATS = (".png", ".pdf", ".svg")
@@ -285,6 +297,7 @@ def add_scheme_arguments(p: argparse.ArgumentParser, param_help: str | None = No
 
 
 def add_progress_argument(p: argparse.ArgumentParser) -> None:
+    """Add ``--progress auto|always|never`` (progress on stderr) to a subcommand."""
     p.add_argument(
         "--progress",
         choices=MODES,

@@ -13,6 +13,7 @@ from rigsub.ui.tables import console, plain_table
 
 
 def add_parser(sub: Any) -> None:
+    """Add ``differences`` (the ∇-difference schemes of a scheme's regular stencils) to the subcommands."""
     p = sub.add_parser(
         "differences",
         help="the ∇-difference schemes of a scheme's regular stencils (the cone test's condition 1)",
@@ -28,8 +29,12 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Derive the ∇_e-difference scheme of each lattice direction (umlauf2005 Thm 2.3–2.5) and print its exact stencils,
+    convexity and convergence; exit 0 when every direction is usable by the cone test, 3 otherwise."""
     scheme = scheme_from_args(args)
-    analysis = difference_schemes(scheme.rules(max(scheme.minimum_valence, 3)))
+    analysis = difference_schemes(
+        scheme.rules(scheme.valences[0] if scheme.valences else max(scheme.minimum_valence, 3))
+    )
     rows: list[dict[str, Any]] = []
     for e, difference in analysis.schemes.items():
         stencils: dict[str, str] = {}

@@ -70,6 +70,7 @@ class CyclotomicField:
         return cached
 
     def element(self, poly: fmpq_poly) -> Cyclo:
+        """The element p(zeta_N) of this field, p reduced modulo the N-th cyclotomic polynomial."""
         return Cyclo(self, self.reduce(poly))
 
     def zeta(self, exponent: int = 1) -> Cyclo:
@@ -206,6 +207,7 @@ class Cyclo:
     __hash__ = None  # type: ignore[assignment]
 
     def is_zero(self) -> bool:
+        """Whether the element is exactly zero (its reduced polynomial in zeta_N vanishes)."""
         return bool(self.poly.is_zero())
 
     def rational(self) -> fmpq | None:
@@ -226,6 +228,7 @@ class Cyclo:
         return Cyclo(self.field, self.field.reduce(fmpq_poly(dense)))
 
     def is_real(self) -> bool:
+        """Whether the element is exactly real: equal to its complex conjugate in Q(zeta_N)."""
         return self == self.conjugate()
 
     def ball(self) -> acb:
@@ -414,3 +417,20 @@ def _descend_coprime(x: Cyclo, p: int) -> Cyclo | None:
     if any(y != values[1] for y in values[2:]):
         return None
     return values[0] - values[1]
+
+
+__all__ = [
+    "FIELDS_KEPT",
+    "Cyclo",
+    "CyclotomicField",
+    "Exact",
+    "descend",
+    "embed",
+    "exact_ball",
+    "exact_is_real",
+    "exact_is_zero",
+    "field_order",
+    "in_field",
+    "real_sign",
+    "simplify",
+]

@@ -50,6 +50,7 @@ class Eigenvalue:
         return None if self._exact is None else self._exact.exact
 
     def with_multiplicity(self, multiplicity: int) -> Eigenvalue:
+        """The same eigenvalue (ball and exact definition) with another multiplicity, e.g. summed over merged blocks."""
         return Eigenvalue(self.ball, multiplicity, self.exact())
 
     def __repr__(self) -> str:
@@ -225,3 +226,6 @@ def eigenvector_enclosure(block: ExactMatrix, value: acb, index: int) -> list[ac
             vector[c] = solution[k, 0]
         return vector
     return None
+
+
+__all__ = ["Eigenvalue", "certified_spectrum", "eigenvector_enclosure", "has_jordan_block", "merge_equal"]

@@ -9,6 +9,7 @@ from flint import acb_mat, fmpq, fmpq_mat
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
 from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.structure import strongly_connected_components
 
 
 def _inverse(x: Exact) -> Exact:
@@ -44,18 +45,23 @@ class ExactMatrix:
 
     @staticmethod
     def from_dense(entries: Sequence[Sequence[Exact]]) -> ExactMatrix:
+        """The matrix of a dense list of rows (exact zeros are dropped)."""
         return ExactMatrix(len(entries), [dict(enumerate(row)) for row in entries])
 
     def entry(self, i: int, j: int) -> Exact:
+        """The entry (i, j), exactly (0 where nothing is stored)."""
         return self.rows[i].get(j, fmpq(0))
 
     def dense(self) -> list[list[Exact]]:
+        """The matrix as a dense list of rows of exact entries."""
         return [[self.entry(i, j) for j in range(self.size)] for i in range(self.size)]
 
     def is_rational(self) -> bool:
+        """Whether every entry is rational (no element of Q(zeta_N) that is not in Q is stored)."""
         return all(not isinstance(v, Cyclo) for row in self.rows for v in row.values())
 
     def submatrix(self, indices: Sequence[int]) -> ExactMatrix:
+        """The principal submatrix on ``indices`` (rows and columns, in that order)."""
         position = {old: new for new, old in enumerate(indices)}
         rows = []
         for old in indices:
@@ -63,58 +69,9 @@ class ExactMatrix:
         return ExactMatrix(len(indices), rows)
 
     def block_triangular_components(self) -> list[list[int]]:
-        """Strongly connected components of the exact nonzero pattern, in an order making M block upper triangular.
-
-        Row i depending on column j (an exact nonzero) is an edge i -> j; in the
-        returned order every edge goes to the same or a later component, so
-        the eigenvalues of M are those of the diagonal blocks, with
-        multiplicities (Tarjan's algorithm, iterative).
-        """
-        index: dict[int, int] = {}
-        low: dict[int, int] = {}
-        on_stack: set[int] = set()
-        stack: list[int] = []
-        components: list[list[int]] = []
-        counter = 0
-        for root in range(self.size):
-            if root in index:
-                continue
-            work = [(root, iter(sorted(self.rows[root])))]
-            index[root] = low[root] = counter
-            counter += 1
-            stack.append(root)
-            on_stack.add(root)
-            while work:
-                node, successors = work[-1]
-                advanced = False
-                for succ in successors:
-                    if succ not in index:
-                        index[succ] = low[succ] = counter
-                        counter += 1
-                        stack.append(succ)
-                        on_stack.add(succ)
-                        work.append((succ, iter(sorted(self.rows[succ]))))
-                        advanced = True
-                        break
-                    if succ in on_stack:
-                        low[node] = min(low[node], index[succ])
-                if advanced:
-                    continue
-                work.pop()
-                if work:
-                    parent = work[-1][0]
-                    low[parent] = min(low[parent], low[node])
-                if low[node] == index[node]:
-                    component = []
-                    while True:
-                        w = stack.pop()
-                        on_stack.discard(w)
-                        component.append(w)
-                        if w == node:
-                            break
-                    components.append(sorted(component))
-        components.reverse()
-        return components
+        """Strongly connected components of the exact nonzero pattern, in an order making M block upper triangular
+        (rigsub.kernel.structure): the eigenvalues of M are those of the diagonal blocks, with multiplicities."""
+        return strongly_connected_components([list(row) for row in self.rows])
 
     def charpoly(self) -> FieldPoly:
         """det(z I - M), exactly: FLINT for rational matrices; for M = A0 + c A1 with rational A0, A1 and one
@@ -171,6 +128,22 @@ class ExactMatrix:
         for i in range(self.size):
             rows[i][i] = rows[i].get(i, fmpq(0)) - shift
         return ExactMatrix(self.size, rows)
+
+    def __add__(self, other: ExactMatrix) -> ExactMatrix:
+        rows = [dict(r) for r in self.rows]
+        for i, row in enumerate(other.rows):
+            for k, v in row.items():
+                rows[i][k] = rows[i].get(k, fmpq(0)) + v
+        return ExactMatrix(self.size, rows)
+
+    def __neg__(self) -> ExactMatrix:
+        return ExactMatrix(self.size, [{k: -v for k, v in row.items()} for row in self.rows])
+
+    def __sub__(self, other: ExactMatrix) -> ExactMatrix:
+        return self + (-other)
+
+    def is_zero(self) -> bool:
+        return not any(self.rows)
 
     def __matmul__(self, other: ExactMatrix) -> ExactMatrix:
         out: list[dict[int, Exact]] = []
@@ -353,3 +326,6 @@ def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:
                 p = p - polys[i].scale(coeff)
         polys.append(p)
     return polys[n]
+
+
+__all__ = ["ExactMatrix"]

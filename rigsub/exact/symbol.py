@@ -13,10 +13,9 @@ those exceptional orders are left to the generic exact route.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from math import gcd
-from typing import Any, cast
+from typing import cast
 
 from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
 
@@ -27,40 +26,13 @@ from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.structure import berkowitz
 
 Laurent = dict[int, fmpq]
 """A Laurent polynomial sum c_e omega^e, as a map exponent -> nonzero rational coefficient."""
 
 _CTX = fmpq_mpoly_ctx.get(("y", "w"), "lex")
 _Y, _W = _CTX.gens()
-
-
-def berkowitz(entries: Sequence[Sequence[Any]], zero: Any, one: Any) -> list[Any]:
-    """Coefficients [1, c_1, ..., c_n] of det(y I - A) = sum c_k y^(n-k), division-free (Berkowitz 1984)."""
-    n = len(entries)
-    if n == 0:
-        return [one]
-    vect: list[Any] = [one, zero - entries[0][0]]
-    for k in range(1, n):
-        row = [entries[k][j] for j in range(k)]
-        col = [entries[i][k] for i in range(k)]
-        column: list[Any] = [one, zero - entries[k][k]]
-        v = col
-        for _ in range(k):
-            s = zero
-            for a, b in zip(row, v, strict=True):
-                s = s + a * b
-            column.append(zero - s)
-            v = [sum((entries[i][j] * v[j] for j in range(k)), zero) for i in range(k)]
-        new = []
-        for i in range(k + 2):
-            s = zero
-            for m in range(min(i, k) + 1):
-                if i - m < len(column):
-                    s = s + column[i - m] * vect[m]
-            new.append(s)
-        vect = new
-    return vect
 
 
 @dataclass(frozen=True)
@@ -72,6 +44,8 @@ class LaurentMatrix:
 
     @staticmethod
     def build(size: int, entries: dict[tuple[int, int], Laurent]) -> LaurentMatrix:
+        """The Laurent matrix of {(row, column): {exponent: coefficient}} in canonical form (zero terms and entries
+        dropped, sorted)."""
         clean = []
         for key in sorted(entries):
             terms = tuple(sorted((e, fmpq(c)) for e, c in entries[key].items() if c != 0))
@@ -104,12 +78,16 @@ class LaurentMatrix:
         return rows
 
     def as_dict(self) -> dict[tuple[int, int], Laurent]:
+        """The entries as {(row, column): {exponent: coefficient}}."""
         return {key: dict(terms) for key, terms in self.entries}
 
     def min_exponent(self) -> int:
+        """The smallest exponent of omega in any entry (0 for the zero matrix)."""
         return min((e for _, terms in self.entries for e, _ in terms), default=0)
 
     def components(self) -> list[list[int]]:
+        """The strongly connected components of the entries' nonzero pattern, in an order that makes B(omega) block
+        upper triangular for every omega."""
         pattern = ExactMatrix(self.size, [{} for _ in range(self.size)])
         for (i, j), _ in self.entries:
             pattern.rows[i][j] = fmpq(1)
@@ -147,6 +125,7 @@ class SymbolFactor:
 
     @property
     def degree(self) -> int:
+        """The degree of the factor in y."""
         return len(self.coefficients) - 1
 
 
@@ -233,6 +212,8 @@ class SymbolSpectrum:
         return cached
 
     def is_exceptional(self, order: int, power: int) -> bool:
+        """Whether omega = zeta_order^power has an exceptional order (a cyclotomic factor of a discriminant or resultant
+        of the factors), where roots may collide and the block needs the generic exact route."""
         return (order // gcd(order, power)) in self.exceptional_orders
 
     def eigenvalues_at(self, order: int, power: int) -> list[Eigenvalue]:
@@ -306,9 +287,11 @@ class LinearRoot:
 
     def exact(self, order: int, power: int, ball: acb) -> AlgebraicNumber:
         """The root at omega = zeta_order^power as an element of Q(zeta_order), with its enclosure ``ball``."""
-        value = simplify(
-            CyclotomicField.of(order).from_exponents({(power * e) % order: c for e, c in self.terms.items()})
-        )
+        exponents: dict[int, fmpq] = {}
+        for e, c in self.terms.items():  # omega^e and omega^e' coincide when power (e - e') = 0 mod order
+            k = (power * e) % order
+            exponents[k] = exponents.get(k, fmpq(0)) + c
+        value = simplify(CyclotomicField.of(order).from_exponents(exponents))
         return AlgebraicNumber(FieldPoly([-value, fmpq(1)]), ball, value)
 
 
@@ -349,3 +332,6 @@ class _ExactRoot:
         raise Undecided(
             f"symbol root not isolated by its exact polynomial ({len(candidates)} candidate roots); raise the precision"
         )
+
+
+__all__ = ["Laurent", "LaurentMatrix", "SymbolFactor", "SymbolSpectrum", "berkowitz", "cyclotomic_orders"]

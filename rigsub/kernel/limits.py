@@ -12,9 +12,12 @@ MAX_PRECISION = 2048
 MAX_CHECK_PRECISION = 8192
 """The checker escalates its own precision up to max(4 * recorded, 1024) bits, never beyond this."""
 MAX_TUNED_VALENCE = 1000
-"""Largest valence of a tuned definition (tuning is recomputed from exact characteristic polynomials in Q(zeta_n))."""
+"""Largest valence of a tuned definition (tuning, and kept eigenvectors, are checked with exact characteristic
+polynomials in Q(zeta_n)); rigsub tune tunes up to it."""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
+MAX_RING_SCALE = 2
+"""Largest k of the ring 2^k Omega over which the characteristic map is proved (3 * 4^k cells per segment)."""
 MAX_ORDER = 4 * MAX_VALENCE
 """Largest order N of a cyclotomic field Q(zeta_N) holding a weight; it must also be at most ORDER_PER_VALENCE * n
 (or MIN_ORDER_BOUND) for a definition at valence n."""
@@ -36,3 +39,24 @@ MAX_FILE_BYTES = 256 * 2**20
 def max_order(valence: int) -> int:
     """The largest cyclotomic order a weight of a definition at this valence may have."""
     return min(MAX_ORDER, max(ORDER_PER_VALENCE * valence, MIN_ORDER_BOUND))
+
+
+__all__ = [
+    "MAX_CHECK_PRECISION",
+    "MAX_DEPTH",
+    "MAX_DIGITS",
+    "MAX_DYADIC_EXPONENT",
+    "MAX_FILE_BYTES",
+    "MAX_ITEMS",
+    "MAX_ORDER",
+    "MAX_PRECISION",
+    "MAX_RADIUS",
+    "MAX_TEXT",
+    "MAX_TREE_NODES",
+    "MAX_TUNED_VALENCE",
+    "MAX_VALENCE",
+    "MIN_ORDER_BOUND",
+    "MIN_PRECISION",
+    "ORDER_PER_VALENCE",
+    "max_order",
+]

@@ -32,6 +32,7 @@ SCHEMES: dict[str, type[Scheme]] = {
 
 
 def scheme_names() -> list[str]:
+    """The names of the shipped schemes, sorted (what ``get_scheme`` and the command line accept)."""
     return sorted(SCHEMES)
 
 

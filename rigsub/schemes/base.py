@@ -37,6 +37,8 @@ class Scheme(abc.ABC):
     summary: str = ""
     parameters: tuple[Parameter, ...] = ()
     minimum_valence: int = 3
+    valences: tuple[int, ...] | None = None
+    """The only valences the rules hold at (a tuned scheme file's), or None: every valence >= minimum_valence."""
     patch_layout: PatchLayout | None = None
     """The polynomial pieces of the regular part, for schemes that generalise box splines."""
 
@@ -54,6 +56,7 @@ class Scheme(abc.ABC):
         """Reject parameter values that define no scheme (subclasses may override)."""
 
     def param(self, key: str) -> fmpq | None:
+        """The exact value of parameter ``key`` (after defaults), or None when the scheme has no such parameter."""
         return self.params.get(key)
 
     def canonical_params(self) -> dict[str, str]:
@@ -61,19 +64,28 @@ class Scheme(abc.ABC):
         return {k: str(self.params[k]) for k in sorted(self.params)}
 
     def label(self) -> str:
+        """The scheme's name with its parameters in canonical form, e.g. ``loop(alpha=1/2)``; the bare name when it has
+        none."""
         if not self.params:
             return self.name
         return self.name + "(" + ", ".join(f"{k}={v}" for k, v in self.canonical_params().items()) + ")"
 
     def check_valence(self, n: int) -> None:
+        """RigsubError (one line) when ``n`` is below the scheme's minimum valence."""
         if n < self.minimum_valence:
             raise RigsubError(
                 f"valence {n} is not allowed for '{self.name}' (valences are integers >= {self.minimum_valence})"
             )
+        if self.valences is not None and n not in self.valences:
+            raise RigsubError(f"'{self.name}' holds rules at valence {_listed(self.valences)} only, not at {n}")
 
     @abc.abstractmethod
     def rules(self, n: int) -> Rules:
         """The exact rule set at valence n."""
+
+
+def _listed(valences: tuple[int, ...]) -> str:
+    return ", ".join(map(str, valences))
 
 
 MAX_PARAMETER_DIGITS = 4000
@@ -124,3 +136,6 @@ def _too_many(accepted: str) -> str:
 def _shorten(text: str) -> str:
     """The text as a message quotes it: at most 40 characters."""
     return text if len(text) <= 40 else f"{text[:20]}...{text[-12:]}"
+
+
+__all__ = ["MAX_PARAMETER_DIGITS", "Parameter", "Scheme", "exact_parameter", "parse_rational"]

@@ -89,6 +89,7 @@ def times_factor(mask: Mask, e: Index) -> Mask:
 
 
 def scaled(mask: Mask, factor: int) -> Mask:
+    """The mask with every weight multiplied by ``factor`` (exactly)."""
     return {k: w * factor for k, w in mask.items()}
 
 
@@ -136,6 +137,8 @@ class Contraction:
 
     @property
     def contractive(self) -> bool:
+        """Whether a power of the difference scheme is proved contractive: its exact infinity norm is < 1 (Dyn's
+        convergence criterion)."""
         return self.norm is not None and self.norm < 1
 
 
@@ -165,6 +168,8 @@ class DifferenceScheme:
         return self.mask is not None and self.convex and self.convergent() is not None
 
     def reason(self) -> str:
+        """One line saying whether the ∇_e-differences obey a scalar, convex, convergent scheme (umlauf2005 Assumption
+        4.7), and if not, which of the three fails; with the proved contraction norms when they do."""
         name = direction_name(self.direction)
         if self.mask is None:
             return f"the {name}-differences have no scalar scheme (1 + z^-e does not divide the symbol)"
@@ -195,6 +200,7 @@ class DifferenceScheme:
 
 
 def direction_name(e: Index) -> str:
+    """The name of the difference operator along e, e.g. ``∇(1,0)``."""
     return f"∇({e[0]},{e[1]})"
 
 
@@ -312,6 +318,8 @@ class Convergence:
         return None
 
     def reason(self) -> str:
+        """One line: the proved contraction norms of two independent difference schemes (Dyn's criterion), or what was
+        tried when no such pair was found."""
         pair = self.proof()
         if pair is not None:
             return "convergent: " + ", ".join(f"||{direction_name(c.direction)}^{c.steps}|| = {c.norm}" for c in pair)
@@ -434,3 +442,33 @@ def net_of(cell: Sequence[Point], nets: dict[ShapeKey, frozenset[Point]]) -> fro
     """The base points of the differences that determine the derivative over ``cell`` (chart units)."""
     key, (x0, y0) = shape_key(cell)
     return frozenset((x0 + dx, y0 + dy) for dx, dy in nets[key])
+
+
+__all__ = [
+    "CONE_DIRECTIONS",
+    "GRID_DIRECTIONS",
+    "MAX_POWER",
+    "MAX_SWEEPS",
+    "Contraction",
+    "DifferenceAnalysis",
+    "DifferenceScheme",
+    "Index",
+    "Mask",
+    "Point",
+    "ShapeKey",
+    "analyse_direction",
+    "coset_sums",
+    "derivative_nets",
+    "difference_schemes",
+    "direction_name",
+    "divide",
+    "lattice_offset",
+    "net_of",
+    "power_mask",
+    "power_norm",
+    "regular_coordinates",
+    "regular_mask",
+    "scaled",
+    "shape_key",
+    "times_factor",
+]

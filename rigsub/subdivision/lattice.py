@@ -25,11 +25,16 @@ CENTER: Label = (-1, 0, 0)
 
 
 class LatticeKind(enum.Enum):
+    """The lattice of the sector charts: triangles or squares."""
+
     TRIANGLE = "triangle"
     QUAD = "quad"
 
 
 class CenterKind(enum.Enum):
+    """The extraordinary element: a vertex (primal schemes: Loop, Catmull–Clark, midpoint) or a face (dual schemes:
+    Doo–Sabin)."""
+
     VERTEX = "vertex"
     FACE = "face"
 
@@ -160,3 +165,6 @@ def in_units(value: Fraction | int) -> int:
     if scaled.denominator != 1:
         raise ValueError("length not representable in units of 1/UNIT")
     return int(scaled)
+
+
+__all__ = ["CENTER", "UNIT", "CenterKind", "Charts", "Label", "LatticeKind", "in_units"]

@@ -74,3 +74,6 @@ class RotationMaps(Symmetry, Protocol):
     def label_of(self, point: Point) -> Label:
         """The canonical label of a chart-0 point."""
         ...
+
+
+__all__ = ["Point", "Symmetry"]

@@ -10,7 +10,7 @@ eigenvector v^ of block 1 gives the control net x_(k,p) = omega^k v^_p of the ch
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 from flint import acb, fmpq
 
@@ -46,12 +46,16 @@ class RotationSymmetry:
         self._symbol: tuple[LaurentMatrix | None] | None = None
 
     def blocks(self) -> Sequence[int]:
+        """The Fourier blocks 0..n/2, whose spectra (blocks 1..(n-1)/2 counted twice) make up the spectrum of S."""
         return range(self.n // 2 + 1)
 
     def copies(self, j: int) -> int:
+        """How often block j's eigenvalues occur in S: once for j = 0 and j = n/2, else twice (blocks j and n - j are
+        conjugate)."""
         return 1 if j == 0 or 2 * j == self.n else 2
 
     def orbit(self, j: int) -> tuple[int, ...]:
+        """Block j and its conjugate block n - j (one block when they coincide)."""
         return tuple(sorted({j % self.n, (self.n - j) % self.n}))
 
     def representative(self, j: int) -> int:
@@ -59,6 +63,7 @@ class RotationSymmetry:
         return representative_block(self.n, j)
 
     def exact_block(self, j: int) -> ExactMatrix:
+        """The Fourier block S^_j over Q(zeta_n) exactly (umlauf2000 §3), built once and kept."""
         block = self._exact.get(j)
         if block is None:
             block = fourier_block(self.matrix, j)
@@ -74,19 +79,27 @@ class RotationSymmetry:
         return None if symbol is None else symbol_spectrum(symbol)
 
     def label_of(self, point: Point) -> Label:
+        """The canonical label of a point given in chart-0 coordinates."""
         return self.matrix.charts.canonical(0, point[0], point[1])
 
-    def exact_control(self, vector: Sequence[Exact], point: Point) -> Exact:
-        """The control point at a chart-0 point from an exact eigenvector of block 1: zeta_n^s v^_p, exactly."""
+    def exact_control(
+        self, vector: Sequence[Exact], point: Point, beyond: Mapping[Point, Exact] | None = None
+    ) -> Exact:
+        """The control point at a chart-0 point from an exact eigenvector of block 1: zeta_n^s v^_p, exactly
+        (``beyond``: its entries at sector-0 points outside the neighbourhood, rigsub.subdivision.extension)."""
         label = self.label_of(point)
         if label == CENTER:
             return fmpq(0)
         s, x, y = label
-        entry = vector[self.matrix.sector_labels.index((x, y))]
+        position = (x, y)
+        entry = beyond[position] if beyond and position in beyond else vector[self.matrix.sector_labels.index(position)]
         return simplify(entry * CyclotomicField.of(self.n).zeta(s)) if s else entry
 
-    def control_net(self, vector: Sequence[acb], points: Iterable[Point]) -> dict[Point, acb]:
-        """omega^s times the block-1 entry of the label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre."""
+    def control_net(
+        self, vector: Sequence[acb], points: Iterable[Point], beyond: Mapping[Point, acb] | None = None
+    ) -> dict[Point, acb]:
+        """omega^s times the block-1 entry of the label's sector-0 copy (umlauf2000 (3.1)); 0 at the centre.
+        ``beyond`` holds the entries at sector-0 points outside the neighbourhood (rigsub.subdivision.extension)."""
         position = {p: i for i, p in enumerate(self.matrix.sector_labels)}
         omega = acb(fmpq(2, self.n)).exp_pi_i()
         out: dict[Point, acb] = {}
@@ -96,5 +109,9 @@ class RotationSymmetry:
                 out[point] = acb(0)
             else:
                 s, x, y = label
-                out[point] = vector[position[(x, y)]] * omega**s
+                entry = vector[position[(x, y)]] if (x, y) in position or not beyond else beyond[(x, y)]
+                out[point] = entry * omega**s
         return out
+
+
+__all__ = ["Point", "RotationSymmetry"]
