@@ -164,8 +164,49 @@ class BoundaryDerivative(enum.StrEnum):
     UNDECIDED = "undecided"
 
 
+class BoundaryCondition(enum.StrEnum):
+    """The spectral hypotheses at a boundary vertex (biermann-grundel-zorin2015 §4.1, Thm 4.2), each a refutation
+    kind of a boundary certificate's spectrum."""
+
+    UNIT = "unit"
+    """1 is a simple eigenvalue (of the symmetric part) and every other eigenvalue has modulus < 1."""
+    POSITIVE_REAL = "positive-real"
+    """The two largest remaining eigenvalues lambda_a >= lambda_c are positive real."""
+    TIE = "tie"
+    """No exact tie: lambda_a and lambda_c are each simple in their parts (or lambda_a = lambda_c, one in each part)
+    and every other eigenvalue has modulus strictly below lambda_c."""
+    JORDAN = "jordan"
+    """No Jordan block among the dominant pair (Thm 4.3 (3) cannot occur with the reflection symmetry)."""
+    SAME_PART = "same-part"
+    """lambda_a and lambda_c lie in different reflection parts (else Phi(rho t) = +-Phi(t): not injective)."""
+    PAIR = "pair"
+    """There are two eigenvalues besides 1 at all."""
+
+
+class BoundaryStep(enum.StrEnum):
+    """The steps of a boundary certificate's proof (``claim.checks`` keys), in the order of
+    biermann-grundel-zorin2015 Thm 4.2-4.4."""
+
+    SPECTRUM = "spectrum"
+    BOUNDARY_DATA = "boundary-data"
+    """Phi does not vanish on the whole boundary (exact boundary structure, Thm 4.4 (1))."""
+    MAP = "map"
+    """The dominant eigenvectors enclosed and the Bézier pieces built."""
+    REGULARITY = "regularity"
+    """Thm 4.4 (2): the Jacobian has one strict sign."""
+    TANGENTS = "tangents"
+    """Thm 4.3 and Thm 4.4 (3): the boundary tangents, the boundary type, no self-intersection of the boundary."""
+    PREIMAGE = "preimage-of-0"
+    """Thm 4.4 (1): Phi^-1(0) = {0}."""
+    IMAGE = "image-not-plane"
+    """Thm 4.4 (4): a point outside the image."""
+    CLAIM = "claim"
+    """The boundary type found is the one the rule claims."""
+
+
 class Lattice(enum.StrEnum):
-    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark, Doo–Sabin)."""
+    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark,
+    Doo–Sabin)."""
 
     TRIANGLE = "triangle"
     QUAD = "quad"
@@ -212,6 +253,10 @@ SPECTRUM_CHECKS = ("spectrum", "regularity", "injectivity")
 
 __all__ = [
     "SPECTRUM_CHECKS",
+    "BoundaryCondition",
+    "BoundaryDerivative",
+    "BoundaryStep",
+    "BoundaryType",
     "Centre",
     "CheckVerdict",
     "ConeCondition",
@@ -219,6 +264,10 @@ __all__ = [
     "InjectivityRoute",
     "Lattice",
     "Method",
+    "PairKind",
+    "Part",
+    "PolarArtifact",
+    "Shapes",
     "SpectralCondition",
     "Subdominance",
     "Symmetry",

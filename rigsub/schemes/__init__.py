@@ -26,9 +26,8 @@ from rigsub.subdivision.operators import OPERATORS
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, PatchLayout, Template
 from rigsub.subdivision.rules import Row, Rules, ngon_row, stated, stencils, vertex_row
 
-SCHEMES: dict[str, type[Scheme]] = {
-    cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint, *BOUNDARY_SCHEMES)
-}
+_SHIPPED: tuple[type[Scheme], ...] = (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint, *BOUNDARY_SCHEMES)
+SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in _SHIPPED}
 
 
 def scheme_names() -> list[str]:
@@ -66,6 +65,7 @@ __all__ = [
     "QUAD_RING",
     "SCHEMES",
     "UNIT",
+    "BoundaryScheme",
     "CenterKind",
     "CyclotomicField",
     "Exact",

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from fractions import Fraction
+from typing import ClassVar
 
 from flint import fmpq
 
@@ -55,7 +56,7 @@ class BoundaryScheme(Scheme):
     weight_names: tuple[str, ...] = ()
     base_gamma = fmpq(1, 2)
     """gamma = base_gamma - cos(angle)/4 by default (Loop 1/2, Catmull-Clark 3/8)."""
-    defaults: dict[str, fmpq] = {}
+    defaults: ClassVar[dict[str, fmpq]] = {}
 
     def rules(self, n: int) -> Rules:
         raise RigsubError(f"'{self.name}' is a boundary scheme: it has no rules at an interior vertex")
@@ -74,6 +75,13 @@ class BoundaryScheme(Scheme):
         face = self.param("face_angle")
         if face is not None and not 0 < face < 2:
             raise RigsubError(f"'{self.name}': face_angle (/ pi) must lie in (0, 2), got {face}")
+
+    def corner_angle(self) -> fmpq | None:
+        """The corner angle / pi (default 1/2), or None at a smooth boundary vertex."""
+        if not self.corner:
+            return None
+        theta = self.param("theta")
+        return fmpq(1, 2) if theta is None else theta
 
     def claim(self) -> BoundaryType:
         """The boundary the rule is meant to produce."""
@@ -139,7 +147,7 @@ class LoopBoundary(BoundaryScheme):
     name = "loop-boundary"
     summary = "Loop at a smooth boundary vertex (BGZ Fig. 2, Prop. 5.1): gamma = 1/2 - cos(pi/k)/4"
     weight_names = LOOP_WEIGHTS
-    defaults = {"alpha": fmpq(1, 8), "beta": fmpq(1, 2), "delta": fmpq(1, 8)}
+    defaults: ClassVar[dict[str, fmpq]] = {"alpha": fmpq(1, 8), "beta": fmpq(1, 2), "delta": fmpq(1, 8)}
     parameters = _weights(
         LOOP_WEIGHTS, _MEANING, {"alpha": "1/8", "beta": "1/2", "gamma": "1/2 - cos(pi/k)/4", "delta": "1/8"}
     )
@@ -150,7 +158,7 @@ class LoopCorner(BoundaryScheme):
     vertex = "corner"
     summary = "Loop at a corner of angle theta (BGZ Prop. 5.2): alpha = 0, gamma = 1/2 - cos(theta/k)/4, tension s"
     weight_names = LOOP_WEIGHTS
-    defaults = {"beta": fmpq(1, 2), "delta": fmpq(1, 8)}
+    defaults: ClassVar[dict[str, fmpq]] = {"beta": fmpq(1, 2), "delta": fmpq(1, 8)}
     parameters = (
         *_weights(
             LOOP_WEIGHTS, _MEANING, {"alpha": "0", "beta": "1/2", "gamma": "1/2 - cos(theta/k)/4", "delta": "1/8"}

@@ -214,7 +214,8 @@ def _characteristic_map(
                 values[lab] = arb(0)
         eigenvalue = member.value.exact().refined().ball.real
         values = extend(matrix_ext, values, eigenvalue)
-        data.append(EigenvectorData(member, index, values))
+        normalised = parts.orbits(block_of(member.part))[index][0]
+        data.append(EigenvectorData(member, index, normalised, values))
     patches = build_patches(cx, basis_for(cx.triangular), (data[0].values, data[1].values), matrix_ext)
     return CharacteristicMap((data[0], data[1]), (parity(pair.a), parity(pair.c)), patches)
 

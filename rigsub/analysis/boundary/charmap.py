@@ -74,6 +74,9 @@ class EigenvectorData:
 
     pair_member: PartEigenvalue
     index: int
+    """The coordinate of the eigenvector's reflection part fixed to 1."""
+    normalised: Label
+    """The label of that coordinate (the representative of its orbit)."""
     values: dict[Label, arb]
 
 

@@ -29,7 +29,7 @@ from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import precision
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.truth import Truth
-from rigsub.kernel.vocabulary import Part
+from rigsub.kernel.vocabulary import BoundaryCondition, Part
 from rigsub.subdivision.symmetry.reflection import PARTS, ReflectionSymmetry, block_of
 
 CERTIFIED = "certified"
@@ -77,6 +77,12 @@ class SpectralResult:
     pair: DominantPair | None
     precision: int
     witness: dict[str, Any] = field(default_factory=dict)
+    condition: BoundaryCondition | None = None
+    """The hypothesis that fails (refuted) or was not decided (inconclusive), when one does."""
+    shown: tuple[PartEigenvalue, ...] = ()
+    """The eigenvalues that show it."""
+    jordan: tuple[bool | None, ...] = ()
+    """For each of ``shown``: whether it has a Jordan block in its part (None: not examined)."""
 
 
 def exact_text(ev: Eigenvalue | AlgebraicNumber) -> str:
@@ -184,7 +190,9 @@ def analyse_spectrum(split: ReflectionSymmetry, bits: int = 128, max_bits: int =
             break
         current *= 2
     if result is None:
-        return SpectralResult(INCONCLUSIVE, f"moduli not separated at {current} bits", (), None, current)
+        return SpectralResult(
+            INCONCLUSIVE, f"moduli not separated at {current} bits", (), None, current, condition=BoundaryCondition.TIE
+        )
     return result
 
 
@@ -205,6 +213,8 @@ def _attempt(split: ReflectionSymmetry, bits: int) -> SpectralResult | None:
             None,
             bits,
             {"one_multiplicity": count},
+            BoundaryCondition.UNIT,
+            tuple(ones),
         )
     rest = [e for e in listing if e not in ones]
     for e in rest:
@@ -217,6 +227,8 @@ def _attempt(split: ReflectionSymmetry, bits: int) -> SpectralResult | None:
                 None,
                 bits,
                 {"eigenvalue": exact_text(e.value), "part": e.part},
+                BoundaryCondition.UNIT,
+                (e,),
             )
         if not modulus < 1:
             if same_modulus(e.value.exact(), AlgebraicNumber.of_exact(fmpq(1))) is Truth.TRUE:
@@ -227,10 +239,14 @@ def _attempt(split: ReflectionSymmetry, bits: int) -> SpectralResult | None:
                     None,
                     bits,
                     {"eigenvalue": exact_text(e.value), "part": e.part},
+                    BoundaryCondition.UNIT,
+                    (e,),
                 )
             return None
     if not rest:
-        return SpectralResult(REFUTED, "no subdominant eigenvalue", listed, None, bits)
+        return SpectralResult(
+            REFUTED, "no subdominant eigenvalue", listed, None, bits, condition=BoundaryCondition.PAIR
+        )
     classes = _top_classes(rest)
     if classes is None:
         return None
@@ -290,17 +306,33 @@ def _classify(
                     None,
                     bits,
                     {"eigenvalue": exact_text(e.value), "part": e.part},
+                    BoundaryCondition.POSITIVE_REAL,
+                    (e,),
                 )
             if sign is Truth.UNKNOWN:
                 return SpectralResult(
-                    INCONCLUSIVE, f"realness or sign of {e.describe()} not decided", listed, None, bits
+                    INCONCLUSIVE,
+                    f"realness or sign of {e.describe()} not decided",
+                    listed,
+                    None,
+                    bits,
+                    condition=BoundaryCondition.POSITIVE_REAL,
+                    shown=(e,),
                 )
     m1 = sum(e.multiplicity for e in top)
     if m1 >= 2:
         return _multiple_top(split, listed, top, m1, bound, bits)
     a = top[0]
     if not second:
-        return SpectralResult(REFUTED, "only one eigenvalue besides 1: no dominant pair", listed, None, bits)
+        return SpectralResult(
+            REFUTED,
+            "only one eigenvalue besides 1: no dominant pair",
+            listed,
+            None,
+            bits,
+            condition=BoundaryCondition.PAIR,
+            shown=(a,),
+        )
     m2 = sum(e.multiplicity for e in second)
     if m2 >= 2:
         return _tie(split, listed, a, second, m2, bits)
@@ -313,6 +345,8 @@ def _classify(
             None,
             bits,
             {"parts": [a.part, c.part]},
+            BoundaryCondition.SAME_PART,
+            (a, c),
         )
     pair = DominantPair(DISTINCT, a, c, bound)
     return SpectralResult(
@@ -338,6 +372,8 @@ def _multiple_top(
                 listed,
                 None,
                 bits,
+                condition=BoundaryCondition.JORDAN,
+                shown=tuple(top),
             )
         if any(jordan):
             return SpectralResult(
@@ -349,6 +385,8 @@ def _multiple_top(
                 None,
                 bits,
                 _jordan_witness(top, jordan),
+                BoundaryCondition.JORDAN,
+                *_jordan_shown(top, jordan),
             )
         return SpectralResult(
             REFUTED,
@@ -362,6 +400,8 @@ def _multiple_top(
                 "parts": [e.part for e in top],
                 "multiplicities": [e.multiplicity for e in top],
             },
+            BoundaryCondition.TIE,
+            *_jordan_shown(top, jordan),
         )
     if len(top) == 2:
         a, c = (top[0], top[1]) if top[0].part is Part.ANTISYMMETRIC else (top[1], top[0])
@@ -375,7 +415,15 @@ def _multiple_top(
     member = top[0]
     j = jordan[0]
     if j is None:
-        return SpectralResult(INCONCLUSIVE, f"Jordan structure of {member.describe()} undecided", listed, None, bits)
+        return SpectralResult(
+            INCONCLUSIVE,
+            f"Jordan structure of {member.describe()} undecided",
+            listed,
+            None,
+            bits,
+            condition=BoundaryCondition.JORDAN,
+            shown=(member,),
+        )
     what = "a Jordan block of size 2" if j else "a two-dimensional eigenspace"
     return SpectralResult(
         REFUTED,
@@ -384,6 +432,9 @@ def _multiple_top(
         None,
         bits,
         {"eigenvalue": exact_text(member.value), "part": member.part, "jordan": bool(j)},
+        BoundaryCondition.JORDAN if j else BoundaryCondition.SAME_PART,
+        (member,),
+        (bool(j),),
     )
 
 
@@ -398,7 +449,15 @@ def _tie(
     text = ", ".join(e.describe() for e in second)
     jordan = [_jordan(split, e) for e in second if e.multiplicity >= 2]
     if any(j is None for j in jordan):
-        return SpectralResult(INCONCLUSIVE, f"Jordan structure of lambda_c ({text}) undecided", listed, None, bits)
+        return SpectralResult(
+            INCONCLUSIVE,
+            f"Jordan structure of lambda_c ({text}) undecided",
+            listed,
+            None,
+            bits,
+            condition=BoundaryCondition.JORDAN,
+            shown=tuple(second),
+        )
     if any(jordan):
         return SpectralResult(
             INCONCLUSIVE,
@@ -408,6 +467,8 @@ def _tie(
             None,
             bits,
             _jordan_witness(second, jordan),
+            BoundaryCondition.JORDAN,
+            *_jordan_shown(second, jordan),
         )
     return SpectralResult(
         REFUTED,
@@ -421,7 +482,17 @@ def _tie(
             "parts": [e.part for e in second],
             "multiplicities": [e.multiplicity for e in second],
         },
+        BoundaryCondition.TIE,
+        *_jordan_shown(second, jordan),
     )
+
+
+def _jordan_shown(
+    members: list[PartEigenvalue], jordan: list[bool | None]
+) -> tuple[tuple[PartEigenvalue, ...], tuple[bool | None, ...]]:
+    """The members and whether each has a Jordan block (examined for the multiple ones only)."""
+    decided = iter(jordan)
+    return tuple(members), tuple(next(decided) if e.multiplicity >= 2 else False for e in members)
 
 
 def _jordan_witness(members: list[PartEigenvalue], jordan: list[bool | None]) -> dict[str, Any]:
