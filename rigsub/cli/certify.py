@@ -8,9 +8,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from rigsub.analysis.boundary.certify import BoundaryAnalysis, analyse_rules
 from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
 from rigsub.certificate import build_certificate, write_certificate
+from rigsub.certificate.boundary import build_boundary_certificate, write_boundary_certificate
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
+from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, MARK, TableRows, console, directory_note, results_table, short
 
@@ -20,6 +23,12 @@ METHOD_HELP = (
     "pieces), 'winding' (Bézier Jacobian + Zorin's index) or 'cones' (the cone test on the ∇-differences of the "
     "control net). Certificates record which method proved what."
 )
+
+
+BOUNDARY_STEPS = ("spectrum", "regularity", "boundary", "preimage of 0", "image not the plane", "claim")
+"""The steps of a boundary proof a certify table marks (rigsub.analysis.boundary.certify conditions)."""
+BOUNDARY_COLUMNS = ("k", "λ_a", "λ_c", "pair", "spec", "reg", "4.3", "4.4(1)", "4.4(4)", "claim", "type", "verdict")
+"""The columns of ``certify`` for a boundary scheme."""
 
 
 def add_method_arguments(p: argparse.ArgumentParser) -> None:
@@ -79,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
     object per valence); the exit code says the worst verdict (0 certified, 1 refuted, 3 inconclusive)."""
     scheme, valences, bits, top = certify_options(args)
     out = None if args.no_certificates else output_directory(args.out)
+    if isinstance(scheme, BoundaryScheme):
+        return run_boundary(args, scheme, valences, bits, top, out)
     rows = TableRows()
     written: Path | None = None
     with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
@@ -95,4 +106,42 @@ def run(args: argparse.Namespace) -> int:
     if not args.json:
         title = f"C1 certificates for {scheme.label()}"
         console().print(results_table(rows, title, CERTIFY_COLUMNS, directory_note(written)))
+    return exit_code(rows.verdicts)
+
+
+def boundary_cells(r: BoundaryAnalysis) -> tuple[str, ...]:
+    """lambda_a, lambda_c, the pair's kind, each step's mark, and the boundary type found, for one k."""
+    pair = r.pair
+    marks = tuple(MARK.get(r.conditions[name][0], "-") if name in r.conditions else "-" for name in BOUNDARY_STEPS)
+    return (
+        "-" if pair is None else short(pair.a.value.ball.real, 6),
+        "-" if pair is None else short(pair.c.value.ball.real, 6),
+        "-" if pair is None else str(pair.kind),
+        *marks,
+        "-" if r.outcome is None else str(r.outcome),
+    )
+
+
+def run_boundary(
+    args: argparse.Namespace, scheme: BoundaryScheme, faces: list[int], bits: int, top: int | None, out: Path | None
+) -> int:
+    """``certify`` for a boundary scheme (biermann-grundel-zorin2015): per k the analysis of
+    rigsub.analysis.boundary.certify, a boundary certificate (rigsub.kernel.boundary_model) per k, the table or one
+    JSON object per k; exit codes as for interior schemes."""
+    rows = TableRows()
+    written: Path | None = None
+    with Reporter(len(faces), f"certify {scheme.label()}", args.progress) as reporter:
+        for k in faces:
+            result = analyse_rules(scheme.boundary_rules(k), depth=args.depth, bits=bits, max_bits=top or 1024)
+            if out is not None:
+                path = write_boundary_certificate(build_boundary_certificate(result, scheme), out)
+                result = replace(result, certificate_path=str(path))
+                written = path.parent
+            rows.add(k, result.verdict, result.reason, boundary_cells(result))
+            reporter.finished(f"k={k}", result.verdict)
+            if args.json:
+                print(json.dumps(result.to_json()), flush=True)
+    if not args.json:
+        title = f"C1 certificates for {scheme.label()} (claim: {scheme.claim()} boundary vertex)"
+        console().print(results_table(rows, title, BOUNDARY_COLUMNS, directory_note(written)))
     return exit_code(rows.verdicts)

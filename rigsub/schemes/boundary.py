@@ -58,7 +58,16 @@ class BoundaryScheme(Scheme):
     """gamma = base_gamma - cos(angle)/4 by default (Loop 1/2, Catmull-Clark 3/8)."""
     defaults: ClassVar[dict[str, fmpq]] = {}
 
+    def check_valence(self, n: int) -> None:
+        """k (the number of faces at the boundary vertex) must lie in 1..MAX_FACES."""
+        if not 1 <= n <= MAX_FACES:
+            raise RigsubError(
+                f"valence {n} is not allowed for '{self.name}' (accepted: k = faces at the boundary vertex, "
+                f"integers 1..{MAX_FACES})"
+            )
+
     def rules(self, n: int) -> Rules:
+        """Not defined: a boundary scheme has rules at a boundary vertex only (``boundary_rules``)."""
         raise RigsubError(f"'{self.name}' is a boundary scheme: it has no rules at an interior vertex")
 
     @property

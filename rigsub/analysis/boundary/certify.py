@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from flint import arb
 
@@ -42,6 +43,7 @@ from rigsub.analysis.boundary.spectrum import (
     DominantPair,
     SpectralResult,
     analyse_spectrum,
+    exact_text,
 )
 from rigsub.analysis.boundary.structure import BoundaryFacts, boundary_facts
 from rigsub.analysis.boundary.tangents import TangentResult, analyse_tangents
@@ -77,11 +79,35 @@ class BoundaryAnalysis:
     depth: int = 6
     seconds: float = 0.0
     conditions: dict[str, tuple[str, str]] = field(default_factory=dict)
+    certificate_path: str | None = None
 
     @property
     def pair(self) -> DominantPair | None:
         """The certified dominant pair (None unless the spectrum is certified)."""
         return self.spectrum.pair
+
+    def to_json(self) -> dict[str, Any]:
+        """The result as ``rigsub certify --json`` prints it for a boundary scheme: scheme, faces k, verdict, reason,
+        the claimed and the found boundary type, each step's {verdict, reason}, the dominant pair, precision, depth,
+        seconds, and the certificate file when one was written."""
+        pair = self.pair
+        return {
+            "scheme": self.rules.kind,
+            "name": self.rules.name,
+            "faces": self.rules.k,
+            "verdict": self.verdict,
+            "reason": self.reason,
+            "claim": str(self.rules.claim),
+            "outcome": None if self.outcome is None else str(self.outcome),
+            "checks": {name: {"verdict": v, "reason": r} for name, (v, r) in self.conditions.items()},
+            "pair": None
+            if pair is None
+            else {"kind": pair.kind, "lambda_a": exact_text(pair.a.value), "lambda_c": exact_text(pair.c.value)},
+            "precision": self.precision,
+            "depth": self.depth,
+            "seconds": round(self.seconds, 3),
+            "certificate": self.certificate_path,
+        }
 
     @property
     def claim(self) -> str:
@@ -102,11 +128,16 @@ def analyse(
     ``inconclusive``: something was not decided (the reason says what).
     RigsubError for bad input (one line).
     """
+    return analyse_rules(boundary_rules(kind, k, params), depth=depth, bits=bits)
+
+
+def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_bits: int = 1024) -> BoundaryAnalysis:
+    """``analyse`` for exact rules (rigsub.schemes.boundary.BoundaryScheme.boundary_rules); the spectrum escalates
+    its precision from ``bits`` up to ``max_bits`` where moduli are not separated."""
     start = time.perf_counter()
-    rules = boundary_rules(kind, k, params)
     matrix = build_matrix(rules, NEIGHBOURHOOD)
     parts = ReflectionSymmetry(matrix)
-    spectrum = analyse_spectrum(parts, bits)
+    spectrum = analyse_spectrum(parts, bits, max(bits, max_bits))
     conditions: dict[str, tuple[str, str]] = {"spectrum": (spectrum.verdict, spectrum.reason)}
     base = {
         "rules": rules,
