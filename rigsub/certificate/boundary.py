@@ -54,6 +54,7 @@ from rigsub.kernel.vocabulary import (
     BoundaryType,
     CheckVerdict,
     Lattice,
+    PairKind,
     Part,
     Verdict,
 )
@@ -165,7 +166,7 @@ def _spectrum(s: SpectralResult) -> BoundarySpectrum:
     )
     pair = None
     if s.pair is not None:
-        pair = DominantPair(s.pair.kind, _member(s.pair.a), _member(s.pair.c), s.pair.bound)  # type: ignore[arg-type]
+        pair = DominantPair(PairKind(s.pair.kind), _member(s.pair.a), _member(s.pair.c), s.pair.bound)
     refutation = None
     if s.condition is not None and s.verdict != Verdict.CERTIFIED:
         jordan = s.jordan or (None,) * len(s.shown)

@@ -11,7 +11,7 @@ from pathlib import Path
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
-from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file, scheme_names
+from rigsub.schemes import FileScheme, Scheme, all_scheme_names, load_scheme, scheme_by_name_or_file
 from rigsub.schemes.base import parse_rational
 from rigsub.ui.progress import MODES
 
@@ -132,7 +132,7 @@ def scheme_source(args: argparse.Namespace) -> str:
     name, path = getattr(args, "scheme", None), getattr(args, "scheme_file", None)
     if (name is None) == (path is None):
         raise RigsubError(
-            "give a scheme: a shipped name (" + ", ".join(scheme_names()) + "), a scheme file's path, or "
+            "give a scheme: a shipped name (" + ", ".join(all_scheme_names()) + "), a scheme file's path, or "
             "--scheme-file FILE (one of them)"
         )
     return str(path) if path is not None else str(name)
@@ -247,7 +247,7 @@ def image_path(text: str) -> Path:
 
 
 SCHEME_HELP = (
-    f"a shipped scheme ({', '.join(scheme_names())}) or the path of a scheme file (TOML; README, 'Verify your own "
+    f"a shipped scheme ({', '.join(all_scheme_names())}) or the path of a scheme file (TOML; README, 'Verify your own "
     "scheme')"
 )
 

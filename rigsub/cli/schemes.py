@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.cli.common import EXIT_OK, output_file, parse_params
-from rigsub.schemes import OPERATORS, SCHEMES, export_scheme, load_scheme, scheme_names
+from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme, scheme_names
 from rigsub.schemes.file import NAMED_RULES, PATCHES
 from rigsub.ui.tables import console, plain_table
 
@@ -50,8 +50,8 @@ def run(args: argparse.Namespace) -> int:
     if args.operators:
         return _operators()
     rows = []
-    for name in scheme_names():
-        cls = SCHEMES[name]
+    for name in all_scheme_names():
+        cls = SCHEMES.get(name) or BOUNDARY[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
         rows.append((name, params, cls.summary))
     console().print(plain_table("Shipped schemes", ("name", "parameters", "description"), rows))

@@ -26,21 +26,30 @@ from rigsub.subdivision.operators import OPERATORS
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, PatchLayout, Template
 from rigsub.subdivision.rules import Row, Rules, ngon_row, stated, stencils, vertex_row
 
-_SHIPPED: tuple[type[Scheme], ...] = (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint, *BOUNDARY_SCHEMES)
-SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in _SHIPPED}
+SCHEMES: dict[str, type[Scheme]] = {cls.name: cls for cls in (Loop, LoopWarren, CatmullClark, DooSabin, Midpoint)}
+"""The shipped schemes of interior extraordinary vertices."""
+BOUNDARY: dict[str, type[Scheme]] = {cls.name: cls for cls in BOUNDARY_SCHEMES}
+"""The shipped boundary and corner schemes (biermann-grundel-zorin2015; ``BoundaryScheme``)."""
 
 
 def scheme_names() -> list[str]:
-    """The names of the shipped schemes, sorted (what ``get_scheme`` and the command line accept)."""
+    """The names of the shipped interior schemes, sorted."""
     return sorted(SCHEMES)
 
 
+def all_scheme_names() -> list[str]:
+    """The names of every shipped scheme, interior and boundary, sorted (what ``get_scheme`` accepts)."""
+    return sorted({**SCHEMES, **BOUNDARY})
+
+
 def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
-    """The scheme called ``name`` with exact parameters (strings like '3/8', ints, Fractions or fmpq)."""
-    cls = SCHEMES.get(name)
+    """The scheme called ``name`` (interior or boundary) with exact parameters (strings like '3/8', ints, Fractions
+    or fmpq)."""
+    cls = SCHEMES.get(name) or BOUNDARY.get(name)
     if cls is None:
         raise RigsubError(
-            f"unknown scheme '{name}' (accepted: {', '.join(scheme_names())}, or a scheme file: a path ending in .toml)"
+            f"unknown scheme '{name}' (accepted: {', '.join(all_scheme_names())}, or a scheme file: a path ending in "
+            ".toml)"
         )
     exact = {key: exact_parameter(value, f"parameter '{key}'") for key, value in (params or {}).items()}
     return cls(exact)
@@ -48,7 +57,11 @@ def get_scheme(name: str, params: Mapping[str, object] | None = None) -> Scheme:
 
 def is_scheme_file(text: str) -> bool:
     """Whether a scheme argument names a scheme file (or is one's text) rather than a shipped scheme."""
-    return text not in SCHEMES and (looks_like_text(text) or text.endswith(".toml") or Path(text).is_file())
+    return (
+        text not in SCHEMES
+        and text not in BOUNDARY
+        and (looks_like_text(text) or text.endswith(".toml") or Path(text).is_file())
+    )
 
 
 def scheme_by_name_or_file(text: str | Path, params: Mapping[str, object] | None = None) -> Scheme:
@@ -59,6 +72,7 @@ def scheme_by_name_or_file(text: str | Path, params: Mapping[str, object] | None
 
 
 __all__ = [
+    "BOUNDARY",
     "CENTER",
     "LOOP_RING",
     "OPERATORS",
@@ -78,6 +92,7 @@ __all__ = [
     "Rules",
     "Scheme",
     "Template",
+    "all_scheme_names",
     "export_scheme",
     "get_scheme",
     "is_scheme_file",

@@ -1,0 +1,174 @@
+"""Boundary certificates (rigsub.kernel.boundary_model) and ``rigsub certify`` for boundary schemes, end to end.
+
+References: the exact weights of BGZ Prop. 5.1 / Fig. 5 evaluated with mpmath, the exact eigenvalue 1/2 of the
+dominant pair (BGZ §5.1), and the verdicts of the analysis the certificate records; negative controls (an exact
+tie, a Jordan block, a claimed concave corner without tension) must never be recorded as certified.
+"""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import mpmath
+import pytest
+from flint import acb, fmpq
+
+from rigsub.analysis.boundary.certify import analyse_rules
+from rigsub.certificate.boundary import build_boundary_certificate
+from rigsub.cli import main
+from rigsub.kernel.boundary_model import (
+    BOUNDARY_SCHEMA,
+    BoundaryCertificate,
+    dumps,
+    is_boundary_certificate,
+    read_boundary_certificate,
+)
+from rigsub.kernel.errors import SchemaError
+from rigsub.kernel.vocabulary import BoundaryCondition, BoundaryStep, BoundaryType, PairKind, Part, Verdict
+from rigsub.schemes.boundary import boundary_scheme
+
+
+def _certificate(kind: str, k: int, params: dict[str, str] | None = None) -> BoundaryCertificate:
+    scheme = boundary_scheme(kind, params)
+    return build_boundary_certificate(analyse_rules(scheme.boundary_rules(k)), scheme)
+
+
+def _value(exact: Any) -> mpmath.mpf:
+    """An ExactValue at zeta_N = exp(2 pi i/N), real part, by mpmath (independent of the library's balls)."""
+    zeta = mpmath.exp(2j * mpmath.pi / exact.order)
+    total = sum(mpmath.mpf(int(c.p)) / int(c.q) * zeta**e for e, c in enumerate(exact.coeffs))
+    return mpmath.re(total)
+
+
+@pytest.fixture(scope="module")
+def smooth() -> BoundaryCertificate:
+    return _certificate("loop-boundary", 4)
+
+
+def test_prop_5_1_certificate_records_the_exact_rules_and_pair(smooth: BoundaryCertificate) -> None:
+    mpmath.mp.dps = 50
+    definition = smooth.scheme.definition
+    assert definition.faces == 4 and definition.theta is None and definition.claim is BoundaryType.SMOOTH
+    gamma = _value(definition.weights["gamma"])
+    assert abs(gamma - (mpmath.mpf(1) / 2 - mpmath.cos(mpmath.pi / 4) / 4)) < mpmath.mpf(10) ** -45
+    assert [definition.weights[n].coeffs for n in ("alpha", "beta", "delta")] == [
+        (fmpq(1, 8),),
+        (fmpq(1, 2),),
+        (fmpq(1, 8),),
+    ]
+    assert smooth.claim.verdict is Verdict.CERTIFIED and smooth.claim.outcome is BoundaryType.SMOOTH
+    pair = smooth.spectrum.pair
+    assert pair is not None and pair.kind is PairKind.EQUAL
+    assert {pair.a.part, pair.c.part} == {Part.SYMMETRIC, Part.ANTISYMMETRIC}
+    assert pair.a.exact is not None and pair.a.exact.coeffs == (fmpq(1, 2),)
+    assert pair.bound < pair.c.value
+    assert sum(p.size for p in smooth.spectrum.parts) == 3 * 4 + 3
+    for step in BoundaryStep:
+        assert smooth.claim.checks[step.value] == "certified", step
+    cmap = smooth.characteristic_map
+    assert cmap is not None and cmap.regularity is not None and cmap.injectivity is not None
+    assert len(cmap.regularity.trees) == len(cmap.patches)
+    assert cmap.injectivity.point is not None and cmap.injectivity.separations
+
+
+def test_boundary_certificate_round_trips_through_the_strict_reader(smooth: BoundaryCertificate) -> None:
+    text = dumps(smooth.to_json())
+    data = json.loads(text)
+    assert is_boundary_certificate(data) and data["schema"] == BOUNDARY_SCHEMA
+    back = read_boundary_certificate(text)
+    assert back.scheme == smooth.scheme and back.claim == smooth.claim
+    assert back.scheme.definition.sha256() == smooth.scheme.sha256
+    assert len(back.characteristic_map.patches) == len(smooth.characteristic_map.patches)  # type: ignore[union-attr]
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "message"),
+    [
+        (("schema_version",), 2, "version"),
+        (("faces",), 5, "faces"),
+        (("scheme", "definition", "radius"), 3, "radius"),
+        (("scheme", "definition", "faces"), 0, "faces"),
+        (("scheme", "definition", "claim"), "flat", "claim"),
+        (("claim", "refuted_by"), "nowhere", "refuted_by"),
+        (("spectrum", "pair", "kind"), "triple", "kind"),
+        (("characteristic_map", "tangents", "signs"), [2, 0], "signs"),
+        (("spectrum", "parts"), [], "parts"),
+    ],
+)
+def test_malformed_fields_are_rejected(smooth: BoundaryCertificate, path: tuple[str, ...], value: Any, message: str) -> None:
+    data = json.loads(dumps(smooth.to_json()))
+    target = data
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    with pytest.raises(SchemaError, match=message):
+        read_boundary_certificate(data)
+
+
+def test_an_unknown_field_is_rejected(smooth: BoundaryCertificate) -> None:
+    data = json.loads(dumps(smooth.to_json()))
+    data["spectrum"]["proved_elsewhere"] = True
+    with pytest.raises(SchemaError):
+        read_boundary_certificate(data)
+
+
+def test_exact_tie_refutation_records_its_witnesses() -> None:
+    # unmodified concave corner rule (no tension): lambda_a = 5/8 then beta = 1/2 in both parts (exact tie)
+    cert = _certificate("loop-corner", 3, {"theta": "3/2"})
+    assert cert.claim.verdict is Verdict.REFUTED and cert.claim.refuted_by is BoundaryStep.SPECTRUM
+    refutation = cert.spectrum.refutation
+    assert refutation is not None and refutation.condition is BoundaryCondition.TIE
+    halves = [w for w in refutation.witnesses if w.exact is not None and w.exact.coeffs == (fmpq(1, 2),)]
+    assert {w.part for w in halves} == {Part.SYMMETRIC, Part.ANTISYMMETRIC}
+    assert cert.characteristic_map is None
+
+
+def test_beta_jordan_block_is_inconclusive_with_its_witness() -> None:
+    # gamma = 1/2 at k = 4 makes beta = 1/2 a Jordan block of the antisymmetric part: never certified
+    cert = _certificate("loop-boundary", 4, {"gamma": "1/2"})
+    assert cert.claim.verdict is not Verdict.CERTIFIED
+    refutation = cert.spectrum.refutation
+    assert refutation is not None and refutation.condition is BoundaryCondition.JORDAN
+    (witness,) = refutation.witnesses
+    assert witness.defective is True and witness.multiplicity == 2 and witness.part is Part.ANTISYMMETRIC
+    assert acb(witness.value).overlaps(acb(0.5))
+
+
+def test_concave_corner_with_tension_certified_and_its_angle_recorded() -> None:
+    cert = _certificate("loop-corner", 3, {"theta": "3/2", "s": "1/2"})
+    assert cert.claim.verdict is Verdict.CERTIFIED and cert.claim.outcome is BoundaryType.CONCAVE
+    definition = cert.scheme.definition
+    assert definition.claim is BoundaryType.CONCAVE and definition.tension == Fraction(1, 2) and definition.theta == Fraction(3, 2)
+    assert cert.characteristic_map is not None and cert.characteristic_map.tangents is not None
+    assert cert.characteristic_map.tangents.outcome is BoundaryType.CONCAVE
+
+
+def test_catmull_clark_definition_records_the_affine_weights() -> None:
+    cert = _certificate("catmull-clark-boundary", 3)
+    definition = cert.scheme.definition
+    mpmath.mp.dps = 50
+    gamma = mpmath.mpf(3) / 8 - mpmath.cos(mpmath.pi / 3) / 4
+    eps1 = 1 - gamma - 2 * mpmath.mpf(1) / 16 - 2 * mpmath.mpf(1) / 16
+    assert abs(_value(definition.derived["eps1"]) - eps1) < mpmath.mpf(10) ** -45
+    assert abs(_value(definition.derived["eps2"]) - (1 - mpmath.mpf(1) / 4 - 2 * mpmath.mpf(1) / 4)) < 1e-45
+    assert cert.claim.verdict is Verdict.CERTIFIED
+
+
+def test_cli_certify_boundary_table_json_files_and_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "certs"
+    assert main(["certify", "loop-boundary", "--valence", "1..3", "--out", str(out), "--json"]) == 0
+    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [(r["faces"], r["verdict"], r["outcome"]) for r in lines] == [(k, "certified", "smooth") for k in (1, 2, 3)]
+    files = sorted(p.name for p in out.iterdir())
+    assert files == ["loop-boundary-k1.json", "loop-boundary-k2.json", "loop-boundary-k3.json"]
+    read = read_boundary_certificate((out / files[1]).read_text())
+    assert read.faces == 2 and read.claim.verdict is Verdict.CERTIFIED
+    # refuted (exact tie) -> 1; Jordan block -> inconclusive -> 3; bad k -> usage error 2
+    assert main(["certify", "loop-corner", "--valence", "3", "-p", "theta=3/2", "--no-certificates"]) == 1
+    assert main(["certify", "loop-boundary", "--valence", "4", "-p", "gamma=1/2", "--no-certificates"]) == 3
+    assert main(["certify", "loop-boundary", "--valence", "1001", "--no-certificates"]) == 2
+    text = capsys.readouterr()
+    assert "1..1000" in text.err and "Traceback" not in text.err
