@@ -39,6 +39,12 @@ class Method(enum.StrEnum):
     """umlauf2003 Thm 1 on the ∇-differences of the control net."""
     EXACT_JACOBIAN = "exact-jacobian"
     """An exact zero of the Jacobian: the map is provably not regular."""
+    BGZ_THM_4_4 = "bgz-thm-4.4"
+    """Injectivity at a boundary vertex by biermann-grundel-zorin2015 Thm 4.4: Phi^-1(0) = {0}, a Jacobian of one sign,
+    a boundary image without self-intersections, an image that is not the whole plane."""
+    BGZ_THM_4_3 = "bgz-thm-4.3"
+    """The boundary at a boundary vertex by biermann-grundel-zorin2015 Thm 4.3: its tangents, C1 or a nondegenerate
+    (convex or concave) corner."""
 
 
 class InjectivityRoute(enum.StrEnum):
@@ -47,6 +53,7 @@ class InjectivityRoute(enum.StrEnum):
     COR_4_3 = "cor-4.3"
     WINDING = "winding"
     CONES = "cones"
+    THM_4_4 = "thm-4.4"
 
 
 class Curvature(enum.StrEnum):
@@ -116,10 +123,90 @@ class Symmetry(enum.StrEnum):
 
     ROTATION = "rotation"
     """Rotation of sectors with the reflection (dihedral): Fourier blocks 0..n/2 over Q(zeta_n)."""
+    REFLECTION = "reflection"
+    """The reflection of a boundary vertex's sectors only (biermann-grundel-zorin2015 §3): block 0 the symmetric
+    part, block 1 the antisymmetric part."""
+
+
+class Part(enum.StrEnum):
+    """A part of S under the reflection of a boundary vertex (its blocks 0 and 1)."""
+
+    SYMMETRIC = "symmetric"
+    ANTISYMMETRIC = "antisymmetric"
+
+
+class BoundaryType(enum.StrEnum):
+    """What a boundary vertex of a C1 surface looks like (biermann-grundel-zorin2015 Def. 2.1): a C1 boundary curve,
+    or a nondegenerate corner whose neighbourhood is a quarter (convex) or three quarters (concave) of a disk."""
+
+    SMOOTH = "smooth"
+    CONVEX = "convex"
+    CONCAVE = "concave"
+
+
+class PairKind(enum.StrEnum):
+    """The dominant pair of a boundary vertex (biermann-grundel-zorin2015 Thm 4.2, Thm 4.3): lambda_a > lambda_c
+    (asymmetric scaling) or lambda_a = lambda_c (symmetric scaling), one eigenvector in each reflection part."""
+
+    DISTINCT = "distinct"
+    EQUAL = "equal"
+
+
+class BoundaryDerivative(enum.StrEnum):
+    """The outward derivative of one component of the dominant characteristic map along a boundary ray (Thm 4.3)."""
+
+    ZERO = "zero"
+    """The component vanishes on the whole boundary (exactly: its boundary data are zero)."""
+    POSITIVE = "positive"
+    NEGATIVE = "negative"
+    CHANGES = "changes"
+    """It provably takes both signs (a witness point of the other sign)."""
+    UNDECIDED = "undecided"
+
+
+class BoundaryCondition(enum.StrEnum):
+    """The spectral hypotheses at a boundary vertex (biermann-grundel-zorin2015 §4.1, Thm 4.2), each a refutation
+    kind of a boundary certificate's spectrum."""
+
+    UNIT = "unit"
+    """1 is a simple eigenvalue (of the symmetric part) and every other eigenvalue has modulus < 1."""
+    POSITIVE_REAL = "positive-real"
+    """The two largest remaining eigenvalues lambda_a >= lambda_c are positive real."""
+    TIE = "tie"
+    """No exact tie: lambda_a and lambda_c are each simple in their parts (or lambda_a = lambda_c, one in each part)
+    and every other eigenvalue has modulus strictly below lambda_c."""
+    JORDAN = "jordan"
+    """No Jordan block among the dominant pair (Thm 4.3 (3) cannot occur with the reflection symmetry)."""
+    SAME_PART = "same-part"
+    """lambda_a and lambda_c lie in different reflection parts (else Phi(rho t) = +-Phi(t): not injective)."""
+    PAIR = "pair"
+    """There are two eigenvalues besides 1 at all."""
+
+
+class BoundaryStep(enum.StrEnum):
+    """The steps of a boundary certificate's proof (``claim.checks`` keys), in the order of
+    biermann-grundel-zorin2015 Thm 4.2-4.4."""
+
+    SPECTRUM = "spectrum"
+    BOUNDARY_DATA = "boundary-data"
+    """Phi does not vanish on the whole boundary (exact boundary structure, Thm 4.4 (1))."""
+    MAP = "map"
+    """The dominant eigenvectors enclosed and the Bézier pieces built."""
+    REGULARITY = "regularity"
+    """Thm 4.4 (2): the Jacobian has one strict sign."""
+    TANGENTS = "tangents"
+    """Thm 4.3 and Thm 4.4 (3): the boundary tangents, the boundary type, no self-intersection of the boundary."""
+    PREIMAGE = "preimage-of-0"
+    """Thm 4.4 (1): Phi^-1(0) = {0}."""
+    IMAGE = "image-not-plane"
+    """Thm 4.4 (4): a point outside the image."""
+    CLAIM = "claim"
+    """The boundary type found is the one the rule claims."""
 
 
 class Lattice(enum.StrEnum):
-    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark, Doo–Sabin)."""
+    """The lattice a scheme refines: triangles (Loop, the midpoint scheme) or quadrilaterals (Catmull–Clark,
+    Doo–Sabin)."""
 
     TRIANGLE = "triangle"
     QUAD = "quad"
@@ -166,6 +253,10 @@ SPECTRUM_CHECKS = ("spectrum", "regularity", "injectivity")
 
 __all__ = [
     "SPECTRUM_CHECKS",
+    "BoundaryCondition",
+    "BoundaryDerivative",
+    "BoundaryStep",
+    "BoundaryType",
     "Centre",
     "CheckVerdict",
     "ConeCondition",
@@ -173,6 +264,10 @@ __all__ = [
     "InjectivityRoute",
     "Lattice",
     "Method",
+    "PairKind",
+    "Part",
+    "PolarArtifact",
+    "Shapes",
     "SpectralCondition",
     "Subdominance",
     "Symmetry",
