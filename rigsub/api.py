@@ -26,11 +26,13 @@ from rigsub.analysis.shape import ShapeResult, analyse_shape
 from rigsub.analysis.spectrum import ListedEigenvalue, SpectrumResult, analyse_matrix, analyse_spectrum
 from rigsub.analysis.tune import TuneResult, parse_setting, tune_scheme
 from rigsub.certificate import bind_to_scheme, build_certificate
-from rigsub.certificate.binding import bind_to_file
+from rigsub.certificate.binding import bind_boundary, bind_to_file
+from rigsub.check.boundary.verify import is_boundary_source
 from rigsub.check.report import CheckReport
 from rigsub.check.verify import check_certificate
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
+from rigsub.kernel.boundary_model import read_boundary_certificate
 from rigsub.kernel.errors import RigsubError, SchemaError, Undecided
 from rigsub.kernel.model import read_certificate
 from rigsub.kernel.vocabulary import Verdict
@@ -217,8 +219,15 @@ def check_and_bind(certificate: dict[str, Any] | str, scheme: FileScheme | None 
     if not report.ok:
         return report
     try:
-        parsed = read_certificate(certificate)
-        binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
+        if is_boundary_source(certificate):
+            if scheme is not None:
+                return replace(
+                    report, ok=False, bound=False, binding="boundary certificates bind to shipped schemes only"
+                )
+            binding = bind_boundary(read_boundary_certificate(certificate))
+        else:
+            parsed = read_certificate(certificate)
+            binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
     except SchemaError as err:
         return replace(report, ok=False, bound=False, binding=f"not bound: {err}")
     if binding.bound is False:

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from rigsub.certificate.definition import scheme_definition
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.model import Certificate, Definition
 
@@ -43,6 +44,26 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     if definition.sha256() != scheme.sha256:
         return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at valence {n}")
+
+
+def bind_boundary(certificate: BoundaryCertificate) -> Binding:
+    """A boundary certificate's binding: its definition against the one rigsub builds for the boundary scheme and
+    parameters it names at its k (rigsub.certificate.boundary.boundary_definition)."""
+    from rigsub.certificate.boundary import boundary_definition
+    from rigsub.schemes.boundary import BOUNDARY_SCHEMES, boundary_scheme
+
+    scheme = certificate.scheme
+    name, k = scheme.name, certificate.faces
+    if name not in {cls.name for cls in BOUNDARY_SCHEMES}:
+        return Binding(None, f"user-defined boundary scheme {name!r}: the rules proved are those recorded")
+    try:
+        chosen = boundary_scheme(name, dict(scheme.params))
+        definition = boundary_definition(chosen.boundary_rules(k), chosen.corner_angle())
+    except (RigsubError, ValueError) as err:
+        return Binding(False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}")
+    if definition.sha256() != scheme.sha256:
+        return Binding(False, f"the recorded rules are not rigsub's '{name}' at k = {k}")
+    return Binding(True, f"the rules are rigsub's '{name}' at k = {k}")
 
 
 def bind_to_file(certificate: Certificate, scheme: FileScheme) -> Binding:
@@ -81,4 +102,4 @@ def difference(recorded: Definition, built: Definition) -> str:
     return "their canonical forms differ"
 
 
-__all__ = ["Binding", "bind_to_file", "bind_to_scheme", "difference"]
+__all__ = ["Binding", "bind_boundary", "bind_to_file", "bind_to_scheme", "difference"]

@@ -24,13 +24,12 @@ from typing import Any
 
 from flint import acb, acb_mat, arb, arb_mat, ctx, fmpq
 
+from rigsub.check.algebra import Matrix
 from rigsub.check.boundary.complex import CENTRE, Complex, Label
 from rigsub.check.boundary.reflection import full_vector
-from rigsub.check.algebra import Matrix
 from rigsub.check.boundary.rules import Refinement, solve
-from rigsub.check.numbers import ONE, ZERO, Num
-from rigsub.kernel.errors import Undecided
 from rigsub.check.lattice import U
+from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.pieces import (
     Poly,
     RegularPieces,
@@ -41,6 +40,7 @@ from rigsub.check.pieces import (
     triangle_bernstein,
 )
 from rigsub.check.report import CheckFailure
+from rigsub.kernel.errors import Undecided
 from rigsub.kernel.model import Definition, Patches
 from rigsub.kernel.vocabulary import Centre, Lattice, Template
 

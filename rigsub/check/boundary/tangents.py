@@ -90,12 +90,8 @@ def boundary_facts(
     zeros = []
     for member in (a, c):
         part_block = parts.s_sym if member.part == SYMMETRIC else parts.s_anti
-        if _multiplicity(member, part_block) == 0:
-            zeros.append(True)
-        elif half_block is not None and _multiplicity(member, half_block) == 0:
-            zeros.append(True)
-        else:
-            zeros.append(False)
+        vanishes = _multiplicity(member, part_block) == 0
+        zeros.append(vanishes or (half_block is not None and _multiplicity(member, half_block) == 0))
     rank_one = (half_block is not None and _multiplicity(a, half_block) == 1) or _multiplicity(a, bb) == 1
     return BoundaryFacts(True, half_invariant, (zeros[0], zeros[1]), rank_one, set(b2))
 
@@ -136,7 +132,7 @@ def _at(univariate: dict[int, Any], u: Fraction) -> arb:
 
 
 def _curve_bernstein(univariate: dict[int, Any], lo: Fraction, hi: Fraction) -> list[arb]:
-    return line_bernstein(lambda u: _at(univariate, u), 3, lo, hi)  # type: ignore[no-any-return]
+    return line_bernstein(lambda u: _at(univariate, u), 3, lo, hi)
 
 
 def _replay(

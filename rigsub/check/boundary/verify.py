@@ -319,7 +319,8 @@ class _BoundaryChecker:
         self.verified.append("every eigenvalue of both parts enclosed by the checker; the recorded ones hold")
         if s.verdict.value != pair.verdict:
             raise CheckFailure(
-                f"spectrum.verdict is '{s.verdict.value}', but the checker's spectrum gives '{pair.verdict}' ({pair.reason})"
+                f"spectrum.verdict is '{s.verdict.value}', but the checker's spectrum gives '{pair.verdict}' "
+                f"({pair.reason})"
             )
         if pair.verdict == "certified":
             assert pair.a is not None and pair.c is not None
@@ -355,23 +356,23 @@ class _BoundaryChecker:
             raise CheckFailure(f"a {pair.verdict} spectrum records the failing hypothesis (spectrum.refutation)")
         if s.refutation.condition.value != pair.condition:
             raise CheckFailure(
-                f"spectrum.refutation.condition is '{s.refutation.condition.value}', the checker finds '{pair.condition}' "
-                f"({pair.reason})"
+                f"spectrum.refutation.condition is '{s.refutation.condition.value}', the checker finds "
+                f"'{pair.condition}' ({pair.reason})"
             )
         if pair.verdict == "refuted" and not s.refutation.witnesses and pair.shown:
             raise CheckFailure("spectrum.refutation records no witness eigenvalue")
         for i, w in enumerate(s.refutation.witnesses):
             where = f"spectrum.refutation.witnesses[{i}]"
-            mine = [
+            found = [
                 (e, j)
                 for e, j in zip(pair.shown, pair.defective or (None,) * len(pair.shown), strict=True)
                 if e.part == w.part.value and w.value.overlaps(e.root.ball)
             ]
-            if len(mine) != 1:
+            if len(found) != 1:
                 raise CheckFailure(
                     f"{where} is not an eigenvalue of the {w.part.value} part that shows the condition fails"
                 )
-            e, defective = mine[0]
+            e, defective = found[0]
             inside(w.value, e.root.ball, f"{where}.value")
             if w.multiplicity != e.multiplicity:
                 raise CheckFailure(f"{where}.multiplicity is {w.multiplicity}, the checker finds {e.multiplicity}")
@@ -379,14 +380,11 @@ class _BoundaryChecker:
                 raise CheckFailure(f"{where}.exact is not the eigenvalue's exact value")
             if w.defective is not None and defective is not None and w.defective != defective:
                 raise CheckFailure(f"{where}.defective is {w.defective}, the exact rank says {defective}")
-            if w.defective is not None and defective is None and e.multiplicity >= 2:
-                if w.defective != self._spectrum_jordan(spectrum, e):
-                    raise CheckFailure(f"{where}.defective is {w.defective}, the exact rank says otherwise")
+            if w.defective is not None and defective is None:
+                jordan = e.multiplicity >= 2 and spectrum.jordan(e)
+                if w.defective != jordan:
+                    raise CheckFailure(f"{where}.defective is {w.defective}, the exact rank says {jordan}")
         self.verified.append(f"spectrum {pair.verdict}: {pair.condition} ({pair.reason}), witnesses re-derived")
-
-    @staticmethod
-    def _spectrum_jordan(spectrum: BoundarySpectrum, e: Eigenvalue) -> bool:
-        return spectrum.jordan(e)
 
     # -- the boundary facts --------------------------------------------------------------------------------------------
     def _compare_facts(self, facts: BoundaryFacts) -> None:
@@ -421,7 +419,7 @@ class _BoundaryChecker:
             ball = acb_mat([[x.ball() for x in row] for row in matrix])
             hint = {tuple(lab): acb(v) for lab, v in zip(record.labels, record.entries, strict=False)}
             lam = acb(member.root.ball.real)
-            normalised: Label = tuple(record.normalised)  # type: ignore[assignment]
+            normalised: Label = tuple(record.normalised)
             zeros = facts.zero_labels if zero else set()
             exact_value = member.root.value
             if exact_value is not None:
