@@ -118,10 +118,14 @@ def _isolate(poly: acb_poly) -> list[acb]:
         return isolated(poly)
     except ValueError:
         pass
-    try:
-        return list(poly.roots(maxprec=4 * int(ctx.prec)))
-    except ValueError:
-        raise Undecided("the roots of a square-free factor are not isolated at this precision") from None
+    bits = int(ctx.prec)
+    for tol in (arb(2) ** (-(3 * bits // 4)), arb(2) ** (-(bits // 2)), arb(2) ** (-(bits // 4)), None):
+        try:
+            found = poly.roots(maxprec=4 * bits) if tol is None else poly.roots(tol=tol, maxprec=4 * bits)
+        except ValueError:
+            continue
+        return list(found)
+    raise Undecided("the roots of a square-free factor are not isolated at this precision")
 
 
 @dataclass(frozen=True)
