@@ -117,7 +117,11 @@ def verify_image(inj: Any, claims: MapClaims, parities: tuple[int, int], pair: P
             continue
         square = arb(y[0] * y[0]) * la ** (-2 * m) + arb(y[1] * y[1]) * lc ** (-2 * m)
         if not (square > outer * outer or square < inner * inner):
-            raise CheckFailure(f"{where}.orbit misses the exponent {m}: T^-{m} y0 may lie in the annulus of Phi(Omega)")
+            if square >= inner * inner and square <= outer * outer:
+                raise CheckFailure(
+                    f"{where}.orbit misses the exponent m = {m}: T^-m y0 lies in the annulus of Phi(Omega)"
+                )
+            raise Undecided(f"{where}.orbit: T^-m y0 for m = {m} is not separated from the annulus at this precision")
     covered: dict[tuple[int, int, bool], list[tuple[int, ...]]] = {}
     for i, sep in enumerate(inj.separations):
         place = f"{where}.separations[{i}]"
