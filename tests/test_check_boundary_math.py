@@ -202,11 +202,12 @@ def _regular_rule(cx: Complex, sector: int, x: int, y: int) -> dict[tuple[int, i
 
 
 @pytest.mark.parametrize("triangular", [True, False])
-def test_mirror_extension_reproduces_the_boundary_rules_and_its_own_ghosts(triangular: bool) -> None:
+@pytest.mark.parametrize("k", [1, 2, 6])
+def test_mirror_extension_reproduces_the_boundary_rules_and_its_own_ghosts(triangular: bool, k: int) -> None:
     """The lemma behind the boundary pieces (check.boundary.charmap): on the net extended beyond spoke 0 by its
     ghosts, the regular rules give the true new points next to the boundary (B-spline rules on the spoke) and new
-    ghosts that are again the ghost formula of the new points — exactly, away from the centre."""
-    k = 6
+    ghosts that are again the ghost formula of the new points — exactly, for every new point of norm >= 3 (the
+    templates of the ring's descendants), so by induction the regular pieces are the limit on the boundary cells."""
     rules = loop(k, q(1, 8), q(1, 2), q(3, 8), q(1, 8)) if triangular else catmull_clark(k, q(3, 8))
     cx = rules.complex
     step = Refinement(rules)
@@ -222,7 +223,7 @@ def test_mirror_extension_reproduces_the_boundary_rules_and_its_own_ghosts(trian
     def true_rule(label: object) -> dict[object, fmpq]:
         return {old: w.as_rational() for old, w in step.stencil(label).items()}  # type: ignore[arg-type,misc]
 
-    for x in range(6, 12):
+    for x in range(3, 12):
         for y in (0, 1, 2):
             label = cx.label(0, x, y)
             assert label is not None
