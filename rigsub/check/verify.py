@@ -28,7 +28,7 @@ from typing import Any
 from flint import acb, acb_poly, arb, ctx, fmpq
 
 from rigsub.check.algebra import Matrix
-from rigsub.check.boundary.verify import check_boundary_certificate, is_boundary_source
+from rigsub.check.boundary.verify import boundary_json, check_boundary_certificate
 from rigsub.check.charmap import MapClaims
 from rigsub.check.conditions import Located, SpectralFacts, derive
 from rigsub.check.cones import verify_cones
@@ -64,8 +64,9 @@ GUARD_BITS = 64
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     """Verify a certificate (its JSON text or the parsed JSON). Bad input is a failed check with the reason, never
     an exception; a defect of the checker itself is reported as such, not as a bad certificate."""
-    if is_boundary_source(source):
-        return check_boundary_certificate(source)
+    boundary = boundary_json(source)
+    if boundary is not None:
+        return check_boundary_certificate(boundary)
     start = time.perf_counter()
     certificate: Certificate | None = None
     try:

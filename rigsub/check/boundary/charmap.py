@@ -24,10 +24,11 @@ from typing import Any
 
 from flint import acb, acb_mat, arb, arb_mat, ctx, fmpq
 
-from rigsub.check.algebra import Matrix
+from rigsub.check.algebra import Matrix, rank
 from rigsub.check.boundary.complex import CENTRE, Complex, Label
 from rigsub.check.boundary.reflection import full_vector
 from rigsub.check.boundary.rules import Refinement, solve
+from rigsub.check.eigen import components
 from rigsub.check.lattice import U
 from rigsub.check.numbers import ONE, ZERO, Num
 from rigsub.check.pieces import (
@@ -40,6 +41,7 @@ from rigsub.check.pieces import (
     triangle_bernstein,
 )
 from rigsub.check.report import CheckFailure
+from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.model import Definition, Patches
 from rigsub.kernel.vocabulary import Centre, Lattice, Template
@@ -88,7 +90,7 @@ def regular_pieces(triangular: bool) -> RegularPieces:
 
 
 def _regular_definition(triangular: bool) -> Definition:
-    from rigsub.kernel.encoding import ExactValue
+    """A definition holding only the regular Loop or Catmull–Clark rules, as rigsub.check.pieces reads them."""
 
     def q(text: str) -> ExactValue:
         p, _, d = text.partition("/")
@@ -118,14 +120,6 @@ def _regular_definition(triangular: bool) -> Definition:
         patches=Patches(template, degree, (), 6),
         keeps=None,
     )
-
-
-class Eigenvector:
-    """One dominant eigenvector on N_5 (real balls), as the checker encloses and extends it."""
-
-    def __init__(self, values: dict[Label, acb], eigenvalue: acb) -> None:
-        self.values = values
-        self.eigenvalue = eigenvalue
 
 
 def enclose(
@@ -211,33 +205,94 @@ def extend(
 
 
 def exact_eigenvector(matrix: Matrix, part_labels: list[Label], value: Num, normalised: Label) -> list[Num]:
-    """The exact eigenvector of an eigenvalue in Q(zeta_N) of one part with entry ``normalised`` = 1: the
-    eigen-equations with that entry fixed and one equation dropped, solved exactly (the first nonsingular choice);
-    every equation is then checked exactly. CheckFailure when no such eigenvector exists (the entry vanishes)."""
+    """The exact eigenvector of a simple eigenvalue in Q(zeta_N) of one part, scaled so that the entry at
+    ``normalised`` is 1, solved component by component of S's coupling pattern: 0 on every component that does not
+    depend on the one component C whose block has the eigenvalue (their blocks minus lambda are nonsingular), a null
+    vector of C's block minus lambda on C (exact Gaussian elimination, one entry fixed), then each dependent
+    component from the equations (nonsingular blocks). Every eigen-equation is then checked exactly. CheckFailure
+    when the eigenvalue is not simple there or the normalised entry is 0."""
     if normalised not in part_labels:
         raise CheckFailure(f"the normalised label {list(normalised)} is not a coordinate of its reflection part")
     m = len(part_labels)
-    index = part_labels.index(normalised)
-    shifted = [[matrix[i][j] - (value if i == j else ZERO) for j in range(m)] for i in range(m)]
-    others = [c for c in range(m) if c != index]
-    for dropped in [index, *others]:
-        rows = [r for r in range(m) if r != dropped]
-        system = [[shifted[r][c] for c in others] + [ZERO - shifted[r][index]] for r in rows]
-        solution = solve(system)
-        if solution is None:
-            continue
-        vector = [ONE] * m
-        for col, v in zip(others, solution, strict=True):
-            vector[col] = v
-        for r in range(m):
-            total = ZERO
-            for c in range(m):
-                if not shifted[r][c].is_zero():
-                    total = total + shifted[r][c] * vector[c]
-            if not total.is_zero():
-                raise CheckFailure("the normalised eigenvector does not solve the dropped eigen-equation exactly")
-        return vector
-    raise CheckFailure(f"the eigenvector cannot be normalised at {list(normalised)} (its entry there is 0)")
+    pattern = [{j for j, x in enumerate(row) if not x.is_zero()} for row in matrix]
+    parts = components(pattern)
+    owner = {i: n for n, part in enumerate(parts) for i in part}
+    singular = [n for n, part in enumerate(parts) if _singular(matrix, part, value)]
+    if len(singular) != 1:
+        raise CheckFailure("the eigenvalue is not an eigenvalue of exactly one triangular component of its part")
+    home = singular[0]
+    depends = {n: {owner[j] for i in part for j in pattern[i]} - {n} for n, part in enumerate(parts)}
+    downstream = {home}
+    changed = True
+    while changed:
+        changed = False
+        for n, needs in depends.items():
+            if n not in downstream and needs & downstream:
+                downstream.add(n)
+                changed = True
+    vector = [ZERO] * m
+    block = parts[home]
+    seed = _null_vector([[matrix[r][c] - (value if r == c else ZERO) for c in block] for r in block])
+    for i, v in zip(block, seed, strict=True):
+        vector[i] = v
+    solved = {n for n in range(len(parts)) if n not in downstream} | {home}
+    while len(solved) < len(parts):
+        ready = [n for n in range(len(parts)) if n not in solved and depends[n] <= solved]
+        if not ready:
+            raise CheckFailure("the components of the part are not triangular (checker defect)")
+        for n in ready:
+            part = parts[n]
+            system = []
+            for r in part:
+                rhs = ZERO
+                for c in pattern[r]:
+                    if owner[c] != n and not vector[c].is_zero():
+                        rhs = rhs - matrix[r][c] * vector[c]
+                system.append([matrix[r][c] - (value if r == c else ZERO) for c in part] + [rhs])
+            solution = solve(system)
+            if solution is None:
+                raise CheckFailure("a dependent component's block minus lambda is singular (checker defect)")
+            for i, v in zip(part, solution, strict=True):
+                vector[i] = v
+            solved.add(n)
+    pivot = vector[part_labels.index(normalised)]
+    if pivot.is_zero():
+        raise CheckFailure(f"the eigenvector cannot be normalised at {list(normalised)} (its entry there is 0)")
+    scale = pivot.inverse()
+    vector = [v * scale if not v.is_zero() else v for v in vector]
+    for r in range(m):
+        total = ZERO - value * vector[r]
+        for c in pattern[r]:
+            if not vector[c].is_zero():
+                total = total + matrix[r][c] * vector[c]
+        if not total.is_zero():
+            raise CheckFailure("the eigenvector does not solve the eigen-equations exactly (checker defect)")
+    return vector
+
+
+def _singular(matrix: Matrix, part: list[int], value: Num) -> bool:
+    shifted = [[matrix[r][c] - (value if r == c else ZERO) for c in part] for r in part]
+    return rank(shifted) < len(part)
+
+
+def _null_vector(shifted: Matrix) -> list[Num]:
+    """A nonzero exact null vector of a square matrix of corank 1 (one entry fixed to 1, the rest solved)."""
+    n = len(shifted)
+    if n == 1:
+        return [ONE]
+    for fixed in range(n):
+        others = [c for c in range(n) if c != fixed]
+        for dropped in range(n):
+            rows = [r for r in range(n) if r != dropped]
+            system = [[shifted[r][c] for c in others] + [ZERO - shifted[r][fixed]] for r in rows]
+            solution = solve(system)
+            if solution is None:
+                continue
+            vector = [ONE] * n
+            for c, v in zip(others, solution, strict=True):
+                vector[c] = v
+            return vector
+    raise CheckFailure("the eigenvalue's block has no one-dimensional null space")
 
 
 def extend_exact(
@@ -292,6 +347,7 @@ class MapPieces:
         self.f_c = f_c
         self.exact = exact
         self.pieces = regular_pieces(cx.triangular)
+        self._bases: dict[tuple[int, Cell], dict[Label, dict[tuple[int, int], Any]]] = {}
 
     def weights(self, sector: int, x: int, y: int) -> dict[Label, int]:
         """The (mirror-extended) net at the chart-``sector`` point (x, y) as integer weights of R_k's labels."""
@@ -331,6 +387,12 @@ class MapPieces:
 
     def label_basis(self, sector: int, cell: Cell) -> dict[Label, dict[tuple[int, int], Any]]:
         """Label -> its exact basis polynomial over ``cell`` (ghost points expanded; vanishing ones dropped)."""
+        key = (sector, cell)
+        if key not in self._bases:
+            self._bases[key] = self._label_basis(sector, cell)
+        return self._bases[key]
+
+    def _label_basis(self, sector: int, cell: Cell) -> dict[Label, dict[tuple[int, int], Any]]:
         scaled = tuple((U * x, U * y) for x, y in cell)
         exact: dict[Label, dict[tuple[int, int], Any]] = {}
         for (dx, dy), phi in self.pieces.basis(scaled).items():
@@ -374,9 +436,24 @@ class MapPieces:
         return out
 
 
+_EXACT_BERNSTEIN: dict[tuple[bool, tuple[tuple[tuple[int, int], str], ...]], list[fmpq]] = {}
+_EXACT_BERNSTEIN_LIMIT = 4096
+
+
 def exact_bernstein(poly: dict[tuple[int, int], Any], triangular: bool) -> list[fmpq]:
     """Bernstein coefficients of a rational polynomial on the whole cell, exactly, in ``bernstein``'s order:
-    collocation at the principal lattice and the exact inverse collocation matrix."""
+    collocation at the principal lattice and the exact inverse collocation matrix (cached: the ring's cells share
+    their basis polynomials up to translation)."""
+    key = (triangular, tuple(sorted((k, str(c)) for k, c in poly.items())))
+    found = _EXACT_BERNSTEIN.get(key)
+    if found is None:
+        if len(_EXACT_BERNSTEIN) >= _EXACT_BERNSTEIN_LIMIT:
+            _EXACT_BERNSTEIN.clear()
+        found = _EXACT_BERNSTEIN[key] = _exact_bernstein(poly, triangular)
+    return found
+
+
+def _exact_bernstein(poly: dict[tuple[int, int], Any], triangular: bool) -> list[fmpq]:
 
     def at(s: fmpq, t: fmpq) -> fmpq:
         return sum((fmpq(c) * s**i * t**j for (i, j), c in poly.items()), fmpq(0))

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from flint import fmpq
+
 from rigsub.check.algebra import Matrix
 from rigsub.check.boundary.complex import CENTRE, Complex, Label
 from rigsub.check.numbers import ONE, ZERO, Num
@@ -24,7 +26,7 @@ Stencil = dict[Label, Num]
 
 
 def _q(p: int, q: int = 1) -> Num:
-    return Num.rational(p) if q == 1 else Num.rational(Num.rational(p).poly[0] / q)
+    return Num.rational(fmpq(p, q))
 
 
 @dataclass(frozen=True)

@@ -146,10 +146,6 @@ class Pair:
     others: tuple[Eigenvalue, ...] = ()
 
 
-def eigenvalue_count(roots: list[Root]) -> int:
-    return sum(r.multiplicity for r in roots)
-
-
 class BoundarySpectrum:
     """The checker's eigenvalues of the two parts and the decisions about them."""
 
@@ -219,7 +215,7 @@ class BoundarySpectrum:
                 "refuted",
                 condition,
                 "the double dominant eigenvalue lies in one part",
-                shown=top_tuple(top),
+                shown=tuple(top),
                 defective=(j,),
             )
         a = top[0]
@@ -243,10 +239,6 @@ class BoundarySpectrum:
 
     def _jordan_flags(self, members: list[Eigenvalue]) -> tuple[bool | None, ...]:
         return tuple(self.jordan(e) if e.multiplicity >= 2 else False for e in members)
-
-
-def top_tuple(members: list[Eigenvalue]) -> tuple[Eigenvalue, ...]:
-    return tuple(members)
 
 
 def _positive_real(e: Eigenvalue, values: list[Eigenvalue]) -> bool:
@@ -301,4 +293,4 @@ def _upper(x: arb) -> float:
     return float(x.mid()) + float(x.rad())
 
 
-__all__ = ["ANTISYMMETRIC", "SYMMETRIC", "BoundarySpectrum", "Eigenvalue", "Num", "Pair", "part_roots"]
+__all__ = ["ANTISYMMETRIC", "SYMMETRIC", "BoundarySpectrum", "Eigenvalue", "Pair", "part_roots", "polynomial_roots"]

@@ -60,7 +60,7 @@ def _invariant(step: Refinement, labels: list[Label]) -> bool:
     return all(set(step.stencil(label)) <= inside_set for label in labels)
 
 
-def _block(labels: list[Label], all_labels: list[Label], rows: Matrix, chosen: list[Label]) -> Matrix:
+def _block(all_labels: list[Label], rows: Matrix, chosen: list[Label]) -> Matrix:
     index = {label: i for i, label in enumerate(all_labels)}
     return [[rows[index[r]][index[c]] for c in chosen] for r in chosen]
 
@@ -84,9 +84,9 @@ def boundary_facts(
         return BoundaryFacts(False, False, (False, False), False, set())
     half2, half5 = _boundary(cx, 2, True), _boundary(cx, EXTENDED, True)
     half_invariant = _invariant(step, half2) and _invariant(step, half5)
-    bb = _block(b2, labels, rows, b2)
+    bb = _block(labels, rows, b2)
     parts = split(cx, b2, bb)
-    half_block = _block(half2, labels, rows, half2) if half_invariant else None
+    half_block = _block(labels, rows, half2) if half_invariant else None
     zeros = []
     for member in (a, c):
         part_block = parts.s_sym if member.part == SYMMETRIC else parts.s_anti

@@ -33,7 +33,7 @@ from rigsub.check.boundary.charmap import (
     fundamental_sectors,
     ring_cells,
 )
-from rigsub.check.boundary.complex import CENTRE, Complex, Label
+from rigsub.check.boundary.complex import Complex, Label
 from rigsub.check.boundary.reflection import Parts, split
 from rigsub.check.boundary.rules import BoundaryRules, Refinement, subdivision_matrix
 from rigsub.check.boundary.spectrum import ANTISYMMETRIC, SYMMETRIC, BoundarySpectrum, Eigenvalue, Pair
@@ -62,19 +62,26 @@ VERDICT_OF = {
 }
 
 
-def is_boundary_source(source: str | bytes | dict[str, Any]) -> bool:
-    """Whether a certificate (text or parsed JSON) names the boundary schema (cheap: no full parse of other JSON)."""
+def boundary_json(source: str | bytes | dict[str, Any]) -> dict[str, Any] | None:
+    """The parsed JSON of a certificate that names the boundary schema, else None (text without the schema's name is
+    not parsed here; an oversized or unreadable text is left to the reader's errors)."""
     if isinstance(source, dict):
-        return is_boundary_certificate(source)
+        return source if is_boundary_certificate(source) else None
     if len(source) > MAX_FILE_BYTES:
-        return False
-    head = source[:4096] if isinstance(source, str) else source[:4096].decode("utf-8", "replace")
-    if "rigsub-boundary-certificate" not in head and "rigsub-boundary-certificate" not in str(source[-4096:]):
-        return False
+        return None
+    marker = "rigsub-boundary-certificate"
+    if (marker if isinstance(source, str) else marker.encode()) not in source:  # type: ignore[operator]
+        return None
     try:
-        return is_boundary_certificate(json.loads(source))
+        data = json.loads(source)
     except (ValueError, RecursionError):
-        return False
+        return None
+    return data if is_boundary_certificate(data) else None
+
+
+def is_boundary_source(source: str | bytes | dict[str, Any]) -> bool:
+    """Whether a certificate (text or parsed JSON) names the boundary schema."""
+    return boundary_json(source) is not None
 
 
 def check_boundary_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
@@ -528,18 +535,13 @@ def _match(mine: list[Root], recorded: tuple[Any, ...], where: str, part: str) -
 
 
 def _largest_modulus(others: tuple[Eigenvalue, ...]) -> arb | None:
+    """A ball holding the largest modulus of the eigenvalues (None for none)."""
     if not others:
         return None
     best = abs(others[0].root.ball)
     for e in others[1:]:
-        best = best.max(abs(e.root.ball)) if hasattr(best, "max") else _arb_max(best, abs(e.root.ball))
+        best = best.max(abs(e.root.ball))
     return best
-
-
-def _arb_max(a: arb, b: arb) -> arb:
-    lo = a.lower() if a.lower() > b.lower() else b.lower()
-    hi = a.upper() if a.upper() > b.upper() else b.upper()
-    return arb(lo).union(arb(hi))
 
 
 def _show(checks: dict[str, CheckVerdict]) -> str:
@@ -550,4 +552,4 @@ def _value(x: Any) -> str:
     return "null" if x is None else repr(x.value)
 
 
-__all__ = ["CENTRE", "Label", "check_boundary_certificate", "is_boundary_source"]
+__all__ = ["boundary_json", "check_boundary_certificate", "is_boundary_source"]
