@@ -133,10 +133,26 @@ def _escalating(certificate: BoundaryCertificate) -> tuple[list[str], int]:
             return checker.run(), bits
         except Undecided as err:
             if 2 * bits > cap:
+                if checker.stage == "spectrum" and _claims_undecided_spectrum(certificate):
+                    note = f"the spectrum is not decided at {bits} bits either ({err}): inconclusive, as claimed"
+                    return [note], bits
                 raise CheckFailure(f"not decided at {bits} bits: {err}") from None
         finally:
             ctx.prec = saved
         bits *= 2
+
+
+def _claims_undecided_spectrum(c: BoundaryCertificate) -> bool:
+    """An inconclusive certificate that stops at an undecided spectrum (its only claim: not decided)."""
+    return (
+        c.claim.verdict is Verdict.INCONCLUSIVE
+        and c.spectrum.verdict is Verdict.INCONCLUSIVE
+        and c.spectrum.pair is None
+        and c.claim.checks == {BoundaryStep.SPECTRUM.value: CheckVerdict.INCONCLUSIVE}
+        and c.claim.outcome is None
+        and c.boundary_data is None
+        and c.characteristic_map is None
+    )
 
 
 def _num(value: Any) -> Num:
@@ -204,6 +220,7 @@ class _BoundaryChecker:
         self.labels, self.rows = subdivision_matrix(self.rules)
         self.parts: Parts = split(self.cx, self.labels, self.rows)
         self.step = Refinement(self.rules)
+        self.stage = "definition"
 
     # -- the check at one precision ------------------------------------------------------------------------------------
     def run(self) -> list[str]:
@@ -214,8 +231,10 @@ class _BoundaryChecker:
             f"parts of sizes {len(self.parts.s_sym)} and {len(self.parts.s_anti)}"
         ]
         self.steps: dict[str, CheckVerdict] = {}
+        self.stage = "spectrum"
         spectrum = BoundarySpectrum(self.parts.s_sym, self.parts.s_anti)
         pair = spectrum.pair()
+        self.stage = "claims"
         self._compare_spectrum(spectrum, pair)
         self.steps[BoundaryStep.SPECTRUM.value] = CheckVerdict(pair.verdict)
         if pair.verdict != "certified":
