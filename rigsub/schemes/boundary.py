@@ -72,6 +72,8 @@ class BoundaryScheme(Scheme):
 
     @property
     def corner(self) -> bool:
+        """Whether the rule is for a corner (alpha = 0 by default, a corner angle theta) rather than a smooth
+        boundary vertex."""
         return self.vertex == "corner"
 
     def validate_params(self) -> None:
@@ -153,6 +155,8 @@ _MEANING = {
 
 
 class LoopBoundary(BoundaryScheme):
+    """Loop's rules at a smooth boundary vertex, biermann-grundel-zorin2015 Fig. 2 with the defaults of Prop. 5.1."""
+
     name = "loop-boundary"
     summary = "Loop at a smooth boundary vertex (BGZ Fig. 2, Prop. 5.1): gamma = 1/2 - cos(pi/k)/4"
     weight_names = LOOP_WEIGHTS
@@ -163,6 +167,9 @@ class LoopBoundary(BoundaryScheme):
 
 
 class LoopCorner(BoundaryScheme):
+    """Loop's rules at a corner, biermann-grundel-zorin2015 Fig. 2 with alpha = 0 and the defaults of Prop. 5.2
+    (the tension s of (5.2) for concave corners)."""
+
     name = "loop-corner"
     vertex = "corner"
     summary = "Loop at a corner of angle theta (BGZ Prop. 5.2): alpha = 0, gamma = 1/2 - cos(theta/k)/4, tension s"
@@ -188,6 +195,9 @@ _CC_SHOWN = {"alpha": "1/8", "beta": "1/2", "delta1": "1/16", "delta2": "1/16", 
 
 
 class CatmullClarkBoundary(BoundaryScheme):
+    """Catmull-Clark's rules at a smooth boundary vertex, biermann-grundel-zorin2015 Fig. 5 with the defaults of
+    §5.2."""
+
     name = "catmull-clark-boundary"
     summary = "Catmull-Clark at a smooth boundary vertex (BGZ Fig. 5, §5.2): gamma = 3/8 - cos(pi/k)/4"
     lattice = LatticeKind.QUAD
@@ -198,6 +208,9 @@ class CatmullClarkBoundary(BoundaryScheme):
 
 
 class CatmullClarkCorner(BoundaryScheme):
+    """Catmull-Clark's rules at a corner, biermann-grundel-zorin2015 Fig. 5 with alpha = 0, gamma = 3/8 -
+    cos(theta/k)/4 and the tension s of (5.2)."""
+
     name = "catmull-clark-corner"
     vertex = "corner"
     summary = "Catmull-Clark at a corner of angle theta (BGZ §5.2): alpha = 0, gamma = 3/8 - cos(theta/k)/4, tension s"

@@ -39,6 +39,7 @@ class BoundaryRules:
 
     @property
     def triangular(self) -> bool:
+        """Loop's triangular lattice (else Catmull-Clark's square lattice)."""
         return self.lattice is LatticeKind.TRIANGLE
 
     def weight(self, name: str) -> Exact:

@@ -29,6 +29,7 @@ Orbit = tuple[Label, Label]
 
 
 def block_of(part: Part) -> int:
+    """The block of a part: 0 symmetric, 1 antisymmetric."""
     return PARTS.index(part)
 
 
@@ -88,15 +89,19 @@ class ReflectionSymmetry:
 
     # -- the Symmetry protocol ---------------------------------------------------------------------------------------
     def blocks(self) -> Sequence[int]:
+        """Blocks 0 (symmetric part) and 1 (antisymmetric part)."""
         return (0, 1)
 
     def copies(self, j: int) -> int:
+        """Each part's eigenvalues occur once in S."""
         return 1
 
     def orbit(self, j: int) -> tuple[int, ...]:
+        """A part has no partner block."""
         return (j,)
 
     def exact_block(self, j: int) -> ExactMatrix:
+        """Part j exactly (built once)."""
         return self._blocks[j]
 
     def family(self) -> None:
