@@ -172,3 +172,13 @@ def test_cli_certify_boundary_table_json_files_and_exit_codes(tmp_path: Path, ca
     assert main(["certify", "loop-boundary", "--valence", "1001", "--no-certificates"]) == 2
     text = capsys.readouterr()
     assert "1..1000" in text.err and "Traceback" not in text.err
+
+
+def test_cli_plot_draws_the_boundary_map(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("matplotlib")
+    image = tmp_path / "corner.png"
+    assert main(["plot", "loop-corner", "--valence", "3", "-p", "theta=3/2", "-p", "s=1/2", "--out", str(image)]) == 0
+    assert image.stat().st_size > 10_000 and "concave" in capsys.readouterr().out
+    # no map to draw for an exact tie: a one-line error, exit 2
+    assert main(["plot", "loop-corner", "--valence", "3", "-p", "theta=3/2", "--out", str(image)]) == 2
+    assert "no characteristic map" in capsys.readouterr().err

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
+from rigsub.analysis.boundary.certify import analyse_rules
 from rigsub.analysis.certify import certify_valence
 from rigsub.cli.common import (
     add_scheme_choice,
@@ -17,6 +19,7 @@ from rigsub.cli.common import (
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.schemes import SCHEMES, scheme_names
+from rigsub.schemes.boundary import BoundaryScheme
 
 
 def add_parser(sub: Any) -> None:
@@ -47,6 +50,8 @@ def run(args: argparse.Namespace) -> int:
     if args.rings < 1:
         raise RigsubError(f"--rings {args.rings}: draw at least one ring (accepted: 1 or more)")
     image = image_path(args.out)
+    if isinstance(scheme, BoundaryScheme):
+        return _plot_boundary(scheme, n, bits, image, args.rings)
     if scheme.patch_layout is None:
         drawable = [name for name in scheme_names() if SCHEMES[name].patch_layout is not None]
         raise RigsubError(
@@ -60,5 +65,21 @@ def run(args: argparse.Namespace) -> int:
 
     title = f"characteristic map of {scheme.label()}, n = {n} ({result.verdict})"
     path = plot_characteristic_map(result.proofs.cmap, scheme.patch_layout, image, title, rings=args.rings)
+    print(f"wrote {path} ({result.verdict}: {result.reason})")
+    return exit_code([result.verdict])
+
+
+def _plot_boundary(scheme: BoundaryScheme, k: int, bits: int, image: Path, rings: int) -> int:
+    """Analyse k faces of a boundary scheme and draw its dominant characteristic map (half, quarter or three
+    quarters of a disk); the exit code is the verdict's."""
+    result = analyse_rules(scheme.boundary_rules(k), bits=bits)
+    pair = result.pair
+    if result.characteristic_map is None or pair is None:
+        raise RigsubError(f"no characteristic map at k = {k}: {result.reason}")
+    from rigsub.ui.plot import plot_boundary_map
+
+    scaling = (float(pair.a.value.ball.real.mid()), float(pair.c.value.ball.real.mid()))
+    title = f"characteristic map of {scheme.label()}, k = {k} ({result.verdict}, {result.outcome})"
+    path = plot_boundary_map(result.characteristic_map, scaling, image, title, rings=rings)
     print(f"wrote {path} ({result.verdict}: {result.reason})")
     return exit_code([result.verdict])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import cmath
 from pathlib import Path
 
+from rigsub.analysis.boundary.charmap import CharacteristicMap as BoundaryMap
 from rigsub.analysis.characteristic import CharacteristicMap
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.kernel.errors import RigsubError
@@ -88,6 +89,65 @@ def plot_characteristic_map(
         axis.set_aspect("equal")
         axis.axhline(0, color="0.85", lw=0.5)
         axis.axvline(0, color="0.85", lw=0.5)
+    fig.suptitle(title)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def _boundary_curves(cm: BoundaryMap) -> list[list[tuple[float, float]]]:
+    """Images (f_a, f_c) of the cell edges of every recorded piece of a boundary vertex's characteristic map."""
+    from flint import fmpq
+
+    ts = [fmpq(i, SAMPLES) for i in range(SAMPLES + 1)]
+    curves: list[list[tuple[float, float]]] = []
+    for patch in cm.patches:
+        fa, fc = patch.components
+        if isinstance(fa, TriBezier) and isinstance(fc, TriBezier):
+            for a, b in ((0, 1), (1, 2), (2, 0)):
+                ea, ec = fa.edge(a, b), fc.edge(a, b)
+                curves.append([(_real(ea.evaluate(t)), _real(ec.evaluate(t))) for t in ts])
+        else:
+            assert isinstance(fa, TensorBezier) and isinstance(fc, TensorBezier)
+            for s in (0, 1):
+                fixed = fmpq(s)
+                curves.append([(_real(fa.evaluate(fixed, t)), _real(fc.evaluate(fixed, t))) for t in ts])
+                curves.append([(_real(fa.evaluate(t, fixed)), _real(fc.evaluate(t, fixed))) for t in ts])
+    return curves
+
+
+def _real(z: object) -> float:
+    real = getattr(z, "real", z)
+    return float(real.mid())  # type: ignore[attr-defined]
+
+
+def plot_boundary_map(cm: BoundaryMap, scaling: tuple[float, float], path: Path, title: str, rings: int = 4) -> Path:
+    """Write an image of ``rings`` rings of a boundary vertex's dominant characteristic map Phi = (f_a, f_c)
+    (biermann-grundel-zorin2015 Def. 4.1): the recorded pieces (orange), their mirror images D Phi (blue), each ring
+    scaled by T = diag(lambda_a, lambda_c) (``scaling``); a half disk for a smooth boundary, a quarter or three
+    quarters of a disk at a corner."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise RigsubError("plotting needs matplotlib: pip install 'rigsub[plot]'") from None
+    pa, pc = cm.parities
+    fig, axis = plt.subplots(figsize=(7, 7))
+    curves = _boundary_curves(cm)
+    for m in range(rings):
+        sa, sc = scaling[0] ** m, scaling[1] ** m
+        for mirror, colour in ((False, "tab:orange"), (True, "tab:blue")):
+            da, dc = (pa, pc) if mirror else (1, 1)
+            for curve in curves:
+                axis.plot([da * sa * x for x, _ in curve], [dc * sc * y for _, y in curve], color=colour, lw=0.5)
+    axis.set_title(f"{rings} rings of (f_a, f_c) (recorded pieces orange, mirror images blue)")
+    axis.set_aspect("equal")
+    axis.axhline(0, color="0.85", lw=0.5)
+    axis.axvline(0, color="0.85", lw=0.5)
     fig.suptitle(title)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
