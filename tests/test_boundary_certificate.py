@@ -182,3 +182,17 @@ def test_cli_plot_draws_the_boundary_map(tmp_path: Path, capsys: pytest.CaptureF
     # no map to draw for an exact tie: a one-line error, exit 2
     assert main(["plot", "loop-corner", "--valence", "3", "-p", "theta=3/2", "--out", str(image)]) == 2
     assert "no characteristic map" in capsys.readouterr().err
+
+
+def test_sweep_task_of_a_boundary_scheme_stores_its_certificate() -> None:
+    import zlib
+
+    from rigsub.sweep.tasks import run_task, task_for
+
+    outcome = run_task(task_for(boundary_scheme("loop-boundary"), 2, 128, None, 6, "auto"))
+    assert outcome["verdict"] == "certified" and outcome["traceback"] is None
+    assert json.loads(outcome["lambda_"])["mid"].startswith("0.5")
+    cert = read_boundary_certificate(zlib.decompress(outcome["certificate"]).decode())
+    assert cert.faces == 2 and cert.claim.verdict is Verdict.CERTIFIED
+    refuted = run_task(task_for(boundary_scheme("loop-corner", {"theta": "3/2"}), 3, 128, None, 6, "auto"))
+    assert refuted["verdict"] == "refuted" and refuted["lambda_"] is None

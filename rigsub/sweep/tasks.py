@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+import json
 import os
 import socket
 import time
@@ -11,10 +12,14 @@ import zlib
 from dataclasses import dataclass
 from typing import Any
 
+from rigsub.analysis.boundary.certify import analyse_rules
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
+from rigsub.certificate.boundary import build_boundary_certificate
+from rigsub.kernel.balls import ball_to_json, decimal_digits
 from rigsub.kernel.model import dumps, read_certificate
 from rigsub.schemes import FileScheme, Scheme, get_scheme
+from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.schemes.file import scheme_from_source
 from rigsub.sweep.columns import certificate_columns
 from rigsub.sweep.store import Row, canonical_params, scheme_name
@@ -62,6 +67,8 @@ def run_task(task: Task) -> dict[str, Any]:
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:
         scheme = task.build()
+        if isinstance(scheme, BoundaryScheme):
+            return {**boundary_outcome(scheme, task), "seconds": time.perf_counter() - start, "worker": worker}
         result = certify_valence(
             scheme, task.valence, prec=task.prec, max_prec=task.max_prec, depth=task.depth, method=task.method
         )
@@ -89,6 +96,31 @@ def run_task(task: Task) -> dict[str, Any]:
         }
     except Exception as err:  # a defect or an unexpected input: recorded, the sweep goes on
         return failure(f"{type(err).__name__}: {err}", traceback.format_exc(), time.perf_counter() - start, worker)
+
+
+def boundary_outcome(scheme: BoundaryScheme, task: Task) -> dict[str, Any]:
+    """The row fields of one k of a boundary scheme (biermann-grundel-zorin2015): its verdict, lambda_a as the row's
+    lambda (mu, p* and curvature do not apply), and its boundary certificate, compressed."""
+    result = analyse_rules(
+        scheme.boundary_rules(task.valence), depth=task.depth, bits=task.prec, max_bits=task.max_prec or 1024
+    )
+    text = dumps(build_boundary_certificate(result, scheme).to_json())
+    pair = result.pair
+    lambda_ = (
+        None if pair is None else json.dumps(ball_to_json(pair.a.value.ball.real, decimal_digits(result.precision)))
+    )
+    return {
+        "verdict": result.verdict,
+        "reason": result.reason,
+        "lambda_": lambda_,
+        "mu": None,
+        "p_star": None,
+        "curvature": None,
+        "precision": result.precision,
+        "depth": result.depth,
+        "certificate": zlib.compress(text.encode()),
+        "traceback": None,
+    }
 
 
 def failure(reason: str, trace: str, seconds: float = 0.0, worker: str = "-") -> dict[str, Any]:
