@@ -12,6 +12,7 @@ before any work starts; the checks are those of the command line (``rigsub.optio
 
 from __future__ import annotations
 
+import json
 import keyword
 from collections.abc import Sequence
 from dataclasses import replace
@@ -26,11 +27,12 @@ from rigsub.analysis.shape import ShapeResult, analyse_shape
 from rigsub.analysis.spectrum import ListedEigenvalue, SpectrumResult, analyse_matrix, analyse_spectrum
 from rigsub.analysis.tune import TuneResult, parse_setting, tune_scheme
 from rigsub.certificate import bind_to_scheme, build_certificate
-from rigsub.certificate.binding import bind_to_file
+from rigsub.certificate.binding import bind_boundary, bind_to_file
 from rigsub.check.report import CheckReport
 from rigsub.check.verify import check_certificate
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
+from rigsub.kernel.boundary_model import is_boundary_certificate, read_boundary_certificate
 from rigsub.kernel.errors import RigsubError, SchemaError, Undecided
 from rigsub.kernel.model import read_certificate
 from rigsub.kernel.vocabulary import Verdict
@@ -217,9 +219,15 @@ def check_and_bind(certificate: dict[str, Any] | str, scheme: FileScheme | None 
     if not report.ok:
         return report
     try:
-        parsed = read_certificate(certificate)
-        binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
-    except SchemaError as err:
+        data = json.loads(certificate) if isinstance(certificate, str) else certificate
+        if is_boundary_certificate(data):
+            if scheme is not None:
+                raise SchemaError("a boundary certificate binds to rigsub's boundary schemes, not to a scheme file")
+            binding = bind_boundary(read_boundary_certificate(data))
+        else:
+            parsed = read_certificate(certificate)
+            binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
+    except (SchemaError, ValueError) as err:
         return replace(report, ok=False, bound=False, binding=f"not bound: {err}")
     if binding.bound is False:
         return replace(report, ok=False, bound=False, binding=binding.note, reasons=(f"binding: {binding.note}",))

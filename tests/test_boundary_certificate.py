@@ -196,3 +196,26 @@ def test_sweep_task_of_a_boundary_scheme_stores_its_certificate() -> None:
     assert cert.faces == 2 and cert.claim.verdict is Verdict.CERTIFIED
     refuted = run_task(task_for(boundary_scheme("loop-corner", {"theta": "3/2"}), 3, 128, None, 6, "auto"))
     assert refuted["verdict"] == "refuted" and refuted["lambda_"] is None
+
+
+def test_binding_ties_a_boundary_certificate_to_rigsubs_rules(smooth: BoundaryCertificate) -> None:
+    from dataclasses import replace
+
+    from rigsub.certificate.binding import bind_boundary
+
+    assert bind_boundary(smooth).bound is True
+    # the same recorded rules under other parameters (Hoppe's beta) or another k are not rigsub's
+    other = replace(smooth, scheme=replace(smooth.scheme, params={"beta": "5/8"}))
+    assert bind_boundary(other).bound is False
+    moved = replace(smooth, faces=5)
+    assert bind_boundary(moved).bound is False
+    unknown = replace(smooth, scheme=replace(smooth.scheme, name="loop"))
+    assert bind_boundary(unknown).bound is False
+
+
+def test_sweep_row_columns_are_recomputed_from_the_boundary_certificate(smooth: BoundaryCertificate) -> None:
+    from rigsub.sweep.columns import boundary_certificate_columns
+
+    columns = boundary_certificate_columns(read_boundary_certificate(dumps(smooth.to_json())))
+    assert columns["verdict"] == "certified" and columns["mu"] is None and columns["curvature"] is None
+    assert mpmath.mpf(json.loads(columns["lambda_"])["mid"]) == mpmath.mpf(1) / 2

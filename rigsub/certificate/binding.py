@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from rigsub.certificate.definition import scheme_definition
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.model import Certificate, Definition
 
@@ -43,6 +44,29 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     if definition.sha256() != scheme.sha256:
         return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at valence {n}")
+
+
+def bind_boundary(certificate: BoundaryCertificate) -> Binding:
+    """Compare a boundary certificate's definition with the one rigsub builds for the boundary scheme and parameters
+    it names at its k (rigsub.certificate.boundary.boundary_definition)."""
+    from rigsub.certificate.boundary import boundary_definition
+    from rigsub.schemes import BOUNDARY, get_scheme
+    from rigsub.schemes.boundary import BoundaryScheme
+
+    scheme = certificate.scheme
+    name, params, k = scheme.name, dict(scheme.params), certificate.faces
+    if name not in BOUNDARY:
+        return Binding(False, f"'{name}' is not one of rigsub's boundary schemes ({', '.join(sorted(BOUNDARY))})")
+    try:
+        chosen = get_scheme(name, params)
+        assert isinstance(chosen, BoundaryScheme)
+        chosen.check_valence(k)
+        definition = boundary_definition(chosen.boundary_rules(k), chosen.corner_angle())
+    except (RigsubError, ValueError) as err:
+        return Binding(False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}")
+    if definition.sha256() != scheme.sha256:
+        return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at k = {k}")
+    return Binding(True, f"the rules are rigsub's '{chosen.label()}' at k = {k}")
 
 
 def bind_to_file(certificate: Certificate, scheme: FileScheme) -> Binding:

@@ -14,10 +14,11 @@ from pathlib import Path
 from rigsub.api import check_and_bind
 from rigsub.check.files import Unreadable, certificate_paths, read_bounded
 from rigsub.check.report import CheckReport
+from rigsub.kernel.boundary_model import BoundaryCertificate, is_boundary_certificate, read_boundary_certificate
 from rigsub.kernel.errors import RigsubError, SchemaError
-from rigsub.kernel.model import read_certificate
+from rigsub.kernel.model import Certificate, read_certificate
 from rigsub.schemes.file import FileScheme, scheme_from_source
-from rigsub.sweep.columns import BOUND, certificate_columns
+from rigsub.sweep.columns import BOUND, boundary_certificate_columns, certificate_columns
 from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
 from rigsub.sweep.store import Row, Store, scheme_name
 from rigsub.sweep.tasks import ERROR
@@ -98,18 +99,24 @@ def bind_row(report: CheckReport, row: Row, text: bytes | str) -> CheckReport:
     """A verified certificate must say what its store row says: scheme, parameters, valence, and every bound column
     (verdict, reason, lambda, mu, p*, curvature, precision, depth), recomputed from the certificate."""
     try:
-        certificate = read_certificate(text)
-    except SchemaError as err:
+        certificate: Certificate | BoundaryCertificate
+        if is_boundary_certificate(json.loads(text)):
+            certificate = read_boundary_certificate(text)
+            expected = boundary_certificate_columns(certificate)
+            claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.faces)
+        else:
+            certificate = read_certificate(text)
+            expected = certificate_columns(certificate)
+            claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
+    except (SchemaError, ValueError) as err:
         return replace(report, ok=False, reasons=(f"the row's certificate is unreadable: {err}",))
     stored = (scheme_name(row.scheme), json.loads(row.params), row.valence)
-    claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
     if stored != claimed:
         return replace(
             report,
             ok=False,
             reasons=(f"the store row is for {stored}, its certificate for {claimed}",),
         )
-    expected = certificate_columns(certificate)
     for column in BOUND:
         value = getattr(row, column)
         if value != expected[column]:

@@ -7,6 +7,7 @@ import json
 from typing import Any
 
 from rigsub.kernel.balls import ball_to_json, decimal_digits
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.model import Certificate
 
 BOUND = ("verdict", "reason", "lambda_", "mu", "p_star", "curvature", "precision", "depth")
@@ -33,6 +34,23 @@ def certificate_columns(certificate: Certificate) -> dict[str, Any]:
         "mu": None if spectrum is None else ball(spectrum.mu),
         "p_star": None if spectrum is None else ball(spectrum.p_star),
         "curvature": None if spectrum is None else spectrum.curvature.value,
+        "precision": certificate.precision,
+        "depth": certificate.depth,
+    }
+
+
+def boundary_certificate_columns(certificate: BoundaryCertificate) -> dict[str, Any]:
+    """The bound columns of a boundary scheme's row (biermann-grundel-zorin2015), from its boundary certificate:
+    lambda_a of the dominant pair as the row's lambda; mu, p* and curvature do not apply (None)."""
+    pair = certificate.spectrum.pair
+    lambda_ = None if pair is None else json.dumps(ball_to_json(pair.a.value, decimal_digits(certificate.precision)))
+    return {
+        "verdict": certificate.claim.verdict.value,
+        "reason": certificate.claim.reason,
+        "lambda_": lambda_,
+        "mu": None,
+        "p_star": None,
+        "curvature": None,
         "precision": certificate.precision,
         "depth": certificate.depth,
     }

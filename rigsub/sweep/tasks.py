@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import datetime
-import json
 import os
 import socket
 import time
@@ -16,12 +15,12 @@ from rigsub.analysis.boundary.certify import analyse_rules
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
 from rigsub.certificate.boundary import build_boundary_certificate
-from rigsub.kernel.balls import ball_to_json, decimal_digits
+from rigsub.kernel.boundary_model import read_boundary_certificate
 from rigsub.kernel.model import dumps, read_certificate
 from rigsub.schemes import FileScheme, Scheme, get_scheme
 from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.schemes.file import scheme_from_source
-from rigsub.sweep.columns import certificate_columns
+from rigsub.sweep.columns import boundary_certificate_columns, certificate_columns
 from rigsub.sweep.store import Row, canonical_params, scheme_name
 from rigsub.version import __version__
 
@@ -99,28 +98,14 @@ def run_task(task: Task) -> dict[str, Any]:
 
 
 def boundary_outcome(scheme: BoundaryScheme, task: Task) -> dict[str, Any]:
-    """The row fields of one k of a boundary scheme (biermann-grundel-zorin2015): its verdict, lambda_a as the row's
-    lambda (mu, p* and curvature do not apply), and its boundary certificate, compressed."""
+    """The row fields of one k of a boundary scheme (biermann-grundel-zorin2015): the bound columns read back from its
+    boundary certificate (``boundary_certificate_columns``) and the certificate, compressed."""
     result = analyse_rules(
         scheme.boundary_rules(task.valence), depth=task.depth, bits=task.prec, max_bits=task.max_prec or 1024
     )
     text = dumps(build_boundary_certificate(result, scheme).to_json())
-    pair = result.pair
-    lambda_ = (
-        None if pair is None else json.dumps(ball_to_json(pair.a.value.ball.real, decimal_digits(result.precision)))
-    )
-    return {
-        "verdict": result.verdict,
-        "reason": result.reason,
-        "lambda_": lambda_,
-        "mu": None,
-        "p_star": None,
-        "curvature": None,
-        "precision": result.precision,
-        "depth": result.depth,
-        "certificate": zlib.compress(text.encode()),
-        "traceback": None,
-    }
+    columns = boundary_certificate_columns(read_boundary_certificate(text))
+    return {**columns, "certificate": zlib.compress(text.encode()), "traceback": None}
 
 
 def failure(reason: str, trace: str, seconds: float = 0.0, worker: str = "-") -> dict[str, Any]:
