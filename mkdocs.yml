@@ -21,6 +21,7 @@ nav:
   - Guides:
       - Usage: guides/usage.md
       - Verify your own scheme: guides/own-scheme.md
+      - Boundaries and corners: guides/boundary.md
       - The library: guides/library.md
       - How the spectrum is certified: guides/spectrum.md
       - How the map is certified: guides/map.md

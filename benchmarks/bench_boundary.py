@@ -5,6 +5,8 @@ certified analysis (rigsub.analysis.boundary.certify.analyse_rules: exact S, cer
 4.4; the same call ``rigsub certify`` makes), the time of numpy.linalg.eigvals on the same S in float64 (a baseline
 that proves nothing), and their ratio. The growth exponent p is the least-squares slope of log(time) against log(k)
 over k >= 10 (time ~ k^p). Run in one process after a warm-up (the Bézier conversions are derived once per process).
+Times are CPU times of this process (time.process_time, numpy restricted to one thread), so that a machine shared
+with other work changes them less than wall-clock times.
 
     python benchmarks/bench_boundary.py [--kmax 50] [--repeats 3]
 """
@@ -13,8 +15,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 
@@ -38,21 +44,21 @@ def float_matrix(kind: str, k: int) -> np.ndarray:
 
 
 def eig_time(matrix: np.ndarray, repeats: int) -> float:
-    """Median time of numpy.linalg.eigvals (each sample repeated until it lasts about 10 ms)."""
+    """Median time of numpy.linalg.eigvals (each sample repeated until it lasts about 50 ms of CPU)."""
     loops = 1
     while True:
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(loops):
             np.linalg.eigvals(matrix)
-        if time.perf_counter() - start > 0.01:
+        if time.process_time() - start > 0.05:
             break
         loops *= 4
     samples = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(loops):
             np.linalg.eigvals(matrix)
-        samples.append((time.perf_counter() - start) / loops)
+        samples.append((time.process_time() - start) / loops)
     return statistics.median(samples)
 
 
@@ -81,9 +87,9 @@ def main() -> None:
         ks, times, total = [], [], 0.0
         verdicts: dict[str, int] = {}
         for k in range(1, args.kmax + 1):
-            start = time.perf_counter()
+            start = time.process_time()
             result = analyse_rules(boundary_scheme(kind).boundary_rules(k))
-            elapsed = time.perf_counter() - start
+            elapsed = time.process_time() - start
             ks.append(k)
             times.append(elapsed)
             total += elapsed

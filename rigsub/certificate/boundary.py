@@ -65,6 +65,7 @@ from rigsub.version import versions
 
 STEP_OF_CONDITION = {
     "spectrum": BoundaryStep.SPECTRUM,
+    "boundary data": BoundaryStep.BOUNDARY_DATA,
     "boundary": BoundaryStep.TANGENTS,
     "map": BoundaryStep.MAP,
     "regularity": BoundaryStep.REGULARITY,
@@ -134,11 +135,8 @@ def write_boundary_certificate(certificate: BoundaryCertificate, directory: Path
 
 def _claim(result: BoundaryAnalysis) -> BoundaryClaim:
     checks = {STEP_OF_CONDITION[name].value: CheckVerdict(verdict) for name, (verdict, _) in result.conditions.items()}
-    if result.facts is not None:
-        vanishing = result.facts.zero == (True, True)
-        checks[BoundaryStep.BOUNDARY_DATA.value] = CheckVerdict.REFUTED if vanishing else CheckVerdict.CERTIFIED
-        if vanishing:
-            checks.pop(BoundaryStep.TANGENTS.value, None)
+    if result.facts is not None and BoundaryStep.BOUNDARY_DATA.value not in checks:
+        checks[BoundaryStep.BOUNDARY_DATA.value] = CheckVerdict.CERTIFIED
     if result.characteristic_map is not None:
         checks[BoundaryStep.MAP.value] = CheckVerdict.CERTIFIED
     refuted_by = None

@@ -25,9 +25,31 @@ METHOD_HELP = (
 )
 
 
-BOUNDARY_STEPS = ("spectrum", "regularity", "boundary", "preimage of 0", "image not the plane", "claim")
+BOUNDARY_STEPS = (
+    "spectrum",
+    "boundary data",
+    "regularity",
+    "boundary",
+    "preimage of 0",
+    "image not the plane",
+    "claim",
+)
 """The steps of a boundary proof a certify table marks (rigsub.analysis.boundary.certify conditions)."""
-BOUNDARY_COLUMNS = ("k", "λ_a", "λ_c", "pair", "spec", "reg", "4.3", "4.4(1)", "4.4(4)", "claim", "type", "verdict")
+BOUNDARY_COLUMNS = (
+    "k",
+    "λ_a",
+    "λ_c",
+    "pair",
+    "spec",
+    "bdry",
+    "reg",
+    "4.3",
+    "4.4(1)",
+    "4.4(4)",
+    "claim",
+    "type",
+    "verdict",
+)
 """The columns of ``certify`` for a boundary scheme."""
 
 
@@ -137,7 +159,7 @@ def run_boundary(
                 path = write_boundary_certificate(build_boundary_certificate(result, scheme), out)
                 result = replace(result, certificate_path=str(path))
                 written = path.parent
-            rows.add(k, result.verdict, result.reason, boundary_cells(result))
+            rows.add(k, result.verdict, result.reason, boundary_cells(result), key="k")
             reporter.finished(f"k={k}", result.verdict)
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)

@@ -52,14 +52,15 @@ class TableRows:
     verdicts: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
-    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...]) -> None:
+    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...], key: str = "n") -> None:
         """Add one valence's row: its cells (with characters the stream lacks replaced), the verdict coloured, and a
-        note under the table with the reason when it is not certified."""
+        note under the table with the reason when it is not certified (``key``: the valence's name in the note, k for
+        the faces of a boundary vertex)."""
         style = STYLE[verdict]
         self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
         self.verdicts.append(verdict)
         if verdict != "certified":
-            self.notes.append(f"n={valence}: {reason}")
+            self.notes.append(f"{key}={valence}: {reason}")
 
 
 def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = ()) -> Table:

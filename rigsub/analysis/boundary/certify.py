@@ -158,7 +158,7 @@ def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_
     matrix_ext = build_matrix(rules, EXTENDED_RADIUS)
     facts = boundary_facts(matrix, matrix_ext, pair.a, pair.c)
     if facts.zero == (True, True):
-        conditions["boundary"] = (REFUTED, "both dominant components vanish on the boundary")
+        conditions["boundary data"] = (REFUTED, "both dominant components vanish on the boundary")
         return finish(
             REFUTED,
             "Phi vanishes on the whole boundary (exactly: "
