@@ -180,3 +180,50 @@ def test_cli_certify_boundary_table_json_files_and_exit_codes(
     assert main(["certify", "loop-boundary", "--valence", "1001", "--no-certificates"]) == 2
     text = capsys.readouterr()
     assert "1..1000" in text.err and "Traceback" not in text.err
+
+
+def test_cli_plot_draws_the_boundary_map(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("matplotlib")
+    image = tmp_path / "corner.png"
+    assert main(["plot", "loop-corner", "--valence", "3", "-p", "theta=3/2", "-p", "s=1/2", "--out", str(image)]) == 0
+    assert image.stat().st_size > 10_000 and "concave" in capsys.readouterr().out
+    # no map to draw for an exact tie: a one-line error, exit 2
+    assert main(["plot", "loop-corner", "--valence", "3", "-p", "theta=3/2", "--out", str(image)]) == 2
+    assert "no characteristic map" in capsys.readouterr().err
+
+
+def test_sweep_task_of_a_boundary_scheme_stores_its_certificate() -> None:
+    import zlib
+
+    from rigsub.sweep.tasks import run_task, task_for
+
+    outcome = run_task(task_for(boundary_scheme("loop-boundary"), 2, 128, None, 6, "auto"))
+    assert outcome["verdict"] == "certified" and outcome["traceback"] is None
+    assert json.loads(outcome["lambda_"])["mid"].startswith("0.5")
+    cert = read_boundary_certificate(zlib.decompress(outcome["certificate"]).decode())
+    assert cert.faces == 2 and cert.claim.verdict is Verdict.CERTIFIED
+    refuted = run_task(task_for(boundary_scheme("loop-corner", {"theta": "3/2"}), 3, 128, None, 6, "auto"))
+    assert refuted["verdict"] == "refuted" and refuted["lambda_"] is None
+
+
+def test_binding_ties_a_boundary_certificate_to_rigsubs_rules(smooth: BoundaryCertificate) -> None:
+    from dataclasses import replace
+
+    from rigsub.certificate.binding import bind_boundary
+
+    assert bind_boundary(smooth).bound is True
+    # the same recorded rules under other parameters (Hoppe's beta) or another k are not rigsub's
+    other = replace(smooth, scheme=replace(smooth.scheme, params={"beta": "5/8"}))
+    assert bind_boundary(other).bound is False
+    moved = replace(smooth, faces=5)
+    assert bind_boundary(moved).bound is False
+    unknown = replace(smooth, scheme=replace(smooth.scheme, name="loop"))
+    assert bind_boundary(unknown).bound is False
+
+
+def test_sweep_row_columns_are_recomputed_from_the_boundary_certificate(smooth: BoundaryCertificate) -> None:
+    from rigsub.sweep.columns import boundary_certificate_columns
+
+    columns = boundary_certificate_columns(read_boundary_certificate(dumps(smooth.to_json())))
+    assert columns["verdict"] == "certified" and columns["mu"] is None and columns["curvature"] is None
+    assert mpmath.mpf(json.loads(columns["lambda_"])["mid"]) == mpmath.mpf(1) / 2
