@@ -49,6 +49,7 @@ class BoundaryRules:
 
     @property
     def complex(self) -> Complex:
+        """The complex R_k these rules act on."""
         return Complex(self.triangular, self.k)
 
 

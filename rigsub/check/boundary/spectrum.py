@@ -49,6 +49,7 @@ class Eigenvalue:
 
     @property
     def multiplicity(self) -> int:
+        """Its exact algebraic multiplicity in its part."""
         return self.root.multiplicity
 
 
@@ -154,6 +155,7 @@ class BoundarySpectrum:
         self.roots = {SYMMETRIC: part_roots(s_sym), ANTISYMMETRIC: part_roots(s_anti)}
 
     def all(self) -> list[Eigenvalue]:
+        """Every distinct eigenvalue of each part (symmetric part first)."""
         return [Eigenvalue(p, r) for p in (SYMMETRIC, ANTISYMMETRIC) for r in self.roots[p]]
 
     def jordan(self, value: Eigenvalue) -> bool:
