@@ -103,6 +103,12 @@ def polynomial_roots(p: Poly) -> list[Root]:
     else:
         rest = p
     if len(rest) > 1:
+        try:  # disjoint isolating balls, one per degree, prove the cofactor square-free without Yun's gcds
+            balls = _isolate(ball_poly(rest)) if len(rest) > 2 else []
+        except Undecided:
+            balls = []
+        if len(balls) == len(rest) - 1:
+            return out + [Root(b, 1, None, None, rest) for b in balls]
         for factor, multiplicity in squarefree_factors(rest):
             if len(factor) == 2:
                 value = ZERO - factor[0]
