@@ -381,3 +381,43 @@ def test_certified_verdicts_for_failing_rules_are_rejected() -> None:
     # the untensioned corner's own certificate claimed certified
     forged = _claim(untensioned, verdict=Verdict.CERTIFIED, refuted_by=None)
     rejected(forged, "claim")
+
+
+def test_tampered_layout_fields_are_rejected() -> None:
+    """The remaining fields: part sizes, eigenvector labels, patch sectors and cells, f_c, separation mirrors,
+    paths and patches, the recorded truths of Thm 4.4 (1) and (4), and the depth the trees stand on."""
+    c = smooth()
+    parts = list(c.spectrum.parts)
+    parts[1] = replace(parts[1], size=parts[1].size + 1)
+    rejected(_spectrum(c, parts=tuple(parts)), "spectrum.parts[1].size")
+    cm = c.characteristic_map
+    assert cm is not None and cm.injectivity is not None
+    vector = cm.eigenvectors[1]
+    relabelled = replace(vector, labels=(*vector.labels[:-1], (0, 9, 9)))
+    rejected(_map(c, eigenvectors=(cm.eigenvectors[0], relabelled)), "characteristic_map.eigenvectors[1].labels")
+    patch = cm.patches[2]
+    moved = (*cm.patches[:2], replace(patch, sector=patch.sector + 1), *cm.patches[3:])
+    rejected(_map(c, patches=moved), "characteristic_map.patches[2]")
+    swapped = (*cm.patches[:2], cm.patches[3], cm.patches[2], *cm.patches[4:])
+    rejected(_map(c, patches=swapped), "characteristic_map.patches[2]")
+    f_c = list(patch.f_c)
+    f_c[-1] = f_c[-1] - arb("0.01")
+    rejected(_map(c, patches=(*cm.patches[:2], replace(patch, f_c=tuple(f_c)), *cm.patches[3:])), "patches[2].f_c[14]")
+    inj = cm.injectivity
+    where = "characteristic_map.injectivity"
+    first = inj.separations[0]
+    for changed in (
+        replace(first, mirror=not first.mirror),
+        replace(first, path=(0,)),
+        replace(first, patch=len(cm.patches)),
+        replace(first, exponent=99),
+    ):
+        rejected(_map(c, injectivity=replace(inj, separations=(changed, *inj.separations[1:]))), where)
+    rejected(_map(c, injectivity=replace(inj, image=Truth.UNKNOWN)), "claim.checks")
+    rejected(_map(c, injectivity=replace(inj, preimage=Truth.UNKNOWN)), where)
+    d = distinct()
+    dm = d.characteristic_map
+    assert dm is not None and dm.regularity is not None
+    split = (Tree(("+", "+", "+", "+")), *dm.regularity.trees[1:])
+    shallow = replace(_map(d, regularity=replace(dm.regularity, trees=split)), depth=0)
+    rejected(shallow, "depth")
