@@ -123,6 +123,7 @@ def verify_image(inj: Any, claims: MapClaims, parities: tuple[int, int], pair: P
                 )
             raise Undecided(f"{where}.orbit: T^-m y0 for m = {m} is not separated from the annulus at this precision")
     covered: dict[tuple[int, int, bool], list[tuple[int, ...]]] = {}
+    control: dict[tuple[int, tuple[int, ...]], tuple[list[arb], list[arb]]] = {}
     for i, sep in enumerate(inj.separations):
         place = f"{where}.separations[{i}]"
         if sep.exponent not in orbit or sep.patch >= len(claims.cells):
@@ -133,7 +134,10 @@ def verify_image(inj: Any, claims: MapClaims, parities: tuple[int, int], pair: P
             fmpq(sep.normal[1].numerator, sep.normal[1].denominator),
         )
         level = target[0] * n[0] + target[1] * n[1]
-        ca, cc = _coefficients(claims, sep.patch, tuple(sep.path))
+        key = (sep.patch, tuple(sep.path))
+        if key not in control:
+            control[key] = _coefficients(claims, *key)
+        ca, cc = control[key]
         da, dc = parities if sep.mirror else (1, 1)
         for a, c in zip(ca, cc, strict=True):
             value = a * (da * n[0]) + c * (dc * n[1])
