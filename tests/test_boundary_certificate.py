@@ -98,7 +98,9 @@ def test_boundary_certificate_round_trips_through_the_strict_reader(smooth: Boun
         (("spectrum", "parts"), [], "parts"),
     ],
 )
-def test_malformed_fields_are_rejected(smooth: BoundaryCertificate, path: tuple[str, ...], value: Any, message: str) -> None:
+def test_malformed_fields_are_rejected(
+    smooth: BoundaryCertificate, path: tuple[str, ...], value: Any, message: str
+) -> None:
     data = json.loads(dumps(smooth.to_json()))
     target = data
     for key in path[:-1]:
@@ -141,7 +143,11 @@ def test_concave_corner_with_tension_certified_and_its_angle_recorded() -> None:
     cert = _certificate("loop-corner", 3, {"theta": "3/2", "s": "1/2"})
     assert cert.claim.verdict is Verdict.CERTIFIED and cert.claim.outcome is BoundaryType.CONCAVE
     definition = cert.scheme.definition
-    assert definition.claim is BoundaryType.CONCAVE and definition.tension == Fraction(1, 2) and definition.theta == Fraction(3, 2)
+    assert (
+        definition.claim is BoundaryType.CONCAVE
+        and definition.tension == Fraction(1, 2)
+        and definition.theta == Fraction(3, 2)
+    )
     assert cert.characteristic_map is not None and cert.characteristic_map.tangents is not None
     assert cert.characteristic_map.tangents.outcome is BoundaryType.CONCAVE
 
@@ -157,7 +163,9 @@ def test_catmull_clark_definition_records_the_affine_weights() -> None:
     assert cert.claim.verdict is Verdict.CERTIFIED
 
 
-def test_cli_certify_boundary_table_json_files_and_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_certify_boundary_table_json_files_and_exit_codes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out = tmp_path / "certs"
     assert main(["certify", "loop-boundary", "--valence", "1..3", "--out", str(out), "--json"]) == 0
     lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
