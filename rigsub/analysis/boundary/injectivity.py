@@ -337,7 +337,10 @@ def prove_image_not_plane(
     mirror = cm.parities
     orbit: list[int] = []
     separations: list = []
-    for m in _orbit_range(y0, la, lc, r0, r_big):
+    exponents = _orbit_range(y0, la, lc, r0, r_big)
+    if exponents is None:
+        return ImageProof(Truth.UNKNOWN, "the orbit of y0 does not leave the annulus within |m| <= 200")
+    for m in exponents:
         z = (arb(y0[0]) / la**m, arb(y0[1]) / lc**m)
         orbit.append(m)
         for k, patch in enumerate(cm.patches):
@@ -364,8 +367,10 @@ def prove_image_not_plane(
     )
 
 
-def _orbit_range(y0: tuple[fmpq, fmpq], la: arb, lc: arb, r0: arb, r_big: arb) -> list[int]:
-    """Every integer m for which |T^-m y0| may lie in [r0, R0] (|T^-m y0| grows with m)."""
+def _orbit_range(y0: tuple[fmpq, fmpq], la: arb, lc: arb, r0: arb, r_big: arb) -> list[int] | None:
+    """Every integer m for which |T^-m y0| may lie in [r0, R0] (|T^-m y0| grows with m: below the first m whose
+    |T^-m y0| < r0 is proved, and above the first with |T^-m y0| > R0 proved, none can); None when either bound is
+    not reached within |m| <= 200."""
 
     def size(m: int) -> arb:
         a = arb(y0[0]) / la**m
@@ -376,10 +381,10 @@ def _orbit_range(y0: tuple[fmpq, fmpq], la: arb, lc: arb, r0: arb, r_big: arb) -
     while not size(lo) < r0:
         lo -= 1
         if lo < -200:
-            break
+            return None
     hi = 0
     while not size(hi) > r_big:
         hi += 1
         if hi > 200:
-            break
-    return [m for m in range(lo + 1, hi)]
+            return None
+    return list(range(lo + 1, hi))
