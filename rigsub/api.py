@@ -26,11 +26,12 @@ from rigsub.analysis.shape import ShapeResult, analyse_shape
 from rigsub.analysis.spectrum import ListedEigenvalue, SpectrumResult, analyse_matrix, analyse_spectrum
 from rigsub.analysis.tune import TuneResult, parse_setting, tune_scheme
 from rigsub.certificate import bind_to_scheme, build_certificate
-from rigsub.certificate.binding import bind_to_file
+from rigsub.certificate.binding import bind_boundary, bind_to_file
 from rigsub.check.report import CheckReport
 from rigsub.check.verify import check_and_read
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, precision
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.errors import RigsubError, SchemaError, Undecided
 from rigsub.kernel.model import Certificate
 from rigsub.kernel.vocabulary import Verdict
@@ -218,14 +219,19 @@ def check_and_bind(certificate: dict[str, Any] | str, scheme: FileScheme | None 
 
 def check_bind_and_read(
     certificate: dict[str, Any] | str, scheme: FileScheme | None = None
-) -> tuple[CheckReport, Certificate | None]:
+) -> tuple[CheckReport, Certificate | BoundaryCertificate | None]:
     """``check_and_bind``'s report and the certificate as the checker read it (None when unreadable): the
     certificate is parsed once, by the checker, and the binding reads the checker's parse."""
     report, parsed = check_and_read(certificate)
     if not report.ok or parsed is None:
         return report, parsed
     try:
-        binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
+        if isinstance(parsed, BoundaryCertificate):
+            if scheme is not None:
+                raise SchemaError("a boundary certificate binds to rigsub's boundary schemes, not to a scheme file")
+            binding = bind_boundary(parsed)
+        else:
+            binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
     except SchemaError as err:
         return replace(report, ok=False, bound=False, binding=f"not bound: {err}"), parsed
     if binding.bound is False:

@@ -159,8 +159,8 @@ def test_color_never_turns_the_live_bar_into_plain_lines() -> None:
 
 
 def test_scheme_names_and_files_complete(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    assert complete_scheme("lo") == ["loop", "loop-warren"]
-    assert complete_scheme("C") == ["catmull-clark"]
+    assert complete_scheme("lo") == ["loop", "loop-boundary", "loop-corner", "loop-warren"]
+    assert complete_scheme("C") == ["catmull-clark", "catmull-clark-boundary", "catmull-clark-corner"]
     monkeypatch.chdir(tmp_path)
     (tmp_path / "my-loop.toml").write_text("")
     (tmp_path / "my-notes.txt").write_text("")

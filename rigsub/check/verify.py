@@ -28,6 +28,7 @@ from typing import Any
 from flint import acb, acb_poly, arb, ctx, fmpq
 
 from rigsub.check.algebra import Matrix, exact_work
+from rigsub.check.boundary.verify import boundary_json, check_boundary_and_read
 from rigsub.check.charmap import MapClaims
 from rigsub.check.conditions import Located, SpectralFacts, derive
 from rigsub.check.cones import verify_cones
@@ -42,7 +43,7 @@ from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import RegularPieces, check_layout, poly_add, poly_eval, regular_pieces
-from rigsub.check.report import CheckFailure, CheckReport
+from rigsub.check.report import CheckFailure, CheckReport, failure_reason
 from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
 from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
@@ -50,6 +51,7 @@ from rigsub.check.shape import verify_shape
 from rigsub.check.symbol import LaurentValue, SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
 from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_EXACT_WORK, MAX_RING_SCALE, MAX_TUNED_VALENCE
@@ -66,9 +68,15 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     return check_and_read(source)[0]
 
 
-def check_and_read(source: str | bytes | dict[str, Any]) -> tuple[CheckReport, Certificate | None]:
+def check_and_read(
+    source: str | bytes | dict[str, Any],
+) -> tuple[CheckReport, Certificate | BoundaryCertificate | None]:
     """The report of ``check_certificate`` and the certificate as the checker read it (None when it is unreadable),
-    so that a caller binding the certificate to a scheme does not parse it a second time."""
+    so that a caller binding the certificate to a scheme does not parse it a second time. A boundary certificate
+    (rigsub.kernel.boundary_model) is checked by rigsub.check.boundary."""
+    boundary = boundary_json(source)
+    if boundary is not None:
+        return check_boundary_and_read(boundary)
     start = time.perf_counter()
     certificate: Certificate | None = None
     try:
@@ -87,14 +95,8 @@ def check_and_read(source: str | bytes | dict[str, Any]) -> tuple[CheckReport, C
             bits,
         )
         return report, certificate
-    except SchemaError as err:
-        reason = f"malformed certificate: {err}"
-    except CheckFailure as err:
-        reason = f"check failed: {err}"
-    except (RecursionError, MemoryError) as err:
-        reason = f"check failed: the certificate exhausts the checker's resources ({type(err).__name__})"
-    except Exception as err:  # a defect of the checker, never a verdict about the certificate
-        reason = f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
+    except Exception as err:  # SchemaError, CheckFailure, exhausted resources, or a defect of the checker
+        reason = failure_reason(err)
     failed = CheckReport(
         False,
         None if certificate is None else certificate.claim.verdict,

@@ -8,11 +8,14 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from rigsub.analysis.boundary.certify import BoundaryAnalysis, analyse_rules
 from rigsub.analysis.certify import CertifyResult, certify_valence
 from rigsub.certificate import build_certificate, write_certificate
+from rigsub.certificate.boundary import build_boundary_certificate, write_boundary_certificate
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
 from rigsub.options import DEFAULT_DEPTH, METHODS
+from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, MARK, TableRows, directory_note, short, show_results
 
@@ -22,6 +25,43 @@ METHOD_HELP = (
     "pieces), 'winding' (Bézier Jacobian + Zorin's index) or 'cones' (the cone test on the ∇-differences of the "
     "control net). Certificates record which method proved what."
 )
+
+
+BOUNDARY_STEPS = (
+    "spectrum",
+    "boundary data",
+    "regularity",
+    "boundary",
+    "preimage of 0",
+    "image not the plane",
+    "claim",
+)
+"""The steps of a boundary proof a certify table marks (rigsub.analysis.boundary.certify conditions)."""
+BOUNDARY_COLUMNS = (
+    "k",
+    "λ_a",
+    "λ_c",
+    "pair",
+    "spec",
+    "bdry",
+    "reg",
+    "4.3",
+    "4.4(1)",
+    "4.4(4)",
+    "claim",
+    "type",
+    "verdict",
+)
+"""The columns of ``certify`` for a boundary scheme."""
+BOUNDARY_LEGEND = (
+    "λ_a ≥ λ_c: the dominant pair (biermann-grundel-zorin2015 Thm 4.2) · pair: diagonal, jordan or symmetric · spec: "
+    "the dominant pair is subdominant · bdry: the boundary data (BGZ §4.2)",
+    "reg: the map's Jacobian has one sign · 4.3: the boundary's tangents (Thm 4.3) · 4.4(1): f⁻¹(0) = {0} · "
+    "4.4(4): the image is not the whole plane · claim: the boundary type matches the claim · type: smooth, convex "
+    "or concave",
+    "✓ proved · ✗ refuted (with a witness) · ? not decided · - not reached",
+)
+"""The legend under the boundary table."""
 
 
 def add_method_arguments(p: argparse.ArgumentParser) -> None:
@@ -92,6 +132,8 @@ def run(args: argparse.Namespace) -> int:
     object per valence); the exit code says the worst verdict (0 certified, 1 refuted, 3 inconclusive)."""
     scheme, valences, bits, top = certify_options(args)
     out = None if args.no_certificates else output_directory(args.out)
+    if isinstance(scheme, BoundaryScheme):
+        return run_boundary(args, scheme, valences, bits, top, out)
     rows = TableRows()
     written: Path | None = None
     with Reporter(valences, f"certify {scheme.label()}", args.progress) as reporter:
@@ -108,4 +150,42 @@ def run(args: argparse.Namespace) -> int:
     if not args.json:
         title = f"C1 certificates for {scheme.label()}"
         show_results(rows, title, CERTIFY_COLUMNS, directory_note(written), CERTIFY_LEGEND)
+    return exit_code(rows.verdicts)
+
+
+def boundary_cells(r: BoundaryAnalysis) -> tuple[str, ...]:
+    """lambda_a, lambda_c, the pair's kind, each step's mark, and the boundary type found, for one k."""
+    pair = r.pair
+    marks = tuple(MARK.get(r.conditions[name][0], "-") if name in r.conditions else "-" for name in BOUNDARY_STEPS)
+    return (
+        "-" if pair is None else short(pair.a.value.ball.real, 6),
+        "-" if pair is None else short(pair.c.value.ball.real, 6),
+        "-" if pair is None else str(pair.kind),
+        *marks,
+        "-" if r.outcome is None else str(r.outcome),
+    )
+
+
+def run_boundary(
+    args: argparse.Namespace, scheme: BoundaryScheme, faces: list[int], bits: int, top: int | None, out: Path | None
+) -> int:
+    """``certify`` for a boundary scheme (biermann-grundel-zorin2015): per k the analysis of
+    rigsub.analysis.boundary.certify, a boundary certificate (rigsub.kernel.boundary_model) per k, the table or one
+    JSON object per k; exit codes as for interior schemes."""
+    rows = TableRows()
+    written: Path | None = None
+    with Reporter(len(faces), f"certify {scheme.label()}", args.progress) as reporter:
+        for k in faces:
+            result = analyse_rules(scheme.boundary_rules(k), depth=args.depth, bits=bits, max_bits=top or 1024)
+            if out is not None:
+                path = write_boundary_certificate(build_boundary_certificate(result, scheme), out)
+                result = replace(result, certificate_path=str(path))
+                written = path.parent
+            rows.add(k, result.verdict, result.reason, boundary_cells(result), key="k")
+            reporter.finished(f"k={k}", result.verdict)
+            if args.json:
+                print(json.dumps(result.to_json()), flush=True)
+    if not args.json:
+        title = f"C1 certificates for {scheme.label()} (claim: {scheme.claim()} boundary vertex)"
+        show_results(rows, title, BOUNDARY_COLUMNS, directory_note(written), BOUNDARY_LEGEND)
     return exit_code(rows.verdicts)

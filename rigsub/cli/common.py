@@ -16,7 +16,7 @@ from rigsub.cli.parsing import EXIT_REFUTED as EXIT_REFUTED
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
-from rigsub.schemes import FileScheme, Scheme, load_scheme, scheme_by_name_or_file, scheme_names
+from rigsub.schemes import FileScheme, Scheme, all_scheme_names, load_scheme, scheme_by_name_or_file
 from rigsub.schemes.base import parse_rational
 from rigsub.ui.progress import MODES
 
@@ -111,7 +111,7 @@ def scheme_source(args: argparse.Namespace) -> str:
     name, path = getattr(args, "scheme", None), getattr(args, "scheme_file", None)
     if (name is None) == (path is None):
         raise RigsubError(
-            "give a scheme: a shipped name (" + ", ".join(scheme_names()) + "), a scheme file's path, or "
+            "give a scheme: a shipped name (" + ", ".join(all_scheme_names()) + "), a scheme file's path, or "
             "--scheme-file FILE (one of them)"
         )
     return str(path) if path is not None else str(name)
@@ -242,7 +242,7 @@ def image_path(text: str) -> Path:
 
 
 SCHEME_HELP = (
-    f"a shipped scheme ({', '.join(scheme_names())}; case ignored) or the path of a scheme file (TOML; README, "
+    f"a shipped scheme ({', '.join(all_scheme_names())}; case ignored) or the path of a scheme file (TOML; README, "
     "'Verify your own scheme')"
 )
 
@@ -250,7 +250,7 @@ SCHEME_HELP = (
 def complete_scheme(prefix: str, **kwargs: object) -> list[str]:
     """Shell completion of a scheme argument: the shipped names (case ignored) and the scheme files (*.toml) that
     start with ``prefix``."""
-    names = [name for name in scheme_names() if name.startswith(prefix.lower())]
+    names = [name for name in all_scheme_names() if name.startswith(prefix.lower())]
     try:
         from argcomplete.completers import FilesCompleter
     except ImportError:

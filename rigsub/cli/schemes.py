@@ -11,7 +11,7 @@ from typing import Any
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, complete_scheme, output_file, parse_params
 from rigsub.options import MAX_VALENCE
-from rigsub.schemes import OPERATORS, SCHEMES, export_scheme, load_scheme, scheme_names
+from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme, scheme_names
 from rigsub.schemes.file import NAMED_RULES, PATCHES
 from rigsub.ui.tables import console, plain_table
 
@@ -63,8 +63,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps([describe(name) for name in scheme_names()], indent=2))
         return EXIT_OK
     rows = []
-    for name in scheme_names():
-        cls = SCHEMES[name]
+    for name in all_scheme_names():
+        cls = SCHEMES.get(name) or BOUNDARY[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
         rows.append((name, params, cls.summary))
     console().print(plain_table("Shipped schemes", ("name", "parameters", "description"), rows))

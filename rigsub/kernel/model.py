@@ -454,12 +454,10 @@ def dumps(data: Any) -> str:
     return json.dumps(data, sort_keys=True, separators=(",", ":"))
 
 
-def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None = None) -> Certificate:
-    """Parse and validate a certificate (its text, or the parsed JSON), checking schema name and version first;
-    ``reader`` (a fresh one by default) keeps what the reading saw (tree nodes, the fields of the exact values).
-
-    Raises SchemaError naming the field for anything malformed, oversized or of an unknown version.
-    """
+def certificate_json(source: str | bytes | dict[str, Any]) -> dict[str, Any]:
+    """A certificate's JSON object, parsed strictly (every certificate schema reads its text through this): at most
+    MAX_FILE_BYTES, no NaN or Infinity, no key twice in one object (readers differ on which value counts, so one text
+    could state two claims), bounded nesting and integer length. SchemaError otherwise."""
     if isinstance(source, (str, bytes)):
         if len(source) > MAX_FILE_BYTES:
             raise SchemaError(f"a certificate larger than {MAX_FILE_BYTES} bytes")
@@ -475,6 +473,16 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         data = source
     if not isinstance(data, dict):
         raise SchemaError("a certificate is a JSON object")
+    return data
+
+
+def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None = None) -> Certificate:
+    """Parse and validate a certificate (its text, or the parsed JSON), checking schema name and version first;
+    ``reader`` (a fresh one by default) keeps what the reading saw (tree nodes, the fields of the exact values).
+
+    Raises SchemaError naming the field for anything malformed, oversized or of an unknown version.
+    """
+    data = certificate_json(source)
     if data.get("schema") != SCHEMA:
         raise SchemaError(f"not a rigsub certificate (schema {brief(data.get('schema'))!r})")
     version = data.get("schema_version")
@@ -554,6 +562,7 @@ __all__ = [
     "Winding",
     "WindingPiece",
     "Witness",
+    "certificate_json",
     "dumps",
     "read_certificate",
 ]

@@ -14,10 +14,11 @@ from pathlib import Path
 from rigsub.api import check_bind_and_read
 from rigsub.check.files import Unreadable, certificate_paths, read_bounded
 from rigsub.check.report import CheckReport
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.model import Certificate
 from rigsub.schemes.file import FileScheme, scheme_from_source
-from rigsub.sweep.columns import BOUND, certificate_columns
+from rigsub.sweep.columns import BOUND, boundary_certificate_columns, certificate_columns
 from rigsub.sweep.lifeline import bind_to_coordinator, stop_pool, worker_binding
 from rigsub.sweep.store import Row, Store, scheme_name
 from rigsub.sweep.tasks import ERROR
@@ -94,19 +95,23 @@ def _check_one(item: Item, source: SchemeFileSource | None = None) -> tuple[str,
     return item.name, report
 
 
-def bind_row(report: CheckReport, row: Row, certificate: Certificate) -> CheckReport:
+def bind_row(report: CheckReport, row: Row, certificate: Certificate | BoundaryCertificate) -> CheckReport:
     """A verified certificate (as the checker read it) must say what its store row says: scheme, parameters,
-    valence, and every bound column (verdict, reason, lambda, mu, p*, curvature, precision, depth), recomputed from
-    the certificate."""
+    valence (a boundary certificate's k), and every bound column (verdict, reason, lambda, mu, p*, curvature,
+    precision, depth), recomputed from the certificate."""
+    if isinstance(certificate, BoundaryCertificate):
+        expected = boundary_certificate_columns(certificate)
+        claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.faces)
+    else:
+        expected = certificate_columns(certificate)
+        claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
     stored = (scheme_name(row.scheme), json.loads(row.params), row.valence)
-    claimed = (certificate.scheme.name, dict(certificate.scheme.params), certificate.valence)
     if stored != claimed:
         return replace(
             report,
             ok=False,
             reasons=(f"the store row is for {stored}, its certificate for {claimed}",),
         )
-    expected = certificate_columns(certificate)
     for column in BOUND:
         value = getattr(row, column)
         if value != expected[column]:

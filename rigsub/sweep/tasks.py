@@ -11,12 +11,16 @@ import zlib
 from dataclasses import dataclass
 from typing import Any
 
+from rigsub.analysis.boundary.certify import analyse_rules
 from rigsub.analysis.certify import certify_valence
 from rigsub.certificate import build_certificate
+from rigsub.certificate.boundary import build_boundary_certificate
+from rigsub.kernel.boundary_model import read_boundary_certificate
 from rigsub.kernel.model import dumps
 from rigsub.schemes import FileScheme, Scheme, get_scheme
+from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.schemes.file import scheme_from_source
-from rigsub.sweep.columns import certificate_columns
+from rigsub.sweep.columns import boundary_certificate_columns, certificate_columns
 from rigsub.sweep.store import Row, canonical_params, scheme_name
 from rigsub.version import __version__
 
@@ -62,6 +66,8 @@ def run_task(task: Task) -> dict[str, Any]:
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:
         scheme = task.build()
+        if isinstance(scheme, BoundaryScheme):
+            return {**boundary_outcome(scheme, task), "seconds": time.perf_counter() - start, "worker": worker}
         result = certify_valence(
             scheme, task.valence, prec=task.prec, max_prec=task.max_prec, depth=task.depth, method=task.method
         )
@@ -90,6 +96,17 @@ def run_task(task: Task) -> dict[str, Any]:
         }
     except Exception as err:  # a defect or an unexpected input: recorded, the sweep goes on
         return failure(f"{type(err).__name__}: {err}", traceback.format_exc(), time.perf_counter() - start, worker)
+
+
+def boundary_outcome(scheme: BoundaryScheme, task: Task) -> dict[str, Any]:
+    """The row fields of one k of a boundary scheme (biermann-grundel-zorin2015): the bound columns read back from its
+    boundary certificate (``boundary_certificate_columns``) and the certificate, compressed."""
+    result = analyse_rules(
+        scheme.boundary_rules(task.valence), depth=task.depth, bits=task.prec, max_bits=task.max_prec or 1024
+    )
+    text = dumps(build_boundary_certificate(result, scheme).to_json())
+    columns = boundary_certificate_columns(read_boundary_certificate(text))
+    return {**columns, "certificate": zlib.compress(text.encode()), "traceback": None}
 
 
 def failure(reason: str, trace: str, seconds: float = 0.0, worker: str = "-") -> dict[str, Any]:
