@@ -395,3 +395,10 @@ def test_the_readme_shows_the_legend_and_lines_as_printed(
     lines = capsys.readouterr().err.splitlines()
     assert lines[-1] == "sweep loop: 80/598 valences, 40 s elapsed, ~4 min 19 s left (certified 80)" and len(lines) == 4
     assert re.fullmatch(re.sub(r"\d+", r"\\d+", re.escape(example.group(1))), lines[-1]), example.group(1)
+
+
+def test_the_readme_spectrum_table_is_what_the_command_prints(capsys: pytest.CaptureFixture[str]) -> None:
+    shown = README.split("$ rigsub spectrum loop --valence 3..8\n", 1)[1].split("\n$ ", 1)[0]
+    code, out, _ = run(capsys, "spectrum", "loop", "--valence", "3..8", "--progress", "never")
+    assert code == 0
+    assert [line.rstrip() for line in out.splitlines() if line.strip()] == shown.splitlines()

@@ -75,5 +75,5 @@ def run(args: argparse.Namespace) -> int:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
         title = f"Shape of {scheme.label()} (umlauf2005 §5-6)"
-        show_results(rows, title, SHAPE_COLUMNS, NOTES)
+        show_results(rows, title, SHAPE_COLUMNS, legend=NOTES)
     return exit_code(rows.verdicts)

@@ -61,16 +61,13 @@ class TableRows:
             self.notes.extend(f"    {detail}" for detail in details)
 
 
-def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = ()) -> Table:
-    """A table of per-valence results (the first column the valence, the last the verdict), the notes below."""
+def results_table(rows: TableRows, title: str, columns: Sequence[str]) -> Table:
+    """A table of per-valence results (the first column the valence, the last the verdict)."""
     table = Table(title=for_stream(title), box=box.SIMPLE_HEAD)
     for name in columns:
         table.add_column(for_stream(name), justify="right" if name == "n" else "left", no_wrap=name == "verdict")
     for cells in rows.cells:
         table.add_row(*cells)
-    lines = [*notes, *rows.notes]
-    if lines:
-        table.caption = "\n".join(lines)
     return table
 
 
@@ -84,13 +81,16 @@ def verdict_line(title: str, verdicts: Sequence[str]) -> str:
 def show_results(
     rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = (), legend: Sequence[str] = ()
 ) -> None:
-    """Print a results table on stdout with the ``legend`` of its columns and marks below it (as wide as the
-    terminal, not the table), or with --quiet its verdict line only."""
+    """Print a results table on stdout, below it the ``notes``, each valence's reason (unless certified; every one
+    with --verbose) and the ``legend`` of its columns and marks, as wide as the terminal, not the table; or with
+    --quiet its verdict line only."""
     if quiet():
         print(for_stream(verdict_line(title, rows.verdicts)))
         return
     out = console()
-    out.print(results_table(rows, title, columns, notes))
+    out.print(results_table(rows, title, columns))
+    for line in (*notes, *rows.notes):
+        out.print(for_stream(line), highlight=False, markup=False)
     for line in legend:
         out.print(for_stream(line), style="dim", highlight=False, markup=False)
 
