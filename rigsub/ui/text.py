@@ -32,7 +32,7 @@ ASCII = {
     "→": "->",
     "×": "x",
     "é": "e",
-    "·": ";",
+    "·": "|",
     "₃": "3",
 }
 """What a character becomes on a stream whose encoding lacks it (anything else becomes '?')."""
