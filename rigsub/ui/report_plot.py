@@ -68,7 +68,6 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
     Every marker group carries an SVG id ``quantity:label:kind`` (kind a verdict, ``inf``, ``inf:VERDICT`` or
     ``warm-up``; error bars ``enclosure``). Returns the files written, one per format."""
     with figures() as plt:
-        from matplotlib.lines import Line2D
         from matplotlib.ticker import MaxNLocator
 
         figure, axes = plt.subplots(figsize=(7.5, 4.2))
@@ -123,31 +122,43 @@ def plot_curves(curves: Sequence[Curve], quantity: Quantity, stem: Path, formats
         axes.set_ylabel(quantity.ylabel)
         axes.set_title(quantity.title)
         if quantity.stem != "seconds" and finite:
-            note = (
-                "error bars: the enclosures wider than the line"
-                if shown_bars
-                else f"enclosures: radius ≤ {largest_radius:.1e}, narrower than the markers"
-            )
-            if largest_radius == 0.0:
-                note = "every value exact (radius 0)"
-            absent = [
-                f"{c.label} n = {ranges_text(p.valence for p in c.points if p.mid is None and not p.infinite)}"
-                for c in curves
-                if any(p.mid is None and not p.infinite for p in c.points)
-            ]
-            if absent:
-                note += "\nno value (decided without it, or failed): " + "; ".join(absent)
+            note = _note(curves, largest_radius, shown_bars)
             axes.annotate(note, (0.0, -0.14), xycoords="axes fraction", fontsize=7, color="#616161", va="top")
-        handles = [Line2D([], [], color=colours[i % len(colours)], label=c.label) for i, c in enumerate(curves)]
-        if len(handles) > 12:
-            handles = []
-        handles += [
-            Line2D([], [], linestyle="none", label=_legend_text(kind), **_marker(kind, "#424242"))
-            for kind in (*VERDICT_MARKERS, "inf", *(f"inf:{v}" for v in VERDICT_MARKERS), "warm-up")
-            if kind in present
-        ]
-        axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        axes.legend(handles=_legend(curves, colours, present), loc="upper left", bbox_to_anchor=(1.01, 1.0))
         return save(figure, stem, formats)
+
+
+def _note(curves: Sequence[Curve], largest_radius: float, shown_bars: bool) -> str:
+    """The caption under the axes: how the enclosures show, and which valences have no value."""
+    if shown_bars:
+        note = "error bars: the enclosures wider than the line"
+    elif largest_radius == 0.0:
+        note = "every value exact (radius 0)"
+    else:
+        note = f"enclosures: radius ≤ {largest_radius:.1e}, narrower than the markers"
+    absent = [
+        f"{c.label} n = {ranges_text(p.valence for p in c.points if p.mid is None and not p.infinite)}"
+        for c in curves
+        if any(p.mid is None and not p.infinite for p in c.points)
+    ]
+    if absent:
+        note += "\nno value (decided without it, or failed): " + "; ".join(absent)
+    return note
+
+
+def _legend(curves: Sequence[Curve], colours: Sequence[str], present: set[str]) -> list[Any]:
+    """A line per scheme (up to 12 schemes), then a marker per kind drawn, in VERDICT_MARKERS order."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=colours[i % len(colours)], label=c.label) for i, c in enumerate(curves)]
+    if len(handles) > 12:
+        handles = []
+    kinds = (*VERDICT_MARKERS, "inf", *(f"inf:{v}" for v in VERDICT_MARKERS), "warm-up")
+    return handles + [
+        Line2D([], [], linestyle="none", label=_legend_text(kind), **_marker(kind, "#424242"))
+        for kind in kinds
+        if kind in present
+    ]
 
 
 def _polyline(points: Sequence[Point]) -> tuple[list[float], list[float]]:
