@@ -221,7 +221,8 @@ class Grid:
 
 def plot_c1_map(grid: Grid, stem: Path, formats: Sequence[str]) -> list[Path]:
     """The C1 map: the verdict of every (parameter value, valence) cell, and λ, μ against the parameter (one curve
-    per valence, verdicts other than certified marked as in plot_curves). Returns the files written."""
+    per valence, verdicts other than certified marked as in plot_curves, with their legend under the λ panel).
+    Returns the files written."""
     with figures() as plt:
         from matplotlib.colors import BoundaryNorm, ListedColormap
         from matplotlib.patches import Patch
@@ -271,6 +272,9 @@ def plot_c1_map(grid: Grid, stem: Path, formats: Sequence[str]) -> list[Path]:
             axes.set_xlabel(f"parameter {grid.parameter}")
             axes.set_ylabel(f"{name} (dimensionless)")
             axes.set_title(f"{name}(n, {grid.parameter}), one curve per valence")
+        flagged = {v for v in VERDICT_MARKERS if v != "certified" and v in grid.verdicts.values()}
+        if flagged:
+            lam.legend(handles=_legend([], [], flagged), loc="upper left", bbox_to_anchor=(0, -0.12), ncol=3)
         bar = figure.colorbar(plt.cm.ScalarMappable(cmap=palette, norm=plt.Normalize(ns[0], ns[-1])), ax=mu)
         bar.set_label("valence n")
         return save(figure, stem, formats)
