@@ -70,6 +70,22 @@ class Num:
         order = self.order * other.order // gcd(self.order, other.order)
         return order, self.lifted(order), other.lifted(order)
 
+    @staticmethod
+    def monomial_sum(terms: list[tuple[Num, int]], n: int) -> Num:
+        """sum w zeta_n^e over ``terms`` (w, e) exactly: every product taken in Q[x] with zeta_L = x (L the lcm of n
+        and the weights' orders) and the sum reduced modulo the L-th cyclotomic polynomial once, not after every
+        product (reduction is a ring homomorphism Q[x] -> Q(zeta_L), so the value is the same)."""
+        if not terms:
+            return ZERO
+        order = n
+        for w, _ in terms:
+            order = order * w.order // gcd(order, w.order)
+        step = order // n
+        total = fmpq_poly([])
+        for w, e in terms:
+            total += w.lifted(order).left_shift(e % n * step)
+        return Num(order, total)
+
     def __add__(self, other: Num) -> Num:
         order, a, b = self._common(other)
         return Num(order, a + b)

@@ -117,10 +117,13 @@ class RotationBlocks:
                 for c in columns:
                     out[i][where[c]] = self.centre_row[c]
                 continue
+            sums: dict[int, list[tuple[Num, int]]] = {}
             for q, s, w in self.terms[r - offset]:
                 c = q + offset
                 if c in where:
-                    out[i][where[c]] = out[i][where[c]] + w * Num.zeta(n, j * s)
+                    sums.setdefault(where[c], []).append((w, j * s))
+            for k, terms in sums.items():
+                out[i][k] = Num.monomial_sum(terms, n)
             if offset and 0 in where:
                 out[i][where[0]] = self.to_centre[r - offset]
         return out
