@@ -300,3 +300,25 @@ def test_charpoly_of_block_zero_has_root_one() -> None:
     S = matrix_of("midpoint", 6)
     p = fourier_block(S, 0).charpoly()
     assert p.evaluate(q(1)) == 0
+
+
+@pytest.mark.parametrize("n", [3, 5, 7, 8])
+def test_irrational_sector_weights_blocks_are_the_term_by_term_mode_sums(n: int) -> None:
+    """Doo-Sabin's n-gon weights lie in Q(zeta_n): every entry of S^_j equals sum_k S[(0,p),(k,q)] zeta_n^(jk)
+    computed product by product (each reduced), whatever order the block's own sum reduces in."""
+    S = matrix_of("doo-sabin", n)
+    field = CyclotomicField.of(n)
+    position = {p: i for i, p in enumerate(S.sector_labels)}
+    assert (n != 3) == any(isinstance(w, Cyclo) for row in S.sector_rows for w in row.values())  # cos(2pi/3) = -1/2
+    for j in range(n):
+        block = fourier_block(S, j)
+        offset = 1 if S.has_center and j == 0 else 0
+        reference: dict[tuple[int, int], object] = {}
+        for p, row in enumerate(S.sector_rows):
+            for label, w in row.items():
+                if label == CENTER:
+                    continue
+                key = (p + offset, position[(label[1], label[2])] + offset)
+                reference[key] = reference.get(key, fmpq(0)) + w * field.zeta(j * label[0])
+        for (r, c_), value in reference.items():
+            assert simplify(block.entry(r, c_) - value) == 0, (j, r, c_)

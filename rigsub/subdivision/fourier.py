@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from flint import fmpq
+from flint import fmpq, fmpq_poly
 
 from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_sum, simplify
 from rigsub.exact.linalg import ExactMatrix
@@ -69,18 +69,26 @@ def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
 
 
 def _mode_sum(field: CyclotomicField, j: int, by_sector: dict[int, Exact]) -> Exact:
-    """sum_k w_k zeta_n^(jk), exactly: the rational weights as one element of Q(zeta_n), the others one by one."""
+    """sum_k w_k zeta_n^(jk), exactly: the rational weights as one element of Q(zeta_n); the products of the others
+    taken in Q[x] (zeta_n = x) and their sum reduced modulo the n-th cyclotomic polynomial once, not after every
+    product (reduction is a ring homomorphism, and the reduced form is canonical: the same element)."""
     n = field.order
     rational: dict[int, fmpq] = {}
-    others: list[Exact] = []
+    products = fmpq_poly([])
+    irrational = False
     for k, w in by_sector.items():
         e = (j * k) % n
         if isinstance(w, Cyclo):
-            others.append(w * field.zeta(e) if e else w)
+            if w.field.order != n:
+                raise ValueError(f"cannot mix Q(zeta_{n}) and Q(zeta_{w.field.order})")
+            products += w.poly.left_shift(e)
+            irrational = True
         else:
             rational[e] = rational.get(e, fmpq(0)) + w
     base: Exact = field.from_exponents(rational) if set(rational) - {0} else rational.get(0, fmpq(0))
-    return exact_sum([base, *others])
+    if not irrational:
+        return simplify(base)
+    return simplify(field.element(products) + base)
 
 
 def sector_symbol(matrix: SubdivisionMatrix) -> LaurentMatrix | None:
