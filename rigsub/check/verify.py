@@ -36,7 +36,7 @@ from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
-from rigsub.check.geometry import Cell, local_coordinates
+from rigsub.check.geometry import RING, Cell, local_coordinates
 from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
@@ -131,6 +131,7 @@ class _Checker:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
         self.space = Neighbourhood(definition)
         check_layout(definition)
+        _holds_the_rings_control_points(definition, self.space)
         self.order = self.space.sector_order()
         _affordable_definition(definition, len(self.order), field)
         rows = self.space.rows()
@@ -643,6 +644,23 @@ class _Checker:
             raise CheckFailure(
                 f"claim.routes is {_routes(claim.routes)}, but the re-derived injectivity routes are {_routes(derived)}"
             )
+
+
+def _holds_the_rings_control_points(definition: Any, space: Neighbourhood) -> None:
+    """S must act on every control point of the surface over the ring Omega (umlauf2000 §2-3): a smaller
+    neighbourhood loses eigenvalues that govern the surface (Loop at n = 3 on its 1-ring loses the eigenvalue 1/8 =
+    mu). For schemes with polynomial pieces the points are the checker's own pieces' control points over Omega."""
+    if definition.patches is None:
+        return
+    pieces = regular_pieces(definition)
+    for cell in RING[definition.lattice.value]:
+        for dx, dy in pieces.basis(cell):
+            label = space.grid.canon(0, cell[0][0] + dx, cell[0][1] + dy)
+            if not space.contains(label):
+                raise CheckFailure(
+                    f"scheme.definition.radius {definition.radius} leaves out the control point {list(label)} of the "
+                    "pieces over the ring Omega: S must act on every control point of the surface there"
+                )
 
 
 def _affordable_definition(definition: Any, size: int, field: int) -> None:

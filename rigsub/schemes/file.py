@@ -114,6 +114,12 @@ TOP_KEYS = (
 )
 
 
+def radius_floor(op: Operator) -> Fraction:
+    """The smallest radius a scheme file may state for an operator: its own, whose neighbourhood holds every control
+    point of the pieces over the ring Omega (umlauf2000 §2-3: S must act on all of them)."""
+    return op.default_radius
+
+
 class _Float:
     """A TOML float, kept as its text only to say where it is: floats are refused (their exact spelling is not
     part of TOML's data model, so other tools would not keep it)."""
@@ -513,6 +519,13 @@ class _Reader:
             raise self.fail(f"radius: '{text[:40]}' is not a rational number of lattice units") from None
         if not 0 < value <= MAX_RADIUS or (value * UNIT).denominator != 1:
             raise self.fail(f"radius: {value} is not accepted (accepted: multiples of 1/{UNIT} in (0, {MAX_RADIUS}])")
+        floor = radius_floor(op)
+        if value < floor:
+            raise self.fail(
+                f"radius: {value} is below the {op.name} operator's {floor}, the neighbourhood holding every control "
+                "point of the surface over the ring (a smaller S loses eigenvalues that govern it); raise it, never "
+                "lower it"
+            )
         return value, True
 
     def parameters(self, raw: object) -> tuple[tuple[str, Value], ...]:
