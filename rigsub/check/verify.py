@@ -131,13 +131,13 @@ class _Checker:
             raise SchemaError(f"tuned certificates are checked up to valence {MAX_TUNED_VALENCE}, not {n}")
         self.space = Neighbourhood(definition)
         check_layout(definition)
-        _holds_the_rings_control_points(definition, self.space)
         self.order = self.space.sector_order()
         _affordable_definition(definition, len(self.order), field)
         rows = self.space.rows()
         if definition.tuning:
             rows = apply_tuning(rows, n, self.order, definition.tuning)
         check_structure(self.space, rows)
+        _holds_the_rings_control_points(definition, self.space)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
         self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
@@ -258,6 +258,8 @@ class _Checker:
         roots: dict[int, list[Root]] = {}
         symbol = self.blocks.symbol()
         shared = None if symbol is None else SharedEigenvalues(symbol)
+        for j in self.blocks.indices():
+            _counts_fit(spectrum.blocks[j].eigenvalues, self.blocks.size(j), j)
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
             view = None
@@ -674,6 +676,15 @@ def _affordable_definition(definition: Any, size: int, field: int) -> None:
             f"scheme.definition: its tuning and kept rules need {polynomials} exact characteristic or matrix "
             f"polynomials of {size} x {size} blocks in Q(zeta_{field}) (exact work {work:.1e}); the checker computes "
             f"at most {MAX_EXACT_WORK:.0e}"
+        )
+
+
+def _counts_fit(recorded: tuple[Any, ...], size: int, j: int) -> None:
+    """A block's recorded eigenvalues are at most its size: checked for every block before any recorded value is used
+    (their rationals are hints, each tested exactly)."""
+    if len(recorded) > size:
+        raise CheckFailure(
+            f"spectrum.blocks[{j}].eigenvalues lists {len(recorded)} eigenvalues, but block {j} is {size} x {size}"
         )
 
 
