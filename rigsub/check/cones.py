@@ -138,6 +138,11 @@ def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, requir
         )
     if required and not convex:
         raise CheckFailure(f"{where}: the divided ∇{e}-difference scheme is not convex")
+    directions = [item.direction for item in data.contractions]
+    if len(set(directions)) != len(directions):
+        raise CheckFailure(
+            f"{where}.contractions: a direction is recorded twice (each direction's norm is proved once)"
+        )
     good = []
     for i, item in enumerate(data.contractions):
         place = f"{where}.contractions[{i}]"
