@@ -37,7 +37,7 @@ from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
-from rigsub.check.geometry import Cell, local_coordinates
+from rigsub.check.geometry import RING, Cell, local_coordinates
 from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
@@ -147,6 +147,7 @@ class _Checker:
         if definition.tuning:
             rows = apply_tuning(rows, n, self.order, definition.tuning)
         check_structure(self.space, rows)
+        _holds_the_rings_control_points(definition, self.space)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
         self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
@@ -269,6 +270,8 @@ class _Checker:
         symbol = self.blocks.symbol()
         shared = None if symbol is None else SharedEigenvalues(symbol)
         values: dict[tuple[int, int], LaurentValue] = {}
+        for j in self.blocks.indices():
+            _counts_fit(spectrum.blocks[j].eigenvalues, self.blocks.size(j), j)
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
             view = None
@@ -663,6 +666,23 @@ class _Checker:
             )
 
 
+def _holds_the_rings_control_points(definition: Any, space: Neighbourhood) -> None:
+    """S must act on every control point of the surface over the ring Omega (umlauf2000 §2-3): a smaller
+    neighbourhood loses eigenvalues that govern the surface (Loop at n = 3 on its 1-ring loses the eigenvalue 1/8 =
+    mu). For schemes with polynomial pieces the points are the checker's own pieces' control points over Omega."""
+    if definition.patches is None:
+        return
+    pieces = regular_pieces(definition)
+    for cell in RING[definition.lattice.value]:
+        for dx, dy in pieces.basis(cell):
+            label = space.grid.canon(0, cell[0][0] + dx, cell[0][1] + dy)
+            if not space.contains(label):
+                raise CheckFailure(
+                    f"scheme.definition.radius {definition.radius} leaves out the control point {list(label)} of the "
+                    "pieces over the ring Omega: S must act on every control point of the surface there"
+                )
+
+
 def _affordable_definition(definition: Any, size: int, field: int) -> None:
     """Tuning and kept rules need exact polynomials of size x size blocks in Q(zeta_field) (a characteristic and a
     matrix polynomial per tuning item, and for the kept eigenvector): their exact work is validated against
@@ -674,6 +694,15 @@ def _affordable_definition(definition: Any, size: int, field: int) -> None:
             f"scheme.definition: its tuning and kept rules need {polynomials} exact characteristic or matrix "
             f"polynomials of {size} x {size} blocks in Q(zeta_{field}) (exact work {work:.1e}); the checker computes "
             f"at most {MAX_EXACT_WORK:.0e}"
+        )
+
+
+def _counts_fit(recorded: tuple[Any, ...], size: int, j: int) -> None:
+    """A block's recorded eigenvalues are at most its size: checked for every block before any recorded value is used
+    (their rationals are hints, each tested exactly)."""
+    if len(recorded) > size:
+        raise CheckFailure(
+            f"spectrum.blocks[{j}].eigenvalues lists {len(recorded)} eigenvalues, but block {j} is {size} x {size}"
         )
 
 
