@@ -244,3 +244,32 @@ def test_ring_cells_cover_the_fundamental_sectors(triangular: bool) -> None:
     assert len(ring_cells(triangular, 5, 2)) < 12
     assert regular_pieces(triangular).basis(tuple((6 * a, 6 * b) for a, b in ring_cells(triangular, 4, 1)[0]))
     assert Complex(triangular, 3).reflect(CENTRE) == CENTRE
+
+
+@pytest.mark.parametrize(("triangular", "k"), [(True, 4), (False, 3)])
+def test_closed_form_corner_projector_is_the_spectral_projector(triangular: bool, k: int) -> None:
+    """BGZ (5.2): for alpha = 0 the projector x0 l0 + x_b l + x_b' l' built from the closed-form left eigenvectors
+    equals the spectral projector X (Y^T X)^-1 Y^T of the first-ring block onto the eigenvectors of 1 and beta."""
+    from rigsub.check.boundary.rules import _corner_projector, _spectral_projector
+
+    gamma = q(1, 2) - cos_pi(3, 4 * k) * q(1, 4) if triangular else q(3, 8) - cos_pi(3, 4 * k) * q(1, 4)
+    rules = (
+        loop(k, q(0), q(1, 2), gamma, q(1, 8))
+        if triangular
+        else BoundaryRules(False, k, q(0), q(1, 2), gamma, q(1, 16), q(1, 16), q(1, 4), q(1, 4))
+    )
+    labels, rows = subdivision_matrix(rules)
+    first = [i for i, label in enumerate(labels) if rules.complex.norm(label) <= 1]
+    closed = _corner_projector(rules, labels, rows, first)
+    general = _spectral_projector(rules, rows, first)
+    assert all(closed[key] == general[key] for key in closed)
+
+
+def test_tension_with_alpha_keeps_1_and_beta() -> None:
+    """A tension on rules with alpha != 0 (the general spectral projector): 1 and beta stay, beta - 2 alpha and the
+    first ring's other eigenvalues are scaled by 1 - s."""
+    gamma = q(1, 2) - cos_pi(1, 8) * q(1, 4)
+    plain = eigenvalue_list(spectrum(loop(4, q(1, 16), q(1, 2), gamma, q(1, 8))))
+    tensed = eigenvalue_list(spectrum(loop(4, q(1, 16), q(1, 2), gamma, q(1, 8), tension=q(1, 2))))
+    assert 1.0 in tensed and 0.5 in tensed
+    assert min(abs(v - 0.375 / 2) for v in tensed) < 1e-25 and min(abs(v - 0.375) for v in plain) < 1e-25

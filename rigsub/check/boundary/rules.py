@@ -195,30 +195,101 @@ def subdivision_matrix(rules: BoundaryRules) -> tuple[list[Label], Matrix]:
 
 
 def _tensioned(rules: BoundaryRules, labels: list[Label], rows: Matrix) -> Matrix:
-    """T S with T = diag(M, I) of (5.2) on the centre and the first ring: M = (1 - s) I + s (x0 l0 + x_b l + x_b' l')
-    with l0 = e_p0, l = e_(p1_0) - e_p0, l' = e_(p1_k) - e_p0 and x_b, x_b' the eigenvectors of beta on the first
-    ring (x_b = 1 at p1_0 and 0 at p1_k, x_b' the reverse; solved exactly). Requires alpha = 0."""
+    """T S with T = diag(M, I) of (5.2) on the centre and the first ring (an invariant block B of S), M = (1 - s) I +
+    s P with P the spectral projector of B onto the eigenvectors of 1 and beta. For a corner (alpha = 0) P is BGZ's
+    x0 l0 + x_b l + x_b' l' with the closed-form left eigenvectors l0 = e_p0, l = e_(p1_0) - e_p0, l' = e_(p1_k) - e_p0
+    and x_b, x_b' the eigenvectors of beta (1 at p1_0 resp. p1_k, 0 at the other and at the centre; solved
+    exactly); otherwise P = X (Y^T X)^-1 Y^T from exact bases X, Y of the right and left kernels of B - 1 and
+    B - beta."""
     s = rules.tension
     assert s is not None
-    if not rules.alpha.is_zero():
-        raise CheckFailure("scheme.definition: the tension (5.2) is defined for corner rules (alpha = 0) only")
     cx = rules.complex
     first = [i for i, label in enumerate(labels) if cx.norm(label) <= 1]
-    c, p10, p1k = labels.index(CENTRE), labels.index((0, 1, 0)), labels.index((cx.k, 1, 0))
-    x_b = _beta_vector(rules.beta, rows, first, (c, p10, p1k), p10)
-    x_b2 = _beta_vector(rules.beta, rows, first, (c, p10, p1k), p1k)
+    inside = set(first)
+    if any(not rows[i][j].is_zero() for i in first for j in range(len(labels)) if j not in inside):
+        raise CheckFailure(
+            "scheme.definition: the first-ring block is not invariant, so the tension (5.2) does not apply"
+        )
+    if rules.alpha.is_zero():
+        projector = _corner_projector(rules, labels, rows, first)
+    else:
+        projector = _spectral_projector(rules, rows, first)
     one_minus = ONE - s
-    m = {}
-    for i in first:
-        for j in first:
-            value = one_minus if i == j else ZERO
-            projector = ONE if j == c else ZERO  # x0 = (1, ..., 1) times l0 = e_c
-            projector = projector + x_b[i] * _left(j, p10, c) + x_b2[i] * _left(j, p1k, c)
-            m[(i, j)] = value + s * projector
+    m = {(i, j): (one_minus if i == j else ZERO) + s * projector[(i, j)] for i in first for j in first}
     out = [list(r) for r in rows]
     for i in first:
         out[i] = [_dot([m[(i, j)] for j in first], [rows[j][col] for j in first]) for col in range(len(labels))]
     return out
+
+
+def _corner_projector(
+    rules: BoundaryRules, labels: list[Label], rows: Matrix, first: list[int]
+) -> dict[tuple[int, int], Num]:
+    cx = rules.complex
+    c, p10, p1k = labels.index(CENTRE), labels.index((0, 1, 0)), labels.index((cx.k, 1, 0))
+    x_b = _beta_vector(rules.beta, rows, first, (c, p10, p1k), p10)
+    x_b2 = _beta_vector(rules.beta, rows, first, (c, p10, p1k), p1k)
+    return {
+        (i, j): (ONE if j == c else ZERO) + x_b[i] * _left(j, p10, c) + x_b2[i] * _left(j, p1k, c)
+        for i in first
+        for j in first
+    }
+
+
+def _spectral_projector(rules: BoundaryRules, rows: Matrix, first: list[int]) -> dict[tuple[int, int], Num]:
+    block = [[rows[i][j] for j in first] for i in first]
+    n = len(first)
+    right: list[list[Num]] = []
+    left: list[list[Num]] = []
+    for value in (ONE, rules.beta):
+        shifted = [[block[i][j] - (value if i == j else ZERO) for j in range(n)] for i in range(n)]
+        right += kernel(shifted)
+        left += kernel([[shifted[j][i] for j in range(n)] for i in range(n)])
+    r = len(right)
+    if len(left) != r:
+        raise CheckFailure(
+            "scheme.definition: 1 and beta are not semisimple in the first-ring block; (5.2) does not apply"
+        )
+    gram = [[_dot(left[a], right[b]) for b in range(r)] for a in range(r)]
+    # P = X G^-1 Y^T: solve G Z = Y (column by column of Y^T), then P = X Z
+    z_columns = []
+    for col in range(n):
+        solution = solve([gram[a] + [left[a][col]] for a in range(r)])
+        if solution is None:
+            raise CheckFailure("scheme.definition: 1 and beta are not semisimple in the first-ring block")
+        z_columns.append(solution)
+    return {
+        (first[i], first[j]): _dot([right[b][i] for b in range(r)], z_columns[j]) for i in range(n) for j in range(n)
+    }
+
+
+def kernel(matrix: Matrix) -> list[list[Num]]:
+    """An exact basis of the right kernel of a square matrix over Q(zeta_N) (reduced row echelon form)."""
+    rows = [list(r) for r in matrix]
+    n = len(rows[0]) if rows else 0
+    pivots: list[int] = []
+    rank_row = 0
+    for col in range(n):
+        pivot = next((i for i in range(rank_row, len(rows)) if not rows[i][col].is_zero()), None)
+        if pivot is None:
+            continue
+        rows[rank_row], rows[pivot] = rows[pivot], rows[rank_row]
+        inverse = rows[rank_row][col].inverse()
+        rows[rank_row] = [a * inverse for a in rows[rank_row]]
+        for i in range(len(rows)):
+            if i != rank_row and not rows[i][col].is_zero():
+                factor = rows[i][col]
+                rows[i] = [a - factor * b for a, b in zip(rows[i], rows[rank_row], strict=True)]
+        pivots.append(col)
+        rank_row += 1
+    basis = []
+    for free in (c for c in range(n) if c not in pivots):
+        vector = [ZERO] * n
+        vector[free] = ONE
+        for r, col in enumerate(pivots):
+            vector[col] = ZERO - rows[r][free]
+        basis.append(vector)
+    return basis
 
 
 def _left(j: int, p: int, c: int) -> Num:
