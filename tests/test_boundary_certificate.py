@@ -14,7 +14,7 @@ from typing import Any
 
 import mpmath
 import pytest
-from flint import acb, fmpq
+from flint import acb, arb, fmpq
 
 from rigsub.analysis.boundary.certify import analyse_rules
 from rigsub.certificate.boundary import build_boundary_certificate
@@ -227,3 +227,25 @@ def test_sweep_row_columns_are_recomputed_from_the_boundary_certificate(smooth: 
     columns = boundary_certificate_columns(read_boundary_certificate(dumps(smooth.to_json())))
     assert columns["verdict"] == "certified" and columns["mu"] is None and columns["curvature"] is None
     assert mpmath.mpf(json.loads(columns["lambda_"])["mid"]) == mpmath.mpf(1) / 2
+
+
+@pytest.mark.parametrize(
+    ("kind", "k", "params"), [("loop-boundary", 2, {}), ("loop-corner", 4, {"theta": "3/2", "s": "1/2"})]
+)
+def test_r0_squared_is_below_phi_squared_at_every_cell_corner(kind: str, k: int, params: dict[str, str]) -> None:
+    # the corner coefficients of a Bézier piece are Phi's values there: a lower bound of f_a^2 + f_c^2 on the ring
+    # must not exceed any of them (a union of per-piece bounds of |f| once did: found by the boundary checker)
+    cert = _certificate(kind, k, params)
+    cmap = cert.characteristic_map
+    assert cmap is not None and cmap.injectivity is not None and cmap.injectivity.r0_squared is not None
+    r0_squared = cmap.injectivity.r0_squared
+    assert r0_squared > 0
+    # corners: tri_indices(4) positions of (4,0,0), (0,4,0), (0,0,4); bicubic row-major (0,0), (0,3), (3,0), (3,3)
+    corners = (0, 10, 14) if cert.scheme.definition.lattice == "triangle" else (0, 3, 12, 15)
+    slack = arb(2) ** -100
+    for patch in cmap.patches:
+        for i in corners:
+            value = patch.f_a[i] * patch.f_a[i] + patch.f_c[i] * patch.f_c[i]
+            assert (r0_squared - value).upper() <= slack
+    radii = cmap.injectivity.radii
+    assert radii is not None and radii[0].overlaps(r0_squared.sqrt())

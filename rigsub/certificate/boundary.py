@@ -216,7 +216,7 @@ def _map(result: BoundaryAnalysis) -> BoundaryMap:
     tangents = None if result.tangents is None else _tangents(result.tangents)
     injectivity = None
     if result.nonvanishing is not None:
-        injectivity = _injectivity(result.nonvanishing, result.image)
+        injectivity = _injectivity(result.nonvanishing, result.r0_squared, result.image)
     return BoundaryMap((eigenvectors[0], eigenvectors[1]), patches, regularity, tangents, injectivity)
 
 
@@ -281,14 +281,10 @@ def _fraction(x: fmpq) -> Fraction:
     return Fraction(int(x.p), int(x.q))
 
 
-def _injectivity(nonvanishing: SignCondition, image: ImageProof | None) -> Injectivity:
+def _injectivity(nonvanishing: SignCondition, r0_squared: arb | None, image: ImageProof | None) -> Injectivity:
     trees = tuple(_nonvanishing_tree(p.tree) for p in nonvanishing.nonvanishing)
-    lowers = [p.lower for p in nonvanishing.nonvanishing if p.lower is not None]
-    r0_squared = None
-    if nonvanishing.truth is Truth.TRUE and lowers:
-        r0_squared = lowers[0]
-        for low in lowers[1:]:
-            r0_squared = r0_squared.union(low)
+    if nonvanishing.truth is not Truth.TRUE:
+        r0_squared = None
     if image is None:
         return Injectivity(nonvanishing.truth, trees, r0_squared, Truth.UNKNOWN, None, (), None, ())
     separations = tuple(

@@ -74,6 +74,8 @@ class BoundaryAnalysis:
     regularity: SignCondition | None = None
     tangents: TangentResult | None = None
     nonvanishing: SignCondition | None = None
+    r0_squared: arb | None = None
+    """A ball whose values are lower bounds of f_a^2 + f_c^2 on the ring (Thm 4.4 (1); None unless proved)."""
     image: ImageProof | None = None
     precision: int = 128
     depth: int = 6
@@ -192,6 +194,7 @@ def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_
         nonvanishing, r0_squared = prove_nonvanishing(cm, depth)
         conditions["preimage of 0"] = (_verdict(nonvanishing.truth), nonvanishing.reason)
         more["nonvanishing"] = nonvanishing
+        more["r0_squared"] = r0_squared
         image = None
         if nonvanishing.truth is Truth.TRUE and r0_squared is not None:
             direction = _exterior_direction(tangents, regularity.sign, cm.parities)

@@ -187,8 +187,8 @@ def _nonvanishing(fa: Bezier, fc: Bezier, depth: int) -> NonvanishingProof:
         children.append(child)
         if child.truth is not Truth.TRUE:
             return NonvanishingProof(Truth.UNKNOWN, [ch.tree for ch in children], None)
-        if child.lower is not None and (lower is None or child.lower < lower):
-            lower = child.lower
+        if child.lower is not None:
+            lower = child.lower if lower is None else lower.min(child.lower)
     return NonvanishingProof(Truth.TRUE, [child.tree for child in children], lower)
 
 
@@ -208,8 +208,7 @@ def prove_nonvanishing(cm: CharacteristicMap, depth: int) -> tuple[SignCondition
     lower = proofs[0].lower
     for p in proofs[1:]:
         assert p.lower is not None and lower is not None
-        if p.lower < lower:
-            lower = p.lower
+        lower = lower.min(p.lower)  # a ball holding the minimum, even where the balls overlap
     assert lower is not None
     leaves = sum(_count_leaves(p.tree) for p in proofs)
     return SignCondition(
