@@ -249,3 +249,11 @@ def test_r0_squared_is_below_phi_squared_at_every_cell_corner(kind: str, k: int,
             assert (r0_squared - value).upper() <= slack
     radii = cmap.injectivity.radii
     assert radii is not None and radii[0].overlaps(r0_squared.sqrt())
+
+
+def test_tension_needs_alpha_zero(capsys: pytest.CaptureFixture[str]) -> None:
+    # BGZ (5.2) is the corner construction (alpha = 0): a tension on another rule is refused with one line
+    assert (
+        main(["certify", "loop-corner", "--valence", "3", "-p", "alpha=1/8", "-p", "s=1/2", "--no-certificates"]) == 2
+    )
+    assert "alpha = 0" in capsys.readouterr().err

@@ -83,6 +83,12 @@ class BoundaryScheme(Scheme):
         s = self.param("s")
         if s is not None and not 0 <= s < 1:
             raise RigsubError(f"'{self.name}': the tension s must lie in [0, 1), got {s}")
+        alpha = self.param("alpha")
+        if s is not None and s != 0 and alpha is not None and alpha != 0:
+            raise RigsubError(
+                f"'{self.name}': the tension s of BGZ (5.2) is defined for corner rules with alpha = 0, got alpha = "
+                f"{alpha} (accepted: alpha = 0 with s in [0, 1), or s = 0)"
+            )
         face = self.param("face_angle")
         if face is not None and not 0 < face < 2:
             raise RigsubError(f"'{self.name}': face_angle (/ pi) must lie in (0, 2), got {face}")
