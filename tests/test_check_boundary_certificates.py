@@ -76,7 +76,9 @@ def rejected(certificate: BoundaryCertificate, *words: str) -> str:
     ("kind", "k", "params", "verdict", "outcome"),
     [
         ("loop-boundary", 1, {}, Verdict.CERTIFIED, BoundaryType.SMOOTH),
+        ("loop-boundary", 2, {}, Verdict.CERTIFIED, BoundaryType.SMOOTH),
         ("loop-boundary", 3, {}, Verdict.CERTIFIED, BoundaryType.SMOOTH),
+        ("loop-corner", 4, {"theta": "3/2", "s": "1/2"}, Verdict.CERTIFIED, BoundaryType.CONCAVE),
         ("loop-boundary", 5, {"gamma": "3/8"}, Verdict.CERTIFIED, BoundaryType.SMOOTH),
         ("loop-corner", 4, {"theta": "1/2"}, Verdict.CERTIFIED, BoundaryType.CONVEX),
         ("catmull-clark-boundary", 2, {}, Verdict.CERTIFIED, BoundaryType.SMOOTH),
