@@ -54,7 +54,7 @@ BOUNDARY_COLUMNS = (
 )
 """The columns of ``certify`` for a boundary scheme."""
 BOUNDARY_LEGEND = (
-    "λ_a ≥ λ_c: the dominant pair (biermann-grundel-zorin2015 Thm 4.2) · pair: diagonal, jordan or symmetric · spec: "
+    "λ_a ≥ λ_c: the dominant pair (biermann-grundel-zorin2015 Thm 4.2) · pair: distinct (λ_a > λ_c) or equal · spec: "
     "the dominant pair is subdominant · bdry: the boundary data (BGZ §4.2)",
     "reg: the map's Jacobian has one sign · 4.3: the boundary's tangents (Thm 4.3) · 4.4(1): f⁻¹(0) = {0} · "
     "4.4(4): the image is not the whole plane · claim: the boundary type matches the claim · type: smooth, convex "
