@@ -24,7 +24,7 @@ nav:
       - The library: guides/library.md
       - How the spectrum is certified: guides/spectrum.md
       - How the map is certified: guides/map.md
-      - Benchmark: guides/benchmark.md
+      - Performance: guides/benchmark.md
       - Layout: guides/layout.md
   - Reference:
       - API (rigsub, rigsub.api): reference/api.md
