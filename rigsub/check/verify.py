@@ -163,6 +163,15 @@ class _Checker:
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
         self._pieces: RegularPieces | None = None
+        self.verified: list[str] = []
+        """What this check verified, in order (reset at each precision)."""
+        self.roots: dict[int, list[Root]] = {}
+        """The checker's own eigenvalues of every block (set by the spectrum stage)."""
+        self.entries: dict[tuple[int, int], acb] = {}
+        """The verified enclosure of lambda's eigenvector at the sector-0 points (set by the eigenvector stage; the
+        outward extension adds points beyond the neighbourhood)."""
+        self.lam: acb | None = None
+        """lambda's ball, set with ``entries``."""
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
         self.structure_note += "rotation and reflection symmetric"
 
@@ -563,6 +572,8 @@ class _Checker:
             return acb(0)
         s, px, py = label
         if (px, py) not in self.entries:
+            if self.lam is None:
+                raise CheckFailure("characteristic map data without a verified eigenvector (eigenvector)")
             self.outward.balls(self.entries, self.lam, {(px, py)})
         return self.entries[(px, py)] * _zeta(self.n, s)
 
