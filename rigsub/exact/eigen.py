@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from flint import acb, acb_mat, fmpq, fmpq_poly
+from flint import acb, acb_mat, ctx, fmpq, fmpq_poly
 
 from rigsub.exact.algebraic import AlgebraicNumber, isolate_roots
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
+from rigsub.kernel.balls import MAX_PRECISION, precision
 from rigsub.kernel.errors import Undecided
 
 
@@ -138,7 +139,26 @@ def _split_rational(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
         poly = poly.divmod(FieldPoly(list(g.coeffs())))[0]
     if poly.degree <= 0:
         return factors
-    return factors + _factor_charpoly(poly.monic())
+    rest = poly.monic()
+    if not rest.is_rational() and _isolates_at_higher_precision(rest):
+        return [*factors, (rest, 1)]
+    return factors + _factor_charpoly(rest)
+
+
+def _isolates_at_higher_precision(poly: FieldPoly) -> bool:
+    """Whether a validated isolation of all roots of ``poly`` succeeds at the working precision or at 2 or 4 times it
+    (disjoint discs, one root each: then ``poly`` is square-free), before Yun's decomposition over Q(zeta_N), which
+    is far slower on the large cofactors of boundary rules; the roots themselves are isolated again at the working
+    precision by the caller (which escalates when that fails)."""
+    prec = int(ctx.prec)
+    for bits in (prec, 2 * prec, 4 * prec):
+        with precision(min(bits, MAX_PRECISION)):
+            try:
+                isolate_roots(poly)
+                return True
+            except Undecided:
+                continue
+    return False
 
 
 def merge_equal(eigenvalues: list[Eigenvalue]) -> list[Eigenvalue]:
