@@ -300,16 +300,16 @@ def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixt
     _execute(after, "UPDATE results SET verdict = 'inconclusive', reason = 'undecided' WHERE valence = 5")
     capsys.readouterr()
     assert main(["report", str(after), "--against", str(before), "--json"]) == 1
-    assert json.loads(capsys.readouterr().out)["worse"] == [5]
+    assert json.loads(capsys.readouterr().out)["worse"] == [{"scheme": "loop", "valence": 5}]
     assert main(["report", str(after), "--against", str(before), "--out", str(tmp_path / "r")]) == 1
     text = (tmp_path / "r" / "report.md").read_text()
-    assert "| loop | 5 | certified | inconclusive | **yes** |" in text
+    assert "| loop | 5 | certified | inconclusive | **worse** |" in text
     assert "| loop | 3..4, 6..8 | - | 5 | - |" in text
     # a refuted valence that is certified the next night contradicts one of them: also worse
     _execute(before, "UPDATE results SET verdict = 'refuted' WHERE valence = 6")
     capsys.readouterr()
     assert main(["report", str(after), "--against", str(before), "--json"]) == 1
-    assert json.loads(capsys.readouterr().out)["worse"] == [5, 6]
+    assert [w["valence"] for w in json.loads(capsys.readouterr().out)["worse"]] == [5, 6]
 
 
 def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -322,3 +322,17 @@ def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     assert main(["report", str(tmp_path / "missing.db")]) == 2
     assert "no store" in capsys.readouterr().err
     assert main(["check"]) == 2
+
+
+@pytest.mark.parametrize(("scheme", "n"), [("loop", 5), ("catmull-clark", 6), ("doo-sabin", 5), ("midpoint", 3)])
+def test_task_columns_are_those_its_stored_certificate_says(scheme: str, n: int) -> None:
+    """The worker takes a row's columns from the certificate object it wrote; they must be what a reader of the
+    stored text recomputes (the checked store binds every row to them)."""
+    from rigsub.kernel.model import read_certificate
+    from rigsub.sweep.columns import BOUND, certificate_columns
+
+    outcome = run_task(Task(scheme, (), n, 128, None, 6, "auto"))
+    assert outcome["certificate"] is not None, outcome["reason"]
+    recomputed = certificate_columns(read_certificate(zlib.decompress(outcome["certificate"]).decode()))
+    assert {k: outcome[k] for k in BOUND} == recomputed
+    assert recomputed["lambda_"] is not None and json.loads(recomputed["lambda_"])

@@ -86,7 +86,7 @@ def prove_regular(cm: CharacteristicMap, depth: int) -> RegularityProof:
             Truth.UNKNOWN,
             sign,
             tuple(proofs),
-            f"Jacobian sign undecided on patch {k} at depth {depth} (it may vanish); try a larger --depth or --prec",
+            f"Jacobian sign undecided on patch {k} at depth {depth} (it may vanish)",
         )
     leaves = sum(p.leaves for p in proofs)
     return RegularityProof(
@@ -112,6 +112,8 @@ class DerivativeProof:
     truth: Truth
     proofs: tuple[tuple[SignProof, SignProof], ...]
     reason: str
+    escalate: bool = True
+    """Whether more precision or depth may decide an undecided sign (not where x_v has an exact zero)."""
 
 
 def prove_positive_v_derivative(cm: CharacteristicMap, depth: int) -> DerivativeProof:

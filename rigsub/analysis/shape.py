@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from flint import arb, fmpq
+from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
 from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
@@ -203,9 +203,14 @@ def _is_exactly(ev: Eigenvalue, value: int, j: int) -> bool:
     return j == 0 and ev.ball.contains(value) and ev.exact().equals(AlgebraicNumber.of_exact(fmpq(value)))
 
 
+_ZERO = acb(0)
+
+
 def _is_zero(ev: Eigenvalue) -> bool:
-    if not ev.ball.contains(0):
+    if not ev.ball.contains(_ZERO):
         return False
+    if ev.ball.is_zero():  # the enclosure is the single point 0
+        return True
     value = ev.exact().exact
     return value is not None and exact_is_zero(value)
 
@@ -241,7 +246,7 @@ def analyse_shape(scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_pre
         if bits * 2 > limit:
             break
         bits *= 2
-    reason = f"undecided at {bits} bits: {last}; try a larger --prec"
+    reason = f"undecided at {bits} bits: {last}; try a larger --max-prec"
     spectrum = inconclusive_spectrum(scheme, matrix, bits, reason)
     assert spectrum.verdict == INCONCLUSIVE
     return ShapeResult(spectrum, None)

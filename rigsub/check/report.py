@@ -5,11 +5,25 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from rigsub.kernel.errors import SchemaError
 from rigsub.kernel.vocabulary import Verdict
 
 
 class CheckFailure(Exception):
     """A claim that is provably false, or that the recorded data does not prove; the message names the field."""
+
+
+def failure_reason(err: Exception) -> str:
+    """The reason a check ended on ``err``: a malformed certificate (SchemaError), a claim not proved
+    (CheckFailure), exhausted resources, or else a defect of the checker itself, never a verdict about the
+    certificate."""
+    if isinstance(err, SchemaError):
+        return f"malformed certificate: {err}"
+    if isinstance(err, CheckFailure):
+        return f"check failed: {err}"
+    if isinstance(err, (RecursionError, MemoryError)):
+        return f"check failed: the certificate exhausts the checker's resources ({type(err).__name__})"
+    return f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
 
 
 @dataclass(frozen=True)

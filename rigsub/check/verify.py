@@ -27,7 +27,8 @@ from typing import Any
 
 from flint import acb, acb_poly, arb, ctx, fmpq
 
-from rigsub.check.algebra import Matrix
+from rigsub.check.algebra import Matrix, exact_work
+from rigsub.check.boundary.verify import boundary_json, check_boundary_and_read
 from rigsub.check.charmap import MapClaims
 from rigsub.check.conditions import Located, SpectralFacts, derive
 from rigsub.check.cones import verify_cones
@@ -36,23 +37,24 @@ from rigsub.check.eigenvector import verified_eigenvector
 from rigsub.check.enclosures import inside
 from rigsub.check.exact_zero import verify_exact_zero
 from rigsub.check.field import field_order
-from rigsub.check.geometry import Cell, local_coordinates
+from rigsub.check.geometry import RING, Cell, local_coordinates
 from rigsub.check.kept import check_kept_definition, keeps_eigenvector
 from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
-from rigsub.check.pieces import check_layout, poly_add, poly_eval, regular_pieces
-from rigsub.check.report import CheckFailure, CheckReport
+from rigsub.check.pieces import RegularPieces, check_layout, poly_add, poly_eval, regular_pieces
+from rigsub.check.report import CheckFailure, CheckReport, failure_reason
 from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
 from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
 from rigsub.check.shape import verify_shape
-from rigsub.check.symbol import SharedEigenvalues
+from rigsub.check.symbol import LaurentValue, SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
 from rigsub.check.winding import verify_winding
+from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_RING_SCALE, MAX_TUNED_VALENCE
+from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_EXACT_WORK, MAX_RING_SCALE, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
 from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
@@ -63,14 +65,26 @@ GUARD_BITS = 64
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
     """Verify a certificate (its JSON text or the parsed JSON). Bad input is a failed check with the reason, never
     an exception; a defect of the checker itself is reported as such, not as a bad certificate."""
+    return check_and_read(source)[0]
+
+
+def check_and_read(
+    source: str | bytes | dict[str, Any],
+) -> tuple[CheckReport, Certificate | BoundaryCertificate | None]:
+    """The report of ``check_certificate`` and the certificate as the checker read it (None when it is unreadable),
+    so that a caller binding the certificate to a scheme does not parse it a second time. A boundary certificate
+    (rigsub.kernel.boundary_model) is checked by rigsub.check.boundary."""
+    boundary = boundary_json(source)
+    if boundary is not None:
+        return check_boundary_and_read(boundary)
     start = time.perf_counter()
     certificate: Certificate | None = None
     try:
         reader = Reader()
         certificate = read_certificate(source, reader)
-        field_order(reader.orders, certificate.valence)
-        verified, bits = _escalating(certificate)
-        return CheckReport(
+        field = field_order(reader.orders, certificate.valence)
+        verified, bits = _escalating(certificate, field)
+        report = CheckReport(
             True,
             certificate.claim.verdict,
             certificate.scheme.name,
@@ -80,15 +94,10 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
             tuple(verified),
             bits,
         )
-    except SchemaError as err:
-        reason = f"malformed certificate: {err}"
-    except CheckFailure as err:
-        reason = f"check failed: {err}"
-    except (RecursionError, MemoryError) as err:
-        reason = f"check failed: the certificate exhausts the checker's resources ({type(err).__name__})"
-    except Exception as err:  # a defect of the checker, never a verdict about the certificate
-        reason = f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
-    return CheckReport(
+        return report, certificate
+    except Exception as err:  # SchemaError, CheckFailure, exhausted resources, or a defect of the checker
+        reason = failure_reason(err)
+    failed = CheckReport(
         False,
         None if certificate is None else certificate.claim.verdict,
         None if certificate is None else certificate.scheme.name,
@@ -96,11 +105,12 @@ def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
         (reason,),
         time.perf_counter() - start,
     )
+    return failed, certificate
 
 
-def _escalating(certificate: Certificate) -> tuple[list[str], int]:
-    """Run the check, doubling the precision while something is not decided."""
-    checker = _Checker(certificate)
+def _escalating(certificate: Certificate, field: int) -> tuple[list[str], int]:
+    """Run the check (its numbers in Q(zeta_field)), doubling the precision while something is not decided."""
+    checker = _Checker(certificate, field)
     bits = certificate.precision + GUARD_BITS
     cap = min(MAX_CHECK_PRECISION, max(4 * certificate.precision, 1024))
     while True:
@@ -119,7 +129,7 @@ def _escalating(certificate: Certificate) -> tuple[list[str], int]:
 class _Checker:
     """The exact part of a check (computed once) and the ball part (computed at each precision)."""
 
-    def __init__(self, certificate: Certificate) -> None:
+    def __init__(self, certificate: Certificate, field: int) -> None:
         self.c = certificate
         definition = certificate.scheme.definition
         if definition.sha256() != certificate.scheme.sha256:
@@ -132,10 +142,12 @@ class _Checker:
         self.space = Neighbourhood(definition)
         check_layout(definition)
         self.order = self.space.sector_order()
+        _affordable_definition(definition, len(self.order), field)
         rows = self.space.rows()
         if definition.tuning:
             rows = apply_tuning(rows, n, self.order, definition.tuning)
         check_structure(self.space, rows)
+        _holds_the_rings_control_points(definition, self.space)
         self.rows = rows
         self.blocks = RotationBlocks(rows, n, self.order)
         self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
@@ -150,6 +162,7 @@ class _Checker:
         self.scale = 0
         self.parts = {0: components(self.blocks.pattern(0)), 1: components(self.blocks.pattern(1))}
         self._exact: dict[int, Matrix] = {}
+        self._pieces: RegularPieces | None = None
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
         self.structure_note += "rotation and reflection symmetric"
 
@@ -256,11 +269,14 @@ class _Checker:
         roots: dict[int, list[Root]] = {}
         symbol = self.blocks.symbol()
         shared = None if symbol is None else SharedEigenvalues(symbol)
+        values: dict[tuple[int, int], LaurentValue] = {}
+        for j in self.blocks.indices():
+            _counts_fit(spectrum.blocks[j].eigenvalues, self.blocks.size(j), j)
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
             view = None
             if j and symbol is not None and shared is not None:
-                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues))
+                view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues), values)
             ball_block = partial(self.blocks.ball, j)
             mine = block_roots(parts, ball_block, self._exact_part(j), self.blocks.size(j), view)
             self._match(mine, spectrum.blocks[j].eigenvalues, j)
@@ -550,9 +566,15 @@ class _Checker:
             self.outward.balls(self.entries, self.lam, {(px, py)})
         return self.entries[(px, py)] * _zeta(self.n, s)
 
+    def _regular_pieces(self) -> RegularPieces:
+        """The regular pieces of the certificate's definition (looked up once per check)."""
+        if self._pieces is None:
+            self._pieces = regular_pieces(self.c.scheme.definition)
+        return self._pieces
+
     def _template(self, cell: Cell) -> list[tuple[int, int]]:
         """The chart-0 control points of the checker's own piece over ``cell``."""
-        pieces = regular_pieces(self.c.scheme.definition)
+        pieces = self._regular_pieces()
         return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
     def _ring_cells(self) -> list[Cell]:
@@ -595,7 +617,7 @@ class _Checker:
         """The normalised segment from the checker's own pieces and eigenvector, compared with the recorded one."""
         patches = self.c.scheme.definition.patches
         assert patches is not None
-        pieces = regular_pieces(self.c.scheme.definition)
+        pieces = self._regular_pieces()
         raw = []
         for cell in cells:
             poly: dict[tuple[int, int], Any] = {}
@@ -644,17 +666,57 @@ class _Checker:
             )
 
 
+def _holds_the_rings_control_points(definition: Any, space: Neighbourhood) -> None:
+    """S must act on every control point of the surface over the ring Omega (umlauf2000 §2-3): a smaller
+    neighbourhood loses eigenvalues that govern the surface (Loop at n = 3 on its 1-ring loses the eigenvalue 1/8 =
+    mu). For schemes with polynomial pieces the points are the checker's own pieces' control points over Omega."""
+    if definition.patches is None:
+        return
+    pieces = regular_pieces(definition)
+    for cell in RING[definition.lattice.value]:
+        for dx, dy in pieces.basis(cell):
+            label = space.grid.canon(0, cell[0][0] + dx, cell[0][1] + dy)
+            if not space.contains(label):
+                raise CheckFailure(
+                    f"scheme.definition.radius {definition.radius} leaves out the control point {list(label)} of the "
+                    "pieces over the ring Omega: S must act on every control point of the surface there"
+                )
+
+
+def _affordable_definition(definition: Any, size: int, field: int) -> None:
+    """Tuning and kept rules need exact polynomials of size x size blocks in Q(zeta_field) (a characteristic and a
+    matrix polynomial per tuning item, and for the kept eigenvector): their exact work is validated against
+    MAX_EXACT_WORK before any is computed (SchemaError)."""
+    polynomials = 2 * len(definition.tuning) + (2 if definition.keeps is not None else 0)
+    work = polynomials * exact_work(size, field)
+    if work > MAX_EXACT_WORK:
+        raise SchemaError(
+            f"scheme.definition: its tuning and kept rules need {polynomials} exact characteristic or matrix "
+            f"polynomials of {size} x {size} blocks in Q(zeta_{field}) (exact work {work:.1e}); the checker computes "
+            f"at most {MAX_EXACT_WORK:.0e}"
+        )
+
+
+def _counts_fit(recorded: tuple[Any, ...], size: int, j: int) -> None:
+    """A block's recorded eigenvalues are at most its size: checked for every block before any recorded value is used
+    (their rationals are hints, each tested exactly)."""
+    if len(recorded) > size:
+        raise CheckFailure(
+            f"spectrum.blocks[{j}].eigenvalues lists {len(recorded)} eigenvalues, but block {j} is {size} x {size}"
+        )
+
+
 def _rational_hints(recorded: tuple[Any, ...]) -> tuple[fmpq, ...]:
-    """The rationals a block's recorded eigenvalues name (exact values, or real points of radius 0): candidates the
-    checker proves or ignores, never assumes."""
-    hints = []
+    """The distinct rationals a block's recorded eigenvalues name (exact values, or real points of radius 0), in
+    their order: candidates the checker proves or ignores, never assumes."""
+    hints: dict[tuple[int, int], fmpq] = {}  # keyed by numerator and denominator: python-flint hashes fmpq slowly
     for item in recorded:
         q = None if item.exact is None else item.exact.rational_value()
         if q is None and item.value.imag.is_zero() and item.value.real.rad().is_zero():
             q = _dyadic(item.value.real)
         if q is not None:
-            hints.append(q)
-    return tuple(hints)
+            hints.setdefault((int(q.p), int(q.q)), q)
+    return tuple(hints.values())
 
 
 def _dyadic(x: arb) -> fmpq:

@@ -9,13 +9,15 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.analysis.boundary.certify import BoundaryAnalysis, analyse_rules
-from rigsub.analysis.certify import DEFAULT_DEPTH, METHODS, CertifyResult, certify_valence
+from rigsub.analysis.certify import CertifyResult, certify_valence
 from rigsub.certificate import build_certificate, write_certificate
 from rigsub.certificate.boundary import build_boundary_certificate, write_boundary_certificate
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
+from rigsub.options import DEFAULT_DEPTH, METHODS
 from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.ui.progress import Reporter
-from rigsub.ui.tables import CERTIFY_COLUMNS, MARK, TableRows, console, directory_note, results_table, short
+from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, MARK, TableRows, directory_note, short, show_results
 
 METHOD_HELP = (
     "'auto' (default: the Bézier methods where the scheme has polynomial pieces, the cone test where it has none or "
@@ -51,6 +53,15 @@ BOUNDARY_COLUMNS = (
     "verdict",
 )
 """The columns of ``certify`` for a boundary scheme."""
+BOUNDARY_LEGEND = (
+    "λ_a ≥ λ_c: the dominant pair (biermann-grundel-zorin2015 Thm 4.2) · pair: diagonal, jordan or symmetric · spec: "
+    "the dominant pair is subdominant · bdry: the boundary data (BGZ §4.2)",
+    "reg: the map's Jacobian has one sign · 4.3: the boundary's tangents (Thm 4.3) · 4.4(1): f⁻¹(0) = {0} · "
+    "4.4(4): the image is not the whole plane · claim: the boundary type matches the claim · type: smooth, convex "
+    "or concave",
+    "✓ proved · ✗ refuted (with a witness) · ? not decided · - not reached",
+)
+"""The legend under the boundary table."""
 
 
 def add_method_arguments(p: argparse.ArgumentParser) -> None:
@@ -72,7 +83,7 @@ def add_parser(sub: Any) -> None:
     """Add ``certify`` (the C1 proof per valence, one certificate each) to the subcommands."""
     p = sub.add_parser(
         "certify",
-        help="prove (or refute) C1 at a range of valences and write certificates",
+        help=SUMMARIES["certify"],
         description=(
             "The whole proof per valence: certified spectrum; the normalised characteristic map from a proved "
             "eigenvector enclosure; regularity (Jacobian's Bézier coefficients, subdivided where needed); "
@@ -81,7 +92,7 @@ def add_parser(sub: Any) -> None:
             "the control net (umlauf2003 Thm 1), the only method for schemes without polynomial pieces (midpoint). "
             "Precision and depth escalate automatically. One certificate file per valence."
         ),
-        epilog=EXIT_CODES,
+        epilog="\n".join((EXIT_CODES, "", "The table's columns and marks:", *CERTIFY_LEGEND)),
     )
     add_scheme_arguments(p)
     add_method_arguments(p)
@@ -89,8 +100,19 @@ def add_parser(sub: Any) -> None:
         "--out", default="certificates", metavar="DIR", help="directory for certificates (default ./certificates)"
     )
     p.add_argument("--no-certificates", action="store_true", help="do not write certificate files")
-    p.add_argument("--json", action="store_true", help="one JSON object per valence per line")
+    p.add_argument(
+        "--json", action="store_true", help="one JSON object per valence per line (an error: one JSON object on stderr)"
+    )
     p.set_defaults(handler=run)
+
+
+def details(r: CertifyResult) -> list[str]:
+    """Every check of one valence with its verdict, method and reason (what --verbose prints under the table)."""
+    lines = [f"{name}: {check.verdict} ({check.method}): {check.reason}" for name, check in r.checks.items()]
+    lines += [
+        f"injectivity by {name}: {m.verdict} ({m.method}): {m.reason}" for name, m in r.injectivity_methods.items()
+    ]
+    return lines
 
 
 def cells(r: CertifyResult) -> tuple[str, ...]:
@@ -114,20 +136,20 @@ def run(args: argparse.Namespace) -> int:
         return run_boundary(args, scheme, valences, bits, top, out)
     rows = TableRows()
     written: Path | None = None
-    with Reporter(len(valences), f"certify {scheme.label()}", args.progress) as reporter:
+    with Reporter(valences, f"certify {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = certify_valence(scheme, n, prec=bits, max_prec=top, depth=args.depth, method=args.method)
             if out is not None and result.proofs is not None:
                 path = write_certificate(build_certificate(result, scheme.patch_layout), out)
                 result = replace(result, certificate_path=str(path))
                 written = path.parent
-            rows.add(n, result.verdict, result.reason, cells(result))
-            reporter.finished(f"n={n}", result.verdict)
+            rows.add(n, result.verdict, result.reason, cells(result), details(result))
+            reporter.finished(f"n={n}", result.verdict, size=n)
             if args.json:
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
         title = f"C1 certificates for {scheme.label()}"
-        console().print(results_table(rows, title, CERTIFY_COLUMNS, directory_note(written)))
+        show_results(rows, title, CERTIFY_COLUMNS, directory_note(written), CERTIFY_LEGEND)
     return exit_code(rows.verdicts)
 
 
@@ -165,5 +187,5 @@ def run_boundary(
                 print(json.dumps(result.to_json()), flush=True)
     if not args.json:
         title = f"C1 certificates for {scheme.label()} (claim: {scheme.claim()} boundary vertex)"
-        console().print(results_table(rows, title, BOUNDARY_COLUMNS, directory_note(written)))
+        show_results(rows, title, BOUNDARY_COLUMNS, directory_note(written), BOUNDARY_LEGEND)
     return exit_code(rows.verdicts)

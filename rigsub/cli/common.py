@@ -1,45 +1,24 @@
-"""What every command shares: exit codes, the parsing of valences, parameters and precision, output paths."""
+"""What every command shares: the verdicts' exit code, parsing of valences, parameters and precision, output paths."""
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
+from rigsub.cli.parsing import EXIT_CODES as EXIT_CODES  # the exit codes, re-exported for every command
+from rigsub.cli.parsing import EXIT_INCONCLUSIVE as EXIT_INCONCLUSIVE
+from rigsub.cli.parsing import EXIT_OK as EXIT_OK
+from rigsub.cli.parsing import EXIT_REFUTED as EXIT_REFUTED
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
 from rigsub.schemes import FileScheme, Scheme, all_scheme_names, load_scheme, scheme_by_name_or_file
 from rigsub.schemes.base import parse_rational
 from rigsub.ui.progress import MODES
-
-EXIT_OK = 0
-EXIT_REFUTED = 1
-EXIT_USAGE = 2
-EXIT_INCONCLUSIVE = 3
-EXIT_PIPE_CLOSED = 141
-EXIT_INTERRUPTED = 130
-EXIT_TERMINATED = 143
-
-EXIT_CODES = "Exit codes: 0 all certified, 1 some refuted, 2 usage error, 3 some inconclusive."
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised in the main thread and handled like Ctrl-C: work stops, what was stored stays."""
-
-
-class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors and exit code 2."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(
-            EXIT_USAGE,
-            f"rigsub: error: {message} (see 'rigsub {self.prog.split()[-1]} --help')\n"
-            if " " in self.prog
-            else f"rigsub: error: {message} (see 'rigsub --help')\n",
-        )
 
 
 def parse_valences(text: str) -> list[int]:
@@ -194,6 +173,22 @@ def exit_code(verdicts: Sequence[str]) -> int:
     return EXIT_OK
 
 
+def workers_option(text: str) -> int:
+    """--workers N|auto as a count; more workers than this machine's cores get a warning on stderr (they share the
+    cores: no faster, more memory)."""
+    from rigsub.sweep.engine import workers_from
+
+    workers = workers_from(text)
+    cores = os.cpu_count() or 1
+    if workers > cores:
+        print(
+            f"rigsub: warning: --workers {workers} is more than the {cores} cores here: the extra workers share "
+            "cores (no faster, more memory)",
+            file=sys.stderr,
+        )
+    return workers
+
+
 def output_directory(text: str, option: str = "--out") -> Path:
     """The directory an option names, created if missing; a file is written into it and removed before any work
     starts, so that no work is lost to an output that cannot be written (certificate names are bounded too)."""
@@ -247,14 +242,26 @@ def image_path(text: str) -> Path:
 
 
 SCHEME_HELP = (
-    f"a shipped scheme ({', '.join(all_scheme_names())}) or the path of a scheme file (TOML; README, 'Verify your own "
-    "scheme')"
+    f"a shipped scheme ({', '.join(all_scheme_names())}; case ignored) or the path of a scheme file (TOML; README, "
+    "'Verify your own scheme')"
 )
+
+
+def complete_scheme(prefix: str, **kwargs: object) -> list[str]:
+    """Shell completion of a scheme argument: the shipped names (case ignored) and the scheme files (*.toml) that
+    start with ``prefix``."""
+    names = [name for name in all_scheme_names() if name.startswith(prefix.lower())]
+    try:
+        from argcomplete.completers import FilesCompleter
+    except ImportError:
+        return names
+    return names + list(FilesCompleter(allowednames=("toml",))(prefix))
 
 
 def add_scheme_choice(p: argparse.ArgumentParser, param_help: str | None = None) -> None:
     """The scheme (a name or a path, or --scheme-file) and its --param overrides."""
-    p.add_argument("scheme", nargs="?", help=SCHEME_HELP)
+    scheme = p.add_argument("scheme", nargs="?", help=SCHEME_HELP)
+    scheme.completer = complete_scheme  # type: ignore[attr-defined]  # argcomplete reads it
     p.add_argument("--scheme-file", metavar="FILE", help="a scheme file (TOML), in place of the scheme name")
     p.add_argument(
         "--param",
@@ -302,5 +309,6 @@ def add_progress_argument(p: argparse.ArgumentParser) -> None:
         "--progress",
         choices=MODES,
         default="auto",
-        help="progress on stderr: auto (a bar on a terminal), always (a bar, or one line per item in logs), never",
+        help="progress on stderr: auto (a bar on a terminal, a plain line every 10 s in logs), always (a bar, or one "
+        "line per item in logs), never",
     )

@@ -7,6 +7,7 @@ import json
 from typing import Any
 
 from rigsub.analysis.spectrum import SpectrumResult, analyse_spectrum
+from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import (
     EXIT_CODES,
     add_scheme_arguments,
@@ -17,14 +18,14 @@ from rigsub.cli.common import (
 )
 from rigsub.kernel.errors import RigsubError
 from rigsub.ui.progress import Reporter
-from rigsub.ui.tables import SPECTRUM_COLUMNS, TableRows, console, results_table, short
+from rigsub.ui.tables import SPECTRUM_COLUMNS, TableRows, short, show_results
 
 
 def add_parser(sub: Any) -> None:
     """Add ``spectrum`` (Reif's spectral conditions, mu, the curvature class and p* per valence) to the subcommands."""
     p = sub.add_parser(
         "spectrum",
-        help="certify Reif's spectral conditions, mu and the curvature class for a range of valences",
+        help=SUMMARIES["spectrum"],
         description=(
             "Exact subdivision matrix, its Fourier blocks, and certified enclosures of every eigenvalue. "
             "Certifies 1 = lambda_0 > lambda = lambda_1 = lambda_2 > |lambda_3| with lambda real, double, "
@@ -54,14 +55,14 @@ def run(args: argparse.Namespace) -> int:
     valences = valences_from_args(args, scheme)
     bits, top = precision_from_args(args)
     rows = TableRows()
-    with Reporter(len(valences), f"spectrum {scheme.label()}", args.progress) as reporter:
+    with Reporter(valences, f"spectrum {scheme.label()}", args.progress) as reporter:
         for n in valences:
             result = analyse_spectrum(scheme, n, prec=bits, max_prec=top)
             rows.add(n, result.verdict, result.reason, cells(result))
-            reporter.finished(f"n={n}", result.verdict)
+            reporter.finished(f"n={n}", result.verdict, size=n)
             if args.json:
                 print(json.dumps(result.to_json(full=args.full)), flush=True)
     if not args.json:
         title = f"Spectrum of {scheme.label()} (Reif's conditions)"
-        console().print(results_table(rows, title, SPECTRUM_COLUMNS))
+        show_results(rows, title, SPECTRUM_COLUMNS)
     return exit_code(rows.verdicts)

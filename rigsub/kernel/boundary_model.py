@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import datetime
 import hashlib
-import json
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Annotated, Any, Literal
@@ -26,8 +25,8 @@ from flint import acb, arb
 from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
-from rigsub.kernel.limits import MAX_DEPTH, MAX_FILE_BYTES, MAX_PRECISION, MIN_PRECISION
-from rigsub.kernel.model import Eigen, Regularity, Versions
+from rigsub.kernel.limits import MAX_DEPTH, MAX_PRECISION, MIN_PRECISION
+from rigsub.kernel.model import Eigen, Regularity, Versions, certificate_json, dumps
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
     BoundaryCondition,
@@ -322,11 +321,6 @@ class BoundaryCertificate:
         return data
 
 
-def dumps(data: Any) -> str:
-    """The canonical JSON text (sorted keys, no spaces) used for files and hashes."""
-    return json.dumps(data, sort_keys=True, separators=(",", ":"))
-
-
 def is_boundary_certificate(data: Any) -> bool:
     """Whether parsed JSON names the boundary schema (so a reader dispatches to ``read_boundary_certificate``)."""
     return isinstance(data, dict) and data.get("schema") == BOUNDARY_SCHEMA
@@ -339,19 +333,7 @@ def read_boundary_certificate(
 
     Raises SchemaError naming the field for anything malformed, oversized or of an unknown version.
     """
-    if isinstance(source, (str, bytes)):
-        if len(source) > MAX_FILE_BYTES:
-            raise SchemaError(f"a certificate larger than {MAX_FILE_BYTES} bytes")
-        try:
-            data = json.loads(source, parse_constant=_no_constant)
-        except (json.JSONDecodeError, UnicodeDecodeError) as err:
-            raise SchemaError(f"not JSON: {err}") from None
-        except (ValueError, RecursionError) as err:
-            raise SchemaError(f"not JSON that this checker reads: {str(err)[:120]}") from None
-    else:
-        data = source
-    if not isinstance(data, dict):
-        raise SchemaError("a certificate is a JSON object")
+    data = certificate_json(source)
     if data.get("schema") != BOUNDARY_SCHEMA:
         raise SchemaError(f"not a rigsub boundary certificate (schema {brief(data.get('schema'))!r})")
     version = data.get("schema_version")
@@ -365,10 +347,6 @@ def read_boundary_certificate(
     if certificate.faces != certificate.scheme.definition.faces:
         raise SchemaError("faces differs from scheme.definition.faces")
     return certificate
-
-
-def _no_constant(name: str) -> None:
-    raise SchemaError(f"not JSON: {name} is not a number a certificate may hold")
 
 
 __all__ = [

@@ -32,7 +32,7 @@ import tomli_w
 from flint import fmpq
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
-from rigsub.kernel.errors import RigsubError, SchemeError
+from rigsub.kernel.errors import RigsubError, SchemeError, did_you_mean
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.expressions import RESERVED, Expression, ExpressionError, dependency_order, parse_expression
 from rigsub.subdivision.differences import regular_convergence
@@ -112,6 +112,12 @@ TOP_KEYS = (
     "valence",
     "keeps",
 )
+
+
+def radius_floor(op: Operator) -> Fraction:
+    """The smallest radius a scheme file may state for an operator: its own, whose neighbourhood holds every control
+    point of the pieces over the ring Omega (umlauf2000 §2-3: S must act on all of them)."""
+    return op.default_radius
 
 
 class _Float:
@@ -514,6 +520,13 @@ class _Reader:
             raise self.fail(f"radius: '{text[:40]}' is not a rational number of lattice units") from None
         if not 0 < value <= MAX_RADIUS or (value * UNIT).denominator != 1:
             raise self.fail(f"radius: {value} is not accepted (accepted: multiples of 1/{UNIT} in (0, {MAX_RADIUS}])")
+        floor = radius_floor(op)
+        if value < floor:
+            raise self.fail(
+                f"radius: {value} is below the {op.name} operator's {floor}, the neighbourhood holding every control "
+                "point of the surface over the ring (a smaller S loses eigenvalues that govern it); raise it, never "
+                "lower it"
+            )
         return value, True
 
     def parameters(self, raw: object) -> tuple[tuple[str, Value], ...]:
@@ -756,7 +769,8 @@ class FileScheme(Scheme):
         for key, raw in (params or {}).items():
             if key not in known:
                 accepted = ", ".join(known) if known else "none"
-                raise RigsubError(f"scheme '{self.name}' has no parameter '{key}' (accepted: {accepted})")
+                hint = did_you_mean(key, known)
+                raise RigsubError(f"scheme '{self.name}' has no parameter '{key}'{hint} (accepted: {accepted})")
             self.overrides[key] = _override(key, raw, known)
         values = {name: self.overrides.get(name, value) for name, value in spec.parameters}
         try:

@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
-import sys
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from rich import box
-from rich.console import Console, Group
+from rich.console import Group
 from rich.table import Table
 
+from rigsub.ui.output import console, quiet, verbose
 from rigsub.ui.text import for_stream
 
 STYLE = {"certified": "green", "refuted": "red", "inconclusive": "yellow"}
@@ -21,11 +22,6 @@ MARK = {
     "inconclusive": "[yellow]?[/yellow]",
     "not-applicable": "n/a",
 }
-
-
-def console() -> Console:
-    """A terminal's own width; piped into a file or a log, wide enough that no table cell is cut."""
-    return Console() if sys.stdout.isatty() else Console(width=240)
 
 
 def printable(text: str) -> str:
@@ -52,33 +48,72 @@ class TableRows:
     verdicts: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
-    def add(self, valence: int, verdict: str, reason: str, cells: tuple[str, ...], key: str = "n") -> None:
+    def add(
+        self,
+        valence: int,
+        verdict: str,
+        reason: str,
+        cells: tuple[str, ...],
+        details: Sequence[str] = (),
+        key: str = "n",
+    ) -> None:
         """Add one valence's row: its cells (with characters the stream lacks replaced), the verdict coloured, and a
-        note under the table with the reason when it is not certified (``key``: the valence's name in the note, k for
-        the faces of a boundary vertex)."""
+        note under the table with the reason when it is not certified (with --verbose: always, and the ``details``
+        of every check); ``key`` is the valence's name in the note (k for the faces of a boundary vertex)."""
         style = STYLE[verdict]
         self.cells.append((str(valence), *map(for_stream, cells), f"[{style}]{verdict}[/{style}]"))
         self.verdicts.append(verdict)
-        if verdict != "certified":
+        if verdict != "certified" or verbose():
             self.notes.append(f"{key}={valence}: {reason}")
+        if verbose():
+            self.notes.extend(f"    {detail}" for detail in details)
 
 
-def results_table(rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = ()) -> Table:
-    """A table of per-valence results (the first column the valence, the last the verdict), the notes below."""
+def results_table(rows: TableRows, title: str, columns: Sequence[str]) -> Table:
+    """A table of per-valence results (the first column the valence, the last the verdict)."""
     table = Table(title=for_stream(title), box=box.SIMPLE_HEAD)
     for name in columns:
         table.add_column(for_stream(name), justify="right" if name == "n" else "left", no_wrap=name == "verdict")
     for cells in rows.cells:
         table.add_row(*cells)
-    lines = [*notes, *rows.notes]
-    if lines:
-        table.caption = "\n".join(lines)
     return table
+
+
+def verdict_line(title: str, verdicts: Sequence[str]) -> str:
+    """The one line of ``--quiet``: 'C1 certificates for loop: 98 valences, certified 97, inconclusive 1'."""
+    counts = Counter(verdicts)
+    shown = ", ".join(f"{v} {counts[v]}" for v in ("certified", "refuted", "inconclusive") if counts[v])
+    return f"{title}: {len(verdicts)} valence{'s' if len(verdicts) != 1 else ''}, {shown}"
+
+
+def show_results(
+    rows: TableRows, title: str, columns: Sequence[str], notes: Sequence[str] = (), legend: Sequence[str] = ()
+) -> None:
+    """Print a results table on stdout, below it the ``notes``, each valence's reason (unless certified; every one
+    with --verbose) and the ``legend`` of its columns and marks, as wide as the terminal, not the table; or with
+    --quiet its verdict line only."""
+    if quiet():
+        print(for_stream(verdict_line(title, rows.verdicts)))
+        return
+    out = console()
+    out.print(results_table(rows, title, columns))
+    for line in (*notes, *rows.notes):
+        out.print(for_stream(line), highlight=False, markup=False)
+    for line in legend:
+        out.print(for_stream(line), style="dim", highlight=False, markup=False)
 
 
 SPECTRUM_COLUMNS = ("n", "λ", "μ", "gap λ-μ", "curvature", "p*", "verdict")
 SHAPE_COLUMNS = ("n", "λ", "μ", "6.1", "μ in blocks", "6.2", "C2", "shapes", "2λ", "verdict")
 CERTIFY_COLUMNS = ("n", "λ", "μ", "spec", "reg", "4.3", "wind", "cone", "verdict")
+CERTIFY_LEGEND = (
+    "λ, μ: the subdominant eigenvalue and |λ₃| (midpoints; enclosures in --json) · spec: Reif's spectral conditions "
+    "(umlauf2000 Thm 3.1) · reg: the map is regular (Jacobian of one sign)",
+    "4.3: injective by umlauf2000 Cor. 4.3 (x_v > 0) · wind: injective by Zorin's index (winding number) · cone: "
+    "regular and injective by the cone test on the ∇-differences (umlauf2003 Thm 1)",
+    "✓ proved · ✗ disproved (with a witness) · ? undecided · n/a does not apply · - not tried",
+)
+"""What the columns and marks of the certify table mean: under the table and in ``rigsub certify --help``."""
 
 
 @dataclass(frozen=True)
@@ -128,28 +163,23 @@ def check_table(rows: Sequence[CheckRow], title: str, caption: str) -> Table:
     return table
 
 
-def report_tables(summaries: Sequence[Any], changes: Sequence[Any] | None) -> Group:
-    """The store summary (one row per scheme) and, against a previous store, the changes."""
+def report_tables(report: Any) -> Group:
+    """A report (rigsub.sweep.report.Report) for the terminal: the summary per scheme and, against a previous store,
+    the changes in ranges with their kind (alerts in red)."""
     table = Table(title="Summary per scheme", box=box.SIMPLE_HEAD)
     for column in ("scheme", "certified", "refuted", "inconclusive", "error", "gap λ-μ", "time per valence"):
         table.add_column(for_stream(column))
-    for summary in summaries:
+    for summary in report.summaries:
         table.add_row(*map(for_stream, summary.row()))
     parts: list[Any] = [table]
+    changes = report.changes
     if changes is not None:
-        diff = Table(title=f"Changes against the previous store ({sum(c.worse for c in changes)} worse)")
-        for column in ("scheme", "n", "before", "after", "detail"):
+        diff = Table(title=for_stream(f"Changes against the previous store ({report.changes_heading()})"))
+        for column in ("scheme", "n", "before", "after", "kind", "detail"):
             diff.add_column(column)
         for c in changes:
-            style = "red" if c.worse else ""
-            after = for_stream(c.after)
-            diff.add_row(
-                c.label,
-                str(c.valence),
-                for_stream(c.before),
-                f"[{style}]{after}[/{style}]" if style else after,
-                for_stream(c.detail),
-            )
+            kind = f"[red]{c.kind}[/red]" if c.alert else c.kind
+            diff.add_row(c.label, c.span, for_stream(c.before), for_stream(c.after), kind, for_stream(c.detail))
         parts.append(diff if changes else "no verdict or enclosure changed")
     return Group(*parts)
 
