@@ -184,7 +184,7 @@ def test_the_shell_completes_commands_options_and_schemes() -> None:
         return {word.strip() for word in done.stdout.split("\n") if word.strip()}
 
     assert complete("rigsub cer") == {"certify"}
-    assert complete("rigsub certify lo") == {"loop", "loop-warren"}
+    assert complete("rigsub certify lo") == {"loop", "loop-boundary", "loop-corner", "loop-warren"}
     assert "--method" in complete("rigsub certify loop --me")
     assert complete("rigsub schemes export mid") == {"midpoint"}
 
