@@ -16,7 +16,7 @@ from rigsub.cli.parsing import EXIT_REFUTED as EXIT_REFUTED
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.errors import RigsubError
 from rigsub.options import MAX_VALENCE, checked_depth, checked_precision, checked_valence
-from rigsub.schemes import FileScheme, Scheme, all_scheme_names, load_scheme, scheme_by_name_or_file
+from rigsub.schemes import FileScheme, Scheme, all_scheme_names, load_scheme_file, scheme_by_name_or_file
 from rigsub.schemes.base import parse_rational
 from rigsub.ui.progress import MODES
 
@@ -122,7 +122,7 @@ def scheme_from_args(args: argparse.Namespace) -> Scheme:
     source = scheme_source(args)
     params = parse_params(args.param)
     if getattr(args, "scheme_file", None) is not None:
-        return load_scheme(Path(source), params)
+        return load_scheme_file(Path(source), params)
     return scheme_by_name_or_file(source, params)
 
 
@@ -136,7 +136,7 @@ def schemes_from_args(args: argparse.Namespace) -> list[Scheme]:
     if len(points) > MAX_GRID:
         raise RigsubError(f"the parameter grid has {len(points)} points (at most {MAX_GRID} are accepted)")
     first: Scheme = (
-        load_scheme(Path(source), points[0])
+        load_scheme_file(Path(source), points[0])
         if getattr(args, "scheme_file", None) is not None
         else scheme_by_name_or_file(source, points[0])
     )

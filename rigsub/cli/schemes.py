@@ -40,7 +40,7 @@ def add_parser(sub: Any) -> None:
     show.add_argument("file", metavar="FILE", help="the scheme file (TOML)")
     show.add_argument("--param", "-p", action="append", metavar="NAME=VALUE", help="parameter override")
     export = actions.add_parser("export", help="write a shipped scheme as a scheme file")
-    name = export.add_argument("name", metavar="NAME", help=f"a shipped scheme ({', '.join(scheme_names())})")
+    name = export.add_argument("name", metavar="NAME", help=f"a shipped scheme ({', '.join(all_scheme_names())})")
     name.completer = complete_scheme  # argcomplete reads it
     export.add_argument(
         "--param", "-p", action="append", metavar="NAME=VALUE", help="replace a parameter's default (renames it)"

@@ -15,10 +15,11 @@ from rigsub.exact.cyclotomic import CyclotomicField, Exact
 from rigsub.kernel.errors import RigsubError, did_you_mean
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.boundary import BOUNDARY_SCHEMES, BoundaryScheme
+from rigsub.schemes.boundary_file import boundary_scheme_from_data, is_boundary_file
 from rigsub.schemes.catmull_clark import CatmullClark
 from rigsub.schemes.doo_sabin import DooSabin
 from rigsub.schemes.export import export_scheme, shipped_file
-from rigsub.schemes.file import FileScheme, load_scheme, looks_like_text
+from rigsub.schemes.file import FileScheme, load_scheme, looks_like_text, parse_toml, read_spec, read_text
 from rigsub.schemes.loop import Loop, LoopWarren
 from rigsub.schemes.midpoint import Midpoint
 from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Label, LatticeKind
@@ -64,10 +65,25 @@ def is_scheme_file(text: str) -> bool:
     )
 
 
+def load_scheme_file(source: str | Path, params: Mapping[str, object] | None = None) -> Scheme:
+    """The scheme of a scheme file of either kind (a path or its TOML text), with parameters: a boundary scheme file
+    (a BGZ rule family and its weights, rigsub.schemes.boundary_file) gives that boundary scheme, any other file a
+    ``FileScheme`` (``load_scheme``)."""
+    if isinstance(source, Path) or not looks_like_text(source):
+        path = Path(source)
+        text, origin = read_text(path), str(path)
+    else:
+        text, origin = source, "<scheme text>"
+    data = parse_toml(text, origin)
+    if is_boundary_file(data):
+        return boundary_scheme_from_data(data, origin, params)
+    return FileScheme(read_spec(text, origin), params)
+
+
 def scheme_by_name_or_file(text: str | Path, params: Mapping[str, object] | None = None) -> Scheme:
-    """A shipped scheme by name, or the scheme of a file (path or text), with parameters."""
+    """A shipped scheme by name, or the scheme of a file of either kind (path or text), with parameters."""
     if isinstance(text, Path) or is_scheme_file(text):
-        return load_scheme(text, params)
+        return load_scheme_file(text, params)
     return get_scheme(text, params)
 
 
@@ -97,6 +113,7 @@ __all__ = [
     "get_scheme",
     "is_scheme_file",
     "load_scheme",
+    "load_scheme_file",
     "ngon_row",
     "scheme_by_name_or_file",
     "scheme_names",

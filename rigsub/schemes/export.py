@@ -10,6 +10,7 @@ from collections.abc import Mapping
 from importlib import resources
 
 from rigsub.kernel.errors import RigsubError, did_you_mean
+from rigsub.schemes.boundary_file import export_boundary_scheme
 from rigsub.schemes.file import FileScheme, parse_toml, read_spec
 
 
@@ -27,7 +28,12 @@ def shipped_file(name: str) -> str:
 def export_scheme(name: str, params: Mapping[str, str] | None = None, new_name: str | None = None) -> str:
     """A scheme file for the shipped scheme ``name`` (case ignored): its own file when nothing changes; with
     ``params`` those parameters' defaults replaced (and the name ``new_name``, by default 'my-NAME': a file named like
-    a shipped scheme must have its rules), in canonical form. The text is checked by reading it back."""
+    a shipped scheme must have its rules), in canonical form. The text is checked by reading it back. A boundary
+    scheme becomes a boundary scheme file (rigsub.schemes.boundary_file)."""
+    from rigsub.schemes.boundary import BOUNDARY_SCHEMES
+
+    if name.lower() in {cls.name for cls in BOUNDARY_SCHEMES}:
+        return export_boundary_scheme(name.lower(), params, new_name)
     text = shipped_file(name)
     name = name.lower()
     if not params and new_name is None:
