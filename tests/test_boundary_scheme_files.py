@@ -72,7 +72,7 @@ def test_bad_boundary_files_are_one_line_errors(
 ) -> None:
     path = tmp_path / "bad.toml"
     path.write_text(text)
-    with pytest.raises(RigsubError, match="bad.toml"):
+    with pytest.raises(RigsubError, match=r"bad\.toml"):
         load_scheme_file(path)
     assert main(["certify", str(path), "--valence", "3"]) == 2
     err = capsys.readouterr().err
