@@ -77,3 +77,15 @@ def test_bad_boundary_files_are_one_line_errors(
     assert main(["certify", str(path), "--valence", "3"]) == 2
     err = capsys.readouterr().err
     assert fragment in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_check_says_how_boundary_certificates_bind(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    rules = tmp_path / "rules.toml"
+    rules.write_text(export_scheme("loop-boundary"))
+    out = tmp_path / "certs"
+    assert main(["certify", str(rules), "--valence", "2", "--out", str(out), "--quiet"]) == 0
+    certificate = str(next(out.iterdir()))
+    assert main(["check", certificate, "--quiet"]) == 0  # bound to rigsub's loop-boundary
+    capsys.readouterr()
+    assert main(["check", "--scheme-file", str(rules), certificate]) == 2
+    assert "bound to that family without --scheme-file" in capsys.readouterr().err

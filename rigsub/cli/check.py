@@ -11,7 +11,8 @@ from rigsub.check.report import CheckReport
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, add_progress_argument, workers_option
 from rigsub.kernel.errors import RigsubError
-from rigsub.schemes.file import load_scheme, read_text
+from rigsub.schemes.boundary_file import is_boundary_file
+from rigsub.schemes.file import load_scheme, parse_toml, read_text
 from rigsub.sweep.checking import SchemeFileSource, check_items, file_items, store_items
 from rigsub.ui.output import quiet, verbose
 from rigsub.ui.progress import Reporter
@@ -60,6 +61,11 @@ def run(args: argparse.Namespace) -> int:
         raise RigsubError("check takes certificate files or directories, or --store FILE (one of the two)")
     source = None
     if args.scheme_file:
+        if is_boundary_file(parse_toml(read_text(Path(args.scheme_file)), args.scheme_file)):
+            raise RigsubError(
+                f"--scheme-file {args.scheme_file}: a boundary scheme file names one of rigsub's boundary rule "
+                "families, and a boundary certificate is bound to that family without --scheme-file"
+            )
         scheme = load_scheme(Path(args.scheme_file))  # a bad file is a usage error before any work
         source = SchemeFileSource(read_text(Path(args.scheme_file)), scheme.spec.origin)
     items = store_items(args.store) if args.store else file_items(args.paths)
