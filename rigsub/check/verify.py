@@ -19,13 +19,12 @@ spectrum is itself undecided.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from fractions import Fraction
 from functools import partial
 from typing import Any
 
-from flint import acb, acb_poly, arb, ctx, fmpq
+from flint import acb, acb_poly, arb, fmpq
 
 from rigsub.check.algebra import Matrix, exact_work
 from rigsub.check.boundary.verify import boundary_json, check_boundary_and_read
@@ -43,10 +42,11 @@ from rigsub.check.lattice import CENTRE, U
 from rigsub.check.neighbourhood import Neighbourhood, check_structure, exact
 from rigsub.check.numbers import Num
 from rigsub.check.pieces import RegularPieces, check_layout, poly_add, poly_eval, regular_pieces
-from rigsub.check.report import CheckFailure, CheckReport, failure_reason
+from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.ring import Outward, ring, scale_of, smallest_scale, stated_template_point
 from rigsub.check.ring import name as ring_name
 from rigsub.check.rotation import RotationBlocks
+from rigsub.check.run import escalating, run_check
 from rigsub.check.shape import verify_shape
 from rigsub.check.symbol import LaurentValue, SharedEigenvalues
 from rigsub.check.tuning import apply_tuning
@@ -54,12 +54,10 @@ from rigsub.check.winding import verify_winding
 from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_EXACT_WORK, MAX_RING_SCALE, MAX_TUNED_VALENCE
+from rigsub.kernel.limits import MAX_EXACT_WORK, MAX_RING_SCALE, MAX_TUNED_VALENCE
 from rigsub.kernel.model import Certificate, CheckClaim, Spectrum, read_certificate
 from rigsub.kernel.outcome import MapOutcome, combine
 from rigsub.kernel.vocabulary import CheckVerdict, Curvature, Method, Symmetry, Verdict
-
-GUARD_BITS = 64
 
 
 def check_certificate(source: str | bytes | dict[str, Any]) -> CheckReport:
@@ -77,53 +75,13 @@ def check_and_read(
     boundary = boundary_json(source)
     if boundary is not None:
         return check_boundary_and_read(boundary)
-    start = time.perf_counter()
-    certificate: Certificate | None = None
-    try:
-        reader = Reader()
-        certificate = read_certificate(source, reader)
-        field = field_order(reader.orders, certificate.valence)
-        verified, bits = _escalating(certificate, field)
-        report = CheckReport(
-            True,
-            certificate.claim.verdict,
-            certificate.scheme.name,
-            certificate.valence,
-            (),
-            time.perf_counter() - start,
-            tuple(verified),
-            bits,
-        )
-        return report, certificate
-    except Exception as err:  # SchemaError, CheckFailure, exhausted resources, or a defect of the checker
-        reason = failure_reason(err)
-    failed = CheckReport(
-        False,
-        None if certificate is None else certificate.claim.verdict,
-        None if certificate is None else certificate.scheme.name,
-        None if certificate is None else certificate.valence,
-        (reason,),
-        time.perf_counter() - start,
-    )
-    return failed, certificate
+    return run_check(source, read_certificate, lambda c: c.valence, _prove)
 
 
-def _escalating(certificate: Certificate, field: int) -> tuple[list[str], int]:
-    """Run the check (its numbers in Q(zeta_field)), doubling the precision while something is not decided."""
-    checker = _Checker(certificate, field)
-    bits = certificate.precision + GUARD_BITS
-    cap = min(MAX_CHECK_PRECISION, max(4 * certificate.precision, 1024))
-    while True:
-        saved = ctx.prec
-        ctx.prec = bits
-        try:
-            return checker.run(), bits
-        except Undecided as err:
-            if 2 * bits > cap:
-                raise CheckFailure(f"not decided at {bits} bits: {err}") from None
-        finally:
-            ctx.prec = saved
-        bits *= 2
+def _prove(certificate: Certificate, reader: Reader) -> tuple[list[str], int]:
+    """The claims of an interior certificate proved (its numbers in the cyclotomic field its reading saw)."""
+    checker = _Checker(certificate, field_order(reader.orders, certificate.valence))
+    return escalating(checker.run, certificate.precision)
 
 
 class _Checker:

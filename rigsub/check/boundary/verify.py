@@ -14,12 +14,11 @@ check fail. What balls do not decide is retried at twice the precision (rigsub.c
 
 from __future__ import annotations
 
-import time
 from dataclasses import replace
 from fractions import Fraction
 from typing import Any
 
-from flint import acb, acb_mat, arb, ctx, fmpq
+from flint import acb, acb_mat, arb, fmpq
 
 from rigsub.check.boundary.charmap import (
     Cell,
@@ -43,16 +42,15 @@ from rigsub.check.enclosures import inside
 from rigsub.check.field import field_order
 from rigsub.check.lattice import U
 from rigsub.check.numbers import ZERO, Num
-from rigsub.check.report import CheckFailure, CheckReport, failure_reason
+from rigsub.check.report import CheckFailure, CheckReport
+from rigsub.check.run import escalating, run_check
 from rigsub.kernel.boundary_model import BoundaryCertificate, is_boundary_certificate, read_boundary_certificate
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION
 from rigsub.kernel.model import certificate_json
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import BoundaryStep, BoundaryType, CheckVerdict, Verdict
 
-GUARD_BITS = 64
 LOOP_WEIGHTS = ("alpha", "beta", "gamma", "delta")
 CC_WEIGHTS = ("alpha", "beta", "gamma", "delta1", "delta2", "eta1", "eta2")
 VERDICT_OF = {
@@ -92,55 +90,21 @@ def check_boundary_certificate(source: str | bytes | dict[str, Any]) -> CheckRep
 def check_boundary_and_read(source: str | bytes | dict[str, Any]) -> tuple[CheckReport, BoundaryCertificate | None]:
     """The report of ``check_boundary_certificate`` and the certificate as the checker read it (None when it is
     unreadable)."""
-    start = time.perf_counter()
-    certificate: BoundaryCertificate | None = None
-    try:
-        reader = Reader()
-        certificate = read_boundary_certificate(source, reader)
-        field_order(reader.orders, max(certificate.faces, 3))
-        verified, bits = _escalating(certificate)
-        report = CheckReport(
-            True,
-            certificate.claim.verdict,
-            certificate.scheme.name,
-            certificate.faces,
-            (),
-            time.perf_counter() - start,
-            tuple(verified),
-            bits,
-        )
-        return report, certificate
-    except Exception as err:  # SchemaError, CheckFailure, exhausted resources, or a defect of the checker
-        reason = failure_reason(err)
-    failed = CheckReport(
-        False,
-        None if certificate is None else certificate.claim.verdict,
-        None if certificate is None else certificate.scheme.name,
-        None if certificate is None else certificate.faces,
-        (reason,),
-        time.perf_counter() - start,
-    )
-    return failed, certificate
+    return run_check(source, read_boundary_certificate, lambda c: c.faces, _prove)
 
 
-def _escalating(certificate: BoundaryCertificate) -> tuple[list[str], int]:
+def _prove(certificate: BoundaryCertificate, reader: Reader) -> tuple[list[str], int]:
+    """The claims of a boundary certificate proved; a certificate that stops at an undecided spectrum is accepted
+    as inconclusive when the checker cannot decide it either."""
+    field_order(reader.orders, max(certificate.faces, 3))
     checker = _BoundaryChecker(certificate)
-    bits = certificate.precision + GUARD_BITS
-    cap = min(MAX_CHECK_PRECISION, max(4 * certificate.precision, 1024))
-    while True:
-        saved = ctx.prec
-        ctx.prec = bits
-        try:
-            return checker.run(), bits
-        except Undecided as err:
-            if 2 * bits > cap:
-                if checker.stage == "spectrum" and _claims_undecided_spectrum(certificate):
-                    note = f"the spectrum is not decided at {bits} bits either ({err}): inconclusive, as claimed"
-                    return [note], bits
-                raise CheckFailure(f"not decided at {bits} bits: {err}") from None
-        finally:
-            ctx.prec = saved
-        bits *= 2
+
+    def exhausted(err: Undecided, bits: int) -> list[str] | None:
+        if checker.stage == "spectrum" and _claims_undecided_spectrum(certificate):
+            return [f"the spectrum is not decided at {bits} bits either ({err}): inconclusive, as claimed"]
+        return None
+
+    return escalating(checker.run, certificate.precision, exhausted)
 
 
 def _claims_undecided_spectrum(c: BoundaryCertificate) -> bool:

@@ -1,0 +1,102 @@
+"""How one check runs, for every kind of certificate: read, prove with escalating precision, report.
+
+A check reads the certificate strictly, then proves its claims at the recorded precision plus guard bits, doubling
+the precision while something is not decided, up to a cap; whatever ends the check becomes a failed report with its
+reason (``failure_reason``), never an exception.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any, Protocol, TypeVar
+
+from flint import ctx
+
+from rigsub.check.report import CheckFailure, CheckReport, failure_reason
+from rigsub.kernel.codec import Reader
+from rigsub.kernel.errors import Undecided
+from rigsub.kernel.limits import MAX_CHECK_PRECISION
+
+GUARD_BITS = 64
+"""Bits above the recorded precision the first attempt runs at."""
+
+
+class Readable(Protocol):
+    """What a check reports of a certificate it read."""
+
+    @property
+    def claim(self) -> Any: ...
+
+    @property
+    def scheme(self) -> Any: ...
+
+
+C = TypeVar("C", bound=Readable)
+
+
+def run_check(
+    source: str | bytes | dict[str, Any],
+    read: Callable[[str | bytes | dict[str, Any], Reader], C],
+    valence: Callable[[C], int],
+    prove: Callable[[C, Reader], tuple[list[str], int]],
+) -> tuple[CheckReport, C | None]:
+    """Read ``source`` with ``read``, prove it with ``prove`` (what it verified and the bits that decided); the report
+    and the certificate as read (None when unreadable)."""
+    start = time.perf_counter()
+    certificate: C | None = None
+    try:
+        reader = Reader()
+        certificate = read(source, reader)
+        verified, bits = prove(certificate, reader)
+        report = CheckReport(
+            True,
+            certificate.claim.verdict,
+            certificate.scheme.name,
+            valence(certificate),
+            (),
+            time.perf_counter() - start,
+            tuple(verified),
+            bits,
+        )
+        return report, certificate
+    except Exception as err:  # SchemaError, CheckFailure, exhausted resources, or a defect of the checker
+        reason = failure_reason(err)
+    failed = CheckReport(
+        False,
+        None if certificate is None else certificate.claim.verdict,
+        None if certificate is None else certificate.scheme.name,
+        None if certificate is None else valence(certificate),
+        (reason,),
+        time.perf_counter() - start,
+    )
+    return failed, certificate
+
+
+def escalating(
+    attempt: Callable[[], list[str]],
+    precision: int,
+    exhausted: Callable[[Undecided, int], list[str] | None] = lambda _err, _bits: None,
+) -> tuple[list[str], int]:
+    """Run ``attempt`` at ``precision`` + GUARD_BITS bits, doubling while it raises Undecided, up to
+    max(4 * precision, 1024) (at most MAX_CHECK_PRECISION); at the cap ``exhausted`` may accept what is not decided
+    (its verified notes), else the check fails 'not decided'."""
+    bits = precision + GUARD_BITS
+    cap = min(MAX_CHECK_PRECISION, max(4 * precision, 1024))
+    while True:
+        saved = ctx.prec
+        ctx.prec = bits
+        try:
+            return attempt(), bits
+        except Undecided as err:
+            if 2 * bits > cap:
+                accepted = exhausted(err, bits)
+                if accepted is not None:
+                    return accepted, bits
+                raise CheckFailure(f"not decided at {bits} bits: {err}") from None
+        finally:
+            ctx.prec = saved
+        bits *= 2
+
+
+__all__ = ["GUARD_BITS", "escalating", "run_check"]
