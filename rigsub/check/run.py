@@ -26,10 +26,14 @@ class Readable(Protocol):
     """What a check reports of a certificate it read."""
 
     @property
-    def claim(self) -> Any: ...
+    def claim(self) -> Any:
+        """The certificate's claim (its ``verdict`` is what the report names)."""
+        ...
 
     @property
-    def scheme(self) -> Any: ...
+    def scheme(self) -> Any:
+        """The certificate's scheme (its ``name`` is what the report names)."""
+        ...
 
 
 C = TypeVar("C", bound=Readable)
