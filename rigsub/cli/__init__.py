@@ -61,7 +61,7 @@ def build_parser(commands: Collection[str] | None = None) -> argparse.ArgumentPa
         prog="rigsub",
         description=(
             "Rigorous verification of C1 smoothness of subdivision surfaces at extraordinary vertices.\n"
-            "Every decision is exact or made with Arb balls (python-flint); verdicts are certified,\n"
+            "Every decision is exact or made with Arb balls (python-flint); verdicts are certified, "
             "refuted (with a witness) or inconclusive (with the reason)."
         ),
         epilog=EPILOG,
