@@ -34,7 +34,8 @@ def test_a_repeated_key_is_refused_at_any_depth(loop5: Data, anchor: str, repeat
         else text.replace(anchor, anchor[: anchor.index("{") + 1] + repeated + anchor[anchor.index("{") + 1 :], 1)
     )
     key = repeated.strip(",").split(":")[0].strip('"')
-    rejected(forged, "malformed certificate", f"the key '{key}' appears twice in one object")
+    report = rejected(forged, "malformed certificate", f"the key '{key}' appears twice in one object")
+    assert report.reasons[0].count("not JSON that this checker reads") == 1  # said once, not wrapped again
     rejected(forged.encode(), f"the key '{key}' appears twice in one object")
 
 

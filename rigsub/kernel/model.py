@@ -465,6 +465,8 @@ def certificate_json(source: str | bytes | dict[str, Any]) -> dict[str, Any]:
             data = json.loads(source, parse_constant=_no_constant, object_pairs_hook=_unique_keys)
         except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise SchemaError(f"not JSON: {err}") from None
+        except SchemaError:  # a repeated key or a constant, already named
+            raise
         except ValueError as err:  # an integer beyond Python's digit limit for conversions
             raise SchemaError(f"not JSON that this checker reads: {str(err)[:120]}") from None
         except RecursionError:
