@@ -676,7 +676,7 @@ def _tuned_rules(base: SubdivisionMatrix, tuned: SubdivisionMatrix, name: str) -
         rows[CENTER] = tuned.centre_row
     base_name = rules.name.split("(")[0]
     kept = dataclasses.replace(rules, name=base_name if NAME.fullmatch(base_name) else "base")
-    return dataclasses.replace(rules, name=name, stated=stated(rows), keeps=kept)
+    return dataclasses.replace(rules, name=name, stated=stated(rows), circulant=(), keeps=kept)
 
 
 def _refuse_unless_kept(scheme: FileScheme, n: int, base: SpectrumResult, shape: ShapeResult) -> None:

@@ -9,13 +9,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from rigsub.certificate.definition import scheme_definition
+from rigsub.certificate.definition import compact_form, scheme_definition
 from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.model import Certificate, Definition
 
 if TYPE_CHECKING:
     from rigsub.schemes.file import FileScheme
+    from rigsub.subdivision.patches import PatchLayout
+    from rigsub.subdivision.rules import Rules
 
 
 @dataclass(frozen=True)
@@ -38,12 +40,24 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     try:
         chosen = get_scheme(name, params)
         chosen.check_valence(n)
-        definition = scheme_definition(chosen.rules(n), chosen.patch_layout)
+        definition = _definition_as_recorded(chosen.rules(n), chosen.patch_layout, scheme.sha256)
     except (RigsubError, ValueError) as err:
         return Binding(False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}")
     if definition.sha256() != scheme.sha256:
         return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at valence {n}")
+
+
+def _definition_as_recorded(rules: Rules, layout: PatchLayout | None, sha256: str) -> Definition:
+    """rigsub's definition of ``rules``, in the form whose SHA-256 is the recorded one when either form matches: n-gon
+    rules in frequency form, or densely (both state the same rules; certificates written before the frequency form
+    record them densely)."""
+    definition = scheme_definition(rules, layout)
+    if definition.sha256() != sha256 and compact_form(rules):
+        dense = scheme_definition(rules, layout, compact=False)
+        if dense.sha256() == sha256:
+            return dense
+    return definition
 
 
 def bind_boundary(certificate: BoundaryCertificate) -> Binding:
@@ -79,7 +93,7 @@ def bind_to_file(certificate: Certificate, scheme: FileScheme) -> Binding:
     try:
         chosen = scheme.with_params(params)
         chosen.check_valence(n)
-        definition = scheme_definition(chosen.rules(n), chosen.patch_layout)
+        definition = _definition_as_recorded(chosen.rules(n), chosen.patch_layout, certificate.scheme.sha256)
     except (RigsubError, ValueError) as err:
         return Binding(False, f"the scheme file {origin} does not take the certificate's parameters: {err}")
     if definition.sha256() != certificate.scheme.sha256:

@@ -9,7 +9,7 @@ from flint import fmpq
 
 from rigsub.exact.cyclotomic import Cyclo, Exact
 from rigsub.kernel.encoding import ExactValue
-from rigsub.kernel.model import Definition, Patches, RowEntry, StatedRow, Tuning
+from rigsub.kernel.model import Circulant, Definition, Patches, RowEntry, StatedRow, Tuning
 from rigsub.kernel.vocabulary import Centre, Lattice, Template
 from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.patches import PatchLayout, ring_scale
@@ -42,16 +42,39 @@ def _row_entries(row: Row, n: int) -> tuple[RowEntry, ...]:
     return tuple(entries)
 
 
-def scheme_definition(rules: Rules, layout: PatchLayout | None, scale: int | None = None) -> Definition:
+def _stated_rows(rules: Rules, compact: bool) -> tuple[StatedRow, ...]:
+    """The stated rows, circulant parts in frequency form (``compact``: O(d) rationals each) or as their n weights."""
+    n = rules.valence
+    if not compact:
+        rows = rules.stated_rows()
+        return tuple(
+            StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(rows[p], n)) for p, _ in rules.stated
+        )
+    parts: dict[object, list[Circulant]] = {}
+    for part in rules.circulant:
+        parts.setdefault(part.point, []).append(Circulant(part.at, part.rule.fixed, part.rule.cosines))
+    return tuple(
+        StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(dict(row), n), tuple(parts.get(p, ())))
+        for p, row in rules.stated
+    )
+
+
+def compact_form(rules: Rules) -> bool:
+    """Whether the definition records the rules' circulant parts in frequency form: when there are any, and no tuning
+    or kept rules (the checker recomputes a tuned definition's rows densely, so it reads them densely)."""
+    return bool(rules.circulant) and not rules.tuning and rules.keeps is None
+
+
+def scheme_definition(
+    rules: Rules, layout: PatchLayout | None, scale: int | None = None, compact: bool | None = None
+) -> Definition:
     """The exact rule set at one valence: what the checker rebuilds S from (operator, regular stencils, stated
     rows, the tuning applied on top, and the rules whose eigenvectors they keep), with the pieces' layout over the
     ring 2^k Omega of the smallest k whose refined templates have regular rows (rigsub.subdivision.patches.ring_scale)
     for the rules the map is proved on: the kept rules' when there are any (the kept definition records the same
-    ring); Omega when there is none."""
-    n = rules.valence
-    stated = tuple(
-        StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(dict(row), n)) for p, row in rules.stated
-    )
+    ring); Omega when there is none. Circulant parts of stated rows are recorded in frequency form when ``compact``
+    (by default ``compact_form(rules)``), else as their n weights (the form of certificates written before it)."""
+    stated = _stated_rows(rules, compact_form(rules) if compact is None else compact and compact_form(rules))
     regular = {name: {k: exact_value(w) for k, w in weights} for name, weights in rules.regular}
     patches = None
     if layout is not None:
@@ -74,8 +97,8 @@ def scheme_definition(rules: Rules, layout: PatchLayout | None, scale: int | Non
             for t in rules.tuning
         ),
         patches=patches,
-        keeps=None if rules.keeps is None else scheme_definition(rules.keeps, layout, scale),
+        keeps=None if rules.keeps is None else scheme_definition(rules.keeps, layout, scale, compact=False),
     )
 
 
-__all__ = ["exact_value", "scheme_definition"]
+__all__ = ["compact_form", "exact_value", "scheme_definition"]

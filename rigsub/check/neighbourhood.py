@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from rigsub.check.circulant import NgonRule
 from rigsub.check.lattice import CENTRE, Grid, Label, U
 from rigsub.check.numbers import ONE, Num
 from rigsub.check.operators import Operator, Row, add, operator_for
@@ -18,7 +19,7 @@ from rigsub.check.report import CheckFailure
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError
 from rigsub.kernel.limits import MAX_RADIUS, max_order
-from rigsub.kernel.model import Definition, RowEntry
+from rigsub.kernel.model import Circulant, Definition, RowEntry
 
 H = U // 2
 
@@ -36,6 +37,8 @@ class Neighbourhood:
 
     A stated row lists each of its points once (an entry at a point for every sector, or per sector): its entries
     are then at most as many as the points it names, so the work of reading it grows with the row, not the file.
+    Its circulant parts (n-gon rules in frequency form, rigsub.check.circulant) name points it does not list; they
+    are kept as ``circulants`` and expanded to their n weights only where a full row is asked for (``row``).
     """
 
     def __init__(self, definition: Definition, valence: int | None = None, radius: Fraction | None = None) -> None:
@@ -63,6 +66,8 @@ class Neighbourhood:
         }
         self.operator: Operator = kind(regular, self.grid)
         self.labels = self._labels()
+        self.circulants: list[NgonRule] = []
+        self._full: dict[Label, Row] = {}
         self.stated = self._stated() if valence is None else {}
         if valence is None and n != kind.regular_valence:
             for point in self.operator.extraordinary():
@@ -113,7 +118,26 @@ class Neighbourhood:
                 for label in labels:
                     add(row, label, weight)
             out[point] = row
+            self._read_circulants(stated.circulant, point, listed, where)
         return out
+
+    def _read_circulants(self, parts: tuple[Circulant, ...], point: Label, listed: set[Label], where: str) -> None:
+        """The stated row's circulant parts, on the bisector (the reflection then maps each to itself: w_m = w_-m),
+        at points of the neighbourhood the row does not list, not in a tuned definition (tuning recomputes rows
+        densely)."""
+        for c, part in enumerate(parts):
+            here = f"{where}.circulant[{c}]"
+            if self.definition.tuning:
+                raise SchemaError(f"{here}: a tuned definition states its rows without circulant parts")
+            if point == CENTRE or point[1] != point[2]:
+                raise CheckFailure(f"{here}: a circulant part belongs to the row of a point on the bisector x = y")
+            x, y = part.at
+            if x != y or not self.contains((0, x, y)):
+                raise CheckFailure(f"{here}.at {[x, y]} is not a point of the neighbourhood on the bisector x = y")
+            if any(label[1:] == (x, y) for label in listed if label != CENTRE):
+                raise CheckFailure(f"{here}.at {[x, y]}: the row lists a weight at that point too")
+            listed.update((m, x, y) for m in range(self.n))
+            self.circulants.append(NgonRule(part, self.n, point, here))
 
     def _entry_labels(self, entry: RowEntry, where: str) -> list[Label]:
         if entry.at == "centre":
@@ -132,13 +156,34 @@ class Neighbourhood:
         return labels
 
     def row(self, label: Label) -> Row:
-        """The row of any point: the stated one, or the operator's regular rule read around the point."""
+        """The whole row of any point: the stated one with its circulant parts' n weights (built once), or the
+        operator's regular rule read around the point."""
         stated = self.stated.get(label)
-        return stated if stated is not None else self.operator.row(label)
+        if stated is None:
+            return self.operator.row(label)
+        parts = [part for part in self.circulants if part.row == label]
+        if not parts:
+            return stated
+        full = self._full.get(label)
+        if full is None:
+            full = dict(stated)
+            for part in parts:
+                for m, at in enumerate(part.labels()):
+                    add(full, at, part.weight(m))
+            self._full[label] = full
+        return full
 
     def rows(self) -> dict[Label, Row]:
-        """The rows of the centre and of sector 0 (the whole S: other sectors are rotations)."""
+        """The whole rows of the centre and of sector 0 (the whole S: other sectors are rotations)."""
         return {label: self.row(label) for label in self.labels}
+
+    def listed_rows(self) -> dict[Label, Row]:
+        """The rows of the centre and of sector 0 without their circulant parts (``circulants``): with them, S."""
+        return {label: self._listed(label) for label in self.labels}
+
+    def _listed(self, label: Label) -> Row:
+        stated = self.stated.get(label)
+        return stated if stated is not None else self.operator.row(label)
 
     def rotated(self, row: Row, steps: int) -> Row:
         """A row rotated by ``steps`` sectors (the row of the rotated point, since S commutes with the rotation)."""
@@ -154,13 +199,23 @@ def _shown(entry: RowEntry) -> str:
     return at if entry.sector is None else f"{at} of sector {entry.sector}"
 
 
-def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> None:
+def check_structure(
+    neighbourhood: Neighbourhood, rows: dict[Label, Row], circulants: list[NgonRule] | None = None
+) -> None:
     """Exactly: invariance of the neighbourhood, rows summing to 1, real weights, rotation and reflection symmetry.
 
     ``rows`` holds the centre and sector 0; rows of other sectors are their rotations, so S commutes with the
     rotation exactly when the centre's row is rotation invariant, and with the reflection when the reflection of
-    each of these rows is the row of the reflected point.
+    each of these rows is the row of the reflected point. ``circulants``: the rows' parts in frequency form that
+    ``rows`` leaves out (Neighbourhood.listed_rows). Each has rational, hence real, weights at points of the
+    neighbourhood (checked when read) and adds its transform at j = 0, sum_m w_m, to its row's sum; it lies on the
+    bisector, where the reflection maps (m, p) to (-m - 1, p) and the row of (0, p) to that of (n - 1, p): the
+    reflected part is its own rotation because w_m = w_-m (a cosine series), so the reflection test of the listed
+    part decides the whole row.
     """
+    extra: dict[Label, Num] = {}
+    for part in circulants or ():
+        extra[part.row] = extra.get(part.row, Num.rational(0)) + Num.rational(part.total())
     g = neighbourhood.grid
     for label, row in rows.items():
         weights: dict[int, tuple[Num, int]] = {}
@@ -171,7 +226,7 @@ def check_structure(neighbourhood: Neighbourhood, rows: dict[Label, Row]) -> Non
                 )
             seen = weights.get(id(w))
             weights[id(w)] = (w, 1 if seen is None else seen[1] + 1)
-        total = Num.rational(0)
+        total = extra.get(label, Num.rational(0))
         for w, count in weights.values():
             if not w.is_real():
                 raise CheckFailure(f"scheme.definition: a weight of point {label} is not real")

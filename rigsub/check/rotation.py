@@ -8,12 +8,16 @@ real. Blocks 0 and n/2 occur once in S, every other block j <= n/2 twice (j and 
 
 The coupling pattern (p depends on q in some sector) is the same for every j, so its strongly connected
 components order every block triangularly at once: the eigenvalues of S^_j are those of its diagonal blocks.
+
+A row's circulant part (an n-gon rule in frequency form, rigsub.check.circulant) couples p to q in every sector; its
+entry of S^_j is a rational read from the rule's folded exponents, O(1) per block, not a sum over n sectors.
 """
 
 from __future__ import annotations
 
 from flint import acb, acb_mat, ctx, fmpq
 
+from rigsub.check.circulant import NgonRule
 from rigsub.check.lattice import CENTRE, Label
 from rigsub.check.numbers import ZERO, Num
 from rigsub.check.operators import Row
@@ -27,11 +31,15 @@ class RotationBlocks:
     unit_block = 0
     subdominant_block = 1
 
-    def __init__(self, rows: dict[Label, Row], n: int, order: list[tuple[int, int]]) -> None:
+    def __init__(
+        self, rows: dict[Label, Row], n: int, order: list[tuple[int, int]], circulants: list[NgonRule] | None = None
+    ) -> None:
         self.n = n
         self.order = order
         self.has_centre = CENTRE in rows
         position = {p: i for i, p in enumerate(order)}
+        self.circulants = [(position[rule.row[1:]], position[rule.at], rule) for rule in circulants or ()]
+        """(p, q, rule): S^_j[p, q] = rule.entry(j) (``rows`` leave these couplings out)."""
         self.terms: list[list[tuple[int, int, Num]]] = []
         self.to_centre: list[Num] = []
         for x, y in order:
@@ -52,10 +60,11 @@ class RotationBlocks:
         self._symbol: tuple[dict[tuple[int, int], Laurent] | None] | None = None
 
     def symbol(self) -> dict[tuple[int, int], Laurent] | None:
-        """The sector symbol: for blocks j != 0, S^_j[p, q] = sum_e c_e omega^e at omega = zeta_n^j, with the sector
-        offset s of a coupling as the exponent e = s (s <= n/2) or s - n; None when a sector weight is irrational.
-        (The same Laurent polynomials serve every j, so an eigenvalue that is an entry of a triangular block is
-        known exactly for every j at once.)"""
+        """The sector symbol: for blocks j != 0 that do not ``depart``, S^_j[p, q] = sum_e c_e omega^e at
+        omega = zeta_n^j, with the sector offset s of a coupling as the exponent e = s (s <= n/2) or s - n, and a
+        circulant's coupling the constant ``fixed``; None when a sector weight is irrational. (The same Laurent
+        polynomials serve every such j, so an eigenvalue that is an entry of a triangular block is known exactly for
+        every j at once.)"""
         if self._symbol is None:
             entries: dict[tuple[int, int], dict[int, fmpq]] = {}
             for r, terms in enumerate(self.terms):
@@ -67,10 +76,17 @@ class RotationBlocks:
                     e = s if 2 * s <= self.n else s - self.n
                     coefficients = entries.setdefault((r, q), {})
                     coefficients[e] = coefficients.get(e, fmpq(0)) + rational
+            for p, q, rule in self.circulants:
+                coefficients = entries.setdefault((p, q), {})
+                coefficients[0] = coefficients.get(0, fmpq(0)) + rule.fixed
             self._symbol = (
                 {key: tuple(sorted((e, c) for e, c in cs.items() if c != 0)) for key, cs in entries.items()},
             )
         return self._symbol[0]
+
+    def departs(self, j: int) -> bool:
+        """Whether block j is not the ``symbol`` at zeta_n^j: a circulant's entry there differs from its constant."""
+        return any(rule.departs(j) for _, _, rule in self.circulants)
 
     def indices(self) -> range:
         """The blocks that represent the spectrum: 0..n/2 (block n - j is the conjugate of block j)."""
@@ -100,6 +116,8 @@ class RotationBlocks:
             out[r + offset] |= {q + offset for q, _, _ in terms}
             if offset and not self.to_centre[r].is_zero():
                 out[r + offset].add(0)
+        for p, q, _ in self.circulants:
+            out[p + offset].add(q + offset)
         if offset:
             out[0] = {k for k, w in enumerate(self.centre_row) if not w.is_zero()}
         return out
@@ -124,6 +142,10 @@ class RotationBlocks:
                     sums.setdefault(where[c], []).append((w, j * s))
             for k, terms in sums.items():
                 out[i][k] = Num.monomial_sum(terms, n)
+            for p, q, rule in self.circulants:
+                if p == r - offset and q + offset in where:
+                    k = where[q + offset]
+                    out[i][k] = out[i][k] + Num.rational(rule.entry(j))
             if offset and 0 in where:
                 out[i][where[0]] = self.to_centre[r - offset]
         return out
@@ -138,6 +160,9 @@ class RotationBlocks:
             row = entries[r + offset]
             for q, s, w in terms:
                 row[q + offset] += w.ball() * powers[(j * s) % n]
+            for p, q, rule in self.circulants:
+                if p == r:
+                    row[q + offset] += acb(rule.entry(j))
             if offset:
                 row[0] = self.to_centre[r].ball()
         if offset:

@@ -101,13 +101,13 @@ class _Checker:
         check_layout(definition)
         self.order = self.space.sector_order()
         _affordable_definition(definition, len(self.order), field)
-        rows = self.space.rows()
+        rows = self.space.listed_rows()  # without circulant parts (none in a tuned definition)
         if definition.tuning:
             rows = apply_tuning(rows, n, self.order, definition.tuning)
-        check_structure(self.space, rows)
+        check_structure(self.space, rows, self.space.circulants)
         _holds_the_rings_control_points(definition, self.space)
         self.rows = rows
-        self.blocks = RotationBlocks(rows, n, self.order)
+        self.blocks = RotationBlocks(rows, n, self.order, self.space.circulants)
         self.kept: tuple[Neighbourhood, RotationBlocks] | None = None
         if definition.keeps is not None:
             kept = check_kept_definition(definition)
@@ -242,7 +242,7 @@ class _Checker:
         for j in self.blocks.indices():
             parts = self.parts[0 if j == 0 else 1]
             view = None
-            if j and symbol is not None and shared is not None:
+            if j and symbol is not None and shared is not None and not self.blocks.departs(j):
                 view = SymbolView(symbol, shared, n, j, _rational_hints(spectrum.blocks[j].eigenvalues), values)
             ball_block = partial(self.blocks.ball, j)
             mine = block_roots(parts, ball_block, self._exact_part(j), self.blocks.size(j), view)

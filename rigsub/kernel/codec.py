@@ -71,6 +71,17 @@ def json_name(name: str) -> dict[str, str]:
     return {"json": name}
 
 
+def omitted_when_empty() -> dict[str, bool]:
+    """Field metadata of a field added to the layout later, with an empty default: the writer leaves it out when it
+    is empty (so data written before it existed keeps its JSON, and its SHA-256), the reader takes its absence as
+    empty. Every other field must be present."""
+    return {"omitted": True}
+
+
+def _omitted(f: dataclasses.Field[Any]) -> bool:
+    return bool(f.metadata.get("omitted"))
+
+
 T = TypeVar("T")
 
 
@@ -222,6 +233,7 @@ def _read_exact(reader: Reader, data: Any, where: str) -> ExactValue:
 def _compile_object(cls: type) -> ReadFn:
     fields: list[tuple[str, str, ReadFn]] = []
     keys: set[str] = set()
+    defaults: dict[str, Any] = {}
     # a plain frozen dataclass (no __post_init__, no slots) is filled in directly: the reader supplies every field,
     # so this is what its __init__ would do, without one object.__setattr__ call per field
     direct = not hasattr(cls, "__post_init__") and not hasattr(cls, "__slots__")
@@ -239,7 +251,10 @@ def _compile_object(cls: type) -> ReadFn:
         values = {}
         for name, key, fn in fields:
             if key not in data:
-                raise SchemaError(f"missing field {_path(where, key)}")
+                if key not in defaults:
+                    raise SchemaError(f"missing field {_path(where, key)}")
+                values[name] = defaults[key]
+                continue
             values[name] = fn(reader, data[key], prefix + key)
         if direct:
             obj: Any = new(cls)
@@ -252,6 +267,8 @@ def _compile_object(cls: type) -> ReadFn:
     for f in dataclasses.fields(cls):
         fields.append((f.name, _key(f), _reader_for(hints[f.name])))
         keys.add(_key(f))
+        if _omitted(f):
+            defaults[_key(f)] = f.default
     return read_object
 
 
@@ -375,6 +392,16 @@ def _writer_for(cls: type) -> WriteFn:
         return lambda value: value.to_json()
     if dataclasses.is_dataclass(cls):
         names = [(_key(f), f.name) for f in dataclasses.fields(cls)]
+        optional = [(_key(f), f.name) for f in dataclasses.fields(cls) if _omitted(f)]
+        if optional:
+            required = [(k, name) for k, name in names if (k, name) not in optional]
+
+            def with_optional(value: Any) -> Any:
+                out = {key: write(getattr(value, name)) for key, name in required}
+                out.update({key: write(getattr(value, name)) for key, name in optional if getattr(value, name)})
+                return out
+
+            return with_optional
         if hasattr(cls, "__slots__"):
             return lambda value: {key: write(getattr(value, name)) for key, name in names}
         return lambda value: {key: write(value.__dict__[name]) for key, name in names}
@@ -397,4 +424,4 @@ def _writer_for(cls: type) -> WriteFn:
     raise TypeError(f"no JSON form for {cls.__name__}")
 
 
-__all__ = ["MaxItems", "ProofSteps", "Range", "Reader", "T", "Tree", "json_name", "write"]
+__all__ = ["MaxItems", "ProofSteps", "Range", "Reader", "T", "Tree", "json_name", "omitted_when_empty", "write"]

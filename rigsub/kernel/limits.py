@@ -22,6 +22,11 @@ exact step beyond it is 'not decided'. (Loop's block at radius 8 and n = 1000, 3
 costs 6.7e8.)"""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
+MAX_COSINES = 64
+"""Most coefficients c_0..c_d of an n-gon rule in frequency form (a stated row's circulant): its transform at one
+Fourier block costs O(d) rationals, and its frequencies +-k are tested against every block once."""
+MAX_CIRCULANTS = 4
+"""Most circulant parts of one stated row."""
 MAX_RING_SCALE = 2
 """Largest k of the ring 2^k Omega over which the characteristic map is proved (3 * 4^k cells per segment)."""
 MAX_ORDER = 4 * MAX_VALENCE
@@ -58,6 +63,8 @@ def max_order(valence: int) -> int:
 __all__ = [
     "CONE_NODE_STEPS",
     "MAX_CHECK_PRECISION",
+    "MAX_CIRCULANTS",
+    "MAX_COSINES",
     "MAX_DEPTH",
     "MAX_DIGITS",
     "MAX_DYADIC_EXPONENT",

@@ -21,11 +21,13 @@ from typing import Annotated, Any, Literal
 
 from flint import acb, arb, fmpq
 
-from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, json_name, write
+from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, json_name, omitted_when_empty, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
 from rigsub.kernel.limits import (
     CONE_NODE_STEPS,
+    MAX_CIRCULANTS,
+    MAX_COSINES,
     MAX_DEPTH,
     MAX_FILE_BYTES,
     MAX_PRECISION,
@@ -79,12 +81,28 @@ class RowEntry:
 
 
 @dataclass(frozen=True)
+class Circulant:
+    """Weights w_m at the point (m, *at) of every sector m in frequency form (an n-gon rule):
+    w_m = fixed [m = 0] + (1/n) (cosines[0] + sum_{k >= 1} cosines[k] 2 cos(2 pi k m / n)), rationals that do not
+    depend on n; their Fourier transform is fixed + cosines[0] [j = 0] + sum_k cosines[k] ([j = k] + [j = -k]) mod n.
+    """
+
+    at: Point
+    fixed: fmpq
+    cosines: Annotated[tuple[fmpq, ...], MaxItems(MAX_COSINES)]
+
+
+@dataclass(frozen=True)
 class StatedRow:
     """The row of S of one new point near the extraordinary element (sector 0 or the centre), given exactly:
-    it replaces the operator's regular rule there (the extraordinary rules of the scheme)."""
+    it replaces the operator's regular rule there (the extraordinary rules of the scheme). ``circulant`` adds weights
+    in frequency form at points the listed ``row`` does not name (absent from the JSON when empty)."""
 
     point: Centred
     row: tuple[RowEntry, ...]
+    circulant: Annotated[tuple[Circulant, ...], MaxItems(MAX_CIRCULANTS)] = field(
+        default=(), metadata=omitted_when_empty()
+    )
 
 
 @dataclass(frozen=True)
@@ -535,6 +553,7 @@ __all__ = [
     "CharacteristicMap",
     "CheckClaim",
     "Checks",
+    "Circulant",
     "Claim",
     "Cones",
     "Contraction",

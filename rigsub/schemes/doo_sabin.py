@@ -6,11 +6,12 @@ from fractions import Fraction
 
 from flint import fmpq
 
-from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
+from rigsub.exact.cyclotomic import Exact
 from rigsub.schemes.base import Parameter, Scheme
+from rigsub.subdivision.circulant import Circulant, CirculantRule
 from rigsub.subdivision.lattice import UNIT, CenterKind, LatticeKind
 from rigsub.subdivision.patches import QUAD_RING, PatchLayout, Template
-from rigsub.subdivision.rules import Rules, ngon_row, stated, stencils
+from rigsub.subdivision.rules import Rules, stated, stencils
 
 REGULAR = stencils({"face": {"corner": fmpq(9, 16), "adjacent": fmpq(3, 16), "opposite": fmpq(1, 16)}})
 H = UNIT // 2
@@ -18,17 +19,18 @@ LAMBDA = fmpq(1, 2)
 MU = fmpq(1, 4)
 
 
+def doo_sabin_rule(lam: fmpq = LAMBDA, mu: fmpq = MU) -> CirculantRule:
+    """The n-gon rule alpha_m = (1 - mu + 2 (lam - mu) cos(2 pi m/n))/n + mu [m = 0] in frequency form (the same
+    coefficients at every n): its Fourier eigenvalues are 1 (j = 0), lam (j = +-1) and mu (otherwise)."""
+    return CirculantRule.from_eigenvalues(mu, {0: fmpq(1), 1: lam})
+
+
 def doo_sabin_weights(n: int, lam: fmpq = LAMBDA, mu: fmpq = MU) -> tuple[Exact, ...]:
     """The weight of corner i+m for the new point of corner i of an n-gon, exactly in Q(zeta_n):
     alpha_m = (1 - mu + 2 (lam - mu) cos(2 pi m/n))/n + mu [m = 0], the n-gon rule whose Fourier eigenvalues are
     1 (j = 0), lam (j = +-1) and mu (otherwise). lam = 1/2, mu = 1/4 are Doo and Sabin's weights
     alpha_0 = 1/4 + 5/(4n), alpha_m = (3 + 2 cos(2 pi m/n))/(4n)."""
-    field = CyclotomicField.of(n)
-    weights: list[Exact] = []
-    for m in range(n):
-        weight = (1 - mu + 2 * (lam - mu) * field.cos2pi(m)) * fmpq(1, n)
-        weights.append(simplify(weight + mu if m == 0 else weight))
-    return tuple(weights)
+    return doo_sabin_rule(lam, mu).weights(n)
 
 
 class DooSabin(Scheme):
@@ -45,9 +47,20 @@ class DooSabin(Scheme):
     def rules(self, n: int) -> Rules:
         lam = self.param("lambda")
         mu = self.param("mu")
-        weights = doo_sabin_weights(n, LAMBDA if lam is None else lam, MU if mu is None else mu)
-        rows = stated({(0, H, H): ngon_row(weights)})
-        return Rules(self.label(), "dual-quad", LatticeKind.QUAD, CenterKind.FACE, n, Fraction(5, 2), REGULAR, rows)
+        rule = doo_sabin_rule(LAMBDA if lam is None else lam, MU if mu is None else mu)
+        ngon = Circulant((0, H, H), (H, H), rule)
+        rows = stated({(0, H, H): {}})
+        return Rules(
+            self.label(),
+            "dual-quad",
+            LatticeKind.QUAD,
+            CenterKind.FACE,
+            n,
+            Fraction(5, 2),
+            REGULAR,
+            rows,
+            circulant=(ngon,),
+        )
 
 
-__all__ = ["LAMBDA", "MU", "REGULAR", "DooSabin", "H", "doo_sabin_weights"]
+__all__ = ["LAMBDA", "MU", "REGULAR", "DooSabin", "H", "doo_sabin_rule", "doo_sabin_weights"]

@@ -35,6 +35,7 @@ from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
 from rigsub.kernel.errors import RigsubError, SchemeError, did_you_mean
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.schemes.expressions import RESERVED, Expression, ExpressionError, dependency_order, parse_expression
+from rigsub.subdivision.circulant import Circulant, CirculantRule
 from rigsub.subdivision.differences import regular_convergence
 from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Charts, Label, in_units
 from rigsub.subdivision.matrix import build_subdivision_matrix
@@ -78,10 +79,15 @@ NAMED_RULES: dict[str, dict[str, tuple[str, ...]]] = {
         "edge": ("center", "edge", "diagonal"),
         "face": ("center", "edge", "diagonal"),
     },
-    "dual-quad": {"ngon": ("corner",)},
+    "dual-quad": {"ngon": ("corner", "eigenvalues")},
     "midpoint-triangle": {},
 }
-"""The tables of [extraordinary] per operator and the weights each reads (besides ``rows``)."""
+"""The tables of [extraordinary] per operator and the weights each reads (besides ``rows``). The n-gon rule takes
+either its weights (``corner``, per corner j) or, in frequency form, its Fourier eigenvalues (``eigenvalues``: 'j=K'
+the eigenvalue at the frequencies +-K, ``default`` at every other; rational, rigsub.subdivision.circulant)."""
+
+FREQUENCY_RULES = {"eigenvalues": "corner"}
+"""Keys stating a named rule in frequency form, with the key of the weights they replace."""
 
 RULE_POINTS: dict[str, Label] = {"vertex": CENTER, "edge": (0, UNIT, 0), "face": (0, UNIT, UNIT), "ngon": (0, H, H)}
 """The new point each named rule gives the row of: the extraordinary vertex, the new point on the edge from it to
@@ -212,6 +218,27 @@ class RowRule:
     key: str
     point: Label
     terms: tuple[Term, ...]
+    eigenvalues: Value | None = None
+    """The rule in frequency form (an n-gon rule: its Fourier eigenvalues), its weights at the corners (H, H)."""
+
+    def circulant(self, n: int, parameters: Mapping[str, Exact]) -> Circulant | None:
+        """The rule's part in frequency form at valence n: the cosine series whose transform is the 'j=K' case at
+        the frequencies +-K and ``default`` elsewhere; SchemeError when a value is not rational or two frequencies
+        coincide modulo n (n <= 2K)."""
+        value = self.eigenvalues
+        if value is None:
+            return None
+        where = value.key
+        if "j" in value.names():
+            raise SchemeError(f"{where}: an eigenvalue is a number for each frequency, not an expression in j")
+        generic = _rational_eigenvalue(value, n, None, parameters)
+        cases = {k: _rational_eigenvalue(value, n, k, parameters) for k, _ in value.neighbours}
+        if any(k < 0 for k in cases):
+            raise SchemeError(f"{where}: the frequencies 'j=K' are K >= 0 (K names the frequencies +-K)")
+        top = max(cases, default=0)
+        if n <= 2 * top:
+            raise SchemeError(f"{where}: the frequencies +-{top} coincide with others modulo n = {n} (n > {2 * top})")
+        return Circulant(self.point, (H, H), CirculantRule.from_eigenvalues(generic, cases))
 
     def row(self, n: int, parameters: Mapping[str, Exact]) -> tuple[Row, dict[Label, str]]:
         """The exact row at valence n and which key gave each old point its weight (zero weights dropped);
@@ -235,6 +262,14 @@ class RowRule:
                 if not exact_is_zero(weight):
                     row[label] = weight
         return row, origin
+
+
+def _rational_eigenvalue(value: Value, n: int, j: int | None, parameters: Mapping[str, Exact]) -> fmpq:
+    x = value.evaluate(n, j, parameters)
+    if not isinstance(x, fmpq):
+        shown = "default" if j is None else f"j={j}"
+        raise SchemeError(f"{value.key}: the eigenvalue '{shown}' is {_show(x)} at n = {n}, not rational")
+    return x
 
 
 def describe(label: Label) -> str:
@@ -680,8 +715,16 @@ class _Reader:
     ) -> tuple[RowRule, ...]:
         out: list[RowRule] = []
         for rule, weights in named:
-            terms = tuple(Term(value.key, WEIGHT_POINTS[key], None, value) for key, value in weights)
-            out.append(RowRule(f"{section}.{rule}", RULE_POINTS[rule], terms))
+            frequency = [value for key, value in weights if key in FREQUENCY_RULES]
+            if frequency and len(weights) > 1:
+                keys = ", ".join(f"'{k}'" for k, _ in weights)
+                raise self.fail(
+                    f"{section}.{rule}: {keys}: the rule is stated by its weights or its eigenvalues, not both"
+                )
+            terms = tuple(
+                Term(value.key, WEIGHT_POINTS[key], None, value) for key, value in weights if key not in FREQUENCY_RULES
+            )
+            out.append(RowRule(f"{section}.{rule}", RULE_POINTS[rule], terms, frequency[0] if frequency else None))
         for index, (point, weights) in enumerate(rows):
             terms_list = []
             for text, value in weights:
@@ -947,30 +990,55 @@ class FileScheme(Scheme):
         self.check_valence(n)
         op = self.spec.op
         parameters = self.parameter_values(n)
-        rows = self._stated_rows(self.spec.rules, n, parameters)
+        rows, parts = self._stated_rows(self.spec.rules, n, parameters)
         keeps = None
         if self.spec.keeps is not None:
-            kept = self._stated_rows(self.spec.keeps.rules, n, parameters)
+            kept, kept_parts = self._stated_rows(self.spec.keeps.rules, n, parameters)
             keeps = Rules(
-                self.spec.keeps.name, op.name, op.lattice, op.center, n, self.spec.radius, self.regular, stated(kept)
+                self.spec.keeps.name,
+                op.name,
+                op.lattice,
+                op.center,
+                n,
+                self.spec.radius,
+                self.regular,
+                stated(kept),
+                circulant=kept_parts,
             )
         return Rules(
-            self.label(), op.name, op.lattice, op.center, n, self.spec.radius, self.regular, stated(rows), keeps=keeps
+            self.label(),
+            op.name,
+            op.lattice,
+            op.center,
+            n,
+            self.spec.radius,
+            self.regular,
+            stated(rows),
+            circulant=parts,
+            keeps=keeps,
         )
 
-    def _stated_rows(self, rules: tuple[RowRule, ...], n: int, parameters: Mapping[str, Exact]) -> dict[Label, Row]:
-        """The stated rows at valence n (mirror images added), each checked: sums, rotation and reflection."""
+    def _stated_rows(
+        self, rules: tuple[RowRule, ...], n: int, parameters: Mapping[str, Exact]
+    ) -> tuple[dict[Label, Row], tuple[Circulant, ...]]:
+        """The stated rows at valence n (mirror images added), each checked: sums, rotation and reflection; and the
+        rules stated in frequency form (their rows' weights at the n-gon's corners: a cosine series, symmetric under
+        the reflection that fixes the n-gon's point, with the sum hat w_0)."""
         charts = Charts(self.spec.op.lattice, n)
         rows: dict[Label, Row] = {}
         origins: dict[Label, tuple[str, dict[Label, str]]] = {}
+        parts: list[Circulant] = []
         for rule in rules:
             try:
                 row, origin = rule.row(n, parameters)
+                part = rule.circulant(n, parameters)
             except ExpressionError as err:
                 raise self._fail(str(err)) from None
             except SchemeError as err:
                 raise self._fail(str(err)) from None
-            _check_sum(rule.key, row, n, self._fail)
+            if part is not None:
+                parts.append(part)
+            _check_sum(rule.key, row, n, self._fail, part.rule.transform(n, 0) if part is not None else fmpq(0))
             rows[rule.point] = row
             origins[rule.point] = (rule.key, origin)
         for point in list(rows):
@@ -997,7 +1065,7 @@ class FileScheme(Scheme):
             else:
                 rows[image] = mirrored
                 origins[image] = (f"the mirror image of {key}", {})
-        return rows
+        return rows, tuple(parts)
 
 
 def _mirror(charts: Charts, point: Label) -> Callable[[Label], Label]:
@@ -1013,8 +1081,8 @@ def _mirror(charts: Charts, point: Label) -> Callable[[Label], Label]:
     return across_bisector
 
 
-def _check_sum(key: str, row: Row, n: int, fail: Any) -> None:
-    total: Exact = fmpq(0)
+def _check_sum(key: str, row: Row, n: int, fail: Any, start: fmpq) -> None:
+    total: Exact = start
     for weight in row.values():
         total = total + weight
     total = simplify(total)

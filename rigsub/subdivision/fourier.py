@@ -11,45 +11,106 @@ real, S^_(n-j) = conj(S^_j).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 from flint import fmpq, fmpq_poly
 
-from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_sum, simplify
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, exact_is_zero, exact_sum, simplify
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.symbol import LaurentMatrix, SymbolSpectrum
+from rigsub.subdivision.circulant import CirculantRule
 from rigsub.subdivision.lattice import CENTER
 from rigsub.subdivision.matrix import SubdivisionMatrix
 
 
 def _sector_couplings(matrix: SubdivisionMatrix) -> dict[tuple[int, int], dict[int, Exact]]:
-    """For sector-0 rows p and sector columns q: the weights S[(0,p),(k,q)] by sector offset k."""
+    """For sector-0 rows p and sector columns q: the weights S[(0,p),(k,q)] by sector offset k (the couplings of a
+    circulant part left out: its rule gives them)."""
     n = matrix.valence
     position = {p: i for i, p in enumerate(matrix.sector_labels)}
+    circulant = {(p, q) for p, q, _ in matrix.circulant}
     couplings: dict[tuple[int, int], dict[int, Exact]] = {}
     for i, row in enumerate(matrix.sector_rows):
         for label, w in row.items():
             if label == CENTER:
                 continue
             s, cx, cy = label
-            couplings.setdefault((i, position[(cx, cy)]), {})[s % n] = w
+            key = (i, position[(cx, cy)])
+            if key not in circulant:
+                couplings.setdefault(key, {})[s % n] = w
     return couplings
 
 
-def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
-    """The exact block S^_j over Q(zeta_n); block 0 carries the centre as its first row and column."""
+@dataclass(frozen=True)
+class SectorFamily:
+    """S^_j = B(zeta_n^j) + sum over the circulant parts (p, q, rule) of (hat w_j - fixed) E_pq, for every j (j = 0
+    without the centre's row and column), with B a Laurent matrix of rational coefficients: a circulant's coupling is
+    the constant ``fixed`` in B, and departs from it only at the rule's frequencies (rigsub.subdivision.circulant)."""
+
+    symbol: LaurentMatrix
+    circulant: tuple[tuple[int, int, CirculantRule], ...] = ()
+
+    def departs(self, n: int, j: int) -> bool:
+        """Whether block j is not B(zeta_n^j) (a circulant's transform differs from its constant there)."""
+        return any(j % n in rule.departures(n) for _, _, rule in self.circulant)
+
+    def rows_at(self, n: int, j: int) -> list[dict[int, Exact]]:
+        """The rows of the sector-0 part of S^_j, exactly: O(1) exact work per circulant coupling."""
+        rows = self.symbol.rows_at(n, j)
+        for p, q, rule in self.circulant:
+            delta = rule.transform(n, j) - rule.fixed
+            if delta != 0:
+                total = simplify(rows[p].get(q, fmpq(0)) + delta)
+                if exact_is_zero(total):
+                    rows[p].pop(q, None)
+                else:
+                    rows[p][q] = total
+        return rows
+
+
+def sector_family(matrix: SubdivisionMatrix) -> SectorFamily | None:
+    """The family of the sector-0 blocks when every sector weight outside circulant parts is rational (sector offsets
+    k taken in (-n/2, n/2], so B is the same Laurent matrix for every valence whose sector stencils and circulant
+    rules coincide); None otherwise. O(n) once per valence (the circulant rows' dense weights are skipped, not
+    summed)."""
+    regular = matrix.regular_symbol
+    if regular is not None:
+        return SectorFamily(regular)
+    n = matrix.valence
+    entries: dict[tuple[int, int], dict[int, fmpq]] = {}
+    for key, by_sector in _sector_couplings(matrix).items():
+        terms: dict[int, fmpq] = {}
+        for k, w in by_sector.items():
+            if isinstance(w, Cyclo):
+                return None
+            e = k if 2 * k <= n else k - n
+            terms[e] = terms.get(e, fmpq(0)) + w
+        entries[key] = terms
+    for p, q, rule in matrix.circulant:
+        entries.setdefault((p, q), {})[0] = rule.fixed
+    return SectorFamily(LaurentMatrix.build(len(matrix.sector_labels), entries), matrix.circulant)
+
+
+def fourier_block(matrix: SubdivisionMatrix, j: int, family: SectorFamily | None = None) -> ExactMatrix:
+    """The exact block S^_j over Q(zeta_n); block 0 carries the centre as its first row and column. With the
+    matrix's ``family`` (sector_family, given or derived), O(1) exact work per entry; else each entry sums its n
+    sector weights."""
     n = matrix.valence
     offset = 1 if (matrix.has_center and j % n == 0) else 0
     size = len(matrix.sector_labels) + offset
     rows: list[dict[int, Exact]] = [{} for _ in range(size)]
-    symbol = matrix.regular_symbol
-    if symbol is not None:
-        for p, symbol_row in enumerate(symbol.rows_at(n, j)):
+    if family is None and matrix.regular_symbol is not None:
+        family = SectorFamily(matrix.regular_symbol)
+    if family is not None:
+        for p, symbol_row in enumerate(family.rows_at(n, j)):
             rows[p + offset] = {q + offset: w for q, w in symbol_row.items()}
     else:
         field = CyclotomicField.of(n)
         for (p, q), by_sector in _sector_couplings(matrix).items():
             rows[p + offset][q + offset] = _mode_sum(field, j, by_sector)
+        for p, q, rule in matrix.circulant:
+            rows[p + offset][q + offset] = rule.transform(n, j)
     if offset:
         centre = matrix.centre_row
         assert centre is not None
@@ -92,25 +153,16 @@ def _mode_sum(field: CyclotomicField, j: int, by_sector: dict[int, Exact]) -> Ex
 
 
 def sector_symbol(matrix: SubdivisionMatrix) -> LaurentMatrix | None:
-    """B(omega) with S^_j = B(zeta_n^j) for j != 0, when all sector weights are rational; else None.
+    """B(omega) with S^_j = B(zeta_n^j) for every j != 0, when all sector weights are rational and no circulant part
+    departs from B (sector_family); else None.
 
     Sector offsets k are taken in (-n/2, n/2], so B is the same Laurent matrix
     for every valence whose sector stencils coincide.
     """
-    regular = matrix.regular_symbol
-    if regular is not None:
-        return regular
-    n = matrix.valence
-    entries: dict[tuple[int, int], dict[int, fmpq]] = {}
-    for key, by_sector in _sector_couplings(matrix).items():
-        terms: dict[int, fmpq] = {}
-        for k, w in by_sector.items():
-            if isinstance(w, Cyclo):
-                return None
-            e = k if 2 * k <= n else k - n
-            terms[e] = terms.get(e, fmpq(0)) + w
-        entries[key] = terms
-    return LaurentMatrix.build(len(matrix.sector_labels), entries)
+    family = sector_family(matrix)
+    if family is None or family.circulant:
+        return None
+    return family.symbol
 
 
 @lru_cache(maxsize=64)
@@ -192,4 +244,4 @@ def _embed(x: Exact, big: CyclotomicField) -> Exact:
     return simplify(big.from_exponents({ratio * e: c for e, c in enumerate(x.poly.coeffs())}))
 
 
-__all__ = ["dihedral_real_block", "fourier_block", "sector_symbol", "symbol_spectrum"]
+__all__ = ["SectorFamily", "dihedral_real_block", "fourier_block", "sector_family", "sector_symbol", "symbol_spectrum"]

@@ -22,6 +22,7 @@ from flint import fmpq
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, exact_sum, simplify
 from rigsub.exact.symbol import LaurentMatrix
 from rigsub.kernel.errors import SchemeError
+from rigsub.subdivision.circulant import CirculantRule
 from rigsub.subdivision.lattice import CENTER, CenterKind, Charts, Label, in_units
 from rigsub.subdivision.mesh import neighbourhood_mesh
 from rigsub.subdivision.operators import Stencil, operator_for
@@ -134,6 +135,9 @@ class SubdivisionMatrix:
     shared: frozenset[tuple[int, int]] = frozenset()
     """Sector-0 points whose rows are the operator's valence-independent regular rows (``regular``), unchanged."""
     regular: SectorRows | None = dataclasses.field(default=None, compare=False, repr=False)
+    circulant: tuple[tuple[int, int, CirculantRule], ...] = dataclasses.field(default=(), compare=False, repr=False)
+    """(p, q, rule): the weights of sector-0 row p at the points q of every sector are ``rule``'s w_m (held densely in
+    ``sector_rows`` too; the Fourier blocks read the rule's exact transform instead, rigsub.subdivision.fourier)."""
 
     @property
     def regular_symbol(self) -> LaurentMatrix | None:
@@ -237,7 +241,9 @@ def build_subdivision_matrix(rules: Rules) -> SubdivisionMatrix:
     centre: Row | None = None
     if rules.center is CenterKind.VERTEX:
         centre = _clean(stated[CENTER]) if CENTER in stated else own[CENTER]
-    matrix = SubdivisionMatrix(rules, charts, regular.order, tuple(rows), centre, frozenset(shared), regular)
+    matrix = SubdivisionMatrix(
+        rules, charts, regular.order, tuple(rows), centre, frozenset(shared), regular, _circulant(rules, regular.order)
+    )
     if rules.tuning:
         from rigsub.subdivision.tuning import tune
 
@@ -246,6 +252,17 @@ def build_subdivision_matrix(rules: Rules) -> SubdivisionMatrix:
     check_structure(matrix, skip=frozenset(regular.checked & matrix.shared))
     regular.checked.update(matrix.shared)
     return matrix
+
+
+def _circulant(rules: Rules, order: tuple[tuple[int, int], ...]) -> tuple[tuple[int, int, CirculantRule], ...]:
+    """The circulant parts of the stated rows as (row, column) positions among the sector-0 points."""
+    position = {p: i for i, p in enumerate(order)}
+    out = []
+    for part in rules.circulant:
+        if part.point == CENTER or part.point[0] != 0 or part.point[1:] not in position or part.at not in position:
+            raise SchemeError(f"{rules.name}: a circulant part of the row of {part.point} at {part.at}, not sector 0")
+        out.append((position[part.point[1:]], position[part.at], part.rule))
+    return tuple(out)
 
 
 def _regular_rows(rules: Rules, n: int, labels: list[Label]) -> dict[Label, Row]:
@@ -278,7 +295,7 @@ def regular_version(rules: Rules) -> Rules:
     """The same operator and regular stencils on the regular lattice (regular valence, no stated rows, no tuning)."""
     valence = operator_for(rules.operator).regular_valence
     return dataclasses.replace(
-        rules, valence=valence, radius=Fraction(8), name=rules.name + "/regular", stated=(), tuning=()
+        rules, valence=valence, radius=Fraction(8), name=rules.name + "/regular", stated=(), circulant=(), tuning=()
     )
 
 

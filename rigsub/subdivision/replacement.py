@@ -346,7 +346,9 @@ def rebuilt(matrix: SubdivisionMatrix, tuned: dict[int, ExactMatrix]) -> Subdivi
                     coupling = _coupling(delta, field, j, m, n)
                     if not exact_is_zero(coupling):
                         change(rows[p - offset], (m, *sector[q - offset]), coupling)
-    return dataclasses.replace(matrix, sector_rows=tuple(rows), centre_row=centre, shared=frozenset(), regular=None)
+    return dataclasses.replace(
+        matrix, sector_rows=tuple(rows), centre_row=centre, shared=frozenset(), regular=None, circulant=()
+    )
 
 
 def _coupling(delta: Exact, field: CyclotomicField, j: int, m: int, n: int) -> Exact:

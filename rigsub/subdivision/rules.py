@@ -14,6 +14,8 @@ from fractions import Fraction
 from flint import fmpq
 
 from rigsub.exact.cyclotomic import Exact
+from rigsub.kernel.errors import SchemeError
+from rigsub.subdivision.circulant import Circulant
 from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Label, LatticeKind
 
 Row = dict[Label, Exact]
@@ -56,7 +58,9 @@ class Rules:
     ``operator`` names a refinement operator (rigsub.subdivision.operators) whose ``regular`` stencils act on the
     regular lattice; ``stated`` gives the rows of S at the new points (sector 0, or the centre) whose rules
     involve the extraordinary element or differ from the regular ones; ``radius`` bounds the neighbourhood S acts
-    on (the regular part around it determines one ring of the characteristic map, umlauf2000 §2).
+    on (the regular part around it determines one ring of the characteristic map, umlauf2000 §2); ``circulant``
+    adds to stated rows weights at every sector's copy of one point in frequency form (rigsub.subdivision.circulant:
+    the n-gon rule of a dual scheme), whose Fourier blocks then cost O(1) each.
     """
 
     name: str
@@ -68,6 +72,9 @@ class Rules:
     regular: Stencils
     stated: tuple[tuple[Label, tuple[tuple[Label, Exact], ...]], ...] = field(default=(), compare=False)
     tuning: tuple[EigenvalueReplacement, ...] = field(default=(), compare=False)
+    circulant: tuple[Circulant, ...] = field(default=(), compare=False)
+    """Parts of stated rows in frequency form: each adds weight w_m at (m, *at) of every sector m to the stated row
+    of its point (whose listed weights avoid those points)."""
     keeps: Rules | None = field(default=None, compare=False)
     """Rules at the same valence with the same operator, stencils and radius whose dominant and subdominant
     eigenvectors these claim to keep (umlauf2005 Procedure 6.4): where that is proved, the characteristic map is
@@ -78,8 +85,19 @@ class Rules:
         return {name: dict(weights) for name, weights in self.regular}
 
     def stated_rows(self) -> dict[Label, Row]:
-        """The scheme's stated rows as {new point: {old point: exact weight}}."""
-        return {label: dict(row) for label, row in self.stated}
+        """The scheme's stated rows as {new point: {old point: exact weight}}, circulant parts expanded (their n
+        weights in Q(zeta_n) built here: O(n phi(n)) once per valence)."""
+        rows = {label: dict(row) for label, row in self.stated}
+        for part in self.circulant:
+            row = rows.get(part.point)
+            if row is None:
+                raise SchemeError(f"{self.name}: a circulant part of the row of {part.point}, which is not stated")
+            if any(old[1:] == part.at for old in row if old != CENTER):
+                raise SchemeError(
+                    f"{self.name}: the row of {part.point} lists a weight at a point of its circulant part"
+                )
+            row.update(part.entries(self.valence))
+        return rows
 
 
 def stated(rows: Mapping[Label, Mapping[Label, Exact]]) -> tuple[tuple[Label, tuple[tuple[Label, Exact], ...]], ...]:

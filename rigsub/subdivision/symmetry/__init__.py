@@ -53,7 +53,12 @@ class Symmetry(Protocol):
         ...
 
     def family(self) -> SymbolSpectrum | None:
-        """The exact factorisation of the blocks' symbol, when the blocks are one family B(omega); else None."""
+        """The exact factorisation of the blocks' symbol, when the blocks are one family B(omega) (but where they
+        ``depart``); else None."""
+        ...
+
+    def departs(self, j: int) -> bool:
+        """Whether block j is not the family's B(omega) at its root of unity."""
         ...
 
 

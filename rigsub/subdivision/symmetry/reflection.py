@@ -108,6 +108,10 @@ class ReflectionSymmetry:
         """No symbol: the parts are not a family in a root of unity."""
         return None
 
+    def departs(self, j: int) -> bool:
+        """Every part departs from a family (there is none)."""
+        return True
+
     # -- the map stage -----------------------------------------------------------------------------------------------
     def orbits(self, j: int) -> tuple[Orbit, ...]:
         """The (representative, image) pairs indexing the coordinates of block j."""

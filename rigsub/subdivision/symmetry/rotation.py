@@ -16,9 +16,9 @@ from flint import acb, fmpq
 
 from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
 from rigsub.exact.linalg import ExactMatrix
-from rigsub.exact.symbol import LaurentMatrix, SymbolSpectrum
+from rigsub.exact.symbol import SymbolSpectrum
 from rigsub.kernel.vocabulary import Symmetry as SymmetryKind
-from rigsub.subdivision.fourier import fourier_block, sector_symbol, symbol_spectrum
+from rigsub.subdivision.fourier import SectorFamily, fourier_block, sector_family, symbol_spectrum
 from rigsub.subdivision.lattice import CENTER, Label
 from rigsub.subdivision.matrix import SubdivisionMatrix
 
@@ -43,7 +43,7 @@ class RotationSymmetry:
         self.matrix = matrix
         self.n = matrix.valence
         self._exact: dict[int, ExactMatrix] = {}
-        self._symbol: tuple[LaurentMatrix | None] | None = None
+        self._family: tuple[SectorFamily | None] | None = None
 
     def blocks(self) -> Sequence[int]:
         """The Fourier blocks 0..n/2, whose spectra (blocks 1..(n-1)/2 counted twice) make up the spectrum of S."""
@@ -66,17 +66,27 @@ class RotationSymmetry:
         """The Fourier block S^_j over Q(zeta_n) exactly (umlauf2000 §3), built once and kept."""
         block = self._exact.get(j)
         if block is None:
-            block = fourier_block(self.matrix, j)
+            block = fourier_block(self.matrix, j, self._sector_family())
             self._exact[j] = block
         return block
 
+    def _sector_family(self) -> SectorFamily | None:
+        if self._family is None:
+            self._family = (sector_family(self.matrix),)
+        return self._family[0]
+
     def family(self) -> SymbolSpectrum | None:
-        """The exact factorisation of the sector symbol B(omega) (S^_j = B(zeta_n^j), j != 0), when the sector weights
-        are rational; shared by every valence with the same sector rows."""
-        if self._symbol is None:
-            self._symbol = (sector_symbol(self.matrix),)
-        symbol = self._symbol[0]
-        return None if symbol is None else symbol_spectrum(symbol)
+        """The exact factorisation of the sector symbol B(omega), S^_j = B(zeta_n^j) at every j != 0 that does not
+        ``depart``, when the sector weights outside circulant parts are rational; shared by every valence with the
+        same sector rows."""
+        family = self._sector_family()
+        return None if family is None else symbol_spectrum(family.symbol)
+
+    def departs(self, j: int) -> bool:
+        """Whether block j is not B(zeta_n^j) for the symbol of ``family`` (a circulant part's frequency: its exact
+        block is then B(zeta_n^j) corrected by the rule's transform, rigsub.subdivision.fourier.SectorFamily)."""
+        family = self._sector_family()
+        return family is not None and family.departs(self.n, j)
 
     def label_of(self, point: Point) -> Label:
         """The canonical label of a point given in chart-0 coordinates."""
