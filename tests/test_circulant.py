@@ -103,11 +103,14 @@ def test_blocks_from_the_frequency_form_are_the_dense_dft(n: int) -> None:
 
 
 def test_only_the_rules_frequencies_depart_from_the_symbol() -> None:
-    rule = doo_sabin_rule()
-    assert rule.departures(7) == {0, 1, 6}
-    assert rule.departures(3) == {0, 1, 2}
+    n = 7
+    family = sector_family(build_subdivision_matrix(get_scheme("doo-sabin").rules(n)))
+    assert family is not None
+    departing = {j for j in range(n) if family.symbol_at(n, j) is not family.symbol}
+    assert departing == {0, 1, 6}
+    assert family.symbol_at(n, 1) == family.symbol_at(n, 6) == family.symbol_at(9, 8)  # lambda: every valence
     wide = CirculantRule(fmpq(1, 5), (fmpq(1, 5), fmpq(0), fmpq(1, 10)))
-    assert wide.departures(9) == {0, 2, 7}
+    assert [j for j in range(9) if wide.transform(9, j) != wide.fixed] == [0, 2, 7]
     assert wide.transform(4, 2) == fmpq(1, 5) + 2 * fmpq(1, 10)  # +-2 coincide modulo 4: both terms count
 
 

@@ -32,16 +32,16 @@ def block_spectra(symmetry: RotationSymmetry) -> BlockSpectra:
     """All block spectra at the working precision.
 
     Blocks whose eigenvalues the symmetry's symbol gives at a non-exceptional root of unity specialise its exact
-    factorisation; the others (block 0, exceptional orders, the frequencies where a circulant part departs from the
-    symbol, irrational sector weights) go through the generic exact route (structure, exact characteristic
-    polynomials, square-free factors, validated roots).
+    factorisation (at the frequencies where a circulant part departs from the sector symbol, the factorisation of the
+    symbol corrected there); the others (block 0, exceptional orders, irrational sector weights) go through the
+    generic exact route (structure, exact characteristic polynomials, square-free factors, validated roots).
     """
     n = symmetry.n
-    family = symmetry.family()
     spectra: dict[int, list[Eigenvalue]] = {}
     routes: dict[int, str] = {}
     for j in symmetry.blocks():
-        if j and family is not None and not family.is_exceptional(n, j) and not symmetry.departs(j):
+        family = symmetry.family_at(j) if j else None
+        if family is not None and not family.is_exceptional(n, j):
             spectra[j] = family.eigenvalues_at(n, j)
             routes[j] = "symbol"
         else:

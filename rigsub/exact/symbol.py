@@ -55,8 +55,9 @@ class LaurentMatrix:
 
     def __hash__(self) -> int:
         cached: int | None = self.__dict__.get("_hash")
-        if cached is None:
-            cached = hash((self.size, self.entries))
+        if cached is None:  # numerators and denominators as ints: python-flint hashes an fmpq through Fraction (slow)
+            entries = tuple((key, tuple((e, int(c.p), int(c.q)) for e, c in terms)) for key, terms in self.entries)
+            cached = hash((self.size, entries))
             object.__setattr__(self, "_hash", cached)
         return cached
 

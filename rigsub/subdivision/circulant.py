@@ -61,14 +61,6 @@ class CirculantRule:
                 total += hits * self.cosines[k]
         return total
 
-    def departures(self, n: int) -> frozenset[int]:
-        """The frequencies j (mod n) where hat w_j may differ from ``fixed``: 0 and +-k for every nonzero c_k."""
-        out = {0}
-        for k in range(1, len(self.cosines)):
-            if self.cosines[k] != 0:
-                out |= {k % n, (-k) % n}
-        return frozenset(out)
-
     def weights(self, n: int) -> tuple[Exact, ...]:
         """w_0, ..., w_(n-1) exactly in Q(zeta_n) (rational where they are): 2 cos(2 pi k m/n) = zeta^km + zeta^-km."""
         field = CyclotomicField.of(n)

@@ -51,9 +51,19 @@ class SectorFamily:
     symbol: LaurentMatrix
     circulant: tuple[tuple[int, int, CirculantRule], ...] = ()
 
-    def departs(self, n: int, j: int) -> bool:
-        """Whether block j is not B(zeta_n^j) (a circulant's transform differs from its constant there)."""
-        return any(j % n in rule.departures(n) for _, _, rule in self.circulant)
+    def symbol_at(self, n: int, j: int) -> LaurentMatrix:
+        """A Laurent matrix B_j of rational coefficients with S^_j = B_j(zeta_n^j) at this j (j = 0 without the
+        centre): B where no circulant departs, else B with each departing coupling's constant moved to the rule's
+        transform at j (the same matrix at every valence where the transform is the same, e.g. Doo–Sabin's lambda
+        at j = +-1)."""
+        deltas = [(p, q, rule.transform(n, j) - rule.fixed) for p, q, rule in self.circulant]
+        if all(delta == 0 for _, _, delta in deltas):
+            return self.symbol
+        entries = self.symbol.as_dict()
+        for p, q, delta in deltas:
+            terms = entries.setdefault((p, q), {})
+            terms[0] = terms.get(0, fmpq(0)) + delta
+        return LaurentMatrix.build(self.symbol.size, entries)
 
     def rows_at(self, n: int, j: int) -> list[dict[int, Exact]]:
         """The rows of the sector-0 part of S^_j, exactly: O(1) exact work per circulant coupling."""

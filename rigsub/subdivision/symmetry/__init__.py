@@ -57,8 +57,8 @@ class Symmetry(Protocol):
         ``depart``); else None."""
         ...
 
-    def departs(self, j: int) -> bool:
-        """Whether block j is not the family's B(omega) at its root of unity."""
+    def family_at(self, j: int) -> SymbolSpectrum | None:
+        """The exact factorisation of a symbol B_j whose value at block j's root of unity is block j; else None."""
         ...
 
 

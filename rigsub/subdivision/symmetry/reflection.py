@@ -108,9 +108,9 @@ class ReflectionSymmetry:
         """No symbol: the parts are not a family in a root of unity."""
         return None
 
-    def departs(self, j: int) -> bool:
-        """Every part departs from a family (there is none)."""
-        return True
+    def family_at(self, j: int) -> None:
+        """No symbol at any part."""
+        return None
 
     # -- the map stage -----------------------------------------------------------------------------------------------
     def orbits(self, j: int) -> tuple[Orbit, ...]:

@@ -82,11 +82,13 @@ class RotationSymmetry:
         family = self._sector_family()
         return None if family is None else symbol_spectrum(family.symbol)
 
-    def departs(self, j: int) -> bool:
-        """Whether block j is not B(zeta_n^j) for the symbol of ``family`` (a circulant part's frequency: its exact
-        block is then B(zeta_n^j) corrected by the rule's transform, rigsub.subdivision.fourier.SectorFamily)."""
+    def family_at(self, j: int) -> SymbolSpectrum | None:
+        """The exact factorisation of a symbol B_j with S^_j = B_j(zeta_n^j) (j != 0): ``family``'s, or at a
+        frequency where a circulant part departs from it, that of the symbol with the rule's transform there
+        (rigsub.subdivision.fourier.SectorFamily.symbol_at); each factorised once per process and shared by every
+        valence with the same symbol."""
         family = self._sector_family()
-        return family is not None and family.departs(self.n, j)
+        return None if family is None else symbol_spectrum(family.symbol_at(self.n, j))
 
     def label_of(self, point: Point) -> Label:
         """The canonical label of a point given in chart-0 coordinates."""
