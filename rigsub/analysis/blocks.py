@@ -33,14 +33,15 @@ def block_spectra(symmetry: RotationSymmetry) -> BlockSpectra:
 
     Blocks whose eigenvalues the symmetry's symbol gives at a non-exceptional root of unity specialise its exact
     factorisation (at the frequencies where a circulant part departs from the sector symbol, the factorisation of the
-    symbol corrected there); the others (block 0, exceptional orders, irrational sector weights) go through the
-    generic exact route (structure, exact characteristic polynomials, square-free factors, validated roots).
+    symbol corrected there; block 0 too when there is no centre); the others (block 0 with a centre, exceptional
+    orders, irrational sector weights) go through the generic exact route (structure, exact characteristic
+    polynomials, square-free factors, validated roots).
     """
     n = symmetry.n
     spectra: dict[int, list[Eigenvalue]] = {}
     routes: dict[int, str] = {}
     for j in symmetry.blocks():
-        family = symmetry.family_at(j) if j else None
+        family = symmetry.family_at(j)
         if family is not None and not family.is_exceptional(n, j):
             spectra[j] = family.eigenvalues_at(n, j)
             routes[j] = "symbol"

@@ -13,12 +13,12 @@ from fractions import Fraction
 
 from rigsub.check.circulant import NgonRule
 from rigsub.check.lattice import CENTRE, Grid, Label, U
-from rigsub.check.numbers import ONE, Num
+from rigsub.check.numbers import ONE, Num, field_degree
 from rigsub.check.operators import Operator, Row, add, operator_for
 from rigsub.check.report import CheckFailure
 from rigsub.kernel.encoding import ExactValue
-from rigsub.kernel.errors import SchemaError
-from rigsub.kernel.limits import MAX_RADIUS, max_order
+from rigsub.kernel.errors import SchemaError, Undecided
+from rigsub.kernel.limits import MAX_EXPANDED_WEIGHTS, MAX_RADIUS, max_order
 from rigsub.kernel.model import Circulant, Definition, RowEntry
 
 H = U // 2
@@ -166,6 +166,11 @@ class Neighbourhood:
             return stated
         full = self._full.get(label)
         if full is None:
+            if self.n * field_degree(self.n) * len(parts) > MAX_EXPANDED_WEIGHTS:
+                raise Undecided(
+                    f"the whole row of {label} (its n-gon rule's {self.n} weights in Q(zeta_{self.n})) is beyond "
+                    f"{MAX_EXPANDED_WEIGHTS} rationals"
+                )
             full = dict(stated)
             for part in parts:
                 for m, at in enumerate(part.labels()):

@@ -27,6 +27,9 @@ MAX_COSINES = 64
 Fourier block costs O(d) rationals, and its frequencies +-k are tested against every block once."""
 MAX_CIRCULANTS = 4
 """Most circulant parts of one stated row."""
+MAX_EXPANDED_WEIGHTS = 10**7
+"""Most rationals (n weights of degree phi(n)) the checker builds to expand a circulant part into a whole row, where a
+stage needs the row itself rather than its Fourier blocks; beyond it that stage is 'not decided'."""
 MAX_RING_SCALE = 2
 """Largest k of the ring 2^k Omega over which the characteristic map is proved (3 * 4^k cells per segment)."""
 MAX_ORDER = 4 * MAX_VALENCE
@@ -69,6 +72,7 @@ __all__ = [
     "MAX_DIGITS",
     "MAX_DYADIC_EXPONENT",
     "MAX_EXACT_WORK",
+    "MAX_EXPANDED_WEIGHTS",
     "MAX_FILE_BYTES",
     "MAX_ITEMS",
     "MAX_ORDER",

@@ -83,12 +83,14 @@ class RotationSymmetry:
         return None if family is None else symbol_spectrum(family.symbol)
 
     def family_at(self, j: int) -> SymbolSpectrum | None:
-        """The exact factorisation of a symbol B_j with S^_j = B_j(zeta_n^j) (j != 0): ``family``'s, or at a
-        frequency where a circulant part departs from it, that of the symbol with the rule's transform there
+        """The exact factorisation of a symbol B_j with S^_j = B_j(zeta_n^j): ``family``'s, or at a frequency where a
+        circulant part departs from it, that of the symbol with the rule's transform there
         (rigsub.subdivision.fourier.SectorFamily.symbol_at); each factorised once per process and shared by every
-        valence with the same symbol."""
+        valence with the same symbol. None for block 0 of a matrix with a centre (its row and column are not B's)."""
         family = self._sector_family()
-        return None if family is None else symbol_spectrum(family.symbol_at(self.n, j))
+        if family is None or (j % self.n == 0 and self.matrix.has_center):
+            return None
+        return symbol_spectrum(family.symbol_at(self.n, j))
 
     def label_of(self, point: Point) -> Label:
         """The canonical label of a point given in chart-0 coordinates."""
