@@ -310,3 +310,29 @@ def test_the_checkers_whole_rows_expand_the_rule() -> None:
             coefficients = expected.poly.coeffs() if isinstance(expected, Cyclo) else [expected]
             assert list(row[(m, 3, 3)].poly.coeffs()) == [fmpq(c) for c in coefficients], (n, m)
         assert space.listed_rows()[(0, 3, 3)] == {}
+
+
+def test_expanding_a_huge_circulant_row_is_not_decided(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A stage that needs the whole row (not its blocks) gets 'not decided' beyond the expansion bound, not a hang."""
+    from rigsub.check import neighbourhood
+    from rigsub.kernel.errors import Undecided
+
+    space = neighbourhood.Neighbourhood(definition_of(genuine("doo-sabin", 7)))
+    monkeypatch.setattr(neighbourhood, "MAX_EXPANDED_WEIGHTS", 7 * 6 - 1)  # n phi(n) = 42 rationals at n = 7
+    with pytest.raises(Undecided, match="beyond 41 rationals"):
+        space.row((0, 3, 3))
+    monkeypatch.setattr(neighbourhood, "MAX_EXPANDED_WEIGHTS", 42)
+    assert len(space.row((0, 3, 3))) == 7
+
+
+@pytest.mark.parametrize("n", [3, 5, 8, 50])
+def test_float_hint_blocks_read_the_rule(n: int) -> None:
+    """The float blocks that propose eigenvector indices: the rule's transform, as the dense weights' float sum."""
+    import numpy as np
+
+    from rigsub.approx.float_blocks import float_block
+
+    matrix = build_subdivision_matrix(get_scheme("doo-sabin").rules(n))
+    dense = dataclasses.replace(matrix, circulant=())
+    for j in range(n):
+        assert np.abs(float_block(matrix, j) - float_block(dense, j)).max() < 1e-14

@@ -60,21 +60,27 @@ class FloatSectors:
 
 def float_block(matrix: SubdivisionMatrix, j: int) -> np.ndarray:
     """Block j as a complex128 array (block 0 carries the centre first, like the exact blocks), from the entries of
-    the sector rows alone: O(entries) work, not the O(n) sector array of FloatSectors."""
+    the sector rows alone: O(entries) work, not the O(n) sector array of FloatSectors; a circulant part's couplings
+    from its rule's rational transform, not its n weights."""
     n = matrix.valence
     m = len(matrix.sector_labels)
     position = {p: i for i, p in enumerate(matrix.sector_labels)}
     centre = j % n == 0 and matrix.has_center
     shift = 1 if centre else 0
     block = np.zeros((m + shift, m + shift), dtype=complex)
+    circulant = {(p, q) for p, q, _ in matrix.circulant}
+    for p, q, rule in matrix.circulant:
+        block[p + shift, q + shift] += float(rule.transform(n, j))
     for i, row in enumerate(matrix.sector_rows):
         for label, w in row.items():
             if label == CENTER:
                 if centre:
                     block[i + 1, 0] = _float(w)
-            else:
+                continue
+            q = position[(label[1], label[2])]
+            if (i, q) not in circulant:
                 phase = cmath.exp(2j * cmath.pi * (j * label[0] % n) / n)
-                block[i + shift, shift + position[(label[1], label[2])]] += _float(w) * phase
+                block[i + shift, shift + q] += _float(w) * phase
     if centre and matrix.centre_row is not None:
         for label, w in matrix.centre_row.items():
             block[0, 0 if label == CENTER else 1 + position[(label[1], label[2])]] += _float(w)
