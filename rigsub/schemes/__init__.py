@@ -2,7 +2,8 @@
 
 A scheme is a ``Scheme`` whose ``rules(n)`` returns exact ``Rules``: a refinement operator (``OPERATORS``) with
 its regular stencils (``stencils``) and the stated rows of S near the extraordinary element (``stated``,
-``vertex_row``, ``ngon_row``; labels (sector, x, y) in chart units of 1/``UNIT``, the centre ``CENTER``), and
+``vertex_row``, ``ngon_row``, or an n-gon rule in frequency form: ``Circulant`` of a ``CirculantRule``; labels
+(sector, x, y) in chart units of 1/``UNIT``, the centre ``CENTER``), and
 optionally its polynomial pieces (``PatchLayout``). ``load_scheme`` reads a scheme file into such a Scheme.
 """
 
@@ -22,6 +23,7 @@ from rigsub.schemes.export import export_scheme, shipped_file
 from rigsub.schemes.file import FileScheme, load_scheme, looks_like_text, parse_toml, read_spec, read_text
 from rigsub.schemes.loop import Loop, LoopWarren
 from rigsub.schemes.midpoint import Midpoint
+from rigsub.subdivision.circulant import Circulant, CirculantRule
 from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Label, LatticeKind
 from rigsub.subdivision.operators import OPERATORS
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, PatchLayout, Template
@@ -97,6 +99,8 @@ __all__ = [
     "UNIT",
     "BoundaryScheme",
     "CenterKind",
+    "Circulant",
+    "CirculantRule",
     "CyclotomicField",
     "Exact",
     "FileScheme",
