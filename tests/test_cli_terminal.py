@@ -258,6 +258,24 @@ def test_check_store_says_how_many_checked(tmp_path: Path, capsys: pytest.Captur
     assert code == 0 and "loop n=3" in out and out.splitlines()[-1] == "checked 2 certificates: 2 ok"
 
 
+def test_check_table_names_what_the_valence_counts(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A boundary certificate's valence is k (faces at the boundary vertex), an interior one's n: the column says
+    which, per row when a directory mixes them, and --json says it as valence_kind."""
+    quiet = ["--progress", "never", "--quiet"]
+    assert main(["certify", "loop-boundary", "-n", "2", "--out", str(tmp_path / "b"), *quiet]) == 0
+    assert main(["certify", "loop", "-n", "4", "--out", str(tmp_path / "m"), *quiet]) == 0
+    assert main(["certify", "loop-boundary", "-n", "3", "--out", str(tmp_path / "m"), *quiet]) == 0
+    capsys.readouterr()
+    code, out, _ = run(capsys, "check", str(tmp_path / "b"), "--all", "--workers", "1", "--progress", "never")
+    header = next(line for line in out.splitlines() if "claimed" in line)
+    assert code == 0 and " k " in header and " n " not in header
+    code, out, _ = run(capsys, "check", str(tmp_path / "m"), "--all", "--workers", "1", "--progress", "never")
+    assert code == 0 and "n / k" in out and "k = 3" in out and "n = 4" in out
+    code, out, _ = run(capsys, "check", str(tmp_path / "m"), "--json", "--workers", "1", "--progress", "never")
+    kinds = {json.loads(line)["valence"]: json.loads(line)["valence_kind"] for line in out.splitlines()}
+    assert code == 0 and kinds == {3: "k", 4: "n"}
+
+
 # -- progress ----------------------------------------------------------------------------------------------------------
 
 

@@ -34,8 +34,12 @@ class Num:
 
     def __init__(self, order: int, poly: fmpq_poly) -> None:
         self.order = order
-        modulus = _modulus(order)
-        self.poly = poly % modulus if poly.degree() >= modulus.degree() else poly
+        degree = poly.degree()
+        if degree >= 1:  # a constant is reduced modulo every cyclotomic polynomial
+            modulus = _modulus(order)
+            if degree >= modulus.degree():
+                poly = poly % modulus
+        self.poly = poly
         self._ball: tuple[int, acb] | None = None
 
     @staticmethod
@@ -109,6 +113,8 @@ class Num:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Num):
             return NotImplemented
+        if other is self:
+            return True
         _, a, b = self._common(other)
         return bool(a == b)
 

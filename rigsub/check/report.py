@@ -45,15 +45,18 @@ class CheckReport:
     precision: int | None = None
     bound: bool | None = None
     binding: str | None = None
+    valence_kind: str = "n"
+    """What ``valence`` counts: "n", the faces around an interior vertex, or "k", the faces at a boundary vertex."""
 
     def to_json(self) -> dict[str, Any]:
-        """The report as the JSON object of ``rigsub check --json``: ok, verdict, scheme, valence, reasons, verified,
-        precision, bound, binding and seconds."""
+        """The report as the JSON object of ``rigsub check --json``: ok, verdict, scheme, valence and what it counts
+        (valence_kind), reasons, verified, precision, bound, binding and seconds."""
         return {
             "ok": self.ok,
             "verdict": self.verdict,
             "scheme": self.scheme,
             "valence": self.valence,
+            "valence_kind": self.valence_kind,
             "reasons": list(self.reasons),
             "verified": list(self.verified),
             "precision": self.precision,

@@ -44,9 +44,10 @@ def run_check(
     read: Callable[[str | bytes | dict[str, Any], Reader], C],
     valence: Callable[[C], int],
     prove: Callable[[C, Reader], tuple[list[str], int]],
+    valence_kind: str = "n",
 ) -> tuple[CheckReport, C | None]:
     """Read ``source`` with ``read``, prove it with ``prove`` (what it verified and the bits that decided); the report
-    and the certificate as read (None when unreadable)."""
+    (its valence counted as ``valence_kind``, CheckReport) and the certificate as read (None when unreadable)."""
     start = time.perf_counter()
     certificate: C | None = None
     try:
@@ -62,6 +63,7 @@ def run_check(
             time.perf_counter() - start,
             tuple(verified),
             bits,
+            valence_kind=valence_kind,
         )
         return report, certificate
     except Exception as err:  # SchemaError, CheckFailure, exhausted resources, or a defect of the checker
@@ -73,6 +75,7 @@ def run_check(
         None if certificate is None else valence(certificate),
         (reason,),
         time.perf_counter() - start,
+        valence_kind=valence_kind,
     )
     return failed, certificate
 

@@ -11,7 +11,7 @@ roots of unity) and the caller falls back to the block's own exact arithmetic.
 
 from __future__ import annotations
 
-from flint import acb, arb, fmpq, fmpq_poly
+from flint import acb, arb, ctx, fmpq, fmpq_poly
 
 from rigsub.kernel.structure import berkowitz
 
@@ -20,6 +20,36 @@ Laurent = tuple[tuple[int, fmpq], ...]
 
 Symbol = dict[tuple[int, int], Laurent]
 """B(omega) entry by entry (row, column) -> Laurent polynomial."""
+
+
+_COSINES: dict[tuple[int, int, int], arb] = {}
+_COSINES_LIMIT = 1 << 16
+
+
+def cos_2pi(k: int, n: int) -> arb:
+    """cos(2 pi k / n) enclosed by Arb at the working precision (remembered per precision: every block of a valence
+    reads the same few cosines; bounded)."""
+    key = (k, n, int(ctx.prec))
+    value = _COSINES.get(key)
+    if value is None:
+        if len(_COSINES) >= _COSINES_LIMIT:
+            _COSINES.clear()
+        value = _COSINES[key] = arb.cos_pi_fmpq(fmpq(2 * k, n))
+    return value
+
+
+_ZETA_POWERS: dict[tuple[int, int, int], acb] = {}
+
+
+def zeta_power(k: int, n: int) -> acb:
+    """zeta_n^k = exp(2 pi i k / n) enclosed by Arb at the working precision (remembered per precision; bounded)."""
+    key = (k, n, int(ctx.prec))
+    value = _ZETA_POWERS.get(key)
+    if value is None:
+        if len(_ZETA_POWERS) >= _COSINES_LIMIT:
+            _ZETA_POWERS.clear()
+        value = _ZETA_POWERS[key] = acb(fmpq(2 * k, n)).exp_pi_i()
+    return value
 
 
 class LaurentValue:
@@ -41,11 +71,11 @@ class LaurentValue:
         if self.symmetric:
             total = arb(self.constant)
             for e, c2 in self.doubled:
-                total += c2 * arb.cos_pi_fmpq(fmpq(2 * j * e, n))
+                total += c2 * cos_2pi(j * e % n, n)
             return acb(total)
         value = acb(0)
         for e, c in self.terms:
-            value += c * acb(fmpq(2 * j * e, n)).exp_pi_i()
+            value += c * zeta_power(j * e % n, n)
         return value
 
 

@@ -111,5 +111,13 @@ def _row(name: str, report: CheckReport) -> CheckRow:
     else:
         reason = f"{len(report.verified)} claims re-derived"
     return CheckRow(
-        name, report.scheme, report.valence, report.verdict, report.ok, report.bound, report.binding, reason
+        name,
+        report.scheme,
+        report.valence,
+        report.verdict,
+        report.ok,
+        report.bound,
+        report.binding,
+        reason,
+        report.valence_kind,
     )

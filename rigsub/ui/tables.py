@@ -128,6 +128,8 @@ class CheckRow:
     bound: bool | None
     binding: str | None
     reason: str
+    valence_kind: str = "n"
+    """"n" (an interior vertex's faces) or "k" (a boundary vertex's faces)."""
 
 
 def binding_mark(bound: bool | None, binding: str | None) -> str:
@@ -143,17 +145,20 @@ def binding_mark(bound: bool | None, binding: str | None) -> str:
 
 
 def check_table(rows: Sequence[CheckRow], title: str, caption: str) -> Table:
-    """The table of ``rigsub check``: one row per certificate with its scheme, valence, claimed verdict, check result,
-    binding and reason."""
+    """The table of ``rigsub check``: one row per certificate with its scheme, valence (headed n for interior vertices,
+    k for boundary vertices, both when the certificates mix them), claimed verdict, check result, binding and
+    reason."""
     table = Table(title=title)
-    for column in ("certificate", "scheme", "n", "claimed", "check", "binding", "reason"):
+    kinds = sorted({row.valence_kind for row in rows}, reverse=True)
+    for column in ("certificate", "scheme", " / ".join(kinds) or "n", "claimed", "check", "binding", "reason"):
         table.add_column(column)
     for row in rows:
         scheme = row.scheme or "-"
+        valence = str(row.valence or "-")
         table.add_row(
             printable(row.name),
             repr(scheme) if not scheme.isprintable() else scheme,
-            str(row.valence or "-"),
+            f"{row.valence_kind} = {valence}" if len(kinds) > 1 else valence,
             row.claimed or "-",
             "[green]ok[/green]" if row.ok else "[red]FAILED[/red]",
             binding_mark(row.bound, row.binding),

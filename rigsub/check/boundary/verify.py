@@ -90,7 +90,7 @@ def check_boundary_certificate(source: str | bytes | dict[str, Any]) -> CheckRep
 def check_boundary_and_read(source: str | bytes | dict[str, Any]) -> tuple[CheckReport, BoundaryCertificate | None]:
     """The report of ``check_boundary_certificate`` and the certificate as the checker read it (None when it is
     unreadable)."""
-    return run_check(source, read_boundary_certificate, lambda c: c.faces, _prove)
+    return run_check(source, read_boundary_certificate, lambda c: c.faces, _prove, valence_kind="k")
 
 
 def _prove(certificate: BoundaryCertificate, reader: Reader) -> tuple[list[str], int]:
