@@ -18,6 +18,7 @@ from typing import Any
 from flint import acb
 
 from rigsub.analysis.blocks import BlockSpectra
+from rigsub.analysis.budget import deepest_within_budget
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
 from rigsub.analysis.cones import ConeProof, prove_cones
 from rigsub.analysis.exact_map import ExactZero, exact_derivative_zero, exact_jacobian_zero
@@ -204,6 +205,15 @@ def _result(
 
 
 def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, method: str) -> CertifyResult:
+    """One attempt at ``bits``, its proofs at ``depth`` or, when they outgrow a certificate's proof-step budget, at the
+    deepest depth that fits (rigsub.analysis.budget); such an inconclusive map says so and does not escalate."""
+    result, _, note = deepest_within_budget(lambda d: _attempt_at(scheme, matrix, bits, d, method), depth, bits)
+    if note is not None and result.verdict == INCONCLUSIVE:
+        return _with(result, reason=f"{result.reason}; {note}", escalate=False)
+    return result
+
+
+def _attempt_at(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, method: str) -> CertifyResult:
     n = matrix.valence
     with precision(bits):
         spectrum, spectra = analyse_matrix(scheme, matrix, bits)

@@ -42,10 +42,11 @@ from fractions import Fraction
 from flint import acb, arb, fmpq
 
 from rigsub.analysis.blocks import BlockSpectra
+from rigsub.analysis.budget import pay
 from rigsub.analysis.characteristic import beyond_neighbourhood, subdominant_eigenvector
 from rigsub.exact.eigen import Eigenvalue
 from rigsub.kernel.errors import Undecided
-from rigsub.kernel.limits import MAX_RING_SCALE
+from rigsub.kernel.limits import CONE_NODE_STEPS, MAX_RING_SCALE
 from rigsub.kernel.truth import Truth
 from rigsub.subdivision.differences import (
     CONE_DIRECTIONS,
@@ -398,15 +399,14 @@ class _Search:
             self.leaves += 1
             self.deepest = max(self.deepest, level)
             return "+"
-        if depth == 0:
+        cells = children(cell) if depth > 0 else []
+        if not cells or not pay(CONE_NODE_STEPS * len(cells)):
             if self.failure is None or (self.failure[0] is Truth.UNKNOWN and truth is Truth.FALSE):
                 self.failure = (truth, condition, reason)
             return "-" if truth is Truth.FALSE else "?"
         return [
             self.prove(child, child_values, depth - 1, level + 1)
-            for child, child_values in zip(
-                children(cell), refine_values(cell, values, self.nets, self.analysis), strict=True
-            )
+            for child, child_values in zip(cells, refine_values(cell, values, self.nets, self.analysis), strict=True)
         ]
 
 

@@ -1,10 +1,9 @@
 """Strict sign of a Bézier polynomial on its cell, proved by its coefficients and de Casteljau subdivision.
 
-A polynomial whose Bernstein coefficients are all positive is positive on the
-cell (the basis is a nonnegative partition of unity); a corner coefficient
-is the value at that corner. Undecided cells are split in four, up to a
-depth; the recorded tree says which cells were split and how each leaf was
-decided, so a checker can repeat exactly the same computation.
+A polynomial whose Bernstein coefficients are all positive is positive on the cell (the basis is a nonnegative
+partition of unity); a corner coefficient is the value at that corner. Undecided cells are split in four, up to a
+depth and within the certificate's proof-step budget (rigsub.analysis.budget); the recorded tree says which cells
+were split and how each leaf was decided, so a checker can repeat exactly the same computation.
 """
 
 from __future__ import annotations
@@ -14,6 +13,7 @@ from fractions import Fraction
 
 from flint import arb
 
+from rigsub.analysis.budget import pay
 from rigsub.exact.bernstein import TensorBezier, TriBezier
 from rigsub.kernel.truth import Truth
 
@@ -84,7 +84,7 @@ def prove_sign(poly: Bezier, sign: int, depth: int, cell: tuple[tuple[int, int],
                 leaves += 1
                 corner = subcell(cell, path)[k]
                 return Truth.FALSE, "-", Witness(path, k, corner, value), None
-        if len(path) >= depth:
+        if len(path) >= depth or not pay(4):
             leaves += 1
             return Truth.UNKNOWN, "?", None, path
         subtrees: list[Tree] = []

@@ -16,8 +16,10 @@ from fractions import Fraction
 
 from flint import arb, fmpq
 
+from rigsub.analysis.budget import pay
 from rigsub.analysis.characteristic import CharacteristicMap, Patch
 from rigsub.exact.bernstein import BezierCurve, TensorBezier, TriBezier
+from rigsub.kernel.limits import WINDING_PIECE_STEPS
 from rigsub.kernel.truth import Truth
 from rigsub.subdivision.patches import Point
 
@@ -97,6 +99,8 @@ def prove_winding(cm: CharacteristicMap, depth: int) -> WindingProof:
         while stack:
             curve, t0, t1, level = stack.pop()
             if _in_half_plane(curve):
+                if not pay(WINDING_PIECE_STEPS):
+                    return WindingProof(Truth.UNKNOWN, None, tuple(pieces), "the winding pieces exceed the budget")
                 total += (curve.coeffs[-1] / curve.coeffs[0]).arg()
                 pieces.append((e, t0, t1))
                 continue

@@ -26,7 +26,7 @@ from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
 from rigsub.kernel.limits import MAX_DEPTH, MAX_PRECISION, MIN_PRECISION
-from rigsub.kernel.model import Eigen, Regularity, Versions, certificate_json, dumps
+from rigsub.kernel.model import Eigen, Regularity, Versions, affordable_proofs, certificate_json, dumps
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
     BoundaryCondition,
@@ -339,7 +339,9 @@ def read_boundary_certificate(
     version = data.get("schema_version")
     if type(version) is not int or version != BOUNDARY_SCHEMA_VERSION:
         raise SchemaError(f"unsupported boundary schema version {brief(version, 20)} (reads {BOUNDARY_SCHEMA_VERSION})")
-    certificate = (reader or Reader()).read(BoundaryCertificate, data)
+    reader = reader or Reader()
+    certificate = reader.read(BoundaryCertificate, data)
+    affordable_proofs(reader, certificate.precision)
     try:
         datetime.datetime.fromisoformat(certificate.created)
     except ValueError:

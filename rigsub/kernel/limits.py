@@ -50,6 +50,12 @@ MAX_FILE_BYTES = 256 * 2**20
 """Largest certificate file read (bytes)."""
 
 
+def step_cost(precision: int) -> int:
+    """What one recorded proof step costs at ``precision`` bits, in steps at STEP_PRECISION: 1 + precision //
+    STEP_PRECISION (a certificate's weighted steps times this are at most MAX_PROOF_STEPS)."""
+    return 1 + precision // STEP_PRECISION
+
+
 def max_order(valence: int) -> int:
     """The largest cyclotomic order a weight of a definition at this valence may have."""
     return min(MAX_ORDER, max(ORDER_PER_VALENCE * valence, MIN_ORDER_BOUND))
@@ -77,4 +83,5 @@ __all__ = [
     "STEP_PRECISION",
     "WINDING_PIECE_STEPS",
     "max_order",
+    "step_cost",
 ]

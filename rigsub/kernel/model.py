@@ -34,6 +34,7 @@ from rigsub.kernel.limits import (
     MIN_PRECISION,
     STEP_PRECISION,
     WINDING_PIECE_STEPS,
+    step_cost,
 )
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
@@ -478,6 +479,18 @@ def certificate_json(source: str | bytes | dict[str, Any]) -> dict[str, Any]:
     return data
 
 
+def affordable_proofs(reader: Reader, precision: int) -> None:
+    """The proof steps a reading counted, each re-proved at ``precision`` bits, are within MAX_PROOF_STEPS
+    (kernel.limits.step_cost); SchemaError otherwise. The producer records no more (rigsub.analysis.budget)."""
+    factor = step_cost(precision)
+    if reader.proof_steps * factor > MAX_PROOF_STEPS:
+        raise SchemaError(
+            f"the certificate's proofs (tree nodes and winding pieces) hold {reader.proof_steps} proof steps, each "
+            f"re-proved at {precision} bits ({factor} times the cost at {STEP_PRECISION} bits): more than "
+            f"{MAX_PROOF_STEPS} proof steps"
+        )
+
+
 def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None = None) -> Certificate:
     """Parse and validate a certificate (its text, or the parsed JSON), checking schema name and version first;
     ``reader`` (a fresh one by default) keeps what the reading saw (tree nodes, the fields of the exact values).
@@ -494,13 +507,7 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
     reader = reader or Reader()
     certificate = reader.read(Certificate, data)
-    factor = 1 + certificate.precision // STEP_PRECISION
-    if reader.proof_steps * factor > MAX_PROOF_STEPS:
-        raise SchemaError(
-            f"the certificate's proofs (tree nodes and winding pieces) hold {reader.proof_steps} proof steps, each "
-            f"re-proved at {certificate.precision} bits ({factor} times the cost at {STEP_PRECISION} bits): more than "
-            f"{MAX_PROOF_STEPS} proof steps"
-        )
+    affordable_proofs(reader, certificate.precision)
     try:
         datetime.datetime.fromisoformat(certificate.created)
     except ValueError:
@@ -564,6 +571,7 @@ __all__ = [
     "Winding",
     "WindingPiece",
     "Witness",
+    "affordable_proofs",
     "certificate_json",
     "dumps",
     "read_certificate",

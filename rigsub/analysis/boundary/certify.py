@@ -13,6 +13,7 @@ The proof, in the order of biermann-grundel-zorin2015:
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -47,6 +48,7 @@ from rigsub.analysis.boundary.spectrum import (
 )
 from rigsub.analysis.boundary.structure import BoundaryFacts, boundary_facts
 from rigsub.analysis.boundary.tangents import TangentResult, analyse_tangents
+from rigsub.analysis.budget import deepest_within_budget
 from rigsub.kernel.balls import precision
 from rigsub.kernel.truth import Truth
 from rigsub.schemes.boundary import boundary_rules
@@ -170,61 +172,75 @@ def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_
         )
     bits = max(bits, spectrum.precision)
     base["precision"] = bits
-    with precision(bits):
-        cm = _characteristic_map(matrix_ext, parts, pair, facts)
-        if isinstance(cm, str):
-            conditions["map"] = (INCONCLUSIVE, cm)
-            return finish(INCONCLUSIVE, cm, outcome=None, facts=facts)
-        regularity = prove_regular(cm, depth)
-        conditions["regularity"] = (_verdict(regularity.truth), regularity.reason)
-        if regularity.truth is not Truth.TRUE:
+    before_map = dict(conditions)
+
+    def map_stage(level: int) -> BoundaryAnalysis:
+        """The map, its proofs and the verdict with sign trees at most ``level`` deep (each try starts from the
+        conditions decided before the map)."""
+        base["depth"] = level
+        conditions.clear()
+        conditions.update(before_map)
+        with precision(bits):
+            cm = _characteristic_map(matrix_ext, parts, pair, facts)
+            if isinstance(cm, str):
+                conditions["map"] = (INCONCLUSIVE, cm)
+                return finish(INCONCLUSIVE, cm, outcome=None, facts=facts)
+            regularity = prove_regular(cm, level)
+            conditions["regularity"] = (_verdict(regularity.truth), regularity.reason)
+            if regularity.truth is not Truth.TRUE:
+                return finish(
+                    _verdict(regularity.truth),
+                    f"regularity: {regularity.reason}",
+                    outcome=None,
+                    facts=facts,
+                    characteristic_map=cm,
+                    regularity=regularity,
+                )
+            tangents = analyse_tangents(cm, pair, facts, regularity.sign, level)
+            conditions["boundary"] = (_verdict(tangents.truth), tangents.reason)
+            more = {"facts": facts, "characteristic_map": cm, "regularity": regularity, "tangents": tangents}
+            if tangents.truth is not Truth.TRUE:
+                return finish(_verdict(tangents.truth), f"boundary: {tangents.reason}", outcome=None, **more)
+            nonvanishing, r0_squared = prove_nonvanishing(cm, level)
+            conditions["preimage of 0"] = (_verdict(nonvanishing.truth), nonvanishing.reason)
+            more["nonvanishing"] = nonvanishing
+            more["r0_squared"] = r0_squared
+            image = None
+            if nonvanishing.truth is Truth.TRUE and r0_squared is not None:
+                direction = _exterior_direction(tangents, regularity.sign, cm.parities)
+                la = pair.a.value.exact().refined().ball.real
+                lc = pair.c.value.exact().refined().ball.real
+                image = prove_image_not_plane(cm, (la, lc), direction, r0_squared)
+                conditions["image not the plane"] = (_verdict(image.truth), image.reason)
+                more["image"] = image
+        outcome = tangents.outcome
+        if outcome != rules.claim:
+            conditions["claim"] = (REFUTED, f"claimed {rules.claim}, found {outcome}")
             return finish(
-                _verdict(regularity.truth),
-                f"regularity: {regularity.reason}",
-                outcome=None,
-                facts=facts,
-                characteristic_map=cm,
-                regularity=regularity,
+                REFUTED,
+                f"the rule is meant to give a {rules.claim} boundary vertex but gives a {outcome} one: "
+                f"{tangents.reason}",
+                outcome=outcome,
+                **more,
             )
-        tangents = analyse_tangents(cm, pair, facts, regularity.sign, depth)
-        conditions["boundary"] = (_verdict(tangents.truth), tangents.reason)
-        more = {"facts": facts, "characteristic_map": cm, "regularity": regularity, "tangents": tangents}
-        if tangents.truth is not Truth.TRUE:
-            return finish(_verdict(tangents.truth), f"boundary: {tangents.reason}", outcome=None, **more)
-        nonvanishing, r0_squared = prove_nonvanishing(cm, depth)
-        conditions["preimage of 0"] = (_verdict(nonvanishing.truth), nonvanishing.reason)
-        more["nonvanishing"] = nonvanishing
-        more["r0_squared"] = r0_squared
-        image = None
-        if nonvanishing.truth is Truth.TRUE and r0_squared is not None:
-            direction = _exterior_direction(tangents, regularity.sign, cm.parities)
-            la = pair.a.value.exact().refined().ball.real
-            lc = pair.c.value.exact().refined().ball.real
-            image = prove_image_not_plane(cm, (la, lc), direction, r0_squared)
-            conditions["image not the plane"] = (_verdict(image.truth), image.reason)
-            more["image"] = image
-    outcome = tangents.outcome
-    if outcome != rules.claim:
-        conditions["claim"] = (REFUTED, f"claimed {rules.claim}, found {outcome}")
+        if nonvanishing.truth is not Truth.TRUE:
+            return finish(INCONCLUSIVE, f"preimage of 0: {nonvanishing.reason}", outcome=outcome, **more)
+        assert image is not None
+        if image.truth is not Truth.TRUE:
+            return finish(INCONCLUSIVE, f"image not the whole plane: {image.reason}", outcome=outcome, **more)
+        conditions["claim"] = (CERTIFIED, f"{outcome}, as claimed")
         return finish(
-            REFUTED,
-            f"the rule is meant to give a {rules.claim} boundary vertex but gives a {outcome} one: {tangents.reason}",
+            CERTIFIED,
+            f"C1 with a {outcome} boundary vertex: {spectrum.reason}; {regularity.reason}; "
+            f"{tangents.reason}; injective by BGZ Thm 4.4",
             outcome=outcome,
             **more,
         )
-    if nonvanishing.truth is not Truth.TRUE:
-        return finish(INCONCLUSIVE, f"preimage of 0: {nonvanishing.reason}", outcome=outcome, **more)
-    assert image is not None
-    if image.truth is not Truth.TRUE:
-        return finish(INCONCLUSIVE, f"image not the whole plane: {image.reason}", outcome=outcome, **more)
-    conditions["claim"] = (CERTIFIED, f"{outcome}, as claimed")
-    return finish(
-        CERTIFIED,
-        f"C1 with a {outcome} boundary vertex: {spectrum.reason}; {regularity.reason}; "
-        f"{tangents.reason}; injective by BGZ Thm 4.4",
-        outcome=outcome,
-        **more,
-    )
+
+    analysis, _, note = deepest_within_budget(map_stage, depth, bits)
+    if note is not None and analysis.verdict == INCONCLUSIVE:
+        return dataclasses.replace(analysis, reason=f"{analysis.reason}; {note}")
+    return analysis
 
 
 def _verdict(truth: Truth) -> str:
