@@ -6,11 +6,28 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rigsub.kernel.errors import SchemaError
-from rigsub.kernel.vocabulary import Verdict
+from rigsub.kernel.model import CheckClaim
+from rigsub.kernel.vocabulary import CheckVerdict, Method, Verdict
 
 
 class CheckFailure(Exception):
     """A claim that is provably false, or that the recorded data does not prove; the message names the field."""
+
+
+def compare_claim(recorded: CheckClaim, verdict: CheckVerdict, methods: tuple[Method, ...], where: str) -> None:
+    """A recorded per-check claim must be the re-derived one: the same verdict by the same methods, none twice
+    (CheckFailure naming ``where`` otherwise)."""
+    if (
+        recorded.verdict is not verdict
+        or set(recorded.methods) != set(methods)
+        or len(recorded.methods) != len(set(recorded.methods))
+    ):
+        shown = " + ".join(m.value for m in methods) or "-"
+        mine = " + ".join(m.value for m in recorded.methods) or "-"
+        raise CheckFailure(
+            f"{where} records '{recorded.verdict.value}' by '{mine}', but the re-derived proofs give "
+            f"'{verdict.value}' by '{shown}'"
+        )
 
 
 def failure_reason(err: Exception) -> str:
