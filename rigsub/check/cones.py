@@ -502,6 +502,36 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     definition = space.definition
     omega = RING[definition.lattice.value]
     a, offset = regular_mask(definition)
+    divided, usable = _difference_schemes(data, a, proved)
+    recorded = [data.anchor is not None, data.normalisation is not None, bool(data.differences), bool(data.trees)]
+    if not any(recorded) and not proved:
+        return _undecided_before_differences(data, space, a, offset, divided, usable)
+    if not all(recorded):
+        missing = ["anchor", "normalisation", "differences", "trees"][recorded.index(False)]
+        raise CheckFailure(f"cones.{missing} is not recorded, but the cone test records other differences data")
+    if not usable:
+        raise CheckFailure("cones.differences are recorded, but a difference scheme is not convex and convergent")
+    nets = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, omega)
+    ring = _ring_of_the_trees(data, space, a, offset, nets)
+    anchor = (U + offset, U + offset)
+    if data.anchor != anchor:
+        raise CheckFailure("cones.anchor: the cone normalisation is not at the bisector point")
+    values = _differences(data, ring, nets, control, _normalisation(data, control(*anchor)))
+    failures: list[Values] = []
+    for k, (cell, tree) in enumerate(zip(ring, data.trees, strict=True)):
+        start = {e: acb_mat([[values[e][q]] for q in nets.bases(cell, e)]) for e in AXES}
+        replay(cell, start, tree, nets, depth, LEAVES[truth], "", f"cones.trees[{k}]", failures)
+    if proved:
+        return ConeResult(
+            truth,
+            "cone test re-proved: difference schemes factor a, convex and contractive; nets closed; every leaf holds",
+        )
+    return _undecided_by_the_trees(condition, failures)
+
+
+def _difference_schemes(data: Cones, a: Mask, proved: bool) -> tuple[dict[Point, Mask | None], bool]:
+    """Both axis directions' difference schemes re-derived from the regular mask (the divided masks by direction),
+    and whether both are convex and convergent."""
     divided: dict[Point, Mask | None] = {}
     usable = True
     for i, entry in enumerate(data.difference_schemes):
@@ -513,36 +543,41 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
         usable = usable and good
     if set(divided) != set(AXES):
         raise CheckFailure("cones.difference_schemes: the difference schemes of both axis directions are needed")
-    recorded = [data.anchor is not None, data.normalisation is not None, bool(data.differences), bool(data.trees)]
-    if not any(recorded) and not proved:
-        note = "undecided cone test: its difference schemes re-derived"
-        if not usable:
-            why = "a difference scheme is not convex and convergent"
-            return ConeResult(truth, note, _condition_problem(condition, (ConeCondition.DIFFERENCE_SCHEMES,), why))
-        if not data.nets:
-            raise CheckFailure("cones.nets is not recorded, but both difference schemes are convex and convergent")
-        nets = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, omega)
-        regular = regular_ring(space, a, offset, nets)[0] is not None
-        expected: tuple[ConeCondition, ...] = (ConeCondition.EIGENVECTOR, ConeCondition.NORMALISATION)
-        if not regular:
-            expected = (ConeCondition.NET, *expected)
-        why = "the difference schemes are usable and no differences are recorded"
-        if regular:
-            why += "; the segment net is refined regularly"
-        return ConeResult(truth, note + ", nets re-derived", _condition_problem(condition, expected, why))
-    if not all(recorded):
-        missing = ["anchor", "normalisation", "differences", "trees"][recorded.index(False)]
-        raise CheckFailure(f"cones.{missing} is not recorded, but the cone test records other differences data")
+    return divided, usable
+
+
+def _undecided_before_differences(
+    data: Cones, space: Neighbourhood, a: Mask, offset: int, divided: dict[Point, Mask | None], usable: bool
+) -> ConeResult:
+    """An undecided cone test that records no differences: its failing condition must be one the checker finds
+    before any difference (the difference schemes, or the net, the eigenvector or the normalisation)."""
+    condition = data.condition
+    note = "undecided cone test: its difference schemes re-derived"
     if not usable:
-        raise CheckFailure("cones.differences are recorded, but a difference scheme is not convex and convergent")
-    masks = {e: m for e, m in divided.items() if m is not None}
-    nets = Nets(data.nets, masks, offset, omega)
+        why = "a difference scheme is not convex and convergent"
+        return ConeResult(data.truth, note, _condition_problem(condition, (ConeCondition.DIFFERENCE_SCHEMES,), why))
+    if not data.nets:
+        raise CheckFailure("cones.nets is not recorded, but both difference schemes are convex and convergent")
+    omega = RING[space.definition.lattice.value]
+    nets = Nets(data.nets, {e: m for e, m in divided.items() if m is not None}, offset, omega)
+    regular = regular_ring(space, a, offset, nets)[0] is not None
+    expected: tuple[ConeCondition, ...] = (ConeCondition.EIGENVECTOR, ConeCondition.NORMALISATION)
+    if not regular:
+        expected = (ConeCondition.NET, *expected)
+    why = "the difference schemes are usable and no differences are recorded"
+    if regular:
+        why += "; the segment net is refined regularly"
+    return ConeResult(data.truth, note + ", nets re-derived", _condition_problem(condition, expected, why))
+
+
+def _ring_of_the_trees(data: Cones, space: Neighbourhood, a: Mask, offset: int, nets: Nets) -> tuple[Cell, ...]:
+    """The ring the trees are over: the smallest 2^k Omega whose refined nets have regular rows, one tree a cell."""
+    lattice = space.definition.lattice.value
     scale, problem = regular_ring(space, a, offset, nets)
     if scale is None:
         raise CheckFailure(f"{problem} (and on every ring 2^k Omega, k <= {MAX_RING_SCALE})")
-    ring = ring_at(definition.lattice.value, scale)
+    ring = ring_at(lattice, scale)
     if len(data.trees) != len(ring):
-        lattice = definition.lattice.value
         matching = [k for k in range(MAX_RING_SCALE + 1) if len(ring_at(lattice, k)) == len(data.trees)]
         over = f" (those of the ring {ring_name(matching[0])})" if matching else ""
         if matching and matching[0] < scale:
@@ -554,12 +589,15 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
             f"{len(data.trees)} cone trees recorded (cones.trees){over}, but the smallest ring whose refined nets "
             f"have regular rows is {ring_name(scale)}, of {len(ring)} cells"
         )
-    anchor = (U + offset, U + offset)
-    if data.anchor != anchor:
-        raise CheckFailure("cones.anchor: the cone normalisation is not at the bisector point")
-    assert data.normalisation is not None
-    base = control(*anchor).conjugate()
+    return ring
+
+
+def _normalisation(data: Cones, at_anchor: acb) -> acb:
+    """The factor that turns the map at the bisector point real and positive, with the sign the recorded one has
+    (the sign only where the balls decide it)."""
+    base = at_anchor.conjugate()
     stored = data.normalisation
+    assert stored is not None
     if stored.overlaps(base) and not stored.overlaps(-base):
         factor = base
     elif stored.overlaps(-base) and not stored.overlaps(base):
@@ -569,6 +607,14 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
     else:
         raise Undecided("the cone normalisation's sign is not decided at this precision")
     inside(stored, factor, "cones.normalisation")
+    return factor
+
+
+def _differences(
+    data: Cones, ring: tuple[Cell, ...], nets: Nets, control: Callable[[int, int], acb], factor: acb
+) -> dict[Point, dict[Point, acb]]:
+    """The normalised segment net's differences along both axes (by direction and base point), the recorded ones
+    and their cones checked against them."""
     values: dict[Point, dict[Point, acb]] = {}
     for e in AXES:
         bases = sorted({q for cell in ring for q in nets.bases(cell, e)})
@@ -591,19 +637,16 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
         inside(diffs.cone[1], _largest(args), f"{where}.cone[1] (the largest argument of B{e})")
     if seen != set(AXES):
         raise CheckFailure("cones.differences must record the differences of both axis directions")
-    failures: list[Values] = []
-    for k, (cell, tree) in enumerate(zip(ring, data.trees, strict=True)):
-        start = {e: acb_mat([[values[e][q]] for q in nets.bases(cell, e)]) for e in AXES}
-        replay(cell, start, tree, nets, depth, LEAVES[truth], "", f"cones.trees[{k}]", failures)
-    if proved:
-        return ConeResult(
-            truth,
-            "cone test re-proved: difference schemes factor a, convex and contractive; nets closed; every leaf holds",
-        )
+    return values
+
+
+def _undecided_by_the_trees(condition: ConeCondition | None, failures: list[Values]) -> ConeResult:
+    """An undecided cone test whose trees were replayed: its failing condition must be one the first failing leaf
+    fails (or, with no failing leaf, one that stays undecided)."""
     note = "undecided cone test: every recorded leaf re-derived ('+' proved, '-' provably failing)"
+    expected: tuple[ConeCondition, ...] = (ConeCondition.NONZERO, ConeCondition.HALF_PLANE, ConeCondition.DISJOINT)
     if not failures:
-        expected = (ConeCondition.NONZERO, ConeCondition.HALF_PLANE, ConeCondition.DISJOINT)
-        return ConeResult(truth, note, _condition_problem(condition, expected, "no recorded leaf fails"))
+        return ConeResult(Truth.UNKNOWN, note, _condition_problem(condition, expected, "no recorded leaf fails"))
     first = failures[0]
     expected = tuple(
         c
@@ -614,4 +657,4 @@ def verify_cones(data: Cones, space: Neighbourhood, control: Callable[[int, int]
         if fails
     )
     why = "the first failing leaf of the cone trees fails it"
-    return ConeResult(truth, note, _condition_problem(condition, expected, why))
+    return ConeResult(Truth.UNKNOWN, note, _condition_problem(condition, expected, why))
