@@ -4,7 +4,8 @@ baseline of the same blocks (benchmarks/baseline.py), with the fitted exponent k
 Per valence n (caches warm, CPU seconds, median of ``--repeats``; at n >= 3000 of 2):
 - spectrum: ``analyse_spectrum`` (what ``rigsub spectrum SCHEME --valence n`` does per valence);
 - certify: ``certify_valence`` (spectrum, eigenvector, characteristic map, regularity, injectivity, shape);
-- map stage: the same with the matrix and its analysed spectrum handed in (eigenvector, map, its proofs, shape);
+- map stage: the same with the matrix (and its rules) and its analysed spectrum handed in (eigenvector, map, its
+  proofs, shape);
 - certificate: building and writing its JSON text (the sweep stores it);
 - float64: the baseline program's eig of every block j = 0..n/2 of the same valence.
 Issue 14's expectation: the spectrum O(n) with a small constant, the map O(1).
@@ -25,12 +26,11 @@ from timing import fit_line, machine, samples
 
 import rigsub.analysis.certify as pipeline
 from rigsub.analysis.certify import DEFAULT_DEPTH, CertifyResult, certify_valence
-from rigsub.analysis.spectrum import analyse_matrix, analyse_spectrum
+from rigsub.analysis.spectrum import analyse_matrix, analyse_spectrum, scheme_matrix
 from rigsub.certificate import build_certificate
 from rigsub.kernel.balls import DEFAULT_PRECISION
 from rigsub.kernel.model import dumps
 from rigsub.schemes import Scheme, get_scheme
-from rigsub.subdivision.matrix import build_subdivision_matrix
 
 
 def certify(scheme: Scheme, n: int) -> CertifyResult:
@@ -40,16 +40,17 @@ def certify(scheme: Scheme, n: int) -> CertifyResult:
 
 @contextlib.contextmanager
 def spectrum_given(scheme: Scheme, n: int) -> Iterator[None]:
-    """Within: certify_valence at valence n takes its matrix and analysed spectrum from this precomputation."""
-    matrix = build_subdivision_matrix(scheme.rules(n))
+    """Within: certify_valence at valence n takes its matrix (with the rules it is built from) and analysed spectrum
+    from this precomputation."""
+    matrix = scheme_matrix(scheme, n)
     analysed = analyse_matrix(scheme, matrix, DEFAULT_PRECISION)
-    saved = pipeline.build_subdivision_matrix, pipeline.analyse_matrix
-    pipeline.build_subdivision_matrix = lambda rules: matrix  # type: ignore[assignment]
+    saved = pipeline.scheme_matrix, pipeline.analyse_matrix
+    pipeline.scheme_matrix = lambda *args: matrix  # type: ignore[assignment]
     pipeline.analyse_matrix = lambda *args: analysed  # type: ignore[assignment]
     try:
         yield
     finally:
-        pipeline.build_subdivision_matrix, pipeline.analyse_matrix = saved
+        pipeline.scheme_matrix, pipeline.analyse_matrix = saved
 
 
 def exponent(ns: list[int], ts: list[float]) -> str:

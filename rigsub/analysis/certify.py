@@ -31,6 +31,7 @@ from rigsub.analysis.spectrum import (
     SpectrumResult,
     analyse_matrix,
     inconclusive_spectrum,
+    scheme_matrix,
 )
 from rigsub.analysis.winding import WindingProof, prove_winding
 from rigsub.exact.eigen import Eigenvalue
@@ -136,7 +137,7 @@ def certify_valence(
     if method not in METHODS:
         raise RigsubError(f"unknown method '{method}' (accepted: {', '.join(METHODS)})")
     scheme.check_valence(n)
-    matrix = build_subdivision_matrix(scheme.rules(n))
+    matrix = scheme_matrix(scheme, n)
     limit = min(max_prec if max_prec is not None else max(4 * prec, 1024), MAX_PRECISION)
     bits, level = prec, depth
     last: CertifyResult | None = None
@@ -213,7 +214,7 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
         lam = spectrum.lambda_eigenvalue
         assert lam is not None
-        shape = _shape(spectrum, spectra)
+        shape = _shape(spectrum)
         proofs = Proofs(matrix, spectrum, spectra, kept=False, shape=shape)
         kept, on, on_spectra = _map_rules(matrix, spectra, lam)
         blocked = map_not_defined(on, lam.ball)
@@ -267,11 +268,11 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
     return _combine(scheme, proofs, bits, depth, checks)
 
 
-def _shape(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts | None:
+def _shape(spectrum: SpectrumResult) -> ShapeFacts | None:
     """The shape facts of the certified spectrum, or None where they stay undecided at this precision (they are
     claims of their own: a certificate without them claims none)."""
     try:
-        return shape_facts(spectrum, spectra)
+        return shape_facts(spectrum)
     except Undecided:
         return None
 

@@ -3,7 +3,8 @@ condition for C2 (Thm 5.3, Remark 5.4), the shapes of Thm 5.6 and the polar-arti
 
 Every fact is decided exactly or with balls, never by floats: which eigenvalues attain mu = |lambda_3| (balls, and
 exact modulus equality where they overlap), whether each is mu itself (provably real and positive), mu against
-lambda^2 (exactly when the balls overlap: Constraint 6.1), Jordan blocks at mu (the spectrum's exact ranks), and
+lambda^2 (exactly when the balls overlap: Constraint 6.1) -- these three decided once by the spectrum stage
+(rigsub.analysis.spectrum), Jordan blocks at mu (the spectrum's exact ranks), and
 lambda against 1/2, the subdominant eigenvalue of every binary refinement on the regular lattice (its
 characteristic map is linear): lambda > 1/2 means the facets next to the vertex shrink by lambda per step, slower
 than the regular ones by the factor 2 lambda -- the polar artifact (umlauf2005 §5, Fig. 7). The combination of
@@ -15,21 +16,24 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from flint import acb, arb, fmpq
+from flint import arb, fmpq
 
-from rigsub.analysis.blocks import BlockSpectra
-from rigsub.analysis.exactness import moduli_equal, modulus_equals, provably_real
-from rigsub.analysis.spectrum import CERTIFIED, INCONCLUSIVE, SpectrumResult, analyse_matrix, inconclusive_spectrum
+from rigsub.analysis.spectrum import (
+    CERTIFIED,
+    INCONCLUSIVE,
+    MuEigenvalue,
+    SpectrumResult,
+    analyse_matrix,
+    inconclusive_spectrum,
+    scheme_matrix,
+)
 from rigsub.exact.algebraic import AlgebraicNumber
-from rigsub.exact.cyclotomic import exact_is_zero
-from rigsub.exact.eigen import Eigenvalue
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, precision
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.shapes import ShapeClaims, quadratic_blocks, shape_claims
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import PolarArtifact, Shapes
 from rigsub.schemes.base import Scheme
-from rigsub.subdivision.matrix import build_subdivision_matrix
 
 HALF = AlgebraicNumber.of_exact(fmpq(1, 2))
 
@@ -137,32 +141,26 @@ class ShapeFacts:
         }
 
 
-def shape_facts(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts | None:
+def shape_facts(spectrum: SpectrumResult) -> ShapeFacts | None:
     """The shape facts of a certified spectrum (None otherwise or when its Jordan structure at mu is undecided);
-    raises Undecided where the working precision does not separate what exact arithmetic cannot decide."""
+    raises Undecided where the working precision does not separate what exact arithmetic cannot decide.
+
+    The eigenvalues of modulus mu, the realness of each and whether mu = lambda^2 are the spectrum's own exact
+    decisions (``SpectrumResult.mu_eigenvalues``, ``mu_is_lambda_squared``), taken once in the spectrum stage: no
+    eigenvalue of any block is scanned or compared again here, so this is O(1) in the valence.
+    """
     if spectrum.verdict != CERTIFIED or spectrum.mu_defective is None or spectrum.lambda_eigenvalue is None:
         return None
     n = spectrum.valence
     lam = spectrum.lambda_eigenvalue
-    lam_exact = lam.exact()
-    attaining = _attaining(spectra, lam)
     multiplicities: dict[int, int] = {}
     others: set[int] = set()
-    for j, ev in attaining:
-        if _is_positive_real(ev):
-            multiplicities[j] = multiplicities.get(j, 0) + ev.multiplicity
+    for m in sorted(spectrum.mu_eigenvalues, key=lambda m: -abs(m.eigenvalue.ball).mid()):
+        if _is_positive_real(m):
+            multiplicities[m.block] = multiplicities.get(m.block, 0) + m.eigenvalue.multiplicity
         else:
-            others.add(j)
-    square = False
-    if attaining:
-        top = attaining[0][1]
-        lam_sq = lam.ball.real * lam.ball.real
-        modulus = abs(top.ball)
-        if modulus.overlaps(lam_sq):
-            equal = modulus_equals(top.exact(), lam_exact.squared())
-            if equal is None:
-                raise Undecided("mu is not separated from lambda^2")
-            square = equal
+            others.add(m.block)
+    square = spectrum.mu_is_lambda_squared
     claims = shape_claims(n, multiplicities, others, square, bool(spectrum.mu_defective))
     half = arb(1) / 2
     lam_ball = lam.ball.real
@@ -170,61 +168,24 @@ def shape_facts(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts |
         polar = PolarArtifact.SLOWER
     elif lam_ball < half:
         polar = PolarArtifact.FASTER
-    elif lam_exact.equals(HALF):
+    elif lam.exact().equals(HALF):
         polar = PolarArtifact.NONE
     else:
         raise Undecided("lambda is not separated from 1/2")
     return ShapeFacts(n, multiplicities, tuple(sorted(others)), square, claims, polar, 2 * lam_ball)
 
 
-def _attaining(spectra: BlockSpectra, lam: Eigenvalue) -> list[tuple[int, Eigenvalue]]:
-    """The nonzero eigenvalues other than 1 and lambda of largest modulus (exact ties), largest ball first."""
-    members = [
-        (j, ev)
-        for j, evs in spectra.spectra.items()
-        for ev in evs
-        if ev is not lam and not _is_exactly(ev, 1, j) and not _is_zero(ev)
-    ]
-    if not members:
-        return []
-    members.sort(key=lambda m: -abs(m[1].ball).mid())
-    top = members[0][1]
-    out = [members[0]]
-    for j, ev in members[1:]:
-        if abs(ev.ball) < abs(top.ball):
-            continue
-        if moduli_equal(ev, top) is not True:
-            raise Undecided("the moduli of the subsubdominant candidates are not separated")
-        out.append((j, ev))
-    return out
-
-
-def _is_exactly(ev: Eigenvalue, value: int, j: int) -> bool:
-    return j == 0 and ev.ball.contains(value) and ev.exact().equals(AlgebraicNumber.of_exact(fmpq(value)))
-
-
-_ZERO = acb(0)
-
-
-def _is_zero(ev: Eigenvalue) -> bool:
-    if not ev.ball.contains(_ZERO):
-        return False
-    if ev.ball.is_zero():  # the enclosure is the single point 0
-        return True
-    value = ev.exact().exact
-    return value is not None and exact_is_zero(value)
-
-
-def _is_positive_real(ev: Eigenvalue) -> bool:
-    """Whether an eigenvalue of modulus mu is mu itself: provably real and positive (Undecided when not decided)."""
-    real = provably_real(ev.exact())
-    if real is Truth.UNKNOWN:
+def _is_positive_real(mu: MuEigenvalue) -> bool:
+    """Whether an eigenvalue of modulus mu is mu itself: real (decided exactly by the spectrum) and positive
+    (Undecided when not decided)."""
+    if mu.real is Truth.UNKNOWN:
         raise Undecided("realness of an eigenvalue of modulus mu is not decided")
-    if real is Truth.FALSE:
+    if mu.real is Truth.FALSE:
         return False
-    if ev.ball.real > 0:
+    ball = mu.eigenvalue.ball
+    if ball.real > 0:
         return True
-    if ev.ball.real < 0:
+    if ball.real < 0:
         return False
     raise Undecided("the sign of an eigenvalue of modulus mu is not decided")
 
@@ -233,14 +194,14 @@ def analyse_shape(scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_pre
     """The certified spectrum of ``scheme`` at valence ``n`` and its shape facts, the precision doubled where
     undecided (up to ``max_prec``, default max(4 prec, 1024))."""
     scheme.check_valence(n)
-    matrix = build_subdivision_matrix(scheme.rules(n))
+    matrix = scheme_matrix(scheme, n)
     limit = min(max_prec if max_prec is not None else max(4 * prec, 1024), MAX_PRECISION)
     bits, last = prec, ""
     while True:
         with precision(bits):
             try:
-                spectrum, spectra = analyse_matrix(scheme, matrix, bits)
-                return ShapeResult(spectrum, shape_facts(spectrum, spectra))
+                spectrum = analyse_matrix(scheme, matrix, bits)[0]
+                return ShapeResult(spectrum, shape_facts(spectrum))
             except Undecided as err:
                 last = str(err)
         if bits * 2 > limit:

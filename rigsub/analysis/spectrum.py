@@ -59,6 +59,16 @@ class ListedEigenvalue:
 
 
 @dataclass(frozen=True)
+class MuEigenvalue:
+    """An eigenvalue of modulus mu = |lambda_3| in analysed block ``block``, and whether it is real: decided from its
+    exact value (``provably_real``; UNKNOWN where that does not decide)."""
+
+    block: int
+    eigenvalue: Eigenvalue
+    real: Truth
+
+
+@dataclass(frozen=True)
 class SpectrumResult:
     """The certified spectral statement for one scheme and valence (immutable).
 
@@ -90,6 +100,11 @@ class SpectrumResult:
     """For a refutation: the condition that fails and every eigenvalue (block, eigenvalue) that shows it."""
     lambda_eigenvalue: Eigenvalue | None = field(default=None, compare=False, repr=False)
     """The proved subdominant eigenvalue of block 1 (certified spectra only)."""
+    mu_eigenvalues: tuple[MuEigenvalue, ...] = field(default=(), compare=False, repr=False)
+    """The eigenvalues of modulus mu, their moduli proved equal exactly: the one of largest ball midpoint first, then
+    in block order (certified spectra only; empty when every eigenvalue but 1 and lambda is 0)."""
+    mu_is_lambda_squared: bool = field(default=False, compare=False, repr=False)
+    """mu = lambda^2, proved exactly (certified spectra only; umlauf2005 Constraint 6.1)."""
 
     @property
     def eigenvalues(self) -> tuple[ListedEigenvalue, ...]:
@@ -175,6 +190,12 @@ class _Member:
         self.modulus = abs(ev.ball)
 
 
+def scheme_matrix(scheme: Scheme, n: int) -> SubdivisionMatrix:
+    """The exact subdivision matrix of ``scheme`` at valence ``n``: its rules at n, built and checked exactly
+    (``build_subdivision_matrix``); the input of the spectrum and of the map."""
+    return build_subdivision_matrix(scheme.rules(n))
+
+
 def analyse_spectrum(
     scheme: Scheme, n: int, prec: int = DEFAULT_PRECISION, max_prec: int | None = None
 ) -> SpectrumResult:
@@ -185,7 +206,7 @@ def analyse_spectrum(
     ``max_prec``); what stays undecided is reported as inconclusive.
     """
     scheme.check_valence(n)
-    matrix = build_subdivision_matrix(scheme.rules(n))
+    matrix = scheme_matrix(scheme, n)
     limit = max_prec if max_prec is not None else max(4 * prec, 1024)
     limit = min(limit, MAX_PRECISION)
     bits = prec
@@ -507,6 +528,7 @@ def _curvature(decision: _Decision, lam: _Member, rest: list[_Member]) -> Spectr
     lam_ball = lam_ev.ball.real
     nonzero = [m for m in rest if not (m.ev.ball.contains(0) and _exactly_zero_ev(m.ev))]
     mu_blocks: tuple[int, ...] = ()
+    attaining: list[_Member] = []
     defective: bool | None = False
     if not nonzero:
         mu_ball, relation = arb(0), "less"
@@ -563,6 +585,8 @@ def _curvature(decision: _Decision, lam: _Member, rest: list[_Member]) -> Spectr
         subdominant="strong",
         mu_defective=defective,
         lambda_eigenvalue=lam_ev,
+        mu_eigenvalues=tuple(MuEigenvalue(m.block, m.ev, provably_real(m.ev.exact())) for m in attaining),
+        mu_is_lambda_squared=relation == "equal",
     )
 
 
@@ -617,10 +641,12 @@ __all__ = [
     "REFUTED",
     "Condition",
     "ListedEigenvalue",
+    "MuEigenvalue",
     "SpectrumResult",
     "analyse_matrix",
     "analyse_spectrum",
     "describe",
     "inconclusive_spectrum",
+    "scheme_matrix",
     "show",
 ]
