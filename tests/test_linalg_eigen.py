@@ -5,13 +5,15 @@ from __future__ import annotations
 import random
 
 import mpmath
-from flint import fmpq, fmpq_mat
+from flint import acb, fmpq, fmpq_mat
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rigsub.exact.cyclotomic import CyclotomicField
-from rigsub.exact.eigen import certified_spectrum, has_jordan_block
+from rigsub.exact.cyclotomic import CyclotomicField, exact_ball
+from rigsub.exact.eigen import _deflate, _factor_charpoly, certified_spectrum, has_jordan_block
 from rigsub.exact.linalg import ExactMatrix
+from rigsub.exact.polynomial import FieldPoly
+from rigsub.exact.symbol import LaurentMatrix
 from rigsub.kernel.balls import precision
 
 
@@ -100,3 +102,50 @@ def test_spectrum_of_irrational_block_against_mpmath() -> None:
         assert ev.multiplicity == 1
         assert abs(mpmath.mpf(ev.ball.real.mid().str(50, radius=False)) - r) < mpmath.mpf(10) ** -40
         assert ev.ball.real.rad() < 1e-35
+
+
+def test_small_charpoly_satisfies_cayley_hamilton_and_matches_mpmath() -> None:
+    """Orders 1..3 over Q(zeta_N) take the principal-minor formula: M satisfies it exactly (Cayley-Hamilton), and
+    its roots are mpmath's eigenvalues of M; a changed entry changes the polynomial (negative control)."""
+    rng = random.Random(11)
+    for trial in range(30):
+        size = 1 + trial % 3
+        m = random_cyclo_matrix(rng, size, 5 + trial % 4, 0.8)
+        p = m.charpoly()
+        assert p.degree == size and p.leading() == 1
+        assert all(not row for row in m.evaluate_poly(p).rows)
+        with precision(128):
+            dense = mpmath.matrix([[complex(exact_ball(m.entry(i, j))) for j in range(size)] for i in range(size)])
+            for z in mpmath.eig(dense)[0]:
+                assert abs(complex(p.ball_eval(acb(z.real, z.imag)))) < 1e-9
+        changed = ExactMatrix(size, [dict(row) for row in m.rows])
+        changed.rows[0][0] = m.entry(0, 0) + 1
+        assert changed.charpoly() != p
+
+
+def test_deflation_divides_out_each_copy_of_zero_and_one() -> None:
+    """(z - 1)^2 z^3 (z - a) over Q(zeta_7): three zeros and two ones come out exactly, (z - a) stays; a polynomial
+    without those roots comes back unchanged."""
+    a = CyclotomicField.of(7).zeta(1) + fmpq(1, 3)
+    poly = FieldPoly.from_roots([fmpq(1), fmpq(1), fmpq(0), fmpq(0), fmpq(0), a])
+    factors = dict((str(f), m) for f, m in _factor_charpoly(poly))
+    assert factors.pop("z") == 3 and factors.pop("z - 1") == 2
+    ((rest, multiplicity),) = [(f, m) for f, m in _factor_charpoly(poly) if f.degree == 1 and f.coeffs[0] == -a]
+    assert multiplicity == 1 and rest == FieldPoly.linear(a)
+    plain = FieldPoly.from_roots([a, fmpq(2)])
+    assert _deflate(plain, fmpq(1)) == (plain, 0)
+
+
+def test_cached_structure_is_not_shared_with_the_caller() -> None:
+    """Components (kept per pattern) and the rows of B(+-1) (kept per symbol) come back as fresh lists: changing
+    what one call returned does not change the next answer."""
+    m = ExactMatrix.from_dense([[fmpq(1), fmpq(2)], [fmpq(0), fmpq(3)]])
+    first = m.block_triangular_components()
+    first[0].append(99)
+    assert m.block_triangular_components() == [[0], [1]]
+    symbol = LaurentMatrix.build(2, {(0, 0): {-1: fmpq(1, 4), 1: fmpq(1, 4)}, (1, 0): {0: fmpq(1, 2)}})
+    rows = symbol.rows_at(5, 0)
+    assert rows == [{0: fmpq(1, 2)}, {0: fmpq(1, 2)}]
+    rows[0][0] = fmpq(7)
+    assert symbol.rows_at(8, 4) == [{0: fmpq(-1, 2)}, {0: fmpq(1, 2)}]  # omega = -1
+    assert symbol.rows_at(3, 0) == [{0: fmpq(1, 2)}, {0: fmpq(1, 2)}]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from flint import acb, acb_poly, arb, ctx, fmpq
+from flint import acb, acb_poly, arb, ctx
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
 from rigsub.exact.polynomial import FieldPoly
@@ -73,6 +73,7 @@ class AlgebraicNumber:
     When the polynomial is linear the number lies in the coefficient field and
     ``exact`` holds its exact value.
 
+    >>> from flint import fmpq
     >>> p = FieldPoly([fmpq(-2), fmpq(0), fmpq(1)])                 # z^2 - 2
     >>> sqrt2 = max(AlgebraicNumber.roots_of(p), key=lambda a: a.ball.real.mid())
     >>> sqrt2.is_root_of(FieldPoly([fmpq(2), fmpq(0), fmpq(1)]))     # z^2 + 2
@@ -92,7 +93,7 @@ class AlgebraicNumber:
     def of_exact(x: Exact) -> AlgebraicNumber:
         """The number x of the coefficient field itself."""
         x = simplify(x)
-        return AlgebraicNumber(FieldPoly([-x, fmpq(1)]), exact_ball(x), x)
+        return AlgebraicNumber(FieldPoly.linear(x), exact_ball(x), x)
 
     @staticmethod
     def roots_of(poly: FieldPoly) -> list[AlgebraicNumber]:

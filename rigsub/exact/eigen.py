@@ -7,7 +7,7 @@ from collections.abc import Callable
 from flint import acb, acb_mat, ctx, fmpq, fmpq_poly
 
 from rigsub.exact.algebraic import AlgebraicNumber, isolate_roots
-from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero
+from rigsub.exact.cyclotomic import Cyclo, Exact, exact_is_zero, simplify
 from rigsub.exact.linalg import ExactMatrix
 from rigsub.exact.polynomial import FieldPoly
 from rigsub.kernel.balls import MAX_PRECISION, precision
@@ -60,8 +60,8 @@ class Eigenvalue:
 
 def _component_eigenvalues(block: ExactMatrix, split_rational: bool) -> list[Eigenvalue]:
     if block.size == 1:
-        value = block.entry(0, 0)
-        return [Eigenvalue(exact_ball(value), 1, AlgebraicNumber.of_exact(value))]
+        root = AlgebraicNumber.of_exact(block.entry(0, 0))
+        return [Eigenvalue(root.ball, 1, root)]
     out: list[Eigenvalue] = []
     poly = block.charpoly()
     factors = _split_rational(poly) if split_rational and not poly.is_rational() else _factor_charpoly(poly)
@@ -72,13 +72,30 @@ def _component_eigenvalues(block: ExactMatrix, split_rational: bool) -> list[Eig
 
 
 def _deflate(poly: FieldPoly, root: Exact) -> tuple[FieldPoly, int]:
-    """Divide out (z - root) as often as it divides, exactly."""
+    """Divide out (z - root) as often as it divides, exactly: synthetic division, whose remainder is p(root)."""
     count = 0
-    linear = FieldPoly([-root, fmpq(1)])
-    while poly.degree >= 1 and exact_is_zero(poly.evaluate(root)):
-        poly = poly.divmod(linear)[0]
+    coeffs = list(poly.coeffs)
+    while len(coeffs) >= 2:
+        quotient, remainder = _synthetic_division(coeffs, root)
+        if not exact_is_zero(simplify(remainder)):
+            break
+        coeffs = quotient
         count += 1
-    return poly, count
+    return (FieldPoly(coeffs) if count else poly), count
+
+
+def _synthetic_division(coeffs: list[Exact], root: Exact) -> tuple[list[Exact], Exact]:
+    """(q, r) with p = (z - root) q + r exactly, for p given by its coefficients (low degree first): Horner's rule,
+    b_(k-1) = a_k + root b_k."""
+    if exact_is_zero(root):
+        return coeffs[1:], coeffs[0]
+    unit = root == 1
+    quotient: list[Exact] = [fmpq(0)] * (len(coeffs) - 1)
+    carry: Exact = coeffs[-1]
+    for k in range(len(coeffs) - 2, -1, -1):
+        quotient[k] = carry
+        carry = coeffs[k] + (carry if unit else carry * root)
+    return quotient, carry
 
 
 def _factor_charpoly(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
@@ -96,6 +113,8 @@ def _factor_charpoly(poly: FieldPoly) -> list[tuple[FieldPoly, int]]:
             factors.append((FieldPoly([-root, fmpq(1)]), count))
     if poly.degree <= 0:
         return factors
+    if poly.degree == 1:  # square-free, its root exact
+        return [*factors, (poly.monic(), 1)]
     if poly.is_rational():
         for f, e in poly.rational_poly().factor()[1]:
             factors.append((FieldPoly(f.coeffs()), int(e)))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 from typing import cast
 
 from flint import acb_mat, fmpq, fmpq_mat
@@ -36,8 +37,11 @@ class ExactMatrix:
         for row in rows:
             clean: dict[int, Exact] = {}
             for j, v in row.items():
-                v = simplify(v)
-                if not exact_is_zero(v):
+                if isinstance(v, Cyclo):
+                    v = simplify(v)
+                    if isinstance(v, Cyclo) or v != 0:  # a non-rational element is nonzero
+                        clean[j] = v
+                elif v != 0:
                     clean[j] = v
             self.rows.append(clean)
         if len(self.rows) != size:
@@ -60,29 +64,39 @@ class ExactMatrix:
         """Whether every entry is rational (no element of Q(zeta_N) that is not in Q is stored)."""
         return all(not isinstance(v, Cyclo) for row in self.rows for v in row.values())
 
+    @staticmethod
+    def _of_clean_rows(size: int, rows: list[dict[int, Exact]]) -> ExactMatrix:
+        """A matrix of rows already in the stored form (simplified exact nonzeros), taken without cleaning again."""
+        matrix = ExactMatrix.__new__(ExactMatrix)
+        matrix.size = size
+        matrix.rows = rows
+        return matrix
+
     def submatrix(self, indices: Sequence[int]) -> ExactMatrix:
         """The principal submatrix on ``indices`` (rows and columns, in that order)."""
         position = {old: new for new, old in enumerate(indices)}
         rows = []
         for old in indices:
             rows.append({position[j]: v for j, v in self.rows[old].items() if j in position})
-        return ExactMatrix(len(indices), rows)
+        return ExactMatrix._of_clean_rows(len(indices), rows)
 
     def block_triangular_components(self) -> list[list[int]]:
         """Strongly connected components of the exact nonzero pattern, in an order making M block upper triangular
         (rigsub.kernel.structure): the eigenvalues of M are those of the diagonal blocks, with multiplicities."""
-        return strongly_connected_components([list(row) for row in self.rows])
+        return [list(c) for c in _components(tuple(tuple(row) for row in self.rows))]
 
     def charpoly(self) -> FieldPoly:
-        """det(z I - M), exactly: FLINT for rational matrices; for M = A0 + c A1 with rational A0, A1 and one
-        cyclotomic number c, interpolation in c of rational characteristic polynomials (``affine_charpoly``);
-        Hessenberg reduction otherwise."""
+        """det(z I - M), exactly: FLINT for rational matrices; the principal minors' sums for orders 2 and 3; for
+        M = A0 + c A1 with rational A0, A1 and one cyclotomic number c, interpolation in c of rational characteristic
+        polynomials (``affine_charpoly``); Hessenberg reduction otherwise."""
         if self.size == 0:
             return FieldPoly([fmpq(1)])
         if self.is_rational():
             entries = cast(list[fmpq], [self.entry(i, j) for i in range(self.size) for j in range(self.size)])
             m = fmpq_mat(self.size, self.size, entries)
             return FieldPoly(m.charpoly().coeffs())
+        if self.size <= 3:
+            return _small_charpoly(self.dense())
         split = self.affine_split()
         if split is not None:
             return affine_charpoly(*split)
@@ -291,6 +305,34 @@ def affine_charpoly(a0: fmpq_mat, a1: fmpq_mat, c: Cyclo) -> FieldPoly:
             acc = simplify(acc * (c - j) + newton[j])
         coefficients.append(acc)
     return FieldPoly(coefficients)
+
+
+@lru_cache(maxsize=256)
+def _components(pattern: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, ...], ...]:
+    """The strongly connected components of a nonzero pattern, kept per pattern (blocks of every valence share a
+    few patterns)."""
+    return tuple(tuple(c) for c in strongly_connected_components(pattern))
+
+
+def _small_charpoly(a: list[list[Exact]]) -> FieldPoly:
+    """det(z I - A) for an order n <= 3: z^n - e1 z^(n-1) + e2 z^(n-2) - e3, with e_k the sum of the principal k x k
+    minors of A (the coefficients of the characteristic polynomial, exactly)."""
+    n = len(a)
+    trace: Exact = sum((a[i][i] for i in range(n)), fmpq(0))
+    if n == 1:
+        return FieldPoly([-trace, fmpq(1)])
+    minors: Exact = fmpq(0)
+    for i in range(n):
+        for j in range(i + 1, n):
+            minors = minors + (a[i][i] * a[j][j] - a[i][j] * a[j][i])
+    if n == 2:
+        return FieldPoly([minors, -trace, fmpq(1)])
+    det = (
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+        - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+        + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    )
+    return FieldPoly([-det, minors, -trace, fmpq(1)])
 
 
 def _hessenberg_charpoly(a: list[list[Exact]]) -> FieldPoly:

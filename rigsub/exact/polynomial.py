@@ -36,6 +36,13 @@ class FieldPoly:
         self.coeffs: tuple[Exact, ...] = tuple(trimmed)
 
     @staticmethod
+    def linear(root: Exact) -> FieldPoly:
+        """z - root, for a root in simplified form (``simplify``: a rational value as fmpq), without cleaning again."""
+        poly = FieldPoly.__new__(FieldPoly)
+        poly.coeffs = (-root, fmpq(1))
+        return poly
+
+    @staticmethod
     def from_roots(roots: Sequence[Exact]) -> FieldPoly:
         """The monic polynomial prod (z - r) over the given exact roots."""
         result = FieldPoly([fmpq(1)])

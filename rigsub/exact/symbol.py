@@ -61,13 +61,11 @@ class LaurentMatrix:
         return cached
 
     def rows_at(self, order: int, power: int) -> list[dict[int, Exact]]:
-        """The rows of B(zeta_order^power), exactly: rational where zeta_order^power = +-1, else over Q(zeta_order)."""
-        rows: list[dict[int, Exact]] = [{} for _ in range(self.size)]
+        """The rows of B(zeta_order^power), exactly: rational where zeta_order^power = +-1 (the same for every order:
+        built once per sign), else over Q(zeta_order)."""
         if (2 * power) % order == 0:
-            sign = -1 if (power % order) else 1
-            for (i, j), terms in self.entries:
-                rows[i][j] = sum((c if sign == 1 or e % 2 == 0 else -c for e, c in terms), fmpq(0))
-            return rows
+            return [dict(row) for row in self._rows_at_sign(-1 if (power % order) else 1)]
+        rows: list[dict[int, Exact]] = [{} for _ in range(self.size)]
         field = CyclotomicField.of(order)
         for (i, j), terms in self.entries:
             reduced: dict[int, fmpq] = {}
@@ -76,6 +74,17 @@ class LaurentMatrix:
                 reduced[k] = reduced.get(k, fmpq(0)) + c
             rows[i][j] = simplify(field.from_exponents(reduced))
         return rows
+
+    def _rows_at_sign(self, sign: int) -> list[dict[int, Exact]]:
+        """The rational rows of B(sign), sign = +-1, computed once (not to be modified)."""
+        key = f"_rows_{sign}"
+        cached: list[dict[int, Exact]] | None = self.__dict__.get(key)
+        if cached is None:
+            cached = [{} for _ in range(self.size)]
+            for (i, j), terms in self.entries:
+                cached[i][j] = sum((c if sign == 1 or e % 2 == 0 else -c for e, c in terms), fmpq(0))
+            object.__setattr__(self, key, cached)
+        return cached
 
     def as_dict(self) -> dict[tuple[int, int], Laurent]:
         """The entries as {(row, column): {exponent: coefficient}}."""
