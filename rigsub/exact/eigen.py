@@ -58,10 +58,12 @@ class Eigenvalue:
         return f"Eigenvalue({self.ball}, x{self.multiplicity})"
 
 
-def _component_eigenvalues(block: ExactMatrix, split_rational: bool) -> list[Eigenvalue]:
-    if block.size == 1:
-        root = AlgebraicNumber.of_exact(block.entry(0, 0))
+def _component_eigenvalues(matrix: ExactMatrix, component: list[int], split_rational: bool) -> list[Eigenvalue]:
+    """The eigenvalues of the diagonal block of ``matrix`` on ``component`` (a 1 x 1 block: its entry, exactly)."""
+    if len(component) == 1:
+        root = AlgebraicNumber.of_exact(matrix.entry(component[0], component[0]))
         return [Eigenvalue(root.ball, 1, root)]
+    block = matrix.submatrix(component)
     out: list[Eigenvalue] = []
     poly = block.charpoly()
     factors = _split_rational(poly) if split_rational and not poly.is_rational() else _factor_charpoly(poly)
@@ -208,7 +210,7 @@ def certified_spectrum(matrix: ExactMatrix, split_rational: bool = False) -> lis
     """
     eigenvalues: list[Eigenvalue] = []
     for component in matrix.block_triangular_components():
-        eigenvalues.extend(_component_eigenvalues(matrix.submatrix(component), split_rational))
+        eigenvalues.extend(_component_eigenvalues(matrix, component, split_rational))
     merged = merge_equal(eigenvalues)
     if sum(ev.multiplicity for ev in merged) != matrix.size:
         raise Undecided("eigenvalue count does not match the matrix size")

@@ -111,8 +111,9 @@ class FieldPoly:
         return FieldPoly([c * factor for c in self.coeffs])
 
     def monic(self) -> FieldPoly:
-        """The polynomial divided by its leading coefficient, exactly (the zero polynomial stays zero)."""
-        if self.is_zero():
+        """The polynomial divided by its leading coefficient, exactly (the zero polynomial, and a monic one, stay as
+        they are)."""
+        if self.is_zero() or self.coeffs[-1] == 1:
             return self
         return self.scale(_inverse(self.leading()))
 

@@ -53,7 +53,7 @@ def fourier_block(matrix: SubdivisionMatrix, j: int) -> ExactMatrix:
     if offset:
         centre = matrix.centre_row
         assert centre is not None
-        position = {p: i for i, p in enumerate(matrix.sector_labels)}
+        position = matrix.sector_position
         rows[0][0] = centre.get(CENTER, fmpq(0))
         by_column: dict[int, list[Exact]] = {}
         for label, w in centre.items():

@@ -158,21 +158,22 @@ class SubdivisionMatrix:
         return len(self.sector_labels) * self.valence + (1 if self.has_center else 0)
 
     @cached_property
-    def _position(self) -> dict[tuple[int, int], int]:
+    def sector_position(self) -> dict[tuple[int, int], int]:
+        """The index of each sector-0 point in ``sector_labels`` (built once; not to be modified)."""
         return {p: i for i, p in enumerate(self.sector_labels)}
 
     def contains(self, label: Label) -> bool:
         """Whether ``label`` is a point of the neighbourhood."""
         if label == CENTER:
             return self.has_center
-        return 0 <= label[0] < self.valence and (label[1], label[2]) in self._position
+        return 0 <= label[0] < self.valence and (label[1], label[2]) in self.sector_position
 
     def row(self, label: Label) -> Row:
         """The row of any point of the neighbourhood (old label -> weight)."""
         if label == CENTER:
             assert self.centre_row is not None
             return self.centre_row
-        base = self.sector_rows[self._position[(label[1], label[2])]]
+        base = self.sector_rows[self.sector_position[(label[1], label[2])]]
         return base if label[0] == 0 else {self.charts.rotate(k, label[0]): w for k, w in base.items()}
 
     @cached_property
