@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import random
+
 import mpmath
-from flint import fmpq
+from flint import acb, fmpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rigsub.exact.cyclotomic import CyclotomicField, real_sign, simplify
+from rigsub.exact.cyclotomic import HORNER_IN_ARB_BELOW, Cyclo, CyclotomicField, real_sign, simplify
 from rigsub.kernel.balls import precision
 from tests.conftest import cos2pi
 
@@ -76,3 +78,29 @@ def test_real_sign_decides_tiny_differences() -> None:
     assert (8 * c * c * c + 4 * c * c - 4 * c - 1).is_zero()
     gap = c - fmpq(623489801858733, 10**15)
     assert real_sign(gap) == (1 if cos2pi(1, 7) > mpmath.mpf("0.623489801858733") else -1)
+
+
+def test_ball_by_arb_is_the_horner_loop_bit_for_bit() -> None:
+    """Below HORNER_IN_ARB_BELOW bits Cyclo.ball evaluates in Arb; its enclosure is the Horner loop's, midpoint and
+    radius bit for bit (certificates stay reproducible), and it contains the value mpmath computes."""
+    rng = random.Random(3)
+    for order in (5, 12, 97, 1000):
+        field = CyclotomicField.of(order)
+        for _ in range(4):
+            terms = {rng.randrange(order): fmpq(rng.randint(-9, 9), rng.randint(1, 9)) for _ in range(4)}
+            x = field.from_exponents(terms)
+            coeffs = x.poly.coeffs()
+            for bits in (64, 128, 160, 512, HORNER_IN_ARB_BELOW - 1):
+                with precision(bits):
+                    loop = acb(0)
+                    for c in reversed(coeffs):
+                        loop = loop * field.zeta_ball() + acb(c)
+                    fresh = Cyclo(field, x.poly).ball()
+                    for a, b in ((fresh.real, loop.real), (fresh.imag, loop.imag)):
+                        assert a.mid() == b.mid() and a.rad() == b.rad()
+            with mpmath.workdps(60):
+                reference = sum(
+                    mpmath.mpf(int(c.p)) / int(c.q) * mpmath.expjpi(mpmath.mpf(2 * e) / order) for e, c in terms.items()
+                )
+                with precision(200):
+                    assert contains_mp(Cyclo(field, x.poly).ball(), reference)

@@ -61,7 +61,8 @@ class ListedEigenvalue:
 @dataclass(frozen=True)
 class MuEigenvalue:
     """An eigenvalue of modulus mu = |lambda_3| in analysed block ``block``, and whether it is real: decided from its
-    exact value (``provably_real``; UNKNOWN where that does not decide)."""
+    exact value (``provably_real``; UNKNOWN where that does not decide, or where the Jordan structure at mu is not
+    decided, which leaves the shape facts undecided anyway)."""
 
     block: int
     eigenvalue: Eigenvalue
@@ -585,9 +586,20 @@ def _curvature(decision: _Decision, lam: _Member, rest: list[_Member]) -> Spectr
         subdominant="strong",
         mu_defective=defective,
         lambda_eigenvalue=lam_ev,
-        mu_eigenvalues=tuple(MuEigenvalue(m.block, m.ev, provably_real(m.ev.exact())) for m in attaining),
+        mu_eigenvalues=tuple(MuEigenvalue(m.block, m.ev, _realness(m.ev, defective)) for m in attaining),
         mu_is_lambda_squared=relation == "equal",
     )
+
+
+def _realness(ev: Eigenvalue, defective: bool | None) -> Truth:
+    """Whether an eigenvalue of modulus mu is real, from its exact value (UNKNOWN where that is not decided at this
+    precision, and where mu's Jordan structure is undecided: the shape facts then need neither)."""
+    if defective is None:
+        return Truth.UNKNOWN
+    try:
+        return provably_real(ev.exact())
+    except Undecided:
+        return Truth.UNKNOWN
 
 
 def _any_defective(spectra: BlockSpectra, attaining: list[_Member]) -> bool | None:

@@ -7,7 +7,7 @@ import math
 from collections.abc import Iterable
 from typing import Any, Union
 
-from flint import acb, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
+from flint import acb, acb_poly, ctx, fmpq, fmpq_poly, fmpz, fmpz_poly
 
 from rigsub.kernel.balls import MAX_PRECISION, precision
 from rigsub.kernel.errors import Undecided
@@ -17,6 +17,13 @@ Exact = Union[fmpq, "Cyclo"]
 FIELDS_KEPT = 8
 """Fields shared by ``CyclotomicField.of``: one valence uses a few (Q(zeta_n), Q(zeta_4n), the symbol's orders), and
 each field caches up to N powers of zeta, so a sweep over a long range must not keep the fields of every valence."""
+
+
+HORNER_IN_ARB_BELOW = 1024
+"""Below this precision Arb evaluates a polynomial at a ball by Horner's rule (acb_poly_evaluate) on coefficients
+rounded as acb(c) rounds them: the same operations in the same order as the loop of ``Cyclo.ball``, so the same
+enclosure, computed in C; at and above it Arb may switch to rectangular splitting (another valid enclosure, other last
+bits), so the loop is kept there and every precision has one evaluation order (reproducible certificates)."""
 
 
 class CyclotomicField:
@@ -239,6 +246,8 @@ class Cyclo:
         coeffs = self.poly.coeffs()
         if len(coeffs) <= 1:
             value = acb(coeffs[0]) if coeffs else acb(0)
+        elif prec < HORNER_IN_ARB_BELOW:
+            value = acb_poly(self.poly)(self.field.zeta_ball())
         else:
             zeta = self.field.zeta_ball()
             value = acb(0)
