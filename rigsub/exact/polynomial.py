@@ -36,6 +36,13 @@ class FieldPoly:
         self.coeffs: tuple[Exact, ...] = tuple(trimmed)
 
     @staticmethod
+    def linear(root: Exact) -> FieldPoly:
+        """z - root, for a root in simplified form (``simplify``: a rational value as fmpq), without cleaning again."""
+        poly = FieldPoly.__new__(FieldPoly)
+        poly.coeffs = (-root, fmpq(1))
+        return poly
+
+    @staticmethod
     def from_roots(roots: Sequence[Exact]) -> FieldPoly:
         """The monic polynomial prod (z - r) over the given exact roots."""
         result = FieldPoly([fmpq(1)])
@@ -104,8 +111,9 @@ class FieldPoly:
         return FieldPoly([c * factor for c in self.coeffs])
 
     def monic(self) -> FieldPoly:
-        """The polynomial divided by its leading coefficient, exactly (the zero polynomial stays zero)."""
-        if self.is_zero():
+        """The polynomial divided by its leading coefficient, exactly (the zero polynomial, and a monic one, stay as
+        they are)."""
+        if self.is_zero() or self.coeffs[-1] == 1:
             return self
         return self.scale(_inverse(self.leading()))
 
