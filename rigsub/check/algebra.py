@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from math import gcd
 
-from flint import acb_poly, fmpq_poly
+from flint import acb_mat, acb_poly, fmpq_poly
 
 from rigsub.check.numbers import ONE, ZERO, Num, field_degree
 from rigsub.kernel.errors import Undecided
@@ -188,6 +188,25 @@ def rank(entries: Matrix) -> int:
                 continue
             factor = rows[i][column] * inverse
             rows[i] = [a - factor * b for a, b in zip(rows[i], rows[count], strict=True)]
+        count += 1
+    return count
+
+
+def rank_at_least(entries: acb_mat) -> int:
+    """A lower bound on the rank of every matrix the balls hold: Gaussian elimination that takes only pivots whose
+    ball excludes 0 (each step's balls hold the exact Schur complement of the exact pivots), so the pivots taken
+    are nonzero in every such matrix. Cheap next to an exact rank in Q(zeta_N)."""
+    rows = [[entries[i, j] for j in range(entries.ncols())] for i in range(entries.nrows())]
+    count = 0
+    for column in range(entries.ncols()):
+        pivot = next((i for i in range(count, len(rows)) if not rows[i][column].contains(0)), None)
+        if pivot is None:
+            continue
+        rows[count], rows[pivot] = rows[pivot], rows[count]
+        top = rows[count]
+        for i in range(count + 1, len(rows)):
+            factor = rows[i][column] / top[column]
+            rows[i] = [a - factor * b for a, b in zip(rows[i], top, strict=True)]
         count += 1
     return count
 

@@ -18,9 +18,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from flint import acb, arb, fmpq
+from flint import acb, acb_mat, arb, fmpq
 
-from rigsub.check.algebra import Matrix, matrix_poly, rank, shifted
+from rigsub.check.algebra import Matrix, matrix_poly, rank, rank_at_least, shifted
 from rigsub.check.eigen import (
     Root,
     equal,
@@ -222,7 +222,7 @@ def _curvature(
         relation = 0
     else:
         raise Undecided("mu is not separated from lambda^2 at this precision")
-    defective = _defective(attaining, exact_block)
+    defective = _defective(attaining, exact_block, blocks.ball)
     if relation < 0:
         curvature = Curvature.FLAT
     elif relation > 0:
@@ -250,20 +250,30 @@ def _curvature(
     )
 
 
-def _defective(attaining: list[Located], exact_block: Callable[[int], Matrix]) -> bool | None:
-    """Whether an eigenvalue of modulus mu has a Jordan block: simple ones have none; a multiple one in the field is
-    tested by exact ranks (geometric multiplicity = size - rank(B - x)); one of higher degree, a simple root of an exact
-    square-free p, has none when rank p(B) = rank p(B)^2 (no root of p is defective); None when undecided."""
+def _defective(
+    attaining: list[Located], exact_block: Callable[[int], Matrix], ball_block: Callable[[int], acb_mat]
+) -> bool | None:
+    """Whether an eigenvalue of modulus mu has a Jordan block: simple ones have none; a multiple one x in the field
+    has one when the geometric multiplicity size - rank(B - x) is below its multiplicity, the rank bounded below by
+    balls first (``rank_at_least``: enough to prove a Jordan block) and else computed exactly; one of higher degree,
+    a simple root of an exact square-free p, has none when rank p(B) = rank p(B)^2 (no root of p is defective); None
+    when undecided."""
     undecided = False
     for j, r in attaining:
         if r.multiplicity == 1:
             continue
-        block = exact_block(j)
         value = exact_value(r)
         if value is not None:
+            balls, x = ball_block(j), value.ball()
+            size = balls.nrows()
+            minus_x = acb_mat([[balls[a, b] - (x if a == b else 0) for b in range(size)] for a in range(size)])
+            if size - rank_at_least(minus_x) < r.multiplicity:
+                return True
+            block = exact_block(j)
             if len(block) - rank(shifted(block, value)) < r.multiplicity:
                 return True
             continue
+        block = exact_block(j)
         image = matrix_poly(block, r.poly())
         if rank(image) != rank(matrix_poly(image, [ZERO, ZERO, ONE])):
             undecided = True
