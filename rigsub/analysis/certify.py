@@ -18,6 +18,7 @@ from typing import Any
 from flint import acb
 
 from rigsub.analysis.blocks import BlockSpectra
+from rigsub.analysis.budget import deepest_within_budget
 from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
 from rigsub.analysis.cones import ConeProof, prove_cones
 from rigsub.analysis.exact_map import ExactZero, exact_derivative_zero, exact_jacobian_zero
@@ -31,6 +32,7 @@ from rigsub.analysis.spectrum import (
     SpectrumResult,
     analyse_matrix,
     inconclusive_spectrum,
+    scheme_matrix,
 )
 from rigsub.analysis.winding import WindingProof, prove_winding
 from rigsub.exact.eigen import Eigenvalue
@@ -136,7 +138,7 @@ def certify_valence(
     if method not in METHODS:
         raise RigsubError(f"unknown method '{method}' (accepted: {', '.join(METHODS)})")
     scheme.check_valence(n)
-    matrix = build_subdivision_matrix(scheme.rules(n))
+    matrix = scheme_matrix(scheme, n)
     limit = min(max_prec if max_prec is not None else max(4 * prec, 1024), MAX_PRECISION)
     bits, level = prec, depth
     last: CertifyResult | None = None
@@ -204,6 +206,15 @@ def _result(
 
 
 def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, method: str) -> CertifyResult:
+    """One attempt at ``bits``, its proofs at ``depth`` or, when they outgrow a certificate's proof-step budget, at the
+    deepest depth that fits (rigsub.analysis.budget); such an inconclusive map says so and does not escalate."""
+    result, _, note = deepest_within_budget(lambda d: _attempt_at(scheme, matrix, bits, d, method), depth, bits)
+    if note is not None and result.verdict == INCONCLUSIVE:
+        return _with(result, reason=f"{result.reason}; {note}", escalate=False)
+    return result
+
+
+def _attempt_at(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, method: str) -> CertifyResult:
     n = matrix.valence
     with precision(bits):
         spectrum, spectra = analyse_matrix(scheme, matrix, bits)
@@ -213,7 +224,7 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
             return _result(scheme, n, spectrum.verdict, spectrum.reason, spectrum, bits, depth, proofs, checks, {})
         lam = spectrum.lambda_eigenvalue
         assert lam is not None
-        shape = _shape(spectrum, spectra)
+        shape = _shape(spectrum)
         proofs = Proofs(matrix, spectrum, spectra, kept=False, shape=shape)
         kept, on, on_spectra = _map_rules(matrix, spectra, lam)
         blocked = map_not_defined(on, lam.ball)
@@ -267,11 +278,11 @@ def _attempt(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int, m
     return _combine(scheme, proofs, bits, depth, checks)
 
 
-def _shape(spectrum: SpectrumResult, spectra: BlockSpectra) -> ShapeFacts | None:
+def _shape(spectrum: SpectrumResult) -> ShapeFacts | None:
     """The shape facts of the certified spectrum, or None where they stay undecided at this precision (they are
     claims of their own: a certificate without them claims none)."""
     try:
-        return shape_facts(spectrum, spectra)
+        return shape_facts(spectrum)
     except Undecided:
         return None
 
