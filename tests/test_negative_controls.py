@@ -70,3 +70,18 @@ def test_catmull_clark_bad_weights_are_refuted() -> None:
     assert spectrum("catmull-clark", 5, beta="1/2").verdict == "refuted"
     r = spectrum("catmull-clark", 6, beta="0", gamma="0")  # the centre never moves: eigenvalue 1 twice
     assert r.verdict == "refuted"
+
+
+@pytest.mark.parametrize(("mu", "condition"), [("1/2", "double"), ("3/5", "blocks")])
+def test_a_refutation_with_many_witnesses_writes_a_certificate_the_checker_reads(mu: str, condition: str) -> None:
+    """Doo–Sabin with mu >= lambda = 1/2 at n = 50: blocks 2..25 all break the condition (24 eigenvalues show it);
+    the certificate records MAX_WITNESSES of them (before, all of them, which the checker refused as malformed)."""
+    from rigsub import certify, check
+    from rigsub.kernel.limits import MAX_WITNESSES
+
+    result = certify("doo-sabin", 50, mu=mu)
+    assert result.verdict == "refuted" and result.certificate is not None
+    refutation = result.certificate["spectrum"]["refutation"]
+    assert refutation["condition"] == condition and len(refutation["witnesses"]) == MAX_WITNESSES
+    report = check(result.certificate)
+    assert report.ok and report.verdict == "refuted"

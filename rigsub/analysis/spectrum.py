@@ -27,6 +27,7 @@ from rigsub.exact.cyclotomic import Cyclo, exact_is_zero
 from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.kernel.errors import Undecided
+from rigsub.kernel.limits import MAX_WITNESSES
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import SpectralCondition, Verdict
 from rigsub.schemes.base import Scheme
@@ -370,9 +371,10 @@ class _Decision:
     def refute(
         self, condition: SpectralCondition, detail: str, reason: str, shown: list[_Member], **extra: Any
     ) -> SpectrumResult:
-        """A refutation of ``condition``, with the eigenvalues that show it fails as its witnesses."""
+        """A refutation of ``condition``, with the eigenvalues that show it fails as its witnesses: the first
+        MAX_WITNESSES of them (a certificate holds no more; any of them shows the condition fails)."""
         self.conditions.append(Condition(condition.value, Truth.FALSE, detail))
-        witnesses = tuple((m.block, m.ev) for m in shown)
+        witnesses = tuple((m.block, m.ev) for m in shown[:MAX_WITNESSES])
         return self.finish(REFUTED, reason, refutation=(condition, witnesses), **extra)
 
 

@@ -51,6 +51,8 @@ node of a cone tree (a leaf refines the derivative nets) CONE_NODE_STEPS, all ti
 (a step costs more at a higher recorded precision). Genuine certificates use far fewer: Loop n = 3, whose Cor. 4.3
 stays undecided along an edge, about 1500 nodes at depth 6 (doubling with each level); an undecided cone test at
 depth 6 on three cells 16383 nodes."""
+MAX_WITNESSES = 4
+"""Most eigenvalues a spectral refutation records (enough to show its condition fails: lambda and three others)."""
 WINDING_PIECE_STEPS = 2
 CONE_NODE_STEPS = 4
 STEP_PRECISION = 512
@@ -88,6 +90,7 @@ __all__ = [
     "MAX_TEXT",
     "MAX_TUNED_VALENCE",
     "MAX_VALENCE",
+    "MAX_WITNESSES",
     "MIN_ORDER_BOUND",
     "MIN_PRECISION",
     "ORDER_PER_VALENCE",

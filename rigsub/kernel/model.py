@@ -33,6 +33,7 @@ from rigsub.kernel.limits import (
     MAX_PRECISION,
     MAX_PROOF_STEPS,
     MAX_VALENCE,
+    MAX_WITNESSES,
     MIN_PRECISION,
     STEP_PRECISION,
     WINDING_PIECE_STEPS,
@@ -234,7 +235,7 @@ class Refutation:
     """The spectral condition that fails and the eigenvalues that show it."""
 
     condition: SpectralCondition
-    witnesses: Annotated[tuple[Witness, ...], MaxItems(4)]
+    witnesses: Annotated[tuple[Witness, ...], MaxItems(MAX_WITNESSES)]
 
 
 @dataclass(frozen=True)
