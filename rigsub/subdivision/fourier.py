@@ -42,6 +42,12 @@ def _sector_couplings(matrix: SubdivisionMatrix) -> dict[tuple[int, int], dict[i
     return couplings
 
 
+_CORRECTED: dict[tuple[LaurentMatrix, tuple[tuple[int, int, int, int], ...]], LaurentMatrix] = {}
+_CORRECTED_LIMIT = 64
+"""Symbols corrected at a circulant's frequencies, by the symbol and the corrections (the same at every valence
+whose symbol and transform coincide: built, hashed and factorised once); bounded."""
+
+
 @dataclass(frozen=True)
 class SectorFamily:
     """S^_j = B(zeta_n^j) + sum over the circulant parts (p, q, rule) of (hat w_j - fixed) E_pq, for every j (j = 0
@@ -59,11 +65,18 @@ class SectorFamily:
         deltas = [(p, q, rule.transform(n, j) - rule.fixed) for p, q, rule in self.circulant]
         if all(delta == 0 for _, _, delta in deltas):
             return self.symbol
-        entries = self.symbol.as_dict()
-        for p, q, delta in deltas:
-            terms = entries.setdefault((p, q), {})
-            terms[0] = terms.get(0, fmpq(0)) + delta
-        return LaurentMatrix.build(self.symbol.size, entries)
+        key = (self.symbol, tuple((p, q, int(d.p), int(d.q)) for p, q, d in deltas))
+        corrected = _CORRECTED.get(key)
+        if corrected is None:
+            entries = self.symbol.as_dict()
+            for p, q, delta in deltas:
+                terms = entries.setdefault((p, q), {})
+                terms[0] = terms.get(0, fmpq(0)) + delta
+            corrected = LaurentMatrix.build(self.symbol.size, entries)
+            if len(_CORRECTED) >= _CORRECTED_LIMIT:
+                _CORRECTED.clear()
+            _CORRECTED[key] = corrected
+        return corrected
 
     def rows_at(self, n: int, j: int) -> list[dict[int, Exact]]:
         """The rows of the sector-0 part of S^_j, exactly: O(1) exact work per circulant coupling."""
