@@ -14,12 +14,13 @@ from flint import fmpq
 from forging import accepted, definition_of, genuine, rehash, rejected
 
 import rigsub
+from rigsub import certify
 from rigsub.certificate.binding import bind_to_scheme
 from rigsub.certificate.definition import scheme_definition
 from rigsub.check.circulant import NgonRule
 from rigsub.exact.cyclotomic import Cyclo
 from rigsub.kernel.balls import precision
-from rigsub.kernel.errors import SchemaError, SchemeError
+from rigsub.kernel.errors import RigsubError, SchemaError, SchemeError
 from rigsub.kernel.model import Circulant as RecordedCirculant
 from rigsub.kernel.model import read_certificate
 from rigsub.schemes import get_scheme
@@ -275,7 +276,6 @@ def test_scheme_files_state_the_ngon_rule_by_its_eigenvalues() -> None:
     ("ngon", "fragment"),
     [
         ('eigenvalues = { default = "cos(2*pi/n)", "j=0" = "1", "j=1" = "1/2" }', "not rational"),
-        ('eigenvalues = { default = "1/4", "j=0" = "1", "j=2" = "1/2" }', "coincide"),
         ('eigenvalues = { default = "1/4", "j=0" = "1", "j=1" = "j/2" }', "not an expression in j"),
         ('eigenvalues = { default = "1/4", "j=0" = "9/10", "j=1" = "1/2" }', "sum to 9/10"),
         ('eigenvalues = "1/4"\ncorner = "1/4"', "not both"),
@@ -286,6 +286,33 @@ def test_bad_eigenvalue_forms_are_refused_naming_the_key(ngon: str, fragment: st
     with pytest.raises(SchemeError, match=r"extraordinary\.ngon") as err:
         FileScheme(read_spec(text))
     assert fragment in str(err.value)
+
+
+def test_a_rule_naming_frequency_k_holds_from_valence_2k_plus_1() -> None:
+    """'j=2' names the frequencies +-2, distinct from 0 and +-1 only for n > 4: the file loads (its load-time checks
+    run at n = 5..10), certifies there, and refuses n = 3, 4 with the valences it accepts."""
+    text = DENSE_DOO_SABIN.replace(
+        DENSE_DOO_SABIN.split("[extraordinary.ngon]\n")[1],
+        'eigenvalues = { default = "1/4", "j=0" = "1", "j=1" = "1/2", "j=2" = "1/8" }\n',
+    )
+    scheme = FileScheme(read_spec(text))
+    assert scheme.minimum_valence == 5 and list(scheme.checked_valences()) == list(range(5, 11))
+    for n in (3, 4):
+        with pytest.raises(RigsubError, match=f"valence {n} is not allowed .* >= 5"):
+            scheme.rules(n)
+    rules = scheme.rules(6)
+    (part,) = rules.circulant
+    assert [part.rule.transform(6, j) for j in range(6)] == [
+        1,
+        fmpq(1, 2),
+        fmpq(1, 8),
+        fmpq(1, 4),
+        fmpq(1, 8),
+        fmpq(1, 2),
+    ]
+    result = certify(scheme, 6)
+    assert result.verdict == "certified" and result.certificate is not None
+    accepted(result.certificate, "certified")
 
 
 def test_a_tuned_definition_with_a_circulant_part_is_refused() -> None:

@@ -113,6 +113,10 @@ def _operators() -> int:
     return EXIT_OK
 
 
+def _valences(minimum: int) -> str:
+    return "every valence" if minimum <= 3 else f"every valence >= {minimum} (its n-gon rule's frequencies need it)"
+
+
 def _show(args: argparse.Namespace) -> int:
     scheme = load_scheme(Path(args.file), parse_params(args.param))
     spec = scheme.spec
@@ -122,7 +126,7 @@ def _show(args: argparse.Namespace) -> int:
         ("radius", str(spec.radius)),
         ("patches", scheme.patch_layout.template.value if scheme.patch_layout else "none (the cone test only)"),
         ("parameters", "; ".join(f"{p.name} = {p.default}" for p in scheme.parameters) or "-"),
-        ("valence", "every valence" if spec.valence is None else f"{spec.valence} only"),
+        ("valence", _valences(scheme.minimum_valence) if spec.valence is None else f"{spec.valence} only"),
         ("stated rows", ", ".join(rule.key for rule in spec.rules) or "-"),
         (
             "keeps",

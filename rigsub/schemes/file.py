@@ -791,6 +791,15 @@ def read_spec(text: str, origin: str = "<scheme text>") -> SchemeSpec:
 # ---------------------------------------------------------------------------------------------------- the scheme
 
 
+def _frequencies(spec: SchemeSpec) -> list[int]:
+    """The largest frequency K each rule in frequency form names ('j=K'; 0 when it names none)."""
+    return [
+        max((k for k, _ in rule.eigenvalues.neighbours), default=0)
+        for rule in spec.rules
+        if rule.eigenvalues is not None
+    ]
+
+
 class FileScheme(Scheme):
     """A scheme read from a file (or its text), with the file's parameters overridden by ``params``.
 
@@ -822,6 +831,7 @@ class FileScheme(Scheme):
             raise RigsubError(str(err)) from None
         self.definitions: tuple[tuple[str, Value], ...] = tuple((name, values[name]) for name in order)
         self.valences = None if spec.valence is None else (spec.valence,)
+        self.minimum_valence = max([3, *(2 * top + 1 for top in _frequencies(spec))])
         self.regular = self._regular()
         self.patch_layout = self._patches()
         self._check_shipped_name()
@@ -832,8 +842,12 @@ class FileScheme(Scheme):
                 build_subdivision_matrix(rules.keeps)
 
     def checked_valences(self) -> Sequence[int]:
-        """The valences at which loading builds and checks the exact matrices: CHECKED_VALENCES, or the file's."""
-        return CHECKED_VALENCES if self.valences is None else self.valences
+        """The valences at which loading builds and checks the exact matrices: the file's, or as many as
+        CHECKED_VALENCES from the smallest the rules hold at (an n-gon rule naming the frequencies +-K needs
+        n > 2K)."""
+        if self.valences is not None:
+            return self.valences
+        return range(self.minimum_valence, self.minimum_valence + len(CHECKED_VALENCES))
 
     # -- identity ---------------------------------------------------------------------------------------------
 
