@@ -85,8 +85,9 @@ class RowEntry:
 @dataclass(frozen=True)
 class Circulant:
     """Weights w_m at the point (m, *at) of every sector m in frequency form (an n-gon rule):
-    w_m = fixed [m = 0] + (1/n) (cosines[0] + sum_{k >= 1} cosines[k] 2 cos(2 pi k m / n)), rationals that do not
-    depend on n; their Fourier transform is fixed + cosines[0] [j = 0] + sum_k cosines[k] ([j = k] + [j = -k]) mod n.
+    ``w_m = fixed [m = 0] + (1/n) (cosines[0] + sum_{k >= 1} cosines[k] 2 cos(2 pi k m / n))``, with rationals that
+    do not depend on n; their Fourier transform is
+    ``fixed + cosines[0] [j = 0] + sum_k cosines[k] ([j = k] + [j = -k]) mod n``.
     """
 
     at: Point
