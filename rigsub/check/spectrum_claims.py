@@ -77,31 +77,9 @@ class SpectrumClaims:
         return roots
 
     def _match(self, mine: list[Root], recorded: tuple[Any, ...], j: int) -> None:
-        where = f"spectrum.blocks[{j}].eigenvalues"
-        if len(recorded) != len(mine):
-            raise CheckFailure(f"{where} lists {len(recorded)} distinct eigenvalues, block {j} has {len(mine)}")
-        used: set[int] = set()
-        for i, item in enumerate(recorded):
-            place = f"{where}[{i}]"
-            hits = [k for k, r in enumerate(mine) if item.value.overlaps(r.ball)]
-            if not hits:
-                raise CheckFailure(f"{place}.value holds no eigenvalue of block {j}")
-            if len(hits) > 1:
-                raise Undecided(f"{place}.value meets several eigenvalues of block {j}")
-            k = hits[0]
-            if k in used:
-                raise CheckFailure(f"{place}: block {j}'s eigenvalue is listed twice")
-            used.add(k)
-            _inside_root(item.value, mine[k], mine, f"{place}.value")
-            if item.multiplicity != mine[k].multiplicity:
-                raise CheckFailure(
-                    f"{place}.multiplicity is {item.multiplicity}, the eigenvalue's multiplicity in block {j} is "
-                    f"{mine[k].multiplicity}"
-                )
-            if item.exact is not None:
-                value = exact(item.exact, self.n, f"{place}.exact")
-                if not equal(Root(value.ball(), 1, value), mine[k]):
-                    raise CheckFailure(f"{place}.exact is not the eigenvalue's exact value")
+        match_eigenvalues(
+            mine, recorded, f"spectrum.blocks[{j}].eigenvalues", f"block {j}", lambda v, at: exact(v, self.n, at)
+        )
 
     def facts(self, roots: dict[int, list[Root]], spectrum: Spectrum) -> SpectralFacts | None:
         """The checker's spectral verdict; None when undecided and the certificate claims it undecided."""
@@ -247,6 +225,38 @@ class SpectrumClaims:
         return matches[0]
 
 
+def match_eigenvalues(
+    mine: list[Root], recorded: tuple[Any, ...], where: str, whose: str, exact_of: Callable[[Any, str], Num]
+) -> None:
+    """The recorded distinct eigenvalues of one block (``whose``) are the checker's ``mine``, one to one: each
+    recorded ball meets exactly one of them and holds its enclosure (``_inside_root``), multiplicities are equal, and
+    a recorded exact value (``exact_of`` reads it into the checker's numbers) is the eigenvalue, exactly."""
+    if len(recorded) != len(mine):
+        raise CheckFailure(f"{where} lists {len(recorded)} distinct eigenvalues, {whose} has {len(mine)}")
+    used: set[int] = set()
+    for i, item in enumerate(recorded):
+        place = f"{where}[{i}]"
+        hits = [k for k, r in enumerate(mine) if item.value.overlaps(r.ball)]
+        if not hits:
+            raise CheckFailure(f"{place}.value holds no eigenvalue of {whose}")
+        if len(hits) > 1:
+            raise Undecided(f"{place}.value meets several eigenvalues of {whose}")
+        k = hits[0]
+        if k in used:
+            raise CheckFailure(f"{place}: an eigenvalue of {whose} is listed twice")
+        used.add(k)
+        _inside_root(item.value, mine[k], mine, f"{place}.value")
+        if item.multiplicity != mine[k].multiplicity:
+            raise CheckFailure(
+                f"{place}.multiplicity is {item.multiplicity}, the eigenvalue's multiplicity in {whose} is "
+                f"{mine[k].multiplicity}"
+            )
+        if item.exact is not None:
+            value = exact_of(item.exact, f"{place}.exact")
+            if not equal(Root(value.ball(), 1, value), mine[k]):
+                raise CheckFailure(f"{place}.exact is not the eigenvalue's exact value")
+
+
 def _counts_fit(recorded: tuple[Any, ...], size: int, j: int) -> None:
     """A block's recorded eigenvalues are at most its size: checked for every block before any recorded value is used
     (their rationals are hints, each tested exactly)."""
@@ -294,4 +304,4 @@ def _inside_root(recorded: acb, root: Root, block: list[Root], what: str) -> Non
     inside(recorded.real if real_claim else recorded, root.ball.real if real_claim else root.ball, what)
 
 
-__all__ = ["SpectrumClaims"]
+__all__ = ["SpectrumClaims", "match_eigenvalues"]

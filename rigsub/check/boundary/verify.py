@@ -37,13 +37,14 @@ from rigsub.check.boundary.rules import BoundaryRules, Refinement, subdivision_m
 from rigsub.check.boundary.spectrum import ANTISYMMETRIC, SYMMETRIC, BoundarySpectrum, Eigenvalue, Pair
 from rigsub.check.boundary.tangents import BoundaryFacts, boundary_facts, verify_tangents
 from rigsub.check.charmap import MapClaims
-from rigsub.check.eigen import Root, equal, provably_real
+from rigsub.check.eigen import Root, equal
 from rigsub.check.enclosures import inside
 from rigsub.check.field import field_order
 from rigsub.check.lattice import U
 from rigsub.check.numbers import ZERO, Num
 from rigsub.check.report import CheckFailure, CheckReport
 from rigsub.check.run import escalating, run_check
+from rigsub.check.spectrum_claims import match_eigenvalues
 from rigsub.kernel.boundary_model import BoundaryCertificate, is_boundary_certificate, read_boundary_certificate
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import SchemaError, Undecided
@@ -306,7 +307,13 @@ class _BoundaryChecker:
             size = len(self.parts.s_sym if name == SYMMETRIC else self.parts.s_anti)
             if record.size != size:
                 raise CheckFailure(f"spectrum.parts[{i}].size is {record.size}, the {name} part has {size} points")
-            _match(spectrum.roots[name], record.eigenvalues, f"spectrum.parts[{i}].eigenvalues", name)
+            match_eigenvalues(
+                spectrum.roots[name],
+                record.eigenvalues,
+                f"spectrum.parts[{i}].eigenvalues",
+                f"the {name} part",
+                lambda value, _where: _num(value),
+            )
         self.verified.append("every eigenvalue of both parts enclosed by the checker; the recorded ones hold")
         if s.verdict.value != pair.verdict:
             raise CheckFailure(
@@ -489,33 +496,6 @@ class _BoundaryChecker:
             reg,
             witnesses=tuple(replace(w, point=(w.point[0] * U, w.point[1] * U)) for w in reg.witnesses),
         )
-
-
-def _match(mine: list[Root], recorded: tuple[Any, ...], where: str, part: str) -> None:
-    if len(recorded) != len(mine):
-        raise CheckFailure(f"{where} lists {len(recorded)} distinct eigenvalues, the {part} part has {len(mine)}")
-    used: set[int] = set()
-    for i, item in enumerate(recorded):
-        place = f"{where}[{i}]"
-        hits = [k for k, r in enumerate(mine) if item.value.overlaps(r.ball)]
-        if not hits:
-            raise CheckFailure(f"{place}.value holds no eigenvalue of the {part} part")
-        if len(hits) > 1:
-            raise Undecided(f"{place}.value meets several eigenvalues of the {part} part")
-        k = hits[0]
-        if k in used:
-            raise CheckFailure(f"{place}: the eigenvalue is listed twice")
-        used.add(k)
-        root = mine[k]
-        if not item.value.contains(root.ball):
-            if item.value.imag.is_zero() and item.value.real.contains(root.ball.real) and provably_real(root, mine):
-                pass
-            else:
-                inside(item.value, root.ball, f"{place}.value")
-        if item.multiplicity != root.multiplicity:
-            raise CheckFailure(f"{place}.multiplicity is {item.multiplicity}, the checker finds {root.multiplicity}")
-        if item.exact is not None and not equal(Root(_num(item.exact).ball(), 1, _num(item.exact)), root):
-            raise CheckFailure(f"{place}.exact is not the eigenvalue's exact value")
 
 
 def _largest_modulus(others: tuple[Eigenvalue, ...]) -> arb | None:
