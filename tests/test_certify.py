@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import mpmath
 import pytest
 from flint import acb_mat, fmpq
 
@@ -11,6 +12,7 @@ from rigsub import certify
 from rigsub.analysis.blocks import block_spectra
 from rigsub.api import check
 from rigsub.cli import main
+from rigsub.exact.cyclotomic import Cyclo
 from rigsub.exact.eigen import eigenvector_enclosure
 from rigsub.kernel.balls import precision
 from rigsub.schemes import get_scheme
@@ -42,6 +44,36 @@ def test_box_spline_schemes_are_certified_for_n_3_to_40(name: str) -> None:
         assert report.ok, (n, report.reasons)
 
 
+def test_ball_blocks_from_the_symbol_hold_the_exact_blocks() -> None:
+    """The map stage's ball block (the sector symbol evaluated at zeta_n^j, O(1) per entry) encloses the exact
+    block: every entry's ball holds the exact entry, an element of Q(zeta_n) evaluated independently with mpmath at
+    50 digits (sum of p_k zeta_n^k over its polynomial's coefficients), for Loop, Catmull-Clark and Doo-Sabin (whose
+    symbol is corrected at the n-gon rule's frequencies)."""
+    mpmath.mp.dps = 50
+    for name in ("loop", "catmull-clark", "doo-sabin"):
+        for n in (3, 5, 8, 13, 40):
+            symmetry = RotationSymmetry(build_subdivision_matrix(get_scheme(name).rules(n)))
+            zeta = mpmath.exp(2j * mpmath.pi / n)
+            for j in (0, 1, 2):
+                exact = symmetry.exact_block(j)
+                with precision(128):
+                    balls = symmetry.ball_block(j)
+                assert balls.nrows() == exact.size
+                for a in range(exact.size):
+                    for b in range(exact.size):
+                        entry = exact.entry(a, b)
+                        if isinstance(entry, Cyclo):
+                            coeffs = entry.poly.coeffs()
+                            value = sum(mpmath.mpf(int(c.p)) / int(c.q) * zeta**k for k, c in enumerate(coeffs))
+                        else:
+                            value = mpmath.mpf(int(entry.p)) / int(entry.q)
+                        ball = balls[a, b]
+                        for part, target in ((ball.real, mpmath.re(value)), (ball.imag, mpmath.im(value))):
+                            mid, rad = mpmath.mpf(part.mid().str(40, radius=False)), mpmath.mpf(float(part.rad()))
+                            assert abs(mid - target) <= rad + mpmath.mpf(10) ** -35, (name, n, j, a, b)
+                            assert rad < 1e-30
+
+
 def test_eigenvector_enclosure_is_an_eigenvector_and_tight() -> None:
     for name, n in (("loop", 7), ("catmull-clark", 9)):
         matrix = build_subdivision_matrix(get_scheme(name).rules(n))
@@ -49,7 +81,7 @@ def test_eigenvector_enclosure_is_an_eigenvector_and_tight() -> None:
             spectra = block_spectra(RotationSymmetry(matrix))
             block = spectra.exact_block(1)
             lam = max(spectra.spectra[1], key=lambda e: abs(e.ball).mid())
-            vector = eigenvector_enclosure(block, lam.ball, 0)
+            vector = eigenvector_enclosure(block.ball_matrix(), lam.ball, 0)
             assert vector is not None
             column = acb_mat([[v] for v in vector])
             residual = block.ball_matrix() * column - lam.ball * column

@@ -83,9 +83,9 @@ def subdominant_eigenvector(matrix: SubdivisionMatrix, spectra: BlockSpectra, la
     """A proved enclosure of the eigenvector of lambda in the symmetry's subdominant block (one coordinate fixed to
     1) and that coordinate; Undecided when no reduced system is provably nonsingular at this precision."""
     j = spectra.symmetry.subdominant_block
-    block = spectra.exact_block(j)
+    block = spectra.symmetry.ball_block(j)
     hint = float_hint_index(matrix, j, complex(float(lam.ball.real.mid()), float(lam.ball.imag.mid())))
-    for index in [hint, *[k for k in range(block.size) if k != hint]]:
+    for index in [hint, *[k for k in range(block.nrows()) if k != hint]]:
         vector = eigenvector_enclosure(block, lam.ball, index)
         if vector is not None:
             return list(vector), index

@@ -238,8 +238,9 @@ def has_jordan_block(matrix: ExactMatrix, value: AlgebraicNumber, multiplicity: 
     return None
 
 
-def eigenvector_enclosure(block: ExactMatrix, value: acb, index: int) -> list[acb] | None:
-    """An enclosure of the eigenvector v with v[index] = 1 for an eigenvalue enclosed by ``value``.
+def eigenvector_enclosure(block: acb_mat, value: acb, index: int) -> list[acb] | None:
+    """An enclosure of the eigenvector v with v[index] = 1 for an eigenvalue enclosed by ``value``, of every matrix
+    the balls of ``block`` hold (the exact block among them).
 
     For every lambda in the ball, the system (B - lambda) v = 0 with one
     equation dropped and v[index] = 1 is solved in ball arithmetic; when Arb
@@ -249,10 +250,8 @@ def eigenvector_enclosure(block: ExactMatrix, value: acb, index: int) -> list[ac
     to v[index] = 1. Returns None when no dropped row gives a provably
     nonsingular system (try more precision or another index).
     """
-    m = block.size
-    shifted = block.ball_matrix() - value * acb_mat(
-        m, m, [acb(1) if i == j else acb(0) for i in range(m) for j in range(m)]
-    )
+    m = block.nrows()
+    shifted = block - value * acb_mat(m, m, [acb(1) if i == j else acb(0) for i in range(m) for j in range(m)])
     others = [k for k in range(m) if k != index]
     for dropped in [index, *others]:
         rows = [r for r in range(m) if r != dropped]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from math import gcd
 from typing import cast
 
-from flint import acb, acb_poly, arb, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
+from flint import acb, acb_mat, acb_poly, arb, ctx, fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpq_poly, fmpz_poly
 
 from rigsub.exact.algebraic import GUARD_BITS, AlgebraicNumber, isolate_ball_roots, isolate_roots
 from rigsub.exact.cyclotomic import CyclotomicField, Exact, exact_is_zero, simplify
@@ -75,6 +75,18 @@ class LaurentMatrix:
                 reduced[k] = reduced.get(k, fmpq(0)) + c
             rows[i][j] = simplify(field.from_exponents(reduced))
         return rows
+
+    def ball_at(self, order: int, power: int) -> acb_mat:
+        """B(zeta_order^power) in balls at the working precision, entry by entry from its few Laurent terms (O(1) per
+        entry, whatever the order: no element of Q(zeta_order) is formed)."""
+        entries = [[acb(0)] * self.size for _ in range(self.size)]
+        for (i, j), terms in self.entries:
+            total = acb(0)
+            for e, c in terms:
+                k = (power * e) % order
+                total += c * (acb(fmpq(2 * k, order)).exp_pi_i() if k else acb(1))
+            entries[i][j] = total
+        return acb_mat(entries)
 
     def _rows_at_sign(self, sign: int) -> list[dict[int, Exact]]:
         """The rational rows of B(sign), sign = +-1, computed once (not to be modified)."""

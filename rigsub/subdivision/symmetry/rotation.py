@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 
-from flint import acb, fmpq
+from flint import acb, acb_mat, fmpq
 
 from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
 from rigsub.exact.linalg import ExactMatrix
@@ -69,6 +69,14 @@ class RotationSymmetry:
             block = fourier_block(self.matrix, j, self._sector_family())
             self._exact[j] = block
         return block
+
+    def ball_block(self, j: int) -> acb_mat:
+        """S^_j in balls at the working precision: from the Laurent symbol B_j at zeta_n^j, O(1) per entry, where
+        the sector family gives the block (S^_j = B_j(zeta_n^j) exactly); else the exact block's balls."""
+        family = self._sector_family()
+        if family is None or (j % self.n == 0 and self.matrix.has_center):
+            return self.exact_block(j).ball_matrix()
+        return family.symbol_at(self.n, j).ball_at(self.n, j)
 
     def _sector_family(self) -> SectorFamily | None:
         if self._family is None:
