@@ -365,3 +365,30 @@ def test_the_c1_map_draws_the_verdicts_of_the_parameter_sweep(
         assert 0 < refuted < 5 and refuted + certified == 5, c1["verdicts"]
         assert len(markers(root, f"λ:n={n}:refuted")) == refuted
         assert len(markers(root, f"λ:n={n}:certified")) == certified
+
+
+@pytest.mark.parametrize(
+    ("column", "value", "fragment"),
+    [
+        ("lambda", "garbage", "malformed lambda ('garbage'"),
+        ("mu", '{"mid": "x"}', "malformed mu"),
+        ("lambda", '{"mid": "1", "rad": "-1"}', "malformed lambda"),
+        ("verdict", "bogus", "holds verdict 'bogus'"),
+        ("valence", "-5", "n=-5"),
+    ],
+)
+def test_a_damaged_store_is_refused_in_one_line_naming_the_row(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], column: str, value: str, fragment: str
+) -> None:
+    """A row the sweep never writes (edited by hand, or damaged) ends the report with one line naming the row and
+    the column, exit 2 (bad input), never a traceback nor exit 1 (which says a verdict got worse)."""
+    store = tmp_path / "s.db"
+    assert main(["sweep", "loop", "-n", "3..5", "--store", str(store), "--workers", "1", "--progress", "never"]) == 0
+    with sqlite3.connect(store) as db:
+        db.execute(
+            f"update results set {column} = ? where valence = 4", (int(value) if column == "valence" else value,)
+        )
+    capsys.readouterr()
+    assert main(["report", str(store)]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and "damaged" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

@@ -19,6 +19,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from rigsub.kernel.errors import RigsubError
 from rigsub.sweep.store import Row, Store
 from rigsub.sweep.tasks import ERROR
 from rigsub.sweep.values import Ball, Key, Value, gap, readable, stored, warm_ups
@@ -38,10 +39,24 @@ def latest(store: Store) -> dict[Key, Row]:
     """The newest row of each (scheme, parameters, valence), whatever the rigsub version that wrote it."""
     out: dict[Key, Row] = {}
     for row in store.rows():
+        _well_formed(row)
         key = (row.scheme, row.params, row.valence)
         if key not in out or row.created >= out[key].created:
             out[key] = row
     return out
+
+
+ROW_VERDICTS = frozenset({"certified", "refuted", "inconclusive", "error"})
+"""The verdicts a sweep stores."""
+
+
+def _well_formed(row: Row) -> None:
+    """RigsubError naming the row when the store holds a verdict or valence no sweep writes (a damaged store)."""
+    if row.verdict not in ROW_VERDICTS or type(row.valence) is not int or row.valence < 1:
+        raise RigsubError(
+            f"the store's row {row.scheme} n={row.valence!r} holds verdict {row.verdict!r} (accepted: "
+            f"{', '.join(sorted(ROW_VERDICTS))}, at a valence >= 1): the store is damaged"
+        )
 
 
 @dataclass(frozen=True)

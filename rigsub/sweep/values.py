@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from decimal import ROUND_CEILING, ROUND_HALF_EVEN, Decimal, Inexact, localcontext
 
+from rigsub.kernel.errors import RigsubError
 from rigsub.sweep.store import Row
 
 Ball = dict[str, str]
@@ -20,10 +21,26 @@ Key = tuple[str, str, int]
 
 
 def stored(row: Row, name: str) -> Value:
-    """The stored ``lambda``, ``mu`` or ``p_star`` of a row, as written by the sweep (decimal strings, exact)."""
+    """The stored ``lambda``, ``mu`` or ``p_star`` of a row, as written by the sweep (decimal strings, exact);
+    RigsubError naming the row and the column when the store holds anything else (a damaged store)."""
     text = {"lambda": row.lambda_, "mu": row.mu, "p_star": row.p_star}[name]
-    data = None if text is None else json.loads(text)
-    return data if isinstance(data, dict | str) else None
+    if text is None:
+        return None
+    try:
+        data = json.loads(text)
+        if data is None or data == "inf":
+            return data
+        if isinstance(data, dict) and set(data) == {"mid", "rad"} and all(isinstance(v, str) for v in data.values()):
+            mid, rad = Decimal(data["mid"]), Decimal(data["rad"])
+            if mid.is_finite() and rad.is_finite() and rad >= 0:
+                return data
+    except (ValueError, ArithmeticError):
+        pass
+    params = f" {row.params}" if row.params not in ("", "{}") else ""
+    raise RigsubError(
+        f"the store's row {row.scheme}{params} n={row.valence} holds a malformed {name} ({text[:40]!r}; a ball "
+        '{"mid", "rad"} of decimals, "inf" or null is accepted): the store is damaged'
+    )
 
 
 def gap(row: Row) -> Ball | None:
