@@ -363,3 +363,15 @@ def test_float_hint_blocks_read_the_rule(n: int) -> None:
     dense = dataclasses.replace(matrix, circulant=())
     for j in range(n):
         assert np.abs(float_block(matrix, j) - float_block(dense, j)).max() < 1e-14
+
+
+def test_the_dense_weights_are_bounded_before_they_are_built() -> None:
+    """The producer builds an n-gon rule's n weights in Q(zeta_n) for the exact checks of S: n phi(n) rationals,
+    refused beyond MAX_EXPANDED_WEIGHTS (the checker's bound) before any is built, naming the valences within it
+    (a new user's n = 100000 took 15 GB and did not finish)."""
+    from rigsub.kernel.limits import MAX_EXPANDED_WEIGHTS
+
+    with pytest.raises(SchemeError, match=r"valence 20000: .*\(1\.6e\+08 rationals\), more than 1e\+07 .* up to 3162"):
+        get_scheme("doo-sabin").rules(20000).stated_rows()
+    assert 3162**2 <= MAX_EXPANDED_WEIGHTS < 3163**2
+    assert len(get_scheme("doo-sabin").rules(3162).stated_rows()) == 1

@@ -10,11 +10,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
+from math import isqrt
 
 from flint import fmpq
 
-from rigsub.exact.cyclotomic import Exact
+from rigsub.exact.cyclotomic import CyclotomicField, Exact
 from rigsub.kernel.errors import SchemeError
+from rigsub.kernel.limits import MAX_EXPANDED_WEIGHTS
 from rigsub.subdivision.circulant import Circulant
 from rigsub.subdivision.lattice import CENTER, UNIT, CenterKind, Label, LatticeKind
 
@@ -88,6 +90,15 @@ class Rules:
         """The scheme's stated rows as {new point: {old point: exact weight}}, circulant parts expanded (their n
         weights in Q(zeta_n) built here: O(n phi(n)) once per valence)."""
         rows = {label: dict(row) for label, row in self.stated}
+        n = self.valence
+        size = n * CyclotomicField.of(n).degree * len(self.circulant)
+        if size > MAX_EXPANDED_WEIGHTS:
+            always = isqrt(MAX_EXPANDED_WEIGHTS // max(len(self.circulant), 1))
+            raise SchemeError(
+                f"{self.name} at valence {n}: its n-gon rule's {n} weights in Q(zeta_{n}) would be built for the exact "
+                f"checks of S ({size:.1e} rationals), more than {MAX_EXPANDED_WEIGHTS:.0e} (the checker's bound too); "
+                f"every valence up to {always} is within it"
+            )
         for part in self.circulant:
             row = rows.get(part.point)
             if row is None:
