@@ -61,6 +61,9 @@ def resolve_scheme(scheme: str | Path | Scheme, params: dict[str, object]) -> Sc
     A parameter named by a Python keyword may be passed with a trailing underscore (``lambda_="1/3"``).
     """
     named = {(k[:-1] if k.endswith("_") and keyword.iskeyword(k[:-1]) else k): v for k, v in params.items()}
+    if not isinstance(scheme, (str, Path, Scheme)):
+        kind = type(scheme).__name__
+        raise RigsubError(f"a scheme is a shipped name, a scheme file's path or text, or a Scheme object, not a {kind}")
     if isinstance(scheme, FileScheme):
         return scheme.with_params({**scheme.overrides_text(), **named}) if named else scheme
     if isinstance(scheme, Scheme):
@@ -202,6 +205,8 @@ def check(certificate: dict[str, Any] | str | Path, *, scheme: FileScheme | str 
     its rules those of the shipped scheme it names? (``bound``/``binding``; ok is False when they differ.) With
     ``scheme`` (a scheme file, its path or text) the certificate is bound to that file instead: ok only when its
     rules are the file's, with the certificate's parameters, at its valence."""
+    if not isinstance(certificate, (dict, str, bytes, Path)):
+        raise RigsubError(f"a certificate is a dict, its JSON text or a file path, not a {type(certificate).__name__}")
     if isinstance(certificate, Path) or (isinstance(certificate, str) and not certificate.lstrip().startswith("{")):
         try:
             certificate = Path(certificate).read_text(encoding="utf-8")

@@ -89,3 +89,31 @@ def test_the_cli_gives_the_same_messages(argv: list[str], message: str, capsys: 
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    ("call", "fragment"),
+    [
+        (lambda: rigsub.certify(None, 5), "not a NoneType"),  # type: ignore[arg-type]
+        (lambda: rigsub.spectrum(123, 5), "not a int"),  # type: ignore[arg-type]
+        (lambda: rigsub.load_scheme(None), "not a NoneType"),  # type: ignore[arg-type]
+        (lambda: rigsub.api.check(None), "not a NoneType"),  # type: ignore[arg-type]
+        (lambda: rigsub.api.check(123), "not a int"),  # type: ignore[arg-type]
+        (lambda: rigsub.certify("loop", 5, alpha=0.1), "the float 0.1 is not exact"),
+        (lambda: rigsub.certify("loop", 5, alpha=[1]), "a list is not a number"),
+    ],
+)
+def test_inputs_of_the_wrong_kind_raise_rigsub_error(call: Any, fragment: str) -> None:
+    """Values of the wrong type raise RigsubError naming what is accepted (never AttributeError or TypeError); a
+    Python float is refused, not turned into a nearby rational (0.1 is not 1/10)."""
+    with pytest.raises(rigsub.RigsubError, match=fragment):
+        call()
+
+
+def test_the_checker_reports_a_value_that_is_no_certificate() -> None:
+    """The independent checker never raises: a value that is no certificate is a failed check with the reason."""
+    from rigsub.check import check_certificate
+
+    for value in (None, 123, [1], 1.5):
+        report = check_certificate(value)  # type: ignore[arg-type]
+        assert not report.ok and report.reasons == ("malformed certificate: a certificate is a JSON object",)

@@ -121,6 +121,16 @@ def exact_parameter(value: object, what: str) -> fmpq:
     Fraction as it is (not through its decimal text), of at most ``MAX_PARAMETER_DIGITS`` digits as well."""
     if isinstance(value, bool):
         raise RigsubError(f"{what}: {value!r} is not a number (accepted: an exact rational)")
+    if isinstance(value, float):
+        raise RigsubError(
+            f"{what}: the float {value!r} is not exact (accepted: an exact rational such as the string '1/10', an int, "
+            "a Fraction or an fmpq)"
+        )
+    if not isinstance(value, (str, int, fmpz, fmpq, Fraction)):
+        raise RigsubError(
+            f"{what}: a {type(value).__name__} is not a number (accepted: an exact rational: a string such as '1/10', "
+            "an int, a Fraction or an fmpq)"
+        )
     if isinstance(value, (int, fmpz, fmpq, Fraction)):
         exact = rational(value)
         digits = math.ceil((int(exact.p).bit_length() + int(exact.q).bit_length()) * math.log10(2))

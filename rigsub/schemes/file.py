@@ -1195,6 +1195,8 @@ def load_scheme(source: str | Path, params: Mapping[str, object] | None = None) 
     ...
     rigsub.kernel.errors.SchemeError: <scheme text>: lattice: unknown lattice 'hexagon' (accepted: triangle, quad)
     """
+    if not isinstance(source, (str, Path)):
+        raise RigsubError(f"a scheme file is a path or its TOML text, not a {type(source).__name__}")
     if isinstance(source, Path) or not looks_like_text(source):
         path = Path(source)
         text, origin = read_text(path), str(path)

@@ -67,6 +67,8 @@ def boundary_json(source: str | bytes | dict[str, Any]) -> dict[str, Any] | None
     to the certificate reader, which refuses it with the reason."""
     if isinstance(source, dict):
         return source if is_boundary_certificate(source) else None
+    if not isinstance(source, (str, bytes)):
+        return None  # the certificate reader refuses it with the reason
     marker = "rigsub-boundary-certificate"
     if (marker if isinstance(source, str) else marker.encode()) not in source:  # type: ignore[operator]
         return None
