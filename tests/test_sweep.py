@@ -315,7 +315,9 @@ def test_report_flags_a_worse_verdict(tmp_path: Path, capsys: pytest.CaptureFixt
 def test_sweep_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     store = str(tmp_path / "s.db")
     assert main(["sweep", "loop", "-n", "3..5", "--store", store, "--workers", "0"]) == 2
-    assert "--workers: '0' is not a positive integer or 'auto'" in capsys.readouterr().err
+    assert "--workers: '0' is not an integer in 1..256 or 'auto'" in capsys.readouterr().err
+    assert main(["sweep", "loop", "-n", "3..5", "--store", store, "--workers", "100000"]) == 2
+    assert "--workers: '100000' is not an integer in 1..256 or 'auto'" in capsys.readouterr().err
     assert main(["sweep", "loop", "-n", "3..5", "--store", store, "--executor", "dask"]) == 2
     assert "needs --scheduler" in capsys.readouterr().err
     assert main(["sweep", "nope", "-n", "3", "--store", store]) == 2

@@ -47,7 +47,7 @@ def add_parser(sub: Any) -> None:
         "certificate's parameters, at its valence)",
     )
     p.add_argument(
-        "--workers", default="auto", metavar="N|auto", help="parallel checker processes (default: every core)"
+        "--workers", default="auto", metavar="N|auto", help="parallel checker processes, 1..256 (default: every core)"
     )
     p.add_argument("--json", action="store_true", help="one JSON object per certificate per line")
     add_progress_argument(p)

@@ -47,7 +47,7 @@ def add_parser(sub: Any) -> None:
         "ranges sweep their product",
     )
     p.add_argument("--store", required=True, metavar="FILE", help="the result store (created if missing)")
-    p.add_argument("--workers", default="auto", metavar="N|auto", help="worker processes (default: every core)")
+    p.add_argument("--workers", default="auto", metavar="N|auto", help="worker processes, 1..256 (default: every core)")
     p.add_argument(
         "--executor", choices=("local", "dask"), default="local", help="local processes (default) or a Dask cluster"
     )

@@ -65,16 +65,20 @@ def pending(store: Store, tasks: Sequence[Task]) -> list[Task]:
     return sorted(out, key=lambda t: -t.valence)
 
 
+MAX_WORKERS = 256
+"""Most local worker processes of one sweep (each holds its own exact fields and caches)."""
+
+
 def workers_from(text: str) -> int:
-    """'auto' (every core) or a positive integer."""
+    """'auto' (every core) or an integer in 1..MAX_WORKERS."""
     if text == "auto":
         return os.cpu_count() or 1
     try:
         count = int(text)
     except ValueError:
         count = 0
-    if count < 1:
-        raise RigsubError(f"--workers: '{text}' is not a positive integer or 'auto'")
+    if not 1 <= count <= MAX_WORKERS:
+        raise RigsubError(f"--workers: '{text}' is not an integer in 1..{MAX_WORKERS} or 'auto'")
     return count
 
 
