@@ -175,7 +175,7 @@ def test_the_worked_example_runs_as_written(
         assert code == expected, (argv, out, err)
         if argv[0] == "certify":
             assert out.count("certified") == 28
-        if argv[:2] == ["check", "certificates/"]:
+        if argv[:2] == ["check", "my-loop-certificates/"]:
             assert "user-defined: the rules proved are those recorded" in out
         if argv[:2] == ["check", "--scheme-file"]:
             assert "the scheme file's rules" in out and "28 of 28 certificates check" in out
