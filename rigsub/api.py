@@ -238,7 +238,7 @@ def check_bind_and_read(
         else:
             binding = bind_to_scheme(parsed) if scheme is None else bind_to_file(parsed, scheme)
     except SchemaError as err:
-        return replace(report, ok=False, bound=False, binding=f"not bound: {err}"), parsed
+        return replace(report, ok=False, bound=False, binding=f"not bound: {err}", reasons=(f"binding: {err}",)), parsed
     if binding.bound is False:
         failed = replace(report, ok=False, bound=False, binding=binding.note, reasons=(f"binding: {binding.note}",))
         return failed, parsed

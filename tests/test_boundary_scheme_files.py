@@ -89,3 +89,20 @@ def test_check_says_how_boundary_certificates_bind(tmp_path: Path, capsys: pytes
     capsys.readouterr()
     assert main(["check", "--scheme-file", str(rules), certificate]) == 2
     assert "bound to that family without --scheme-file" in capsys.readouterr().err
+
+
+def test_a_boundary_certificate_bound_to_an_interior_scheme_file_fails_with_the_reason(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A boundary certificate binds to rigsub's boundary schemes only: checked against an interior scheme file it
+    fails and says why, in the table and in --json (the reason was empty)."""
+    out = tmp_path / "certs"
+    assert main(["certify", "loop-boundary", "--valence", "2", "--out", str(out), "--quiet"]) == 0
+    interior = tmp_path / "loop.toml"
+    interior.write_text(export_scheme("loop"))
+    capsys.readouterr()
+    assert main(["check", "--scheme-file", str(interior), str(out), "--json", "--workers", "1"]) == 1
+    (line,) = capsys.readouterr().out.splitlines()
+    assert json.loads(line)["reasons"] == [
+        "binding: a boundary certificate binds to rigsub's boundary schemes, not to a scheme file"
+    ]
