@@ -17,7 +17,7 @@ import pytest
 import rigsub.ui.progress
 from rigsub.cli import main
 from rigsub.cli.common import complete_scheme
-from rigsub.schemes import SCHEMES, scheme_names
+from rigsub.schemes import BOUNDARY, SCHEMES, all_scheme_names, scheme_names
 from rigsub.ui.progress import CostModel, Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, verdict_line
 
@@ -232,17 +232,22 @@ def test_schemes_json_lists_every_scheme_with_its_parameters(capsys: pytest.Capt
     code, out, _ = run(capsys, "schemes", "--json")
     assert code == 0
     listed = json.loads(out)
-    assert [s["name"] for s in listed] == scheme_names()
+    assert [s["name"] for s in listed] == all_scheme_names()  # the boundary schemes too, as in the table
     by_name = {s["name"]: s for s in listed}
+    assert {s["name"] for s in listed if s["kind"] == "interior"} == set(scheme_names())
+    assert by_name["loop-boundary"]["valences"] == {"counts": "k", "minimum": 1, "maximum": 1000, "only": None}
     assert [p["name"] for p in by_name["loop"]["parameters"]] == ["alpha"]
     assert [p["name"] for p in by_name["catmull-clark"]["parameters"]] == ["beta", "gamma"]
     assert by_name["loop-warren"]["parameters"] == []
-    assert by_name["loop"]["valences"] == {"minimum": 3, "maximum": 100000, "only": None}
+    assert by_name["loop"]["valences"] == {"counts": "n", "minimum": 3, "maximum": 100000, "only": None}
     assert by_name["midpoint"]["patches"] is None and by_name["loop"]["patches"] is not None
     root = Path(sys.modules["rigsub"].__file__ or "").parent.parent
     for scheme in listed:
-        assert scheme["summary"] == SCHEMES[scheme["name"]].summary
-        assert (root / scheme["source"]["file"]).is_file(), scheme["source"]
+        assert scheme["summary"] == {**SCHEMES, **BOUNDARY}[scheme["name"]].summary
+        if scheme["kind"] == "interior":
+            assert (root / scheme["source"]["file"]).is_file(), scheme["source"]
+        else:
+            assert scheme["source"]["file"] is None
 
 
 # -- check --store summary ------------------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ from typing import Any
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, complete_scheme, output_file, parse_params
 from rigsub.options import MAX_VALENCE
-from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme, scheme_names
+from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme
 from rigsub.schemes.file import NAMED_RULES, PATCHES
 from rigsub.ui.tables import console, plain_table
 
@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if args.operators:
         return _operators()
     if args.json:
-        print(json.dumps([describe(name) for name in scheme_names()], indent=2))
+        print(json.dumps([describe(name) for name in all_scheme_names()], indent=2))
         return EXIT_OK
     rows = []
     for name in all_scheme_names():
@@ -73,17 +73,29 @@ def run(args: argparse.Namespace) -> int:
 
 
 def describe(name: str) -> dict[str, Any]:
-    """A shipped scheme as the JSON object of ``rigsub schemes --json``: its name and summary, its parameters with
-    their meanings and (valence-dependent) defaults, the valences it accepts, its polynomial pieces and its source
+    """A shipped scheme as the JSON object of ``rigsub schemes --json``: its name, kind (interior or boundary) and
+    summary, its parameters with their meanings and (valence-dependent) defaults, the valences it accepts (n, or k
+    faces at a boundary vertex), its polynomial pieces and its source
     (the Python module, and the shipped scheme file that ``rigsub schemes export NAME`` writes)."""
-    cls = SCHEMES[name]
+    cls = SCHEMES.get(name) or BOUNDARY[name]
+    boundary = name in BOUNDARY
     return {
         "name": name,
+        "kind": "boundary" if boundary else "interior",
         "summary": cls.summary,
         "parameters": [{"name": p.name, "meaning": p.meaning, "default": p.default} for p in cls.parameters],
-        "valences": {"minimum": cls.minimum_valence, "maximum": MAX_VALENCE, "only": cls.valences},
+        "valences": {
+            "counts": "k" if boundary else "n",
+            "minimum": cls.minimum_valence,
+            "maximum": getattr(cls, "maximum_valence", MAX_VALENCE),
+            "only": cls.valences,
+        },
         "patches": cls.patch_layout.template.value if cls.patch_layout is not None else None,
-        "source": {"kind": "shipped", "module": cls.__module__, "file": f"rigsub/schemes/files/{name}.toml"},
+        "source": {
+            "kind": "shipped",
+            "module": cls.__module__,
+            "file": None if boundary else f"rigsub/schemes/files/{name}.toml",  # boundary files are written on export
+        },
     }
 
 
