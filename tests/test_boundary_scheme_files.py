@@ -106,3 +106,13 @@ def test_a_boundary_certificate_bound_to_an_interior_scheme_file_fails_with_the_
     assert json.loads(line)["reasons"] == [
         "binding: a boundary certificate binds to rigsub's boundary schemes, not to a scheme file"
     ]
+
+
+def test_schemes_show_reads_an_exported_boundary_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`schemes show` takes the boundary files `schemes export` writes (it refused them as unknown keys)."""
+    path = tmp_path / "prod.toml"
+    path.write_text(export_scheme("loop-boundary", {"gamma": "3/8"}))
+    capsys.readouterr()
+    assert main(["schemes", "show", str(path)]) == 0
+    out = " ".join(capsys.readouterr().out.split())  # the title may wrap
+    assert "every load-time check passed" in out and "gamma = 3/8" in out and "k = 1..1000" in out

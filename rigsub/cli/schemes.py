@@ -11,8 +11,9 @@ from typing import Any
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_OK, complete_scheme, output_file, parse_params
 from rigsub.options import MAX_VALENCE
-from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme
-from rigsub.schemes.file import NAMED_RULES, PATCHES
+from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme_file
+from rigsub.schemes.boundary import BoundaryScheme
+from rigsub.schemes.file import NAMED_RULES, PATCHES, FileScheme
 from rigsub.ui.tables import console, plain_table
 
 
@@ -130,7 +131,11 @@ def _valences(minimum: int) -> str:
 
 
 def _show(args: argparse.Namespace) -> int:
-    scheme = load_scheme(Path(args.file), parse_params(args.param))
+    loaded = load_scheme_file(Path(args.file), parse_params(args.param))
+    if isinstance(loaded, BoundaryScheme):
+        return _show_boundary(args.file, loaded)
+    assert isinstance(loaded, FileScheme)
+    scheme = loaded
     spec = scheme.spec
     rows = [
         ("name", scheme.label()),
@@ -147,6 +152,18 @@ def _show(args: argparse.Namespace) -> int:
         ("store key", scheme.store_name),
     ]
     console().print(plain_table(f"Scheme file {spec.origin}: every load-time check passed", ("key", "value"), rows))
+    return EXIT_OK
+
+
+def _show_boundary(origin: str, scheme: BoundaryScheme) -> int:
+    """A boundary scheme file's summary: its rule family, its exact weights and the k it accepts."""
+    rows = [
+        ("name", scheme.label()),
+        ("rule family", f"{scheme.name} ({scheme.summary})"),
+        ("weights", "; ".join(f"{p.name} = {scheme.params.get(p.name, p.default)}" for p in scheme.parameters) or "-"),
+        ("valence", f"k = 1..{scheme.maximum_valence} faces at the boundary vertex"),
+    ]
+    console().print(plain_table(f"Boundary scheme file {origin}: every load-time check passed", ("key", "value"), rows))
     return EXIT_OK
 
 
