@@ -22,10 +22,10 @@ from typing import Annotated, Any, Literal
 
 from flint import acb, arb
 
-from rigsub.kernel.codec import MaxItems, Range, Reader, Tree, write
+from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
-from rigsub.kernel.limits import MAX_DEPTH, MAX_PRECISION, MIN_PRECISION
+from rigsub.kernel.limits import MAX_DEPTH, MAX_PRECISION, MIN_PRECISION, SEPARATION_STEPS
 from rigsub.kernel.model import Eigen, Regularity, Versions, affordable_proofs, certificate_json, dumps
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
@@ -271,7 +271,8 @@ class Injectivity:
     """BGZ Thm 4.4: (1) ``nonvanishing`` trees per patch (a leaf: one of f_a, f_c has a strict sign there) and
     ``r0_squared`` below f_a^2 + f_c^2 on the ring; (2) is ``regularity``; (3) is ``tangents``; (4) the point
     ``point`` = y0 outside the image: its orbit exponents in the annulus ``radii`` = (r0, R0) holding Phi(Omega),
-    each separated from every piece."""
+    each separated from every piece (each separation counts SEPARATION_STEPS proof steps against the certificate's
+    budget, kernel.limits.MAX_PROOF_STEPS)."""
 
     preimage: Truth
     nonvanishing: tuple[Tree, ...]
@@ -280,7 +281,7 @@ class Injectivity:
     point: tuple[Fraction, Fraction] | None
     orbit: Annotated[tuple[int, ...], MaxItems(256)]
     radii: tuple[arb, arb] | None
-    separations: tuple[Separation, ...]
+    separations: Annotated[tuple[Separation, ...], ProofSteps(SEPARATION_STEPS)]
 
 
 @dataclass(frozen=True)

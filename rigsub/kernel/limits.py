@@ -47,7 +47,9 @@ MAX_ITEMS = 1_000_000
 MAX_PROOF_STEPS = 500_000
 """Most recorded proof steps of one certificate together, each re-proved by the checker at every precision it tries,
 weighted by its cost: a node of a sign tree (a de Casteljau step) counts 1, a winding piece WINDING_PIECE_STEPS, a
-node of a cone tree (a leaf refines the derivative nets) CONE_NODE_STEPS, all times 1 + precision // STEP_PRECISION
+node of a cone tree (a leaf refines the derivative nets) CONE_NODE_STEPS, a separating line of a boundary
+certificate's injectivity proof (its sub-piece subdivided from the whole piece, up to MAX_DEPTH de Casteljau steps,
+and every control point compared) SEPARATION_STEPS, all times 1 + precision // STEP_PRECISION
 (a step costs more at a higher recorded precision). Genuine certificates use far fewer: Loop n = 3, whose Cor. 4.3
 stays undecided along an edge, about 1500 nodes at depth 6 (doubling with each level); an undecided cone test at
 depth 6 on three cells 16383 nodes."""
@@ -55,6 +57,7 @@ MAX_WITNESSES = 4
 """Most eigenvalues a spectral refutation records (enough to show its condition fails: lambda and three others)."""
 WINDING_PIECE_STEPS = 2
 CONE_NODE_STEPS = 4
+SEPARATION_STEPS = 16
 STEP_PRECISION = 512
 MAX_FILE_BYTES = 256 * 2**20
 """Largest certificate file read (bytes)."""
@@ -94,6 +97,7 @@ __all__ = [
     "MIN_ORDER_BOUND",
     "MIN_PRECISION",
     "ORDER_PER_VALENCE",
+    "SEPARATION_STEPS",
     "STEP_PRECISION",
     "WINDING_PIECE_STEPS",
     "max_order",

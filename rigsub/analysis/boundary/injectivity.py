@@ -32,8 +32,10 @@ from math import factorial
 from flint import arb, fmpq
 
 from rigsub.analysis.boundary.charmap import Bezier, CharacteristicMap, Patch
+from rigsub.analysis.budget import pay
 from rigsub.analysis.signs import SignProof, Witness, prove_sign, subcell
 from rigsub.exact.bernstein import TriBezier, tri_indices
+from rigsub.kernel.limits import SEPARATION_STEPS
 from rigsub.kernel.truth import Truth
 
 
@@ -316,7 +318,8 @@ def prove_image_not_plane(
     control points, whose moduli are <= R0, and so does its mirror D Phi). |T^-m y0| increases with m (0 < lambda
     < 1), so only the m of ``_orbit_range`` can matter; for each of them and every piece and mirror a line with
     <n, b> < <n, T^-m y0> for all control points b (of the piece or of each of its de Casteljau sub-pieces, which
-    together cover it) separates T^-m y0 from the piece. Returns TRUE with every separating line, or UNKNOWN.
+    together cover it) separates T^-m y0 from the piece. Returns TRUE with every separating line, or UNKNOWN (also
+    when the lines would outgrow the proof-step budget: each costs SEPARATION_STEPS, rigsub.analysis.budget).
     """
     if not r0_squared > 0:
         return ImageProof(Truth.UNKNOWN, "no positive lower bound of |Phi| on the ring")
@@ -349,6 +352,14 @@ def prove_image_not_plane(
                     return ImageProof(
                         Truth.UNKNOWN,
                         f"the orbit point T^{-m} y0 is not separated from piece {k} (mirror {flip}) at depth {depth}",
+                        y0,
+                        tuple(orbit),
+                        (r0, r_big),
+                    )
+                if not pay(SEPARATION_STEPS * len(found)):
+                    return ImageProof(
+                        Truth.UNKNOWN,
+                        "the separating lines outgrow the certificate's proof-step budget (kernel.limits)",
                         y0,
                         tuple(orbit),
                         (r0, r_big),

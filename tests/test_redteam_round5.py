@@ -1,0 +1,54 @@
+"""Red team, round 5: attacks on what this session added (the n-gon rule in frequency form, spectral claims on
+Doo-Sabin certificates, the checker split, the precision-weighted proof budget of boundary certificates).
+
+Boundary separations: BGZ Thm 4.4 (4) is proved by separating lines, one per orbit exponent, patch, mirror and de
+Casteljau sub-piece; the checker re-proves each one (its sub-piece subdivided from the whole piece, every control
+point compared). They were not counted against the proof-step budget: loop-boundary k = 3's 114 genuine lines, each
+split into its 4^5 sub-pieces at depth 5 (116736 lines, all valid), were accepted after about two minutes of
+re-proving. The rule: a separation counts SEPARATION_STEPS proof steps, weighted by the recorded precision like every
+other proof step, counted while reading (kernel.codec.ProofSteps), so an oversized covering is malformed input and
+nothing of it is re-proved; the producer pays for its lines from the same budget."""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+from functools import cache
+from typing import Any
+
+from rigsub.analysis.boundary.certify import analyse_rules
+from rigsub.certificate.boundary import build_boundary_certificate
+from rigsub.kernel.limits import MAX_PROOF_STEPS, SEPARATION_STEPS
+from rigsub.schemes.boundary import boundary_scheme
+from tests.forging import accepted, rejected
+
+
+@cache
+def _loop_boundary_3() -> str:
+    scheme = boundary_scheme("loop-boundary", {})
+    return json.dumps(build_boundary_certificate(analyse_rules(scheme.boundary_rules(3)), scheme).to_json())
+
+
+def split_separations(depth: int) -> dict[str, Any]:
+    """loop-boundary k = 3 with every separating line recorded again for each of its piece's 4^depth sub-pieces (the
+    same line separates every sub-piece: its control points are convex combinations of the piece's)."""
+    data = copy.deepcopy(json.loads(_loop_boundary_3()))
+    injectivity = data["characteristic_map"]["injectivity"]
+    injectivity["separations"] = [
+        {**line, "path": list(path)}
+        for line in injectivity["separations"]
+        for path in itertools.product(range(4), repeat=depth)
+    ]
+    return data
+
+
+def test_oversized_separations_are_refused_before_any_is_reproved() -> None:
+    data = split_separations(5)
+    lines = len(data["characteristic_map"]["injectivity"]["separations"])
+    assert lines * SEPARATION_STEPS > MAX_PROOF_STEPS
+    rejected(data, "characteristic_map.injectivity.separations", "proof steps")
+
+
+def test_needless_but_affordable_separations_still_check() -> None:
+    accepted(split_separations(1), "certified")  # negative control: a genuine finer covering within the budget
