@@ -52,3 +52,32 @@ def test_oversized_separations_are_refused_before_any_is_reproved() -> None:
 
 def test_needless_but_affordable_separations_still_check() -> None:
     accepted(split_separations(1), "certified")  # negative control: a genuine finer covering within the budget
+
+
+# -- huge coefficients: the definition's digest ---------------------------------------------------------------------
+# The checker hashes the definition (scheme.sha256) by writing every weight again. Python's int -> str conversion is
+# quadratic in the digits: a forged Doo-Sabin definition whose circulant parts hold 2048 cosines of 19000 digits
+# (74 MiB) spent about 47 s in that conversion alone before any proof. The rule: the codec writes big numbers with
+# FLINT's quasi-linear decimal conversion. Timing-free: Python's int is a tripwire inside the encoder.
+
+
+class IntTripwire(Exception):
+    """Raised when the encoder converts a number through Python's int (quadratic to print)."""
+
+
+def test_the_definition_digest_writes_numbers_without_python_int(monkeypatch: Any) -> None:
+    from flint import arb, fmpq
+
+    from rigsub.kernel import encoding
+    from tests.forging import definition_of, genuine
+
+    definition = definition_of(genuine("doo-sabin", 5))
+    before = definition.sha256()
+
+    def trip(*_: Any) -> Any:
+        raise IntTripwire
+
+    monkeypatch.setattr(encoding, "int", trip, raising=False)
+    assert definition.sha256() == before
+    assert encoding.rational(fmpq(-(10**300) - 1, 3)) == f"{-(10**300) - 1}/3"
+    assert encoding.dyadic(arb(fmpq(-3, 4)).mid()) == "-3*2^-2"

@@ -34,7 +34,7 @@ def read_integer_text(text: str, where: str) -> fmpz:
 def dyadic(x: arf | arb) -> str:
     """An exact binary number as 'M*2^E'."""
     man, exp = x.man_exp()
-    return f"{int(man)}*2^{int(exp)}"
+    return f"{man}*2^{exp}"  # FLINT's decimal conversion: quasi-linear, where Python's int -> str is quadratic
 
 
 _ZERO = "0*2^0"
@@ -133,9 +133,9 @@ def read_complex_ball(data: Any, where: str) -> acb:
 
 
 def rational(q: fmpq) -> str:
-    """'p/q', or 'p' for an integer."""
-    numerator, denominator = int(q.p), int(q.q)
-    return str(numerator) if denominator == 1 else f"{numerator}/{denominator}"
+    """'p/q', or 'p' for an integer (FLINT's canonical form, converted to decimal in quasi-linear time: a definition's
+    SHA-256 writes every weight again, and Python's int -> str is quadratic in the digits)."""
+    return str(q)
 
 
 _RATIONALS: dict[str, fmpq] = {}
