@@ -81,3 +81,43 @@ def test_the_definition_digest_writes_numbers_without_python_int(monkeypatch: An
     assert definition.sha256() == before
     assert encoding.rational(fmpq(-(10**300) - 1, 3)) == f"{-(10**300) - 1}/3"
     assert encoding.dyadic(arb(fmpq(-3, 4)).mid()) == "-3*2^-2"
+
+
+# -- huge coefficients: exact linear algebra ------------------------------------------------------------------------
+# The bound on exact work counted products of degree phi(N), not the size of the numbers multiplied. Doo-Sabin's
+# neighbourhood at radius 6 (36 points per sector) with every row the same rank-one rule of 500-digit weights (all
+# eigenvalues 0 but one: no ball isolates them, so the checker factors the exact characteristic polynomial) ran
+# 145 s before it failed; 2000-digit weights, over 4 minutes (Berkowitz's intermediates grow to 36 x the entries'
+# bits). The rule: an exact step's work also counts the bits its numbers grow to (check.algebra.exact_work), so it
+# answers 'not decided' at once. Timing-free: the exact characteristic polynomial is a tripwire.
+
+
+def rank_one_rows(data: dict[str, Any], size: int, digits: int) -> dict[str, Any]:
+    """Every sector-0 point of a size x size dual neighbourhood gets the row sum_q v_q (0, q) with v symmetric
+    under x <-> y (so S commutes with the reflection), v_q of ``digits`` digits summing to 1."""
+    from fractions import Fraction
+
+    from tests.forging import rehash
+
+    definition = data["scheme"]["definition"]
+    coords = [3 + 6 * k for k in range(size)]
+    definition["radius"] = str(Fraction(coords[-1] + 3, 6))
+    points = [(a, b) for a in coords for b in coords]
+    big = 10**digits
+    raw = {(a, b): Fraction(big + 7 * min(a, b) + 13 * max(a, b), big) for a, b in points}
+    total = sum(raw.values())
+    row = [{"at": list(q), "sector": 0, "weight": str(raw[q] / total)} for q in points]
+    definition["extraordinary"] = [{"point": list(p), "row": row} for p in points]
+    return rehash(data)
+
+
+def test_exact_work_counts_the_size_of_the_numbers(monkeypatch: Any) -> None:
+    from rigsub.check import algebra
+    from tests.forging import genuine
+
+    def trip(*_: Any) -> Any:
+        raise AssertionError("an exact characteristic polynomial of huge numbers was computed")
+
+    monkeypatch.setattr(algebra, "berkowitz", trip)
+    report = rejected(rank_one_rows(genuine("doo-sabin", 5), 6, 500), "bound on exact work")
+    assert "not decided" in " | ".join(report.reasons)

@@ -142,16 +142,33 @@ def common_field(entries: Matrix) -> int:
     return order
 
 
-def exact_work(size: int, order: int, power: int = 4) -> int:
+def exact_work(size: int, order: int, power: int = 4, height: int = 0) -> int:
     """The exact work of a characteristic or matrix polynomial (power 4) or a rank (power 3) of a size x size matrix
-    in Q(zeta_order), in the units of MAX_EXACT_WORK: size^power products of degree phi(order)."""
-    return size**power * max(field_degree(order), 1)
+    in Q(zeta_order) whose entries' coefficients have at most ``height`` bits, in the units of MAX_EXACT_WORK:
+    size^power products of degree phi(order), each of numbers that grow to about size * height bits (its cost
+    counted in HEIGHT_UNIT-bit words: 20000-digit weights would otherwise pass as cheap)."""
+    return size**power * max(field_degree(order), 1) * max(1, size * height // HEIGHT_UNIT)
+
+
+HEIGHT_UNIT = 16
+"""Bits of an intermediate coefficient counted as one unit of a product's cost (``exact_work``; fitted to a 36 x 36
+rational characteristic polynomial of 500-digit weights, about 3 units per 64-bit word)."""
+
+
+def height(entries: Matrix) -> int:
+    """The largest bit height of an entry's coefficients (numerator and common denominator)."""
+    most = 0
+    for line in entries:
+        for x in line:
+            if not x.poly.is_zero():
+                most = max(most, int(x.poly.numer().height_bits()) + int(x.poly.denom().bit_length()))
+    return most
 
 
 def _affordable(entries: Matrix, power: int, what: str) -> int:
     """The field of ``entries``; Undecided when the exact step would cost more than MAX_EXACT_WORK."""
     order = common_field(entries)
-    work = exact_work(len(entries), order, power)
+    work = exact_work(len(entries), order, power, height(entries))
     if work > MAX_EXACT_WORK:
         raise Undecided(
             f"an exact {what} of a {len(entries)} x {len(entries)} block in Q(zeta_{order}) is beyond the checker's "
