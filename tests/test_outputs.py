@@ -42,7 +42,7 @@ def test_a_long_parameter_certifies_writes_its_certificate_and_checks(
     assert len(files) == 1 and len(files[0].name) <= MAX_FILENAME
     capsys.readouterr()
     assert main(["check", str(out)]) == 0
-    assert "1 of 1 certificates check" in capsys.readouterr().out
+    assert "1 of 1 certificate check" in capsys.readouterr().out
 
 
 def test_too_many_digits_say_so(capsys: pytest.CaptureFixture[str]) -> None:

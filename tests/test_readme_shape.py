@@ -58,7 +58,7 @@ def test_the_tuning_example_runs_as_written(
         if argv[0] == "certify":
             assert "certified" in out
         if argv[0] == "check":
-            assert "1 of 1 certificates check" in out
+            assert "1 of 1 certificate check" in out
     assert sorted(p.name for p in tmp_path.glob("*.toml")) == [
         "cc-shape-n5.toml",
         "loop-set-n5.toml",

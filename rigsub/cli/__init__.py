@@ -50,7 +50,8 @@ class _Version(argparse.Action):
     def __call__(self, parser: argparse.ArgumentParser, *args: Any, **kwargs: Any) -> None:
         from rigsub.version import versions
 
-        parser.exit(message=" ".join(f"{k} {v}" for k, v in versions().items()) + "\n")
+        print(" ".join(f"{k} {v}" for k, v in versions().items()))
+        parser.exit()
 
 
 def build_parser(commands: Collection[str] | None = None) -> argparse.ArgumentParser:

@@ -81,7 +81,8 @@ def run(args: argparse.Namespace) -> int:
 
         reports = check_items(items, workers, finished, source)
     failed = sum(not r.ok for r in reports.values())
-    summary = f"checked {len(items)} certificates: {len(items) - failed} ok" + (f", {failed} failed" if failed else "")
+    noun = "certificate" if len(items) == 1 else "certificates"
+    summary = f"checked {len(items)} {noun}: {len(items) - failed} ok" + (f", {failed} failed" if failed else "")
     if args.json:
         return EXIT_OK if failed == 0 else EXIT_REFUTED
     if quiet():
@@ -93,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     every = args.all or verbose() or not args.store
     rows = [_row(item.name, reports[item.name]) for item in items if every or not reports[item.name].ok]
     if rows:
-        caption = f"{len(items) - failed} of {len(items)} certificates check" + (
+        caption = f"{len(items) - failed} of {len(items)} {noun} check" + (
             "" if every else " (only failures listed; --all lists every one)"
         )
         title = "Independent check of certificates" + (f" in {args.store}" if args.store else "")

@@ -338,7 +338,8 @@ def _read_bool(data: Any, where: str) -> bool:
 
 def _read_int(data: Any, where: str) -> int:
     if type(data) is not int:
-        raise SchemaError(f"{where} must be an integer, got {brief(data)}")
+        shown = f"the string {data[:20]!r}" if isinstance(data, str) else brief(data)
+        raise SchemaError(f"{where} must be an integer, got {shown}")
     return data
 
 
