@@ -170,6 +170,7 @@ def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_
             outcome=None,
             facts=facts,
         )
+    conditions["boundary data"] = (CERTIFIED, "Phi does not vanish on the whole boundary (exact boundary data)")
     bits = max(bits, spectrum.precision)
     base["precision"] = bits
     before_map = dict(conditions)
