@@ -392,3 +392,13 @@ def test_a_damaged_store_is_refused_in_one_line_naming_the_row(
     assert main(["report", str(store)]) == 2
     err = capsys.readouterr().err
     assert fragment in err and "damaged" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_quiet_report_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--quiet: the report is one line, its valences per verdict (midpoint n = 3 is refuted: umlauf2000 §5)."""
+    store = tmp_path / "s.db"
+    for name, span in (("loop", "3..6"), ("midpoint", "3..5")):
+        main(["sweep", name, "-n", span, "--store", str(store), "--workers", "1", "--progress", "never", "-q"])
+    capsys.readouterr()
+    assert main(["report", str(store), "-q"]) == 0
+    assert capsys.readouterr().out == f"report of {store}: certified 6, refuted 1\n"

@@ -13,6 +13,7 @@ from rigsub.cli.common import EXIT_OK, EXIT_REFUTED, output_directory
 from rigsub.sweep.report import build_report
 from rigsub.sweep.report_files import write_report
 from rigsub.sweep.store import Store
+from rigsub.ui.output import quiet
 from rigsub.ui.style import FORMATS, formats_from
 from rigsub.ui.tables import console, report_tables
 
@@ -48,6 +49,17 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
+def _summary_line(store: str, report: Any) -> str:
+    """--quiet: one line, the valences per verdict over every scheme and, against a previous store, the changes."""
+    totals: dict[str, int] = {}
+    for summary in report.summaries:
+        for verdict, valences in summary.valences.items():
+            totals[verdict] = totals.get(verdict, 0) + len(valences)
+    counted = ", ".join(f"{verdict} {count}" for verdict, count in sorted(totals.items()) if count) or "no valences"
+    changes = "" if report.changes is None else f"; {report.changes_heading()}"
+    return f"report of {store}: {counted}{changes}"
+
+
 def run(args: argparse.Namespace) -> int:
     """Summarise a store (read-only), compare it with ``--against``, write report.md, report.json and figures with
     ``--out``; exit 1 when a verdict got worse or a stored valence is missing."""
@@ -68,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
         report = write_report(report, out, formats)
     if args.json:
         print(json.dumps(report.to_json()))
+    elif quiet():
+        print(_summary_line(args.store, report))
     else:
         console().print(report_tables(report))
         if out is not None:
