@@ -366,7 +366,7 @@ def test_precision_advice_where_precision_can_help(capsys: pytest.CaptureFixture
 
 def test_the_limits_are_in_the_help() -> None:
     text = " ".join(shell("certify", "--help").stdout.split())
-    for limit in ("32..2048", "up to 2048", "0..16", "<= 100000"):
+    for limit in ("32..2048", "up to 2048", "0..16", "n = 3..100000", "k = 1..1000"):
         assert limit in text, limit
 
 

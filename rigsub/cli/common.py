@@ -284,7 +284,10 @@ def add_scheme_arguments(p: argparse.ArgumentParser, param_help: str | None = No
         "-n",
         required=True,
         metavar="RANGE",
-        help=f"valences: N, A..B, or a list like 3..10,12,20..25 (every valence is >= 3 and <= {MAX_VALENCE})",
+        help=(
+            f"valences: N, A..B, or a list like 3..10,12,20..25 (n = 3..{MAX_VALENCE} at an interior vertex; for a "
+            "boundary scheme k = 1..1000 faces at the boundary vertex)"
+        ),
     )
     p.add_argument(
         "--prec",
