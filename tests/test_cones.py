@@ -210,7 +210,8 @@ def test_far_cells_refine_by_the_regular_mask(name: str) -> None:
     every net point of every descendant cell (to level 4) whose anchor lies beyond it has exactly the regular
     row in a larger exact S; the checker derives the same bound from the certificate by its own code."""
     from rigsub.analysis.cones import _cell_norm, _faithful, _net_points, far_norm, segment_nets
-    from rigsub.check.cones import AXES, RING, Nets, derive_difference_scheme, far_bound, regular_mask
+    from rigsub.check.cones import RING, Nets, derive_difference_scheme, far_bound
+    from rigsub.check.masks import AXES, regular_mask
     from rigsub.kernel.model import read_certificate
     from rigsub.subdivision.differences import difference_schemes
     from rigsub.subdivision.lattice import UNIT

@@ -12,7 +12,7 @@ import copy
 
 import pytest
 
-from rigsub.check import cones
+from rigsub.check import masks
 from tests.forging import Data, accepted, genuine, rejected
 
 
@@ -29,7 +29,7 @@ def test_a_repeated_contraction_is_refused_before_any_norm(midpoint5: Data, monk
     def trip(*_: object) -> object:
         raise AssertionError("a norm was recomputed before the repetition was refused")
 
-    monkeypatch.setattr(cones, "_impulse_norm", trip)
+    monkeypatch.setattr(masks, "impulse_norm", trip)
     rejected(data, "contractions", "twice")
 
 

@@ -20,11 +20,12 @@ from fractions import Fraction
 
 from flint import acb, acb_mat, arb, fmpq, fmpq_mat
 
+from rigsub.check import masks
 from rigsub.check.enclosures import inside
 from rigsub.check.geometry import RING, Cell, Point, in_cell, key_of, split
 from rigsub.check.lattice import CENTRE, Grid, U
-from rigsub.check.neighbourhood import Neighbourhood, exact
-from rigsub.check.operators import operator_for
+from rigsub.check.masks import AXES, Mask, regular_mask
+from rigsub.check.neighbourhood import Neighbourhood
 from rigsub.check.report import CheckFailure
 from rigsub.check.ring import FARTHEST
 from rigsub.check.ring import name as ring_name
@@ -32,12 +33,9 @@ from rigsub.check.ring import ring as ring_at
 from rigsub.kernel.codec import Tree
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.limits import MAX_RING_SCALE
-from rigsub.kernel.model import Cones, Definition, DifferenceScheme, MaskEntry, Net
+from rigsub.kernel.model import Cones, DifferenceScheme, MaskEntry, Net
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import ConeCondition
-
-Mask = dict[Point, fmpq]
-AXES: tuple[Point, Point] = ((1, 0), (0, 1))
 
 
 def _read_mask(entries: tuple[MaskEntry, ...], where: str) -> Mask:
@@ -51,63 +49,6 @@ def _read_mask(entries: tuple[MaskEntry, ...], where: str) -> Mask:
             raise CheckFailure(f"{where} records a zero weight at {entry.index} (a mask lists its nonzero entries)")
         out[entry.index] = entry.weight
     return out
-
-
-def _times_factor(mask: Mask, e: Point) -> Mask:
-    """(1 + z^-e) m(z): entry k is m_k + m_(k+e)."""
-    keys = set(mask) | {(k[0] - e[0], k[1] - e[1]) for k in mask}
-    out = {k: mask.get(k, fmpq(0)) + mask.get((k[0] + e[0], k[1] + e[1]), fmpq(0)) for k in keys}
-    return {k: v for k, v in out.items() if v != 0}
-
-
-def _impulse_norm(mask: Mask, steps: int) -> fmpq:
-    """||S^steps||_inf: refine a unit impulse ``steps`` times and take the largest absolute stencil sum."""
-    values: dict[Point, fmpq] = {(0, 0): fmpq(1)}
-    for _ in range(steps):
-        refined: dict[Point, fmpq] = {}
-        for (jx, jy), c in values.items():
-            for (kx, ky), w in mask.items():
-                target = (2 * jx + kx, 2 * jy + ky)
-                refined[target] = refined.get(target, fmpq(0)) + w * c
-        values = refined
-    modulus = 2**steps
-    sums: dict[Point, fmpq] = {}
-    for (x, y), w in values.items():
-        key = (x % modulus, y % modulus)
-        sums[key] = sums.get(key, fmpq(0)) + abs(w)
-    return max(sums.values())
-
-
-def regular_mask(definition: Definition) -> tuple[Mask, int]:
-    """The mask of the regular stencils, from the operator's own rows at the regular valence; and the lattice offset
-    (half a step for face-centred nets)."""
-    kind = operator_for(definition.operator)
-    grid = Grid(kind.lattice, kind.regular_valence)
-    regular = {
-        name: {key: exact(w, kind.regular_valence, f"scheme.definition.regular.{name}.{key}") for key, w in ws.items()}
-        for name, ws in definition.regular.items()
-    }
-    operator = kind(regular, grid)
-    offset = U // 2 if kind.centre == "face" else 0
-    mask: Mask = {}
-    for gx in (0, 1):
-        for gy in (0, 1):
-            p = (2 * U + gx * U + offset, 2 * U + gy * U + offset)
-            for label, weight in operator.row(grid.canon(0, *p)).items():
-                w = weight.as_rational()
-                if w is None:
-                    raise CheckFailure("the regular stencils are not rational")
-                q = grid.regular_coordinates(label)
-                kx, ky = (p[0] - offset) - 2 * (q[0] - offset), (p[1] - offset) - 2 * (q[1] - offset)
-                mask[(kx // U, ky // U)] = w
-    return mask, offset
-
-
-def _coset_sums(mask: Mask) -> dict[Point, fmpq]:
-    sums = {(a, b): fmpq(0) for a in (0, 1) for b in (0, 1)}
-    for (x, y), w in mask.items():
-        sums[(x % 2, y % 2)] += w
-    return sums
 
 
 def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, required: bool) -> tuple[Mask | None, bool]:
@@ -125,12 +66,12 @@ def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, requir
             raise CheckFailure(f"{where}: without a mask there is no convex or contractive ∇{e}-difference scheme")
         return None, False
     b = _read_mask(data.mask, f"{where}.mask")
-    if _times_factor(b, e) != a:
+    if masks.times_factor(b, e) != a:
         raise CheckFailure(
             f"{where}.mask: the ∇{e}-difference mask does not factor the regular mask: (1 + z^-e) b != a"
         )
     divided = {k: 2 * w for k, w in b.items()}
-    convex = all(w >= 0 for w in divided.values()) and all(s == 1 for s in _coset_sums(divided).values())
+    convex = all(w >= 0 for w in divided.values()) and all(s == 1 for s in masks.coset_sums(divided).values())
     if data.convex != convex:
         raise CheckFailure(
             f"{where}.convex is {str(data.convex).lower()}, but the divided ∇{e}-difference scheme is "
@@ -148,9 +89,9 @@ def derive_difference_scheme(a: Mask, data: DifferenceScheme, where: str, requir
         place = f"{where}.contractions[{i}]"
         f = item.direction
         q = _read_mask(item.mask, f"{place}.mask")
-        if _times_factor(q, f) != divided:
+        if masks.times_factor(q, f) != divided:
             raise CheckFailure(f"a recorded second-difference mask of ∇{e} does not factor 2b ({place})")
-        norm = _impulse_norm(q, item.steps)
+        norm = masks.impulse_norm(q, item.steps)
         if item.norm != norm:
             raise CheckFailure(f"{place}.norm is not ||∇{f}^{item.steps}|| = {norm} of the divided ∇{e}-scheme")
         if not norm < 1:

@@ -272,6 +272,7 @@ class MapStage:
                 raise CheckFailure(f"{where}.bezier holds {len(item.bezier)} coefficients, not {len(mine)}")
             for i, (theirs, own) in enumerate(zip(item.bezier, mine, strict=True)):
                 inside(theirs, own, f"{where}.bezier[{i}]")
+        self.verified.append(pieces.proved_convergent())
         self.verified.append(f"characteristic map recomputed from the checker's own pieces ({len(cells)} patches)")
         return claims
 

@@ -29,8 +29,10 @@ control points, equal the parent piece restricted to each child (the
 two-scale relation of a box spline). The pieces interpolate the limit mask's
 value at each cell's first corner, so by induction over the levels they agree
 with the limit surface at a dense set of dyadic points of every cell: they are
-the limit surface, provided the regular scheme converges so that the limit
-mask gives limit points (the premise of the whole box-spline analysis).
+the limit surface, given that the regular scheme converges so that the limit
+mask gives limit points (the premise of the whole box-spline analysis),
+which is proved first from the regular mask's difference schemes
+(rigsub.check.masks, umlauf2005 Thm 2.3).
 
 Reif's criterion (umlauf2000 Thm 3.1) also presumes the surface is C1 away
 from the extraordinary vertex, which the refinement relation does not give
@@ -52,6 +54,7 @@ from flint import acb, acb_mat, arb, ctx, fmpq, fmpq_mat
 
 from rigsub.check.geometry import local_coordinates
 from rigsub.check.lattice import CENTRE, Grid, Label, U
+from rigsub.check.masks import convergence, regular_mask
 from rigsub.check.neighbourhood import exact
 from rigsub.check.numbers import Num
 from rigsub.check.operators import Operator, Row, operator_for
@@ -401,6 +404,8 @@ class RegularPieces:
                 [CENTRE] + [(k, U, 0) for k in range(g.n)] + ([] if g.triangular else [(k, U, U) for k in range(g.n)])
             )
             self.mask = self._limit_mask(ring, ring, [g.regular_coordinates(label) for label in ring])
+        self._definition = definition
+        self._convergence: str | None = None
         self._cache: dict[Cell, dict[tuple[int, int], Poly]] = {}
         self._verified: set[Cell] = set()
         self._rejected: dict[Cell, str] = {}
@@ -460,7 +465,9 @@ class RegularPieces:
         Guaranteed: the refinement relation holds exactly for the cell's shape
         and every shape it refines into (see ``_verify_refinement``), so the
         basis polynomials are the limit surface's pieces over the cell; and
-        they join C1 with the pieces across every edge (``_verify_joins``).
+        they join C1 with the pieces across every edge (``_verify_joins``); and
+        the regular scheme converges (``proved_convergent``), so the pieces are
+        its limit.
         """
         shape = _shape(cell)
         if len(shape) == 4 and shape != ((0, 0), (U, 0), (U, U), (0, U)):
@@ -473,7 +480,15 @@ class RegularPieces:
             self._verify_refinement(shape)
         if shape not in self._joined:
             self._verify_joins(shape)
+        self.proved_convergent()
         return self._fitted(shape)
+
+    def proved_convergent(self) -> str:
+        """What proves the regular scheme convergent (rigsub.check.masks, umlauf2005 Thm 2.3), the premise of the
+        pieces being its limit (proved once); CheckFailure when it is not proved."""
+        if self._convergence is None:
+            self._convergence = convergence(regular_mask(self._definition)[0])
+        return self._convergence
 
     def _verify_joins(self, shape: Cell) -> None:
         """Exactly: the regular part is C1 across every edge of a cell of this shape. For each edge, the neighbour
