@@ -28,7 +28,8 @@ def add_parser(sub: Any) -> None:
             "Re-derives every claim of each certificate from its exact scheme definition: rebuilds S, computes "
             "every eigenvalue of every block itself (the recorded ones must contain its enclosures), derives "
             "lambda, mu, the class and any refutation, encloses the eigenvector again (Krawczyk), recomputes the "
-            "characteristic map with its own polynomial pieces, and re-proves every recorded sign, winding piece "
+            "characteristic map with its own polynomial pieces (once it has proved the regular scheme converges to "
+            "them), and re-proves every recorded sign, winding piece "
             "and cone. It never trusts a recorded verdict. Then it binds each certificate to rigsub's shipped "
             "rules: a user-defined scheme's rules are those recorded."
         ),
