@@ -203,6 +203,38 @@ class MapStage:
         pieces = self._regular_pieces()
         return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
+    def check_recorded_ring(self) -> None:
+        """The recorded ring is part of the definition, whatever the verdict: it must be 2^k Omega for the smallest k
+        whose refined templates avoid every stated row of the rules the map is proved on (the kept rules' when the
+        definition keeps some, as the producer records it), or Omega when no ring 2^k Omega (k <= MAX_RING_SCALE)
+        does. A certificate without a map (refuted, undecided) is held to it too: a field the checker neither
+        derives nor refuses would let two certificates of one scheme differ."""
+        definition = self.c.scheme.definition
+        if definition.patches is None:
+            return
+        recorded = self._recorded_scale()
+        space = self.kept[0] if self.kept is not None else self.space
+        scale, _ = smallest_scale(space, self._template)
+        expected = 0 if scale is None else scale
+        if recorded != expected:
+            raise CheckFailure(
+                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but these rules' ring is "
+                f"{ring_name(expected)} (the smallest 2^k Omega whose refined control points have regular rows; "
+                "Omega when none has)"
+            )
+
+    def _recorded_scale(self) -> int:
+        """The k of the recorded ring 2^k Omega (CheckFailure when the cells are no such ring)."""
+        definition = self.c.scheme.definition
+        assert definition.patches is not None
+        recorded = scale_of(list(definition.patches.ring_cells), definition.lattice.value)
+        if recorded is None:
+            raise CheckFailure(
+                "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
+                f"2^k Omega (k <= {MAX_RING_SCALE})"
+            )
+        return recorded
+
     def _ring_cells(self) -> list[Cell]:
         """The recorded ring, which must be 2^k Omega for the smallest k whose refined templates avoid every stated
         row (derived here; rigsub.check.ring): only there are the regular pieces the characteristic map."""
@@ -211,12 +243,7 @@ class MapStage:
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
         cells = list(patches.ring_cells)
-        recorded = scale_of(cells, definition.lattice.value)
-        if recorded is None:
-            raise CheckFailure(
-                "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
-                f"2^k Omega (k <= {MAX_RING_SCALE})"
-            )
+        recorded = self._recorded_scale()
         scale, _ = smallest_scale(self.map_space, self._template)
         if recorded != scale:
             spoiler = stated_template_point(self.map_space, self._template, ring(definition.lattice.value, recorded))

@@ -106,6 +106,7 @@ class _Checker:
             certificate, self.blocks, self.parts, self.exact_block, self._exact_part, self.verified
         )
         self.map_stage = MapStage(certificate, self.blocks, self.exact_block, self.space, self.kept, self.verified)
+        self.map_stage.check_recorded_ring()
         self.structure_note = f"S rebuilt exactly ({len(rows)} points of sector 0 and the centre): invariant, affine, "
         self.structure_note += "rotation and reflection symmetric"
 
