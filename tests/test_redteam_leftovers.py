@@ -40,3 +40,108 @@ def test_a_ring_the_rules_do_not_give_is_refused_whatever_the_verdict(name: str)
     rejected(with_ring(genuine(name, 4), cells_of(lattice, 1)), "scheme.definition.patches.ring_cells is 2 Omega")
     rejected(with_ring(genuine(name, 4), recorded[:-1]), "scheme.definition.patches.ring_cells")
     rejected(with_ring(genuine(name, 4), list(reversed(recorded))), "scheme.definition.patches.ring_cells")
+
+
+# -- exact work: Euclid and Yun's square-free factoring -------------------------------------------------------------
+# A component whose ball characteristic polynomial has a multiple root is split by Yun's algorithm (gcds by Euclid)
+# over Q(zeta_N): each monic step inverts a coefficient in Q(zeta_N) (an extended Euclid against Phi_N), so its cost
+# grows like phi(N)^3 and the numbers' bits, and nothing bounded it (a cubic over Q(zeta_101) with 4000-bit
+# coefficients ran 223 s; the red team's 74 MiB definition 47 s). The rule: Euclid and Yun count their exact work
+# (check.algebra.euclid_work) from the degree, the field and the coefficients' bits before any division, and beyond
+# MAX_EXACT_WORK the step is 'not decided'. Timing-free: division is a tripwire.
+
+
+class Tripwire(Exception):
+    """Raised by an exact step that the bound must keep from running."""
+
+
+def _hostile(order: int, bits: int) -> Any:
+    from flint import fmpq_poly
+
+    from rigsub.check.numbers import Num
+
+    return Num(order, fmpq_poly([(2**bits - 1) // (k + 3) for k in range(order - 1)]))
+
+
+def test_yun_beyond_the_exact_work_bound_is_not_decided_before_any_division(monkeypatch: pytest.MonkeyPatch) -> None:
+    """[[a + 1, 1], [-1, a - 1]] has the double eigenvalue a (trace 2a, determinant a^2): the balls cannot isolate
+    it, so the checker factors its exact characteristic polynomial, which the bound refuses at once."""
+    from rigsub.check import algebra, eigen
+    from rigsub.check.numbers import ONE, ZERO
+
+    a = _hostile(101, 4000)
+    block = [[a + ONE, ONE], [ZERO - ONE, a - ONE]]
+
+    def trip(*_: Any) -> Any:
+        raise Tripwire("Euclid ran beyond the bound")
+
+    monkeypatch.setattr(algebra, "divmod_poly", trip)
+    with pytest.raises(algebra.Undecided, match=r"square-free factorisation .* bound on exact work"):
+        eigen.block_roots(
+            [[0, 1]], lambda: eigen.acb_mat([[x.ball() for x in row] for row in block]), lambda _: block, 2
+        )
+    with pytest.raises(algebra.Undecided, match=r"greatest common divisor .* bound on exact work"):
+        algebra.gcd_poly([a * a, ZERO - a - a, ONE], [ZERO - a, ONE])
+
+
+def test_yun_within_the_bound_factors_exactly() -> None:
+    """Negative control: (z - 1/2)^2 (z + 3) and (z - zeta_7)^2 (z - 1) split exactly (hand-derived factors), and
+    Catmull-Clark at n = 6, whose checker factors a quadratic by Yun, still checks."""
+    from flint import fmpq
+
+    from rigsub.check import algebra
+    from rigsub.check.numbers import ONE, ZERO, Num
+
+    half, three = Num.rational(fmpq(1, 2)), Num.rational(3)
+    p = algebra.mul(algebra.mul([ZERO - half, ONE], [ZERO - half, ONE]), [three, ONE])
+    assert algebra.squarefree_factors(p) == [([three, ONE], 1), ([ZERO - half, ONE], 2)]
+    zeta = Num.zeta(7)
+    q = algebra.mul(algebra.mul([ZERO - zeta, ONE], [ZERO - zeta, ONE]), [ZERO - ONE, ONE])
+    assert algebra.squarefree_factors(q) == [([ZERO - ONE, ONE], 1), ([ZERO - zeta, ONE], 2)]
+    accepted(genuine("catmull-clark", 6), "certified")
+
+
+# -- escalation and the proof budget ---------------------------------------------------------------------------------
+# The budget bounded the recorded proof steps at the recorded precision, but the checker re-proves them at every
+# precision it escalates to: a recorded ball tighter than the checker's first enclosures forces escalation, and Loop
+# n = 5 recorded at 128 bits was then re-proved at 192, 384 and 768 bits (4 times its budget; 6-9 times from other
+# precisions). The rule: the steps re-proved over all precisions together stay within MAX_PROOF_STEPS
+# (rigsub.check.run.escalating), else the check stops 'not decided' where it is.
+
+
+def tight_lambda(data: Data, radius_bits: int = 500) -> Data:
+    """spectrum.lambda of Loop n = 5 (3/8 + (sqrt 5 - 1)/16) recorded with radius 2^-radius_bits: true, but only an
+    enclosure at about 2 * radius_bits bits fits inside it."""
+    import mpmath
+    from flint import fmpq
+
+    from tests.forging import ball_exact
+
+    with mpmath.workprec(4 * radius_bits):
+        lam = mpmath.mpf(3) / 8 + (mpmath.sqrt(5) - 1) / 16
+        mid = fmpq(int(mpmath.floor(lam * 2 ** (radius_bits + 60))), 2 ** (radius_bits + 60))
+    data["spectrum"]["lambda"] = ball_exact(mid, fmpq(1, 2**radius_bits))
+    return data
+
+
+def limit_steps(monkeypatch: pytest.MonkeyPatch, limit: int) -> None:
+    import rigsub.check.run as run
+    import rigsub.kernel.codec as codec
+    import rigsub.kernel.model as model
+
+    for module in (codec, model, run):
+        monkeypatch.setattr(module, "MAX_PROOF_STEPS", limit, raising=False)
+
+
+def test_forced_escalation_cannot_multiply_the_proof_budget(monkeypatch: pytest.MonkeyPatch) -> None:
+    from tests.test_proof_budget import recorded_steps
+
+    data = genuine("loop", 5, "all")
+    steps = recorded_steps(data)
+    assert data["precision"] == 128 and steps > 0
+    forced = tight_lambda(genuine("loop", 5, "all"))
+    report = accepted(forced, "certified")  # negative control: with the real budget it is decided at 768 bits
+    assert report.precision == 768
+    limit_steps(monkeypatch, 3 * steps)  # 192 and 384 bits fit (2 x steps); 768 bits (2 x steps more) does not
+    accepted(data, "certified")  # negative control: the genuine certificate needs no escalation
+    rejected(forced, "not decided at 384 bits", "over all precisions")

@@ -19,6 +19,7 @@ from typing import Any
 
 from rigsub.analysis.boundary.certify import analyse_rules
 from rigsub.certificate.boundary import build_boundary_certificate
+from rigsub.check.ring import ring
 from rigsub.kernel.limits import MAX_PROOF_STEPS, SEPARATION_STEPS
 from rigsub.schemes.boundary import boundary_scheme
 from tests.forging import accepted, rejected
@@ -108,6 +109,8 @@ def rank_one_rows(data: dict[str, Any], size: int, digits: int) -> dict[str, Any
     total = sum(raw.values())
     row = [{"at": list(q), "sector": 0, "weight": str(raw[q] / total)} for q in points]
     definition["extraordinary"] = [{"point": list(p), "row": row} for p in points]
+    # the ring these rows give (4 Omega: their reach), as a forger records it (check_recorded_ring)
+    definition["patches"]["ring_cells"] = [[list(q) for q in cell] for cell in ring(definition["lattice"], 2)]
     return rehash(data)
 
 

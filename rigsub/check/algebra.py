@@ -80,8 +80,10 @@ def divmod_poly(a: Poly, b: Poly) -> tuple[Poly, Poly]:
 
 
 def gcd_poly(a: Poly, b: Poly) -> Poly:
-    """The monic greatest common divisor (Euclid); [] only if both are zero."""
+    """The monic greatest common divisor (Euclid); [] only if both are zero; Undecided, before any division, when
+    its exact work (``euclid_work``) exceeds MAX_EXACT_WORK."""
     a, b = trim(a), trim(b)
+    _affordable_euclid(a if len(a) >= len(b) else b, "greatest common divisor", b if len(a) >= len(b) else a)
     while b:
         a, b = b, monic(divmod_poly(a, b)[1])
     return monic(a)
@@ -111,7 +113,9 @@ def root_order(p: Poly, x: Num) -> int:
 
 
 def squarefree_factors(p: Poly) -> list[tuple[Poly, int]]:
-    """Yun's algorithm: monic, square-free, pairwise coprime f_i of positive degree with p = lc * prod f_i^i."""
+    """Yun's algorithm: monic, square-free, pairwise coprime f_i of positive degree with p = lc * prod f_i^i;
+    Undecided, before any gcd, when its exact work (``euclid_work``) exceeds MAX_EXACT_WORK."""
+    _affordable_euclid(p, "square-free factorisation (Yun)")
     p = monic(p)
     if len(p) <= 1:
         return []
@@ -163,6 +167,33 @@ def height(entries: Matrix) -> int:
             if not x.poly.is_zero():
                 most = max(most, int(x.poly.numer().height_bits()) + int(x.poly.denom().bit_length()))
     return most
+
+
+def euclid_work(degree: int, order: int, height: int) -> int:
+    """The exact work of Euclid's algorithm (a gcd, or Yun's square-free factorisation, whose gcds together cost about
+    as much as its first) on polynomials of ``degree`` over Q(zeta_order) whose coefficients have at most ``height``
+    bits, in the units of MAX_EXACT_WORK: about degree^2 products and degree inverses of leading coefficients, an
+    inverse in Q(zeta_N) an extended Euclid against Phi_N of about phi(N)^2 products, each of numbers that grow to
+    about degree * height bits (the subresultants'); counted degree^3 phi(N)^3 products (``exact_work`` at power 3,
+    times phi(N)^2). ``order`` is 1 when every coefficient is rational (then the arithmetic stays in Q)."""
+    return exact_work(degree, order, 3, height) * max(field_degree(order), 1) ** 2
+
+
+def _affordable_euclid(p: Poly, what: str, other: Poly | None = None) -> None:
+    """Undecided when Euclid on ``p`` (and ``other``, of no larger degree) would cost more than MAX_EXACT_WORK; the
+    degree, field and bit height are read off the coefficients, before any arithmetic."""
+    coefficients = [c for c in p + (other or []) if not c.is_zero()]
+    if len(p) <= 2 or not coefficients:
+        return
+    rational = all(c.poly.degree() <= 0 for c in coefficients)
+    order = 1 if rational else common_field([coefficients])
+    degree = len(p) - 1
+    work = euclid_work(degree, order, height([coefficients]))
+    if work > MAX_EXACT_WORK:
+        raise Undecided(
+            f"an exact {what} of degree {degree} over Q(zeta_{order}) is beyond the checker's bound on exact work "
+            f"({work:.1e} > {MAX_EXACT_WORK:.0e})"
+        )
 
 
 def _affordable(entries: Matrix, power: int, what: str) -> int:

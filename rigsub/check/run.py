@@ -16,7 +16,7 @@ from flint import ctx
 from rigsub.check.report import CheckFailure, CheckReport, failure_reason
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import Undecided
-from rigsub.kernel.limits import MAX_CHECK_PRECISION
+from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_PROOF_STEPS, step_cost
 
 GUARD_BITS = 64
 """Bits above the recorded precision the first attempt runs at."""
@@ -84,23 +84,38 @@ def escalating(
     attempt: Callable[[], list[str]],
     precision: int,
     exhausted: Callable[[Undecided, int], list[str] | None] = lambda _err, _bits: None,
+    steps: int = 0,
 ) -> tuple[list[str], int]:
     """Run ``attempt`` at ``precision`` + GUARD_BITS bits, doubling while it raises Undecided, up to
     max(4 * precision, 1024) (at most MAX_CHECK_PRECISION); at the cap ``exhausted`` may accept what is not decided
-    (its verified notes), else the check fails 'not decided'."""
+    (its verified notes), else the check fails 'not decided'.
+
+    Every attempt re-proves the certificate's ``steps`` recorded proof steps (weighted, kernel.limits) at its
+    precision, so the budget bounds them over all precisions together: a further attempt runs only while the steps
+    re-proved so far and its own stay within MAX_PROOF_STEPS (the first always runs: reading bounded it), else the
+    check stops there as at the cap. Hostile input that forces escalation cannot multiply the budget."""
     bits = precision + GUARD_BITS
     cap = min(MAX_CHECK_PRECISION, max(4 * precision, 1024))
+    spent = 0
     while True:
         saved = ctx.prec
         ctx.prec = bits
         try:
             return attempt(), bits
         except Undecided as err:
-            if 2 * bits > cap:
+            spent += steps * step_cost(bits)
+            beyond = spent + steps * step_cost(2 * bits) > MAX_PROOF_STEPS
+            if 2 * bits > cap or beyond:
                 accepted = exhausted(err, bits)
                 if accepted is not None:
                     return accepted, bits
-                raise CheckFailure(f"not decided at {bits} bits: {err}") from None
+                why = (
+                    f" (re-proving the certificate's {steps} proof steps at {2 * bits} bits too would exceed the "
+                    f"budget of {MAX_PROOF_STEPS} proof steps over all precisions)"
+                    if beyond and 2 * bits <= cap
+                    else ""
+                )
+                raise CheckFailure(f"not decided at {bits} bits: {err}{why}") from None
         finally:
             ctx.prec = saved
         bits *= 2

@@ -64,7 +64,7 @@ def check_and_read(
 def _prove(certificate: Certificate, reader: Reader) -> tuple[list[str], int]:
     """The claims of an interior certificate proved (its numbers in the cyclotomic field its reading saw)."""
     checker = _Checker(certificate, field_order(reader.orders, certificate.valence))
-    return escalating(checker.run, certificate.precision)
+    return escalating(checker.run, certificate.precision, steps=reader.proof_steps)
 
 
 class _Checker:

@@ -107,7 +107,7 @@ def _prove(certificate: BoundaryCertificate, reader: Reader) -> tuple[list[str],
             return [f"the spectrum is not decided at {bits} bits either ({err}): inconclusive, as claimed"]
         return None
 
-    return escalating(checker.run, certificate.precision, exhausted)
+    return escalating(checker.run, certificate.precision, exhausted, reader.proof_steps)
 
 
 def _claims_undecided_spectrum(c: BoundaryCertificate) -> bool:
