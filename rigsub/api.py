@@ -229,7 +229,7 @@ def check_bind_and_read(
     certificate is parsed once, by the checker, and the binding reads the checker's parse."""
     report, parsed = check_and_read(certificate)
     if not report.ok or parsed is None:
-        return report, parsed
+        return replace(report, binding=None), parsed  # not bound: the checker's own note is for the checker alone
     try:
         if isinstance(parsed, BoundaryCertificate):
             if scheme is not None:

@@ -145,3 +145,38 @@ def test_forced_escalation_cannot_multiply_the_proof_budget(monkeypatch: pytest.
     limit_steps(monkeypatch, 3 * steps)  # 192 and 384 bits fit (2 x steps); 768 bits (2 x steps more) does not
     accepted(data, "certified")  # negative control: the genuine certificate needs no escalation
     rejected(forced, "not decided at 384 bits", "over all precisions")
+
+
+# -- labels the standalone checker cannot verify ----------------------------------------------------------------------
+# check_certificate and python -m rigsub.check prove the rules the definition states (scheme.sha256 binds them), but
+# cannot know rigsub's scheme library, so scheme.name and scheme.params are labels: a certificate of Loop's rules
+# renamed 'catmull-clark' with made-up params checks. The rule: their reports say so (binding, the JSON, the human
+# output); rigsub check / rigsub.api.check bind the labels and refuse the renamed one.
+
+
+def renamed(data: Data) -> Data:
+    data["scheme"]["name"] = "catmull-clark"
+    data["scheme"]["params"] = {"beta": "1/2"}
+    return data
+
+
+def test_the_standalone_checker_says_the_scheme_labels_are_not_verified(tmp_path: Any, capsys: Any) -> None:
+    import json
+
+    from rigsub.api import check
+    from rigsub.check.__main__ import main
+    from rigsub.check.report import UNBOUND
+
+    data = renamed(genuine("loop", 5))
+    report = accepted(data, "certified")
+    assert report.bound is None and report.binding == UNBOUND
+    assert "scheme.name and scheme.params are labels this checker does not verify" in UNBOUND
+    assert report.to_json()["binding"] == UNBOUND
+    bound = check(data)  # the producer's binding refuses the labels
+    assert not bound.ok and bound.bound is False
+    path = tmp_path / "renamed.json"
+    path.write_text(json.dumps(data))
+    assert main([str(path)]) == 0
+    assert f"note: {UNBOUND}" in capsys.readouterr().out
+    assert main(["--json", str(path)]) == 0
+    assert json.loads(capsys.readouterr().out)["binding"] == UNBOUND

@@ -9,7 +9,7 @@ import os
 import sys
 
 from rigsub.check.files import Unreadable, certificate_paths, read_bounded
-from rigsub.check.report import CheckReport
+from rigsub.check.report import UNBOUND, CheckReport
 from rigsub.check.verify import check_certificate
 
 USAGE = "usage: python -m rigsub.check [--json] FILE_OR_DIR...  (certificates, or directories of *.json)"
@@ -34,7 +34,7 @@ def _check(arguments: list[str]) -> int:
     if not paths or any(a.startswith("-") for a in paths) or "-h" in arguments or "--help" in arguments:
         print(USAGE, file=sys.stderr if paths or not arguments else sys.stdout)
         return 2 if not ({"-h", "--help"} & set(arguments)) else 0
-    failed = 0
+    failed = checked = 0
     for path, skipped in certificate_paths(paths):
         if skipped is None:
             try:
@@ -44,12 +44,15 @@ def _check(arguments: list[str]) -> int:
         else:
             report = CheckReport(False, None, None, None, (f"unreadable: {skipped}",))
         failed += not report.ok
+        checked += report.ok
         if as_json:
             print(json.dumps({"file": str(path), **report.to_json()}), flush=True)
         else:
             status = "ok" if report.ok else "FAILED"
             detail = "; ".join(report.reasons) or f"{report.verdict}, {len(report.verified)} claims re-derived"
             print(f"{status:6} {_printable(str(path))}: {_printable(detail)}", flush=True)
+    if checked and not as_json:
+        print(f"note: {UNBOUND}")
     return 1 if failed else 0
 
 

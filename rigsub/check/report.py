@@ -43,14 +43,23 @@ def failure_reason(err: Exception) -> str:
     return f"checker error (a defect in rigsub's checker; please report it): {type(err).__name__}: {err}"
 
 
+UNBOUND = (
+    "not bound: scheme.name and scheme.params are labels this checker does not verify (it proves the rules the "
+    "definition states; rigsub check binds them to the named scheme)"
+)
+"""The binding note of every report of the standalone checker (check_certificate, python -m rigsub.check)."""
+
+
 @dataclass(frozen=True)
 class CheckReport:
     """ok, the verdict that was re-derived (when ok), the scheme and valence, the reasons of a failure, and what was
     verified; ``seconds`` the time taken and ``precision`` the bits that decided.
 
-    ``bound`` and ``binding`` are filled by the producer's binding (rigsub.api.check), never by the checker: whether
-    the recorded rules are rigsub's own for the shipped scheme they name (True), differ (False; then ok is False),
-    or belong to a user-defined scheme (None), and the note that says so."""
+    ``bound`` and ``binding`` are filled by the producer's binding (rigsub.api.check): whether the recorded rules are
+    rigsub's own for the shipped scheme they name (True), differ (False; then ok is False), or belong to a
+    user-defined scheme (None), and the note that says so. The checker alone cannot know the scheme library: its
+    reports leave ``bound`` None and say in ``binding`` that scheme.name and scheme.params are labels it does not
+    verify (UNBOUND)."""
 
     ok: bool
     verdict: Verdict | None

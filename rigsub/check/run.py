@@ -13,7 +13,7 @@ from typing import Any, Protocol, TypeVar
 
 from flint import ctx
 
-from rigsub.check.report import CheckFailure, CheckReport, failure_reason
+from rigsub.check.report import UNBOUND, CheckFailure, CheckReport, failure_reason
 from rigsub.kernel.codec import Reader
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.limits import MAX_CHECK_PRECISION, MAX_PROOF_STEPS, step_cost
@@ -63,6 +63,7 @@ def run_check(
             time.perf_counter() - start,
             tuple(verified),
             bits,
+            binding=UNBOUND,
             valence_kind=valence_kind,
         )
         return report, certificate
@@ -75,6 +76,7 @@ def run_check(
         None if certificate is None else valence(certificate),
         (reason,),
         time.perf_counter() - start,
+        binding=None if certificate is None else UNBOUND,
         valence_kind=valence_kind,
     )
     return failed, certificate
