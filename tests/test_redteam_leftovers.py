@@ -180,3 +180,110 @@ def test_the_standalone_checker_says_the_scheme_labels_are_not_verified(tmp_path
     assert f"note: {UNBOUND}" in capsys.readouterr().out
     assert main(["--json", str(path)]) == 0
     assert json.loads(capsys.readouterr().out)["binding"] == UNBOUND
+
+
+# -- one definition, one encoding ----------------------------------------------------------------------------------
+# The definition's SHA-256 is that of the values read, written again, so any two spellings of one value hash alike;
+# but values that differ only in form hashed differently: an appended zero cosine, a zero weight, entries in another
+# order, a weight shared by all n sectors written per sector, an exact value with a trailing zero or not reduced
+# modulo Phi_N, a rational in the dict form, a tuning block j written as n - j, an empty optional list. Each was
+# accepted as a second certificate of the same rules. The rule (rigsub.kernel.model.canonical_definition): the text
+# must be what the writer writes for its values, and the values in normal form; else SchemaError naming the canonical
+# form. The producer writes only canonical definitions (every shipped scheme round-trips: the completeness tests).
+
+
+def _loop_centre_row(data: Data) -> list[Data]:
+    return data["scheme"]["definition"]["extraordinary"][0]["row"]  # type: ignore[no-any-return]
+
+
+def _doubled(text: str) -> str:
+    p, _, q = text.partition("/")
+    return f"{2 * int(p)}/{2 * int(q or 1)}"
+
+
+def _edit_loop6_fraction(data: Data) -> None:
+    _loop_centre_row(data)[0]["weight"] = _doubled(_loop_centre_row(data)[0]["weight"])
+
+
+def _edit_loop6_zero_weight(data: Data) -> None:
+    _loop_centre_row(data).append({"at": [6, 6], "sector": None, "weight": "0"})
+
+
+def _edit_loop6_order(data: Data) -> None:
+    _loop_centre_row(data).reverse()
+
+
+def _edit_loop6_per_sector(data: Data) -> None:
+    row = _loop_centre_row(data)
+    shared = row.pop(1)
+    row.extend({"at": shared["at"], "sector": k, "weight": shared["weight"]} for k in range(data["valence"]))
+
+
+def _edit_loop6_rational_as_dict(data: Data) -> None:
+    _loop_centre_row(data)[0]["weight"] = {"order": 1, "coeffs": [_loop_centre_row(data)[0]["weight"]]}
+
+
+def _edit_loop6_empty_circulant(data: Data) -> None:
+    data["scheme"]["definition"]["extraordinary"][0]["circulant"] = []
+
+
+def _edit_loop5_trailing_zero(data: Data) -> None:
+    _loop_centre_row(data)[0]["weight"]["coeffs"].append("0")
+
+
+def _edit_loop5_unreduced(data: Data) -> None:
+    """w + (1 + z + z^2 + z^3 + z^4) = w in Q(zeta_5), with five coefficients."""
+    from flint import fmpq
+
+    weight = _loop_centre_row(data)[0]["weight"]
+    weight["coeffs"] = [str(fmpq(*map(int, (c + "/1").split("/")[:2])) + 1) for c in weight["coeffs"]] + ["1"]
+
+
+def _edit_doo_sabin_zero_cosine(data: Data) -> None:
+    data["scheme"]["definition"]["extraordinary"][0]["circulant"][0]["cosines"].append("0")
+
+
+def _edit_doo_sabin_zero_part(data: Data) -> None:
+    data["scheme"]["definition"]["extraordinary"][0]["circulant"].append({"at": [9, 9], "fixed": "0", "cosines": []})
+
+
+def _edit_doo_sabin_zero_cosines(data: Data) -> None:
+    data["scheme"]["definition"]["extraordinary"][0]["circulant"].append({"at": [9, 9], "fixed": "0", "cosines": ["0"]})
+
+
+def _edit_tuning_conjugate_block(data: Data) -> None:
+    data["scheme"]["definition"]["tuning"][0]["block"] = data["valence"] - 1
+
+
+NON_CANONICAL = [
+    ("loop", 6, _edit_loop6_fraction, "is not canonical: got"),
+    ("loop", 6, _edit_loop6_zero_weight, "is zero: the canonical row omits a zero weight"),
+    ("loop", 6, _edit_loop6_order, "entries are canonical in order"),
+    ("loop", 6, _edit_loop6_per_sector, "same in all 6 sectors"),
+    ("loop", 6, _edit_loop6_rational_as_dict, "is not canonical"),
+    ("loop", 6, _edit_loop6_empty_circulant, "circulant is not canonical"),
+    ("loop", 5, _edit_loop5_trailing_zero, "ends in a zero coefficient"),
+    ("loop", 5, _edit_loop5_unreduced, "reduced modulo the cyclotomic polynomial"),
+    ("doo-sabin", 5, _edit_doo_sabin_zero_cosine, "cosines ends in a zero coefficient"),
+    ("doo-sabin", 5, _edit_doo_sabin_zero_part, "circulant[1] is zero"),
+    ("doo-sabin", 5, _edit_doo_sabin_zero_cosines, "circulant[1] is zero"),
+    ("loop-1/8-to-1/10", 5, _edit_tuning_conjugate_block, "tuning[0].block is 4"),
+]
+
+
+@pytest.mark.parametrize(("name", "n", "edit", "reason"), NON_CANONICAL, ids=[e[2].__name__ for e in NON_CANONICAL])
+def test_a_definition_in_a_non_canonical_form_is_refused(name: str, n: int, edit: Any, reason: str) -> None:
+    from rigsub.check import check_certificate
+
+    data = genuine(name, n)
+    assert check_certificate(data).ok  # negative control: the producer's canonical definition
+    edit(data)
+    rejected(rehash(data), "malformed certificate", "scheme.definition", reason)
+
+
+def test_the_producer_writes_the_canonical_cosines() -> None:
+    """Doo-Sabin with lambda = mu: its n-gon eigenvalue at j = +-1 is the generic one, so the rule's cosine series
+    from_eigenvalues ends in a zero (3/4, 0); the certificate records the canonical (3/4,) and checks."""
+    data = genuine("doo-sabin", 5, **{"lambda": "1/4", "mu": "1/4"})
+    assert data["scheme"]["definition"]["extraordinary"][0]["circulant"][0]["cosines"] == ["3/4"]
+    accepted(data)

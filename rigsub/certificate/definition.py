@@ -42,21 +42,36 @@ def _row_entries(row: Row, n: int) -> tuple[RowEntry, ...]:
     return tuple(entries)
 
 
+def _trimmed(cosines: tuple[fmpq, ...]) -> tuple[fmpq, ...]:
+    """Cosine coefficients without trailing zeros beyond the first (their canonical form: the same rule)."""
+    end = len(cosines)
+    while end > 1 and cosines[end - 1] == 0:
+        end -= 1
+    return cosines[:end]
+
+
 def _stated_rows(rules: Rules, compact: bool) -> tuple[StatedRow, ...]:
-    """The stated rows, circulant parts in frequency form (``compact``: O(d) rationals each) or as their n weights."""
+    """The stated rows in their canonical order (the centre, then by point; rigsub.kernel.model.canonical_definition),
+    circulant parts in frequency form (``compact``: O(d) rationals each, ordered by point) or as their n weights."""
     n = rules.valence
     if not compact:
         rows = rules.stated_rows()
-        return tuple(
+        stated = [
             StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(rows[p], n)) for p, _ in rules.stated
-        )
-    parts: dict[object, list[Circulant]] = {}
-    for part in rules.circulant:
-        parts.setdefault(part.point, []).append(Circulant(part.at, part.rule.fixed, part.rule.cosines))
-    return tuple(
-        StatedRow("centre" if p == CENTER else (p[1], p[2]), _row_entries(dict(row), n), tuple(parts.get(p, ())))
-        for p, row in rules.stated
-    )
+        ]
+    else:
+        parts: dict[object, list[Circulant]] = {}
+        for part in rules.circulant:
+            parts.setdefault(part.point, []).append(Circulant(part.at, part.rule.fixed, _trimmed(part.rule.cosines)))
+        stated = [
+            StatedRow(
+                "centre" if p == CENTER else (p[1], p[2]),
+                _row_entries(dict(row), n),
+                tuple(sorted(parts.get(p, ()), key=lambda c: c.at)),
+            )
+            for p, row in rules.stated
+        ]
+    return tuple(sorted(stated, key=lambda r: (0, 0, 0) if r.point == "centre" else (1, *r.point)))
 
 
 def compact_form(rules: Rules) -> bool:

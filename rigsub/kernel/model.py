@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Annotated, Any, Literal
 
-from flint import acb, arb, fmpq
+from flint import acb, arb, fmpq, fmpz
 
 from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, json_name, omitted_when_empty, write
 from rigsub.kernel.encoding import ExactValue
@@ -499,6 +499,105 @@ def certificate_json(source: str | bytes | dict[str, Any]) -> dict[str, Any]:
     return data
 
 
+def canonical_definition(definition: Definition, data: Any, where: str = "scheme.definition") -> None:
+    """A definition has exactly one encoding, so that one scheme has one SHA-256: SchemaError naming the first
+    non-canonical part and its canonical form. The text must be what the writer writes for the values read (rationals
+    in lowest terms, no spelling variants, empty optional lists omitted), and the values must be in normal form: no
+    zero weight, row entries ordered (the centre, then by point and sector), a point's weight shared by all n sectors
+    written once (sector null), stated rows ordered (the centre, then by point), a row's circulant parts ordered by
+    point and each with a nonzero rational and no trailing zero cosine (but the first), exact values reduced (a rational
+    as 'p/q'; otherwise at most phi(N) coefficients, the last nonzero), tuning blocks j in 1..(n-1)/2 (block j and
+    n - j are one tuning), and the kept rules likewise."""
+    written = write(definition)
+    if written != data:
+        path, got, canonical = _first_difference(data, written, where)
+        raise SchemaError(
+            f"{path} is not canonical: got {brief(got, 60)}, its canonical form is {brief(canonical, 60)}"
+        )
+    n = definition.valence
+    for k, stated in enumerate(definition.extraordinary):
+        here = f"{where}.extraordinary[{k}]"
+        for i, entry in enumerate(stated.row):
+            _canonical_value(entry.weight, f"{here}.row[{i}].weight", nonzero=True)
+        keys = [_entry_key(e) for e in stated.row]
+        if keys != sorted(keys):
+            raise SchemaError(f"{here}.row: entries are canonical in order: the centre, then by point and sector")
+        for point in {e.at for e in stated.row if e.at != "centre" and e.sector is not None}:
+            weights = [e.weight for e in stated.row if e.at == point]
+            if len(weights) == n and all(w == weights[0] for w in weights):
+                raise SchemaError(
+                    f"{here}.row: the weight at {list(point)} is the same in all {n} sectors: its canonical form is "
+                    "one entry with sector null"
+                )
+        places = [part.at for part in stated.circulant]
+        if places != sorted(places):
+            raise SchemaError(f"{here}.circulant: its parts are canonical in order of their points")
+        for i, part in enumerate(stated.circulant):
+            if len(part.cosines) > 1 and part.cosines[-1] == 0:
+                raise SchemaError(
+                    f"{here}.circulant[{i}].cosines ends in a zero coefficient: its canonical form has none at the end "
+                    "(a single '0' when all are zero)"
+                )
+            if part.fixed == 0 and all(c == 0 for c in part.cosines):
+                raise SchemaError(f"{here}.circulant[{i}] is zero: its canonical form is no part at all")
+    points = [_point_key(stated.point) for stated in definition.extraordinary]
+    if points != sorted(points):
+        raise SchemaError(f"{where}.extraordinary: stated rows are canonical in order: the centre, then by point")
+    for name, stencil in definition.regular.items():
+        for key, value in stencil.items():
+            _canonical_value(value, f"{where}.regular.{name}.{key}")
+    for k, item in enumerate(definition.tuning):
+        if not 1 <= item.block <= (n - 1) // 2:
+            raise SchemaError(
+                f"{where}.tuning[{k}].block is {item.block}: a block is canonical as j in 1..{(n - 1) // 2} (block j "
+                "and n - j are one tuning)"
+            )
+        for i, value in enumerate((*item.target, *item.image)):
+            _canonical_value(value, f"{where}.tuning[{k}] coefficient {i}")
+    if definition.keeps is not None:
+        canonical_definition(definition.keeps, data["keeps"], f"{where}.keeps")
+
+
+def _canonical_value(value: ExactValue, where: str, nonzero: bool = False) -> None:
+    """An exact value in normal form (canonical_definition); ``nonzero``: a weight, which is omitted when zero."""
+    coeffs = value.coeffs
+    if nonzero and all(c == 0 for c in coeffs):
+        raise SchemaError(f"{where} is zero: the canonical row omits a zero weight")
+    if value.order == 1 or len(coeffs) <= 1:
+        return
+    if coeffs[-1] == 0:
+        raise SchemaError(f"{where}.coeffs ends in a zero coefficient: its canonical form has none at the end")
+    if len(coeffs) > int(fmpz(value.order).euler_phi()):
+        raise SchemaError(
+            f"{where}.coeffs: {len(coeffs)} coefficients in Q(zeta_{value.order}), whose degree is "
+            f"{int(fmpz(value.order).euler_phi())}: its canonical form is reduced modulo the cyclotomic polynomial"
+        )
+
+
+def _point_key(point: Centred) -> tuple[int, int, int]:
+    return (0, 0, 0) if point == "centre" else (1, *point)
+
+
+def _entry_key(entry: RowEntry) -> tuple[int, int, int, int]:
+    return (*_point_key(entry.at), -1 if entry.sector is None else entry.sector)
+
+
+def _first_difference(data: Any, written: Any, where: str) -> tuple[str, Any, Any]:
+    """The first path where the JSON read differs from the JSON written, with both values there."""
+    if isinstance(data, dict) and isinstance(written, dict):
+        for key in sorted(set(data) | set(written)):
+            if data.get(key, _ABSENT) != written.get(key, _ABSENT):
+                return _first_difference(data.get(key, _ABSENT), written.get(key, _ABSENT), f"{where}.{key}")
+    if isinstance(data, list) and isinstance(written, list) and len(data) == len(written):
+        for i, (a, b) in enumerate(zip(data, written, strict=True)):
+            if a != b:
+                return _first_difference(a, b, f"{where}[{i}]")
+    return where, data, written
+
+
+_ABSENT = "(absent)"
+
+
 def affordable_proofs(reader: Reader, precision: int) -> None:
     """The proof steps a reading counted, each re-proved at ``precision`` bits, are within MAX_PROOF_STEPS
     (kernel.limits.step_cost); SchemaError otherwise. The producer records no more (rigsub.analysis.budget)."""
@@ -527,6 +626,7 @@ def read_certificate(source: str | bytes | dict[str, Any], reader: Reader | None
         raise SchemaError(f"unsupported schema version {version} (this checker reads version {SCHEMA_VERSION})")
     reader = reader or Reader()
     certificate = reader.read(Certificate, data)
+    canonical_definition(certificate.scheme.definition, data["scheme"]["definition"])
     affordable_proofs(reader, certificate.precision)
     try:
         datetime.datetime.fromisoformat(certificate.created)
@@ -593,6 +693,7 @@ __all__ = [
     "WindingPiece",
     "Witness",
     "affordable_proofs",
+    "canonical_definition",
     "certificate_json",
     "dumps",
     "read_certificate",
