@@ -154,8 +154,8 @@ def test_weights_whose_fields_combine_beyond_the_bound_are_refused(
     bounded_fields(monkeypatch, max_order(5))
     data = copy_of(loop5)
     row = data["scheme"]["definition"]["extraordinary"][0]["row"]
-    row.append({"at": [6, 0], "sector": 0, "weight": {"order": p, "coeffs": ["0", "1/1000"]}})
-    row.append({"at": [6, 0], "sector": 1, "weight": {"order": q, "coeffs": ["0", "-1/1000"]}})
+    row.append({"at": [6, 6], "sector": 0, "weight": {"order": p, "coeffs": ["0", "1/1000"]}})
+    row.append({"at": [6, 6], "sector": 1, "weight": {"order": q, "coeffs": ["0", "-1/1000"]}})
     rejected(rehash(data), "scheme.definition.extraordinary[0].row[", "beyond the bound 4096 for valence 5")
 
 

@@ -232,7 +232,7 @@ def test_tampered_frequency_form_is_rejected_naming_the_field(edit: object, frag
 def test_a_circulant_beside_listed_weights_at_its_points_is_rejected() -> None:
     data = genuine("doo-sabin", 7)
     row = data["scheme"]["definition"]["extraordinary"][0]
-    row["row"] = [{"at": [3, 3], "sector": 0, "weight": {"order": 1, "coeffs": ["0"]}}]
+    row["row"] = [{"at": [3, 3], "sector": 0, "weight": "1/8"}]
     row["circulant"][0]["fixed"] = "1/4"
     rehash(data)
     rejected(data, "circulant[0].at", "lists a weight")
@@ -247,8 +247,11 @@ def test_too_many_circulant_parts_are_refused_before_any_work() -> None:
 
 def test_the_sha256_binds_the_frequency_form() -> None:
     data = genuine("doo-sabin", 7)
-    _circulant(data)["cosines"] = ["3/4", "1/4", "0"]  # the same weights, another text: another definition
+    _circulant(data)["cosines"] = ["3/4", "1/8"]  # other weights under the recorded hash
     rejected(data, "SHA-256")
+    data = genuine("doo-sabin", 7)
+    _circulant(data)["cosines"] = ["3/4", "1/4", "0"]  # the same weights, another text: refused as non-canonical
+    rejected(rehash(data), "cosines ends in a zero coefficient")
 
 
 @pytest.mark.parametrize(("lam", "mu"), [("1/4", "1/2"), ("1/2", "1/2"), ("1/3", "3/8")])
@@ -317,8 +320,7 @@ def test_a_rule_naming_frequency_k_holds_from_valence_2k_plus_1() -> None:
 
 def test_a_tuned_definition_with_a_circulant_part_is_refused() -> None:
     data = genuine("doo-sabin", 7)
-    one = {"order": 1, "coeffs": ["1"]}
-    data["scheme"]["definition"]["tuning"] = [{"block": 2, "target": [one], "image": [one]}]
+    data["scheme"]["definition"]["tuning"] = [{"block": 2, "target": ["1"], "image": ["1"]}]
     rehash(data)
     rejected(data, "extraordinary[0].circulant[0]", "tuned definition")
 

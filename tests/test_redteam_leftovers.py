@@ -37,7 +37,7 @@ def test_a_ring_the_rules_do_not_give_is_refused_whatever_the_verdict(name: str)
     lattice = data["scheme"]["definition"]["lattice"]
     recorded = data["scheme"]["definition"]["patches"]["ring_cells"]
     assert recorded == cells_of(lattice, 0)
-    rejected(with_ring(genuine(name, 4), cells_of(lattice, 1)), "scheme.definition.patches.ring_cells is 2 Omega")
+    rejected(with_ring(genuine(name, 4), cells_of(lattice, 1)), "scheme.definition.patches.ring_cells is 2 Omega, but")
     rejected(with_ring(genuine(name, 4), recorded[:-1]), "scheme.definition.patches.ring_cells")
     rejected(with_ring(genuine(name, 4), list(reversed(recorded))), "scheme.definition.patches.ring_cells")
 
@@ -287,3 +287,19 @@ def test_the_producer_writes_the_canonical_cosines() -> None:
     data = genuine("doo-sabin", 5, **{"lambda": "1/4", "mu": "1/4"})
     assert data["scheme"]["definition"]["extraordinary"][0]["circulant"][0]["cosines"] == ["3/4"]
     accepted(data)
+
+
+def test_stated_rows_out_of_their_canonical_order_are_refused() -> None:
+    """Loop with a stated edge row beside the centre's (two stated rows): the producer writes the centre first and
+    the certificate checks; the same rows in the other order are refused."""
+    from rigsub import certify
+    from tests.test_stated_rows import _EdgeRuleLoop
+
+    result = certify(_EdgeRuleLoop(), 5)
+    data = result.certificate
+    assert data is not None
+    rows = data["scheme"]["definition"]["extraordinary"]
+    assert [row["point"] for row in rows] == ["centre", [6, 0]]
+    accepted(data)
+    rows.reverse()
+    rejected(rehash(data), "scheme.definition.extraordinary: stated rows are canonical in order")

@@ -12,6 +12,7 @@ import pytest
 from flint import fmpq
 
 import rigsub
+from rigsub.check.ring import ring as ring_of
 from tests.forging import Data, accepted, ball, genuine, moved, rehash, rejected
 
 
@@ -136,6 +137,9 @@ def test_kept_rules_whose_eigenvector_differs_are_rejected() -> None:
             ],
         }
     )
+    ring = [[list(p) for p in cell] for cell in ring_of(data["scheme"]["definition"]["lattice"], 1)]
+    for definition in (data["scheme"]["definition"], keeps):  # the ring the kept rules' edge row gives: 2 Omega
+        definition["patches"]["ring_cells"] = ring
     rejected(rehash(data), "eigenvector.kept is true, but lambda's eigenvector is not that of scheme.definition.keeps")
 
 

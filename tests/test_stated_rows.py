@@ -71,4 +71,6 @@ def test_without_a_ring_that_avoids_the_stated_rows_the_bezier_methods_are_refus
     r = certify(_EdgeRuleLoop(), 5)
     assert r.proofs is not None and r.proofs.cmap is None
     assert r.verdict != "certified" or r.checks["injectivity"].method == "cone-test"
-    assert check_certificate(r.certificate).ok  # type: ignore[arg-type]
+    report = check_certificate(r.certificate)  # type: ignore[arg-type]
+    assert not report.ok  # the checker derives the ring whatever the proofs: these rules give 2 Omega, not Omega
+    assert "scheme.definition.patches.ring_cells is Omega" in report.reasons[0]

@@ -209,22 +209,12 @@ class MapStage:
         definition keeps some, as the producer records it), or Omega when no ring 2^k Omega (k <= MAX_RING_SCALE)
         does. A certificate without a map (refuted, undecided) is held to it too: a field the checker neither
         derives nor refuses would let two certificates of one scheme differ."""
-        definition = self.c.scheme.definition
-        if definition.patches is None:
-            return
-        recorded = self._recorded_scale()
-        space = self.kept[0] if self.kept is not None else self.space
-        scale, _ = smallest_scale(space, self._template)
-        expected = 0 if scale is None else scale
-        if recorded != expected:
-            raise CheckFailure(
-                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but these rules' ring is "
-                f"{ring_name(expected)} (the smallest 2^k Omega whose refined control points have regular rows; "
-                "Omega when none has)"
-            )
+        if self.c.scheme.definition.patches is not None:
+            self._compare_ring(self.kept[0] if self.kept is not None else self.space, without=0)
 
-    def _recorded_scale(self) -> int:
-        """The k of the recorded ring 2^k Omega (CheckFailure when the cells are no such ring)."""
+    def _compare_ring(self, space: Neighbourhood, without: int | None) -> int | None:
+        """The recorded ring's k, which must be the smallest whose refined templates avoid every stated row of
+        ``space``'s rules, or ``without`` when no ring does (None: there must be one); CheckFailure otherwise."""
         definition = self.c.scheme.definition
         assert definition.patches is not None
         recorded = scale_of(list(definition.patches.ring_cells), definition.lattice.value)
@@ -233,38 +223,37 @@ class MapStage:
                 "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
                 f"2^k Omega (k <= {MAX_RING_SCALE})"
             )
-        return recorded
+        scale, _ = smallest_scale(space, self._template)
+        if recorded == (without if scale is None else scale):
+            return scale
+        spoiler = stated_template_point(space, self._template, ring(definition.lattice.value, recorded))
+        if spoiler is not None:
+            smallest = (
+                f"the smallest ring that avoids them is {ring_name(scale)}"
+                if scale is not None
+                else (f"no ring 2^k Omega with k <= {MAX_RING_SCALE} avoids them")
+            )
+            raise CheckFailure(
+                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
+                f"refined once, {spoiler}, is not beyond the stated rows (its refinement may use one): the Bézier "
+                f"pieces of the regular part are not the characteristic map there ({smallest})"
+            )
+        assert scale is not None
+        raise CheckFailure(
+            f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but the smallest ring whose refined "
+            f"control points have regular rows is {ring_name(scale)}"
+        )
 
     def _ring_cells(self) -> list[Cell]:
         """The recorded ring, which must be 2^k Omega for the smallest k whose refined templates avoid every stated
         row (derived here; rigsub.check.ring): only there are the regular pieces the characteristic map."""
-        definition = self.c.scheme.definition
-        patches = definition.patches
+        patches = self.c.scheme.definition.patches
         if patches is None:
             raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
-        cells = list(patches.ring_cells)
-        recorded = self._recorded_scale()
-        scale, _ = smallest_scale(self.map_space, self._template)
-        if recorded != scale:
-            spoiler = stated_template_point(self.map_space, self._template, ring(definition.lattice.value, recorded))
-            if spoiler is not None:
-                smallest = (
-                    f"the smallest ring that avoids them is {ring_name(scale)}"
-                    if scale is not None
-                    else (f"no ring 2^k Omega with k <= {MAX_RING_SCALE} avoids them")
-                )
-                raise CheckFailure(
-                    f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
-                    f"refined once, {spoiler}, is not beyond the stated rows (its refinement may use one): the Bézier "
-                    f"pieces of the regular part are not the characteristic map there ({smallest})"
-                )
-            assert scale is not None
-            raise CheckFailure(
-                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but the smallest ring whose refined "
-                f"control points have regular rows is {ring_name(scale)}"
-            )
+        scale = self._compare_ring(self.map_space, without=None)
+        assert scale is not None
         self.scale = scale
-        return cells
+        return list(patches.ring_cells)
 
     def _segment(self, char: Any, cells: list[Cell]) -> MapClaims:
         """The normalised segment from the checker's own pieces and eigenvector, compared with the recorded one."""

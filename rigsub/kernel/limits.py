@@ -18,8 +18,8 @@ MAX_EXACT_WORK = 10**9
 """Largest exact work of one check in Q(zeta_N), counted as size^4 phi(N) per characteristic or matrix polynomial of
 a size x size block (Berkowitz: about size^4 products of degree phi(N)) and size^3 phi(N) per rank: the polynomials
 that tuning and kept eigenvectors need are validated against it from the definition before any is computed; any other
-exact step beyond it is 'not decided'. (Loop's block at radius 8 and n = 1000, 36 x 36 in a field of degree 400,
-costs 6.7e8.)"""
+exact step beyond it is 'not decided' (Euclid's gcds and Yun's square-free factoring: check.algebra.euclid_work).
+(Loop's block at radius 8 and n = 1000, 36 x 36 in a field of degree 400, costs 6.7e8.)"""
 MAX_RADIUS = 8
 """Largest neighbourhood radius, in lattice steps."""
 MAX_COSINES = 64
@@ -45,14 +45,14 @@ MAX_TEXT = 10_000
 MAX_ITEMS = 1_000_000
 """Longest list of any kind."""
 MAX_PROOF_STEPS = 500_000
-"""Most recorded proof steps of one certificate together, each re-proved by the checker at every precision it tries,
-weighted by its cost: a node of a sign tree (a de Casteljau step) counts 1, a winding piece WINDING_PIECE_STEPS, a
-node of a cone tree (a leaf refines the derivative nets) CONE_NODE_STEPS, a separating line of a boundary
-certificate's injectivity proof (its sub-piece subdivided from the whole piece, up to MAX_DEPTH de Casteljau steps,
-and every control point compared) SEPARATION_STEPS, all times 1 + precision // STEP_PRECISION
-(a step costs more at a higher recorded precision). Genuine certificates use far fewer: Loop n = 3, whose Cor. 4.3
-stays undecided along an edge, about 1500 nodes at depth 6 (doubling with each level); an undecided cone test at
-depth 6 on three cells 16383 nodes."""
+"""Most recorded proof steps of one certificate together, re-proved by the checker at every precision it tries (the
+steps of all its attempts together stay within this bound: rigsub.check.run.escalating), weighted by its cost: a node of
+a sign tree (a de Casteljau step) counts 1, a winding piece WINDING_PIECE_STEPS, a node of a cone tree (a leaf refines
+the derivative nets) CONE_NODE_STEPS, a separating line of a boundary certificate's injectivity proof (its sub-piece
+subdivided from the whole piece, up to MAX_DEPTH de Casteljau steps, and every control point compared) SEPARATION_STEPS,
+all times 1 + precision // STEP_PRECISION (a step costs more at a higher recorded precision). Genuine certificates use
+far fewer: Loop n = 3, whose Cor. 4.3 stays undecided along an edge, about 1500 nodes at depth 6 (doubling with each
+level); an undecided cone test at depth 6 on three cells 16383 nodes."""
 MAX_WITNESSES = 4
 """Most eigenvalues a spectral refutation records (enough to show its condition fails: lambda and three others)."""
 WINDING_PIECE_STEPS = 2

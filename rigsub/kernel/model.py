@@ -517,16 +517,26 @@ def canonical_definition(definition: Definition, data: Any, where: str = "scheme
     n = definition.valence
     for k, stated in enumerate(definition.extraordinary):
         here = f"{where}.extraordinary[{k}]"
+        shared: set[tuple[int, int, int]] = set()  # points listed once for every sector
+        per_sector: set[tuple[int, int, int]] = set()  # points listed for single sectors
+        seen: set[tuple[int, int, int, int]] = set()
+        for i, entry in enumerate(stated.row):
+            key = _entry_key(entry)
+            point = _point_key(entry.at)
+            if point in shared or key in seen or (entry.sector is None and point in per_sector):
+                raise SchemaError(f"{here}.row[{i}]: the point {_shown(entry)} is listed twice in the row")
+            seen.add(key)
+            (shared if entry.sector is None else per_sector).add(point)
+        keys = [_entry_key(e) for e in stated.row]
         for i, entry in enumerate(stated.row):
             _canonical_value(entry.weight, f"{here}.row[{i}].weight", nonzero=True)
-        keys = [_entry_key(e) for e in stated.row]
         if keys != sorted(keys):
             raise SchemaError(f"{here}.row: entries are canonical in order: the centre, then by point and sector")
-        for point in {e.at for e in stated.row if e.at != "centre" and e.sector is not None}:
-            weights = [e.weight for e in stated.row if e.at == point]
+        for at in {e.at for e in stated.row if e.at != "centre" and e.sector is not None}:
+            weights = [e.weight for e in stated.row if e.at == at]
             if len(weights) == n and all(w == weights[0] for w in weights):
                 raise SchemaError(
-                    f"{here}.row: the weight at {list(point)} is the same in all {n} sectors: its canonical form is "
+                    f"{here}.row: the weight at {list(at)} is the same in all {n} sectors: its canonical form is "
                     "one entry with sector null"
                 )
         places = [part.at for part in stated.circulant]
@@ -544,8 +554,8 @@ def canonical_definition(definition: Definition, data: Any, where: str = "scheme
     if points != sorted(points):
         raise SchemaError(f"{where}.extraordinary: stated rows are canonical in order: the centre, then by point")
     for name, stencil in definition.regular.items():
-        for key, value in stencil.items():
-            _canonical_value(value, f"{where}.regular.{name}.{key}")
+        for label, value in stencil.items():
+            _canonical_value(value, f"{where}.regular.{name}.{label}")
     for k, item in enumerate(definition.tuning):
         if not 1 <= item.block <= (n - 1) // 2:
             raise SchemaError(
@@ -572,6 +582,11 @@ def _canonical_value(value: ExactValue, where: str, nonzero: bool = False) -> No
             f"{where}.coeffs: {len(coeffs)} coefficients in Q(zeta_{value.order}), whose degree is "
             f"{int(fmpz(value.order).euler_phi())}: its canonical form is reduced modulo the cyclotomic polynomial"
         )
+
+
+def _shown(entry: RowEntry) -> str:
+    at = "centre" if entry.at == "centre" else str(list(entry.at))
+    return at if entry.sector is None else f"{at} of sector {entry.sector}"
 
 
 def _point_key(point: Centred) -> tuple[int, int, int]:
