@@ -303,3 +303,35 @@ def test_stated_rows_out_of_their_canonical_order_are_refused() -> None:
     accepted(data)
     rows.reverse()
     rejected(rehash(data), "scheme.definition.extraordinary: stated rows are canonical in order")
+
+
+@pytest.mark.parametrize(
+    ("name", "k", "value"),
+    [
+        ("loop-boundary", 3, {"order": 1, "coeffs": ["1/8"]}),  # a rational in the dict form
+        ("loop-boundary", 3, "2/16"),  # not in lowest terms
+        ("loop-boundary", 5, "trailing"),  # an element of Q(zeta_N) with a trailing zero coefficient
+    ],
+)
+def test_a_boundary_definition_in_a_non_canonical_form_is_refused(name: str, k: int, value: Any) -> None:
+    import copy
+    import json
+
+    from rigsub.check import check_certificate
+    from rigsub.kernel.boundary_model import BoundaryDefinition
+    from rigsub.kernel.codec import Reader
+    from tests.test_redteam_round5 import analyse_rules, boundary_scheme, build_boundary_certificate
+
+    scheme = boundary_scheme(name, {})
+    data = json.loads(json.dumps(build_boundary_certificate(analyse_rules(scheme.boundary_rules(k)), scheme).to_json()))
+    assert check_certificate(copy.deepcopy(data)).ok  # negative control: the producer's canonical definition
+    weights = data["scheme"]["definition"]["weights"]
+    if value == "trailing":
+        key = next(key for key, w in weights.items() if isinstance(w, dict))
+        weights[key]["coeffs"].append("0")
+    else:
+        assert weights["alpha"] == "1/8"
+        weights["alpha"] = value
+    definition = Reader().read(BoundaryDefinition, data["scheme"]["definition"], "scheme.definition")
+    data["scheme"]["sha256"] = definition.sha256()
+    rejected(data, "malformed certificate", "scheme.definition.weights.")

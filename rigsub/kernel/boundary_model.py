@@ -26,7 +26,16 @@ from rigsub.kernel.codec import MaxItems, ProofSteps, Range, Reader, Tree, write
 from rigsub.kernel.encoding import ExactValue
 from rigsub.kernel.errors import SchemaError, brief
 from rigsub.kernel.limits import MAX_DEPTH, MAX_PRECISION, MIN_PRECISION, SEPARATION_STEPS
-from rigsub.kernel.model import Eigen, Regularity, Versions, affordable_proofs, certificate_json, dumps
+from rigsub.kernel.model import (
+    Eigen,
+    Regularity,
+    Versions,
+    affordable_proofs,
+    canonical_text,
+    canonical_value,
+    certificate_json,
+    dumps,
+)
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import (
     BoundaryCondition,
@@ -342,6 +351,7 @@ def read_boundary_certificate(
         raise SchemaError(f"unsupported boundary schema version {brief(version, 20)} (reads {BOUNDARY_SCHEMA_VERSION})")
     reader = reader or Reader()
     certificate = reader.read(BoundaryCertificate, data)
+    _canonical_definition(certificate.scheme.definition, data["scheme"]["definition"])
     affordable_proofs(reader, certificate.precision)
     try:
         datetime.datetime.fromisoformat(certificate.created)
@@ -350,6 +360,16 @@ def read_boundary_certificate(
     if certificate.faces != certificate.scheme.definition.faces:
         raise SchemaError("faces differs from scheme.definition.faces")
     return certificate
+
+
+def _canonical_definition(definition: BoundaryDefinition, data: Any) -> None:
+    """A boundary definition has exactly one encoding (one SHA-256 per scheme): its text is what the writer writes
+    and its weights are exact values in normal form (rigsub.kernel.model.canonical_value); SchemaError otherwise."""
+    where = "scheme.definition"
+    canonical_text(definition, data, where)
+    for group in ("weights", "derived"):
+        for name, value in getattr(definition, group).items():
+            canonical_value(value, f"{where}.{group}.{name}")
 
 
 __all__ = [

@@ -508,12 +508,7 @@ def canonical_definition(definition: Definition, data: Any, where: str = "scheme
     point and each with a nonzero rational and no trailing zero cosine (but the first), exact values reduced (a rational
     as 'p/q'; otherwise at most phi(N) coefficients, the last nonzero), tuning blocks j in 1..(n-1)/2 (block j and
     n - j are one tuning), and the kept rules likewise."""
-    written = write(definition)
-    if written != data:
-        path, got, canonical = _first_difference(data, written, where)
-        raise SchemaError(
-            f"{path} is not canonical: got {brief(got, 60)}, its canonical form is {brief(canonical, 60)}"
-        )
+    canonical_text(definition, data, where)
     n = definition.valence
     for k, stated in enumerate(definition.extraordinary):
         here = f"{where}.extraordinary[{k}]"
@@ -529,7 +524,7 @@ def canonical_definition(definition: Definition, data: Any, where: str = "scheme
             (shared if entry.sector is None else per_sector).add(point)
         keys = [_entry_key(e) for e in stated.row]
         for i, entry in enumerate(stated.row):
-            _canonical_value(entry.weight, f"{here}.row[{i}].weight", nonzero=True)
+            canonical_value(entry.weight, f"{here}.row[{i}].weight", nonzero=True)
         if keys != sorted(keys):
             raise SchemaError(f"{here}.row: entries are canonical in order: the centre, then by point and sector")
         for at in {e.at for e in stated.row if e.at != "centre" and e.sector is not None}:
@@ -555,7 +550,7 @@ def canonical_definition(definition: Definition, data: Any, where: str = "scheme
         raise SchemaError(f"{where}.extraordinary: stated rows are canonical in order: the centre, then by point")
     for name, stencil in definition.regular.items():
         for label, value in stencil.items():
-            _canonical_value(value, f"{where}.regular.{name}.{label}")
+            canonical_value(value, f"{where}.regular.{name}.{label}")
     for k, item in enumerate(definition.tuning):
         if not 1 <= item.block <= (n - 1) // 2:
             raise SchemaError(
@@ -563,13 +558,25 @@ def canonical_definition(definition: Definition, data: Any, where: str = "scheme
                 "and n - j are one tuning)"
             )
         for i, value in enumerate((*item.target, *item.image)):
-            _canonical_value(value, f"{where}.tuning[{k}] coefficient {i}")
+            canonical_value(value, f"{where}.tuning[{k}] coefficient {i}")
     if definition.keeps is not None:
         canonical_definition(definition.keeps, data["keeps"], f"{where}.keeps")
 
 
-def _canonical_value(value: ExactValue, where: str, nonzero: bool = False) -> None:
-    """An exact value in normal form (canonical_definition); ``nonzero``: a weight, which is omitted when zero."""
+def canonical_text(value: Any, data: Any, where: str) -> None:
+    """The JSON ``data`` a value was read from is what the writer writes for it (rationals in lowest terms, no
+    spelling variants, empty optional lists omitted): SchemaError naming the first difference and its canonical form."""
+    written = write(value)
+    if written != data:
+        path, got, canonical = _first_difference(data, written, where)
+        raise SchemaError(
+            f"{path} is not canonical: got {brief(got, 60)}, its canonical form is {brief(canonical, 60)}"
+        )
+
+
+def canonical_value(value: ExactValue, where: str, nonzero: bool = False) -> None:
+    """An exact value in normal form (a rational as 'p/q'; otherwise at most phi(N) coefficients, the last nonzero):
+    SchemaError otherwise; ``nonzero``: a weight, which is omitted when zero."""
     coeffs = value.coeffs
     if nonzero and all(c == 0 for c in coeffs):
         raise SchemaError(f"{where} is zero: the canonical row omits a zero weight")
@@ -709,6 +716,8 @@ __all__ = [
     "Witness",
     "affordable_proofs",
     "canonical_definition",
+    "canonical_text",
+    "canonical_value",
     "certificate_json",
     "dumps",
     "read_certificate",
