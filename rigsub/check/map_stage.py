@@ -203,41 +203,57 @@ class MapStage:
         pieces = self._regular_pieces()
         return [(cell[0][0] + dx, cell[0][1] + dy) for dx, dy in pieces.basis(cell)]
 
-    def _ring_cells(self) -> list[Cell]:
-        """The recorded ring, which must be 2^k Omega for the smallest k whose refined templates avoid every stated
-        row (derived here; rigsub.check.ring): only there are the regular pieces the characteristic map."""
+    def check_recorded_ring(self) -> None:
+        """The recorded ring is part of the definition, whatever the verdict: it must be 2^k Omega for the smallest k
+        whose refined templates avoid every stated row of the rules the map is proved on (the kept rules' when the
+        definition keeps some, as the producer records it), or Omega when no ring 2^k Omega (k <= MAX_RING_SCALE)
+        does. A certificate without a map (refuted, undecided) is held to it too: a field the checker neither
+        derives nor refuses would let two certificates of one scheme differ."""
+        if self.c.scheme.definition.patches is not None:
+            self._compare_ring(self.kept[0] if self.kept is not None else self.space, without=0)
+
+    def _compare_ring(self, space: Neighbourhood, without: int | None) -> int | None:
+        """The recorded ring's k, which must be the smallest whose refined templates avoid every stated row of
+        ``space``'s rules, or ``without`` when no ring does (None: there must be one); CheckFailure otherwise."""
         definition = self.c.scheme.definition
-        patches = definition.patches
-        if patches is None:
-            raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
-        cells = list(patches.ring_cells)
-        recorded = scale_of(cells, definition.lattice.value)
+        assert definition.patches is not None
+        recorded = scale_of(list(definition.patches.ring_cells), definition.lattice.value)
         if recorded is None:
             raise CheckFailure(
                 "scheme.definition.patches.ring_cells: the ring cells are not the segment domain Omega nor a ring "
                 f"2^k Omega (k <= {MAX_RING_SCALE})"
             )
-        scale, _ = smallest_scale(self.map_space, self._template)
-        if recorded != scale:
-            spoiler = stated_template_point(self.map_space, self._template, ring(definition.lattice.value, recorded))
-            if spoiler is not None:
-                smallest = (
-                    f"the smallest ring that avoids them is {ring_name(scale)}"
-                    if scale is not None
-                    else (f"no ring 2^k Omega with k <= {MAX_RING_SCALE} avoids them")
-                )
-                raise CheckFailure(
-                    f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
-                    f"refined once, {spoiler}, is not beyond the stated rows (its refinement may use one): the Bézier "
-                    f"pieces of the regular part are not the characteristic map there ({smallest})"
-                )
-            assert scale is not None
-            raise CheckFailure(
-                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but the smallest ring whose refined "
-                f"control points have regular rows is {ring_name(scale)}"
+        scale, _ = smallest_scale(space, self._template)
+        if recorded == (without if scale is None else scale):
+            return scale
+        spoiler = stated_template_point(space, self._template, ring(definition.lattice.value, recorded))
+        if spoiler is not None:
+            smallest = (
+                f"the smallest ring that avoids them is {ring_name(scale)}"
+                if scale is not None
+                else (f"no ring 2^k Omega with k <= {MAX_RING_SCALE} avoids them")
             )
+            raise CheckFailure(
+                f"scheme.definition.patches.ring_cells is {ring_name(recorded)}: a control point of the ring "
+                f"refined once, {spoiler}, is not beyond the stated rows (its refinement may use one): the Bézier "
+                f"pieces of the regular part are not the characteristic map there ({smallest})"
+            )
+        assert scale is not None
+        raise CheckFailure(
+            f"scheme.definition.patches.ring_cells is {ring_name(recorded)}, but the smallest ring whose refined "
+            f"control points have regular rows is {ring_name(scale)}"
+        )
+
+    def _ring_cells(self) -> list[Cell]:
+        """The recorded ring, which must be 2^k Omega for the smallest k whose refined templates avoid every stated
+        row (derived here; rigsub.check.ring): only there are the regular pieces the characteristic map."""
+        patches = self.c.scheme.definition.patches
+        if patches is None:
+            raise CheckFailure("a certificate with Bézier data needs polynomial pieces (scheme.definition.patches)")
+        scale = self._compare_ring(self.map_space, without=None)
+        assert scale is not None
         self.scale = scale
-        return cells
+        return list(patches.ring_cells)
 
     def _segment(self, char: Any, cells: list[Cell]) -> MapClaims:
         """The normalised segment from the checker's own pieces and eigenvector, compared with the recorded one."""
