@@ -28,6 +28,7 @@ from rigsub.exact.eigen import Eigenvalue, has_jordan_block
 from rigsub.kernel.balls import DEFAULT_PRECISION, MAX_PRECISION, ball_to_json, complex_to_json, precision
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.limits import MAX_WITNESSES
+from rigsub.kernel.listing import listing
 from rigsub.kernel.truth import Truth
 from rigsub.kernel.vocabulary import SpectralCondition, Verdict
 from rigsub.schemes.base import Scheme
@@ -471,9 +472,7 @@ def _subdominant_candidate(decision: _Decision, others: list[_Member]) -> _Membe
         return decision.refute(
             SpectralCondition.DOUBLE, detail, reason, [lam], lambda_ball=lam_ev.ball.real, lambda_blocks=pair
         )
-    decision.holds(
-        "double", f"lambda is simple in blocks {', '.join(map(str, pair))}: double, geometric multiplicity 2"
-    )
+    decision.holds("double", f"lambda is simple in blocks {listing(pair)}: double, geometric multiplicity 2")
     return lam
 
 
@@ -502,7 +501,7 @@ def _strictly_subdominant(decision: _Decision, lam: _Member, rest: list[_Member]
             f"block {m.block} has eigenvalue {describe(m.ev)} with |z| exceeding block 1's {describe(lam_ev)} by "
             f"{show(excess, 3)} (umlauf2000 Lemma 3.2)"
         )
-        reason = f"the subdominant eigenvalue does not come from blocks {', '.join(map(str, pair))}: {detail}"
+        reason = f"the subdominant eigenvalue does not come from blocks {listing(pair)}: {detail}"
         return decision.refute(SpectralCondition.BLOCKS, detail, reason, [lam, *above], **found)
     if same:
         total = 2 + sum(x.copies * x.ev.multiplicity for x in same)
@@ -572,8 +571,8 @@ def _curvature(decision: _Decision, lam: _Member, rest: list[_Member]) -> Spectr
         p_star = "inf"
     pair = decision.pair
     reason = (
-        f"1 > lambda = {describe(lam_ev)} (blocks {', '.join(map(str, pair))}) > mu = {show(mu_ball)}"
-        + (f" (blocks {', '.join(map(str, mu_blocks))})" if mu_blocks else "")
+        f"1 > lambda = {describe(lam_ev)} (blocks {listing(pair)}) > mu = {show(mu_ball)}"
+        + (f" (blocks {listing(mu_blocks)})" if mu_blocks else "")
         + f"; curvature {curvature}"
     )
     return decision.finish(

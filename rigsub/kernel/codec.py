@@ -387,6 +387,14 @@ def write(value: Any) -> Any:
     return fn(value)
 
 
+def _write_str(value: str) -> str:
+    """Text as written; longer than a reader accepts (MAX_TEXT) is refused, so no certificate is written that its
+    checker must reject as malformed."""
+    if len(value) > MAX_TEXT:
+        raise SchemaError(f"a text of {len(value)} characters is longer than a certificate holds ({MAX_TEXT})")
+    return value
+
+
 def _writer_for(cls: type) -> WriteFn:
     """The writer of one runtime type (memoised by ``write``)."""
     if cls is ExactValue:
@@ -408,7 +416,9 @@ def _writer_for(cls: type) -> WriteFn:
         return lambda value: {key: write(value.__dict__[name]) for key, name in names}
     if issubclass(cls, enum.Enum):
         return lambda value: value.value
-    if cls in (bool, int, str, type(None)):
+    if cls is str:
+        return _write_str
+    if cls in (bool, int, type(None)):
         return lambda value: value
     if issubclass(cls, tuple):
         return lambda value: [write(v) for v in value]

@@ -34,6 +34,7 @@ from __future__ import annotations
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
+from rigsub.kernel.listing import listing
 from rigsub.kernel.vocabulary import Shapes
 
 
@@ -67,24 +68,24 @@ def shape_claims(
     mu itself has multiplicity > 0 (empty when every other eigenvalue is 0)."""
     wanted = quadratic_blocks(n)
     held = {b: m for b, m in multiplicities.items() if m > 0}
-    listing = ", ".join(f"{b}: {m}" for b, m in sorted(held.items())) or "none"
-    wanted_text = ", ".join(f"{b}: {m}" for b, m in sorted(wanted.items()))
+    held_text = listing((f"{b}: {m}" for b, m in sorted(held.items())), "none")
+    wanted_text = listing(f"{b}: {m}" for b, m in sorted(wanted.items()))
     if not held:
         why = "every eigenvalue other than 1 and lambda is 0: there is no subsubdominant eigenvalue mu"
         return ShapeClaims(False, False, Shapes.NOT_APPLICABLE, why, why, why)
     if others:
-        blocks = ", ".join(map(str, sorted(others)))
+        blocks = listing(sorted(others))
         why = f"block(s) {blocks} hold an eigenvalue of modulus mu other than mu (Assumption 5.1 fails)"
         return ShapeClaims(False, False, Shapes.NOT_APPLICABLE, why, why, why)
     exact = held == wanted and n > 3
     if n == 3:
         why_6_2 = "at n = 3 blocks 2 and n-2 are blocks n-1 and 1, which Constraint 6.2 excludes: it cannot hold"
     elif exact and not defective:
-        why_6_2 = f"mu has multiplicities {{{listing}}} in blocks 0..n/2, those of the quadratic modes 0, 2, n-2"
+        why_6_2 = f"mu has multiplicities {{{held_text}}} in blocks 0..n/2, those of the quadratic modes 0, 2, n-2"
     elif exact:
         why_6_2 = "mu has the multiplicities of blocks 0, 2, n-2, with a Jordan block"
     else:
-        why_6_2 = f"mu has multiplicities {{{listing}}} in blocks 0..n/2, not {{{wanted_text}}} (blocks 0, 2, n-2)"
+        why_6_2 = f"mu has multiplicities {{{held_text}}} in blocks 0..n/2, not {{{wanted_text}}} (blocks 0, 2, n-2)"
     within = all(m <= wanted.get(b, 0) for b, m in held.items())
     c2 = square and within and not defective
     if c2:
@@ -92,7 +93,7 @@ def shape_claims(
     elif not square:
         why_c2 = "mu != lambda^2 (Thm 5.3)"
     elif not within:
-        outside = ", ".join(str(b) for b, m in sorted(held.items()) if m > wanted.get(b, 0))
+        outside = listing(b for b, m in sorted(held.items()) if m > wanted.get(b, 0))
         why_c2 = f"mu is an eigenvalue of block(s) {outside} beyond blocks 0, 2, n-2 (Remark 5.4)"
     else:
         why_c2 = f"mu has a Jordan block (Thm 5.3 needs {len(held)} eigenfunctions)"
@@ -105,7 +106,7 @@ def shape_claims(
         why_shapes = "mu is the triple eigenvalue of blocks 0, 2, n-2: convex points and saddles (Thm 5.6)"
     else:
         shapes = Shapes.UNGUARANTEED
-        rest = ", ".join(str(b) for b in sorted(held) if b != 0)
+        rest = listing(b for b in sorted(held) if b != 0)
         why_shapes = (
             f"mu is an eigenvalue of blocks 0 and {rest}, not the triple of 0, 2, n-2: Thm 5.6 guarantees neither"
         )
