@@ -73,10 +73,23 @@ def build_parser(commands: Collection[str] | None = None) -> argparse.ArgumentPa
     for name, summary in SUMMARIES.items():
         if commands is None or name in commands:
             importlib.import_module(f"rigsub.cli.{name}").add_parser(sub)
-            add_global_options(sub.choices[name], suppress=True)
+            for command in _with_actions(sub.choices[name]):
+                add_global_options(command, suppress=True)
         else:
             sub.add_parser(name, help=summary)
     return parser
+
+
+def _with_actions(command: argparse.ArgumentParser) -> list[argparse.ArgumentParser]:
+    """A command's parser and those of its actions ('schemes show', 'schemes export'), so that the global options
+    are accepted after any of them."""
+    nested = [
+        parser
+        for action in command._actions
+        if isinstance(action, argparse._SubParsersAction)
+        for parser in action.choices.values()
+    ]
+    return [command, *nested]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

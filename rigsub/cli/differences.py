@@ -10,7 +10,9 @@ from typing import Any
 from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_INCONCLUSIVE, EXIT_OK, add_scheme_choice, scheme_from_args
 from rigsub.subdivision.differences import difference_schemes
+from rigsub.ui.output import quiet
 from rigsub.ui.tables import console, plain_table
+from rigsub.ui.text import for_stream
 
 
 def add_parser(sub: Any) -> None:
@@ -57,6 +59,10 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.json:
         print(json.dumps({"scheme": scheme.label(), "directions": rows}))
+    elif quiet():
+        usable = sum(bool(r["usable"]) for r in rows)
+        line = f"∇-difference schemes of {scheme.label()}: {usable} of {len(rows)} directions usable by the cone test"
+        print(for_stream(line))
     else:
         cells = []
         for row in rows:

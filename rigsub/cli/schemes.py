@@ -14,6 +14,7 @@ from rigsub.options import MAX_VALENCE
 from rigsub.schemes import BOUNDARY, OPERATORS, SCHEMES, all_scheme_names, export_scheme, load_scheme_file
 from rigsub.schemes.boundary import BoundaryScheme
 from rigsub.schemes.file import NAMED_RULES, PATCHES, FileScheme
+from rigsub.ui.output import quiet
 from rigsub.ui.tables import console, plain_table
 
 
@@ -33,8 +34,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--json",
         action="store_true",
-        help="the shipped schemes as one JSON list: name, summary, parameters (name, meaning, default), valences "
-        "(minimum, maximum, only), patches, source",
+        help="JSON only on stdout: the shipped schemes as one JSON list (name, summary, parameters (name, meaning, "
+        "default), valences (minimum, maximum, only), patches, source); with --operators, 'show' or 'export' their "
+        "rows, summary or file as one JSON object",
     )
     actions = p.add_subparsers(dest="action", metavar="ACTION")
     show = actions.add_parser("show", help="read a scheme file (every load-time check) and summarise it")
@@ -48,6 +50,8 @@ def add_parser(sub: Any) -> None:
     )
     export.add_argument("--name", dest="new_name", metavar="NEW", help="the exported scheme's name")
     export.add_argument("--out", metavar="FILE", help="write here instead of standard output")
+    for action in (show, export):  # also after the action: 'rigsub schemes show FILE --json'
+        action.add_argument("--json", action="store_true", default=argparse.SUPPRESS, help="one JSON object")
     p.set_defaults(handler=run)
 
 
@@ -59,17 +63,33 @@ def run(args: argparse.Namespace) -> int:
     if args.action == "show":
         return _show(args)
     if args.operators:
-        return _operators()
+        return _operators(args.json)
+    names = all_scheme_names()
     if args.json:
-        print(json.dumps([describe(name) for name in all_scheme_names()], indent=2))
+        print(json.dumps([describe(name) for name in names], indent=2))
+        return EXIT_OK
+    if quiet():
+        print(f"{len(names)} shipped schemes: {', '.join(names)}")
         return EXIT_OK
     rows = []
-    for name in all_scheme_names():
+    for name in names:
         cls = SCHEMES.get(name) or BOUNDARY[name]
         params = ", ".join(f"{p.name} (default {p.default})" for p in cls.parameters) or "-"
         rows.append((name, params, cls.summary))
     console().print(plain_table("Shipped schemes", ("name", "parameters", "description"), rows))
     print("Scheme files: 'rigsub schemes export NAME' writes one; README, 'Verify your own scheme'.")
+    return EXIT_OK
+
+
+def _print_rows(title: str, columns: tuple[str, ...], rows: list[tuple[str, ...]], as_json: bool, line: str) -> int:
+    """Print a listing as a table, one JSON object (``--json``: its title and one object per row, keyed by the
+    columns) or its one summary ``line`` (``--quiet``)."""
+    if as_json:
+        print(json.dumps({"title": title, "rows": [dict(zip(columns, row, strict=True)) for row in rows]}, indent=2))
+    elif quiet():
+        print(line)
+    else:
+        console().print(plain_table(title, columns, rows))
     return EXIT_OK
 
 
@@ -100,7 +120,7 @@ def describe(name: str) -> dict[str, Any]:
     }
 
 
-def _operators() -> int:
+def _operators(as_json: bool) -> int:
     rows = []
     for name in sorted(OPERATORS):
         op = OPERATORS[name]
@@ -122,8 +142,8 @@ def _operators() -> int:
         *("operator", "lattice / refinement", "centre"),
         *("regular stencils", "extraordinary rules", "radius", "patches"),
     )
-    console().print(plain_table("Refinement operators", columns, rows))
-    return EXIT_OK
+    line = f"{len(rows)} refinement operators: {', '.join(row[0] for row in rows)}"
+    return _print_rows("Refinement operators", columns, rows, as_json, line)
 
 
 def _valences(minimum: int) -> str:
@@ -133,7 +153,7 @@ def _valences(minimum: int) -> str:
 def _show(args: argparse.Namespace) -> int:
     loaded = load_scheme_file(Path(args.file), parse_params(args.param))
     if isinstance(loaded, BoundaryScheme):
-        return _show_boundary(args.file, loaded)
+        return _show_boundary(args.file, loaded, args.json)
     assert isinstance(loaded, FileScheme)
     scheme = loaded
     spec = scheme.spec
@@ -151,11 +171,11 @@ def _show(args: argparse.Namespace) -> int:
         ),
         ("store key", scheme.store_name),
     ]
-    console().print(plain_table(f"Scheme file {spec.origin}: every load-time check passed", ("key", "value"), rows))
-    return EXIT_OK
+    title = f"Scheme file {spec.origin}: every load-time check passed"
+    return _print_rows(title, ("key", "value"), rows, args.json, f"{title} ({scheme.label()})")
 
 
-def _show_boundary(origin: str, scheme: BoundaryScheme) -> int:
+def _show_boundary(origin: str, scheme: BoundaryScheme, as_json: bool) -> int:
     """A boundary scheme file's summary: its rule family, its exact weights and the k it accepts."""
     rows = [
         ("name", scheme.label()),
@@ -163,16 +183,20 @@ def _show_boundary(origin: str, scheme: BoundaryScheme) -> int:
         ("weights", "; ".join(f"{p.name} = {scheme.params.get(p.name, p.default)}" for p in scheme.parameters) or "-"),
         ("valence", f"k = 1..{scheme.maximum_valence} faces at the boundary vertex"),
     ]
-    console().print(plain_table(f"Boundary scheme file {origin}: every load-time check passed", ("key", "value"), rows))
-    return EXIT_OK
+    title = f"Boundary scheme file {origin}: every load-time check passed"
+    return _print_rows(title, ("key", "value"), rows, as_json, f"{title} ({scheme.label()})")
 
 
 def _export(args: argparse.Namespace) -> int:
     text = export_scheme(args.name, parse_params(args.param), args.new_name)
-    if args.out is None:
-        sys.stdout.write(text)
-        return EXIT_OK
-    path = output_file(args.out)
-    path.write_text(text, encoding="utf-8")
-    print(f"wrote {path}")
+    path = None if args.out is None else output_file(args.out)
+    if path is not None:
+        path.write_text(text, encoding="utf-8")
+    if args.json:
+        file = None if path is None else str(path)
+        print(json.dumps({"name": args.new_name or args.name, "file": file, "text": text}))
+    elif path is None:
+        sys.stdout.write(text)  # the file itself: what the command is for, also with --quiet
+    else:
+        print(f"wrote {path}")
     return EXIT_OK
