@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _print_rows(title: str, columns: tuple[str, ...], rows: list[tuple[str, ...]], as_json: bool, line: str) -> int:
+def _print_rows(title: str, columns: Sequence[str], rows: Sequence[Sequence[str]], as_json: bool, line: str) -> int:
     """Print a listing as a table, one JSON object (``--json``: its title and one object per row, keyed by the
     columns) or its one summary ``line`` (``--quiet``)."""
     if as_json:
