@@ -196,7 +196,10 @@ def test_check_with_another_scheme_file_fails_with_the_difference(
     report = json.loads(out)
     assert code == 1 and not report["ok"]
     assert "the recorded rules are not those of" in report["reasons"][0]
-    assert "the stated row of centre differs" in report["reasons"][0]
+    assert (
+        "[extraordinary.vertex] (the extraordinary vertex rule) differs: its weight at the centre"
+        in report["reasons"][0]
+    )
     assert api_check(certificate, scheme=MY_LOOP).bound is True
 
 

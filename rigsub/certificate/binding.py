@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from rigsub.certificate.definition import compact_form, scheme_definition
+from rigsub.certificate.rule_difference import boundary_difference, difference
 from rigsub.kernel.boundary_model import BoundaryCertificate
 from rigsub.kernel.errors import RigsubError
 from rigsub.kernel.model import Certificate, Definition
@@ -44,7 +45,8 @@ def bind_to_scheme(certificate: Certificate) -> Binding:
     except (RigsubError, ValueError) as err:
         return Binding(False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}")
     if definition.sha256() != scheme.sha256:
-        return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}")
+        what = difference(scheme.definition, definition, "rigsub's rules")
+        return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at valence {n}: {what}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at valence {n}")
 
 
@@ -79,7 +81,8 @@ def bind_boundary(certificate: BoundaryCertificate) -> Binding:
     except (RigsubError, ValueError) as err:
         return Binding(False, f"the certificate names '{name}' with parameters rigsub does not accept: {err}")
     if definition.sha256() != scheme.sha256:
-        return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at k = {k}")
+        what = boundary_difference(scheme.definition, definition, "rigsub's rules")
+        return Binding(False, f"the recorded rules are not rigsub's '{chosen.label()}' at k = {k}: {what}")
     return Binding(True, f"the rules are rigsub's '{chosen.label()}' at k = {k}")
 
 
@@ -97,26 +100,10 @@ def bind_to_file(certificate: Certificate, scheme: FileScheme) -> Binding:
     except (RigsubError, ValueError) as err:
         return Binding(False, f"the scheme file {origin} does not take the certificate's parameters: {err}")
     if definition.sha256() != certificate.scheme.sha256:
-        what = difference(certificate.scheme.definition, definition)
+        what = difference(certificate.scheme.definition, definition, "the file")
         label = chosen.label()
         return Binding(False, f"the recorded rules are not those of {origin} ('{label}') at valence {n}: {what}")
     return Binding(True, f"the rules are those of the scheme file {origin} ('{chosen.label()}') at valence {n}")
 
 
-def difference(recorded: Definition, built: Definition) -> str:
-    """What differs between two definitions, in a few words (the first difference found)."""
-    for what in ("name", "operator", "lattice", "centre", "radius", "regular", "tuning", "patches", "keeps"):
-        if getattr(recorded, what) != getattr(built, what):
-            return f"the {what} differs"
-    rows = {row.point: row for row in recorded.extraordinary}
-    for row in built.extraordinary:
-        if row.point not in rows:
-            return f"the file states the row of {row.point}, the certificate does not"
-        if rows.pop(row.point) != row:
-            return f"the stated row of {row.point} differs"
-    if rows:
-        return f"the certificate states the row of {next(iter(rows))}, the file does not"
-    return "their canonical forms differ"
-
-
-__all__ = ["Binding", "bind_to_file", "bind_to_scheme", "difference"]
+__all__ = ["Binding", "bind_boundary", "bind_to_file", "bind_to_scheme"]
