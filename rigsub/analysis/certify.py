@@ -23,7 +23,13 @@ from rigsub.analysis.characteristic import CharacteristicMap, characteristic_map
 from rigsub.analysis.cones import ConeProof, prove_cones
 from rigsub.analysis.exact_map import ExactZero, exact_derivative_zero, exact_jacobian_zero
 from rigsub.analysis.kept import keeps_eigenvector
-from rigsub.analysis.regularity import DerivativeProof, RegularityProof, prove_positive_v_derivative, prove_regular
+from rigsub.analysis.regularity import (
+    DerivativeProof,
+    RegularityProof,
+    prove_positive_v_derivative,
+    prove_regular,
+    v_derivative_may_vanish_at_a_corner,
+)
 from rigsub.analysis.shape import ShapeFacts, shape_facts
 from rigsub.analysis.spectrum import (
     CERTIFIED,
@@ -265,9 +271,13 @@ def _attempt_at(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int
                 checks["regularity"] = Check(INCONCLUSIVE, "-", undecided.reason)
                 return _result(scheme, n, INCONCLUSIVE, undecided.reason, spectrum, bits, depth, proofs, checks, {})
             regular = prove_regular(cmap, depth) if method in ("auto", "all", "winding") else None
-            derivative = prove_positive_v_derivative(cmap, depth) if method in ("auto", "all", "bezier") else None
-            if derivative is not None and derivative.truth is Truth.UNKNOWN:
-                derivative = _structural(derivative, exact_derivative_zero(on, on_spectra, lam, basis))
+            if method in ("auto", "all", "bezier"):
+                stuck = (
+                    exact_derivative_zero(on, on_spectra, lam, basis)
+                    if v_derivative_may_vanish_at_a_corner(cmap)
+                    else None
+                )
+                derivative = prove_positive_v_derivative(cmap, depth) if stuck is None else _structural(stuck)
             winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None
             if regular is not None and regular.truth is Truth.UNKNOWN:
                 zero = exact_jacobian_zero(on, on_spectra, lam, basis)
@@ -438,18 +448,16 @@ def _may_decide(proofs: Proofs) -> bool:
     )
 
 
-def _structural(derivative: DerivativeProof, zero: tuple[int, Point, str] | None) -> DerivativeProof:
-    """An undecided Cor. 4.3 proof, marked as one that no precision or depth decides where a component of x_v is
-    exactly 0 at a corner (``exact_derivative_zero``); unchanged otherwise."""
-    if zero is None:
-        return derivative
+def _structural(zero: tuple[int, Point, str]) -> DerivativeProof:
+    """Cor. 4.3 undecided for good, decided exactly before any sign tree is built: a component of x_v is exactly 0
+    at a corner (``exact_derivative_zero``), where x_v > 0 cannot hold at any precision or depth."""
     patch, point, name = zero
     where = f"({Fraction(point[0], UNIT)}, {Fraction(point[1], UNIT)})"
     reason = (
-        f"Cor. 4.3 cannot apply: {name} = 0 exactly at {where} (patch {patch}) and it needs x_v > 0; more precision "
-        "or depth cannot help (--method winding or cones may)"
+        f"Cor. 4.3 cannot apply: {name} = 0 exactly at {where} (patch {patch}) and it needs x_v > 0 (decided exactly, "
+        "so no sign tree was built); more precision or depth cannot help (--method winding or cones may)"
     )
-    return replace(derivative, reason=reason, escalate=False)
+    return DerivativeProof(Truth.UNKNOWN, (), reason, escalate=False)
 
 
 __all__ = [

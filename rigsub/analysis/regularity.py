@@ -116,6 +116,18 @@ class DerivativeProof:
     """Whether more precision or depth may decide an undecided sign (not where x_v has an exact zero)."""
 
 
+def v_derivative_may_vanish_at_a_corner(cm: CharacteristicMap) -> bool:
+    """Whether a component of x_v is not provably nonzero at some corner of a piece of the normalised segment: only
+    there can it be exactly 0 (rigsub.analysis.exact_map.exact_derivative_zero), so only then is the exact look
+    worth its cost before umlauf2000 Cor. 4.3's sign trees are built. Balls only filter here; nothing is decided."""
+    for patch in cm.patches:
+        for component in patch.components():
+            for value in patch.partials(component)[1].corner_values():
+                if not (value > 0 or value < 0):
+                    return True
+    return False
+
+
 def prove_positive_v_derivative(cm: CharacteristicMap, depth: int) -> DerivativeProof:
     """Certify x_v > 0 componentwise on the normalised segment (then x is regular and injective)."""
     proofs = []
@@ -140,4 +152,11 @@ def prove_positive_v_derivative(cm: CharacteristicMap, depth: int) -> Derivative
     return DerivativeProof(Truth.TRUE, tuple(proofs), "x_v > 0 componentwise on the normalised segment (Cor. 4.3)")
 
 
-__all__ = ["DerivativeProof", "RegularityProof", "jacobian", "prove_positive_v_derivative", "prove_regular"]
+__all__ = [
+    "DerivativeProof",
+    "RegularityProof",
+    "jacobian",
+    "prove_positive_v_derivative",
+    "prove_regular",
+    "v_derivative_may_vanish_at_a_corner",
+]

@@ -100,8 +100,17 @@ def _claim(result: CertifyResult) -> Claim:
     checks = Checks(
         _check(result.checks["spectrum"]), _check(result.checks["regularity"]), _check(result.checks["injectivity"])
     )
-    routes = {name: CheckVerdict(check.verdict) for name, check in result.injectivity_methods.items()}
-    return Claim(Verdict(result.verdict), result.reason, checks, routes)
+    return Claim(Verdict(result.verdict), result.reason, checks, _routes(result))
+
+
+def _routes(result: CertifyResult) -> dict[str, CheckVerdict]:
+    """The injectivity methods the certificate records a proof of, with their verdicts: not Cor. 4.3 when an exact
+    zero of x_v decided it without sign trees (rigsub.analysis.certify; the reason says so, and the checker, which
+    re-derives the routes from the recorded proofs, sees none)."""
+    derivative = None if result.proofs is None else result.proofs.derivative
+    unrecorded = {"cor-4.3"} if derivative is not None and not derivative.proofs else set()
+    methods = result.injectivity_methods.items()
+    return {name: CheckVerdict(check.verdict) for name, check in methods if name not in unrecorded}
 
 
 def _spectrum(result: CertifyResult) -> Spectrum | None:
@@ -190,7 +199,7 @@ def _characteristic_map(result: CertifyResult) -> CharacteristicMap | None:
             r.sign, r.truth, tuple(_tree(p.tree) for p in r.proofs), tuple(_witness(k, w) for k, w in r.witnesses)
         )
     cor = None
-    if proofs.derivative is not None:
+    if proofs.derivative is not None and proofs.derivative.proofs:  # none: decided exactly, without sign trees
         d = proofs.derivative
         cor = Cor43(d.truth, tuple((_tree(px.tree), _tree(py.tree)) for px, py in d.proofs))
     winding = None
