@@ -173,19 +173,21 @@ def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_
     conditions["boundary data"] = (CERTIFIED, "Phi does not vanish on the whole boundary (exact boundary data)")
     bits = max(bits, spectrum.precision)
     base["precision"] = bits
+    with precision(bits):  # the map does not depend on the depth: made once, not once per try of map_stage
+        cm = _characteristic_map(matrix_ext, parts, pair, facts)
+    if isinstance(cm, str):
+        conditions["map"] = (INCONCLUSIVE, cm)
+        return finish(INCONCLUSIVE, cm, outcome=None, facts=facts)
     before_map = dict(conditions)
 
     def map_stage(level: int) -> BoundaryAnalysis:
-        """The map, its proofs and the verdict with sign trees at most ``level`` deep (each try starts from the
-        conditions decided before the map)."""
+        """The map's proofs and the verdict with sign trees at most ``level`` deep (each try starts from the
+        conditions decided before the proofs)."""
+        assert not isinstance(cm, str)
         base["depth"] = level
         conditions.clear()
         conditions.update(before_map)
         with precision(bits):
-            cm = _characteristic_map(matrix_ext, parts, pair, facts)
-            if isinstance(cm, str):
-                conditions["map"] = (INCONCLUSIVE, cm)
-                return finish(INCONCLUSIVE, cm, outcome=None, facts=facts)
             regularity = prove_regular(cm, level)
             conditions["regularity"] = (_verdict(regularity.truth), regularity.reason)
             if regularity.truth is not Truth.TRUE:
