@@ -62,7 +62,7 @@ def store_items(path: str) -> list[Item]:
     which fail the check (a store is verified only when every row is)."""
     items = []
     with Store(path, read_only=True) as store:
-        for row in store.rows():
+        for row in sorted(store.rows(), key=Row.order):  # parameters as exact rationals, valences as integers
             name = f"{row.label()} n={row.valence} ({row.version})"
             if row.certificate is not None:
                 items.append(Item(name, row.certificate, None, row))

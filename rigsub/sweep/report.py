@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.kernel.errors import RigsubError
-from rigsub.sweep.store import Row, Store
+from rigsub.sweep.store import Row, Store, params_order
 from rigsub.sweep.tasks import ERROR
 from rigsub.sweep.values import Ball, Key, Value, gap, readable, stored, warm_ups
 from rigsub.ui.ranges import ranges, ranges_text
@@ -108,11 +108,12 @@ class Summary:
 
 
 def groups(rows: dict[Key, Row]) -> dict[str, list[Row]]:
-    """The rows per scheme label, each in increasing valence, labels sorted."""
+    """The rows per scheme label, each in increasing valence, labels in scheme order with their parameters as exact
+    rationals (rigsub.sweep.store.params_order: alpha=1/10 before alpha=1/3)."""
     out: dict[str, list[Row]] = {}
-    for row in rows.values():
+    for row in sorted(rows.values(), key=Row.order):
         out.setdefault(row.label(), []).append(row)
-    return {label: sorted(members, key=lambda r: r.valence) for label, members in sorted(out.items())}
+    return out
 
 
 def summarise(rows: dict[Key, Row]) -> list[Summary]:
@@ -201,7 +202,7 @@ def compare(now: dict[Key, Row], previous: dict[Key, Row]) -> list[Change]:
     and detail) make one Change."""
     single = []
     keys = {key: (now.get(key) or previous[key]).label() for key in set(now) | set(previous)}
-    for key, label in sorted(keys.items(), key=lambda item: (item[1], item[0][2])):
+    for key, label in sorted(keys.items(), key=lambda item: (item[0][0], params_order(item[0][1]), item[0][2])):
         new, old = now.get(key), previous.get(key)
         if new is None:
             assert old is not None

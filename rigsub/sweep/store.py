@@ -14,6 +14,7 @@ import sqlite3
 import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, fields
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -80,6 +81,11 @@ class Row:
         """(scheme, parameters, valence, rigsub version): what identifies a row (a store holds one row per key)."""
         return (self.scheme, self.params, self.valence, self.version)
 
+    def order(self) -> tuple[str, ParamsOrder, int, str]:
+        """The row's place in every table: by scheme, parameters as exact rationals (``params_order``), valence as an
+        integer, version."""
+        return (self.scheme, params_order(self.params), self.valence, self.version)
+
     def label(self) -> str:
         """The scheme with its parameters, e.g. ``loop(alpha=1/2)``."""
         params = json.loads(self.params)
@@ -103,6 +109,26 @@ def scheme_name(key: str) -> str:
     """The scheme name of a store's scheme key: a shipped scheme's name, or 'NAME@DIGEST' for a scheme file (the
     first 12 hex digits of the SHA-256 of its canonical text, so two files with one name are two keys)."""
     return key.partition("@")[0]
+
+
+ParamsOrder = tuple[tuple[str, tuple[int, Fraction, str]], ...]
+
+
+def params_order(params: str) -> ParamsOrder:
+    """A sort key of canonical parameters (JSON): per name, its value as an exact rational ('1/10' < '1/8' < '1/3'),
+    and a value that is no rational number (a scheme file's expression) after them, by its text.
+
+    >>> sorted(['{"a":"1/3"}', '{"a":"1/10"}', '{"a":"1/8"}', '{"a":"n/8"}'], key=params_order)
+    ['{"a":"1/10"}', '{"a":"1/8"}', '{"a":"1/3"}', '{"a":"n/8"}']
+    """
+    return tuple((name, _value_order(str(value))) for name, value in json.loads(params).items())
+
+
+def _value_order(text: str) -> tuple[int, Fraction, str]:
+    try:
+        return (0, Fraction(text), text)
+    except (ValueError, ZeroDivisionError):
+        return (1, Fraction(0), text)
 
 
 def canonical_params(params: dict[str, str]) -> str:
