@@ -149,3 +149,27 @@ def test_cached_structure_is_not_shared_with_the_caller() -> None:
     rows[0][0] = fmpq(7)
     assert symbol.rows_at(8, 4) == [{0: fmpq(-1, 2)}, {0: fmpq(1, 2)}]  # omega = -1
     assert symbol.rows_at(3, 0) == [{0: fmpq(1, 2)}, {0: fmpq(1, 2)}]
+
+
+def test_affine_charpoly_agrees_with_hessenberg_over_the_field() -> None:
+    """det(zI - A0 - c A1) by interpolation in c (rank(A1) + 1 rational characteristic polynomials, combined by exact
+    rational matrix products) equals the Hessenberg reduction over Q(zeta_N), also for A1 of low rank with many
+    nonzero rows (the degree bound in t is the rank)."""
+    from rigsub.exact.linalg import _hessenberg_charpoly, affine_charpoly
+
+    rng = random.Random(11)
+    for trial in range(8):
+        field = CyclotomicField.of(5 + 2 * trial)
+        c = field.cos2pi(1) + field.zeta(2) * fmpq(1, 3)
+        size = 6
+        a0 = fmpq_mat(size, size, [fmpq(rng.randint(-4, 4), rng.randint(1, 3)) for _ in range(size * size)])
+        u = [fmpq(rng.randint(-2, 2)) for _ in range(size)]
+        v = [fmpq(rng.randint(-2, 2), rng.randint(1, 2)) for _ in range(size)]
+        if trial % 2:  # rank 1: every row nonzero, degree 1 in t
+            a1 = fmpq_mat(size, size, [u[i] * v[j] for i in range(size) for j in range(size)])
+        else:
+            a1 = fmpq_mat(size, size, [fmpq(rng.randint(-1, 1)) for _ in range(size * size)])
+        dense = [[a0[i, j] + c * a1[i, j] for j in range(size)] for i in range(size)]
+        expected = _hessenberg_charpoly(dense)
+        got = affine_charpoly(a0, a1, c)
+        assert [str(x) for x in got.coeffs] == [str(x) for x in expected.coeffs]

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from functools import lru_cache
 from typing import cast
 
-from flint import acb_mat, fmpq, fmpq_mat
+from flint import acb_mat, fmpq, fmpq_mat, fmpq_poly
 
 from rigsub.exact.cyclotomic import Cyclo, Exact, exact_ball, exact_is_zero, simplify
 from rigsub.exact.polynomial import FieldPoly
@@ -287,24 +288,40 @@ def _affine_parts(v: Cyclo, c: Cyclo) -> tuple[fmpq, fmpq] | None:
 
 
 def affine_charpoly(a0: fmpq_mat, a1: fmpq_mat, c: Cyclo) -> FieldPoly:
-    """det(z I - A0 - c A1) exactly: det(z I - A0 - t A1) has degree <= d in t (d = the nonzero rows of A1), so it is
-    the Newton interpolant of the rational characteristic polynomials at t = 0..d, evaluated at t = c (no swell of
-    exact elimination over Q(zeta_N))."""
-    n = a0.nrows()
-    d = sum(1 for i in range(n) if any(a1[i, j] != 0 for j in range(n)))
-    samples = [(a0 + a1 * t).charpoly().coeffs() for t in range(d + 1)]
-    coefficients: list[Exact] = []
-    for k in range(n + 1):
-        table = [fmpq(s[k]) if k < len(s) else fmpq(0) for s in samples]
-        newton = [table[0]]
-        for order in range(1, d + 1):
-            table = [(table[i + 1] - table[i]) / order for i in range(len(table) - 1)]
-            newton.append(table[0])
-        acc: Exact = fmpq(0)
-        for j in range(d, -1, -1):
-            acc = simplify(acc * (c - j) + newton[j])
-        coefficients.append(acc)
+    """det(z I - A0 - c A1) exactly: det(z I - A0 - t A1) has degree <= d = rank(A1) in t, so it is the Newton
+    interpolant of the rational characteristic polynomials at t = 0..d, evaluated at t = c (no swell of exact
+    elimination over Q(zeta_N)). The Newton coefficients (divided differences) and their combination with the
+    basis values prod_{i<j} (c - i) are exact rational matrix products (FLINT), not one field operation each."""
+    n, d = a0.nrows(), a1.rank()
+    samples = fmpq_mat(d + 1, n + 1)
+    for t in range(d + 1):
+        for k, x in enumerate((a0 + a1 * t).charpoly().coeffs()):
+            samples[t, k] = x
+    newton = _divided_differences(d) * samples  # newton[j, k]: the j-th Newton coefficient of z^k's coefficient
+    field = c.field
+    basis = [fmpq_poly([1])]
+    for j in range(1, d + 1):
+        basis.append(field.reduce(basis[-1] * (c.poly - (j - 1))))
+    values = fmpq_mat(d + 1, field.degree)
+    for j, poly in enumerate(basis):
+        for e, x in enumerate(poly.coeffs()):
+            values[j, e] = x
+    combined = newton.transpose() * values  # row k: the coefficient of z^k in the basis 1, zeta, ..., exactly
+    coefficients: list[Exact] = [
+        simplify(Cyclo(field, fmpq_poly([combined[k, e] for e in range(field.degree)]))) for k in range(n + 1)
+    ]
     return FieldPoly(coefficients)
+
+
+def _divided_differences(d: int) -> fmpq_mat:
+    """The (d+1) x (d+1) matrix taking the values f(0..d) to the Newton coefficients Delta^j f(0) / j! of the
+    interpolant in the basis prod_{i<j} (t - i): entry (j, i) = (-1)^(j-i) binom(j, i) / j!."""
+    out = fmpq_mat(d + 1, d + 1)
+    for j in range(d + 1):
+        factorial = math.factorial(j)
+        for i in range(j + 1):
+            out[j, i] = fmpq((-1) ** (j - i) * math.comb(j, i), factorial)
+    return out
 
 
 @lru_cache(maxsize=256)
