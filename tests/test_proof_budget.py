@@ -9,6 +9,7 @@ from typing import Any
 import pytest
 
 import rigsub.analysis.budget as budget
+import rigsub.analysis.certify as producer
 import rigsub.kernel.codec as codec
 import rigsub.kernel.model as model
 from rigsub import certify, check
@@ -32,13 +33,21 @@ def limit_both_sides(monkeypatch: pytest.MonkeyPatch, limit: int) -> None:
         monkeypatch.setattr(module, "MAX_PROOF_STEPS", limit)
 
 
+@pytest.fixture
+def growing_search(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Cor. 4.3's sign trees built without the exact look first: at Loop n = 3, where Y_v = 0 exactly at a corner and
+    along an edge, they double with every level (the search the budget must stop; the producer normally finds the
+    exact zero first and builds none, tests/test_exact_facts_first.py)."""
+    monkeypatch.setattr(producer, "v_derivative_may_vanish_at_a_corner", lambda cmap: False)
+
+
 def test_the_budget_is_the_checkers_limit_at_the_certificates_precision() -> None:
     assert budget.ProofBudget(128).limit == budget.MAX_PROOF_STEPS - budget.ROOT_RESERVE
     assert step_cost(511) == 1 and step_cost(512) == 2 and step_cost(2048) == 5
     assert budget.ProofBudget(2048).limit == budget.MAX_PROOF_STEPS // 5 - budget.ROOT_RESERVE
 
 
-def test_a_growing_sign_search_stops_at_the_budget(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_growing_sign_search_stops_at_the_budget(monkeypatch: pytest.MonkeyPatch, growing_search: None) -> None:
     """Loop n = 3 by Cor. 4.3: Y_v = 0 along an edge, so its sign trees double with every level (510 steps at
     depth 6, 1022 at 7, 8190 at 10). With 1000 steps beyond the reserve the proofs are made at depth 6, the deepest
     that fits, the verdict says why, and the checker, reading with the same limit, accepts the certificate; the
@@ -68,7 +77,7 @@ def test_a_proof_that_needs_more_than_the_budget_is_not_certified(monkeypatch: p
     assert check(cut.certificate).ok
 
 
-def test_a_shallower_proof_that_fits_still_certifies(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_shallower_proof_that_fits_still_certifies(monkeypatch: pytest.MonkeyPatch, growing_search: None) -> None:
     """Loop n = 3 at the default depth 6 records 517 steps, almost all in Cor. 4.3's undecided trees (Y_v = 0 on an
     edge); its Jacobian and winding proofs need no split. With 10 steps the proofs are made at depth 0 and certify
     C1 by those, and the checker accepts the certificate."""
@@ -87,7 +96,7 @@ def test_no_budget_outside_a_certificate() -> None:
 
 
 @pytest.mark.slow
-def test_the_deepest_sign_search_writes_a_certificate_the_checker_reads() -> None:
+def test_the_deepest_sign_search_writes_a_certificate_the_checker_reads(growing_search: None) -> None:
     """Loop n = 3 by Cor. 4.3 at --depth 16 (the most allowed) would record about 524 000 steps (8190 at depth 10,
     doubling per level), more than the checker reads: it is made at depth 15 and the checker accepts it (before
     the budget, the checker refused this certificate)."""

@@ -277,7 +277,10 @@ def _attempt_at(scheme: Scheme, matrix: SubdivisionMatrix, bits: int, depth: int
                     if v_derivative_may_vanish_at_a_corner(cmap)
                     else None
                 )
-                derivative = prove_positive_v_derivative(cmap, depth) if stuck is None else _structural(stuck)
+                derivative = prove_positive_v_derivative(cmap, depth) if stuck is None else _structural(stuck, None)
+                if stuck is None and derivative.truth is Truth.UNKNOWN:
+                    zero_v = exact_derivative_zero(on, on_spectra, lam, basis)
+                    derivative = derivative if zero_v is None else _structural(zero_v, derivative)
             winding = prove_winding(cmap, depth + 4) if method in ("auto", "all", "winding") else None
             if regular is not None and regular.truth is Truth.UNKNOWN:
                 zero = exact_jacobian_zero(on, on_spectra, lam, basis)
@@ -448,16 +451,20 @@ def _may_decide(proofs: Proofs) -> bool:
     )
 
 
-def _structural(zero: tuple[int, Point, str]) -> DerivativeProof:
-    """Cor. 4.3 undecided for good, decided exactly before any sign tree is built: a component of x_v is exactly 0
-    at a corner (``exact_derivative_zero``), where x_v > 0 cannot hold at any precision or depth."""
+def _structural(zero: tuple[int, Point, str], trees: DerivativeProof | None) -> DerivativeProof:
+    """Cor. 4.3 undecided for good: a component of x_v is exactly 0 at a corner (``exact_derivative_zero``), where
+    x_v > 0 cannot hold at any precision or depth. Found before any sign tree was built (``trees`` None: none is), or
+    after undecided ``trees`` (kept, marked as not to escalate)."""
     patch, point, name = zero
     where = f"({Fraction(point[0], UNIT)}, {Fraction(point[1], UNIT)})"
+    found = "decided exactly, so no sign tree was built" if trees is None else "decided exactly"
     reason = (
-        f"Cor. 4.3 cannot apply: {name} = 0 exactly at {where} (patch {patch}) and it needs x_v > 0 (decided exactly, "
-        "so no sign tree was built); more precision or depth cannot help (--method winding or cones may)"
+        f"Cor. 4.3 cannot apply: {name} = 0 exactly at {where} (patch {patch}) and it needs x_v > 0 ({found}); more "
+        "precision or depth cannot help (--method winding or cones may)"
     )
-    return DerivativeProof(Truth.UNKNOWN, (), reason, escalate=False)
+    if trees is None:
+        return DerivativeProof(Truth.UNKNOWN, (), reason, escalate=False)
+    return replace(trees, reason=reason, escalate=False)
 
 
 __all__ = [
