@@ -358,6 +358,20 @@ def loop3_all() -> Data:
 
 
 @pytest.fixture(scope="module")
+def loop3_trees() -> Data:
+    """Loop n = 3 with Cor. 4.3's undecided sign trees recorded: made without the producer's exact look first (which
+    finds Y_v = 0 at a corner and records no tree), so that the checker's replay of undecided leaves is tested."""
+    import rigsub
+    import rigsub.analysis.certify as producer
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(producer, "v_derivative_may_vanish_at_a_corner", lambda cmap: False)
+        certificate = rigsub.certify("loop", 3, method="all").certificate
+    assert certificate is not None
+    return json.loads(json.dumps(certificate))
+
+
+@pytest.fixture(scope="module")
 def folding() -> Data:
     """Refuted: the Jacobian changes sign (two witnesses); Cor. 4.3 fails, the winding number is 1."""
     return genuine("doo-sabin", 3, "all", **{"lambda": "9/10"})
@@ -584,7 +598,7 @@ def test_a_refuted_spectrum_records_nothing_of_a_certified_one(cc5_all: Data) ->
     rejected(data, "claim.routes")
 
 
-def test_the_data_of_undecided_proofs_is_re_derived(loop3_all: Data) -> None:
+def test_the_data_of_undecided_proofs_is_re_derived(loop3_all: Data, loop3_trees: Data) -> None:
     # an inconclusive certificate (the cone test undecided at loop n = 3) is checked as thoroughly as a certified one
     data = genuine("loop", 3, "cones")
     assert data["claim"]["verdict"] == "inconclusive"
@@ -593,11 +607,12 @@ def test_the_data_of_undecided_proofs_is_re_derived(loop3_all: Data) -> None:
     entry["re"] = shifted(entry["re"], "1/10")
     rejected(data, "eigenvector.entries[3]")
     # undecided Cor. 4.3 and cone test of a certified certificate: their leaves are re-derived
-    data = fresh(loop3_all)
+    accepted(fresh(loop3_trees), "certified")
+    data = fresh(loop3_trees)
     assert data["characteristic_map"]["cor_4_3"]["truth"] == "unknown"
     data["characteristic_map"]["cor_4_3"]["trees"][0][1] = "+"
     rejected(data, "characteristic_map.cor_4_3.trees[0][1]: the sign at leaf []")
-    data = fresh(loop3_all)
+    data = fresh(loop3_trees)
     data["characteristic_map"]["cor_4_3"]["trees"][0][1] = "-"
     rejected(data, "characteristic_map.cor_4_3.trees[0][1]: the leaf at [] is '-'")
     data = fresh(loop3_all)
