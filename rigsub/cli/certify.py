@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -16,6 +17,7 @@ from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
 from rigsub.options import DEFAULT_DEPTH, METHODS
 from rigsub.schemes.boundary import BoundaryScheme
+from rigsub.ui.output import quiet
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, MARK, TableRows, directory_note, short, show_results
 
@@ -64,6 +66,31 @@ BOUNDARY_LEGEND = (
 """The legend under the boundary table."""
 
 
+BOUNDARY_SECONDS = (100, 3.0, 3)
+"""A boundary vertex's cost model: k = 100 faces take about 3 s of one core and the cost grows about as k^3 (the exact
+spectrum: characteristic polynomials of blocks of order ~k/2 over Q(zeta_2k) and their roots; measured from k = 100 to
+k = 200, CPU time, rigsub 0.1 on a 2-core AMD EPYC)."""
+SLOW_SECONDS = 20.0
+"""A k expected to take longer than this gets a note on stderr before its work starts."""
+
+
+def expected_seconds(k: int) -> float:
+    """The rough time of one boundary vertex with k faces (``BOUNDARY_SECONDS``): for reading, never for deciding."""
+    base, seconds, power = BOUNDARY_SECONDS
+    return seconds * (k / base) ** power
+
+
+def _duration(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.0f} min"
+
+
+BOUNDARY_TIME = (
+    f"A boundary vertex's exact work grows about as k^3: k = 100 takes about {_duration(expected_seconds(100))}, "
+    f"k = 200 about {_duration(expected_seconds(200))}, k = 500 about {_duration(expected_seconds(500))} and k = 1000 "
+    f"about {_duration(expected_seconds(1000))} of one core (a note on stderr says so before a slow k starts)."
+)
+
+
 def add_method_arguments(p: argparse.ArgumentParser) -> None:
     """--depth and --method (certify and sweep)."""
     p.add_argument(
@@ -92,7 +119,7 @@ def add_parser(sub: Any) -> None:
             "the control net (umlauf2003 Thm 1), the only method for schemes without polynomial pieces (midpoint). "
             "Precision and depth escalate automatically. One certificate file per valence."
         ),
-        epilog="\n".join((EXIT_CODES, "", "The table's columns and marks:", *CERTIFY_LEGEND)),
+        epilog="\n".join((EXIT_CODES, "", BOUNDARY_TIME, "", "The table's columns and marks:", *CERTIFY_LEGEND)),
     )
     add_scheme_arguments(p)
     add_method_arguments(p)
@@ -176,6 +203,13 @@ def run_boundary(
     written: Path | None = None
     with Reporter(len(faces), f"certify {scheme.label()}", args.progress) as reporter:
         for k in faces:
+            if expected_seconds(k) > SLOW_SECONDS and args.progress != "never" and not quiet():
+                print(
+                    f"rigsub: note: k = {k} faces: expect about {_duration(expected_seconds(k))} for this k alone (the "
+                    "exact work grows about as k^3; see 'rigsub certify --help')",
+                    file=sys.stderr,
+                    flush=True,
+                )
             result = analyse_rules(scheme.boundary_rules(k), depth=args.depth, bits=bits, max_bits=top or 1024)
             if out is not None:
                 path = write_boundary_certificate(build_boundary_certificate(result, scheme), out)
