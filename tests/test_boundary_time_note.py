@@ -7,11 +7,14 @@ import pytest
 
 import rigsub.cli.certify as certify_command
 from rigsub.cli import main
+from rigsub.subdivision.lattice import LatticeKind
 
 
 def test_the_cost_model_grows_as_k_cubed() -> None:
     assert certify_command.expected_seconds(200) == pytest.approx(8 * certify_command.expected_seconds(100))
     assert "k = 200 about 24 s" in certify_command.BOUNDARY_TIME
+    quad = certify_command.expected_seconds(100, LatticeKind.QUAD)
+    assert quad == pytest.approx(5 * certify_command.expected_seconds(100))  # Catmull-Clark: S twice as large
 
 
 def test_a_slow_k_gets_a_note_unless_quiet(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:

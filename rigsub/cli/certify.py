@@ -17,6 +17,7 @@ from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
 from rigsub.options import DEFAULT_DEPTH, METHODS
 from rigsub.schemes.boundary import BoundaryScheme
+from rigsub.subdivision.lattice import LatticeKind
 from rigsub.ui.output import quiet
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, MARK, TableRows, directory_note, short, show_results
@@ -66,18 +67,18 @@ BOUNDARY_LEGEND = (
 """The legend under the boundary table."""
 
 
-BOUNDARY_SECONDS = (100, 3.0, 3)
-"""A boundary vertex's cost model: k = 100 faces take about 3 s of one core and the cost grows about as k^3 (the exact
-spectrum: characteristic polynomials of blocks of order ~k/2 over Q(zeta_2k) and their roots; measured from k = 100 to
-k = 200, CPU time, rigsub 0.1 on a 2-core AMD EPYC)."""
+BOUNDARY_SECONDS = {LatticeKind.TRIANGLE: 3.0, LatticeKind.QUAD: 15.0}
+"""A boundary vertex's cost model: k = 100 faces take about this many seconds of one core (Loop's rules; Catmull-Clark's
+S is twice as large) and the cost grows about as k^3 (the exact spectrum: characteristic polynomials of blocks of
+order ~k/2 over Q(zeta_2k) and their roots). Measured: loop-boundary at k = 100 and 200 (CPU time, one run, 2-core AMD
+EPYC), catmull-clark-boundary against loop-boundary at k = 50 (README, 'Benchmark: certify over k = 1..50')."""
 SLOW_SECONDS = 20.0
 """A k expected to take longer than this gets a note on stderr before its work starts."""
 
 
-def expected_seconds(k: int) -> float:
+def expected_seconds(k: int, lattice: LatticeKind = LatticeKind.TRIANGLE) -> float:
     """The rough time of one boundary vertex with k faces (``BOUNDARY_SECONDS``): for reading, never for deciding."""
-    base, seconds, power = BOUNDARY_SECONDS
-    return seconds * (k / base) ** power
+    return BOUNDARY_SECONDS[lattice] * (k / 100) ** 3
 
 
 def _duration(seconds: float) -> str:
@@ -86,8 +87,9 @@ def _duration(seconds: float) -> str:
 
 BOUNDARY_TIME = (
     f"A boundary vertex's exact work grows about as k^3: k = 100 takes about {_duration(expected_seconds(100))}, "
-    f"k = 200 about {_duration(expected_seconds(200))}, k = 500 about {_duration(expected_seconds(500))} and k = 1000 "
-    f"about {_duration(expected_seconds(1000))} of one core (a note on stderr says so before a slow k starts)."
+    f"k = 200 about {_duration(expected_seconds(200))} and k = 1000 about {_duration(expected_seconds(1000))} of one "
+    f"core for Loop's rules, about {BOUNDARY_SECONDS[LatticeKind.QUAD] / BOUNDARY_SECONDS[LatticeKind.TRIANGLE]:.0f} "
+    "times that for Catmull-Clark's (a note on stderr says so before a slow k starts)."
 )
 
 
@@ -203,9 +205,10 @@ def run_boundary(
     written: Path | None = None
     with Reporter(len(faces), f"certify {scheme.label()}", args.progress) as reporter:
         for k in faces:
-            if expected_seconds(k) > SLOW_SECONDS and args.progress != "never" and not quiet():
+            expected = expected_seconds(k, scheme.lattice)
+            if expected > SLOW_SECONDS and args.progress != "never" and not quiet():
                 print(
-                    f"rigsub: note: k = {k} faces: expect about {_duration(expected_seconds(k))} for this k alone (the "
+                    f"rigsub: note: k = {k} faces: expect about {_duration(expected)} for this k alone (the "
                     "exact work grows about as k^3; see 'rigsub certify --help')",
                     file=sys.stderr,
                     flush=True,
