@@ -11,6 +11,7 @@ from math import gcd
 from flint import acb_mat, acb_poly, fmpq_poly
 
 from rigsub.check.numbers import ONE, ZERO, Num, field_degree
+from rigsub.kernel import limits
 from rigsub.kernel.errors import Undecided
 from rigsub.kernel.limits import MAX_EXACT_WORK
 from rigsub.kernel.structure import berkowitz
@@ -147,16 +148,8 @@ def common_field(entries: Matrix) -> int:
 
 
 def exact_work(size: int, order: int, power: int = 4, height: int = 0) -> int:
-    """The exact work of a characteristic or matrix polynomial (power 4) or a rank (power 3) of a size x size matrix
-    in Q(zeta_order) whose entries' coefficients have at most ``height`` bits, in the units of MAX_EXACT_WORK:
-    size^power products of degree phi(order), each of numbers that grow to about size * height bits (its cost
-    counted in HEIGHT_UNIT-bit words: 20000-digit weights would otherwise pass as cheap)."""
-    return size**power * max(field_degree(order), 1) * max(1, size * height // HEIGHT_UNIT)
-
-
-HEIGHT_UNIT = 16
-"""Bits of an intermediate coefficient counted as one unit of a product's cost (``exact_work``; fitted to a 36 x 36
-rational characteristic polynomial of 500-digit weights, about 3 units per 64-bit word)."""
+    """kernel.limits.exact_work of a size x size matrix in Q(zeta_order) (the field's degree phi(order))."""
+    return limits.exact_work(size, field_degree(order), power, height)
 
 
 def height(entries: Matrix) -> int:

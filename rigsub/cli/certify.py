@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -17,8 +16,6 @@ from rigsub.cli.commands import SUMMARIES
 from rigsub.cli.common import EXIT_CODES, add_scheme_arguments, certify_options, exit_code, output_directory
 from rigsub.options import DEFAULT_DEPTH, METHODS
 from rigsub.schemes.boundary import BoundaryScheme
-from rigsub.subdivision.lattice import LatticeKind
-from rigsub.ui.output import quiet
 from rigsub.ui.progress import Reporter
 from rigsub.ui.tables import CERTIFY_COLUMNS, CERTIFY_LEGEND, MARK, TableRows, directory_note, short, show_results
 
@@ -67,29 +64,12 @@ BOUNDARY_LEGEND = (
 """The legend under the boundary table."""
 
 
-BOUNDARY_SECONDS = {LatticeKind.TRIANGLE: 3.0, LatticeKind.QUAD: 15.0}
-"""A boundary vertex's cost model: k = 100 faces take about this many seconds of one core (Loop's rules; Catmull-Clark's
-S is twice as large) and the cost grows about as k^3 (the exact spectrum: characteristic polynomials of blocks of
-order ~k/2 over Q(zeta_2k) and their roots). Measured: loop-boundary at k = 100 and 200 (CPU time, one run, 2-core AMD
-EPYC), catmull-clark-boundary against loop-boundary at k = 50 (README, 'Benchmark: certify over k = 1..50')."""
-SLOW_SECONDS = 20.0
-"""A k expected to take longer than this gets a note on stderr before its work starts."""
-
-
-def expected_seconds(k: int, lattice: LatticeKind = LatticeKind.TRIANGLE) -> float:
-    """The rough time of one boundary vertex with k faces (``BOUNDARY_SECONDS``): for reading, never for deciding."""
-    return BOUNDARY_SECONDS[lattice] * (k / 100) ** 3
-
-
-def _duration(seconds: float) -> str:
-    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.0f} min"
-
-
 BOUNDARY_TIME = (
-    f"A boundary vertex's exact work grows about as k^3: k = 100 takes about {_duration(expected_seconds(100))}, "
-    f"k = 200 about {_duration(expected_seconds(200))} and k = 1000 about {_duration(expected_seconds(1000))} of one "
-    f"core for Loop's rules, about {BOUNDARY_SECONDS[LatticeKind.QUAD] / BOUNDARY_SECONDS[LatticeKind.TRIANGLE]:.0f} "
-    "times that for Catmull-Clark's (a note on stderr says so before a slow k starts)."
+    "A boundary vertex is certified only where its certificate can be re-verified: the checker computes the exact "
+    "characteristic polynomial of every part of S (about k/2 x k/2 over Q(zeta_2k) for Loop's rules, k x k for "
+    "Catmull-Clark's) within its bound on exact work. With the default weights that is k <= 66 at a Loop boundary "
+    "vertex, k <= 60 at a Loop corner, k <= 36 and k <= 33 for Catmull-Clark's; beyond, the verdict is "
+    "inconclusive at once, with the reason. Within the bound a k takes a few seconds."
 )
 
 
@@ -205,14 +185,6 @@ def run_boundary(
     written: Path | None = None
     with Reporter(len(faces), f"certify {scheme.label()}", args.progress) as reporter:
         for k in faces:
-            expected = expected_seconds(k, scheme.lattice)
-            if expected > SLOW_SECONDS and args.progress != "never" and not quiet():
-                print(
-                    f"rigsub: note: k = {k} faces: expect about {_duration(expected)} for this k alone (the "
-                    "exact work grows about as k^3; see 'rigsub certify --help')",
-                    file=sys.stderr,
-                    flush=True,
-                )
             result = analyse_rules(scheme.boundary_rules(k), depth=args.depth, bits=bits, max_bits=top or 1024)
             if out is not None:
                 path = write_boundary_certificate(build_boundary_certificate(result, scheme), out)

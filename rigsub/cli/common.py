@@ -286,7 +286,8 @@ def add_scheme_arguments(p: argparse.ArgumentParser, param_help: str | None = No
         metavar="RANGE",
         help=(
             f"valences: N, A..B, or a list like 3..10,12,20..25 (n = 3..{MAX_VALENCE} at an interior vertex; for a "
-            "boundary scheme k = 1..1000 faces at the boundary vertex)"
+            "boundary scheme k = 1..1000 faces at the boundary vertex, certified where the checker can re-verify it: "
+            "see 'rigsub certify --help')"
         ),
     )
     p.add_argument(

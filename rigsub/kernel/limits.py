@@ -40,6 +40,20 @@ MIN_ORDER_BOUND = 4096
 MAX_DIGITS = 20_000
 """Largest number of decimal digits of an integer (a numerator, denominator, mantissa or exponent)."""
 MAX_DYADIC_EXPONENT = 10**6
+HEIGHT_UNIT = 16
+"""Bits of an intermediate coefficient counted as one unit of a product's cost (``exact_work``; fitted to a 36 x 36
+rational characteristic polynomial of 500-digit weights, about 3 units per 64-bit word)."""
+
+
+def exact_work(size: int, field_degree: int, power: int = 4, height: int = 0) -> int:
+    """The exact work of a characteristic or matrix polynomial (power 4) or a rank (power 3) of a size x size matrix
+    over a field of degree ``field_degree`` (phi(N) for Q(zeta_N)) whose entries' coefficients have at most
+    ``height`` bits, in the units of MAX_EXACT_WORK: size^power products of that degree, each of numbers that grow to
+    about size * height bits (counted in HEIGHT_UNIT-bit words: 20000-digit weights would otherwise pass as cheap).
+    The checker bounds its exact steps by it; the producer uses it to write only certificates the checker affords."""
+    return size**power * max(field_degree, 1) * max(1, size * height // HEIGHT_UNIT)
+
+
 MAX_TEXT = 10_000
 """Longest free text (a reason, a name, a version)."""
 MAX_ITEMS = 1_000_000
@@ -76,6 +90,7 @@ def max_order(valence: int) -> int:
 
 __all__ = [
     "CONE_NODE_STEPS",
+    "HEIGHT_UNIT",
     "MAX_CHECK_PRECISION",
     "MAX_CIRCULANTS",
     "MAX_COSINES",
@@ -100,6 +115,7 @@ __all__ = [
     "SEPARATION_STEPS",
     "STEP_PRECISION",
     "WINDING_PIECE_STEPS",
+    "exact_work",
     "max_order",
     "step_cost",
 ]

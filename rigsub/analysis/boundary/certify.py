@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from flint import arb
+from flint import arb, fmpq_poly
 
 from rigsub.analysis.boundary.charmap import (
     CharacteristicMap,
@@ -49,7 +49,10 @@ from rigsub.analysis.boundary.spectrum import (
 from rigsub.analysis.boundary.structure import BoundaryFacts, boundary_facts
 from rigsub.analysis.boundary.tangents import TangentResult, analyse_tangents
 from rigsub.analysis.budget import deepest_within_budget
+from rigsub.exact.cyclotomic import Cyclo, Exact
 from rigsub.kernel.balls import precision
+from rigsub.kernel.limits import MAX_EXACT_WORK, exact_work
+from rigsub.kernel.structure import strongly_connected_components
 from rigsub.kernel.truth import Truth
 from rigsub.schemes.boundary import boundary_rules
 from rigsub.subdivision.boundary.complex import Label
@@ -135,12 +138,61 @@ def analyse(
     return analyse_rules(boundary_rules(kind, k, params), depth=depth, bits=bits)
 
 
+def _beyond_the_checker(parts: ReflectionSymmetry) -> str | None:
+    """Why the checker could not re-verify a certificate of these rules, or None. The checker computes the exact
+    characteristic polynomial of every triangular component of both reflection parts, within MAX_EXACT_WORK of
+    kernel.limits.exact_work (degree, field, coefficient bits); a larger one is refused here, before any work, so
+    that no certificate is written that its checker must leave undecided (k = 200 faces at a Loop boundary vertex:
+    100 x 100 in Q(zeta_400), 6.9e11)."""
+    for j in (0, 1):
+        block = parts.exact_block(j)
+        for component in strongly_connected_components([set(row) for row in block.rows]):
+            if len(component) < 2:
+                continue
+            inside = set(component)
+            entries = [v for r in component for c, v in block.rows[r].items() if c in inside]
+            fields = [v.field for v in entries if isinstance(v, Cyclo)]
+            degree = max((f.degree for f in fields), default=1)
+            height = max(_bits(v) for v in entries)
+            work = exact_work(len(component), degree, 4, height)
+            if work > MAX_EXACT_WORK:
+                order = max((f.order for f in fields), default=1)
+                return (
+                    "not attempted: its certificate could not be re-verified, since the checker's exact "
+                    f"characteristic polynomial of a {len(component)} x {len(component)} part in Q(zeta_{order}) "
+                    f"costs {work:.1e}, beyond its bound on exact work ({MAX_EXACT_WORK:.0e}); fewer faces keep "
+                    "within it"
+                )
+    return None
+
+
+def _bits(value: Exact) -> int:
+    """The bit height of an exact entry's coefficients (numerator and common denominator), as the checker counts."""
+    poly = value.poly if isinstance(value, Cyclo) else fmpq_poly([value])
+    return int(poly.numer().height_bits()) + int(poly.denom().bit_length())
+
+
 def analyse_rules(rules: BoundaryRules, *, depth: int = 6, bits: int = 128, max_bits: int = 1024) -> BoundaryAnalysis:
     """``analyse`` for exact rules (rigsub.schemes.boundary.BoundaryScheme.boundary_rules); the spectrum escalates
     its precision from ``bits`` up to ``max_bits`` where moduli are not separated."""
     start = time.perf_counter()
     matrix = build_matrix(rules, NEIGHBOURHOOD)
     parts = ReflectionSymmetry(matrix)
+    beyond = _beyond_the_checker(parts)
+    if beyond is not None:
+        return BoundaryAnalysis(
+            verdict=INCONCLUSIVE,
+            reason=beyond,
+            seconds=time.perf_counter() - start,
+            rules=rules,
+            matrix_size=matrix.size,
+            part_sizes=(parts.exact_block(0).size, parts.exact_block(1).size),
+            spectrum=SpectralResult(INCONCLUSIVE, beyond, (), None, bits),
+            precision=bits,
+            depth=depth,
+            conditions={"spectrum": (INCONCLUSIVE, beyond)},
+            outcome=None,
+        )
     spectrum = analyse_spectrum(parts, bits, max(bits, max_bits))
     conditions: dict[str, tuple[str, str]] = {"spectrum": (spectrum.verdict, spectrum.reason)}
     base = {
