@@ -66,7 +66,7 @@ from rigsub.subdivision.symmetry.rotation import RotationSymmetry, representativ
 GOALS = ("flat", "bounded", "shape")
 LAMBDA_SQUARED = ("lambda^2", "lambda**2")
 Z = FieldPoly([fmpq(0), fmpq(1)])
-_SETTING = re.compile(r"\s*(\d{1,6})\s*:(.+?)=(.+)")
+_SETTING = re.compile(r"\s*([0-9]{1,6})\s*:(.+?)=(.+)")
 
 
 @dataclass(frozen=True)

@@ -49,7 +49,7 @@ def read_bounded(path: Path, limit: int = MAX_FILE_BYTES) -> bytes:
 
 def natural_key(path: Path) -> list[str | int]:
     """Sort key that puts loop-n9 before loop-n10."""
-    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path.name)]
+    return [int(part) if k % 2 else part for k, part in enumerate(re.split(r"([0-9]+)", path.name))]
 
 
 def certificate_paths(arguments: list[str]) -> list[tuple[Path, str | None]]:

@@ -46,7 +46,7 @@ def parse_valences(text: str) -> list[int]:
 
 def _valence(token: str, text: str, accepted: str) -> int:
     token = token.strip()
-    if not token.isdigit():
+    if not (token.isascii() and token.isdigit()):
         raise RigsubError(f"malformed valence range '{text}': '{token}' is not a positive integer ({accepted})")
     if len(token) > len(str(MAX_VALENCE)) or int(token) > MAX_VALENCE:
         raise RigsubError(f"valence {token[:12]} is too large (at most {MAX_VALENCE})")
@@ -96,7 +96,7 @@ def _range_values(name: str, text: str) -> list[str]:
     low_text, _, high_text = span.partition(_RANGE)
     low = parse_rational(low_text, f"parameter '{name}'")
     high = parse_rational(high_text, f"parameter '{name}'")
-    if not count_text.strip().isdigit() or len(count_text.strip()) > 6:
+    if not (count_text.isascii() and count_text.strip().isdigit()) or len(count_text.strip()) > 6:
         raise RigsubError(f"parameter '{name}': '{text}' has no count K ({accepted})")
     count = int(count_text)
     if count < 2 or not low < high:

@@ -93,7 +93,7 @@ MAX_PARAMETER_DIGITS = 4000
 """Digits of a parameter (numerator and denominator, or a decimal's digits and exponent), below Python's 4300-digit
 limit on converting integers from text, which this bound replaces with a message that says so."""
 
-_RATIONAL = re.compile(r"[+-]?(?:\d+/\d+|(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)")
+_RATIONAL = re.compile(r"[+-]?(?:[0-9]+/[0-9]+|(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)")
 
 
 def parse_rational(text: str, what: str) -> fmpq:

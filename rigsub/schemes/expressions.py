@@ -24,7 +24,15 @@ MAX_DECIMAL_EXPONENT = 100
 MAX_EXPONENT = 10_000
 """|k| of a power x**k."""
 MAX_POWER_BITS = 100_000
-"""Estimated size (bits) of the value of a power."""
+"""Estimated size (bits) of one coefficient of any value an evaluation computes: a power, a product, a sum."""
+MAX_VALUE_SIZE = 2**24
+"""Estimated size (bits) of the whole representation of any value an evaluation computes (its coefficients in
+Q(zeta_N) times their bits): bounded before each product, power or change of field, so that no chain of parameters
+(p0 = p1*p1, p1 = p2*p2, ...) or power of a dense element of a large field grows without bound."""
+MAX_INVERSE_WORK = 2**26
+"""Estimated work of an exact inverse in Q(zeta_N) (an extended gcd with the N-th cyclotomic polynomial), counted as
+phi(N)^2 times the element's coefficient bits: 1/(2 + cos(2 pi/n)) costs 2.0e7 at n = 2003 (0.6 s) and 6.7e7 at
+n = 8192 (4 s); in Q(zeta_99991) it would cost 2e11 (hours)."""
 MAX_FIELD_ORDER = 100_000
 """N of the largest cyclotomic field Q(zeta_N) an evaluation may enter."""
 
@@ -34,7 +42,7 @@ RESERVED = frozenset({"n", "j", "pi", "sqrt", *FUNCTIONS})
 
 _WHITESPACE = " \t\r\n"
 _TOKEN = re.compile(
-    r"(?P<number>(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<op>\*\*|[-+*/()])"
+    r"(?P<number>(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<op>\*\*|[-+*/()])"
 )
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
@@ -335,6 +343,31 @@ def _bits(x: Exact) -> int:
     return max(int(x.p.bit_length()), int(x.q.bit_length()))
 
 
+def _terms(x: Exact) -> int:
+    """How many coefficients represent x (1 for a rational)."""
+    return max(int(x.poly.degree()) + 1, 1) if isinstance(x, Cyclo) else 1
+
+
+def _degree(x: Exact, y: Exact) -> int:
+    """The degree phi(N) of the field a product of x and y lies in (1 when both are rational)."""
+    return max((v.field.degree for v in (x, y) if isinstance(v, Cyclo)), default=1)
+
+
+def _product_shape(x: Exact, y: Exact) -> tuple[int, int]:
+    """An upper estimate of (coefficient bits, coefficients) of x * y, before it is computed: the bits add, plus the
+    logarithm of the number of products summed into one coefficient."""
+    tx, ty = _terms(x), _terms(y)
+    terms = min(_degree(x, y), tx + ty - 1)
+    return _bits(x) + _bits(y) + (min(tx, ty) - 1).bit_length(), terms
+
+
+def _power_shape(x: Exact, exponent: int) -> tuple[int, int]:
+    """An upper estimate of (coefficient bits, coefficients) of x**exponent (exponent >= 1), before it is computed."""
+    tx = _terms(x)
+    degree = x.field.degree if isinstance(x, Cyclo) else 1
+    return exponent * (_bits(x) + (tx - 1).bit_length()), min(degree, exponent * (tx - 1) + 1)
+
+
 def _cos_turns(turns: fmpq) -> tuple[int, Exact | None]:
     """cos(2 pi turns) = (zeta_q^p + zeta_q^-p)/2 for turns = p/q, in the least cyclotomic field that holds it.
 
@@ -376,6 +409,9 @@ class _Evaluation:
                 f"the operation at column {column} needs Q(zeta_{order}) (at most Q(zeta_{MAX_FIELD_ORDER}) "
                 "is accepted)"
             )
+        degree = CyclotomicField.of(order).degree
+        for value in (x, y):
+            self.bounded(f"the operation at column {column}", (_bits(value), degree))
         return embed(x, order), embed(y, order)
 
     def add(self, x: Exact, y: Exact, column: int) -> Exact:
@@ -386,11 +422,34 @@ class _Evaluation:
         x, y = self.common(x, y, column)
         return simplify(x + y)
 
+    def bounded(self, what: str, shape: tuple[int, int]) -> None:
+        """ExpressionError unless a value of this estimated (coefficient bits, coefficients) is affordable."""
+        bits, terms = shape
+        if bits > MAX_POWER_BITS:
+            raise self.fail(f"{what} would have about {bits} bits (at most {MAX_POWER_BITS} are accepted)")
+        if bits * terms > MAX_VALUE_SIZE:
+            raise self.fail(
+                f"{what} would have about {terms} coefficients of {bits} bits (at most {MAX_VALUE_SIZE} bits in all "
+                "are accepted)"
+            )
+
     def mul(self, x: Exact, y: Exact, column: int) -> Exact:
         if _is_zero(x) or _is_zero(y):
             return _ZERO
         x, y = self.common(x, y, column)
+        self.bounded(f"the product at column {column}", _product_shape(x, y))
         return simplify(x * y)
+
+    def inverse(self, c: Exact, column: int) -> Exact:
+        """1/c exactly, its cost bounded first (MAX_INVERSE_WORK)."""
+        if isinstance(c, Cyclo):
+            work = c.field.degree**2 * _bits(c)
+            if work > MAX_INVERSE_WORK:
+                raise self.fail(
+                    f"the division at column {column} inverts an element of Q(zeta_{c.field.order}) at a cost of about "
+                    f"{work:.1e} (at most {MAX_INVERSE_WORK:.1e} is accepted)"
+                )
+        return simplify(1 / c)
 
     def value(self, node: Node) -> Exact:
         """The value of a tree; its pi part is 0, since the parser admits pi only inside cos and sin."""
@@ -444,7 +503,7 @@ class _Evaluation:
             raise self.fail(f"division by a multiple of pi at column {link.column} (pi may only multiply)")
         if _is_zero(c):
             raise self.fail(f"division by zero at column {link.column}")
-        inverse = simplify(1 / c)
+        inverse = self.inverse(c, link.column)
         return self.mul(a, inverse, link.column), self.mul(b, inverse, link.column)
 
     def power(self, node: Power) -> Angle:
@@ -464,9 +523,11 @@ class _Evaluation:
             if exponent < 0:
                 raise self.fail(f"negative power of zero {at}")
             return (fmpq(1) if exponent == 0 else _ZERO), _ZERO
-        size = _bits(a) * abs(exponent)
-        if size > MAX_POWER_BITS:
-            raise self.fail(f"the power {at} would have about {size} bits (at most {MAX_POWER_BITS} are accepted)")
+        if exponent < 0:
+            a, exponent = self.inverse(a, node.column), -exponent
+        if exponent == 0:
+            return fmpq(1), _ZERO
+        self.bounded(f"the power {at}", _power_shape(a, exponent))
         return simplify(a**exponent), _ZERO
 
     def call(self, node: Call) -> Exact:
@@ -673,8 +734,10 @@ __all__ = [
     "MAX_DIGITS",
     "MAX_EXPONENT",
     "MAX_FIELD_ORDER",
+    "MAX_INVERSE_WORK",
     "MAX_LENGTH",
     "MAX_POWER_BITS",
+    "MAX_VALUE_SIZE",
     "RESERVED",
     "Angle",
     "Call",

@@ -59,10 +59,10 @@ CHECKED_VALENCES = range(3, 9)
 H = UNIT // 2
 NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+-]{0,63}")
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-_VALENCE_CASE = re.compile(r"n\s*=\s*(\d{1,6})")
-_NEIGHBOUR_CASE = re.compile(r"j\s*=\s*(-?\d{1,6})")
-_POINT = re.compile(r"\s*(?:(-?\d{1,6})\s*:\s*)?([^,:]+?)\s*,\s*([^,:]+?)\s*")
-_COORDINATE = re.compile(r"\d{1,4}(?:/\d{1,4})?|\d{0,4}\.\d{1,4}")
+_VALENCE_CASE = re.compile(r"n\s*=\s*([0-9]{1,6})")
+_NEIGHBOUR_CASE = re.compile(r"j\s*=\s*(-?[0-9]{1,6})")
+_POINT = re.compile(r"\s*(?:(-?[0-9]{1,6})\s*:\s*)?([^,:]+?)\s*,\s*([^,:]+?)\s*")
+_COORDINATE = re.compile(r"[0-9]{1,4}(?:/[0-9]{1,4})?|[0-9]{0,4}\.[0-9]{1,4}")
 
 PATCHES: dict[str, PatchLayout] = {
     "primal-triangle": PatchLayout(Template.BOX_222, 4, LOOP_RING),
@@ -512,7 +512,7 @@ class _Reader:
         if raw is None:
             return None
         text = str(raw) if isinstance(raw, int) and not isinstance(raw, bool) else self.string(raw, "valence")
-        if not text.strip().isdigit() or not 3 <= int(text) <= MAX_VALENCE:
+        if not (text.isascii() and text.strip().isdigit()) or not 3 <= int(text) <= MAX_VALENCE:
             raise self.fail(f"valence: '{text[:40]}' is not a valence (accepted: an integer 3..{MAX_VALENCE})")
         return int(text)
 

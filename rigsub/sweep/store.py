@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from rigsub.kernel.errors import RigsubError
+from rigsub.kernel.limits import MAX_FILE_BYTES, MAX_VALENCE
 
 STORE_VERSION = 1
 
@@ -223,14 +224,8 @@ class Store:
         query += " ORDER BY scheme, params, version, valence"
         position = COLUMNS.index("certificate")
         for values in self.db.execute(query, args):
-            stored = values[position]
-            if isinstance(stored, bytes):
-                try:
-                    text: str | None = zlib.decompress(stored).decode()
-                except (zlib.error, UnicodeDecodeError):
-                    text = "<the stored certificate is not readable: corrupt compressed data>"
-            else:
-                text = stored
+            _well_typed(values)
+            text = _certificate_text(values[position])
             yield Row(*(text if k == position else v for k, v in enumerate(values)))  # type: ignore[arg-type]
 
     def count(self) -> int:
@@ -240,6 +235,87 @@ class Store:
     def integrity(self) -> str:
         """SQLite's integrity check (``ok`` for a sound database)."""
         return str(self.db.execute("PRAGMA integrity_check").fetchone()[0])
+
+
+_SQLITE_TYPES = {str: "TEXT", int: "INTEGER", float: "REAL", bytes: "BLOB", type(None): "NULL"}
+_TEXT = (str,)
+_OPTIONAL_TEXT = (str, type(None))
+_OPTIONAL_INTEGER = (int, type(None))
+COLUMN_TYPES: dict[str, tuple[type, ...]] = {
+    "scheme": _TEXT,
+    "params": _TEXT,
+    "valence": (int,),
+    "version": _TEXT,
+    "verdict": _TEXT,
+    "reason": _TEXT,
+    "method": _TEXT,
+    "lambda": _OPTIONAL_TEXT,
+    "mu": _OPTIONAL_TEXT,
+    "p_star": _OPTIONAL_TEXT,
+    "curvature": _OPTIONAL_TEXT,
+    "precision": _OPTIONAL_INTEGER,
+    "depth": _OPTIONAL_INTEGER,
+    "seconds": (float, int),
+    "attempts": (int,),
+    "worker": _TEXT,
+    "created": _TEXT,
+    "certificate": (bytes, str, type(None)),
+    "traceback": _OPTIONAL_TEXT,
+}
+"""The SQLite type every column of a row must hold (SQLite itself stores any type in any column)."""
+
+
+def _well_typed(values: tuple[Any, ...]) -> None:
+    """RigsubError naming the row and the column when a stored value is not what a sweep writes: a column of another
+    type, parameters that are not a JSON object of strings, a valence outside 1..MAX_VALENCE, a negative or
+    non-finite time, an attempt count below 1 (a damaged store)."""
+    row = dict(zip(COLUMNS, values, strict=True))
+    problem = next(
+        (
+            f"{name} holds a value of SQLite type {_SQLITE_TYPES.get(type(row[name]), 'unknown')}"
+            for name, kinds in COLUMN_TYPES.items()
+            if type(row[name]) not in kinds
+        ),
+        None,
+    )
+    if problem is None:
+        if not 1 <= row["valence"] <= MAX_VALENCE:
+            problem = f"valence is {row['valence']} (accepted: 1..{MAX_VALENCE})"
+        elif not 0 <= row["seconds"] < float("inf"):
+            problem = f"seconds is {row['seconds']} (accepted: a finite time >= 0)"
+        elif row["attempts"] < 1:
+            problem = f"attempts is {row['attempts']} (accepted: >= 1)"
+        elif not _parameters(row["params"]):
+            problem = f"params is {row['params'][:60]!r} (accepted: a JSON object of strings)"
+    if problem is not None:
+        raise RigsubError(
+            f"the store's row {str(row['scheme'])[:60]} n={str(row['valence'])[:20]}: {problem}: the store is damaged"
+        )
+
+
+def _parameters(text: str) -> bool:
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return False
+    return isinstance(data, dict) and all(isinstance(v, str) for v in data.values())
+
+
+def _certificate_text(stored: bytes | str | None) -> str | None:
+    """A stored certificate's JSON text (stored as text, or zlib-compressed as sweeps store it), of at most
+    MAX_FILE_BYTES (the bound of a certificate file): a row whose data is larger or expands further (a compression
+    bomb), or is not zlib data of UTF-8 text, reads as a marker text, which fails the check."""
+    too_large = f"<the stored certificate is not readable: it expands beyond {MAX_FILE_BYTES} bytes>"
+    if stored is None or isinstance(stored, str):
+        return too_large if stored is not None and len(stored) > MAX_FILE_BYTES else stored
+    inflater = zlib.decompressobj()
+    try:
+        data = inflater.decompress(stored, MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES or inflater.unconsumed_tail:
+            return too_large
+        return data.decode()
+    except (zlib.error, UnicodeDecodeError):
+        return "<the stored certificate is not readable: corrupt compressed data>"
 
 
 class _Transaction:
