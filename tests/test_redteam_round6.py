@@ -1,6 +1,6 @@
-"""Red team, round 6: hostile scheme files, sweep stores and number spellings.
+"""Red team, round 6: hostile scheme files, sweep stores, number spellings and boundary parameters.
 
-Three classes of defect, each closed by one rule:
+Four classes of defect, each closed by one rule (the fourth is described where its tests start):
 
 - **Numbers are ASCII.** ``str.isdigit`` accepts superscripts ('²') that ``int`` refuses, and ``\\d`` and ``int``
   accept every Unicode decimal digit ('٣' is 3): ``--valence ²`` and a file named ``1²1.json`` in a checked directory
@@ -234,3 +234,31 @@ def test_a_compression_bomb_is_inflated_only_to_the_file_bound(
     capsys.readouterr()
     code, text = run(capsys, "check", "--store", str(store_copy), "--workers", "1")
     assert code == 1 and "2 ok, 1 failed" in text
+
+
+# -- the producer never certifies what the checker cannot read -------------------------------------------------------
+# A corner angle theta with a large denominator puts the default gamma = 1/2 - cos(theta/k)/4 in a large cyclotomic
+# field: theta = 999/1000 at k = 3 was certified into a certificate the checker refuses (Q(zeta_6000), beyond its
+# bound 4096 at k = 3), theta = 1/1000003 ran for minutes in Q(zeta_6000018). The rule (schemes/boundary.py): the
+# weights at k faces must lie in the field the checker accepts there (kernel.limits.max_order), checked before any
+# work, the cosine's field bounded before it is built.
+
+
+@pytest.mark.parametrize("theta", ["999/1000", "1/1000003", "1000001/1000000"])
+def test_a_corner_angle_beyond_the_checkers_field_is_refused_at_once(
+    capsys: pytest.CaptureFixture[str], theta: str
+) -> None:
+    start = time.process_time()
+    code, text = run(capsys, "certify", "loop-corner", "-n", "3", "-p", f"theta={theta}", "--no-certificates")
+    assert code == 2 and "beyond the cyclotomic field the checker accepts at k = 3" in text
+    assert time.process_time() - start < 5
+
+
+def test_a_corner_angle_within_the_field_certifies_and_checks(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """Negative control: theta = 3/4 (gamma = 1/2 - cos(pi/4)/4 at k = 3, in Q(zeta_8)) certifies, and checks."""
+    assert main(["certify", "loop-corner", "-n", "3", "-p", "theta=3/4", "--out", str(tmp_path), "-q"]) == 0
+    capsys.readouterr()
+    code, text = run(capsys, "check", str(tmp_path), "--workers", "1")
+    assert code == 0 and "1 ok" in text

@@ -18,14 +18,16 @@ README, "Boundaries and corners").
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from fractions import Fraction
 from typing import ClassVar
 
 from flint import fmpq
 
-from rigsub.exact.cyclotomic import CyclotomicField, Exact, simplify
+from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, simplify
 from rigsub.kernel.errors import RigsubError
+from rigsub.kernel.limits import max_order
 from rigsub.kernel.vocabulary import BoundaryType
 from rigsub.schemes.base import Parameter, Scheme, exact_parameter
 from rigsub.subdivision.boundary.rules import CATMULL_CLARK_WEIGHTS, LOOP_WEIGHTS, BoundaryRules
@@ -128,13 +130,39 @@ class BoundaryScheme(Scheme):
             if given is not None:
                 weights[name] = given
             elif name == "gamma":
-                weights[name] = simplify(self.base_gamma - cos_pi(self.gamma_angle(k)) / 4)
+                angle = self.gamma_angle(k)
+                if angle.denominator // 2 > max_order(max(k, 3)):  # cos(pi p/q) lies in no field below Q(zeta_(q/2))
+                    _refuse(self.name, name, k, f"cos(pi*{angle})")
+                weights[name] = simplify(self.base_gamma - cos_pi(angle) / 4)
             elif name == "alpha" and self.corner:
                 weights[name] = fmpq(0)
             else:
                 weights[name] = self.defaults[name]
+        _checkable(self.name, k, weights)
         tension = self.param("s") or fmpq(0)
         return BoundaryRules(self.label(), self.name, k, self.lattice, weights, tension, self.claim())
+
+
+def _checkable(scheme: str, k: int, weights: Mapping[str, Exact]) -> None:
+    """RigsubError before any work when the weights need a cyclotomic field beyond the one the checker accepts at k
+    faces (kernel.limits.max_order(max(k, 3)), for the least common multiple of every order with the valence, as
+    check.field does): a corner angle with a large denominator (theta = 999/1000 at k = 3 puts gamma in
+    Q(zeta_6000); theta = 1/1000003 took minutes) would otherwise be certified into a certificate no check accepts."""
+    valence = max(k, 3)
+    bound = max_order(valence)
+    order = valence
+    for name, value in weights.items():
+        if isinstance(value, Cyclo):
+            order = math.lcm(order, value.field.order)
+            if order > bound:
+                _refuse(scheme, name, k, f"Q(zeta_{value.field.order}) (with the valence: Q(zeta_{order}))")
+
+
+def _refuse(scheme: str, name: str, k: int, where: str) -> None:
+    raise RigsubError(
+        f"'{scheme}': {name} at k = {k} needs {where}, beyond the cyclotomic field the checker accepts at k = {k} "
+        f"(Q(zeta_N) with N at most {max_order(max(k, 3))}): choose an angle with a smaller denominator"
+    )
 
 
 _CORNER_PARAMETERS = (
