@@ -262,3 +262,46 @@ def test_a_corner_angle_within_the_field_certifies_and_checks(
     capsys.readouterr()
     code, text = run(capsys, "check", str(tmp_path), "--workers", "1")
     assert code == 0 and "1 ok" in text
+
+
+# -- a store row of a scheme file is bound to the file its key names ------------------------------------------------
+# A file scheme's rows are keyed NAME@DIGEST (the SHA-256 of the file's canonical text), but check --store bound their
+# certificates only to "the rules recorded": the certified rows of Loop's file, re-keyed to a file with the same name
+# whose centre weight is a = -1 (refuted at every valence), checked "4 ok", and the report listed that file as
+# certified. The rule (sweep/store.py, sweep/checking.py): a sweep keeps each file's canonical text in the store
+# (table ``schemes``), and check --store binds every row of a file to the text its key names, which must hash to its
+# DIGEST; a row whose file text is missing or is another file's fails.
+
+GOOD = loop_file(center="a", parameters='a = "3/8 + (3/8 + cos(2*pi/n)/4)**2"').replace('name = "v"', 'name = "ml"')
+BAD = loop_file(center="a", parameters='a = "-1"').replace('name = "v"', 'name = "ml"')
+
+
+def _file_store(folder: Path, name: str, text: str) -> tuple[Path, str]:
+    scheme_path, store = folder / f"{name}.toml", folder / f"{name}.db"
+    scheme_path.write_text(text)
+    argv = ["sweep", str(scheme_path), "-n", "3..4", "--store", str(store), "--workers", "1", "--progress", "never"]
+    main(argv)
+    return store, load_scheme(text).store_name
+
+
+def test_rows_rekeyed_to_another_file_fail_the_store_check(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    good, good_key = _file_store(tmp_path, "good", GOOD)
+    bad, bad_key = _file_store(tmp_path, "bad", BAD)
+    assert good_key != bad_key and good_key.split("@")[0] == bad_key.split("@")[0] == "ml"
+    capsys.readouterr()
+    assert run(capsys, "check", "--store", str(good), "--workers", "1")[0] == 0  # negative control: genuine rows
+    assert run(capsys, "check", "--store", str(bad), "--workers", "1")[0] == 0  # refuted, genuinely
+    db = sqlite3.connect(good)
+    db.execute("UPDATE results SET scheme = ?", (bad_key,))
+    db.commit()
+    code, text = run(capsys, "check", "--store", str(good), "--workers", "1")  # no text of the bad file
+    assert code == 1 and f"the store holds no text of the scheme file {bad_key}" in text
+    db.execute("UPDATE schemes SET key = ?", (bad_key,))  # the good file's text under the bad key
+    db.commit()
+    code, text = run(capsys, "check", "--store", str(good), "--workers", "1")
+    assert code == 1 and f"the store's text of the scheme file {bad_key} is {good_key}, not that file" in text
+    db.execute("UPDATE schemes SET text = ?", (load_scheme(BAD).source,))  # the bad file's own text
+    db.commit()
+    db.close()
+    code, text = run(capsys, "check", "--store", str(good), "--workers", "1")
+    assert code == 1 and "the stated row of centre differs" in text and "0 ok, 2 failed" in text

@@ -25,14 +25,27 @@ from rigsub.sweep.tasks import ERROR
 
 
 @dataclass(frozen=True)
+class SchemeFileSource:
+    """A scheme file to bind certificates to, as text (worker processes rebuild it) and where it came from."""
+
+    text: str
+    origin: str
+
+    def scheme(self) -> FileScheme:
+        """The scheme file rebuilt from its text (with every load-time check), as in the process that read it."""
+        return scheme_from_source(self.text, {}, self.origin)
+
+
+@dataclass(frozen=True)
 class Item:
     """One certificate to check: its name (a path, or a store row), its text (None: unreadable, see ``reason``),
-    and the store row it comes from."""
+    the store row it comes from and, for a row of a scheme file, that file (its text as the store keeps it)."""
 
     name: str
     text: bytes | str | None
     reason: str | None = None
     row: Row | None = None
+    source: SchemeFileSource | None = None
 
 
 def file_items(arguments: list[str]) -> list[Item]:
@@ -59,13 +72,19 @@ def file_items(arguments: list[str]) -> list[Item]:
 
 def store_items(path: str) -> list[Item]:
     """Every row of a store: rows with a certificate, and rows without one (an error or a missing certificate),
-    which fail the check (a store is verified only when every row is)."""
+    which fail the check (a store is verified only when every row is). A row of a scheme file (key NAME@DIGEST) is
+    bound to the file its key names: the store's text of it must hash to DIGEST, else the row fails, since its key
+    claims that file's rules and a genuine certificate of other rules must not check under it."""
     items = []
     with Store(path, read_only=True) as store:
+        files: dict[str, SchemeFileSource | str] = {}
         for row in store.rows():
             name = f"{row.label()} n={row.valence} ({row.version})"
-            if row.certificate is not None:
-                items.append(Item(name, row.certificate, None, row))
+            file = _scheme_file(store, row.scheme, files) if "@" in row.scheme else None
+            if isinstance(file, str):
+                items.append(Item(name, None, file, row))
+            elif row.certificate is not None:
+                items.append(Item(name, row.certificate, None, row, file))
             elif row.verdict == ERROR:
                 items.append(Item(name, None, f"the row is an error, not a checked result: {row.reason}", row))
             else:
@@ -73,23 +92,34 @@ def store_items(path: str) -> list[Item]:
     return items
 
 
-@dataclass(frozen=True)
-class SchemeFileSource:
-    """A scheme file to bind certificates to, as text (worker processes rebuild it) and where it came from."""
-
-    text: str
-    origin: str
-
-    def scheme(self) -> FileScheme:
-        """The scheme file rebuilt from its text (with every load-time check), as in the process that read it."""
-        return scheme_from_source(self.text, {}, self.origin)
+def _scheme_file(store: Store, key: str, known: dict[str, SchemeFileSource | str]) -> SchemeFileSource | str:
+    """The scheme file a store key NAME@DIGEST names, from the store's text of it, or why its rows cannot be bound."""
+    if key not in known:
+        text = store.scheme_text(key)
+        if text is None:
+            known[key] = (
+                f"the store holds no text of the scheme file {key}, so its rows cannot be bound to that file "
+                "(check them with --scheme-file FILE)"
+            )
+        else:
+            source = SchemeFileSource(text, scheme_name(key))
+            try:
+                found = source.scheme().store_name
+            except RigsubError as err:
+                found = f"a text that does not load ({str(err)[:120]})"
+            known[key] = (
+                source if found == key else f"the store's text of the scheme file {key} is {found}, not that file"
+            )
+    return known[key]
 
 
 def _check_one(item: Item, source: SchemeFileSource | None = None) -> tuple[str, CheckReport]:
-    """The unit of parallel work (runs in a worker process)."""
+    """The unit of parallel work (runs in a worker process); ``source`` (--scheme-file) binds every item to one
+    file, else a store row of a scheme file is bound to its own."""
     assert item.text is not None
     text = item.text if isinstance(item.text, str) else item.text.decode("utf-8", "replace")
-    report, certificate = check_bind_and_read(text, None if source is None else source.scheme())
+    bound = source or item.source
+    report, certificate = check_bind_and_read(text, None if bound is None else bound.scheme())
     if item.row is not None and report.ok and certificate is not None:
         report = bind_row(report, item.row, certificate)
     return item.name, report

@@ -302,6 +302,9 @@ def sweep(
     task, its verdict and the seconds it took."""
     start = time.perf_counter()
     all_tasks = list(tasks)
+    for task in all_tasks:
+        if task.source is not None:
+            store.add_scheme(task.scheme, task.source)
     todo = pending(store, all_tasks)
     summary = SweepSummary(skipped=len(all_tasks) - len(todo))
 

@@ -46,7 +46,10 @@ CREATE TABLE IF NOT EXISTS results (
     traceback TEXT,
     PRIMARY KEY (scheme, params, valence, version)
 );
+CREATE TABLE IF NOT EXISTS schemes (key TEXT PRIMARY KEY, text TEXT NOT NULL);
 """
+"""``schemes`` holds the canonical text of every scheme file swept into the store, by its key NAME@DIGEST, so that
+``check --store`` binds each row of a file scheme to the file its key names (a store written before it has none)."""
 
 
 @dataclass(frozen=True)
@@ -227,6 +230,19 @@ class Store:
             _well_typed(values)
             text = _certificate_text(values[position])
             yield Row(*(text if k == position else v for k, v in enumerate(values)))  # type: ignore[arg-type]
+
+    def add_scheme(self, key: str, text: str) -> None:
+        """Keep the canonical text of the scheme file whose store key is ``key`` (once; a second sweep adds nothing)."""
+        with self.transaction():
+            self.db.execute("INSERT OR IGNORE INTO schemes (key, text) VALUES (?, ?)", (key, text))
+
+    def scheme_text(self, key: str) -> str | None:
+        """The canonical text stored for a scheme file's key, or None (not stored, or a store without the table)."""
+        try:
+            found = self.db.execute("SELECT text FROM schemes WHERE key = ?", (key,)).fetchone()
+        except sqlite3.OperationalError:  # a store written before the table existed, opened read-only
+            return None
+        return found[0] if found is not None and isinstance(found[0], str) else None
 
     def count(self) -> int:
         """The number of rows stored."""
