@@ -112,6 +112,20 @@ def test_a_scheme_file_number_in_other_digits_is_refused(text: str, message: str
     assert "Traceback" not in str(caught.value)
 
 
+@pytest.mark.parametrize("head", ['name = "v"', 'boundary = "loop-boundary"\nname = "b"'])
+def test_a_deeply_nested_toml_value_is_a_one_line_error(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, head: str
+) -> None:
+    """tomllib recurses per level of nesting: 100000 nested arrays were a RecursionError traceback."""
+    path = tmp_path / "deep.toml"
+    path.write_text(f"{head}\nx = {'[' * 100_000}{']' * 100_000}\n")
+    code, text = run(capsys, "schemes", "show", str(path))
+    assert code == 2 and "malformed TOML: arrays or inline tables nested too deeply" in text
+    path.write_text(f"{head}\nx = [[[1]]]\n")
+    code, text = run(capsys, "schemes", "show", str(path))  # negative control: shallow nesting reaches the key check
+    assert code == 2 and "nested too deeply" not in text and "'x'" in text
+
+
 def test_the_ascii_spellings_of_those_files_load() -> None:
     """Negative control for the test above."""
     assert load_scheme(loop_file(extra='valence = "5"')).valences == (5,)

@@ -775,11 +775,14 @@ def _kind(raw: object) -> str:
 
 
 def parse_toml(text: str, origin: str) -> dict[str, Any]:
-    """The TOML data of a scheme file; SchemeError with the line and column of a syntax error."""
+    """The TOML data of a scheme file; SchemeError with the line and column of a syntax error, or when arrays and
+    inline tables nest deeper than the parser's recursion reaches (no scheme file nests more than three levels)."""
     try:
         return tomllib.loads(text, parse_float=_Float)
     except tomllib.TOMLDecodeError as err:
         raise SchemeError(f"{origin}: malformed TOML: {err}") from None
+    except RecursionError:
+        raise SchemeError(f"{origin}: malformed TOML: arrays or inline tables nested too deeply") from None
 
 
 @lru_cache(maxsize=64)
