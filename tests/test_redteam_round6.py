@@ -22,6 +22,7 @@ Four classes of defect, each closed by one rule (the fourth is described where i
 
 from __future__ import annotations
 
+import json
 import shutil
 import sqlite3
 import time
@@ -317,5 +318,7 @@ def test_rows_rekeyed_to_another_file_fail_the_store_check(capsys: pytest.Captur
     db.execute("UPDATE schemes SET text = ?", (load_scheme(BAD).source,))  # the bad file's own text
     db.commit()
     db.close()
-    code, text = run(capsys, "check", "--store", str(good), "--workers", "1")
-    assert code == 1 and "the stated row of centre differs" in text and "0 ok, 2 failed" in text
+    code, text = run(capsys, "check", "--store", str(good), "--workers", "1", "--json")
+    reasons = [" ".join(json.loads(line)["reasons"]) for line in text.splitlines() if line.startswith("{")]
+    assert code == 1 and len(reasons) == 2
+    assert all("[extraordinary.vertex] (the extraordinary vertex rule) differs" in r for r in reasons)
