@@ -286,7 +286,7 @@ ERRORS = [
         {},
         f"{KEY} (n = 5): the operation at column 14 needs Q(zeta_988027) (at most Q(zeta_100000) is accepted)",
     ),
-    ("1" * 101, {}, f"{KEY}: the number at column 1 has 101 significant digits (at most 100 are accepted)"),
+    ("1" * 1001, {}, f"{KEY}: the number at column 1 has 1001 significant digits (at most 1000 are accepted)"),
     ("2 + 1e101", {}, f"{KEY}: the number at column 5 has decimal exponent 101 (at most 100 in magnitude is accepted)"),
     ("0.5e-100", {}, f"{KEY}: the number at column 1 has decimal exponent -101 (at most 100 in magnitude is accepted)"),
 ]
@@ -317,10 +317,10 @@ def test_missing_parameter_value() -> None:
 
 
 def test_bounds_reject_huge_inputs_quickly() -> None:
-    too_long = "characters (at most 2000 are accepted, not counting spaces)"
+    too_long = "characters (at most 1000000 are accepted, not counting spaces)"
     cases = {
-        "1+" * 50_000 + "1": f"{KEY}: the expression has 100001 {too_long}",
-        "(" * 10_000 + "1" + ")" * 10_000: f"{KEY}: the expression has 20001 {too_long}",
+        "1+" * 600_000 + "1": f"{KEY}: the expression has 1200001 {too_long}",
+        "(" * 10_000 + "1" + ")" * 10_000: f"{KEY}: nesting deeper than 50 levels at column 51",
         "(" * 60 + "1" + ")" * 60: f"{KEY}: nesting deeper than 50 levels at column 51",
         "-" * 60 + "1": f"{KEY}: nesting deeper than 50 levels at column 51",
         "2**" * 60 + "2": f"{KEY}: nesting deeper than 50 levels at column 152",

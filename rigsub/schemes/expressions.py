@@ -13,11 +13,11 @@ from flint import fmpq
 from rigsub.exact.cyclotomic import Cyclo, CyclotomicField, Exact, embed, field_order, in_field, simplify
 from rigsub.kernel.errors import RigsubError
 
-MAX_LENGTH = 2000
+MAX_LENGTH = 10**6
 """Characters in an expression, not counting whitespace."""
 MAX_DEPTH = 50
 """Nesting of parentheses, function calls, signs and exponents."""
-MAX_DIGITS = 100
+MAX_DIGITS = 1000
 """Significant digits of a number literal."""
 MAX_DECIMAL_EXPONENT = 100
 """|e| of a number literal m * 10^e (m without trailing zeros)."""

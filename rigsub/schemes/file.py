@@ -43,7 +43,7 @@ from rigsub.subdivision.operators import OPERATORS, Operator
 from rigsub.subdivision.patches import LOOP_RING, QUAD_RING, PatchLayout, Template, derive_patch_basis
 from rigsub.subdivision.rules import Row, Rules, Stencils, stated, stencils
 
-MAX_FILE_BYTES = 1 << 20
+MAX_FILE_BYTES = 64 << 20
 """A scheme file is read only up to this size."""
 MAX_ROWS = 64
 """Stated rows in [[extraordinary.rows]]."""
