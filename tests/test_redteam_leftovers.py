@@ -170,7 +170,8 @@ def test_the_standalone_checker_says_the_scheme_labels_are_not_verified(tmp_path
     data = renamed(genuine("loop", 5))
     report = accepted(data, "certified")
     assert report.bound is None and report.binding == UNBOUND
-    assert "scheme.name and scheme.params are labels this checker does not verify" in UNBOUND
+    assert UNBOUND.startswith("not bound: scheme.name and scheme.params, and at a corner the exact angle")
+    assert "are labels this checker does not verify" in UNBOUND
     assert report.to_json()["binding"] == UNBOUND
     bound = check(data)  # the producer's binding refuses the labels
     assert not bound.ok and bound.bound is False

@@ -44,8 +44,9 @@ def failure_reason(err: Exception) -> str:
 
 
 UNBOUND = (
-    "not bound: scheme.name and scheme.params are labels this checker does not verify (it proves the rules the "
-    "definition states; rigsub check binds them to the named scheme)"
+    "not bound: scheme.name and scheme.params, and at a corner the exact angle scheme.definition.theta (of which only "
+    "the corner's kind, convex or concave, is proved), are labels this checker does not verify (it proves the rules "
+    "the definition states; rigsub check binds them to the named scheme)"
 )
 """The binding note of every report of the standalone checker (check_certificate, python -m rigsub.check)."""
 
